@@ -1,0 +1,298 @@
+//! The built-in hair meshes, generated deterministically over the built-in
+//! head ([`crate::head`]) and fitted so that no strand enters it.
+//!
+//! Every style starts from the same scalp grid: a latitude/longitude grid
+//! whose poles sit at the ears (outside the hair), so it has no pole and its
+//! (u, v) is a genuine, nearly isometric 2D parametrization of the scalp:
+//! u runs across from the left temple to the right one, v from the front
+//! hairline over the crown to the nape. A style gives, for every root, the
+//! positions of its copies in the further layers; [`fit_outside_head`] then
+//! pushes those out wherever the smooth curve through them would dip into the
+//! head, and w is set by chord length so that uniform steps of w are
+//! (nearly) uniform steps along the hair.
+
+use super::{HairMesh, Layer};
+use crate::head::{head_radius, outside_distance};
+use crate::strands::catmull_rom;
+use glam::{Vec2, Vec3};
+
+/// The names of the built-in hair meshes, in the order `hairmesh` lists them.
+pub const NAMES: [&str; 4] = ["long", "bob", "ponytail", "volume"];
+
+/// A one-line description of each built-in hair mesh.
+pub fn describe(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "long" => "long straight hair with a centre part, falling past the shoulders",
+        "bob" => "chin-length bob with a fringe",
+        "ponytail" => "hair gathered at the back of the head into a ponytail",
+        "volume" => "voluminous hair standing out all around the head",
+        _ => return None,
+    })
+}
+
+/// Builds the built-in hair mesh `name`, or `None` if there is none by that name.
+pub fn builtin(name: &str) -> Option<HairMesh> {
+    let mesh = match name {
+        "long" => build(name, ScalpGrid::parted(4, 9), long_layers),
+        "bob" => build(name, ScalpGrid::parted(4, 9), bob_layers),
+        "ponytail" => build(name, ScalpGrid::new(8, 8), ponytail_layers),
+        "volume" => build(name, ScalpGrid::new(10, 9), volume_layers),
+        _ => return None,
+    };
+    Some(mesh)
+}
+
+/// How far roots sit above the head surface. The root faces are flat while
+/// the scalp is curved, so at their centres they sag by about 3 mm; this
+/// keeps even the face centres outside the head.
+const ROOT_LIFT: f32 = 0.45;
+/// Clearance kept between the head and any hair when fitting.
+const CLEARANCE: f32 = 0.35;
+
+/// The scalp grid: columns across (u) at the lateral angles `alphas`, `rows`
+/// front to back (v). With `part` set, no faces join column `part - 1` to
+/// column `part`: the hair is parted there, each side combed its own way.
+struct ScalpGrid {
+    alphas: Vec<f32>,
+    rows: usize,
+    part: Option<usize>,
+}
+
+/// Lateral half-angle of the scalp, from the centre line toward the ears.
+const LATERAL_EXTENT: f32 = 72.0;
+/// Half-width of a parting, in degrees.
+const PART_HALF_WIDTH: f32 = 2.0;
+/// Sagittal angles (from the forward horizontal, over the crown) of the front
+/// hairline and of the nape.
+const HAIRLINE: f32 = 32.0;
+const NAPE: f32 = 218.0;
+
+impl ScalpGrid {
+    /// A grid of `columns` evenly spaced columns and no parting.
+    fn new(columns: usize, rows: usize) -> Self {
+        let alphas = (0..columns)
+            .map(|c| (2.0 * c as f32 / (columns - 1) as f32 - 1.0) * LATERAL_EXTENT)
+            .collect();
+        ScalpGrid {
+            alphas,
+            rows,
+            part: None,
+        }
+    }
+
+    /// A grid with a centre parting: `columns_per_side` columns on each side.
+    fn parted(columns_per_side: usize, rows: usize) -> Self {
+        let side = |c: usize| {
+            PART_HALF_WIDTH
+                + (LATERAL_EXTENT - PART_HALF_WIDTH) * c as f32 / (columns_per_side - 1) as f32
+        };
+        let mut alphas: Vec<f32> = (0..columns_per_side).rev().map(|c| -side(c)).collect();
+        alphas.extend((0..columns_per_side).map(side));
+        ScalpGrid {
+            alphas,
+            rows,
+            part: Some(columns_per_side),
+        }
+    }
+
+    fn columns(&self) -> usize {
+        self.alphas.len()
+    }
+
+    /// Root direction and uv of grid vertex (column, row).
+    fn root(&self, column: usize, row: usize) -> (Vec3, Vec2) {
+        let t = row as f32 / (self.rows - 1) as f32;
+        let alpha = self.alphas[column];
+        let beta = HAIRLINE + t * (NAPE - HAIRLINE);
+        let (a, b) = (alpha.to_radians(), beta.to_radians());
+        let direction = Vec3::new(a.sin(), a.cos() * b.sin(), a.cos() * b.cos());
+        // uv proportional to the angles, the longer side spanning [0, 1].
+        let across = 2.0 * LATERAL_EXTENT;
+        let along = NAPE - HAIRLINE;
+        let scale = across.max(along);
+        let uv = Vec2::new((alpha + LATERAL_EXTENT) / scale, t * along / scale);
+        (direction, uv)
+    }
+}
+
+/// A point `offset` above the head surface in direction `direction`.
+fn shell(direction: Vec3, offset: f32) -> Vec3 {
+    let d = direction.normalize();
+    d * (head_radius(d) + offset)
+}
+
+/// Direction at azimuth `azimuth` (degrees from +z toward +x) and elevation
+/// `elevation` (degrees above the horizontal).
+fn azimuth_elevation(azimuth: f32, elevation: f32) -> Vec3 {
+    let (a, e) = (azimuth.to_radians(), elevation.to_radians());
+    Vec3::new(a.sin() * e.cos(), e.sin(), a.cos() * e.cos())
+}
+
+fn azimuth_of(d: Vec3) -> f32 {
+    d.x.atan2(d.z).to_degrees()
+}
+
+fn smoothstep(edge0: f32, edge1: f32, x: f32) -> f32 {
+    let t = ((x - edge0) / (edge1 - edge0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Where hair from a root is combed to: toward its own side, from just behind
+/// the temple (front rows) round to the back (nape rows), so that front hair
+/// frames the face rather than covering it.
+fn combed_azimuth(root: Vec3, uv: Vec2, front_azimuth: f32) -> f32 {
+    let side = if root.x < 0.0 { -1.0 } else { 1.0 };
+    let t = uv.y / ((NAPE - HAIRLINE) / (2.0 * LATERAL_EXTENT).max(NAPE - HAIRLINE));
+    side * (front_azimuth + (178.0 - front_azimuth) * t)
+}
+
+/// 0 at the temples, 1 at the parting.
+fn toward_part(root: Vec3) -> f32 {
+    1.0 - root.x.abs().asin().to_degrees() / LATERAL_EXTENT
+}
+
+fn nlerp(a: Vec3, b: Vec3, t: f32) -> Vec3 {
+    a.lerp(b, t).normalize()
+}
+
+fn long_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
+    // Hair from near the parting lies on top of the hair from the temples.
+    let layer = toward_part(root);
+    let target = azimuth_elevation(combed_azimuth(root, uv, 75.0), -6.0 - 6.0 * layer);
+    let fall_start = shell(target, 2.2 + 1.4 * layer);
+    let outward = Vec3::new(fall_start.x, 0.0, fall_start.z).normalize_or_zero();
+    vec![
+        shell(root, ROOT_LIFT),
+        shell(nlerp(root, target, 0.35), 1.1),
+        shell(nlerp(root, target, 0.7), 1.9),
+        fall_start,
+        fall_start + Vec3::new(0.0, -26.0, 0.0) + outward * 1.5,
+    ]
+}
+
+fn bob_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
+    // Front roots near the centre line form a fringe that stops above the
+    // brow; the rest falls to the jaw and tucks under a little.
+    let fringe = smoothstep(0.32, 0.12, uv.y) * smoothstep(0.5, 0.2, (uv.x - 0.4).abs());
+    let layer = toward_part(root);
+    let side = azimuth_elevation(combed_azimuth(root, uv, 65.0), -38.0 - 4.0 * layer);
+    let front = azimuth_elevation(azimuth_of(root), 24.0 + 4.0 * uv.y);
+    let target = nlerp(side, front, fringe);
+    let end = shell(target, 1.8 + 1.0 * layer);
+    let inward = -Vec3::new(end.x, 0.0, end.z).normalize_or_zero();
+    vec![
+        shell(root, ROOT_LIFT),
+        shell(nlerp(root, target, 0.35), 1.0),
+        shell(nlerp(root, target, 0.7), 1.7),
+        end,
+        end + Vec3::new(0.0, -2.5 * (1.0 - fringe) - 0.8, 0.0) + inward * 0.9,
+    ]
+}
+
+fn ponytail_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
+    let tie_direction = Vec3::new(0.0, 0.2, -1.0);
+    let tie = shell(tie_direction, 1.0);
+    // Keep the arrangement of the roots in the tie and tail, so that bundles
+    // stay proper (non-degenerate) prisms.
+    let spread = Vec3::new(uv.x - 0.4, 0.5 - uv.y, 0.0);
+    vec![
+        shell(root, ROOT_LIFT),
+        shell(nlerp(root, tie_direction, 0.4), 0.6),
+        shell(nlerp(root, tie_direction, 0.75), 0.8),
+        tie + spread * 1.6 + Vec3::new(0.0, 0.0, -0.6),
+        tie + spread * 3.0 + Vec3::new(0.0, -4.0, -5.0),
+        tie + spread * 3.6 + Vec3::new(0.0, -24.0, -6.0),
+    ]
+}
+
+fn volume_layers(root: Vec3, _uv: Vec2) -> Vec<Vec3> {
+    let sag = |d: Vec3, amount: f32| (d - Vec3::Y * amount).normalize();
+    vec![
+        shell(root, ROOT_LIFT),
+        shell(sag(root, 0.05), 3.0),
+        shell(sag(root, 0.15), 6.5),
+        shell(sag(root, 0.3), 9.5),
+    ]
+}
+
+fn build(name: &str, grid: ScalpGrid, layers_of: fn(Vec3, Vec2) -> Vec<Vec3>) -> HairMesh {
+    let mut uv = Vec::new();
+    let mut columns = Vec::new();
+    for row in 0..grid.rows {
+        for column in 0..grid.columns() {
+            let (direction, root_uv) = grid.root(column, row);
+            uv.push(root_uv);
+            let mut points = layers_of(direction, root_uv);
+            fit_outside_head(&mut points);
+            columns.push(points);
+        }
+    }
+    let mut faces = Vec::new();
+    let columns_u32 = grid.columns() as u32;
+    for row in 0..grid.rows as u32 - 1 {
+        for column in 0..columns_u32 - 1 {
+            if grid.part == Some(column as usize + 1) {
+                continue;
+            }
+            let at = |c: u32, r: u32| r * columns_u32 + c;
+            faces.push([
+                at(column, row),
+                at(column + 1, row),
+                at(column + 1, row + 1),
+                at(column, row + 1),
+            ]);
+        }
+    }
+    let layer_count = columns[0].len();
+    let mut layers: Vec<Layer> = (0..layer_count)
+        .map(|_| Layer {
+            positions: Vec::new(),
+            w: Vec::new(),
+        })
+        .collect();
+    for points in &columns {
+        let lengths: Vec<f32> = points.windows(2).map(|p| p[0].distance(p[1])).collect();
+        let total: f32 = lengths.iter().sum();
+        let mut travelled = 0.0;
+        for (k, layer) in layers.iter_mut().enumerate() {
+            layer.positions.push(points[k]);
+            let w = if k + 1 == layer_count {
+                1.0
+            } else {
+                travelled / total
+            };
+            layer.w.push(w);
+            if k < lengths.len() {
+                travelled += lengths[k];
+            }
+        }
+    }
+    HairMesh::new(name, faces, uv, layers).expect("built-in hair meshes are valid")
+}
+
+/// Pushes the non-root points of one column out from the head's centre until
+/// the uniform Catmull-Rom curve through them (the curve the strand generator
+/// evaluates) keeps [`CLEARANCE`] from the head everywhere.
+fn fit_outside_head(points: &mut [Vec3]) {
+    const SAMPLES_PER_SPAN: usize = 24;
+    for _ in 0..64 {
+        let mut worst: Option<(usize, f32)> = None;
+        for span in 0..points.len() - 1 {
+            for i in 0..=SAMPLES_PER_SPAN {
+                let s = span as f32 + i as f32 / SAMPLES_PER_SPAN as f32;
+                let (p, _) = catmull_rom(points, s);
+                let deficit = CLEARANCE - outside_distance(p);
+                if deficit > 0.0 && worst.is_none_or(|(_, d)| deficit > d) {
+                    worst = Some((span, deficit));
+                }
+            }
+        }
+        let Some((span, deficit)) = worst else { return };
+        for k in [span, span + 1] {
+            if k > 0 {
+                let p = points[k];
+                points[k] = p + p.normalize() * (deficit + 0.05);
+            }
+        }
+    }
+}

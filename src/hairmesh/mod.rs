@@ -1,0 +1,326 @@
+//! The hair mesh: a root layer of faces over the scalp and `L >= 2` further
+//! layers of the same topology, extruded outward/downward. One root face
+//! together with its copies in every layer is a *bundle*; all strands grown
+//! from that face stay inside it.
+//!
+//! ```text
+//!   layer L (tip, w = 1)    o-----o-----o
+//!        ...                |     |     |        one column = one root vertex
+//!   layer 1                 o-----o-----o        and its copies, joined by a
+//!   layer 0 (root, w = 0)   o=====o=====o        smooth curve through the layers
+//!                            scalp
+//! ```
+//!
+//! * `faces` index the vertices of one layer; every layer uses the same
+//!   indices. A face is a triangle or a quad; a triangle stores
+//!   [`NO_CORNER`] in its fourth slot, which keeps faces fixed-size for the GPU.
+//! * `uv` is the 2D parametrization of the scalp, one per root vertex: every
+//!   layer vertex inherits the uv of the root vertex it was extruded from.
+//! * `w` runs along the extrusion, per layer vertex: 0 on the root layer, 1 on
+//!   the tip layer, strictly increasing in between.
+//!
+//! Units are centimetres throughout (the built-in head is about 15 cm wide),
+//! and styling amplitudes are lengths in the same unit. The JSON file format
+//! is in [`file`] and documented in the README.
+
+pub mod builtin;
+pub mod file;
+
+use glam::{Vec2, Vec3};
+use thiserror::Error;
+
+/// Marks the unused fourth corner of a triangular face.
+pub const NO_CORNER: u32 = u32::MAX;
+
+/// A face of the root layer: three or four vertex indices.
+pub type Face = [u32; 4];
+
+/// Corners of a face that are in use (3 for a triangle, 4 for a quad).
+pub fn face_corners(face: &Face) -> &[u32] {
+    if face[3] == NO_CORNER {
+        &face[..3]
+    } else {
+        &face[..]
+    }
+}
+
+/// One layer of the hair mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    pub positions: Vec<Vec3>,
+    pub w: Vec<f32>,
+}
+
+/// A validated-on-construction volumetric hair mesh (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HairMesh {
+    pub name: String,
+    pub faces: Vec<Face>,
+    pub uv: Vec<Vec2>,
+    pub layers: Vec<Layer>,
+}
+
+/// Everything that can be wrong with a hair mesh, each naming the culprit.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum MeshError {
+    #[error("hair mesh has {found} layer(s); it needs the root layer and at least 2 more")]
+    TooFewLayers { found: usize },
+    #[error("hair mesh has no faces")]
+    NoFaces,
+    #[error("layer {layer} has {found} vertices, but the root layer has {expected}")]
+    LayerSize {
+        layer: usize,
+        found: usize,
+        expected: usize,
+    },
+    #[error("layer {layer} has {found} w values for {expected} vertices")]
+    WCount {
+        layer: usize,
+        found: usize,
+        expected: usize,
+    },
+    #[error("uv has {found} entries, but the root layer has {expected} vertices (uv missing)")]
+    UvCount { found: usize, expected: usize },
+    #[error("face {face} has {found} corners; faces must be triangles or quads")]
+    FaceArity { face: usize, found: usize },
+    #[error("face {face} refers to vertex {index}, but layers have only {vertex_count} vertices")]
+    IndexOutOfRange {
+        face: usize,
+        index: u32,
+        vertex_count: usize,
+    },
+    #[error("face {face} uses vertex {index} twice")]
+    RepeatedCorner { face: usize, index: u32 },
+    #[error("face {face} is degenerate (zero area) in layer {layer}")]
+    DegenerateFace { face: usize, layer: usize },
+    #[error(
+        "face {face} is degenerate in uv (zero uv area): the scalp parametrization must be 2D"
+    )]
+    DegenerateUv { face: usize },
+    #[error("{what} of vertex {vertex} in layer {layer} is not finite")]
+    NonFinite {
+        what: &'static str,
+        layer: usize,
+        vertex: usize,
+    },
+    #[error("uv of vertex {vertex} is not finite")]
+    NonFiniteUv { vertex: usize },
+    #[error("w of vertex {vertex} is {found} in layer {layer}: w must be 0 on the root layer, 1 on the tip layer and increase strictly in between")]
+    WOrder {
+        vertex: usize,
+        layer: usize,
+        found: f32,
+    },
+}
+
+impl HairMesh {
+    /// Builds and validates a hair mesh.
+    pub fn new(
+        name: impl Into<String>,
+        faces: Vec<Face>,
+        uv: Vec<Vec2>,
+        layers: Vec<Layer>,
+    ) -> Result<Self, MeshError> {
+        let mesh = HairMesh {
+            name: name.into(),
+            faces,
+            uv,
+            layers,
+        };
+        mesh.validate()?;
+        Ok(mesh)
+    }
+
+    /// Vertices per layer.
+    pub fn vertices_per_layer(&self) -> usize {
+        self.uv.len()
+    }
+
+    /// Number of layers, the root layer included (`L + 1`).
+    pub fn layer_count(&self) -> usize {
+        self.layers.len()
+    }
+
+    /// All vertices of all layers.
+    pub fn vertex_count(&self) -> usize {
+        self.vertices_per_layer() * self.layer_count()
+    }
+
+    /// Bytes the hair mesh occupies as the generator reads it: per layer vertex
+    /// a position and w (4 x f32), per root vertex a uv (2 x f32), per face
+    /// four u32 corner indices.
+    pub fn byte_size(&self) -> usize {
+        self.vertex_count() * 16 + self.uv.len() * 8 + self.faces.len() * 16
+    }
+
+    /// Checks every invariant listed in the module docs.
+    pub fn validate(&self) -> Result<(), MeshError> {
+        if self.layers.len() < 3 {
+            return Err(MeshError::TooFewLayers {
+                found: self.layers.len(),
+            });
+        }
+        if self.faces.is_empty() {
+            return Err(MeshError::NoFaces);
+        }
+        let vertex_count = self.layers[0].positions.len();
+        for (layer_index, layer) in self.layers.iter().enumerate() {
+            if layer.positions.len() != vertex_count {
+                return Err(MeshError::LayerSize {
+                    layer: layer_index,
+                    found: layer.positions.len(),
+                    expected: vertex_count,
+                });
+            }
+            if layer.w.len() != vertex_count {
+                return Err(MeshError::WCount {
+                    layer: layer_index,
+                    found: layer.w.len(),
+                    expected: vertex_count,
+                });
+            }
+            for (vertex, (p, w)) in layer.positions.iter().zip(&layer.w).enumerate() {
+                if !p.is_finite() {
+                    return Err(MeshError::NonFinite {
+                        what: "position",
+                        layer: layer_index,
+                        vertex,
+                    });
+                }
+                if !w.is_finite() {
+                    return Err(MeshError::NonFinite {
+                        what: "w",
+                        layer: layer_index,
+                        vertex,
+                    });
+                }
+            }
+        }
+        if self.uv.len() != vertex_count {
+            return Err(MeshError::UvCount {
+                found: self.uv.len(),
+                expected: vertex_count,
+            });
+        }
+        if let Some(vertex) = self.uv.iter().position(|uv| !uv.is_finite()) {
+            return Err(MeshError::NonFiniteUv { vertex });
+        }
+        self.validate_w()?;
+        self.validate_faces(vertex_count)
+    }
+
+    fn validate_w(&self) -> Result<(), MeshError> {
+        let last = self.layers.len() - 1;
+        for vertex in 0..self.vertices_per_layer() {
+            let mut previous = f32::NEG_INFINITY;
+            for (layer_index, layer) in self.layers.iter().enumerate() {
+                let w = layer.w[vertex];
+                let ok = match layer_index {
+                    0 => w == 0.0,
+                    i if i == last => w == 1.0 && w > previous,
+                    _ => w > previous && w < 1.0,
+                };
+                if !ok {
+                    return Err(MeshError::WOrder {
+                        vertex,
+                        layer: layer_index,
+                        found: w,
+                    });
+                }
+                previous = w;
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_faces(&self, vertex_count: usize) -> Result<(), MeshError> {
+        let scale = self.bounding_box_diagonal().max(f32::MIN_POSITIVE);
+        for (face_index, face) in self.faces.iter().enumerate() {
+            let corners = face_corners(face);
+            for (i, &index) in corners.iter().enumerate() {
+                if index as usize >= vertex_count {
+                    return Err(MeshError::IndexOutOfRange {
+                        face: face_index,
+                        index,
+                        vertex_count,
+                    });
+                }
+                if corners[..i].contains(&index) {
+                    return Err(MeshError::RepeatedCorner {
+                        face: face_index,
+                        index,
+                    });
+                }
+            }
+            // Relative thresholds: a face is degenerate when its area is
+            // negligible against the mesh's own size, whatever the unit.
+            for (layer_index, layer) in self.layers.iter().enumerate() {
+                let area = polygon_area(corners.iter().map(|&i| layer.positions[i as usize]));
+                if area.is_nan() || area <= 1e-10 * scale * scale {
+                    return Err(MeshError::DegenerateFace {
+                        face: face_index,
+                        layer: layer_index,
+                    });
+                }
+            }
+            let uv_area = polygon_area(corners.iter().map(|&i| self.uv[i as usize].extend(0.0)));
+            if uv_area.is_nan() || uv_area <= 1e-12 {
+                return Err(MeshError::DegenerateUv { face: face_index });
+            }
+        }
+        Ok(())
+    }
+
+    /// Length of the diagonal of the axis-aligned box around all layers.
+    pub fn bounding_box_diagonal(&self) -> f32 {
+        let (min, max) = self.bounds();
+        (max - min).length()
+    }
+
+    /// Axis-aligned bounds of all layer vertices.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut min = Vec3::splat(f32::INFINITY);
+        let mut max = Vec3::splat(f32::NEG_INFINITY);
+        for p in self.layers.iter().flat_map(|l| &l.positions) {
+            min = min.min(*p);
+            max = max.max(*p);
+        }
+        (min, max)
+    }
+
+    /// Area of root face `face` in layer `layer` (a quad as two triangles).
+    pub fn face_area(&self, face: usize, layer: usize) -> f32 {
+        let positions = &self.layers[layer].positions;
+        polygon_area(
+            face_corners(&self.faces[face])
+                .iter()
+                .map(|&i| positions[i as usize]),
+        )
+    }
+
+    /// Applies `transform` to every vertex of every layer (uv and w unchanged).
+    pub fn transformed(&self, transform: glam::Affine3A) -> HairMesh {
+        let mut out = self.clone();
+        for layer in &mut out.layers {
+            for p in &mut layer.positions {
+                *p = transform.transform_point3(*p);
+            }
+        }
+        out
+    }
+}
+
+/// Area of a polygon given as a fan of triangles from its first corner
+/// (exact for planar polygons, a close estimate for slightly bent quads).
+pub fn polygon_area(points: impl IntoIterator<Item = Vec3>) -> f32 {
+    let mut points = points.into_iter();
+    let (Some(first), Some(mut previous)) = (points.next(), points.next()) else {
+        return 0.0;
+    };
+    let mut area = 0.0;
+    for point in points {
+        area += 0.5 * (previous - first).cross(point - first).length();
+        previous = point;
+    }
+    area
+}

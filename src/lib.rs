@@ -1,0 +1,35 @@
+//! hairmesh: real-time strand hair generated from hair meshes.
+//!
+//! Data flow (each box a module):
+//!
+//! ```text
+//!  hairmesh (HairMesh: root layer + L layers, uv, w)      preset (Preset JSON)
+//!        │                                                    │
+//!        └──────────────► strands::GeneratorInputs ◄──────────┘
+//!                         (flat arrays, tip texture, params)
+//!                                   │
+//!           strands::generate (CPU reference, mirrors the WGSL kernel)
+//!                                   │
+//!                          StrandVertex buffer ──► cyhair (.hair export)
+//! ```
+//!
+//! * [`hairmesh`]: the hair mesh model, its validation, its JSON format and
+//!   the built-in hair meshes fitted to the built-in [`head`].
+//! * [`style`]: the five styling operations of the paper's supplement.
+//! * [`noise`] and [`hash`]: Improved Noise and integer hashing, bit-for-bit
+//!   the same as the WGSL in `shaders/shared/`.
+//! * [`strands`]: root sampling, interpolation through the layers, styling
+//!   frame, styling and tangents.
+//! * [`preset`]: the look as JSON, with the keys shared by the CLI and the URL.
+
+pub mod cyhair;
+pub mod hairmesh;
+pub mod hash;
+pub mod head;
+pub mod noise;
+pub mod preset;
+pub mod strands;
+pub mod style;
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;

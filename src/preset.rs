@@ -1,0 +1,615 @@
+//! Style presets: the whole look as one JSON document.
+//!
+//! ```json
+//! { "version": 1, "hair_mesh": "long",
+//!   "strands": { "count": 100000, "segments": 32, "seed": 1, "width": 0.008 },
+//!   "fuzz": { ... }, "frizz": { ... }, "kink": { ... }, "curl": { ... }, "clump": { ... } }
+//! ```
+//!
+//! Keys are fixed and shared by preset files, `--set` on the CLI and the
+//! viewer's URL (`fuzz.amplitude`, `strands.count`, ...). Every field has a
+//! default (`#[serde(default)]`), so an older or partial file still loads;
+//! a key this version does not know is an error that names it, never
+//! silently dropped. Values are range-checked by [`Preset::validate`].
+
+use crate::hairmesh::{self, builtin, HairMesh};
+use crate::style::{Clump, Curl, Frizz, Fuzz, Kink};
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value};
+use std::path::Path;
+use thiserror::Error;
+
+/// The preset format version this code writes and the newest it reads.
+pub const PRESET_VERSION: u32 = 1;
+
+/// The largest strand count accepted (the paper's models are 100 000).
+pub const MAX_STRANDS: u32 = 4_000_000;
+/// The most segments per strand.
+pub const MAX_SEGMENTS: u32 = 256;
+/// Upper bound on strands x vertices, i.e. 4 GiB of generated vertices: past
+/// this, neither the GPU buffers nor an export fit a machine.
+pub const MAX_TOTAL_VERTICES: u64 = 1 << 27;
+/// Largest clump grid (m x m texels in the tip texture).
+pub const MAX_CLUMP_GRID: u32 = 256;
+/// Largest length parameter, in cm: anything longer is a typo, not a look.
+pub const MAX_LENGTH: f32 = 100.0;
+/// Largest exponent and frequency accepted.
+pub const MAX_EXPONENT: f32 = 64.0;
+pub const MAX_FREQUENCY: f32 = 1000.0;
+
+/// Strand generation parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Strands {
+    /// Number of strands over the whole hair mesh.
+    pub count: u32,
+    /// Segments per strand (vertices = segments + 1); a power of two keeps
+    /// vertex level of detail exact.
+    pub segments: u32,
+    /// Seed of root positions and per-strand random numbers.
+    pub seed: u32,
+    /// Strand width at the root, in cm (it tapers toward the tip).
+    pub width: f32,
+}
+
+impl Default for Strands {
+    fn default() -> Self {
+        Strands {
+            count: 100_000,
+            segments: 32,
+            seed: 1,
+            width: 0.008,
+        }
+    }
+}
+
+/// A complete look: hair mesh, strands and the five styling operations.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Preset {
+    pub version: u32,
+    /// A built-in hair mesh name or a path to a hair mesh JSON file.
+    pub hair_mesh: String,
+    pub strands: Strands,
+    pub fuzz: Fuzz,
+    pub frizz: Frizz,
+    pub kink: Kink,
+    pub curl: Curl,
+    pub clump: Clump,
+}
+
+impl Default for Preset {
+    fn default() -> Self {
+        Preset {
+            version: PRESET_VERSION,
+            hair_mesh: "long".into(),
+            strands: Strands::default(),
+            fuzz: Fuzz::default(),
+            frizz: Frizz::default(),
+            kink: Kink::default(),
+            curl: Curl::default(),
+            clump: Clump::default(),
+        }
+    }
+}
+
+/// Why a preset, a `--set` or a hair mesh reference was refused.
+#[derive(Debug, Error)]
+pub enum PresetError {
+    #[error("preset JSON is malformed: {0}")]
+    Json(String),
+    #[error("unknown preset key{} {}", if .0.len() > 1 { "s" } else { "" }, .0.join(", "))]
+    UnknownKeys(Vec<String>),
+    #[error("{key} expects {expected}, got {got}")]
+    WrongType {
+        key: String,
+        expected: &'static str,
+        got: String,
+    },
+    #[error("{key} = {value} is out of range: {rule}")]
+    OutOfRange {
+        key: String,
+        value: String,
+        rule: String,
+    },
+    #[error("preset version {0} is newer than this hairmesh understands ({PRESET_VERSION})")]
+    Version(u32),
+    #[error("--set expects KEY=VALUE, got {0:?}")]
+    SetSyntax(String),
+    #[error("unknown preset {0:?} (try `hairmesh presets`)")]
+    UnknownPreset(String),
+    #[error("cannot read preset file {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("hair_mesh {name:?} is neither a built-in ({}) nor a readable file: {message}", builtin::NAMES.join(", "))]
+    HairMesh { name: String, message: String },
+}
+
+/// A built-in preset: name, description, and how it differs from the default.
+struct BuiltinPreset {
+    name: &'static str,
+    description: &'static str,
+    make: fn() -> Preset,
+}
+
+const BUILTIN_PRESETS: &[BuiltinPreset] = &[
+    BuiltinPreset {
+        name: "straight",
+        description: "long straight hair, no styling: the plain hair mesh interpolation",
+        make: || Preset::default(),
+    },
+    BuiltinPreset {
+        name: "wavy",
+        description: "long hair in soft, loose waves",
+        make: || {
+            let mut p = Preset::default();
+            p.curl = Curl {
+                amplitude: 0.9,
+                amplitude_exponent: 0.6,
+                distribution_exponent: 1.0,
+                frequency: 6.0,
+                rotations: 2.5,
+            };
+            p.kink.amplitude = 0.15;
+            p.fuzz.amplitude = 0.2;
+            p.clump = Clump {
+                percentage: 0.6,
+                thickness: 0.6,
+                grid: 20,
+                noise_amount: 0.02,
+                variation: 0.3,
+                ..Clump::default()
+            };
+            p
+        },
+    },
+    BuiltinPreset {
+        name: "curly",
+        description: "bob of springy ringlet curls",
+        make: || {
+            let mut p = Preset::default();
+            p.hair_mesh = "bob".into();
+            p.curl = Curl {
+                amplitude: 0.7,
+                amplitude_exponent: 0.4,
+                distribution_exponent: 1.0,
+                frequency: 12.0,
+                rotations: 5.0,
+            };
+            p.clump = Clump {
+                percentage: 0.85,
+                thickness: 0.35,
+                grid: 36,
+                noise_amount: 0.01,
+                variation: 0.1,
+                ..Clump::default()
+            };
+            p.fuzz.amplitude = 0.15;
+            p
+        },
+    },
+    BuiltinPreset {
+        name: "coily",
+        description: "voluminous tight coils",
+        make: || {
+            let mut p = Preset::default();
+            p.hair_mesh = "volume".into();
+            p.curl = Curl {
+                amplitude: 0.35,
+                amplitude_exponent: 0.2,
+                distribution_exponent: 1.0,
+                frequency: 25.0,
+                rotations: 14.0,
+            };
+            p.kink = Kink {
+                amplitude: 0.4,
+                frequency_w: 6.0,
+                ..Kink::default()
+            };
+            p.frizz = Frizz {
+                amplitude: 0.5,
+                amplitude_exponent: 1.0,
+                frequency: 30.0,
+            };
+            p.clump = Clump {
+                percentage: 0.7,
+                thickness: 0.3,
+                grid: 48,
+                variation: 0.2,
+                ..Clump::default()
+            };
+            p.fuzz.amplitude = 0.3;
+            p
+        },
+    },
+    BuiltinPreset {
+        name: "clumped",
+        description: "long hair gathered into distinct locks",
+        make: || {
+            let mut p = Preset::default();
+            p.clump = Clump {
+                thickness: 0.15,
+                exponent: 1.5,
+                noise_amount: 0.03,
+                noise_frequency: 6.0,
+                grid: 24,
+                percentage: 0.95,
+                variation: 0.0,
+            };
+            p.kink.amplitude = 0.25;
+            p.kink.frequency_w = 3.0;
+            p.fuzz.amplitude = 0.1;
+            p
+        },
+    },
+    BuiltinPreset {
+        name: "frizzy",
+        description: "bob with dry, flyaway frizz",
+        make: || {
+            let mut p = Preset::default();
+            p.hair_mesh = "bob".into();
+            p.frizz = Frizz {
+                amplitude: 0.9,
+                amplitude_exponent: 1.5,
+                frequency: 45.0,
+            };
+            p.fuzz = Fuzz {
+                amplitude: 1.2,
+                amplitude_exponent: 2.0,
+                distribution_exponent: 3.0,
+            };
+            p.kink = Kink {
+                amplitude: 0.35,
+                amplitude_exponent: 1.0,
+                frequency_uv: 40.0,
+                frequency_w: 12.0,
+            };
+            p
+        },
+    },
+    BuiltinPreset {
+        name: "ponytail",
+        description: "hair gathered into a gently waved ponytail",
+        make: || {
+            let mut p = Preset::default();
+            p.hair_mesh = "ponytail".into();
+            p.curl = Curl {
+                amplitude: 0.5,
+                amplitude_exponent: 2.0,
+                distribution_exponent: 1.0,
+                frequency: 5.0,
+                rotations: 3.0,
+            };
+            p.clump = Clump {
+                percentage: 0.5,
+                thickness: 0.5,
+                exponent: 2.0,
+                grid: 28,
+                ..Clump::default()
+            };
+            p.fuzz.amplitude = 0.1;
+            p
+        },
+    },
+];
+
+/// The built-in presets as (name, description), in listing order.
+pub fn builtin_presets() -> impl Iterator<Item = (&'static str, &'static str)> {
+    BUILTIN_PRESETS.iter().map(|p| (p.name, p.description))
+}
+
+/// The built-in preset `name`.
+pub fn builtin_preset(name: &str) -> Option<Preset> {
+    BUILTIN_PRESETS
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| (p.make)())
+}
+
+/// The preset used when none is named.
+pub const DEFAULT_PRESET: &str = "wavy";
+
+/// Flattens a JSON object into `(dotted key, value)` leaves.
+pub fn flatten(value: &Value) -> Vec<(String, Value)> {
+    fn walk(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
+        match value {
+            Value::Object(map) => {
+                for (key, child) in map {
+                    let path = if prefix.is_empty() {
+                        key.clone()
+                    } else {
+                        format!("{prefix}.{key}")
+                    };
+                    walk(&path, child, out);
+                }
+            }
+            leaf => out.push((prefix.to_string(), leaf.clone())),
+        }
+    }
+    let mut out = Vec::new();
+    walk("", value, &mut out);
+    out
+}
+
+/// Every key a preset has, dotted, in document order.
+pub fn preset_keys() -> Vec<String> {
+    flatten(&Preset::default().to_value())
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect()
+}
+
+fn describe_type(value: &Value) -> &'static str {
+    match value {
+        Value::String(_) => "a string",
+        Value::Bool(_) => "true or false",
+        Value::Number(n) if n.is_u64() => "a non-negative integer",
+        Value::Number(_) => "a number",
+        _ => "a value",
+    }
+}
+
+/// Whether `value` may stand where the default has `template`.
+fn type_matches(template: &Value, value: &Value) -> bool {
+    match (template, value) {
+        (Value::Number(t), Value::Number(v)) if t.is_u64() => {
+            v.is_u64() && v.as_u64().unwrap() <= u32::MAX as u64
+        }
+        (Value::Number(_), Value::Number(_)) => true,
+        (Value::String(_), Value::String(_)) => true,
+        (Value::Bool(_), Value::Bool(_)) => true,
+        _ => false,
+    }
+}
+
+fn get_path<'a>(root: &'a Value, key: &str) -> Option<&'a Value> {
+    key.split('.').try_fold(root, |node, part| node.get(part))
+}
+
+fn set_path(root: &mut Value, key: &str, value: Value) {
+    let mut node = root;
+    let parts: Vec<&str> = key.split('.').collect();
+    for part in &parts[..parts.len() - 1] {
+        if !node.get(*part).is_some_and(Value::is_object) {
+            node[*part] = Value::Object(Map::new());
+        }
+        node = node.get_mut(*part).expect("just inserted");
+    }
+    node[parts[parts.len() - 1]] = value;
+}
+
+impl Preset {
+    pub fn to_value(&self) -> Value {
+        serde_json::to_value(self).expect("presets always serialize")
+    }
+
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).expect("presets always serialize")
+    }
+
+    /// Parses a preset document: unknown keys and wrong types are reported by
+    /// their dotted key, missing keys take defaults, and the result is validated.
+    pub fn from_json(text: &str) -> Result<Preset, PresetError> {
+        let value: Value =
+            serde_json::from_str(text).map_err(|e| PresetError::Json(e.to_string()))?;
+        if !value.is_object() {
+            return Err(PresetError::Json("the top level must be an object".into()));
+        }
+        Preset::from_value(&Preset::default(), &value)
+    }
+
+    /// Overlays the keys present in `value` on `base`.
+    pub fn from_value(base: &Preset, value: &Value) -> Result<Preset, PresetError> {
+        let template = Preset::default().to_value();
+        let mut unknown = Vec::new();
+        for (key, leaf) in flatten(value) {
+            match get_path(&template, &key) {
+                None | Some(Value::Object(_)) => unknown.push(key),
+                Some(expected) if !type_matches(expected, &leaf) => {
+                    return Err(PresetError::WrongType {
+                        key,
+                        expected: describe_type(expected),
+                        got: leaf.to_string(),
+                    })
+                }
+                Some(_) => {}
+            }
+        }
+        if !unknown.is_empty() {
+            return Err(PresetError::UnknownKeys(unknown));
+        }
+        let mut merged = base.to_value();
+        for (key, leaf) in flatten(value) {
+            set_path(&mut merged, &key, leaf);
+        }
+        let preset: Preset =
+            serde_json::from_value(merged).map_err(|e| PresetError::Json(e.to_string()))?;
+        preset.validate()?;
+        Ok(preset)
+    }
+
+    /// Applies one `KEY=VALUE` assignment. VALUE is JSON; for string keys a
+    /// bare word is accepted too (`hair_mesh=bob`).
+    pub fn with_assignment(&self, assignment: &str) -> Result<Preset, PresetError> {
+        let (key, raw) = assignment
+            .split_once('=')
+            .ok_or_else(|| PresetError::SetSyntax(assignment.to_string()))?;
+        let key = key.trim();
+        let template = Preset::default().to_value();
+        let expected = match get_path(&template, key) {
+            Some(Value::Object(_)) | None => {
+                return Err(PresetError::UnknownKeys(vec![key.to_string()]))
+            }
+            Some(expected) => expected,
+        };
+        let value = match serde_json::from_str::<Value>(raw.trim()) {
+            Ok(value) => value,
+            Err(_) if expected.is_string() => Value::String(raw.to_string()),
+            Err(_) => {
+                return Err(PresetError::WrongType {
+                    key: key.to_string(),
+                    expected: describe_type(expected),
+                    got: raw.to_string(),
+                })
+            }
+        };
+        let mut overlay = Value::Object(Map::new());
+        set_path(&mut overlay, key, value);
+        Preset::from_value(self, &overlay)
+    }
+
+    /// Checks every value against its range, naming the first offender.
+    pub fn validate(&self) -> Result<(), PresetError> {
+        if self.version > PRESET_VERSION {
+            return Err(PresetError::Version(self.version));
+        }
+        let out_of_range = |key: &str, value: String, rule: String| PresetError::OutOfRange {
+            key: key.to_string(),
+            value,
+            rule,
+        };
+        let count_check = |key: &str, value: u32, min: u32, max: u32| {
+            if value < min || value > max {
+                Err(out_of_range(
+                    key,
+                    value.to_string(),
+                    format!("must be in {min}..={max}"),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        count_check("strands.count", self.strands.count, 1, MAX_STRANDS)?;
+        count_check("strands.segments", self.strands.segments, 1, MAX_SEGMENTS)?;
+        count_check("clump.grid", self.clump.grid, 1, MAX_CLUMP_GRID)?;
+        let total = self.strands.count as u64 * (self.strands.segments as u64 + 1);
+        if total > MAX_TOTAL_VERTICES {
+            return Err(out_of_range(
+                "strands.count",
+                self.strands.count.to_string(),
+                format!(
+                    "{} strands x {} vertices = {total} vertices exceeds the {MAX_TOTAL_VERTICES} a machine can hold",
+                    self.strands.count,
+                    self.strands.segments + 1
+                ),
+            ));
+        }
+        let real_checks: [(&str, f32, f32, f32); 22] = [
+            ("strands.width", self.strands.width, 0.0, MAX_LENGTH),
+            ("fuzz.amplitude", self.fuzz.amplitude, 0.0, MAX_LENGTH),
+            (
+                "fuzz.amplitude_exponent",
+                self.fuzz.amplitude_exponent,
+                0.0,
+                MAX_EXPONENT,
+            ),
+            (
+                "fuzz.distribution_exponent",
+                self.fuzz.distribution_exponent,
+                0.0,
+                MAX_EXPONENT,
+            ),
+            ("frizz.amplitude", self.frizz.amplitude, 0.0, MAX_LENGTH),
+            (
+                "frizz.amplitude_exponent",
+                self.frizz.amplitude_exponent,
+                0.0,
+                MAX_EXPONENT,
+            ),
+            ("frizz.frequency", self.frizz.frequency, 0.0, MAX_FREQUENCY),
+            ("kink.amplitude", self.kink.amplitude, 0.0, MAX_LENGTH),
+            (
+                "kink.amplitude_exponent",
+                self.kink.amplitude_exponent,
+                0.0,
+                MAX_EXPONENT,
+            ),
+            (
+                "kink.frequency_uv",
+                self.kink.frequency_uv,
+                0.0,
+                MAX_FREQUENCY,
+            ),
+            (
+                "kink.frequency_w",
+                self.kink.frequency_w,
+                0.0,
+                MAX_FREQUENCY,
+            ),
+            ("curl.amplitude", self.curl.amplitude, 0.0, MAX_LENGTH),
+            (
+                "curl.amplitude_exponent",
+                self.curl.amplitude_exponent,
+                0.0,
+                MAX_EXPONENT,
+            ),
+            (
+                "curl.distribution_exponent",
+                self.curl.distribution_exponent,
+                0.0,
+                MAX_EXPONENT,
+            ),
+            ("curl.frequency", self.curl.frequency, 0.0, MAX_FREQUENCY),
+            (
+                "curl.rotations",
+                self.curl.rotations,
+                -MAX_FREQUENCY,
+                MAX_FREQUENCY,
+            ),
+            ("clump.thickness", self.clump.thickness, 0.0, MAX_LENGTH),
+            ("clump.exponent", self.clump.exponent, 0.0, MAX_EXPONENT),
+            ("clump.noise_amount", self.clump.noise_amount, 0.0, 1.0),
+            (
+                "clump.noise_frequency",
+                self.clump.noise_frequency,
+                0.0,
+                MAX_FREQUENCY,
+            ),
+            ("clump.percentage", self.clump.percentage, 0.0, 1.0),
+            ("clump.variation", self.clump.variation, 0.0, 1.0),
+        ];
+        for (key, value, min, max) in real_checks {
+            if !(value.is_finite() && value >= min && value <= max) {
+                return Err(out_of_range(
+                    key,
+                    value.to_string(),
+                    format!("must be in [{min}, {max}]"),
+                ));
+            }
+        }
+        if self.hair_mesh.trim().is_empty() {
+            return Err(out_of_range(
+                "hair_mesh",
+                "\"\"".into(),
+                "must name a built-in hair mesh or a file".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Resolves `hair_mesh`: a built-in name, else a path to a hair mesh file.
+    pub fn load_hair_mesh(&self) -> Result<HairMesh, PresetError> {
+        if let Some(mesh) = builtin::builtin(&self.hair_mesh) {
+            return Ok(mesh);
+        }
+        hairmesh::file::load(Path::new(&self.hair_mesh)).map_err(|e| PresetError::HairMesh {
+            name: self.hair_mesh.clone(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Resolves `--preset NAME|FILE`: a built-in name, else a JSON file path.
+    pub fn resolve(name_or_path: &str) -> Result<Preset, PresetError> {
+        if let Some(preset) = builtin_preset(name_or_path) {
+            return Ok(preset);
+        }
+        let path = Path::new(name_or_path);
+        if !path.exists() && !name_or_path.ends_with(".json") {
+            return Err(PresetError::UnknownPreset(name_or_path.to_string()));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| PresetError::Io {
+            path: name_or_path.to_string(),
+            message: e.to_string(),
+        })?;
+        Preset::from_json(&text)
+    }
+}

@@ -1,0 +1,578 @@
+//! The CPU reference strand generator, shaped like the GPU kernel
+//! (`shaders/generate.wgsl`): plain arrays in ([`GeneratorInputs`]), plain
+//! arrays out ([`StrandVertex`]), one strand per "invocation", no allocation
+//! per vertex. The WGSL port is tested against this code.
+//!
+//! ```text
+//!  HairMesh ──prepare──> HairMeshArrays (points+w, frames, uv, faces)
+//!                        first_strand[F+1]  (strands per face ∝ area)
+//!                        tip texture        (clumping, m x m texels)
+//!                        GenerateParams     (counts + every style parameter)
+//!         ──generate_strand(i)──> segments+1 StrandVertex, root first
+//! ```
+//!
+//! **Roots.** Face f owns strands `first_strand[f] .. first_strand[f+1]`,
+//! a count proportional to its root-layer area (largest remainder, so the
+//! total is exact). The j-th strand of a face sits at point j of the R2
+//! low-discrepancy sequence (Roberts 2018, in 32-bit fixed point so CPU and
+//! GPU agree bit for bit), rotated per face by a hash of the seed
+//! (Cranley-Patterson): every prefix of a face's strands is well spread,
+//! which is what strand level of detail draws. Quads map the unit square
+//! bilinearly, triangles through the area-preserving square-root warp.
+//!
+//! **Along w.** Each corner column is a uniform Catmull-Rom curve through its
+//! layer positions (phantom end points mirrored), parametrized by the layer
+//! index; w maps to that parameter piecewise linearly through the column's own
+//! w values. A strand point is the bilinear/barycentric blend of its face's
+//! corner curves. Vertices are at uniform steps of w: vertex k of s segments
+//! has w = k / s (s = 2^e gives vertex LOD its halvings).
+//!
+//! **Styling frame.** Per layer vertex, u-hat and v-hat are the area-weighted
+//! average of the adjacent faces' d(position)/du and d(position)/dv. At a
+//! strand point, w-hat is the direction of the unstyled strand (d position /
+//! d w, from the hair mesh), u-hat is the interpolated mesh u-hat made
+//! orthogonal to it (Gram-Schmidt) and v-hat = w-hat x u-hat. We take w-hat
+//! along the hair rather than u-hat x v-hat (the layer normal), because for
+//! hair that falls along its layers the layer normal is not the hair
+//! direction, and [cos, sin, 0] must circle the hair for curl to be a spiral
+//! around it. Everything is derived from the current hair mesh and the fixed
+//! uv, so styling follows the mesh when it moves or deforms.
+//!
+//! **Tangents.** Central differences of the styled points; at both ends the
+//! neighbouring tangent reflected about the end segment.
+
+use crate::hairmesh::{face_corners, HairMesh, NO_CORNER};
+use crate::hash::{hash2, pcg_hash, strand_random, unit_float, Stream};
+use crate::preset::Preset;
+use crate::style::{self, clump::ClumpTexel};
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec2, Vec3};
+
+/// R2 sequence increments, 1/phi2 and 1/phi2^2 (phi2 the plastic number) in
+/// 0.32 fixed point.
+pub const R2_STEP_X: u32 = 3_242_174_889;
+pub const R2_STEP_Y: u32 = 2_447_445_413;
+
+/// The hair mesh flattened into the arrays the kernel binds.
+#[derive(Clone, Debug, Default)]
+pub struct HairMeshArrays {
+    pub layer_count: u32,
+    pub vertices_per_layer: u32,
+    /// xyz and w of each layer vertex, index `layer * vertices_per_layer + vertex`.
+    pub points: Vec<[f32; 4]>,
+    /// Unnormalized u-hat and v-hat of each layer vertex (w unused).
+    pub frame_u: Vec<[f32; 4]>,
+    pub frame_v: Vec<[f32; 4]>,
+    /// uv of each root vertex (shared by its column).
+    pub uv: Vec<[f32; 2]>,
+    /// Corner indices; a triangle has [`NO_CORNER`] last.
+    pub faces: Vec<[u32; 4]>,
+}
+
+impl HairMeshArrays {
+    pub fn new(mesh: &HairMesh) -> Self {
+        let vertices = mesh.vertices_per_layer();
+        let mut arrays = HairMeshArrays {
+            layer_count: mesh.layer_count() as u32,
+            vertices_per_layer: vertices as u32,
+            uv: mesh.uv.iter().map(|uv| uv.to_array()).collect(),
+            faces: mesh.faces.clone(),
+            ..Default::default()
+        };
+        for layer in &mesh.layers {
+            arrays.points.extend(
+                layer
+                    .positions
+                    .iter()
+                    .zip(&layer.w)
+                    .map(|(p, &w)| p.extend(w).to_array()),
+            );
+            let (frame_u, frame_v) = layer_frames(mesh, &layer.positions);
+            arrays
+                .frame_u
+                .extend(frame_u.iter().map(|u| u.extend(0.0).to_array()));
+            arrays
+                .frame_v
+                .extend(frame_v.iter().map(|v| v.extend(0.0).to_array()));
+        }
+        arrays
+    }
+
+    #[inline]
+    fn point(&self, layer: u32, vertex: u32) -> (Vec3, f32) {
+        let p = self.points[(layer * self.vertices_per_layer + vertex) as usize];
+        (Vec3::new(p[0], p[1], p[2]), p[3])
+    }
+
+    #[inline]
+    fn frame(&self, layer: u32, vertex: u32) -> (Vec3, Vec3) {
+        let i = (layer * self.vertices_per_layer + vertex) as usize;
+        let (u, v) = (self.frame_u[i], self.frame_v[i]);
+        (Vec3::new(u[0], u[1], u[2]), Vec3::new(v[0], v[1], v[2]))
+    }
+}
+
+/// Per-vertex d(position)/du and d(position)/dv of one layer: each triangle
+/// (a quad as two) gives its linear map from uv to object space, weighted by
+/// its uv area when averaged onto its corners.
+fn layer_frames(mesh: &HairMesh, positions: &[Vec3]) -> (Vec<Vec3>, Vec<Vec3>) {
+    let mut frame_u = vec![Vec3::ZERO; positions.len()];
+    let mut frame_v = vec![Vec3::ZERO; positions.len()];
+    for face in &mesh.faces {
+        let corners = face_corners(face);
+        for k in 1..corners.len() - 1 {
+            let tri = [corners[0], corners[k], corners[k + 1]].map(|i| i as usize);
+            let (p0, p1, p2) = (positions[tri[0]], positions[tri[1]], positions[tri[2]]);
+            let (t0, t1, t2) = (mesh.uv[tri[0]], mesh.uv[tri[1]], mesh.uv[tri[2]]);
+            let (e1, e2) = (p1 - p0, p2 - p0);
+            let (d1, d2) = (t1 - t0, t2 - t0);
+            let det = d1.x * d2.y - d2.x * d1.y;
+            if det == 0.0 {
+                continue;
+            }
+            let dp_du = (e1 * d2.y - e2 * d1.y) / det;
+            let dp_dv = (e2 * d1.x - e1 * d2.x) / det;
+            let weight = 0.5 * det.abs();
+            for &i in &tri {
+                frame_u[i] += dp_du * weight;
+                frame_v[i] += dp_dv * weight;
+            }
+        }
+    }
+    (frame_u, frame_v)
+}
+
+/// Uniform Catmull-Rom span from `p1` to `p2`: position and derivative with
+/// respect to `t` in [0, 1].
+#[inline]
+pub fn catmull_rom_span(p0: Vec3, p1: Vec3, p2: Vec3, p3: Vec3, t: f32) -> (Vec3, Vec3) {
+    let a = p1 * 2.0;
+    let b = p2 - p0;
+    let c = p0 * 2.0 - p1 * 5.0 + p2 * 4.0 - p3;
+    let d = p1 * 3.0 - p0 - p2 * 3.0 + p3;
+    let position = (a + (b + (c + d * t) * t) * t) * 0.5;
+    let derivative = (b + (c * 2.0 + d * (3.0 * t)) * t) * 0.5;
+    (position, derivative)
+}
+
+/// The curve through `points` at parameter `s` in [0, len - 1], with mirrored
+/// phantom end points (the same curve the generator evaluates per column).
+pub fn catmull_rom(points: &[Vec3], s: f32) -> (Vec3, Vec3) {
+    let last = points.len() - 1;
+    let span = (s.floor().max(0.0) as usize).min(last - 1);
+    let t = s - span as f32;
+    let before = if span > 0 {
+        points[span - 1]
+    } else {
+        points[0] * 2.0 - points[1]
+    };
+    let after = if span + 2 <= last {
+        points[span + 2]
+    } else {
+        points[last] * 2.0 - points[last - 1]
+    };
+    catmull_rom_span(before, points[span], points[span + 1], after, t)
+}
+
+/// Corner weights of a face at face-local coordinates `local` in [0, 1]^2.
+#[inline]
+pub fn face_corner_weights(face: &[u32; 4], local: Vec2) -> [f32; 4] {
+    if face[3] == NO_CORNER {
+        // Area-preserving square-to-triangle warp (Shirley).
+        let r = local.x.sqrt();
+        [1.0 - r, r * (1.0 - local.y), r * local.y, 0.0]
+    } else {
+        let (x, y) = (local.x, local.y);
+        [(1.0 - x) * (1.0 - y), x * (1.0 - y), x * y, (1.0 - x) * y]
+    }
+}
+
+/// A point of the unstyled hair inside a bundle.
+#[derive(Clone, Copy, Debug)]
+pub struct MeshPoint {
+    pub position: Vec3,
+    /// d position / d w: the direction of the unstyled hair.
+    pub along: Vec3,
+    pub frame_u: Vec3,
+    pub frame_v: Vec3,
+}
+
+/// Evaluates the blended corner curves of `face` at `w`.
+pub fn evaluate_point(
+    mesh: &HairMeshArrays,
+    face: &[u32; 4],
+    weights: [f32; 4],
+    w: f32,
+) -> MeshPoint {
+    let last = mesh.layer_count - 1;
+    let mut out = MeshPoint {
+        position: Vec3::ZERO,
+        along: Vec3::ZERO,
+        frame_u: Vec3::ZERO,
+        frame_v: Vec3::ZERO,
+    };
+    for corner in 0..4 {
+        let vertex = face[corner];
+        if vertex == NO_CORNER {
+            continue;
+        }
+        // The span of this column that holds w.
+        let mut span = 0;
+        for layer in 1..last {
+            if w >= mesh.point(layer, vertex).1 {
+                span = layer;
+            }
+        }
+        let (p1, w1) = mesh.point(span, vertex);
+        let (p2, w2) = mesh.point(span + 1, vertex);
+        let t = ((w - w1) / (w2 - w1)).clamp(0.0, 1.0);
+        let p0 = if span > 0 {
+            mesh.point(span - 1, vertex).0
+        } else {
+            p1 * 2.0 - p2
+        };
+        let p3 = if span + 2 <= last {
+            mesh.point(span + 2, vertex).0
+        } else {
+            p2 * 2.0 - p1
+        };
+        let (position, derivative) = catmull_rom_span(p0, p1, p2, p3, t);
+        let (u1, v1) = mesh.frame(span, vertex);
+        let (u2, v2) = mesh.frame(span + 1, vertex);
+        let weight = weights[corner];
+        out.position += position * weight;
+        out.along += derivative * (weight / (w2 - w1));
+        out.frame_u += u1.lerp(u2, t) * weight;
+        out.frame_v += v1.lerp(v2, t) * weight;
+    }
+    out
+}
+
+/// The orthonormal styling frame (u-hat, v-hat, w-hat) at a mesh point.
+#[inline]
+pub fn styling_frame(point: &MeshPoint) -> (Vec3, Vec3, Vec3) {
+    let mesh_normal = point.frame_u.cross(point.frame_v);
+    let w_hat = point.along.normalize_or(mesh_normal.normalize_or(Vec3::Y));
+    let mut u_hat = (point.frame_u - w_hat * point.frame_u.dot(w_hat)).normalize_or_zero();
+    if u_hat == Vec3::ZERO {
+        // u-hat runs along the hair here: take the direction v-hat implies.
+        u_hat = point
+            .frame_v
+            .cross(w_hat)
+            .normalize_or(w_hat.any_orthonormal_vector());
+    }
+    let v_hat = w_hat.cross(u_hat);
+    (u_hat, v_hat, w_hat)
+}
+
+/// How many strands each face gets, as prefix sums (`faces + 1` entries):
+/// proportional to root-layer area, remainders to the largest fractions.
+pub fn allocate_strands(mesh: &HairMesh, strand_count: u32) -> Vec<u32> {
+    let areas: Vec<f64> = (0..mesh.faces.len())
+        .map(|f| mesh.face_area(f, 0) as f64)
+        .collect();
+    let total: f64 = areas.iter().sum();
+    let exact: Vec<f64> = areas
+        .iter()
+        .map(|a| a / total * strand_count as f64)
+        .collect();
+    let mut counts: Vec<u32> = exact.iter().map(|x| x.floor() as u32).collect();
+    let assigned: u32 = counts.iter().sum();
+    let mut by_remainder: Vec<usize> = (0..counts.len()).collect();
+    by_remainder.sort_by(|&a, &b| {
+        let (ra, rb) = (exact[a] - exact[a].floor(), exact[b] - exact[b].floor());
+        rb.total_cmp(&ra).then(a.cmp(&b))
+    });
+    for &face in by_remainder
+        .iter()
+        .cycle()
+        .take(strand_count.saturating_sub(assigned) as usize)
+    {
+        counts[face] += 1;
+    }
+    let mut first = Vec::with_capacity(counts.len() + 1);
+    let mut running = 0;
+    first.push(0);
+    for count in counts {
+        running += count;
+        first.push(running);
+    }
+    first
+}
+
+/// Uniform parameters of the kernel. Mirrors `GenerateParams` in
+/// `shaders/shared/types.wgsl`: keep the field order in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GenerateParams {
+    pub strand_count: u32,
+    pub segments: u32,
+    pub seed: u32,
+    pub face_count: u32,
+    pub layer_count: u32,
+    pub vertices_per_layer: u32,
+    pub clump_grid: u32,
+    pub first_strand_offset: u32,
+    pub fuzz_amplitude: f32,
+    pub fuzz_amplitude_exponent: f32,
+    pub fuzz_distribution_exponent: f32,
+    pub frizz_amplitude: f32,
+    pub frizz_amplitude_exponent: f32,
+    pub frizz_frequency: f32,
+    pub kink_amplitude: f32,
+    pub kink_amplitude_exponent: f32,
+    pub kink_frequency_uv: f32,
+    pub kink_frequency_w: f32,
+    pub curl_amplitude: f32,
+    pub curl_amplitude_exponent: f32,
+    pub curl_distribution_exponent: f32,
+    pub curl_frequency: f32,
+    pub curl_rotations: f32,
+    pub clump_thickness: f32,
+    pub clump_exponent: f32,
+    pub clump_noise_amount: f32,
+    pub clump_noise_frequency: f32,
+    pub clump_percentage: f32,
+    pub clump_variation: f32,
+    pub _pad: [u32; 3],
+}
+
+/// One generated strand vertex. Mirrors `StrandVertex` in
+/// `shaders/shared/types.wgsl` (32 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct StrandVertex {
+    pub position: [f32; 3],
+    /// Texture-space w of the vertex (0 at the root, 1 at the tip).
+    pub w: f32,
+    pub tangent: [f32; 3],
+    /// A per-strand random number in [0, 1), for shading variation.
+    pub shade: f32,
+}
+
+/// Everything the generator reads.
+#[derive(Clone, Debug)]
+pub struct GeneratorInputs {
+    pub mesh: HairMeshArrays,
+    pub first_strand: Vec<u32>,
+    pub tip_texture: Vec<ClumpTexel>,
+    pub params: GenerateParams,
+    pub style: StyleSections,
+}
+
+/// The five parameter sections as the CPU functions take them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StyleSections {
+    pub fuzz: style::Fuzz,
+    pub frizz: style::Frizz,
+    pub kink: style::Kink,
+    pub curl: style::Curl,
+    pub clump: style::Clump,
+}
+
+impl GeneratorInputs {
+    /// Prepares a hair mesh and a (validated) preset for generation.
+    pub fn new(mesh: &HairMesh, preset: &Preset) -> Self {
+        let arrays = HairMeshArrays::new(mesh);
+        let first_strand = allocate_strands(mesh, preset.strands.count);
+        let tip_texture = style::clump::build_tip_texture(&arrays, &preset.clump);
+        let (fuzz, frizz, kink, curl, clump) = (
+            preset.fuzz,
+            preset.frizz,
+            preset.kink,
+            preset.curl,
+            preset.clump,
+        );
+        let params = GenerateParams {
+            strand_count: preset.strands.count,
+            segments: preset.strands.segments,
+            seed: preset.strands.seed,
+            face_count: mesh.faces.len() as u32,
+            layer_count: arrays.layer_count,
+            vertices_per_layer: arrays.vertices_per_layer,
+            clump_grid: clump.grid.max(1),
+            first_strand_offset: 0,
+            fuzz_amplitude: fuzz.amplitude,
+            fuzz_amplitude_exponent: fuzz.amplitude_exponent,
+            fuzz_distribution_exponent: fuzz.distribution_exponent,
+            frizz_amplitude: frizz.amplitude,
+            frizz_amplitude_exponent: frizz.amplitude_exponent,
+            frizz_frequency: frizz.frequency,
+            kink_amplitude: kink.amplitude,
+            kink_amplitude_exponent: kink.amplitude_exponent,
+            kink_frequency_uv: kink.frequency_uv,
+            kink_frequency_w: kink.frequency_w,
+            curl_amplitude: curl.amplitude,
+            curl_amplitude_exponent: curl.amplitude_exponent,
+            curl_distribution_exponent: curl.distribution_exponent,
+            curl_frequency: curl.frequency,
+            curl_rotations: curl.rotations,
+            clump_thickness: clump.thickness,
+            clump_exponent: clump.exponent,
+            clump_noise_amount: clump.noise_amount,
+            clump_noise_frequency: clump.noise_frequency,
+            clump_percentage: clump.percentage,
+            clump_variation: clump.variation,
+            _pad: [0; 3],
+        };
+        GeneratorInputs {
+            mesh: arrays,
+            first_strand,
+            tip_texture,
+            params,
+            style: StyleSections {
+                fuzz,
+                frizz,
+                kink,
+                curl,
+                clump,
+            },
+        }
+    }
+
+    pub fn vertices_per_strand(&self) -> usize {
+        self.params.segments as usize + 1
+    }
+}
+
+/// Where a strand grows: its face, face-local root coordinates, and the key
+/// its random numbers are hashed from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrandRoot {
+    pub face: u32,
+    pub local: Vec2,
+    pub key: u32,
+}
+
+/// The root of strand `strand` (see the module docs on roots).
+pub fn strand_root(first_strand: &[u32], seed: u32, strand: u32) -> StrandRoot {
+    let face = first_strand.partition_point(|&first| first <= strand) - 1;
+    let index_in_face = strand - first_strand[face];
+    let face_hash = hash2(seed, face as u32);
+    let x = face_hash.wrapping_add(index_in_face.wrapping_mul(R2_STEP_X));
+    let y = pcg_hash(face_hash).wrapping_add(index_in_face.wrapping_mul(R2_STEP_Y));
+    StrandRoot {
+        face: face as u32,
+        local: Vec2::new(unit_float(x), unit_float(y)),
+        key: hash2(face_hash, index_in_face),
+    }
+}
+
+/// Blends per-corner uvs of `face` with `weights`.
+#[inline]
+pub fn blend_uv(mesh: &HairMeshArrays, face: &[u32; 4], weights: [f32; 4]) -> Vec2 {
+    let mut uv = Vec2::ZERO;
+    for corner in 0..4 {
+        if face[corner] != NO_CORNER {
+            uv += Vec2::from(mesh.uv[face[corner] as usize]) * weights[corner];
+        }
+    }
+    uv
+}
+
+/// Generates strand `strand` into `out` (`segments + 1` vertices, root first).
+pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandVertex]) {
+    let mesh = &inputs.mesh;
+    let style = &inputs.style;
+    let segments = inputs.params.segments;
+    let root = strand_root(&inputs.first_strand, inputs.params.seed, strand);
+    let face = mesh.faces[root.face as usize];
+    let weights = face_corner_weights(&face, root.local);
+    let uv = blend_uv(mesh, &face, weights);
+    let xi_amplitude = strand_random(root.key, Stream::FuzzAmplitude);
+    let xi_angle = strand_random(root.key, Stream::FuzzAngle);
+    let shade = strand_random(root.key, Stream::Shading);
+
+    // Clump membership, reference strand and h: constant along the strand.
+    let clumped = strand_random(root.key, Stream::ClumpMembership) < style.clump.percentage;
+    let mut reference = None;
+    let (mut noise_uv, mut curl_uv) = (uv, uv);
+    if clumped {
+        let grid = inputs.params.clump_grid;
+        let offset_uv = style::clump::clump_offset_uv(&style.clump, uv);
+        let cell = style::clump::clump_cell(grid, offset_uv);
+        let texel = inputs.tip_texture[(cell.1 * grid + cell.0) as usize];
+        let h = style::clump::clump_distance(grid, offset_uv, cell);
+        let reference_face = mesh.faces[texel.face as usize];
+        let reference_weights = face_corner_weights(&reference_face, Vec2::from(texel.local));
+        reference = Some((reference_face, reference_weights, h));
+        let centre_uv = Vec2::from(texel.uv);
+        noise_uv = centre_uv.lerp(uv, style.clump.variation);
+        curl_uv = centre_uv;
+    }
+
+    for (k, vertex) in out.iter_mut().enumerate().take(segments as usize + 1) {
+        let w = k as f32 / segments as f32;
+        let point = evaluate_point(mesh, &face, weights, w);
+        let mut position = point.position;
+        if k > 0 {
+            if let Some((reference_face, reference_weights, h)) = reference {
+                let centre = evaluate_point(mesh, &reference_face, reference_weights, w).position;
+                position += style::clump::clump(&style.clump, position, centre, h, w);
+            }
+            let (u_hat, v_hat, w_hat) = styling_frame(&point);
+            let offset = style::fuzz::fuzz(&style.fuzz, w, xi_amplitude, xi_angle)
+                + style::frizz::frizz(&style.frizz, noise_uv, w)
+                + style::kink::kink(&style.kink, noise_uv, w)
+                + style::curl::curl(&style.curl, curl_uv, w);
+            position += u_hat * offset.x + v_hat * offset.y + w_hat * offset.z;
+        }
+        *vertex = StrandVertex {
+            position: position.to_array(),
+            w,
+            tangent: [0.0; 3],
+            shade,
+        };
+    }
+    write_tangents(&mut out[..segments as usize + 1]);
+}
+
+/// Central-difference tangents; the end ones reflect their neighbour about
+/// the end segment.
+pub fn write_tangents(vertices: &mut [StrandVertex]) {
+    let n = vertices.len();
+    let p = |vertices: &[StrandVertex], i: usize| Vec3::from(vertices[i].position);
+    if n == 2 {
+        let e = (p(vertices, 1) - p(vertices, 0))
+            .normalize_or_zero()
+            .to_array();
+        vertices[0].tangent = e;
+        vertices[1].tangent = e;
+        return;
+    }
+    for i in 1..n - 1 {
+        vertices[i].tangent = (p(vertices, i + 1) - p(vertices, i - 1))
+            .normalize_or_zero()
+            .to_array();
+    }
+    let reflect = |t: [f32; 3], segment: Vec3| {
+        let (t, e) = (Vec3::from(t), segment.normalize_or_zero());
+        (e * (2.0 * t.dot(e)) - t).normalize_or(e).to_array()
+    };
+    vertices[0].tangent = reflect(vertices[1].tangent, p(vertices, 1) - p(vertices, 0));
+    vertices[n - 1].tangent = reflect(
+        vertices[n - 2].tangent,
+        p(vertices, n - 1) - p(vertices, n - 2),
+    );
+}
+
+/// Generates every strand, strand-major. Runs on all cores; each strand is
+/// independent, so the result does not depend on the thread count.
+pub fn generate(inputs: &GeneratorInputs) -> Vec<StrandVertex> {
+    let per_strand = inputs.vertices_per_strand();
+    let count = inputs.params.strand_count as usize;
+    let mut out = vec![StrandVertex::default(); count * per_strand];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let strands_per_chunk = count.div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        for (chunk_index, chunk) in out.chunks_mut(strands_per_chunk * per_strand).enumerate() {
+            scope.spawn(move || {
+                let first = chunk_index * strands_per_chunk;
+                for (i, strand) in chunk.chunks_mut(per_strand).enumerate() {
+                    generate_strand(inputs, (first + i) as u32, strand);
+                }
+            });
+        }
+    });
+    out
+}

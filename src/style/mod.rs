@@ -1,0 +1,49 @@
+//! The five procedural styling operations of the supplement, one file each,
+//! with the parameters of its Table 1 (field names are the preset keys).
+//!
+//! Each operation is a pure function of a strand point's texture-space
+//! coordinates (u, v, w), the strand's random numbers and its parameters; it
+//! returns a perturbation. Fuzz, frizz, kink and curl return it in the
+//! styling frame (u-hat, v-hat, w-hat) of the point; clumping returns an
+//! object-space offset toward the clump's reference strand. The generator
+//! ([`crate::strands`]) calls them in the order clump, then the four
+//! perturbations, and never for the root vertex.
+//!
+//! Mirrors `shaders/styling/*.wgsl` file for file and function for function.
+//!
+//! All amplitudes and the clump thickness are lengths in the hair mesh's unit
+//! (centimetres); exponents and frequencies are unitless (frequencies count
+//! noise cells per unit of uv or w).
+
+pub mod clump;
+pub mod curl;
+pub mod frizz;
+pub mod fuzz;
+pub mod kink;
+
+pub use clump::Clump;
+pub use curl::Curl;
+pub use frizz::Frizz;
+pub use fuzz::Fuzz;
+pub use kink::Kink;
+
+/// `base^exponent` for `base` in [0, 1] and `exponent >= 0`, with the
+/// conventions the formulas need and both CPU and WGSL agree on:
+/// `x^0 = 1` (also `0^0`) and `0^e = 0` for `e > 0`. (WGSL's `pow` is
+/// undefined at 0, so both sides spell the cases out.)
+#[inline]
+pub fn pow_safe(base: f32, exponent: f32) -> f32 {
+    if exponent == 0.0 {
+        1.0
+    } else if base <= 0.0 {
+        0.0
+    } else {
+        base.powf(exponent)
+    }
+}
+
+/// `x - floor(x)`, as WGSL's `fract`.
+#[inline]
+pub fn fract(x: f32) -> f32 {
+    x - x.floor()
+}
