@@ -344,6 +344,7 @@ fn describe_type(value: &Value) -> &'static str {
         Value::Bool(_) => "true or false",
         Value::Number(n) if n.is_u64() => "a non-negative integer",
         Value::Number(_) => "a number",
+        Value::Object(_) => "an object of keys (set them one by one, e.g. section.key=value)",
         _ => "a value",
     }
 }
@@ -403,7 +404,7 @@ impl Preset {
         let mut unknown = Vec::new();
         for (key, leaf) in flatten(value) {
             match get_path(&template, &key) {
-                None | Some(Value::Object(_)) => unknown.push(key),
+                None => unknown.push(key),
                 Some(expected) if !type_matches(expected, &leaf) => {
                     return Err(PresetError::WrongType {
                         key,
@@ -436,7 +437,7 @@ impl Preset {
         let key = key.trim();
         let template = Preset::default().to_value();
         let expected = match get_path(&template, key) {
-            Some(Value::Object(_)) | None => {
+            None => {
                 return Err(PresetError::UnknownKeys(vec![key.to_string()]))
             }
             Some(expected) => expected,

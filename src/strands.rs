@@ -20,10 +20,9 @@
 //! which is what strand level of detail draws. Quads map the unit square
 //! bilinearly, triangles through the area-preserving square-root warp.
 //!
-//! **Along w.** Each corner column is a uniform Catmull-Rom curve through its
-//! layer positions (phantom end points mirrored), parametrized by the layer
-//! index; w maps to that parameter piecewise linearly through the column's own
-//! w values. A strand point is the bilinear/barycentric blend of its face's
+//! **Along w.** Each corner column is a Catmull-Rom curve through its layer
+//! positions with its own w values as knots (phantom end points mirrored),
+//! so the curve is parametrized by w itself. A strand point is the bilinear/barycentric blend of its face's
 //! corner curves. Vertices are at uniform steps of w: vertex k of s segments
 //! has w = k / s (s = 2^e gives vertex LOD its halvings).
 //!
@@ -142,36 +141,72 @@ fn layer_frames(mesh: &HairMesh, positions: &[Vec3]) -> (Vec<Vec3>, Vec<Vec3>) {
     (frame_u, frame_v)
 }
 
-/// Uniform Catmull-Rom span from `p1` to `p2`: position and derivative with
-/// respect to `t` in [0, 1].
-#[inline]
-pub fn catmull_rom_span(p0: Vec3, p1: Vec3, p2: Vec3, p3: Vec3, t: f32) -> (Vec3, Vec3) {
-    let a = p1 * 2.0;
-    let b = p2 - p0;
-    let c = p0 * 2.0 - p1 * 5.0 + p2 * 4.0 - p3;
-    let d = p1 * 3.0 - p0 - p2 * 3.0 + p3;
-    let position = (a + (b + (c + d * t) * t) * t) * 0.5;
-    let derivative = (b + (c * 2.0 + d * (3.0 * t)) * t) * 0.5;
-    (position, derivative)
+/// A span of a column's curve: its four control points and their knots
+/// (the column's w values), phantom ends included.
+#[derive(Clone, Copy, Debug)]
+pub struct CurveSpan {
+    pub points: [Vec3; 4],
+    pub knots: [f32; 4],
 }
 
-/// The curve through `points` at parameter `s` in [0, len - 1], with mirrored
-/// phantom end points (the same curve the generator evaluates per column).
-pub fn catmull_rom(points: &[Vec3], s: f32) -> (Vec3, Vec3) {
-    let last = points.len() - 1;
-    let span = (s.floor().max(0.0) as usize).min(last - 1);
-    let t = s - span as f32;
-    let before = if span > 0 {
-        points[span - 1]
+/// The span of a column of `layer_count` points that contains `w`, with
+/// mirrored phantom points (and knots) past the root and the tip.
+/// `point(layer)` returns a layer's position and w.
+#[inline]
+pub fn column_span(layer_count: u32, w: f32, point: impl Fn(u32) -> (Vec3, f32)) -> (u32, CurveSpan) {
+    let last = layer_count - 1;
+    let mut span = 0;
+    for layer in 1..last {
+        if w >= point(layer).1 {
+            span = layer;
+        }
+    }
+    let (p1, w1) = point(span);
+    let (p2, w2) = point(span + 1);
+    let (p0, w0) = if span > 0 {
+        point(span - 1)
     } else {
-        points[0] * 2.0 - points[1]
+        (p1 * 2.0 - p2, w1 * 2.0 - w2)
     };
-    let after = if span + 2 <= last {
-        points[span + 2]
+    let (p3, w3) = if span + 2 <= last {
+        point(span + 2)
     } else {
-        points[last] * 2.0 - points[last - 1]
+        (p2 * 2.0 - p1, w2 * 2.0 - w1)
     };
-    catmull_rom_span(before, points[span], points[span + 1], after, t)
+    (
+        span,
+        CurveSpan {
+            points: [p0, p1, p2, p3],
+            knots: [w0, w1, w2, w3],
+        },
+    )
+}
+
+/// Non-uniform Catmull-Rom with the knots at the column's w values
+/// (chordal when w follows chord length, as in the built-in meshes): the
+/// curve passes through every layer at its w, and unlike the uniform spline
+/// it neither overshoots nor bunches vertices where layers are unevenly
+/// spaced. Evaluated in Hermite form; returns the position and d position / d w.
+#[inline]
+pub fn catmull_rom_span(span: &CurveSpan, w: f32) -> (Vec3, Vec3) {
+    let [p0, p1, p2, p3] = span.points;
+    let [t0, t1, t2, t3] = span.knots;
+    let length = t2 - t1;
+    // Finite-difference tangents weighted by the neighbouring intervals.
+    let m1 = (p2 - p1) * ((t1 - t0) / ((t2 - t1) * (t2 - t0)))
+        + (p1 - p0) * ((t2 - t1) / ((t1 - t0) * (t2 - t0)));
+    let m2 = (p3 - p2) * ((t2 - t1) / ((t3 - t2) * (t3 - t1)))
+        + (p2 - p1) * ((t3 - t2) / ((t2 - t1) * (t3 - t1)));
+    let u = ((w - t1) / length).clamp(0.0, 1.0);
+    let (u2, u3) = (u * u, u * u * u);
+    let position = p1 * (2.0 * u3 - 3.0 * u2 + 1.0)
+        + m1 * ((u3 - 2.0 * u2 + u) * length)
+        + p2 * (3.0 * u2 - 2.0 * u3)
+        + m2 * ((u3 - u2) * length);
+    let derivative = (p1 * (6.0 * u2 - 6.0 * u) + p2 * (6.0 * u - 6.0 * u2)) / length
+        + m1 * (3.0 * u2 - 4.0 * u + 1.0)
+        + m2 * (3.0 * u2 - 2.0 * u);
+    (position, derivative)
 }
 
 /// Corner weights of a face at face-local coordinates `local` in [0, 1]^2.
@@ -204,7 +239,6 @@ pub fn evaluate_point(
     weights: [f32; 4],
     w: f32,
 ) -> MeshPoint {
-    let last = mesh.layer_count - 1;
     let mut out = MeshPoint {
         position: Vec3::ZERO,
         along: Vec3::ZERO,
@@ -216,32 +250,14 @@ pub fn evaluate_point(
         if vertex == NO_CORNER {
             continue;
         }
-        // The span of this column that holds w.
-        let mut span = 0;
-        for layer in 1..last {
-            if w >= mesh.point(layer, vertex).1 {
-                span = layer;
-            }
-        }
-        let (p1, w1) = mesh.point(span, vertex);
-        let (p2, w2) = mesh.point(span + 1, vertex);
-        let t = ((w - w1) / (w2 - w1)).clamp(0.0, 1.0);
-        let p0 = if span > 0 {
-            mesh.point(span - 1, vertex).0
-        } else {
-            p1 * 2.0 - p2
-        };
-        let p3 = if span + 2 <= last {
-            mesh.point(span + 2, vertex).0
-        } else {
-            p2 * 2.0 - p1
-        };
-        let (position, derivative) = catmull_rom_span(p0, p1, p2, p3, t);
+        let (span, curve) = column_span(mesh.layer_count, w, |layer| mesh.point(layer, vertex));
+        let (position, derivative) = catmull_rom_span(&curve, w);
+        let t = ((w - curve.knots[1]) / (curve.knots[2] - curve.knots[1])).clamp(0.0, 1.0);
         let (u1, v1) = mesh.frame(span, vertex);
         let (u2, v2) = mesh.frame(span + 1, vertex);
         let weight = weights[corner];
         out.position += position * weight;
-        out.along += derivative * (weight / (w2 - w1));
+        out.along += derivative * weight;
         out.frame_u += u1.lerp(u2, t) * weight;
         out.frame_v += v1.lerp(v2, t) * weight;
     }
@@ -506,11 +522,24 @@ pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandV
         let point = evaluate_point(mesh, &face, weights, w);
         let mut position = point.position;
         if k > 0 {
+            let mut frame_point = point;
             if let Some((reference_face, reference_weights, h)) = reference {
-                let centre = evaluate_point(mesh, &reference_face, reference_weights, w).position;
-                position += style::clump::clump(&style.clump, position, centre, h, w);
+                let centre = evaluate_point(mesh, &reference_face, reference_weights, w);
+                let fraction = style::clump::clump_fraction(
+                    &style.clump,
+                    centre.position.distance(position),
+                    h,
+                    w,
+                );
+                position += (centre.position - position) * fraction;
+                frame_point = MeshPoint {
+                    position,
+                    along: point.along.lerp(centre.along, fraction),
+                    frame_u: point.frame_u.lerp(centre.frame_u, fraction),
+                    frame_v: point.frame_v.lerp(centre.frame_v, fraction),
+                };
             }
-            let (u_hat, v_hat, w_hat) = styling_frame(&point);
+            let (u_hat, v_hat, w_hat) = styling_frame(&frame_point);
             let offset = style::fuzz::fuzz(&style.fuzz, w, xi_amplitude, xi_angle)
                 + style::frizz::frizz(&style.frizz, noise_uv, w)
                 + style::kink::kink(&style.kink, noise_uv, w)

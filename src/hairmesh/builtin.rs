@@ -11,9 +11,11 @@
 //! head, and w is set by chord length so that uniform steps of w are
 //! (nearly) uniform steps along the hair.
 
-use super::{HairMesh, Layer};
+use super::{HairMesh, Layer, NO_CORNER};
 use crate::head::{head_radius, outside_distance};
-use crate::strands::catmull_rom;
+use crate::strands::{
+    catmull_rom_span, column_span, evaluate_point, face_corner_weights, HairMeshArrays,
+};
 use glam::{Vec2, Vec3};
 
 /// The names of the built-in hair meshes, in the order `hairmesh` lists them.
@@ -251,44 +253,107 @@ fn build(name: &str, grid: ScalpGrid, layers_of: fn(Vec3, Vec2) -> Vec<Vec3>) ->
         })
         .collect();
     for points in &columns {
-        let lengths: Vec<f32> = points.windows(2).map(|p| p[0].distance(p[1])).collect();
-        let total: f32 = lengths.iter().sum();
-        let mut travelled = 0.0;
-        for (k, layer) in layers.iter_mut().enumerate() {
-            layer.positions.push(points[k]);
-            let w = if k + 1 == layer_count {
-                1.0
-            } else {
-                travelled / total
-            };
+        for ((layer, point), w) in layers.iter_mut().zip(points).zip(chord_length_w(points)) {
+            layer.positions.push(*point);
             layer.w.push(w);
-            if k < lengths.len() {
-                travelled += lengths[k];
-            }
         }
     }
-    HairMesh::new(name, faces, uv, layers).expect("built-in hair meshes are valid")
+    let mut mesh = HairMesh {
+        name: name.to_string(),
+        faces,
+        uv,
+        layers,
+    };
+    fit_bundles_outside_head(&mut mesh);
+    mesh.validate().expect("built-in hair meshes are valid");
+    mesh
 }
 
-/// Pushes the non-root points of one column out from the head's centre until
-/// the uniform Catmull-Rom curve through them (the curve the strand generator
-/// evaluates) keeps [`CLEARANCE`] from the head everywhere.
-fn fit_outside_head(points: &mut [Vec3]) {
-    const SAMPLES_PER_SPAN: usize = 24;
-    for _ in 0..64 {
-        let mut worst: Option<(usize, f32)> = None;
-        for span in 0..points.len() - 1 {
-            for i in 0..=SAMPLES_PER_SPAN {
-                let s = span as f32 + i as f32 / SAMPLES_PER_SPAN as f32;
-                let (p, _) = catmull_rom(points, s);
-                let deficit = CLEARANCE - outside_distance(p);
-                if deficit > 0.0 && worst.is_none_or(|(_, d)| deficit > d) {
-                    worst = Some((span, deficit));
+/// Second fitting pass, over whole bundles: the blend of four corner curves
+/// can dip inside the head between columns that are each outside (the head
+/// is convex, the bundle's faces are flat), roots included. Samples every
+/// bundle at the generator's own points and pushes the layer vertices around
+/// any sample that is too close outward, until none is.
+fn fit_bundles_outside_head(mesh: &mut HairMesh) {
+    const LOCAL_SAMPLES: usize = 10;
+    const W_SAMPLES: usize = 48;
+    for _ in 0..40 {
+        let arrays = HairMeshArrays::new(mesh);
+        let mut push = vec![0.0f32; mesh.vertex_count()];
+        for face in &arrays.faces {
+            for i in 0..=LOCAL_SAMPLES {
+                for j in 0..=LOCAL_SAMPLES {
+                    let local = Vec2::new(i as f32, j as f32) / LOCAL_SAMPLES as f32;
+                    let weights = face_corner_weights(face, local);
+                    for k in 0..=W_SAMPLES {
+                        let w = k as f32 / W_SAMPLES as f32;
+                        let point = evaluate_point(&arrays, face, weights, w);
+                        let deficit = CLEARANCE * 0.5 - outside_distance(point.position);
+                        if deficit <= 0.0 {
+                            continue;
+                        }
+                        for (corner, weight) in face.iter().zip(weights) {
+                            if *corner == NO_CORNER || weight < 0.05 {
+                                continue;
+                            }
+                            let (span, _) = column_span(arrays.layer_count, w, |layer| {
+                                let p = arrays.points[(layer * arrays.vertices_per_layer + corner) as usize];
+                                (Vec3::ZERO, p[3])
+                            });
+                            for layer in [span, span + 1] {
+                                let index = (layer * arrays.vertices_per_layer + corner) as usize;
+                                push[index] = push[index].max(deficit + 0.05);
+                            }
+                        }
+                    }
                 }
             }
         }
+        if push.iter().all(|&p| p == 0.0) {
+            return;
+        }
+        let per_layer = mesh.vertices_per_layer();
+        for (layer_index, layer) in mesh.layers.iter_mut().enumerate() {
+            for (vertex, p) in layer.positions.iter_mut().enumerate() {
+                *p += p.normalize() * push[layer_index * per_layer + vertex];
+            }
+        }
+    }
+}
+
+/// w of each point of a column: its chord length from the root over the total.
+fn chord_length_w(points: &[Vec3]) -> Vec<f32> {
+    let total: f32 = points.windows(2).map(|p| p[0].distance(p[1])).sum();
+    let mut travelled = 0.0;
+    let mut w = vec![0.0];
+    for pair in points.windows(2) {
+        travelled += pair[0].distance(pair[1]);
+        w.push(travelled / total);
+    }
+    *w.last_mut().expect("columns have points") = 1.0;
+    w
+}
+
+/// Pushes the non-root points of one column out from the head's centre until
+/// the curve through them (the one the strand generator evaluates, with
+/// chord-length w) keeps [`CLEARANCE`] from the head everywhere.
+fn fit_outside_head(points: &mut [Vec3]) {
+    const SAMPLES: usize = 160;
+    for _ in 0..64 {
+        let w = chord_length_w(points);
+        let mut worst: Option<(u32, f32)> = None;
+        for i in 0..=SAMPLES {
+            let at = i as f32 / SAMPLES as f32;
+            let (span, curve) =
+                column_span(points.len() as u32, at, |k| (points[k as usize], w[k as usize]));
+            let (p, _) = catmull_rom_span(&curve, at);
+            let deficit = CLEARANCE - outside_distance(p);
+            if deficit > 0.0 && worst.is_none_or(|(_, d)| deficit > d) {
+                worst = Some((span, deficit));
+            }
+        }
         let Some((span, deficit)) = worst else { return };
-        for k in [span, span + 1] {
+        for k in [span as usize, span as usize + 1] {
             if k > 0 {
                 let p = points[k];
                 points[k] = p + p.normalize() * (deficit + 0.05);

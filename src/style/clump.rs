@@ -22,6 +22,9 @@
 //!   clump's radius at the tip: at w = 1 a strand ends exactly `h a` from its
 //!   reference strand.
 //! * A strand clumps when its random number is below `percentage`.
+//! * The styling frame of a clumped point is blended toward the reference
+//!   strand's by the same fraction as its position, so the perturbations of
+//!   a clump are applied in the frame where the clump actually is.
 //! * Frizz and kink of a clumped strand use `mix(centre uv, own uv, variation)`,
 //!   curl the centre's uv: with variation 0 a clump moves as one lock.
 //!
@@ -106,15 +109,21 @@ pub fn clump_distance(grid: u32, offset_uv: Vec2, cell: (u32, u32)) -> f32 {
     (offset_uv.distance(centre) * 2.0 * m).min(1.0)
 }
 
+/// The fraction of the way from `p` to `p_c` that eq. 6 moves a point:
+/// `(1 - h a / |p_c - p|) w^b` (0 when the two coincide).
+#[inline]
+pub fn clump_fraction(params: &Clump, distance: f32, h: f32, w: f32) -> f32 {
+    if distance <= 0.0 {
+        return 0.0;
+    }
+    (1.0 - h * params.thickness / distance) * pow_safe(w, params.exponent)
+}
+
 /// Eq. 6: offset that moves `p` toward the reference point `p_c` at `w`.
 #[inline]
 pub fn clump(params: &Clump, p: Vec3, p_c: Vec3, h: f32, w: f32) -> Vec3 {
     let to_centre = p_c - p;
-    let distance = to_centre.length();
-    if distance <= 0.0 {
-        return Vec3::ZERO;
-    }
-    to_centre * ((1.0 - h * params.thickness / distance) * pow_safe(w, params.exponent))
+    to_centre * clump_fraction(params, to_centre.length(), h, w)
 }
 
 /// Tessellation of each face per side when rasterizing the tip texture: fine

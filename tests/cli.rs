@@ -1,0 +1,172 @@
+//! The `hairmesh` binary end to end: listing, resolving, exporting (read
+//! back by an independent .hair reader), info, and bad input.
+
+mod common;
+
+use std::process::{Command, Output};
+
+fn hairmesh(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .args(args)
+        .output()
+        .expect("run hairmesh")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// An independent reader of the cyHair format, written from its
+/// specification (not from our writer): returns (segments per strand, points).
+fn read_hair(bytes: &[u8]) -> (Vec<u32>, Vec<[f32; 3]>) {
+    assert_eq!(&bytes[0..4], b"HAIR");
+    let u32_at = |o: usize| u32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+    let (strands, points, flags, default_segments) = (u32_at(4), u32_at(8), u32_at(12), u32_at(16));
+    let mut offset = 128;
+    let segments: Vec<u32> = if flags & 1 != 0 {
+        let s = (0..strands as usize)
+            .map(|i| u16::from_le_bytes(bytes[offset + 2 * i..offset + 2 * i + 2].try_into().unwrap()) as u32)
+            .collect();
+        offset += 2 * strands as usize;
+        s
+    } else {
+        vec![default_segments; strands as usize]
+    };
+    assert!(flags & 2 != 0, "points array present");
+    let pts: Vec<[f32; 3]> = (0..points as usize)
+        .map(|i| {
+            let f = |k: usize| f32::from_le_bytes(bytes[offset + 12 * i + 4 * k..offset + 12 * i + 4 * k + 4].try_into().unwrap());
+            [f(0), f(1), f(2)]
+        })
+        .collect();
+    offset += 12 * points as usize;
+    for (flag, bytes_per_point) in [(4, 4), (8, 4), (16, 12)] {
+        if flags & flag != 0 {
+            offset += bytes_per_point * points as usize;
+        }
+    }
+    assert_eq!(offset, bytes.len(), "no trailing bytes");
+    assert_eq!(segments.iter().map(|s| s + 1).sum::<u32>(), points);
+    (segments, pts)
+}
+
+#[test]
+fn presets_lists_every_builtin_name_first_on_its_line() {
+    let out = hairmesh(&["presets"]);
+    assert!(out.status.success());
+    let names: Vec<String> = stdout(&out).lines().map(|l| l.split_whitespace().next().unwrap().to_string()).collect();
+    for name in ["straight", "wavy", "curly", "coily", "clumped", "frizzy"] {
+        assert!(names.iter().any(|n| n == name), "{name} missing from {names:?}");
+    }
+}
+
+#[test]
+fn preset_prints_the_resolved_json() {
+    let out = hairmesh(&["preset", "--preset", "curly", "--set", "curl.rotations=9", "--set", "strands.count=321"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let preset = hairmesh::preset::Preset::from_json(&stdout(&out)).unwrap();
+    assert_eq!(preset.curl.rotations, 9.0);
+    assert_eq!(preset.strands.count, 321);
+    assert_eq!(preset.hair_mesh, "bob");
+}
+
+#[test]
+fn a_preset_file_is_accepted() {
+    let dir = std::env::temp_dir().join(format!("hairmesh-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("look.json");
+    std::fs::write(&path, r#"{"version": 1, "hair_mesh": "volume", "kink": {"amplitude": 0.2}}"#).unwrap();
+    let out = hairmesh(&["preset", "--preset", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).contains("\"volume\""));
+}
+
+#[test]
+fn export_writes_strands_that_an_independent_reader_reads_back() {
+    let dir = std::env::temp_dir().join(format!("hairmesh-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("coily.hair");
+    let out = hairmesh(&["export", "--preset", "coily", "--set", "strands.count=700", "--set", "strands.segments=16", "--out", path.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (segments, points) = read_hair(&std::fs::read(&path).unwrap());
+    assert_eq!(segments.len(), 700);
+    assert!(segments.iter().all(|&s| s == 16));
+    // The same strands as the library generates, root first.
+    let mut preset = common::small("coily", 700);
+    preset.strands.segments = 16;
+    let (_, vertices) = common::strands_of(&preset);
+    assert_eq!(points.len(), vertices.len());
+    for (p, v) in points.iter().zip(&vertices) {
+        assert_eq!(*p, v.position);
+    }
+    // Strand order and roots do not depend on the style.
+    let straight = dir.join("straight.hair");
+    let out = hairmesh(&["export", "--preset", "straight", "--set", "hair_mesh=volume", "--set", "strands.count=700", "--set", "strands.segments=16", "--out", straight.to_str().unwrap()]);
+    assert!(out.status.success());
+    let (_, plain) = read_hair(&std::fs::read(&straight).unwrap());
+    for strand in 0..700 {
+        assert_eq!(plain[strand * 17], points[strand * 17]);
+        assert_ne!(plain[strand * 17 + 16], points[strand * 17 + 16]);
+    }
+}
+
+#[test]
+fn info_compares_hair_mesh_and_explicit_sizes() {
+    let out = hairmesh(&["info", "--preset", "straight"]);
+    assert!(out.status.success());
+    let text = stdout(&out);
+    let value = |label: &str| -> u64 {
+        let line = text.lines().find(|l| l.starts_with(label)).unwrap_or_else(|| panic!("{label} in {text}"));
+        line[label.len()..].split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let mesh = hairmesh::hairmesh::builtin::builtin("long").unwrap();
+    assert_eq!(value("hair mesh vertices"), mesh.vertex_count() as u64);
+    assert_eq!(value("hair mesh bytes"), mesh.byte_size() as u64);
+    assert_eq!(value("explicit bytes"), 100_000 * 33 * 12);
+}
+
+#[test]
+fn bad_input_is_a_one_line_error_and_a_failing_exit() {
+    let dir = std::env::temp_dir().join(format!("hairmesh-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let broken_preset = dir.join("broken.json");
+    std::fs::write(&broken_preset, "{\"curl\": {\"amplitude\": }").unwrap();
+    let broken_mesh = dir.join("mesh.json");
+    std::fs::write(&broken_mesh, "{\"format\": \"hairmesh/hair-mesh\", \"version\": 1, \"faces\": [[0, 1, 9]], \"uv\": [], \"layers\": []}").unwrap();
+    let out_file = dir.join("x.hair");
+    let out_path = out_file.to_str().unwrap();
+    let mesh_arg = format!("hair_mesh={}", broken_mesh.display());
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["preset", "--set", "strands.count=-5"], "strands.count"),
+        (vec!["preset", "--set", "strands.count=100000000"], "strands.count"),
+        (vec!["preset", "--set", "nonsense.key=1"], "nonsense.key"),
+        (vec!["preset", "--set", "curl.amplitude=\"a lot\""], "curl.amplitude"),
+        (vec!["preset", "--preset", "no-such-preset"], "no-such-preset"),
+        (vec!["preset", "--preset", broken_preset.to_str().unwrap()], "malformed"),
+        (vec!["export", "--set", &mesh_arg, "--out", out_path], "invalid hair mesh"),
+        (vec!["export", "--set", "hair_mesh=/missing.json", "--out", out_path], "/missing.json"),
+        (vec!["export", "--set", "strands.count=10", "--out", "/nonexistent-dir/x.hair"], "/nonexistent-dir/x.hair"),
+        (vec!["info", "--set", "fuzz.amplitude=-1"], "fuzz.amplitude"),
+    ];
+    for (args, expected) in cases {
+        let out = hairmesh(&args);
+        let err = stderr(&out);
+        assert!(!out.status.success(), "{args:?} should fail");
+        assert!(err.contains(expected), "{args:?}: {err:?}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: one line, got {err:?}");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    }
+}
+
+#[test]
+fn help_describes_the_commands() {
+    let out = hairmesh(&["--help"]);
+    assert!(out.status.success());
+    for command in ["presets", "preset", "export", "info"] {
+        assert!(stdout(&out).contains(command));
+    }
+}

@@ -1,0 +1,168 @@
+//! Presets: built-ins, JSON round trip, defaults for old files, unknown keys,
+//! `--set`, range checks and determinism.
+
+mod common;
+
+use glam::Vec3;
+use hairmesh::preset::{builtin_preset, builtin_presets, preset_keys, Preset};
+
+const REQUIRED: [&str; 6] = ["straight", "wavy", "curly", "coily", "clumped", "frizzy"];
+
+#[test]
+fn the_required_presets_exist_and_round_trip() {
+    let names: Vec<&str> = builtin_presets().map(|(n, _)| n).collect();
+    for name in REQUIRED {
+        assert!(names.contains(&name), "missing {name}");
+    }
+    for name in names {
+        let preset = builtin_preset(name).unwrap();
+        preset.validate().unwrap();
+        let back = Preset::from_json(&preset.to_json_pretty()).unwrap();
+        assert_eq!(back, preset, "{name}");
+        assert_eq!(back.version, 1);
+    }
+}
+
+#[test]
+fn the_preset_keys_are_the_documented_ones() {
+    let keys = preset_keys();
+    for key in [
+        "version", "hair_mesh", "strands.count", "strands.segments", "strands.seed", "strands.width",
+        "fuzz.amplitude", "fuzz.amplitude_exponent", "fuzz.distribution_exponent",
+        "frizz.amplitude", "frizz.amplitude_exponent", "frizz.frequency",
+        "kink.amplitude", "kink.amplitude_exponent", "kink.frequency_uv", "kink.frequency_w",
+        "curl.amplitude", "curl.amplitude_exponent", "curl.distribution_exponent", "curl.frequency", "curl.rotations",
+        "clump.thickness", "clump.exponent", "clump.noise_amount", "clump.noise_frequency", "clump.grid",
+        "clump.percentage", "clump.variation",
+    ] {
+        assert!(keys.iter().any(|k| k == key), "missing key {key}");
+    }
+}
+
+#[test]
+fn an_old_partial_file_loads_with_defaults() {
+    let preset = Preset::from_json(r#"{"version": 1, "curl": {"amplitude": 0.5}}"#).unwrap();
+    assert_eq!(preset.curl.amplitude, 0.5);
+    assert_eq!(preset.curl.rotations, Preset::default().curl.rotations);
+    assert_eq!(preset.strands, Preset::default().strands);
+    // No version at all is read as the current one.
+    assert_eq!(Preset::from_json("{}").unwrap(), Preset::default());
+}
+
+#[test]
+fn unknown_keys_are_reported_by_name() {
+    let err = Preset::from_json(r#"{"curl": {"amplitude": 0.5, "rotation": 3}, "colour": 1}"#).unwrap_err().to_string();
+    assert!(err.contains("curl.rotation"), "{err}");
+    assert!(err.contains("colour"), "{err}");
+}
+
+#[test]
+fn bad_documents_and_values_are_one_line_errors() {
+    let cases = [
+        ("{", "malformed"),
+        ("[1, 2]", "top level must be an object"),
+        (r#"{"version": 2}"#, "version 2 is newer"),
+        (r#"{"strands": {"count": -3}}"#, "strands.count expects a non-negative integer"),
+        (r#"{"strands": {"count": 1.5}}"#, "strands.count expects a non-negative integer"),
+        (r#"{"strands": {"count": 0}}"#, "strands.count = 0 is out of range"),
+        (r#"{"strands": {"count": 99999999}}"#, "strands.count = 99999999 is out of range"),
+        (r#"{"strands": {"count": 4000000, "segments": 255}}"#, "exceeds"),
+        (r#"{"fuzz": {"amplitude": "big"}}"#, "fuzz.amplitude expects a number"),
+        (r#"{"fuzz": {"amplitude": -1}}"#, "fuzz.amplitude = -1 is out of range"),
+        (r#"{"clump": {"percentage": 1.5}}"#, "clump.percentage = 1.5 is out of range"),
+        (r#"{"clump": {"grid": 0}}"#, "clump.grid = 0 is out of range"),
+        (r#"{"curl": {"amplitude": 1e39}}"#, "curl.amplitude"),
+        (r#"{"hair_mesh": 3}"#, "hair_mesh expects a string"),
+        (r#"{"curl": 3}"#, "curl expects an object"),
+    ];
+    for (text, expected) in cases {
+        let err = Preset::from_json(text).expect_err(text).to_string();
+        assert!(err.contains(expected), "{text}: {err:?} should mention {expected:?}");
+        assert!(!err.contains('\n'), "{err:?}");
+    }
+}
+
+#[test]
+fn set_assignments_apply_and_are_checked() {
+    let base = builtin_preset("curly").unwrap();
+    let p = base.with_assignment("curl.rotations=7.5").unwrap();
+    assert_eq!(p.curl.rotations, 7.5);
+    assert_eq!(p.curl.amplitude, base.curl.amplitude, "other keys untouched");
+    assert_eq!(base.with_assignment("hair_mesh=long").unwrap().hair_mesh, "long");
+    assert_eq!(base.with_assignment("hair_mesh=\"bob\"").unwrap().hair_mesh, "bob");
+    assert_eq!(base.with_assignment("strands.count=1234").unwrap().strands.count, 1234);
+    for (assignment, expected) in [
+        ("curl.rotatons=3", "unknown preset key curl.rotatons"),
+        ("curl=3", "curl expects an object"),
+        ("strands.count=-5", "non-negative integer"),
+        ("strands.count=lots", "non-negative integer"),
+        ("strands.count=5000000000", "non-negative integer"),
+        ("fuzz.amplitude=[1]", "expects a number"),
+        ("no-equals-sign", "KEY=VALUE"),
+        ("clump.variation=2", "out of range"),
+    ] {
+        let err = base.with_assignment(assignment).expect_err(assignment).to_string();
+        assert!(err.contains(expected), "{assignment}: {err:?}");
+    }
+}
+
+#[test]
+fn generation_is_deterministic_bit_for_bit() {
+    for name in ["coily", "clumped"] {
+        let preset = common::small(name, 2000);
+        let (_, a) = common::strands_of(&preset);
+        let (_, b) = common::strands_of(&preset);
+        assert_eq!(bytemuck::cast_slice::<_, u8>(&a), bytemuck::cast_slice::<_, u8>(&b));
+        // One strand at a time (as a GPU invocation would) gives the same bits
+        // as the threaded generator.
+        let mesh = preset.load_hair_mesh().unwrap();
+        let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
+        let n = inputs.vertices_per_strand();
+        let mut one = vec![hairmesh::strands::StrandVertex::default(); n];
+        for strand in [0usize, 777, 1999] {
+            hairmesh::strands::generate_strand(&inputs, strand as u32, &mut one);
+            assert_eq!(&one[..], &a[strand * n..(strand + 1) * n]);
+        }
+    }
+}
+
+#[test]
+fn roots_depend_only_on_mesh_count_and_seed() {
+    let wavy = common::small("wavy", 1500);
+    let mut clumped = common::small("clumped", 1500);
+    clumped.hair_mesh = wavy.hair_mesh.clone();
+    let (inputs, a) = common::strands_of(&wavy);
+    let (_, b) = common::strands_of(&clumped);
+    let n = inputs.vertices_per_strand();
+    for strand in 0..1500 {
+        assert_eq!(a[strand * n].position, b[strand * n].position);
+    }
+    let mut reseeded = wavy.clone();
+    reseeded.strands.seed = 2;
+    let (_, c) = common::strands_of(&reseeded);
+    assert_ne!(a[0].position, c[0].position, "the seed moves the roots");
+}
+
+#[test]
+fn built_in_presets_look_clearly_different() {
+    // Mean vertex distance between each pair of looks on a shared mesh, or
+    // a different mesh outright.
+    let names: Vec<&str> = builtin_presets().map(|(n, _)| n).collect();
+    let strands: Vec<(String, Vec<Vec3>)> = names
+        .iter()
+        .map(|name| {
+            let (_, v) = common::strands_of(&common::small(name, 500));
+            (builtin_preset(name).unwrap().hair_mesh, v.iter().map(|x| Vec3::from(x.position)).collect())
+        })
+        .collect();
+    for i in 0..names.len() {
+        for j in 0..i {
+            if strands[i].0 != strands[j].0 {
+                continue;
+            }
+            let mean: f32 = strands[i].1.iter().zip(&strands[j].1).map(|(a, b)| a.distance(*b)).sum::<f32>()
+                / strands[i].1.len() as f32;
+            assert!(mean > 0.1, "{} and {} differ by only {mean} cm on average", names[i], names[j]);
+        }
+    }
+}
