@@ -22,6 +22,7 @@
 //!   frame, styling and tangents.
 //! * [`preset`]: the look as JSON, with the keys shared by the CLI and the URL.
 
+pub mod camera;
 pub mod cyhair;
 pub mod hairmesh;
 pub mod hash;
@@ -30,6 +31,8 @@ pub mod noise;
 pub mod preset;
 pub mod strands;
 pub mod style;
+
+pub mod gpu;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;

@@ -3,7 +3,8 @@
 //! ```json
 //! { "version": 1, "hair_mesh": "long",
 //!   "strands": { "count": 100000, "segments": 32, "seed": 1, "width": 0.008 },
-//!   "fuzz": { ... }, "frizz": { ... }, "kink": { ... }, "curl": { ... }, "clump": { ... } }
+//!   "fuzz": { ... }, "frizz": { ... }, "kink": { ... }, "curl": { ... }, "clump": { ... },
+//!   "shading": { "color": [0.24, 0.15, 0.09], "specular": 1.0, "variation": 0.3 } }
 //! ```
 //!
 //! Keys are fixed and shared by preset files, `--set` on the CLI and the
@@ -63,7 +64,29 @@ impl Default for Strands {
     }
 }
 
-/// A complete look: hair mesh, strands and the five styling operations.
+/// How the hair is shaded (rendering only: it never changes the strands).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Shading {
+    /// Base hair colour, sRGB components in [0, 1].
+    pub color: [f32; 3],
+    /// Strength of the two specular highlights (1 is natural, 0 is matte).
+    pub specular: f32,
+    /// Strand-to-strand colour variation in [0, 1].
+    pub variation: f32,
+}
+
+impl Default for Shading {
+    fn default() -> Self {
+        Shading {
+            color: [0.24, 0.15, 0.09],
+            specular: 1.0,
+            variation: 0.3,
+        }
+    }
+}
+
+/// A complete look: hair mesh, strands, the five styling operations and shading.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Preset {
@@ -76,6 +99,7 @@ pub struct Preset {
     pub kink: Kink,
     pub curl: Curl,
     pub clump: Clump,
+    pub shading: Shading,
 }
 
 impl Default for Preset {
@@ -89,6 +113,7 @@ impl Default for Preset {
             kink: Kink::default(),
             curl: Curl::default(),
             clump: Clump::default(),
+            shading: Shading::default(),
         }
     }
 }
@@ -344,6 +369,8 @@ fn describe_type(value: &Value) -> &'static str {
         Value::Bool(_) => "true or false",
         Value::Number(n) if n.is_u64() => "a non-negative integer",
         Value::Number(_) => "a number",
+        Value::Array(items) if items.len() == 3 => "an array of 3 numbers",
+        Value::Array(_) => "an array",
         Value::Object(_) => "an object of keys (set them one by one, e.g. section.key=value)",
         _ => "a value",
     }
@@ -358,6 +385,9 @@ fn type_matches(template: &Value, value: &Value) -> bool {
         (Value::Number(_), Value::Number(_)) => true,
         (Value::String(_), Value::String(_)) => true,
         (Value::Bool(_), Value::Bool(_)) => true,
+        (Value::Array(t), Value::Array(v)) => {
+            t.len() == v.len() && t.iter().zip(v).all(|(t, v)| type_matches(t, v))
+        }
         _ => false,
     }
 }
@@ -437,9 +467,7 @@ impl Preset {
         let key = key.trim();
         let template = Preset::default().to_value();
         let expected = match get_path(&template, key) {
-            None => {
-                return Err(PresetError::UnknownKeys(vec![key.to_string()]))
-            }
+            None => return Err(PresetError::UnknownKeys(vec![key.to_string()])),
             Some(expected) => expected,
         };
         let value = match serde_json::from_str::<Value>(raw.trim()) {
@@ -494,7 +522,12 @@ impl Preset {
                 ),
             ));
         }
-        let real_checks: [(&str, f32, f32, f32); 22] = [
+        let real_checks: [(&str, f32, f32, f32); 27] = [
+            ("shading.color[0]", self.shading.color[0], 0.0, 1.0),
+            ("shading.color[1]", self.shading.color[1], 0.0, 1.0),
+            ("shading.color[2]", self.shading.color[2], 0.0, 1.0),
+            ("shading.specular", self.shading.specular, 0.0, 4.0),
+            ("shading.variation", self.shading.variation, 0.0, 1.0),
             ("strands.width", self.strands.width, 0.0, MAX_LENGTH),
             ("fuzz.amplitude", self.fuzz.amplitude, 0.0, MAX_LENGTH),
             (

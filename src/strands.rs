@@ -4,7 +4,7 @@
 //! per vertex. The WGSL port is tested against this code.
 //!
 //! ```text
-//!  HairMesh ──prepare──> HairMeshArrays (points+w, frames, uv, faces)
+//!  HairMesh ──prepare──> HairMeshArrays (per layer vertex: point+w, frames+uv; faces)
 //!                        first_strand[F+1]  (strands per face ∝ area)
 //!                        tip texture        (clumping, m x m texels)
 //!                        GenerateParams     (counts + every style parameter)
@@ -52,62 +52,80 @@ use glam::{Vec2, Vec3};
 pub const R2_STEP_X: u32 = 3_242_174_889;
 pub const R2_STEP_Y: u32 = 2_447_445_413;
 
+/// One layer vertex as the kernel reads it. Mirrors `MeshVertex` in
+/// `shaders/shared/types.wgsl` (48 bytes). Packing the uv into the frames'
+/// spare lanes keeps the kernel within WebGPU's default of 8 storage
+/// buffers per stage.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct MeshVertex {
+    /// Position (xyz) and w.
+    pub point: [f32; 4],
+    /// Unnormalized u-hat (xyz) and the column's u.
+    pub frame_u: [f32; 4],
+    /// Unnormalized v-hat (xyz) and the column's v.
+    pub frame_v: [f32; 4],
+}
+
 /// The hair mesh flattened into the arrays the kernel binds.
 #[derive(Clone, Debug, Default)]
 pub struct HairMeshArrays {
     pub layer_count: u32,
     pub vertices_per_layer: u32,
-    /// xyz and w of each layer vertex, index `layer * vertices_per_layer + vertex`.
-    pub points: Vec<[f32; 4]>,
-    /// Unnormalized u-hat and v-hat of each layer vertex (w unused).
-    pub frame_u: Vec<[f32; 4]>,
-    pub frame_v: Vec<[f32; 4]>,
-    /// uv of each root vertex (shared by its column).
-    pub uv: Vec<[f32; 2]>,
+    /// Every layer vertex, index `layer * vertices_per_layer + vertex`.
+    pub vertices: Vec<MeshVertex>,
     /// Corner indices; a triangle has [`NO_CORNER`] last.
     pub faces: Vec<[u32; 4]>,
 }
 
 impl HairMeshArrays {
     pub fn new(mesh: &HairMesh) -> Self {
-        let vertices = mesh.vertices_per_layer();
-        let mut arrays = HairMeshArrays {
-            layer_count: mesh.layer_count() as u32,
-            vertices_per_layer: vertices as u32,
-            uv: mesh.uv.iter().map(|uv| uv.to_array()).collect(),
-            faces: mesh.faces.clone(),
-            ..Default::default()
-        };
+        let mut vertices = Vec::with_capacity(mesh.vertex_count());
         for layer in &mesh.layers {
-            arrays.points.extend(
-                layer
-                    .positions
-                    .iter()
-                    .zip(&layer.w)
-                    .map(|(p, &w)| p.extend(w).to_array()),
-            );
             let (frame_u, frame_v) = layer_frames(mesh, &layer.positions);
-            arrays
-                .frame_u
-                .extend(frame_u.iter().map(|u| u.extend(0.0).to_array()));
-            arrays
-                .frame_v
-                .extend(frame_v.iter().map(|v| v.extend(0.0).to_array()));
+            for vertex in 0..layer.positions.len() {
+                let uv = mesh.uv[vertex];
+                vertices.push(MeshVertex {
+                    point: layer.positions[vertex].extend(layer.w[vertex]).to_array(),
+                    frame_u: frame_u[vertex].extend(uv.x).to_array(),
+                    frame_v: frame_v[vertex].extend(uv.y).to_array(),
+                });
+            }
         }
-        arrays
+        HairMeshArrays {
+            layer_count: mesh.layer_count() as u32,
+            vertices_per_layer: mesh.vertices_per_layer() as u32,
+            vertices,
+            faces: mesh.faces.clone(),
+        }
     }
 
     #[inline]
-    fn point(&self, layer: u32, vertex: u32) -> (Vec3, f32) {
-        let p = self.points[(layer * self.vertices_per_layer + vertex) as usize];
+    fn vertex(&self, layer: u32, vertex: u32) -> &MeshVertex {
+        &self.vertices[(layer * self.vertices_per_layer + vertex) as usize]
+    }
+
+    /// Position and w of a layer vertex.
+    #[inline]
+    pub fn point(&self, layer: u32, vertex: u32) -> (Vec3, f32) {
+        let p = self.vertex(layer, vertex).point;
         (Vec3::new(p[0], p[1], p[2]), p[3])
     }
 
     #[inline]
     fn frame(&self, layer: u32, vertex: u32) -> (Vec3, Vec3) {
-        let i = (layer * self.vertices_per_layer + vertex) as usize;
-        let (u, v) = (self.frame_u[i], self.frame_v[i]);
-        (Vec3::new(u[0], u[1], u[2]), Vec3::new(v[0], v[1], v[2]))
+        let v = self.vertex(layer, vertex);
+        (
+            Vec3::new(v.frame_u[0], v.frame_u[1], v.frame_u[2]),
+            Vec3::new(v.frame_v[0], v.frame_v[1], v.frame_v[2]),
+        )
+    }
+
+    /// uv of a root vertex.
+    #[inline]
+    pub fn uv(&self, vertex: u32) -> Vec2 {
+        let v = self.vertex(0, vertex);
+        Vec2::new(v.frame_u[3], v.frame_v[3])
     }
 }
 
@@ -153,7 +171,11 @@ pub struct CurveSpan {
 /// mirrored phantom points (and knots) past the root and the tip.
 /// `point(layer)` returns a layer's position and w.
 #[inline]
-pub fn column_span(layer_count: u32, w: f32, point: impl Fn(u32) -> (Vec3, f32)) -> (u32, CurveSpan) {
+pub fn column_span(
+    layer_count: u32,
+    w: f32,
+    point: impl Fn(u32) -> (Vec3, f32),
+) -> (u32, CurveSpan) {
     let last = layer_count - 1;
     let mut span = 0;
     for layer in 1..last {
@@ -480,7 +502,7 @@ pub fn blend_uv(mesh: &HairMeshArrays, face: &[u32; 4], weights: [f32; 4]) -> Ve
     let mut uv = Vec2::ZERO;
     for corner in 0..4 {
         if face[corner] != NO_CORNER {
-            uv += Vec2::from(mesh.uv[face[corner] as usize]) * weights[corner];
+            uv += mesh.uv(face[corner]) * weights[corner];
         }
     }
     uv
@@ -510,7 +532,7 @@ pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandV
         let texel = inputs.tip_texture[(cell.1 * grid + cell.0) as usize];
         let h = style::clump::clump_distance(grid, offset_uv, cell);
         let reference_face = mesh.faces[texel.face as usize];
-        let reference_weights = face_corner_weights(&reference_face, Vec2::from(texel.local));
+        let reference_weights = face_corner_weights(&reference_face, Vec2::from(texel.face_local));
         reference = Some((reference_face, reference_weights, h));
         let centre_uv = Vec2::from(texel.uv);
         noise_uv = centre_uv.lerp(uv, style.clump.variation);

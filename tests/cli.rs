@@ -29,7 +29,13 @@ fn read_hair(bytes: &[u8]) -> (Vec<u32>, Vec<[f32; 3]>) {
     let mut offset = 128;
     let segments: Vec<u32> = if flags & 1 != 0 {
         let s = (0..strands as usize)
-            .map(|i| u16::from_le_bytes(bytes[offset + 2 * i..offset + 2 * i + 2].try_into().unwrap()) as u32)
+            .map(|i| {
+                u16::from_le_bytes(
+                    bytes[offset + 2 * i..offset + 2 * i + 2]
+                        .try_into()
+                        .unwrap(),
+                ) as u32
+            })
             .collect();
         offset += 2 * strands as usize;
         s
@@ -39,7 +45,13 @@ fn read_hair(bytes: &[u8]) -> (Vec<u32>, Vec<[f32; 3]>) {
     assert!(flags & 2 != 0, "points array present");
     let pts: Vec<[f32; 3]> = (0..points as usize)
         .map(|i| {
-            let f = |k: usize| f32::from_le_bytes(bytes[offset + 12 * i + 4 * k..offset + 12 * i + 4 * k + 4].try_into().unwrap());
+            let f = |k: usize| {
+                f32::from_le_bytes(
+                    bytes[offset + 12 * i + 4 * k..offset + 12 * i + 4 * k + 4]
+                        .try_into()
+                        .unwrap(),
+                )
+            };
             [f(0), f(1), f(2)]
         })
         .collect();
@@ -58,15 +70,29 @@ fn read_hair(bytes: &[u8]) -> (Vec<u32>, Vec<[f32; 3]>) {
 fn presets_lists_every_builtin_name_first_on_its_line() {
     let out = hairmesh(&["presets"]);
     assert!(out.status.success());
-    let names: Vec<String> = stdout(&out).lines().map(|l| l.split_whitespace().next().unwrap().to_string()).collect();
+    let names: Vec<String> = stdout(&out)
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap().to_string())
+        .collect();
     for name in ["straight", "wavy", "curly", "coily", "clumped", "frizzy"] {
-        assert!(names.iter().any(|n| n == name), "{name} missing from {names:?}");
+        assert!(
+            names.iter().any(|n| n == name),
+            "{name} missing from {names:?}"
+        );
     }
 }
 
 #[test]
 fn preset_prints_the_resolved_json() {
-    let out = hairmesh(&["preset", "--preset", "curly", "--set", "curl.rotations=9", "--set", "strands.count=321"]);
+    let out = hairmesh(&[
+        "preset",
+        "--preset",
+        "curly",
+        "--set",
+        "curl.rotations=9",
+        "--set",
+        "strands.count=321",
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let preset = hairmesh::preset::Preset::from_json(&stdout(&out)).unwrap();
     assert_eq!(preset.curl.rotations, 9.0);
@@ -79,7 +105,11 @@ fn a_preset_file_is_accepted() {
     let dir = std::env::temp_dir().join(format!("hairmesh-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("look.json");
-    std::fs::write(&path, r#"{"version": 1, "hair_mesh": "volume", "kink": {"amplitude": 0.2}}"#).unwrap();
+    std::fs::write(
+        &path,
+        r#"{"version": 1, "hair_mesh": "volume", "kink": {"amplitude": 0.2}}"#,
+    )
+    .unwrap();
     let out = hairmesh(&["preset", "--preset", path.to_str().unwrap()]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stdout(&out).contains("\"volume\""));
@@ -90,7 +120,17 @@ fn export_writes_strands_that_an_independent_reader_reads_back() {
     let dir = std::env::temp_dir().join(format!("hairmesh-export-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("coily.hair");
-    let out = hairmesh(&["export", "--preset", "coily", "--set", "strands.count=700", "--set", "strands.segments=16", "--out", path.to_str().unwrap()]);
+    let out = hairmesh(&[
+        "export",
+        "--preset",
+        "coily",
+        "--set",
+        "strands.count=700",
+        "--set",
+        "strands.segments=16",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let (segments, points) = read_hair(&std::fs::read(&path).unwrap());
     assert_eq!(segments.len(), 700);
@@ -105,7 +145,19 @@ fn export_writes_strands_that_an_independent_reader_reads_back() {
     }
     // Strand order and roots do not depend on the style.
     let straight = dir.join("straight.hair");
-    let out = hairmesh(&["export", "--preset", "straight", "--set", "hair_mesh=volume", "--set", "strands.count=700", "--set", "strands.segments=16", "--out", straight.to_str().unwrap()]);
+    let out = hairmesh(&[
+        "export",
+        "--preset",
+        "straight",
+        "--set",
+        "hair_mesh=volume",
+        "--set",
+        "strands.count=700",
+        "--set",
+        "strands.segments=16",
+        "--out",
+        straight.to_str().unwrap(),
+    ]);
     assert!(out.status.success());
     let (_, plain) = read_hair(&std::fs::read(&straight).unwrap());
     for strand in 0..700 {
@@ -120,8 +172,16 @@ fn info_compares_hair_mesh_and_explicit_sizes() {
     assert!(out.status.success());
     let text = stdout(&out);
     let value = |label: &str| -> u64 {
-        let line = text.lines().find(|l| l.starts_with(label)).unwrap_or_else(|| panic!("{label} in {text}"));
-        line[label.len()..].split_whitespace().next().unwrap().parse().unwrap()
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(label))
+            .unwrap_or_else(|| panic!("{label} in {text}"));
+        line[label.len()..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
     };
     let mesh = hairmesh::hairmesh::builtin::builtin("long").unwrap();
     assert_eq!(value("hair mesh vertices"), mesh.vertex_count() as u64);
@@ -142,14 +202,47 @@ fn bad_input_is_a_one_line_error_and_a_failing_exit() {
     let mesh_arg = format!("hair_mesh={}", broken_mesh.display());
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["preset", "--set", "strands.count=-5"], "strands.count"),
-        (vec!["preset", "--set", "strands.count=100000000"], "strands.count"),
+        (
+            vec!["preset", "--set", "strands.count=100000000"],
+            "strands.count",
+        ),
         (vec!["preset", "--set", "nonsense.key=1"], "nonsense.key"),
-        (vec!["preset", "--set", "curl.amplitude=\"a lot\""], "curl.amplitude"),
-        (vec!["preset", "--preset", "no-such-preset"], "no-such-preset"),
-        (vec!["preset", "--preset", broken_preset.to_str().unwrap()], "malformed"),
-        (vec!["export", "--set", &mesh_arg, "--out", out_path], "invalid hair mesh"),
-        (vec!["export", "--set", "hair_mesh=/missing.json", "--out", out_path], "/missing.json"),
-        (vec!["export", "--set", "strands.count=10", "--out", "/nonexistent-dir/x.hair"], "/nonexistent-dir/x.hair"),
+        (
+            vec!["preset", "--set", "curl.amplitude=\"a lot\""],
+            "curl.amplitude",
+        ),
+        (
+            vec!["preset", "--preset", "no-such-preset"],
+            "no-such-preset",
+        ),
+        (
+            vec!["preset", "--preset", broken_preset.to_str().unwrap()],
+            "malformed",
+        ),
+        (
+            vec!["export", "--set", &mesh_arg, "--out", out_path],
+            "invalid hair mesh",
+        ),
+        (
+            vec![
+                "export",
+                "--set",
+                "hair_mesh=/missing.json",
+                "--out",
+                out_path,
+            ],
+            "/missing.json",
+        ),
+        (
+            vec![
+                "export",
+                "--set",
+                "strands.count=10",
+                "--out",
+                "/nonexistent-dir/x.hair",
+            ],
+            "/nonexistent-dir/x.hair",
+        ),
         (vec!["info", "--set", "fuzz.amplitude=-1"], "fuzz.amplitude"),
     ];
     for (args, expected) in cases {
@@ -157,7 +250,11 @@ fn bad_input_is_a_one_line_error_and_a_failing_exit() {
         let err = stderr(&out);
         assert!(!out.status.success(), "{args:?} should fail");
         assert!(err.contains(expected), "{args:?}: {err:?}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: one line, got {err:?}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: one line, got {err:?}"
+        );
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     }
 }

@@ -10,7 +10,13 @@ use hairmesh::strands::{allocate_strands, strand_root, HairMeshArrays};
 
 /// A small valid mesh: one quad and one triangle, three layers.
 fn tiny() -> (Vec<[u32; 4]>, Vec<Vec2>, Vec<Layer>) {
-    let base = [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 1.0), Vec3::new(0.0, 0.0, 1.0), Vec3::new(2.0, 0.0, 0.5)];
+    let base = [
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(2.0, 0.0, 0.5),
+    ];
     let uv = base.iter().map(|p| Vec2::new(p.x / 2.0, p.z)).collect();
     let layers = (0..3)
         .map(|k| Layer {
@@ -21,7 +27,9 @@ fn tiny() -> (Vec<[u32; 4]>, Vec<Vec2>, Vec<Layer>) {
     (vec![[0, 1, 2, 3], [1, 4, 2, NO_CORNER]], uv, layers)
 }
 
-fn build(edit: impl FnOnce(&mut Vec<[u32; 4]>, &mut Vec<Vec2>, &mut Vec<Layer>)) -> Result<HairMesh, MeshError> {
+fn build(
+    edit: impl FnOnce(&mut Vec<[u32; 4]>, &mut Vec<Vec2>, &mut Vec<Layer>),
+) -> Result<HairMesh, MeshError> {
     let (mut faces, mut uv, mut layers) = tiny();
     edit(&mut faces, &mut uv, &mut layers);
     HairMesh::new("tiny", faces, uv, layers)
@@ -37,20 +45,55 @@ fn a_valid_mesh_with_quads_and_triangles_is_accepted() {
 fn each_invalid_mesh_is_rejected_with_the_culprit_named() {
     let cases: Vec<(Result<HairMesh, MeshError>, &str)> = vec![
         (build(|_, _, l| l.truncate(2)), "2 layer(s)"),
-        (build(|_, _, l| { l[2].positions.pop(); l[2].w.pop(); }), "layer 2 has 4 vertices, but the root layer has 5"),
+        (
+            build(|_, _, l| {
+                l[2].positions.pop();
+                l[2].w.pop();
+            }),
+            "layer 2 has 4 vertices, but the root layer has 5",
+        ),
         (build(|f, _, _| f[1][1] = 9), "face 1 refers to vertex 9"),
         (build(|f, _, _| f[0][2] = 0), "face 0 uses vertex 0 twice"),
-        (build(|_, _, l| l[1].positions[4] = Vec3::new(1.0, 1.0, 0.0) * 1.0 + Vec3::new(0.0, 0.0, 0.0)), "degenerate"),
-        (build(|_, _, l| l[1].positions[3].x = f32::NAN), "position of vertex 3 in layer 1 is not finite"),
-        (build(|_, uv, _| { uv.pop(); }), "uv missing"),
-        (build(|_, uv, _| uv[2] = Vec2::new(f32::INFINITY, 0.0)), "uv of vertex 2 is not finite"),
-        (build(|_, _, l| l[1].w[0] = 0.0), "w must be 0 on the root layer"),
-        (build(|_, uv, _| { for p in uv.iter_mut() { p.y = 0.0; } }), "degenerate in uv"),
+        (
+            build(|_, _, l| {
+                l[1].positions[4] = Vec3::new(1.0, 1.0, 0.0) * 1.0 + Vec3::new(0.0, 0.0, 0.0)
+            }),
+            "degenerate",
+        ),
+        (
+            build(|_, _, l| l[1].positions[3].x = f32::NAN),
+            "position of vertex 3 in layer 1 is not finite",
+        ),
+        (
+            build(|_, uv, _| {
+                uv.pop();
+            }),
+            "uv missing",
+        ),
+        (
+            build(|_, uv, _| uv[2] = Vec2::new(f32::INFINITY, 0.0)),
+            "uv of vertex 2 is not finite",
+        ),
+        (
+            build(|_, _, l| l[1].w[0] = 0.0),
+            "w must be 0 on the root layer",
+        ),
+        (
+            build(|_, uv, _| {
+                for p in uv.iter_mut() {
+                    p.y = 0.0;
+                }
+            }),
+            "degenerate in uv",
+        ),
         (build(|f, _, _| f.clear()), "no faces"),
     ];
     for (result, expected) in cases {
         let message = result.expect_err(expected).to_string();
-        assert!(message.contains(expected), "{message:?} should mention {expected:?}");
+        assert!(
+            message.contains(expected),
+            "{message:?} should mention {expected:?}"
+        );
         assert!(!message.contains('\n'), "one line: {message:?}");
     }
 }
@@ -83,17 +126,31 @@ fn broken_mesh_files_give_one_line_errors() {
     let good = file::to_json(&build(|_, _, _| {}).unwrap());
     let cases = [
         ("{", "malformed"),
-        (&good.replace("\"version\": 1", "\"version\": 7") as &str, "version 7"),
-        (&good.replace("hairmesh/hair-mesh", "something-else"), "not a hair mesh file"),
-        (&good.replacen("\"faces\"", "\"extra\": 1, \"faces\"", 1), "unknown field `extra`"),
+        (
+            &good.replace("\"version\": 1", "\"version\": 7") as &str,
+            "version 7",
+        ),
+        (
+            &good.replace("hairmesh/hair-mesh", "something-else"),
+            "not a hair mesh file",
+        ),
+        (
+            &good.replacen("\"faces\"", "\"extra\": 1, \"faces\"", 1),
+            "unknown field `extra`",
+        ),
         (&good.replace("\"uv\"", "\"uvs\""), "unknown field `uvs`"),
     ];
     for (text, expected) in cases {
         let message = file::from_json(text).unwrap_err().to_string();
-        assert!(message.contains(expected), "{message:?} should mention {expected:?}");
+        assert!(
+            message.contains(expected),
+            "{message:?} should mention {expected:?}"
+        );
         assert!(!message.contains('\n'));
     }
-    let missing = file::load(std::path::Path::new("/nonexistent/mesh.json")).unwrap_err().to_string();
+    let missing = file::load(std::path::Path::new("/nonexistent/mesh.json"))
+        .unwrap_err()
+        .to_string();
     assert!(missing.contains("/nonexistent/mesh.json"));
 }
 
@@ -103,7 +160,11 @@ fn built_in_meshes_are_small_distinct_and_valid() {
     for name in builtin::NAMES {
         let mesh = builtin::builtin(name).unwrap();
         mesh.validate().unwrap();
-        assert!(mesh.vertex_count() < 400, "{name} has {} vertices", mesh.vertex_count());
+        assert!(
+            mesh.vertex_count() < 400,
+            "{name} has {} vertices",
+            mesh.vertex_count()
+        );
         assert!(mesh.layer_count() >= 3);
         let (min, max) = mesh.bounds();
         extents.push((name, max - min, min));
@@ -114,7 +175,10 @@ fn built_in_meshes_are_small_distinct_and_valid() {
     assert!(by_name("long").2.y < -25.0);
     assert!(by_name("bob").2.y > -20.0);
     assert!(by_name("volume").1.x > by_name("bob").1.x + 5.0);
-    assert!(by_name("ponytail").2.z < -14.0, "the tail hangs behind the head");
+    assert!(
+        by_name("ponytail").2.z < -14.0,
+        "the tail hangs behind the head"
+    );
     // Deterministic: built twice, bit for bit the same.
     assert_eq!(builtin::builtin("long"), builtin::builtin("long"));
 }
@@ -129,7 +193,10 @@ fn no_unstyled_hair_is_inside_the_head() {
             .iter()
             .map(|v| head::outside_distance(Vec3::from(v.position)))
             .fold(f32::INFINITY, f32::min);
-        assert!(worst > 0.0, "{name}: a strand point is {worst} cm inside the head");
+        assert!(
+            worst > 0.0,
+            "{name}: a strand point is {worst} cm inside the head"
+        );
     }
 }
 
@@ -146,7 +213,10 @@ fn the_head_is_head_sized_and_closed_over_the_scalp() {
     assert!((18.0..26.0).contains(&(max.z - min.z)), "depth {}", size.z);
     assert!(min.y < -20.0, "has a neck");
     // A face: the nose sticks out beyond the skull's front.
-    assert!(head::head_radius(Vec3::new(0.0, -0.16, 1.0).normalize()) > head::head_radius(Vec3::new(0.0, 0.3, 1.0).normalize()) + 0.5);
+    assert!(
+        head::head_radius(Vec3::new(0.0, -0.16, 1.0).normalize())
+            > head::head_radius(Vec3::new(0.0, 0.3, 1.0).normalize()) + 0.5
+    );
     assert_eq!(mesh.normals.len(), mesh.positions.len());
     assert!(mesh.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-4));
 }
@@ -160,7 +230,10 @@ fn strands_per_face_follow_area_and_sum_to_the_count() {
     for f in 0..mesh.faces.len() {
         let count = (first[f + 1] - first[f]) as f32;
         let expected = 10_007.0 * mesh.face_area(f, 0) / total_area;
-        assert!((count - expected).abs() <= 1.0, "face {f}: {count} vs {expected}");
+        assert!(
+            (count - expected).abs() <= 1.0,
+            "face {f}: {count} vs {expected}"
+        );
     }
 }
 
@@ -173,8 +246,12 @@ fn roots_of_a_prefix_are_well_spread() {
     let face = 5;
     let start = first[face];
     for n in [16u32, 64, 256] {
-        let points: Vec<Vec2> = (0..n).map(|j| strand_root(&first, 1, start + j).local).collect();
-        assert!(points.iter().all(|p| p.x >= 0.0 && p.x < 1.0 && p.y >= 0.0 && p.y < 1.0));
+        let points: Vec<Vec2> = (0..n)
+            .map(|j| strand_root(&first, 1, start + j).local)
+            .collect();
+        assert!(points
+            .iter()
+            .all(|p| p.x >= 0.0 && p.x < 1.0 && p.y >= 0.0 && p.y < 1.0));
         let mut min_distance = f32::INFINITY;
         for i in 0..points.len() {
             for j in 0..i {
@@ -184,13 +261,17 @@ fn roots_of_a_prefix_are_well_spread() {
         // On a torus-wrapped R2 sequence the minimum distance is about
         // 0.5 / sqrt(n); white noise would give ~0.1 / n. Half the R2 value
         // leaves room for the wrap at the square's edges.
-        assert!(min_distance > 0.25 / (n as f32).sqrt(), "prefix {n}: {min_distance}");
+        assert!(
+            min_distance > 0.25 / (n as f32).sqrt(),
+            "prefix {n}: {min_distance}"
+        );
     }
     // The roots lie inside their face: the blend weights are convex.
     let arrays = HairMeshArrays::new(&mesh);
     for strand in 0..1000 {
         let root = strand_root(&first, 1, strand);
-        let weights = hairmesh::strands::face_corner_weights(&arrays.faces[root.face as usize], root.local);
+        let weights =
+            hairmesh::strands::face_corner_weights(&arrays.faces[root.face as usize], root.local);
         assert!(weights.iter().all(|w| (0.0..=1.0).contains(w)));
         assert!((weights.iter().sum::<f32>() - 1.0).abs() < 1e-5);
     }
@@ -201,7 +282,12 @@ fn the_tip_texture_is_complete_and_points_at_the_cell_centres() {
     use hairmesh::style::clump::{build_tip_texture, clump_offset_uv};
     let mesh = builtin::builtin("long").unwrap();
     let arrays = HairMeshArrays::new(&mesh);
-    let params = hairmesh::style::Clump { grid: 20, noise_amount: 0.02, noise_frequency: 6.0, ..Default::default() };
+    let params = hairmesh::style::Clump {
+        grid: 20,
+        noise_amount: 0.02,
+        noise_frequency: 6.0,
+        ..Default::default()
+    };
     let texels = build_tip_texture(&arrays, &params);
     assert_eq!(texels.len(), 400);
     let mut centred = 0;

@@ -27,13 +27,34 @@ fn the_required_presets_exist_and_round_trip() {
 fn the_preset_keys_are_the_documented_ones() {
     let keys = preset_keys();
     for key in [
-        "version", "hair_mesh", "strands.count", "strands.segments", "strands.seed", "strands.width",
-        "fuzz.amplitude", "fuzz.amplitude_exponent", "fuzz.distribution_exponent",
-        "frizz.amplitude", "frizz.amplitude_exponent", "frizz.frequency",
-        "kink.amplitude", "kink.amplitude_exponent", "kink.frequency_uv", "kink.frequency_w",
-        "curl.amplitude", "curl.amplitude_exponent", "curl.distribution_exponent", "curl.frequency", "curl.rotations",
-        "clump.thickness", "clump.exponent", "clump.noise_amount", "clump.noise_frequency", "clump.grid",
-        "clump.percentage", "clump.variation",
+        "version",
+        "hair_mesh",
+        "strands.count",
+        "strands.segments",
+        "strands.seed",
+        "strands.width",
+        "fuzz.amplitude",
+        "fuzz.amplitude_exponent",
+        "fuzz.distribution_exponent",
+        "frizz.amplitude",
+        "frizz.amplitude_exponent",
+        "frizz.frequency",
+        "kink.amplitude",
+        "kink.amplitude_exponent",
+        "kink.frequency_uv",
+        "kink.frequency_w",
+        "curl.amplitude",
+        "curl.amplitude_exponent",
+        "curl.distribution_exponent",
+        "curl.frequency",
+        "curl.rotations",
+        "clump.thickness",
+        "clump.exponent",
+        "clump.noise_amount",
+        "clump.noise_frequency",
+        "clump.grid",
+        "clump.percentage",
+        "clump.variation",
     ] {
         assert!(keys.iter().any(|k| k == key), "missing key {key}");
     }
@@ -51,7 +72,9 @@ fn an_old_partial_file_loads_with_defaults() {
 
 #[test]
 fn unknown_keys_are_reported_by_name() {
-    let err = Preset::from_json(r#"{"curl": {"amplitude": 0.5, "rotation": 3}, "colour": 1}"#).unwrap_err().to_string();
+    let err = Preset::from_json(r#"{"curl": {"amplitude": 0.5, "rotation": 3}, "colour": 1}"#)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("curl.rotation"), "{err}");
     assert!(err.contains("colour"), "{err}");
 }
@@ -62,22 +85,52 @@ fn bad_documents_and_values_are_one_line_errors() {
         ("{", "malformed"),
         ("[1, 2]", "top level must be an object"),
         (r#"{"version": 2}"#, "version 2 is newer"),
-        (r#"{"strands": {"count": -3}}"#, "strands.count expects a non-negative integer"),
-        (r#"{"strands": {"count": 1.5}}"#, "strands.count expects a non-negative integer"),
-        (r#"{"strands": {"count": 0}}"#, "strands.count = 0 is out of range"),
-        (r#"{"strands": {"count": 99999999}}"#, "strands.count = 99999999 is out of range"),
-        (r#"{"strands": {"count": 4000000, "segments": 255}}"#, "exceeds"),
-        (r#"{"fuzz": {"amplitude": "big"}}"#, "fuzz.amplitude expects a number"),
-        (r#"{"fuzz": {"amplitude": -1}}"#, "fuzz.amplitude = -1 is out of range"),
-        (r#"{"clump": {"percentage": 1.5}}"#, "clump.percentage = 1.5 is out of range"),
-        (r#"{"clump": {"grid": 0}}"#, "clump.grid = 0 is out of range"),
+        (
+            r#"{"strands": {"count": -3}}"#,
+            "strands.count expects a non-negative integer",
+        ),
+        (
+            r#"{"strands": {"count": 1.5}}"#,
+            "strands.count expects a non-negative integer",
+        ),
+        (
+            r#"{"strands": {"count": 0}}"#,
+            "strands.count = 0 is out of range",
+        ),
+        (
+            r#"{"strands": {"count": 99999999}}"#,
+            "strands.count = 99999999 is out of range",
+        ),
+        (
+            r#"{"strands": {"count": 4000000, "segments": 255}}"#,
+            "exceeds",
+        ),
+        (
+            r#"{"fuzz": {"amplitude": "big"}}"#,
+            "fuzz.amplitude expects a number",
+        ),
+        (
+            r#"{"fuzz": {"amplitude": -1}}"#,
+            "fuzz.amplitude = -1 is out of range",
+        ),
+        (
+            r#"{"clump": {"percentage": 1.5}}"#,
+            "clump.percentage = 1.5 is out of range",
+        ),
+        (
+            r#"{"clump": {"grid": 0}}"#,
+            "clump.grid = 0 is out of range",
+        ),
         (r#"{"curl": {"amplitude": 1e39}}"#, "curl.amplitude"),
         (r#"{"hair_mesh": 3}"#, "hair_mesh expects a string"),
         (r#"{"curl": 3}"#, "curl expects an object"),
     ];
     for (text, expected) in cases {
         let err = Preset::from_json(text).expect_err(text).to_string();
-        assert!(err.contains(expected), "{text}: {err:?} should mention {expected:?}");
+        assert!(
+            err.contains(expected),
+            "{text}: {err:?} should mention {expected:?}"
+        );
         assert!(!err.contains('\n'), "{err:?}");
     }
 }
@@ -87,10 +140,25 @@ fn set_assignments_apply_and_are_checked() {
     let base = builtin_preset("curly").unwrap();
     let p = base.with_assignment("curl.rotations=7.5").unwrap();
     assert_eq!(p.curl.rotations, 7.5);
-    assert_eq!(p.curl.amplitude, base.curl.amplitude, "other keys untouched");
-    assert_eq!(base.with_assignment("hair_mesh=long").unwrap().hair_mesh, "long");
-    assert_eq!(base.with_assignment("hair_mesh=\"bob\"").unwrap().hair_mesh, "bob");
-    assert_eq!(base.with_assignment("strands.count=1234").unwrap().strands.count, 1234);
+    assert_eq!(
+        p.curl.amplitude, base.curl.amplitude,
+        "other keys untouched"
+    );
+    assert_eq!(
+        base.with_assignment("hair_mesh=long").unwrap().hair_mesh,
+        "long"
+    );
+    assert_eq!(
+        base.with_assignment("hair_mesh=\"bob\"").unwrap().hair_mesh,
+        "bob"
+    );
+    assert_eq!(
+        base.with_assignment("strands.count=1234")
+            .unwrap()
+            .strands
+            .count,
+        1234
+    );
     for (assignment, expected) in [
         ("curl.rotatons=3", "unknown preset key curl.rotatons"),
         ("curl=3", "curl expects an object"),
@@ -101,7 +169,10 @@ fn set_assignments_apply_and_are_checked() {
         ("no-equals-sign", "KEY=VALUE"),
         ("clump.variation=2", "out of range"),
     ] {
-        let err = base.with_assignment(assignment).expect_err(assignment).to_string();
+        let err = base
+            .with_assignment(assignment)
+            .expect_err(assignment)
+            .to_string();
         assert!(err.contains(expected), "{assignment}: {err:?}");
     }
 }
@@ -112,7 +183,10 @@ fn generation_is_deterministic_bit_for_bit() {
         let preset = common::small(name, 2000);
         let (_, a) = common::strands_of(&preset);
         let (_, b) = common::strands_of(&preset);
-        assert_eq!(bytemuck::cast_slice::<_, u8>(&a), bytemuck::cast_slice::<_, u8>(&b));
+        assert_eq!(
+            bytemuck::cast_slice::<_, u8>(&a),
+            bytemuck::cast_slice::<_, u8>(&b)
+        );
         // One strand at a time (as a GPU invocation would) gives the same bits
         // as the threaded generator.
         let mesh = preset.load_hair_mesh().unwrap();
@@ -152,7 +226,10 @@ fn built_in_presets_look_clearly_different() {
         .iter()
         .map(|name| {
             let (_, v) = common::strands_of(&common::small(name, 500));
-            (builtin_preset(name).unwrap().hair_mesh, v.iter().map(|x| Vec3::from(x.position)).collect())
+            (
+                builtin_preset(name).unwrap().hair_mesh,
+                v.iter().map(|x| Vec3::from(x.position)).collect(),
+            )
         })
         .collect();
     for i in 0..names.len() {
@@ -160,9 +237,19 @@ fn built_in_presets_look_clearly_different() {
             if strands[i].0 != strands[j].0 {
                 continue;
             }
-            let mean: f32 = strands[i].1.iter().zip(&strands[j].1).map(|(a, b)| a.distance(*b)).sum::<f32>()
+            let mean: f32 = strands[i]
+                .1
+                .iter()
+                .zip(&strands[j].1)
+                .map(|(a, b)| a.distance(*b))
+                .sum::<f32>()
                 / strands[i].1.len() as f32;
-            assert!(mean > 0.1, "{} and {} differ by only {mean} cm on average", names[i], names[j]);
+            assert!(
+                mean > 0.1,
+                "{} and {} differ by only {mean} cm on average",
+                names[i],
+                names[j]
+            );
         }
     }
 }

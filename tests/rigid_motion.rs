@@ -24,7 +24,10 @@ fn rotating_and_translating_the_hair_mesh_moves_every_styled_strand_rigidly() {
             let expected = motion.transform_point3(Vec3::from(a.position));
             worst = worst.max(expected.distance(Vec3::from(b.position)));
             let tangent = motion.transform_vector3(Vec3::from(a.tangent));
-            assert!(tangent.dot(Vec3::from(b.tangent)) > 0.999, "{name}: tangent did not follow");
+            assert!(
+                tangent.dot(Vec3::from(b.tangent)) > 0.999,
+                "{name}: tangent did not follow"
+            );
         }
         // Positions ~40 cm from the origin in f32 round to ~4e-6. Clumping
         // amplifies that where a strand passes close to its reference strand:
@@ -33,6 +36,9 @@ fn rotating_and_translating_the_hair_mesh_moves_every_styled_strand_rigidly() {
         // 5e-5 of the diagonal (2 thousandths of a millimetre here) is still
         // far below any styling amplitude, so a frame that did not follow the
         // mesh would fail by orders of magnitude.
-        assert!(worst < 5e-5 * scale, "{name}: off by {worst} (diagonal {scale})");
+        assert!(
+            worst < 5e-5 * scale,
+            "{name}: off by {worst} (diagonal {scale})"
+        );
     }
 }

@@ -12,7 +12,11 @@ const WS: [f32; 5] = [0.1, 0.25, 0.5, 0.8, 1.0];
 
 #[test]
 fn fuzz_grows_as_w_to_the_b_in_a_fixed_direction() {
-    let params = Fuzz { amplitude: 0.7, amplitude_exponent: 1.7, distribution_exponent: 2.5 };
+    let params = Fuzz {
+        amplitude: 0.7,
+        amplitude_exponent: 1.7,
+        distribution_exponent: 2.5,
+    };
     for (xi_a, xi_phi) in [(0.3, 0.1), (0.9, 0.77), (0.55, 0.5)] {
         let tip = fuzz::fuzz(&params, 1.0, xi_a, xi_phi);
         assert!((tip.length() - 0.7 * xi_a.powf(2.5)).abs() < 1e-6);
@@ -29,7 +33,11 @@ fn fuzz_grows_as_w_to_the_b_in_a_fixed_direction() {
 
 #[test]
 fn frizz_is_one_noise_direction_at_the_root_uv_scaled_by_w_to_the_b() {
-    let params = Frizz { amplitude: 0.4, amplitude_exponent: 0.6, frequency: 23.0 };
+    let params = Frizz {
+        amplitude: 0.4,
+        amplitude_exponent: 0.6,
+        frequency: 23.0,
+    };
     let uv = Vec2::new(0.31, 0.62);
     let tip = frizz::frizz(&params, uv, 1.0);
     let expected = noise_gradient(Vec3::new(0.31 * 23.0, 0.62 * 23.0, 0.0)) * 0.4;
@@ -43,7 +51,12 @@ fn frizz_is_one_noise_direction_at_the_root_uv_scaled_by_w_to_the_b() {
 
 #[test]
 fn kink_samples_the_noise_per_vertex_with_separate_uv_and_w_frequencies() {
-    let params = Kink { amplitude: 0.3, amplitude_exponent: 1.3, frequency_uv: 17.0, frequency_w: 5.0 };
+    let params = Kink {
+        amplitude: 0.3,
+        amplitude_exponent: 1.3,
+        frequency_uv: 17.0,
+        frequency_w: 5.0,
+    };
     let uv = Vec2::new(0.45, 0.12);
     let mut directions = Vec::new();
     for w in WS {
@@ -73,14 +86,20 @@ fn curl_radius_is_a_w_to_the_b_and_it_turns_r_times() {
         for i in 1..=steps {
             let w = i as f32 / steps as f32;
             let d = curl::curl(&params, uv, w);
-            assert!((d.length() - 0.6 * w.powf(0.8)).abs() < 1e-5, "radius at w = {w}");
+            assert!(
+                (d.length() - 0.6 * w.powf(0.8)).abs() < 1e-5,
+                "radius at w = {w}"
+            );
             assert_eq!(d.z, 0.0);
             let (a, b) = (previous.truncate(), d.truncate());
             turned += a.perp_dot(b).atan2(a.dot(b));
             previous = d;
         }
         let turns = turned / std::f32::consts::TAU;
-        assert!((turns - rotations).abs() < 1e-2, "{turns} turns, expected {rotations}");
+        assert!(
+            (turns - rotations).abs() < 1e-2,
+            "{turns} turns, expected {rotations}"
+        );
         // The phase at the root is 2 pi r Psi_w(u f, v f, 0).
         let theta0 = curl::curl_turns(&params, uv, 0.0);
         assert!((theta0 - rotations * noise(Vec3::new(0.7 * 9.0, 0.2 * 9.0, 0.0))).abs() < 1e-5);
@@ -92,7 +111,11 @@ fn clump_moves_a_point_to_h_times_thickness_from_the_reference_at_the_tip() {
     let p = Vec3::new(1.0, 2.0, 3.0);
     let p_c = Vec3::new(2.0, 0.5, 3.5);
     for (thickness, h) in [(0.0, 0.7), (0.3, 0.5), (0.8, 1.0), (0.2, 0.0)] {
-        let params = Clump { thickness, exponent: 1.4, ..Clump::default() };
+        let params = Clump {
+            thickness,
+            exponent: 1.4,
+            ..Clump::default()
+        };
         let at_tip = p + clump::clump(&params, p, p_c, h, 1.0);
         assert!((at_tip.distance(p_c) - h * thickness).abs() < 1e-5);
         // Along the strand the move is the tip move scaled by w^b.
@@ -113,7 +136,10 @@ fn zero_amplitudes_and_no_clumping_give_exactly_the_unstyled_strands() {
         let styled = small(name, 300);
         let (_, a) = strands_of(&unstyled(&styled));
         let (_, b) = strands_of(&unstyled(&small("straight", 300)).with_mesh(&styled.hair_mesh));
-        assert_eq!(a, b, "{name}: zero styling must be the plain interpolation, bit for bit");
+        assert_eq!(
+            a, b,
+            "{name}: zero styling must be the plain interpolation, bit for bit"
+        );
     }
 }
 
@@ -136,7 +162,11 @@ fn the_root_vertex_is_never_styled() {
         let (_, b) = strands_of(&unstyled(&styled));
         let n = inputs.vertices_per_strand();
         for strand in 0..400 {
-            assert_eq!(a[strand * n].position, b[strand * n].position, "{name} strand {strand}");
+            assert_eq!(
+                a[strand * n].position,
+                b[strand * n].position,
+                "{name} strand {strand}"
+            );
         }
         assert_ne!(a, b, "{name} is styled");
     }
@@ -148,7 +178,11 @@ fn the_root_vertex_is_never_styled() {
 #[test]
 fn generator_applies_curl_with_object_space_amplitude() {
     let mut preset = unstyled(&small("straight", 200));
-    preset.curl = Curl { amplitude: 0.5, amplitude_exponent: 0.7, ..Curl::default() };
+    preset.curl = Curl {
+        amplitude: 0.5,
+        amplitude_exponent: 0.7,
+        ..Curl::default()
+    };
     let (inputs, styled) = strands_of(&preset);
     let (_, plain) = strands_of(&unstyled(&preset));
     let n = inputs.vertices_per_strand();
@@ -158,7 +192,10 @@ fn generator_applies_curl_with_object_space_amplitude() {
             let i = strand * n + k;
             let moved = Vec3::from(styled[i].position).distance(Vec3::from(plain[i].position));
             // f32 positions of magnitude ~30 cm carry ~4e-6 absolute error.
-            assert!((moved - 0.5 * w.powf(0.7)).abs() < 1e-4, "strand {strand} vertex {k}: {moved}");
+            assert!(
+                (moved - 0.5 * w.powf(0.7)).abs() < 1e-4,
+                "strand {strand} vertex {k}: {moved}"
+            );
         }
     }
 }
@@ -182,25 +219,38 @@ fn curl_circles_the_hair_direction() {
         for k in 1..n {
             let i = strand * n + k;
             let w = k as f32 / (n - 1) as f32;
-            let along = evaluate_point(&inputs.mesh, &face, weights, w).along.normalize();
+            let along = evaluate_point(&inputs.mesh, &face, weights, w)
+                .along
+                .normalize();
             let offset = Vec3::from(styled[i].position) - Vec3::from(plain[i].position);
             worst = worst.max(offset.dot(along).abs() / offset.length());
         }
     }
     // Offsets are 0.4 cm on positions of ~30 cm: f32 rounding leaves ~1e-5.
-    assert!(worst < 1e-3, "curl offset has {worst} of its length along the hair");
+    assert!(
+        worst < 1e-3,
+        "curl offset has {worst} of its length along the hair"
+    );
 }
 
 #[test]
 fn strands_of_a_clump_meet_their_reference_strand_at_thickness_zero() {
     let mut preset = unstyled(&small("straight", 3000));
-    preset.clump = Clump { thickness: 0.0, exponent: 1.0, percentage: 1.0, grid: 8, noise_amount: 0.02, ..Clump::default() };
+    preset.clump = Clump {
+        thickness: 0.0,
+        exponent: 1.0,
+        percentage: 1.0,
+        grid: 8,
+        noise_amount: 0.02,
+        ..Clump::default()
+    };
     let (inputs, styled) = strands_of(&preset);
     let n = inputs.vertices_per_strand();
     // Group strands by the texel they clump to; all their tips coincide.
     let mut tips: std::collections::HashMap<(u32, u32), Vec<Vec3>> = Default::default();
     for strand in 0..3000u32 {
-        let root = hairmesh::strands::strand_root(&inputs.first_strand, preset.strands.seed, strand);
+        let root =
+            hairmesh::strands::strand_root(&inputs.first_strand, preset.strands.seed, strand);
         let face = inputs.mesh.faces[root.face as usize];
         let weights = hairmesh::strands::face_corner_weights(&face, root.local);
         let uv = hairmesh::strands::blend_uv(&inputs.mesh, &face, weights);
@@ -212,7 +262,11 @@ fn strands_of_a_clump_meet_their_reference_strand_at_thickness_zero() {
     let mut shared = 0;
     for group in tips.values() {
         for tip in group {
-            assert!(tip.distance(group[0]) < 1e-4, "clump tips differ by {}", tip.distance(group[0]));
+            assert!(
+                tip.distance(group[0]) < 1e-4,
+                "clump tips differ by {}",
+                tip.distance(group[0])
+            );
         }
         shared += (group.len() > 1) as usize;
     }
@@ -222,16 +276,30 @@ fn strands_of_a_clump_meet_their_reference_strand_at_thickness_zero() {
 #[test]
 fn clump_thickness_sets_the_tip_distance_from_the_reference() {
     let mut preset = unstyled(&small("straight", 800));
-    preset.clump = Clump { thickness: 0.3, exponent: 2.0, percentage: 1.0, grid: 10, ..Clump::default() };
+    preset.clump = Clump {
+        thickness: 0.3,
+        exponent: 2.0,
+        percentage: 1.0,
+        grid: 10,
+        ..Clump::default()
+    };
     let (inputs, styled) = strands_of(&preset);
     let mut reference = preset.clone();
     reference.clump.thickness = 0.0;
     let (_, centre) = strands_of(&reference);
     let n = inputs.vertices_per_strand();
     for strand in 0..800usize {
-        let root = hairmesh::strands::strand_root(&inputs.first_strand, preset.strands.seed, strand as u32);
+        let root = hairmesh::strands::strand_root(
+            &inputs.first_strand,
+            preset.strands.seed,
+            strand as u32,
+        );
         let face = inputs.mesh.faces[root.face as usize];
-        let uv = hairmesh::strands::blend_uv(&inputs.mesh, &face, hairmesh::strands::face_corner_weights(&face, root.local));
+        let uv = hairmesh::strands::blend_uv(
+            &inputs.mesh,
+            &face,
+            hairmesh::strands::face_corner_weights(&face, root.local),
+        );
         let offset_uv = clump::clump_offset_uv(&preset.clump, uv);
         let h = clump::clump_distance(10, offset_uv, clump::clump_cell(10, offset_uv));
         let tip = Vec3::from(styled[strand * n + n - 1].position);
@@ -245,7 +313,13 @@ fn clump_variation_zero_gives_a_clump_one_frizz_and_kink() {
     // With v_clump = 0 and thickness 0, frizz, kink and curl of all strands
     // of a clump are the centre's, so their tips still coincide.
     let mut preset = unstyled(&small("straight", 2000));
-    preset.clump = Clump { thickness: 0.0, percentage: 1.0, grid: 6, variation: 0.0, ..Clump::default() };
+    preset.clump = Clump {
+        thickness: 0.0,
+        percentage: 1.0,
+        grid: 6,
+        variation: 0.0,
+        ..Clump::default()
+    };
     preset.frizz.amplitude = 0.5;
     preset.kink.amplitude = 0.3;
     preset.curl.amplitude = 0.4;
@@ -254,9 +328,17 @@ fn clump_variation_zero_gives_a_clump_one_frizz_and_kink() {
     let mut spread_same = 0.0f32;
     let mut by_cell: std::collections::HashMap<(u32, u32), Vec3> = Default::default();
     for strand in 0..2000usize {
-        let root = hairmesh::strands::strand_root(&inputs.first_strand, preset.strands.seed, strand as u32);
+        let root = hairmesh::strands::strand_root(
+            &inputs.first_strand,
+            preset.strands.seed,
+            strand as u32,
+        );
         let face = inputs.mesh.faces[root.face as usize];
-        let uv = hairmesh::strands::blend_uv(&inputs.mesh, &face, hairmesh::strands::face_corner_weights(&face, root.local));
+        let uv = hairmesh::strands::blend_uv(
+            &inputs.mesh,
+            &face,
+            hairmesh::strands::face_corner_weights(&face, root.local),
+        );
         let cell = clump::clump_cell(6, clump::clump_offset_uv(&preset.clump, uv));
         let tip = Vec3::from(styled[strand * n + n - 1].position);
         let first = *by_cell.entry(cell).or_insert(tip);
@@ -269,6 +351,10 @@ fn clump_variation_zero_gives_a_clump_one_frizz_and_kink() {
     // With full variation they separate clearly.
     preset.clump.variation = 1.0;
     let (_, varied) = strands_of(&preset);
-    let moved = styled.iter().zip(&varied).map(|(a, b)| Vec3::from(a.position).distance(Vec3::from(b.position))).fold(0.0, f32::max);
+    let moved = styled
+        .iter()
+        .zip(&varied)
+        .map(|(a, b)| Vec3::from(a.position).distance(Vec3::from(b.position)))
+        .fold(0.0, f32::max);
     assert!(moved > 0.2, "variation changed tips by only {moved}");
 }

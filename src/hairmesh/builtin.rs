@@ -297,8 +297,7 @@ fn fit_bundles_outside_head(mesh: &mut HairMesh) {
                                 continue;
                             }
                             let (span, _) = column_span(arrays.layer_count, w, |layer| {
-                                let p = arrays.points[(layer * arrays.vertices_per_layer + corner) as usize];
-                                (Vec3::ZERO, p[3])
+                                arrays.point(layer, *corner)
                             });
                             for layer in [span, span + 1] {
                                 let index = (layer * arrays.vertices_per_layer + corner) as usize;
@@ -344,8 +343,9 @@ fn fit_outside_head(points: &mut [Vec3]) {
         let mut worst: Option<(u32, f32)> = None;
         for i in 0..=SAMPLES {
             let at = i as f32 / SAMPLES as f32;
-            let (span, curve) =
-                column_span(points.len() as u32, at, |k| (points[k as usize], w[k as usize]));
+            let (span, curve) = column_span(points.len() as u32, at, |k| {
+                (points[k as usize], w[k as usize])
+            });
             let (p, _) = catmull_rom_span(&curve, at);
             let deficit = CLEARANCE - outside_distance(p);
             if deficit > 0.0 && worst.is_none_or(|(_, d)| deficit > d) {

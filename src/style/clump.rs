@@ -32,7 +32,7 @@
 
 use super::pow_safe;
 use crate::noise::noise_gradient;
-use crate::strands::{face_corner_weights, HairMeshArrays};
+use crate::strands::{blend_uv, face_corner_weights, HairMeshArrays};
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
@@ -78,7 +78,7 @@ pub struct ClumpTexel {
     /// Original (unperturbed) root uv of the reference strand.
     pub uv: [f32; 2],
     /// Face-local coordinates of the reference strand's root.
-    pub local: [f32; 2],
+    pub face_local: [f32; 2],
     /// Root face of the reference strand.
     pub face: u32,
     pub _pad: u32,
@@ -135,13 +135,8 @@ pub fn build_tip_texture(mesh: &HairMeshArrays, params: &Clump) -> Vec<ClumpTexe
     let m = params.grid.max(1) as usize;
     let mut texels: Vec<Option<ClumpTexel>> = vec![None; m * m];
     let uv_of = |face: usize, local: Vec2| -> Vec2 {
-        let weights = face_corner_weights(&mesh.faces[face], local);
-        mesh.faces[face]
-            .iter()
-            .zip(weights)
-            .filter(|(_, weight)| *weight > 0.0)
-            .map(|(&corner, weight)| Vec2::from(mesh.uv[corner as usize]) * weight)
-            .sum()
+        let face = &mesh.faces[face];
+        blend_uv(mesh, face, face_corner_weights(face, local))
     };
     for face in 0..mesh.faces.len() {
         let step = 1.0 / TESSELLATION as f32;
@@ -166,7 +161,7 @@ pub fn build_tip_texture(mesh: &HairMeshArrays, params: &Clump) -> Vec<ClumpTexe
                             };
                             texels[texel] = Some(ClumpTexel {
                                 uv: blend(&uvs).to_array(),
-                                local: blend(&locals).to_array(),
+                                face_local: blend(&locals).to_array(),
                                 face: face as u32,
                                 _pad: 0,
                             });
@@ -183,7 +178,7 @@ pub fn build_tip_texture(mesh: &HairMeshArrays, params: &Clump) -> Vec<ClumpTexe
         if texels[texel].is_none() {
             texels[texel] = Some(ClumpTexel {
                 uv: centre_uv.to_array(),
-                local: centre_local.to_array(),
+                face_local: centre_local.to_array(),
                 face: face as u32,
                 _pad: 0,
             });

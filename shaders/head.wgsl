@@ -1,0 +1,73 @@
+// The head under the hair and the background behind it.
+
+#import shared/camera.wgsl
+
+// Keep in sync with `HeadVertex` in src/gpu/renderer.rs.
+struct HeadVertex {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) scalp: f32,
+}
+
+struct HeadVarying {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) scalp: f32,
+}
+
+@vertex
+fn vs_head(in: HeadVertex) -> HeadVarying {
+    return HeadVarying(frame.view_proj * vec4<f32>(in.position, 1.0), in.position, in.normal, in.scalp);
+}
+
+@vertex
+fn vs_head_light(in: HeadVertex) -> HeadVarying {
+    return HeadVarying(frame.light_view_proj * vec4<f32>(in.position, 1.0), in.position, in.normal, in.scalp);
+}
+
+// The head is opaque to light: everything behind it is in full shadow.
+@fragment
+fn fs_head_opacity(in: HeadVarying) -> @location(0) vec4<f32> {
+    return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), 40.0);
+}
+
+@fragment
+fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
+    let n = normalize(in.normal);
+    let v = normalize(frame.eye.xyz - in.world);
+    let l = frame.light_dir.xyz;
+    let n_dot_l = dot(n, l);
+    // Wrapped diffuse with a reddish terminator: a cheap stand-in for skin's
+    // subsurface scattering.
+    let wrap = max((n_dot_l + 0.3) / 1.3, 0.0);
+    let scatter = vec3<f32>(1.0, 0.55, 0.4) * max(wrap - max(n_dot_l, 0.0), 0.0) * 0.5;
+    let shadow = light_transmittance(in.world + n * 0.15, 0.002);
+    let h = normalize(l + v);
+    let specular = pow(max(dot(n, h), 0.0), 48.0) * 0.08;
+    // Under the roots the scalp takes a darkened hair colour.
+    let albedo = mix(frame.skin_color.rgb, frame.hair_color.rgb * 0.7, in.scalp);
+    let colour = frame.light_dir.w * shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))
+        + ambient_light(n) * albedo * 0.8;
+    return finish_colour(colour);
+}
+
+struct BackgroundVarying {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+}
+
+@vertex
+fn vs_background(@builtin(vertex_index) index: u32) -> BackgroundVarying {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return BackgroundVarying(vec4<f32>(uv * 2.0 - 1.0, 1.0, 1.0), uv);
+}
+
+// A dark, slightly warm studio backdrop with a soft light behind the head.
+@fragment
+fn fs_background(in: BackgroundVarying) -> @location(0) vec4<f32> {
+    let centre = in.uv - vec2<f32>(0.5, 0.6);
+    let glow = exp(-dot(centre, centre) * 4.0);
+    let base = mix(vec3<f32>(0.020, 0.020, 0.024), vec3<f32>(0.060, 0.064, 0.075), in.uv.y);
+    return finish_colour(base + vec3<f32>(0.10, 0.095, 0.09) * glow);
+}

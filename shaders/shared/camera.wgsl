@@ -1,0 +1,94 @@
+// Per-frame uniforms and the lighting shared by the head and the hair:
+// deep opacity map lookup, tone mapping. Keep `FrameUniforms` in sync with
+// src/gpu/renderer.rs (tests/shader_layout.rs checks it).
+
+struct FrameUniforms {
+    view_proj: mat4x4<f32>,
+    light_view_proj: mat4x4<f32>,
+    eye: vec4<f32>,            // camera position
+    light_dir: vec4<f32>,      // toward the key light (unit), w: intensity
+    hair_color: vec4<f32>,     // linear albedo, w: specular strength
+    skin_color: vec4<f32>,     // linear albedo, w: colour variation of strands
+    opacity_layers: vec4<f32>, // deep opacity layer ends, light-depth units past the first surface
+    viewport: vec4<f32>,       // width, height, pixel size at unit distance, light texel size
+    strand: vec4<f32>,         // root width, tip width fraction, opacity per strand, min width in pixels
+    misc: vec4<u32>,           // vertices per strand, strand count, encode sRGB in shader (1/0), unused
+}
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+@group(2) @binding(0) var opacity_map: texture_2d<f32>;
+@group(2) @binding(1) var light_depth: texture_depth_2d;
+
+// Position in the light's view: texture uv and depth (0 near, 1 far).
+fn light_space(world: vec3<f32>) -> vec3<f32> {
+    let clip = frame.light_view_proj * vec4<f32>(world, 1.0);
+    let ndc = clip.xyz / clip.w;
+    return vec3<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, ndc.z);
+}
+
+// Deep opacity maps (Yuksel & Keyser 2008): the opacity accumulated between
+// the first surface seen from the light and this point, interpolated between
+// the four layer ends, turned into transmittance.
+fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32) -> f32 {
+    let size = vec2<i32>(textureDimensions(light_depth));
+    let clamped = clamp(texel, vec2<i32>(0), size - 1);
+    let first = textureLoad(light_depth, clamped, 0);
+    let layers = textureLoad(opacity_map, clamped, 0);
+    let depth = max(p.z - bias - first, 0.0);
+    let ends = frame.opacity_layers;
+    if (depth < ends.x) {
+        return layers.x * depth / ends.x;
+    } else if (depth < ends.y) {
+        return mix(layers.x, layers.y, (depth - ends.x) / (ends.y - ends.x));
+    } else if (depth < ends.z) {
+        return mix(layers.y, layers.z, (depth - ends.y) / (ends.z - ends.y));
+    } else if (depth < ends.w) {
+        return mix(layers.z, layers.w, (depth - ends.z) / (ends.w - ends.z));
+    }
+    return layers.w;
+}
+
+// Transmittance toward the key light, bilinearly filtered between the four
+// nearest texels (each with its own first-surface depth) so that shadow
+// edges do not stair-step.
+fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
+    let p = light_space(world);
+    if (any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0) {
+        return 1.0;
+    }
+    let position = p.xy * vec2<f32>(textureDimensions(light_depth)) - 0.5;
+    let base = vec2<i32>(floor(position));
+    let f = position - floor(position);
+    let t00 = exp(-opacity_at(p, base, bias));
+    let t10 = exp(-opacity_at(p, base + vec2<i32>(1, 0), bias));
+    let t01 = exp(-opacity_at(p, base + vec2<i32>(0, 1), bias));
+    let t11 = exp(-opacity_at(p, base + vec2<i32>(1, 1), bias));
+    return mix(mix(t00, t10, f.x), mix(t01, t11, f.x), f.y);
+}
+
+// Opacity written by one fragment at light depth `z` into the four layers:
+// each channel accumulates everything in front of its layer end.
+fn opacity_layers_for(z: f32, texel: vec2<i32>, opacity: f32) -> vec4<f32> {
+    let first = textureLoad(light_depth, texel, 0);
+    let depth = z - first;
+    return select(vec4<f32>(0.0), vec4<f32>(opacity), vec4<f32>(depth) < frame.opacity_layers);
+}
+
+// Soft studio environment: brighter above, warm bounce below.
+fn ambient_light(direction: vec3<f32>) -> vec3<f32> {
+    let up = direction.y * 0.5 + 0.5;
+    return mix(vec3<f32>(0.10, 0.09, 0.085), vec3<f32>(0.30, 0.33, 0.38), up);
+}
+
+// Narkowicz's fit of the ACES filmic curve, then sRGB encoding when the
+// target does not do it (the web canvas is Rgba8Unorm, native is sRGB).
+fn finish_colour(linear: vec3<f32>) -> vec4<f32> {
+    let x = linear * 1.1;
+    let mapped = clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+    if (frame.misc.z == 1u) {
+        let low = mapped * 12.92;
+        let high = 1.055 * pow(mapped, vec3<f32>(1.0 / 2.4)) - 0.055;
+        return vec4<f32>(select(high, low, mapped <= vec3<f32>(0.0031308)), 1.0);
+    }
+    return vec4<f32>(mapped, 1.0);
+}

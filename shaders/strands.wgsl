@@ -1,0 +1,121 @@
+// Hair ribbons pulled straight from the generated strand buffer (no vertex
+// buffer, no CPU copy): instance = strand, two vertices per strand point,
+// drawn as a triangle strip facing the camera (or the light).
+//
+// Shading: Kajiya-Kay diffuse with Scheuermann's two shifted specular lobes
+// (primary: white, shifted toward the tip; secondary: tinted by the hair,
+// shifted toward the root, broken up per strand), lit through the deep
+// opacity map so hair under hair is darker, plus a rim light and ambient.
+
+#import shared/types.wgsl
+#import shared/hash.wgsl
+#import shared/camera.wgsl
+
+@group(1) @binding(0) var<storage, read> strand_vertices: array<StrandVertex>;
+
+struct HairVarying {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) tangent: vec3<f32>,
+    @location(2) w: f32,
+    @location(3) shade: f32,
+    @location(4) across: f32,
+    @location(5) coverage: f32,
+}
+
+// One ribbon vertex. `to_viewer` is the unit direction toward the camera or
+// the light; `pixel` the world size of a pixel (or shadow texel) there.
+fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspective: bool, light_dir: vec3<f32>, pixel_scale: f32) -> HairVarying {
+    let k = vertex_index / 2u;
+    let side = f32(vertex_index & 1u) * 2.0 - 1.0;
+    let v = strand_vertices[strand * frame.misc.x + k];
+    var to_viewer = light_dir;
+    var pixel = pixel_scale;
+    if (perspective) {
+        let offset = frame.eye.xyz - v.position;
+        let distance = length(offset);
+        to_viewer = offset / max(distance, 1e-6);
+        pixel = pixel_scale * distance;
+    }
+    var across = cross(v.tangent, to_viewer);
+    let across_length = length(across);
+    if (across_length < 1e-6) {
+        across = normalize(cross(to_viewer, vec3<f32>(0.0, 1.0, 0.0)) + vec3<f32>(1e-4, 0.0, 0.0));
+    } else {
+        across = across / across_length;
+    }
+    // Taper toward the tip; never thinner than the minimum pixel width, and
+    // whatever is drawn wider than the strand counts as partial coverage.
+    let width = frame.strand.x * mix(1.0, frame.strand.y, v.w);
+    let drawn = max(width, pixel * frame.strand.w * mix(1.0, 0.6, v.w));
+    let world = v.position + across * (0.5 * side * drawn);
+    var out: HairVarying;
+    out.clip = view_proj * vec4<f32>(world, 1.0);
+    out.world = world;
+    out.tangent = v.tangent;
+    out.w = v.w;
+    out.shade = v.shade;
+    out.across = side;
+    out.coverage = width / drawn;
+    return out;
+}
+
+@vertex
+fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) strand: u32) -> HairVarying {
+    return ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.viewport.z);
+}
+
+@vertex
+fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) strand: u32) -> HairVarying {
+    return ribbon_vertex(vertex_index, strand, frame.light_view_proj, false, frame.light_dir.xyz, frame.viewport.w);
+}
+
+@fragment
+fn fs_hair_opacity(in: HairVarying) -> @location(0) vec4<f32> {
+    return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), frame.strand.z * in.coverage);
+}
+
+fn strand_specular(tangent: vec3<f32>, half_vector: vec3<f32>, exponent: f32) -> f32 {
+    let t_dot_h = dot(tangent, half_vector);
+    let sin_th = sqrt(max(1.0 - t_dot_h * t_dot_h, 0.0));
+    return smoothstep(-1.0, 0.0, t_dot_h) * pow(sin_th, exponent);
+}
+
+@fragment
+fn fs_hair(in: HairVarying) -> @location(0) vec4<f32> {
+    let t = normalize(in.tangent);
+    let v = normalize(frame.eye.xyz - in.world);
+    let l = frame.light_dir.xyz;
+    // A cylinder's normal across the ribbon, from its facing direction.
+    let facing = normalize(v - t * dot(v, t) + vec3<f32>(1e-6));
+    let bitangent = cross(t, facing);
+    let n = normalize(facing * sqrt(max(1.0 - in.across * in.across, 0.0)) + bitangent * in.across);
+
+    // Strand albedo: per-strand variation, darker at the root, lighter tips.
+    let variation = (in.shade - 0.5) * 2.0 * frame.skin_color.w;
+    let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
+    let albedo = frame.hair_color.rgb * (1.0 + 0.6 * variation) * root_shade * mix(1.0, 1.25, in.w * in.w);
+
+    let shadow = light_transmittance(in.world, 0.0015);
+    let t_dot_l = dot(t, l);
+    let kajiya = sqrt(max(1.0 - t_dot_l * t_dot_l, 0.0));
+    let diffuse = mix(kajiya, max(dot(n, l) * 0.5 + 0.5, 0.0), 0.4);
+
+    let h = normalize(l + v);
+    let jitter = (in.shade - 0.5) * 0.1;
+    let primary = strand_specular(normalize(t + n * (-0.08 + jitter)), h, 90.0);
+    let sparkle = 0.6 + 0.8 * unit_float(pcg_hash(bitcast<u32>(in.shade) ^ u32(in.w * 24.0)));
+    let secondary = strand_specular(normalize(t + n * (0.12 + jitter)), h, 18.0) * sparkle;
+    let specular = frame.hair_color.w * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
+
+    // A cool rim light from behind, unshadowed: separates hair from the background.
+    let rim_dir = normalize(vec3<f32>(0.25, 0.35, -1.0));
+    let rim_t = dot(t, rim_dir);
+    let rim = pow(sqrt(max(1.0 - rim_t * rim_t, 0.0)), 6.0) * pow(max(1.0 - max(dot(v, n), 0.0), 0.0), 2.0);
+    let light = frame.light_dir.w;
+    let ambient = ambient_light(n) * albedo * (0.25 + 0.5 * shadow);
+    let colour = light * shadow * (albedo * diffuse + specular)
+        + ambient
+        + vec3<f32>(0.55, 0.6, 0.7) * albedo * rim * 0.8;
+    return finish_colour(colour);
+}

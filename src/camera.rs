@@ -1,0 +1,66 @@
+//! An orbit camera that frames a bounding box, shared by the CLI renderer,
+//! the tests and the viewer. Pure math (no GPU).
+
+use glam::{Mat4, Vec3};
+
+/// A perspective camera orbiting `target` (yaw around +y from the +z axis,
+/// pitch above the horizontal).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrbitCamera {
+    pub target: Vec3,
+    pub yaw_degrees: f32,
+    pub pitch_degrees: f32,
+    pub distance: f32,
+    pub fov_y_degrees: f32,
+}
+
+impl OrbitCamera {
+    /// A camera at (yaw, pitch) that fits the sphere around `bounds` in view,
+    /// `zoom` times closer than the fitting distance.
+    pub fn framing(bounds: (Vec3, Vec3), yaw_degrees: f32, pitch_degrees: f32, zoom: f32) -> Self {
+        let (min, max) = bounds;
+        let centre = (min + max) * 0.5;
+        let radius = (max - min).length() * 0.5;
+        let fov_y_degrees: f32 = 30.0;
+        let fit = radius / (fov_y_degrees.to_radians() * 0.5).sin();
+        OrbitCamera {
+            target: centre,
+            yaw_degrees,
+            pitch_degrees,
+            distance: fit * 0.92 / zoom.max(1e-3),
+            fov_y_degrees,
+        }
+    }
+
+    pub fn eye(&self) -> Vec3 {
+        let (yaw, pitch) = (
+            self.yaw_degrees.to_radians(),
+            self.pitch_degrees.to_radians(),
+        );
+        self.target
+            + Vec3::new(
+                yaw.sin() * pitch.cos(),
+                pitch.sin(),
+                yaw.cos() * pitch.cos(),
+            ) * self.distance
+    }
+
+    pub fn view(&self) -> Mat4 {
+        glam::camera::rh::view::look_at_mat4(self.eye(), self.target, Vec3::Y)
+    }
+
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        let near = (self.distance * 0.02).max(0.1);
+        glam::camera::rh::proj::directx::perspective(
+            self.fov_y_degrees.to_radians(),
+            aspect,
+            near,
+            self.distance * 4.0 + 100.0,
+        )
+    }
+
+    /// World-space size of one pixel at unit distance, for `height` pixels.
+    pub fn pixel_size_at_unit_distance(&self, height: u32) -> f32 {
+        2.0 * (self.fov_y_degrees.to_radians() * 0.5).tan() / height as f32
+    }
+}

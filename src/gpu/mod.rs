@@ -1,0 +1,22 @@
+//! The GPU side, on wgpu: the same code natively (Vulkan; lavapipe on a
+//! machine without a GPU) and in the browser (WebGPU).
+//!
+//! ```text
+//!  GeneratorInputs ──upload──> [mesh_vertices, faces, first_strand, tip_texture, permutation, params]
+//!                                   │  generate.wgsl, one invocation per strand
+//!                                   ▼
+//!                          strand_vertices (storage)  ──readback──> Vec<StrandVertex> (export, tests)
+//!                                   │  pulled by the vertex shader, never copied
+//!                                   ▼
+//!  light view:  opacity pass (strands.wgsl) ──> deep opacity map (4 layers)
+//!  camera view: head (head.wgsl) + ribbons (strands.wgsl), MSAA 4x ──> image
+//! ```
+
+pub mod context;
+pub mod generator;
+pub mod renderer;
+pub mod shaders;
+
+pub use context::{GpuContext, GpuError};
+pub use generator::{GpuGenerator, GpuStrands};
+pub use renderer::{Camera, RenderSettings, Renderer};

@@ -1,0 +1,856 @@
+//! The hair renderer: deep opacity shadows from a key light, then the
+//! backdrop, the head and camera-facing hair ribbons in one MSAA pass.
+//!
+//! ```text
+//!  pass 1  light depth    head + hair ribbons (facing the light) -> Depth32Float 1024²
+//!  pass 2  deep opacity   head (opaque) + hair, additive         -> Rgba16Float 1024², 4 layers
+//!  pass 3  camera         backdrop, head, hair (4x MSAA)         -> resolved colour
+//! ```
+//!
+//! Hair vertices are pulled from the generator's storage buffer by instance
+//! (strand) and vertex index (point x side); nothing is copied through the
+//! CPU. Ribbons are drawn at least `min_pixel_width` pixels wide so that
+//! 100 000 sub-pixel strands still resolve through MSAA instead of
+//! flickering; the shadow passes weight each fragment by the width it really
+//! covers, so opacity stays physically proportioned.
+
+use super::generator::map_and_read;
+use super::{GpuContext, GpuError, GpuStrands};
+use crate::camera::OrbitCamera;
+use crate::hairmesh::HairMesh;
+use crate::head::head_mesh;
+use crate::preset::Shading;
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3, Vec4};
+use wgpu::util::DeviceExt;
+
+/// Per-frame uniforms. Mirrors `FrameUniforms` in shaders/shared/camera.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct FrameUniforms {
+    pub view_proj: Mat4,
+    pub light_view_proj: Mat4,
+    pub eye: Vec4,
+    pub light_dir: Vec4,
+    pub hair_color: Vec4,
+    pub skin_color: Vec4,
+    pub opacity_layers: Vec4,
+    pub viewport: Vec4,
+    pub strand: Vec4,
+    pub misc: [u32; 4],
+}
+
+/// The camera's view of one frame.
+pub type Camera = OrbitCamera;
+
+/// Everything about a frame that is not geometry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub camera: Camera,
+    pub shading: Shading,
+    /// Strand width at the root, in cm.
+    pub strand_width: f32,
+    /// Narrowest a ribbon is drawn, in pixels.
+    pub min_pixel_width: f32,
+    /// The box the light's shadow map must cover (hair and head).
+    pub scene_bounds: (Vec3, Vec3),
+}
+
+/// Resolution of the light's depth and deep opacity maps.
+pub const SHADOW_MAP_SIZE: u32 = 1024;
+/// Format the native renderer produces (sRGB-encoded by the hardware).
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// Ends of the four deep opacity layers, in cm past the first surface the
+/// light sees: thin near the surface where the shadow gradient is steep.
+const OPACITY_LAYER_ENDS_CM: [f32; 4] = [0.3, 1.0, 2.5, 7.0];
+/// Fraction of light a single strand absorbs where it covers a texel fully.
+const STRAND_OPACITY: f32 = 0.5;
+/// Key light, toward the light: above, left and in front of the face.
+const KEY_LIGHT: Vec3 = Vec3::new(-0.45, 0.8, 0.55);
+
+/// Converts an sRGB component to linear.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+struct Pipelines {
+    hair_depth: wgpu::RenderPipeline,
+    head_depth: wgpu::RenderPipeline,
+    hair_opacity: wgpu::RenderPipeline,
+    head_opacity: wgpu::RenderPipeline,
+    background: wgpu::RenderPipeline,
+    head: wgpu::RenderPipeline,
+    hair: wgpu::RenderPipeline,
+}
+
+/// Shadow maps and the bind groups that read them.
+struct ShadowTargets {
+    depth_view: wgpu::TextureView,
+    opacity_view: wgpu::TextureView,
+    light_depth_group: wgpu::BindGroup,
+    shadow_group: wgpu::BindGroup,
+}
+
+/// The renderer's GPU objects; one per device, reusable across frames.
+pub struct Renderer {
+    pipelines: Pipelines,
+    frame_buffer: wgpu::Buffer,
+    frame_group: wgpu::BindGroup,
+    strands_layout: wgpu::BindGroupLayout,
+    shadows: ShadowTargets,
+    head_vertices: wgpu::Buffer,
+    head_indices: wgpu::Buffer,
+    head_index_count: u32,
+    pub sample_count: u32,
+    pub color_format: wgpu::TextureFormat,
+}
+
+/// The camera-pass attachments for one output size.
+pub struct FrameTargets {
+    pub width: u32,
+    pub height: u32,
+    msaa_color: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+    resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
+}
+
+fn layout_entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    ty: wgpu::BindingType,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty,
+        count: None,
+    }
+}
+
+impl Renderer {
+    /// Builds the pipelines for `color_format` (sRGB natively; the web canvas
+    /// passes its own format and the shaders encode sRGB themselves).
+    pub fn new(ctx: &GpuContext, color_format: wgpu::TextureFormat) -> Self {
+        let device = &ctx.device;
+        let sample_count = ctx.msaa_samples;
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[layout_entry(
+                0,
+                wgpu::ShaderStages::VERTEX_FRAGMENT,
+                wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+            )],
+        });
+        let strands_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("strand vertices"),
+            entries: &[layout_entry(
+                0,
+                wgpu::ShaderStages::VERTEX,
+                wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+            )],
+        });
+        let depth_texture_entry = layout_entry(
+            1,
+            wgpu::ShaderStages::FRAGMENT,
+            wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Depth,
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+        );
+        let light_depth_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("light depth"),
+                entries: &[depth_texture_entry],
+            });
+        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadows"),
+            entries: &[
+                layout_entry(
+                    0,
+                    wgpu::ShaderStages::FRAGMENT,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
+                depth_texture_entry,
+            ],
+        });
+
+        let module = |name: &str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(name),
+                source: wgpu::ShaderSource::Wgsl(super::shaders::resolve(name).into()),
+            })
+        };
+        let strands_module = module("strands.wgsl");
+        let head_module = module("head.wgsl");
+        let layout = |groups: &[Option<&wgpu::BindGroupLayout>]| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: None,
+                bind_group_layouts: groups,
+                immediate_size: 0,
+            })
+        };
+        let light_layout_hair = layout(&[Some(&frame_layout), Some(&strands_layout)]);
+        let light_layout_head = layout(&[Some(&frame_layout)]);
+        let opacity_layout_hair = layout(&[
+            Some(&frame_layout),
+            Some(&strands_layout),
+            Some(&light_depth_layout),
+        ]);
+        let opacity_layout_head = layout(&[Some(&frame_layout), None, Some(&light_depth_layout)]);
+        let main_layout_hair = layout(&[
+            Some(&frame_layout),
+            Some(&strands_layout),
+            Some(&shadow_layout),
+        ]);
+        let main_layout_head = layout(&[Some(&frame_layout), None, Some(&shadow_layout)]);
+        let background_layout = layout(&[Some(&frame_layout)]);
+
+        let head_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<HeadVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32],
+        })];
+        let depth_state = |write: bool| wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(write),
+            // The backdrop sits at the far plane and never writes depth.
+            depth_compare: Some(if write {
+                wgpu::CompareFunction::Less
+            } else {
+                wgpu::CompareFunction::Always
+            }),
+            stencil: Default::default(),
+            bias: Default::default(),
+        };
+        let strip = wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleStrip,
+            ..Default::default()
+        };
+        let additive = wgpu::BlendState {
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+        };
+        struct Spec<'a> {
+            label: &'a str,
+            layout: &'a wgpu::PipelineLayout,
+            module: &'a wgpu::ShaderModule,
+            vertex: &'a str,
+            fragment: Option<&'a str>,
+            buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+            primitive: wgpu::PrimitiveState,
+            target: Option<wgpu::ColorTargetState>,
+            depth: Option<wgpu::DepthStencilState>,
+            samples: u32,
+        }
+        let build = |spec: Spec| {
+            let targets = [spec.target.clone()];
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(spec.label),
+                layout: Some(spec.layout),
+                vertex: wgpu::VertexState {
+                    module: spec.module,
+                    entry_point: Some(spec.vertex),
+                    compilation_options: Default::default(),
+                    buffers: spec.buffers,
+                },
+                fragment: spec.fragment.map(|entry| wgpu::FragmentState {
+                    module: spec.module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets: &targets,
+                }),
+                primitive: spec.primitive,
+                depth_stencil: spec.depth,
+                multisample: wgpu::MultisampleState {
+                    count: spec.samples,
+                    ..Default::default()
+                },
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let opacity_target = Some(wgpu::ColorTargetState {
+            format: OPACITY_FORMAT,
+            blend: Some(additive),
+            write_mask: wgpu::ColorWrites::ALL,
+        });
+        let color_target = Some(wgpu::ColorTargetState {
+            format: color_format,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        });
+        let pipelines = Pipelines {
+            hair_depth: build(Spec {
+                label: "hair light depth",
+                layout: &light_layout_hair,
+                module: &strands_module,
+                vertex: "vs_hair_light",
+                fragment: None,
+                buffers: &[],
+                primitive: strip,
+                target: None,
+                depth: Some(depth_state(true)),
+                samples: 1,
+            }),
+            head_depth: build(Spec {
+                label: "head light depth",
+                layout: &light_layout_head,
+                module: &head_module,
+                vertex: "vs_head_light",
+                fragment: None,
+                buffers: &head_buffers,
+                primitive: Default::default(),
+                target: None,
+                depth: Some(depth_state(true)),
+                samples: 1,
+            }),
+            hair_opacity: build(Spec {
+                label: "hair opacity",
+                layout: &opacity_layout_hair,
+                module: &strands_module,
+                vertex: "vs_hair_light",
+                fragment: Some("fs_hair_opacity"),
+                buffers: &[],
+                primitive: strip,
+                target: opacity_target.clone(),
+                depth: None,
+                samples: 1,
+            }),
+            head_opacity: build(Spec {
+                label: "head opacity",
+                layout: &opacity_layout_head,
+                module: &head_module,
+                vertex: "vs_head_light",
+                fragment: Some("fs_head_opacity"),
+                buffers: &head_buffers,
+                primitive: Default::default(),
+                target: opacity_target,
+                depth: None,
+                samples: 1,
+            }),
+            background: build(Spec {
+                label: "background",
+                layout: &background_layout,
+                module: &head_module,
+                vertex: "vs_background",
+                fragment: Some("fs_background"),
+                buffers: &[],
+                primitive: Default::default(),
+                target: color_target.clone(),
+                depth: Some(depth_state(false)),
+                samples: sample_count,
+            }),
+            head: build(Spec {
+                label: "head",
+                layout: &main_layout_head,
+                module: &head_module,
+                vertex: "vs_head",
+                fragment: Some("fs_head"),
+                buffers: &head_buffers,
+                primitive: Default::default(),
+                target: color_target.clone(),
+                depth: Some(depth_state(true)),
+                samples: sample_count,
+            }),
+            hair: build(Spec {
+                label: "hair",
+                layout: &main_layout_hair,
+                module: &strands_module,
+                vertex: "vs_hair",
+                fragment: Some("fs_hair"),
+                buffers: &[],
+                primitive: strip,
+                target: color_target,
+                depth: Some(depth_state(true)),
+                samples: sample_count,
+            }),
+        };
+
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniforms"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
+        });
+        let shadows = ShadowTargets::new(ctx, &light_depth_layout, &shadow_layout);
+
+        let head = head_mesh();
+        let head_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("head vertices"),
+            contents: bytemuck::cast_slice(&head_vertices(&head, None)),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        });
+        let head_indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("head indices"),
+            contents: bytemuck::cast_slice(&head.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        Renderer {
+            pipelines,
+            frame_buffer,
+            frame_group,
+            strands_layout,
+            shadows,
+            head_vertices,
+            head_indices,
+            head_index_count: head.indices.len() as u32,
+            sample_count,
+            color_format,
+        }
+    }
+
+    /// Tints the scalp under `mesh`'s roots with the hair colour, so that
+    /// partings and sparse roots show hair-coloured scalp, not bare skin.
+    pub fn set_scalp(&self, ctx: &GpuContext, mesh: &HairMesh) {
+        let vertices = head_vertices(&head_mesh(), Some(mesh));
+        ctx.queue
+            .write_buffer(&self.head_vertices, 0, bytemuck::cast_slice(&vertices));
+    }
+
+    /// Binds a generated strand buffer for drawing.
+    pub fn strands_bind_group(&self, ctx: &GpuContext, strands: &GpuStrands) -> wgpu::BindGroup {
+        ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("strand vertices"),
+            layout: &self.strands_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: strands.vertices.as_entire_binding(),
+            }],
+        })
+    }
+
+    /// The uniforms of a frame.
+    pub fn frame_uniforms(
+        &self,
+        settings: &RenderSettings,
+        strands: &GpuStrands,
+        encode_srgb: bool,
+    ) -> FrameUniforms {
+        let camera = &settings.camera;
+        let aspect = settings.width as f32 / settings.height as f32;
+        let view_proj = camera.projection(aspect) * camera.view();
+        let (min, max) = settings.scene_bounds;
+        let centre = (min + max) * 0.5;
+        let radius = (max - min).length() * 0.5;
+        let light = KEY_LIGHT.normalize();
+        let light_eye = centre + light * (radius * 2.0);
+        let up = if light.y.abs() > 0.95 {
+            Vec3::Z
+        } else {
+            Vec3::Y
+        };
+        let light_view = glam::camera::rh::view::look_at_mat4(light_eye, centre, up);
+        let (near, far) = (radius * 0.9, radius * 3.1);
+        let light_proj = glam::camera::rh::proj::directx::orthographic(
+            -radius, radius, -radius, radius, near, far,
+        );
+        let depth_range = far - near;
+        let shading = &settings.shading;
+        let hair = shading.color.map(srgb_to_linear);
+        FrameUniforms {
+            view_proj,
+            light_view_proj: light_proj * light_view,
+            eye: camera.eye().extend(1.0),
+            light_dir: light.extend(2.2),
+            hair_color: Vec4::new(hair[0], hair[1], hair[2], shading.specular),
+            skin_color: Vec4::new(
+                srgb_to_linear(0.80),
+                srgb_to_linear(0.60),
+                srgb_to_linear(0.50),
+                shading.variation,
+            ),
+            opacity_layers: Vec4::from_array(OPACITY_LAYER_ENDS_CM) / depth_range,
+            viewport: Vec4::new(
+                settings.width as f32,
+                settings.height as f32,
+                camera.pixel_size_at_unit_distance(settings.height),
+                2.0 * radius / SHADOW_MAP_SIZE as f32,
+            ),
+            strand: Vec4::new(
+                settings.strand_width,
+                0.35,
+                STRAND_OPACITY,
+                settings.min_pixel_width,
+            ),
+            misc: [
+                strands.vertices_per_strand,
+                strands.strand_count,
+                encode_srgb as u32,
+                0,
+            ],
+        }
+    }
+
+    /// Records the shadow passes and the camera pass into `encoder`, drawing
+    /// into `targets` (resolving into `output` when given, else into the
+    /// targets' own resolve texture).
+    pub fn encode(
+        &self,
+        ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
+        strands: &GpuStrands,
+        strands_group: &wgpu::BindGroup,
+        uniforms: &FrameUniforms,
+        targets: &FrameTargets,
+        output: Option<&wgpu::TextureView>,
+    ) {
+        ctx.queue
+            .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
+        let ribbon_vertices = 0..strands.vertices_per_strand * 2;
+        let instances = 0..strands.strand_count;
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("light depth"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.shadows.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                ..Default::default()
+            });
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_pipeline(&self.pipelines.head_depth);
+            self.draw_head(&mut pass);
+            pass.set_pipeline(&self.pipelines.hair_depth);
+            pass.set_bind_group(1, strands_group, &[]);
+            pass.draw(ribbon_vertices.clone(), instances.clone());
+        }
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("deep opacity"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &self.shadows.opacity_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                ..Default::default()
+            });
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_bind_group(2, &self.shadows.light_depth_group, &[]);
+            pass.set_pipeline(&self.pipelines.head_opacity);
+            self.draw_head(&mut pass);
+            pass.set_pipeline(&self.pipelines.hair_opacity);
+            pass.set_bind_group(1, strands_group, &[]);
+            pass.draw(ribbon_vertices.clone(), instances.clone());
+        }
+        {
+            let resolve = output.unwrap_or(&targets.resolved_view);
+            let (view, resolve_target) = match &targets.msaa_color {
+                Some(msaa) => (msaa, Some(resolve)),
+                None => (resolve, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("camera"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                ..Default::default()
+            });
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_pipeline(&self.pipelines.background);
+            pass.draw(0..3, 0..1);
+            pass.set_bind_group(2, &self.shadows.shadow_group, &[]);
+            pass.set_pipeline(&self.pipelines.head);
+            self.draw_head(&mut pass);
+            pass.set_pipeline(&self.pipelines.hair);
+            pass.set_bind_group(1, strands_group, &[]);
+            pass.draw(ribbon_vertices, instances);
+        }
+    }
+
+    fn draw_head(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_vertex_buffer(0, self.head_vertices.slice(..));
+        pass.set_index_buffer(self.head_indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.head_index_count, 0, 0..1);
+    }
+
+    /// Renders one frame of already generated strands into an RGBA8 image
+    /// (rows top to bottom, sRGB).
+    pub fn render_to_image(
+        &self,
+        ctx: &GpuContext,
+        strands: &GpuStrands,
+        settings: &RenderSettings,
+    ) -> Result<Vec<u8>, GpuError> {
+        let targets = FrameTargets::new(
+            ctx,
+            settings.width,
+            settings.height,
+            self.sample_count,
+            self.color_format,
+        );
+        let group = self.strands_bind_group(ctx, strands);
+        let uniforms = self.frame_uniforms(settings, strands, false);
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        self.encode(
+            ctx,
+            &mut encoder,
+            strands,
+            &group,
+            &uniforms,
+            &targets,
+            None,
+        );
+        let padded_row = (settings.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let size = padded_row as u64 * settings.height as u64;
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("image readback"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &targets.resolved,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &staging,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(settings.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: settings.width,
+                height: settings.height,
+                depth_or_array_layers: 1,
+            },
+        );
+        ctx.queue.submit([encoder.finish()]);
+        let padded = map_and_read(ctx, &staging, size)?;
+        let mut pixels = Vec::with_capacity((settings.width * settings.height * 4) as usize);
+        for row in padded.chunks_exact(padded_row as usize) {
+            pixels.extend_from_slice(&row[..settings.width as usize * 4]);
+        }
+        Ok(pixels)
+    }
+}
+
+/// One head vertex. Mirrors `HeadVertex` in shaders/head.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct HeadVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    /// 1 under the hair's roots, 0 on bare skin.
+    pub scalp: f32,
+}
+
+/// The head's vertices, with the scalp weight for `hair` (none: all skin).
+/// A vertex is scalp when it lies within a couple of centimetres of the
+/// root layer, which is sampled finely face by face.
+pub fn head_vertices(head: &crate::head::TriangleMesh, hair: Option<&HairMesh>) -> Vec<HeadVertex> {
+    let mut roots = Vec::new();
+    if let Some(mesh) = hair {
+        let arrays = crate::strands::HairMeshArrays::new(mesh);
+        for face in &arrays.faces {
+            for i in 0..=4 {
+                for j in 0..=4 {
+                    let local = glam::Vec2::new(i as f32, j as f32) / 4.0;
+                    let weights = crate::strands::face_corner_weights(face, local);
+                    roots
+                        .push(crate::strands::evaluate_point(&arrays, face, weights, 0.0).position);
+                }
+            }
+        }
+    }
+    head.positions
+        .iter()
+        .zip(&head.normals)
+        .map(|(p, n)| {
+            let nearest = roots
+                .iter()
+                .map(|r| r.distance_squared(*p))
+                .fold(f32::INFINITY, f32::min)
+                .sqrt();
+            let scalp = 1.0 - ((nearest - 0.8) / 1.2).clamp(0.0, 1.0);
+            HeadVertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                scalp: scalp * scalp * (3.0 - 2.0 * scalp),
+            }
+        })
+        .collect()
+}
+
+impl ShadowTargets {
+    fn new(
+        ctx: &GpuContext,
+        light_depth_layout: &wgpu::BindGroupLayout,
+        shadow_layout: &wgpu::BindGroupLayout,
+    ) -> Self {
+        let device = &ctx.device;
+        let texture = |label: &str, format| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: SHADOW_MAP_SIZE,
+                    height: SHADOW_MAP_SIZE,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+        };
+        let depth_view = texture("light depth", DEPTH_FORMAT).create_view(&Default::default());
+        let opacity_view = texture("deep opacity", OPACITY_FORMAT).create_view(&Default::default());
+        let light_depth_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("light depth"),
+            layout: light_depth_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&depth_view),
+            }],
+        });
+        let shadow_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadows"),
+            layout: shadow_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&opacity_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&depth_view),
+                },
+            ],
+        });
+        ShadowTargets {
+            depth_view,
+            opacity_view,
+            light_depth_group,
+            shadow_group,
+        }
+    }
+}
+
+impl FrameTargets {
+    pub fn new(
+        ctx: &GpuContext,
+        width: u32,
+        height: u32,
+        sample_count: u32,
+        format: wgpu::TextureFormat,
+    ) -> Self {
+        let device = &ctx.device;
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label: &str, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let msaa_color = (sample_count > 1).then(|| {
+            texture(
+                "msaa colour",
+                format,
+                sample_count,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&Default::default())
+        });
+        let depth = texture(
+            "depth",
+            DEPTH_FORMAT,
+            sample_count,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&Default::default());
+        let resolved = texture(
+            "colour",
+            format,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let resolved_view = resolved.create_view(&Default::default());
+        FrameTargets {
+            width,
+            height,
+            msaa_color,
+            depth,
+            resolved,
+            resolved_view,
+        }
+    }
+}
