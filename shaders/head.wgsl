@@ -26,12 +26,6 @@ fn vs_head_light(in: HeadVertex) -> HeadVarying {
     return HeadVarying(frame.light_view_proj * vec4<f32>(in.position, 1.0), in.position, in.normal, in.scalp);
 }
 
-// The head is opaque to light: everything behind it is in full shadow.
-@fragment
-fn fs_head_opacity(in: HeadVarying) -> @location(0) vec4<f32> {
-    return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), 40.0);
-}
-
 @fragment
 fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
@@ -42,7 +36,7 @@ fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     // subsurface scattering.
     let wrap = max((n_dot_l + 0.3) / 1.3, 0.0);
     let scatter = vec3<f32>(1.0, 0.55, 0.4) * max(wrap - max(n_dot_l, 0.0), 0.0) * 0.5;
-    let shadow = light_transmittance(in.world + n * 0.15, 0.002);
+    let shadow = light_transmittance(in.world + n * 0.12, 0.002);
     let h = normalize(l + v);
     let specular = pow(max(dot(n, h), 0.0), 48.0) * 0.08;
     // Under the roots the scalp takes a darkened hair colour.

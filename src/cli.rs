@@ -267,7 +267,7 @@ pub fn render_preset(
     let settings = RenderSettings {
         width: size.0,
         height: size.1,
-        camera: OrbitCamera::framing(bounds, camera.yaw, camera.pitch, camera.zoom),
+        camera: framed_camera(bounds, camera),
         shading: preset.shading,
         strand_width: preset.strands.width,
         min_pixel_width: 0.75,
@@ -278,6 +278,16 @@ pub fn render_preset(
         .map_err(|e| e.to_string())?;
     image::RgbaImage::from_raw(size.0, size.1, pixels)
         .ok_or_else(|| "renderer returned a short image".to_string())
+}
+
+/// The orbit camera for `--camera`: framing the whole scene, and drifting
+/// toward the face as it zooms in (a close-up is of the head, not of the
+/// middle of long hair).
+pub fn framed_camera(bounds: (glam::Vec3, glam::Vec3), camera: CameraArg) -> OrbitCamera {
+    let mut orbit = OrbitCamera::framing(bounds, camera.yaw, camera.pitch, camera.zoom);
+    let face = glam::Vec3::new(0.0, 1.0, 0.0);
+    orbit.target = orbit.target.lerp(face, (1.0 - 1.0 / camera.zoom).clamp(0.0, 1.0));
+    orbit
 }
 
 /// The box around the hair mesh and the head (the hair's full extent, with

@@ -267,3 +267,28 @@ fn help_describes_the_commands() {
         assert!(stdout(&out).contains(command));
     }
 }
+
+#[test]
+fn render_without_any_vulkan_driver_says_what_to_install() {
+    let out = Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .args(["render", "--out", "/tmp/hairmesh-never-written.png"])
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    let err = stderr(&out);
+    assert!(!out.status.success());
+    assert!(err.contains("no GPU adapter found"), "{err}");
+    assert!(err.contains("mesa-vulkan-drivers"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+}
+
+#[test]
+fn render_rejects_bad_sizes_and_cameras() {
+    for args in [["--size", "0x0"], ["--size", "big"], ["--camera", "sideways"], ["--camera", "10,95"]] {
+        let out = hairmesh(&["render", args[0], args[1], "--out", "/tmp/hairmesh-never-written.png"]);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(stderr(&out).contains(args[1]), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"));
+    }
+}

@@ -17,7 +17,8 @@ struct FrameUniforms {
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
 @group(2) @binding(0) var opacity_map: texture_2d<f32>;
-@group(2) @binding(1) var light_depth: texture_depth_2d;
+@group(2) @binding(1) var hair_depth: texture_depth_2d;
+@group(2) @binding(2) var head_depth: texture_depth_2d;
 
 // Position in the light's view: texture uv and depth (0 near, 1 far).
 fn light_space(world: vec3<f32>) -> vec3<f32> {
@@ -30,9 +31,9 @@ fn light_space(world: vec3<f32>) -> vec3<f32> {
 // the first surface seen from the light and this point, interpolated between
 // the four layer ends, turned into transmittance.
 fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32) -> f32 {
-    let size = vec2<i32>(textureDimensions(light_depth));
+    let size = vec2<i32>(textureDimensions(hair_depth));
     let clamped = clamp(texel, vec2<i32>(0), size - 1);
-    let first = textureLoad(light_depth, clamped, 0);
+    let first = textureLoad(hair_depth, clamped, 0);
     let layers = textureLoad(opacity_map, clamped, 0);
     let depth = max(p.z - bias - first, 0.0);
     let ends = frame.opacity_layers;
@@ -48,28 +49,32 @@ fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32) -> f32 {
     return layers.w;
 }
 
-// Transmittance toward the key light, bilinearly filtered between the four
-// nearest texels (each with its own first-surface depth) so that shadow
-// edges do not stair-step.
+// Light reaching `world` from the key light, bilinearly filtered between
+// the four nearest texels so that shadow edges do not stair-step: the hair's
+// transmittance (each texel with its own first hair surface) times the
+// head's shadow-map visibility.
 fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
     let p = light_space(world);
     if (any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0) {
         return 1.0;
     }
-    let position = p.xy * vec2<f32>(textureDimensions(light_depth)) - 0.5;
+    let size = vec2<i32>(textureDimensions(hair_depth));
+    let position = p.xy * vec2<f32>(size) - 0.5;
     let base = vec2<i32>(floor(position));
     let f = position - floor(position);
-    let t00 = exp(-opacity_at(p, base, bias));
-    let t10 = exp(-opacity_at(p, base + vec2<i32>(1, 0), bias));
-    let t01 = exp(-opacity_at(p, base + vec2<i32>(0, 1), bias));
-    let t11 = exp(-opacity_at(p, base + vec2<i32>(1, 1), bias));
-    return mix(mix(t00, t10, f.x), mix(t01, t11, f.x), f.y);
+    var taps: array<f32, 4>;
+    for (var i = 0; i < 4; i++) {
+        let texel = clamp(base + vec2<i32>(i & 1, i >> 1u), vec2<i32>(0), size - 1);
+        let head_visible = select(0.0, 1.0, p.z - bias <= textureLoad(head_depth, texel, 0));
+        taps[i] = exp(-opacity_at(p, texel, bias)) * head_visible;
+    }
+    return mix(mix(taps[0], taps[1], f.x), mix(taps[2], taps[3], f.x), f.y);
 }
 
 // Opacity written by one fragment at light depth `z` into the four layers:
 // each channel accumulates everything in front of its layer end.
 fn opacity_layers_for(z: f32, texel: vec2<i32>, opacity: f32) -> vec4<f32> {
-    let first = textureLoad(light_depth, texel, 0);
+    let first = textureLoad(hair_depth, texel, 0);
     let depth = z - first;
     return select(vec4<f32>(0.0), vec4<f32>(opacity), vec4<f32>(depth) < frame.opacity_layers);
 }

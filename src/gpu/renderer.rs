@@ -2,9 +2,18 @@
 //! backdrop, the head and camera-facing hair ribbons in one MSAA pass.
 //!
 //! ```text
-//!  pass 1  light depth    head + hair ribbons (facing the light) -> Depth32Float 1024²
-//!  pass 2  deep opacity   head (opaque) + hair, additive         -> Rgba16Float 1024², 4 layers
-//!  pass 3  camera         backdrop, head, hair (4x MSAA)         -> resolved colour
+//!  pass 1  head shadow    head from the light                    -> Depth32Float 1024²
+//!  pass 2  hair depth     hair ribbons facing the light          -> Depth32Float 1024² (first hair)
+//!  pass 3  deep opacity   hair ribbons, additive                 -> Rgba16Float 1024², 4 layers
+//!  pass 4  camera         backdrop, head, hair (4x MSAA)         -> resolved colour
+//! ```
+//!
+//! Light reaching a point is the hair's transmittance from the deep opacity
+//! map times the head's shadow-map visibility. Keeping the opaque head out
+//! of the opacity layers matters: a receiver must not count its own surface
+//! as occluder, which the layers (centimetres thick) cannot tell apart.
+//!
+//! ```text
 //! ```
 //!
 //! Hair vertices are pulled from the generator's storage buffer by instance
@@ -69,8 +78,9 @@ const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 const OPACITY_LAYER_ENDS_CM: [f32; 4] = [0.3, 1.0, 2.5, 7.0];
 /// Fraction of light a single strand absorbs where it covers a texel fully.
 const STRAND_OPACITY: f32 = 0.5;
-/// Key light, toward the light: above, left and in front of the face.
-const KEY_LIGHT: Vec3 = Vec3::new(-0.45, 0.8, 0.55);
+/// Key light, toward the light: above, left and in front of the face, low
+/// enough that the nose does not shadow the whole mouth.
+const KEY_LIGHT: Vec3 = Vec3::new(-0.5, 0.6, 0.75);
 
 /// Converts an sRGB component to linear.
 pub fn srgb_to_linear(c: f32) -> f32 {
@@ -85,7 +95,6 @@ struct Pipelines {
     hair_depth: wgpu::RenderPipeline,
     head_depth: wgpu::RenderPipeline,
     hair_opacity: wgpu::RenderPipeline,
-    head_opacity: wgpu::RenderPipeline,
     background: wgpu::RenderPipeline,
     head: wgpu::RenderPipeline,
     hair: wgpu::RenderPipeline,
@@ -93,7 +102,8 @@ struct Pipelines {
 
 /// Shadow maps and the bind groups that read them.
 struct ShadowTargets {
-    depth_view: wgpu::TextureView,
+    hair_depth_view: wgpu::TextureView,
+    head_depth_view: wgpu::TextureView,
     opacity_view: wgpu::TextureView,
     light_depth_group: wgpu::BindGroup,
     shadow_group: wgpu::BindGroup,
@@ -193,6 +203,15 @@ impl Renderer {
                     },
                 ),
                 depth_texture_entry,
+                layout_entry(
+                    2,
+                    wgpu::ShaderStages::FRAGMENT,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
             ],
         });
 
@@ -218,7 +237,6 @@ impl Renderer {
             Some(&strands_layout),
             Some(&light_depth_layout),
         ]);
-        let opacity_layout_head = layout(&[Some(&frame_layout), None, Some(&light_depth_layout)]);
         let main_layout_hair = layout(&[
             Some(&frame_layout),
             Some(&strands_layout),
@@ -342,18 +360,6 @@ impl Renderer {
                 fragment: Some("fs_hair_opacity"),
                 buffers: &[],
                 primitive: strip,
-                target: opacity_target.clone(),
-                depth: None,
-                samples: 1,
-            }),
-            head_opacity: build(Spec {
-                label: "head opacity",
-                layout: &opacity_layout_head,
-                module: &head_module,
-                vertex: "vs_head_light",
-                fragment: Some("fs_head_opacity"),
-                buffers: &head_buffers,
-                primitive: Default::default(),
                 target: opacity_target,
                 depth: None,
                 samples: 1,
@@ -536,25 +542,33 @@ impl Renderer {
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
         let ribbon_vertices = 0..strands.vertices_per_strand * 2;
         let instances = 0..strands.strand_count;
+        let depth_only = |view| wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        };
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("light depth"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.shadows.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
+                label: Some("head shadow"),
+                depth_stencil_attachment: Some(depth_only(&self.shadows.head_depth_view)),
                 ..Default::default()
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
             pass.set_pipeline(&self.pipelines.head_depth);
             self.draw_head(&mut pass);
-            pass.set_pipeline(&self.pipelines.hair_depth);
+        }
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("hair light depth"),
+                depth_stencil_attachment: Some(depth_only(&self.shadows.hair_depth_view)),
+                ..Default::default()
+            });
+            pass.set_bind_group(0, &self.frame_group, &[]);
             pass.set_bind_group(1, strands_group, &[]);
+            pass.set_pipeline(&self.pipelines.hair_depth);
             pass.draw(ribbon_vertices.clone(), instances.clone());
         }
         {
@@ -572,11 +586,9 @@ impl Renderer {
                 ..Default::default()
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
-            pass.set_bind_group(2, &self.shadows.light_depth_group, &[]);
-            pass.set_pipeline(&self.pipelines.head_opacity);
-            self.draw_head(&mut pass);
-            pass.set_pipeline(&self.pipelines.hair_opacity);
             pass.set_bind_group(1, strands_group, &[]);
+            pass.set_bind_group(2, &self.shadows.light_depth_group, &[]);
+            pass.set_pipeline(&self.pipelines.hair_opacity);
             pass.draw(ribbon_vertices.clone(), instances.clone());
         }
         {
@@ -762,14 +774,15 @@ impl ShadowTargets {
                 view_formats: &[],
             })
         };
-        let depth_view = texture("light depth", DEPTH_FORMAT).create_view(&Default::default());
+        let hair_depth_view = texture("hair light depth", DEPTH_FORMAT).create_view(&Default::default());
+        let head_depth_view = texture("head shadow", DEPTH_FORMAT).create_view(&Default::default());
         let opacity_view = texture("deep opacity", OPACITY_FORMAT).create_view(&Default::default());
         let light_depth_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("light depth"),
             layout: light_depth_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 1,
-                resource: wgpu::BindingResource::TextureView(&depth_view),
+                resource: wgpu::BindingResource::TextureView(&hair_depth_view),
             }],
         });
         let shadow_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -782,12 +795,17 @@ impl ShadowTargets {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&depth_view),
+                    resource: wgpu::BindingResource::TextureView(&hair_depth_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&head_depth_view),
                 },
             ],
         });
         ShadowTargets {
-            depth_view,
+            hair_depth_view,
+            head_depth_view,
             opacity_view,
             light_depth_group,
             shadow_group,

@@ -1,0 +1,270 @@
+//! Tests that need a GPU adapter (lavapipe in CI): the WGSL kernel against
+//! the CPU reference, `export --on gpu`, and snapshot renders of every
+//! built-in preset. Without any adapter every test shows as *ignored*, with
+//! the reason printed; it is never counted as passed.
+//!
+//! Snapshots: `tests/snapshots/<preset>.png`, compared under one threshold
+//! ([`images_match`]); `UPDATE_SNAPSHOTS=1` rewrites them; a failure writes
+//! `<preset>.new.png` and `<preset>.diff.png` beside the golden; under `CI`
+//! the adapter must be a CPU one, so goldens stay comparable.
+
+use glam::Vec3;
+use hairmesh::cli::{parse_camera, render_preset};
+use hairmesh::gpu::{GpuContext, GpuGenerator};
+use hairmesh::preset::{builtin_preset, builtin_presets, Preset};
+use hairmesh::strands::{generate, GeneratorInputs, StrandVertex};
+use libtest_mimic::{Arguments, Failed, Trial};
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+fn context() -> &'static Result<GpuContext, String> {
+    static CONTEXT: OnceLock<Result<GpuContext, String>> = OnceLock::new();
+    CONTEXT.get_or_init(|| {
+        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+            std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+        }
+        pollster::block_on(GpuContext::headless()).map_err(|e| e.to_string())
+    })
+}
+
+fn gpu() -> &'static GpuContext {
+    context().as_ref().expect("trials run only with an adapter")
+}
+
+/// Strand count for GPU-vs-CPU comparisons: enough strands to touch every
+/// face and clump, small enough for lavapipe.
+const COMPARE_STRANDS: u32 = 1500;
+
+fn compare(preset: Preset) -> Result<(), Failed> {
+    let mesh = preset.load_hair_mesh()?;
+    let inputs = GeneratorInputs::new(&mesh, &preset);
+    let cpu = generate(&inputs);
+    let ctx = gpu();
+    let gpu_vertices = GpuGenerator::new(ctx).generate(ctx, &inputs)?.read_back(ctx)?;
+    compare_vertices(&cpu, &gpu_vertices, mesh.bounding_box_diagonal())
+}
+
+/// Position tolerance: 1e-4 of the hair mesh's bounding-box diagonal
+/// (about 4 micrometres here). f32 on both sides, but the GPU may fuse
+/// multiply-adds and uses approximate pow/sin/cos/sqrt (a few ulp each);
+/// through noise derivatives (x frequency ~50) and the clump formula's
+/// 1/|p_c - p| this stays below ~1e-5 of the diagonal, so 1e-4 leaves a
+/// margin while any real divergence (a wrong frame, a different noise cell)
+/// moves vertices by whole amplitudes, 1e-2 of the diagonal and more.
+fn compare_vertices(cpu: &[StrandVertex], gpu: &[StrandVertex], diagonal: f32) -> Result<(), Failed> {
+    if cpu.len() != gpu.len() {
+        return Err(format!("{} CPU vertices vs {} GPU vertices", cpu.len(), gpu.len()).into());
+    }
+    let tolerance = 1e-4 * diagonal;
+    let mut worst = (0.0f32, 0usize);
+    for (i, (c, g)) in cpu.iter().zip(gpu).enumerate() {
+        let d = Vec3::from(c.position).distance(Vec3::from(g.position));
+        if !(d <= worst.0) {
+            worst = (d, i);
+        }
+        if c.w != g.w || c.shade != g.shade {
+            return Err(format!("vertex {i}: w/shade differ ({}, {}) vs ({}, {})", c.w, c.shade, g.w, g.shade).into());
+        }
+        // Tangents are unit vectors from differences of neighbouring
+        // points ~1 cm apart: a 1e-4-diagonal position error tilts them by
+        // ~1e-3 rad at most, so cos > 0.999 (0.045 rad) is a safe bound.
+        let dot = Vec3::from(c.tangent).dot(Vec3::from(g.tangent));
+        if !(dot > 0.999) {
+            return Err(format!("vertex {i}: tangents differ, {:?} vs {:?}", c.tangent, g.tangent).into());
+        }
+    }
+    if !(worst.0 <= tolerance) {
+        return Err(format!(
+            "vertex {} differs by {} (tolerance {tolerance}): cpu {:?} gpu {:?}",
+            worst.1, worst.0, cpu[worst.1].position, gpu[worst.1].position
+        )
+        .into());
+    }
+    println!("worst position difference {:.3e} ({:.2e} of the diagonal)", worst.0, worst.0 / diagonal);
+    Ok(())
+}
+
+/// Each operation alone on the long mesh, at a noticeable strength.
+fn single_operations() -> Vec<(&'static str, Preset)> {
+    let mut base = builtin_preset("straight").unwrap();
+    base.strands.count = COMPARE_STRANDS;
+    let with = |edit: fn(&mut Preset)| {
+        let mut p = base.clone();
+        edit(&mut p);
+        p
+    };
+    vec![
+        ("fuzz", with(|p| p.fuzz.amplitude = 0.8)),
+        ("frizz", with(|p| p.frizz.amplitude = 0.6)),
+        ("kink", with(|p| p.kink.amplitude = 0.5)),
+        ("curl", with(|p| p.curl.amplitude = 0.7)),
+        ("clump", with(|p| {
+            p.clump.percentage = 1.0;
+            p.clump.noise_amount = 0.03;
+        })),
+    ]
+}
+
+/// One threshold for every snapshot: at most 0.5% of the pixels may differ
+/// by more than 8/255 in any channel. lavapipe renders byte-identically run
+/// to run (MSAA included); the allowance absorbs a different LLVM code
+/// generation on another CPU, while a changed look changes far more pixels.
+fn images_match(golden: &image::RgbaImage, actual: &image::RgbaImage) -> (bool, f64) {
+    if golden.dimensions() != actual.dimensions() {
+        return (false, 1.0);
+    }
+    let differing = golden
+        .pixels()
+        .zip(actual.pixels())
+        .filter(|(a, b)| a.0.iter().zip(b.0.iter()).any(|(x, y)| x.abs_diff(*y) > 8))
+        .count();
+    let fraction = differing as f64 / (golden.width() * golden.height()) as f64;
+    (fraction <= 0.005, fraction)
+}
+
+fn difference_image(golden: &image::RgbaImage, actual: &image::RgbaImage) -> image::RgbaImage {
+    image::RgbaImage::from_fn(actual.width(), actual.height(), |x, y| {
+        let (a, b) = (golden.get_pixel(x, y), actual.get_pixel(x, y));
+        let d = a.0.iter().zip(b.0.iter()).map(|(p, q)| p.abs_diff(*q)).max().unwrap();
+        image::Rgba([d.saturating_mul(4), 0, 0, 255])
+    })
+}
+
+/// The snapshot size, camera and strand count.
+pub const SNAPSHOT_SIZE: (u32, u32) = (200, 200);
+pub const SNAPSHOT_STRANDS: u32 = 20_000;
+
+fn snapshot(name: &str) -> Result<(), Failed> {
+    let ctx = gpu();
+    if std::env::var_os("CI").is_some() && !ctx.is_cpu() {
+        return Err(format!("under CI the snapshots must be rendered on a CPU adapter (lavapipe), got {}", ctx.describe()).into());
+    }
+    let mut preset = builtin_preset(name).unwrap();
+    preset.strands.count = SNAPSHOT_STRANDS;
+    let actual = render_preset(&preset, SNAPSHOT_SIZE, parse_camera("three-quarter")?)?;
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let golden_path = dir.join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        actual.save(&golden_path)?;
+        return Ok(());
+    }
+    let new_path = dir.join(format!("{name}.new.png"));
+    let golden = match image::open(&golden_path) {
+        Ok(image) => image.to_rgba8(),
+        Err(e) => {
+            actual.save(&new_path)?;
+            return Err(format!("no golden {} ({e}); wrote {}; run with UPDATE_SNAPSHOTS=1 to accept it", golden_path.display(), new_path.display()).into());
+        }
+    };
+    let (ok, fraction) = images_match(&golden, &actual);
+    if !ok {
+        actual.save(&new_path)?;
+        let diff_path = dir.join(format!("{name}.diff.png"));
+        difference_image(&golden, &actual).save(&diff_path)?;
+        return Err(format!(
+            "{name}: {:.2}% of pixels differ (allowed 0.5%); wrote {} and {}",
+            fraction * 100.0,
+            new_path.display(),
+            diff_path.display()
+        )
+        .into());
+    }
+    Ok(())
+}
+
+fn export_on_gpu_matches_cpu() -> Result<(), Failed> {
+    let dir = std::env::temp_dir().join(format!("hairmesh-gpu-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let mut files = Vec::new();
+    for on in ["cpu", "gpu"] {
+        let path = dir.join(format!("{on}.hair"));
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+            .args(["export", "--preset", "curly", "--set", "strands.count=800", "--on", on, "--out"])
+            .arg(&path)
+            .output()?;
+        if !out.status.success() {
+            return Err(format!("export --on {on} failed: {}", String::from_utf8_lossy(&out.stderr)).into());
+        }
+        files.push(std::fs::read(&path)?);
+    }
+    if files[0].len() != files[1].len() || files[0][..128] != files[1][..128] {
+        return Err("the two exports differ in size or header".into());
+    }
+    let floats = |bytes: &[u8]| -> Vec<f32> { bytes[128..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect() };
+    let (cpu, gpu) = (floats(&files[0]), floats(&files[1]));
+    let worst = cpu.iter().zip(&gpu).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+    // 1e-4 of the bob's ~35 cm diagonal, as in compare_vertices.
+    if worst > 3.5e-3 {
+        return Err(format!("exports differ by up to {worst} cm").into());
+    }
+    Ok(())
+}
+
+fn render_cli_writes_a_png() -> Result<(), Failed> {
+    let path = std::env::temp_dir().join(format!("hairmesh-render-{}.png", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .args(["render", "--set", "strands.count=5000", "--size", "96x64", "--out"])
+        .arg(&path)
+        .output()?;
+    if !out.status.success() {
+        return Err(format!("render failed: {}", String::from_utf8_lossy(&out.stderr)).into());
+    }
+    let image = image::open(&path)?.to_rgba8();
+    if image.dimensions() != (96, 64) {
+        return Err(format!("wrong size {:?}", image.dimensions()).into());
+    }
+    // Hair pixels: the centre column holds some brownish (red > blue) pixels
+    // that are not the grey backdrop.
+    let hair = image.pixels().filter(|p| p.0[0] as i32 - p.0[2] as i32 > 20).count();
+    if hair < 200 {
+        return Err(format!("only {hair} hair-coloured pixels").into());
+    }
+    Ok(())
+}
+
+fn main() {
+    let args = Arguments::from_args();
+    let mut trials = Vec::new();
+    for (name, _) in builtin_presets() {
+        trials.push(Trial::test(format!("gpu_equals_cpu::{name}"), move || {
+            let mut preset = builtin_preset(name).unwrap();
+            preset.strands.count = COMPARE_STRANDS;
+            compare(preset)
+        }));
+    }
+    for (name, preset) in single_operations() {
+        trials.push(Trial::test(format!("gpu_equals_cpu::only_{name}"), move || compare(preset)));
+    }
+    trials.push(Trial::test("gpu_equals_cpu::triangles", || {
+        let mut preset = builtin_preset("coily").unwrap();
+        preset.strands.count = COMPARE_STRANDS;
+        let mesh = triangulated(&preset.load_hair_mesh()?);
+        let inputs = GeneratorInputs::new(&mesh, &preset);
+        let ctx = gpu();
+        let gpu_vertices = GpuGenerator::new(ctx).generate(ctx, &inputs)?.read_back(ctx)?;
+        compare_vertices(&generate(&inputs), &gpu_vertices, mesh.bounding_box_diagonal())
+    }));
+    trials.push(Trial::test("export_on_gpu_matches_cpu", export_on_gpu_matches_cpu));
+    trials.push(Trial::test("render_cli_writes_a_png", render_cli_writes_a_png));
+    for (name, _) in builtin_presets() {
+        trials.push(Trial::test(format!("snapshot::{name}"), move || snapshot(name)));
+    }
+    if let Err(reason) = context() {
+        println!("GPU tests ignored: {reason}");
+        trials = trials.into_iter().map(|t| t.with_ignored_flag(true)).collect();
+    } else {
+        println!("GPU tests on {}", gpu().describe());
+    }
+    libtest_mimic::run(&args, trials).exit();
+}
+
+/// The same hair mesh with every quad split into two triangles.
+fn triangulated(mesh: &hairmesh::hairmesh::HairMesh) -> hairmesh::hairmesh::HairMesh {
+    use hairmesh::hairmesh::NO_CORNER;
+    let faces = mesh
+        .faces
+        .iter()
+        .flat_map(|f| if f[3] == NO_CORNER { vec![*f] } else { vec![[f[0], f[1], f[2], NO_CORNER], [f[0], f[2], f[3], NO_CORNER]] })
+        .collect();
+    hairmesh::hairmesh::HairMesh::new("triangulated", faces, mesh.uv.clone(), mesh.layers.clone()).unwrap()
+}
