@@ -286,7 +286,9 @@ pub fn render_preset(
 pub fn framed_camera(bounds: (glam::Vec3, glam::Vec3), camera: CameraArg) -> OrbitCamera {
     let mut orbit = OrbitCamera::framing(bounds, camera.yaw, camera.pitch, camera.zoom);
     let face = glam::Vec3::new(0.0, 1.0, 0.0);
-    orbit.target = orbit.target.lerp(face, (1.0 - 1.0 / camera.zoom).clamp(0.0, 1.0));
+    orbit.target = orbit
+        .target
+        .lerp(face, (1.0 - 1.0 / camera.zoom).clamp(0.0, 1.0));
     orbit
 }
 

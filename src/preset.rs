@@ -156,6 +156,8 @@ struct BuiltinPreset {
     make: fn() -> Preset,
 }
 
+// Each preset reads as the default plus what makes it different.
+#[allow(clippy::field_reassign_with_default)]
 const BUILTIN_PRESETS: &[BuiltinPreset] = &[
     BuiltinPreset {
         name: "straight",

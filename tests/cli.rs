@@ -285,8 +285,19 @@ fn render_without_any_vulkan_driver_says_what_to_install() {
 
 #[test]
 fn render_rejects_bad_sizes_and_cameras() {
-    for args in [["--size", "0x0"], ["--size", "big"], ["--camera", "sideways"], ["--camera", "10,95"]] {
-        let out = hairmesh(&["render", args[0], args[1], "--out", "/tmp/hairmesh-never-written.png"]);
+    for args in [
+        ["--size", "0x0"],
+        ["--size", "big"],
+        ["--camera", "sideways"],
+        ["--camera", "10,95"],
+    ] {
+        let out = hairmesh(&[
+            "render",
+            args[0],
+            args[1],
+            "--out",
+            "/tmp/hairmesh-never-written.png",
+        ]);
         assert!(!out.status.success(), "{args:?}");
         assert!(stderr(&out).contains(args[1]), "{args:?}: {}", stderr(&out));
         assert!(!stderr(&out).contains("panicked"));

@@ -40,7 +40,9 @@ fn compare(preset: Preset) -> Result<(), Failed> {
     let inputs = GeneratorInputs::new(&mesh, &preset);
     let cpu = generate(&inputs);
     let ctx = gpu();
-    let gpu_vertices = GpuGenerator::new(ctx).generate(ctx, &inputs)?.read_back(ctx)?;
+    let gpu_vertices = GpuGenerator::new(ctx)
+        .generate(ctx, &inputs)?
+        .read_back(ctx)?;
     compare_vertices(&cpu, &gpu_vertices, mesh.bounding_box_diagonal())
 }
 
@@ -51,7 +53,11 @@ fn compare(preset: Preset) -> Result<(), Failed> {
 /// 1/|p_c - p| this stays below ~1e-5 of the diagonal, so 1e-4 leaves a
 /// margin while any real divergence (a wrong frame, a different noise cell)
 /// moves vertices by whole amplitudes, 1e-2 of the diagonal and more.
-fn compare_vertices(cpu: &[StrandVertex], gpu: &[StrandVertex], diagonal: f32) -> Result<(), Failed> {
+fn compare_vertices(
+    cpu: &[StrandVertex],
+    gpu: &[StrandVertex],
+    diagonal: f32,
+) -> Result<(), Failed> {
     if cpu.len() != gpu.len() {
         return Err(format!("{} CPU vertices vs {} GPU vertices", cpu.len(), gpu.len()).into());
     }
@@ -59,28 +65,40 @@ fn compare_vertices(cpu: &[StrandVertex], gpu: &[StrandVertex], diagonal: f32) -
     let mut worst = (0.0f32, 0usize);
     for (i, (c, g)) in cpu.iter().zip(gpu).enumerate() {
         let d = Vec3::from(c.position).distance(Vec3::from(g.position));
-        if !(d <= worst.0) {
+        if d.is_nan() || d > worst.0 {
             worst = (d, i);
         }
         if c.w != g.w || c.shade != g.shade {
-            return Err(format!("vertex {i}: w/shade differ ({}, {}) vs ({}, {})", c.w, c.shade, g.w, g.shade).into());
+            return Err(format!(
+                "vertex {i}: w/shade differ ({}, {}) vs ({}, {})",
+                c.w, c.shade, g.w, g.shade
+            )
+            .into());
         }
         // Tangents are unit vectors from differences of neighbouring
         // points ~1 cm apart: a 1e-4-diagonal position error tilts them by
         // ~1e-3 rad at most, so cos > 0.999 (0.045 rad) is a safe bound.
         let dot = Vec3::from(c.tangent).dot(Vec3::from(g.tangent));
-        if !(dot > 0.999) {
-            return Err(format!("vertex {i}: tangents differ, {:?} vs {:?}", c.tangent, g.tangent).into());
+        if dot.is_nan() || dot <= 0.999 {
+            return Err(format!(
+                "vertex {i}: tangents differ, {:?} vs {:?}",
+                c.tangent, g.tangent
+            )
+            .into());
         }
     }
-    if !(worst.0 <= tolerance) {
+    if worst.0.is_nan() || worst.0 > tolerance {
         return Err(format!(
             "vertex {} differs by {} (tolerance {tolerance}): cpu {:?} gpu {:?}",
             worst.1, worst.0, cpu[worst.1].position, gpu[worst.1].position
         )
         .into());
     }
-    println!("worst position difference {:.3e} ({:.2e} of the diagonal)", worst.0, worst.0 / diagonal);
+    println!(
+        "worst position difference {:.3e} ({:.2e} of the diagonal)",
+        worst.0,
+        worst.0 / diagonal
+    );
     Ok(())
 }
 
@@ -98,10 +116,13 @@ fn single_operations() -> Vec<(&'static str, Preset)> {
         ("frizz", with(|p| p.frizz.amplitude = 0.6)),
         ("kink", with(|p| p.kink.amplitude = 0.5)),
         ("curl", with(|p| p.curl.amplitude = 0.7)),
-        ("clump", with(|p| {
-            p.clump.percentage = 1.0;
-            p.clump.noise_amount = 0.03;
-        })),
+        (
+            "clump",
+            with(|p| {
+                p.clump.percentage = 1.0;
+                p.clump.noise_amount = 0.03;
+            }),
+        ),
     ]
 }
 
@@ -125,7 +146,12 @@ fn images_match(golden: &image::RgbaImage, actual: &image::RgbaImage) -> (bool, 
 fn difference_image(golden: &image::RgbaImage, actual: &image::RgbaImage) -> image::RgbaImage {
     image::RgbaImage::from_fn(actual.width(), actual.height(), |x, y| {
         let (a, b) = (golden.get_pixel(x, y), actual.get_pixel(x, y));
-        let d = a.0.iter().zip(b.0.iter()).map(|(p, q)| p.abs_diff(*q)).max().unwrap();
+        let d =
+            a.0.iter()
+                .zip(b.0.iter())
+                .map(|(p, q)| p.abs_diff(*q))
+                .max()
+                .unwrap();
         image::Rgba([d.saturating_mul(4), 0, 0, 255])
     })
 }
@@ -137,7 +163,11 @@ pub const SNAPSHOT_STRANDS: u32 = 20_000;
 fn snapshot(name: &str) -> Result<(), Failed> {
     let ctx = gpu();
     if std::env::var_os("CI").is_some() && !ctx.is_cpu() {
-        return Err(format!("under CI the snapshots must be rendered on a CPU adapter (lavapipe), got {}", ctx.describe()).into());
+        return Err(format!(
+            "under CI the snapshots must be rendered on a CPU adapter (lavapipe), got {}",
+            ctx.describe()
+        )
+        .into());
     }
     let mut preset = builtin_preset(name).unwrap();
     preset.strands.count = SNAPSHOT_STRANDS;
@@ -153,7 +183,12 @@ fn snapshot(name: &str) -> Result<(), Failed> {
         Ok(image) => image.to_rgba8(),
         Err(e) => {
             actual.save(&new_path)?;
-            return Err(format!("no golden {} ({e}); wrote {}; run with UPDATE_SNAPSHOTS=1 to accept it", golden_path.display(), new_path.display()).into());
+            return Err(format!(
+                "no golden {} ({e}); wrote {}; run with UPDATE_SNAPSHOTS=1 to accept it",
+                golden_path.display(),
+                new_path.display()
+            )
+            .into());
         }
     };
     let (ok, fraction) = images_match(&golden, &actual);
@@ -179,20 +214,42 @@ fn export_on_gpu_matches_cpu() -> Result<(), Failed> {
     for on in ["cpu", "gpu"] {
         let path = dir.join(format!("{on}.hair"));
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
-            .args(["export", "--preset", "curly", "--set", "strands.count=800", "--on", on, "--out"])
+            .args([
+                "export",
+                "--preset",
+                "curly",
+                "--set",
+                "strands.count=800",
+                "--on",
+                on,
+                "--out",
+            ])
             .arg(&path)
             .output()?;
         if !out.status.success() {
-            return Err(format!("export --on {on} failed: {}", String::from_utf8_lossy(&out.stderr)).into());
+            return Err(format!(
+                "export --on {on} failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            )
+            .into());
         }
         files.push(std::fs::read(&path)?);
     }
     if files[0].len() != files[1].len() || files[0][..128] != files[1][..128] {
         return Err("the two exports differ in size or header".into());
     }
-    let floats = |bytes: &[u8]| -> Vec<f32> { bytes[128..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect() };
+    let floats = |bytes: &[u8]| -> Vec<f32> {
+        bytes[128..]
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+            .collect()
+    };
     let (cpu, gpu) = (floats(&files[0]), floats(&files[1]));
-    let worst = cpu.iter().zip(&gpu).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
+    let worst = cpu
+        .iter()
+        .zip(&gpu)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f32::max);
     // 1e-4 of the bob's ~35 cm diagonal, as in compare_vertices.
     if worst > 3.5e-3 {
         return Err(format!("exports differ by up to {worst} cm").into());
@@ -203,7 +260,14 @@ fn export_on_gpu_matches_cpu() -> Result<(), Failed> {
 fn render_cli_writes_a_png() -> Result<(), Failed> {
     let path = std::env::temp_dir().join(format!("hairmesh-render-{}.png", std::process::id()));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
-        .args(["render", "--set", "strands.count=5000", "--size", "96x64", "--out"])
+        .args([
+            "render",
+            "--set",
+            "strands.count=5000",
+            "--size",
+            "96x64",
+            "--out",
+        ])
         .arg(&path)
         .output()?;
     if !out.status.success() {
@@ -215,7 +279,10 @@ fn render_cli_writes_a_png() -> Result<(), Failed> {
     }
     // Hair pixels: the centre column holds some brownish (red > blue) pixels
     // that are not the grey backdrop.
-    let hair = image.pixels().filter(|p| p.0[0] as i32 - p.0[2] as i32 > 20).count();
+    let hair = image
+        .pixels()
+        .filter(|p| p.0[0] as i32 - p.0[2] as i32 > 20)
+        .count();
     if hair < 200 {
         return Err(format!("only {hair} hair-coloured pixels").into());
     }
@@ -233,7 +300,10 @@ fn main() {
         }));
     }
     for (name, preset) in single_operations() {
-        trials.push(Trial::test(format!("gpu_equals_cpu::only_{name}"), move || compare(preset)));
+        trials.push(Trial::test(
+            format!("gpu_equals_cpu::only_{name}"),
+            move || compare(preset),
+        ));
     }
     trials.push(Trial::test("gpu_equals_cpu::triangles", || {
         let mut preset = builtin_preset("coily").unwrap();
@@ -241,17 +311,34 @@ fn main() {
         let mesh = triangulated(&preset.load_hair_mesh()?);
         let inputs = GeneratorInputs::new(&mesh, &preset);
         let ctx = gpu();
-        let gpu_vertices = GpuGenerator::new(ctx).generate(ctx, &inputs)?.read_back(ctx)?;
-        compare_vertices(&generate(&inputs), &gpu_vertices, mesh.bounding_box_diagonal())
+        let gpu_vertices = GpuGenerator::new(ctx)
+            .generate(ctx, &inputs)?
+            .read_back(ctx)?;
+        compare_vertices(
+            &generate(&inputs),
+            &gpu_vertices,
+            mesh.bounding_box_diagonal(),
+        )
     }));
-    trials.push(Trial::test("export_on_gpu_matches_cpu", export_on_gpu_matches_cpu));
-    trials.push(Trial::test("render_cli_writes_a_png", render_cli_writes_a_png));
+    trials.push(Trial::test(
+        "export_on_gpu_matches_cpu",
+        export_on_gpu_matches_cpu,
+    ));
+    trials.push(Trial::test(
+        "render_cli_writes_a_png",
+        render_cli_writes_a_png,
+    ));
     for (name, _) in builtin_presets() {
-        trials.push(Trial::test(format!("snapshot::{name}"), move || snapshot(name)));
+        trials.push(Trial::test(format!("snapshot::{name}"), move || {
+            snapshot(name)
+        }));
     }
     if let Err(reason) = context() {
         println!("GPU tests ignored: {reason}");
-        trials = trials.into_iter().map(|t| t.with_ignored_flag(true)).collect();
+        trials = trials
+            .into_iter()
+            .map(|t| t.with_ignored_flag(true))
+            .collect();
     } else {
         println!("GPU tests on {}", gpu().describe());
     }
@@ -264,7 +351,14 @@ fn triangulated(mesh: &hairmesh::hairmesh::HairMesh) -> hairmesh::hairmesh::Hair
     let faces = mesh
         .faces
         .iter()
-        .flat_map(|f| if f[3] == NO_CORNER { vec![*f] } else { vec![[f[0], f[1], f[2], NO_CORNER], [f[0], f[2], f[3], NO_CORNER]] })
+        .flat_map(|f| {
+            if f[3] == NO_CORNER {
+                vec![*f]
+            } else {
+                vec![[f[0], f[1], f[2], NO_CORNER], [f[0], f[2], f[3], NO_CORNER]]
+            }
+        })
         .collect();
-    hairmesh::hairmesh::HairMesh::new("triangulated", faces, mesh.uv.clone(), mesh.layers.clone()).unwrap()
+    hairmesh::hairmesh::HairMesh::new("triangulated", faces, mesh.uv.clone(), mesh.layers.clone())
+        .unwrap()
 }

@@ -8,16 +8,20 @@ use hairmesh::style::clump::ClumpTexel;
 use std::mem::{offset_of, size_of};
 
 fn parse(path: &str) -> naga::Module {
-    naga::front::wgsl::parse_str(&resolve(path)).unwrap_or_else(|e| panic!("{path}: {}", e.emit_to_string(&resolve(path))))
+    naga::front::wgsl::parse_str(&resolve(path))
+        .unwrap_or_else(|e| panic!("{path}: {}", e.emit_to_string(&resolve(path))))
 }
 
 #[test]
 fn every_entry_shader_validates() {
     for path in ENTRY_POINTS {
         let module = parse(path);
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-            .validate(&module)
-            .unwrap_or_else(|e| panic!("{path}: {}", e.emit_to_string(&resolve(path))));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{path}: {}", e.emit_to_string(&resolve(path))));
         assert!(!module.entry_points.is_empty(), "{path} has entry points");
     }
 }
@@ -37,11 +41,16 @@ fn every_shader_file_is_embedded_and_used() {
         }
     }
     for path in &on_disk {
-        assert!(SOURCES.iter().any(|(p, _)| p == path), "{path} is not embedded");
+        assert!(
+            SOURCES.iter().any(|(p, _)| p == path),
+            "{path} is not embedded"
+        );
     }
     let all: String = ENTRY_POINTS.iter().map(|p| resolve(p)).collect();
     for (path, text) in SOURCES {
-        let first_fn = text.lines().find(|l| l.starts_with("fn ") || l.starts_with("struct "));
+        let first_fn = text
+            .lines()
+            .find(|l| l.starts_with("fn ") || l.starts_with("struct "));
         if let Some(line) = first_fn {
             assert!(all.contains(line), "{path} is never imported");
         }
@@ -54,7 +63,10 @@ fn wgsl_layout(path: &str, name: &str) -> (Vec<(String, u32)>, u32) {
     for (_, ty) in module.types.iter() {
         if ty.name.as_deref() == Some(name) {
             if let naga::TypeInner::Struct { members, span } = &ty.inner {
-                let members = members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect();
+                let members = members
+                    .iter()
+                    .map(|m| (m.name.clone().unwrap(), m.offset))
+                    .collect();
                 return (members, *span);
             }
         }
@@ -65,11 +77,17 @@ fn wgsl_layout(path: &str, name: &str) -> (Vec<(String, u32)>, u32) {
 fn check(path: &str, name: &str, rust_size: usize, rust_members: &[(&str, usize)]) {
     let (members, span) = wgsl_layout(path, name);
     assert_eq!(span as usize, rust_size, "{name}: size");
-    let named: Vec<&(String, u32)> = members.iter().filter(|(n, _)| !n.starts_with('_')).collect();
+    let named: Vec<&(String, u32)> = members
+        .iter()
+        .filter(|(n, _)| !n.starts_with('_'))
+        .collect();
     assert_eq!(named.len(), rust_members.len(), "{name}: member count");
     for ((wgsl_name, wgsl_offset), (rust_name, rust_offset)) in named.iter().zip(rust_members) {
         assert_eq!(wgsl_name, rust_name, "{name}: member order");
-        assert_eq!(*wgsl_offset as usize, *rust_offset, "{name}.{wgsl_name}: offset");
+        assert_eq!(
+            *wgsl_offset as usize, *rust_offset,
+            "{name}.{wgsl_name}: offset"
+        );
     }
 }
 
@@ -81,24 +99,107 @@ macro_rules! members {
 
 #[test]
 fn wgsl_structs_match_their_rust_mirrors() {
-    check("generate.wgsl", "GenerateParams", size_of::<GenerateParams>(), members!(GenerateParams {
-        strand_count, segments, seed, face_count, layer_count, vertices_per_layer, clump_grid,
-        first_strand_offset, fuzz_amplitude, fuzz_amplitude_exponent, fuzz_distribution_exponent,
-        frizz_amplitude, frizz_amplitude_exponent, frizz_frequency, kink_amplitude,
-        kink_amplitude_exponent, kink_frequency_uv, kink_frequency_w, curl_amplitude,
-        curl_amplitude_exponent, curl_distribution_exponent, curl_frequency, curl_rotations,
-        clump_thickness, clump_exponent, clump_noise_amount, clump_noise_frequency,
-        clump_percentage, clump_variation,
-    }));
-    check("generate.wgsl", "MeshVertex", size_of::<MeshVertex>(), members!(MeshVertex { point, frame_u, frame_v }));
-    check("generate.wgsl", "ClumpTexel", size_of::<ClumpTexel>(), members!(ClumpTexel { uv, face_local, face }));
-    check("generate.wgsl", "StrandVertex", size_of::<StrandVertex>(), members!(StrandVertex { position, w, tangent, shade }));
-    check("strands.wgsl", "FrameUniforms", size_of::<FrameUniforms>(), members!(FrameUniforms {
-        view_proj, light_view_proj, eye, light_dir, hair_color, skin_color, opacity_layers, viewport, strand, misc,
-    }));
-    check("head.wgsl", "FrameUniforms", size_of::<FrameUniforms>(), members!(FrameUniforms {
-        view_proj, light_view_proj, eye, light_dir, hair_color, skin_color, opacity_layers, viewport, strand, misc,
-    }));
+    check(
+        "generate.wgsl",
+        "GenerateParams",
+        size_of::<GenerateParams>(),
+        members!(GenerateParams {
+            strand_count,
+            segments,
+            seed,
+            face_count,
+            layer_count,
+            vertices_per_layer,
+            clump_grid,
+            first_strand_offset,
+            fuzz_amplitude,
+            fuzz_amplitude_exponent,
+            fuzz_distribution_exponent,
+            frizz_amplitude,
+            frizz_amplitude_exponent,
+            frizz_frequency,
+            kink_amplitude,
+            kink_amplitude_exponent,
+            kink_frequency_uv,
+            kink_frequency_w,
+            curl_amplitude,
+            curl_amplitude_exponent,
+            curl_distribution_exponent,
+            curl_frequency,
+            curl_rotations,
+            clump_thickness,
+            clump_exponent,
+            clump_noise_amount,
+            clump_noise_frequency,
+            clump_percentage,
+            clump_variation,
+        }),
+    );
+    check(
+        "generate.wgsl",
+        "MeshVertex",
+        size_of::<MeshVertex>(),
+        members!(MeshVertex {
+            point,
+            frame_u,
+            frame_v
+        }),
+    );
+    check(
+        "generate.wgsl",
+        "ClumpTexel",
+        size_of::<ClumpTexel>(),
+        members!(ClumpTexel {
+            uv,
+            face_local,
+            face
+        }),
+    );
+    check(
+        "generate.wgsl",
+        "StrandVertex",
+        size_of::<StrandVertex>(),
+        members!(StrandVertex {
+            position,
+            w,
+            tangent,
+            shade
+        }),
+    );
+    check(
+        "strands.wgsl",
+        "FrameUniforms",
+        size_of::<FrameUniforms>(),
+        members!(FrameUniforms {
+            view_proj,
+            light_view_proj,
+            eye,
+            light_dir,
+            hair_color,
+            skin_color,
+            opacity_layers,
+            viewport,
+            strand,
+            misc,
+        }),
+    );
+    check(
+        "head.wgsl",
+        "FrameUniforms",
+        size_of::<FrameUniforms>(),
+        members!(FrameUniforms {
+            view_proj,
+            light_view_proj,
+            eye,
+            light_dir,
+            hair_color,
+            skin_color,
+            opacity_layers,
+            viewport,
+            strand,
+            misc,
+        }),
+    );
 }
 
 #[test]
@@ -110,7 +211,11 @@ fn head_vertex_matches_its_vertex_attributes() {
     assert_eq!(offset_of!(HeadVertex, scalp), 24);
     assert_eq!(size_of::<HeadVertex>(), 28);
     let module = parse("head.wgsl");
-    let vs = module.entry_points.iter().find(|e| e.name == "vs_head").unwrap();
+    let vs = module
+        .entry_points
+        .iter()
+        .find(|e| e.name == "vs_head")
+        .unwrap();
     assert_eq!(vs.function.arguments.len(), 1);
 }
 

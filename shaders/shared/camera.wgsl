@@ -49,10 +49,26 @@ fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32) -> f32 {
     return layers.w;
 }
 
-// Light reaching `world` from the key light, bilinearly filtered between
-// the four nearest texels so that shadow edges do not stair-step: the hair's
-// transmittance (each texel with its own first hair surface) times the
-// head's shadow-map visibility.
+// Fraction of a 3x3 footprint of head shadow-map texels (1.5 texels apart,
+// about 1 mm here) that sees `p`: percentage-closer filtering, which gives
+// the head's shadows the soft edge of a studio light.
+fn head_visibility(p: vec3<f32>, bias: f32) -> f32 {
+    let size = vec2<f32>(textureDimensions(head_depth));
+    var visible = 0.0;
+    for (var dy = -1; dy <= 1; dy++) {
+        for (var dx = -1; dx <= 1; dx++) {
+            let offset = vec2<f32>(f32(dx), f32(dy)) * 1.5;
+            let texel = clamp(vec2<i32>(p.xy * size + offset), vec2<i32>(0), vec2<i32>(size) - 1);
+            visible += select(0.0, 1.0, p.z - bias <= textureLoad(head_depth, texel, 0));
+        }
+    }
+    return visible / 9.0;
+}
+
+// Light reaching `world` from the key light: the hair's transmittance,
+// bilinearly filtered between the four nearest texels (each with its own
+// first hair surface) so that its edges do not stair-step, times the head's
+// visibility.
 fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
     let p = light_space(world);
     if (any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0) {
@@ -64,11 +80,10 @@ fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
     let f = position - floor(position);
     var taps: array<f32, 4>;
     for (var i = 0; i < 4; i++) {
-        let texel = clamp(base + vec2<i32>(i & 1, i >> 1u), vec2<i32>(0), size - 1);
-        let head_visible = select(0.0, 1.0, p.z - bias <= textureLoad(head_depth, texel, 0));
-        taps[i] = exp(-opacity_at(p, texel, bias)) * head_visible;
+        taps[i] = exp(-opacity_at(p, base + vec2<i32>(i & 1, i >> 1u), bias));
     }
-    return mix(mix(taps[0], taps[1], f.x), mix(taps[2], taps[3], f.x), f.y);
+    let hair = mix(mix(taps[0], taps[1], f.x), mix(taps[2], taps[3], f.x), f.y);
+    return hair * head_visibility(p, bias);
 }
 
 // Opacity written by one fragment at light depth `z` into the four layers:

@@ -99,8 +99,10 @@ impl GpuGenerator {
         let vertex_bytes = inputs.params.strand_count as u64
             * vertices_per_strand as u64
             * std::mem::size_of::<StrandVertex>() as u64;
-        let limit =
-            (ctx.limits.max_storage_buffer_binding_size as u64).min(ctx.limits.max_buffer_size);
+        let limit = ctx
+            .limits
+            .max_storage_buffer_binding_size
+            .min(ctx.limits.max_buffer_size);
         if vertex_bytes > limit {
             return Err(GpuError::TooLarge {
                 what: "the strand vertex buffer",

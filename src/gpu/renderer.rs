@@ -123,6 +123,13 @@ pub struct Renderer {
     pub color_format: wgpu::TextureFormat,
 }
 
+/// Generated strands and the bind group that exposes them to the ribbons.
+#[derive(Clone, Copy)]
+pub struct DrawnStrands<'a> {
+    pub strands: &'a GpuStrands,
+    pub bind_group: &'a wgpu::BindGroup,
+}
+
 /// The camera-pass attachments for one output size.
 pub struct FrameTargets {
     pub width: u32,
@@ -532,12 +539,12 @@ impl Renderer {
         &self,
         ctx: &GpuContext,
         encoder: &mut wgpu::CommandEncoder,
-        strands: &GpuStrands,
-        strands_group: &wgpu::BindGroup,
+        hair: DrawnStrands<'_>,
         uniforms: &FrameUniforms,
         targets: &FrameTargets,
         output: Option<&wgpu::TextureView>,
     ) {
+        let (strands, strands_group) = (hair.strands, hair.bind_group);
         ctx.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
         let ribbon_vertices = 0..strands.vertices_per_strand * 2;
@@ -654,15 +661,11 @@ impl Renderer {
         let group = self.strands_bind_group(ctx, strands);
         let uniforms = self.frame_uniforms(settings, strands, false);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        self.encode(
-            ctx,
-            &mut encoder,
+        let hair = DrawnStrands {
             strands,
-            &group,
-            &uniforms,
-            &targets,
-            None,
-        );
+            bind_group: &group,
+        };
+        self.encode(ctx, &mut encoder, hair, &uniforms, &targets, None);
         let padded_row = (settings.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let size = padded_row as u64 * settings.height as u64;
@@ -774,7 +777,8 @@ impl ShadowTargets {
                 view_formats: &[],
             })
         };
-        let hair_depth_view = texture("hair light depth", DEPTH_FORMAT).create_view(&Default::default());
+        let hair_depth_view =
+            texture("hair light depth", DEPTH_FORMAT).create_view(&Default::default());
         let head_depth_view = texture("head shadow", DEPTH_FORMAT).create_view(&Default::default());
         let opacity_view = texture("deep opacity", OPACITY_FORMAT).create_view(&Default::default());
         let light_depth_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
