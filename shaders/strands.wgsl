@@ -65,14 +65,19 @@ fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) st
     return ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.viewport.z);
 }
 
+// The light passes draw every `misc.w`-th strand (instance i is strand
+// i * stride), each standing for the strands it skips: strands of a face are
+// an evenly spread low-discrepancy sequence, so a strided subset is too.
 @vertex
-fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) strand: u32) -> HairVarying {
+fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
+    let strand = min(instance * frame.misc.w, frame.misc.y - 1u);
     return ribbon_vertex(vertex_index, strand, frame.light_view_proj, false, frame.light_dir.xyz, frame.viewport.w);
 }
 
 @fragment
 fn fs_hair_opacity(in: HairVarying) -> @location(0) vec4<f32> {
-    return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), frame.strand.z * in.coverage);
+    let opacity = frame.strand.z * in.coverage * f32(frame.misc.w);
+    return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), opacity);
 }
 
 fn strand_specular(tangent: vec3<f32>, half_vector: vec3<f32>, exponent: f32) -> f32 {

@@ -1,7 +1,20 @@
 //! An orbit camera that frames a bounding box, shared by the CLI renderer,
 //! the tests and the viewer. Pure math (no GPU).
 
+use crate::hairmesh::HairMesh;
 use glam::{Mat4, Vec3};
+
+/// The middle of the built-in head's face, where close-ups look.
+const FACE: Vec3 = Vec3::new(0.0, 1.0, 0.0);
+
+/// The box around a hair mesh and the built-in head, with a margin for
+/// styling that reaches out of the mesh.
+pub fn scene_bounds(mesh: &HairMesh) -> (Vec3, Vec3) {
+    let (min, max) = mesh.bounds();
+    let head_min = Vec3::new(-8.0, -24.0, -11.0);
+    let head_max = Vec3::new(8.0, 12.5, 12.0);
+    (min.min(head_min) - 1.0, max.max(head_max) + 1.0)
+}
 
 /// A perspective camera orbiting `target` (yaw around +y from the +z axis,
 /// pitch above the horizontal).
@@ -30,6 +43,24 @@ impl OrbitCamera {
             distance: fit * 0.92 / zoom.max(1e-3),
             fov_y_degrees,
         }
+    }
+
+    /// [`OrbitCamera::framing`], drifting toward the face as it zooms in (a
+    /// close-up is of the head, not of the middle of long hair).
+    pub fn focused(bounds: (Vec3, Vec3), yaw_degrees: f32, pitch_degrees: f32, zoom: f32) -> Self {
+        let mut camera = Self::framing(bounds, yaw_degrees, pitch_degrees, zoom);
+        camera.target = camera.target.lerp(FACE, (1.0 - 1.0 / zoom).clamp(0.0, 1.0));
+        camera
+    }
+
+    /// Moves the target in the screen plane by `pan`, in units of the
+    /// radius of `bounds`.
+    pub fn pan(&mut self, pan: [f32; 2], bounds: (Vec3, Vec3)) {
+        let forward = (self.target - self.eye()).normalize();
+        let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        let radius = (bounds.1 - bounds.0).length() * 0.5;
+        self.target += (right * pan[0] + up * pan[1]) * radius;
     }
 
     pub fn eye(&self) -> Vec3 {

@@ -263,11 +263,11 @@ pub fn render_preset(
         .map_err(|e| e.to_string())?;
     let renderer = Renderer::new(&ctx, crate::gpu::renderer::COLOR_FORMAT);
     renderer.set_scalp(&ctx, &mesh);
-    let bounds = scene_bounds(&mesh);
+    let bounds = crate::camera::scene_bounds(&mesh);
     let settings = RenderSettings {
         width: size.0,
         height: size.1,
-        camera: framed_camera(bounds, camera),
+        camera: OrbitCamera::focused(bounds, camera.yaw, camera.pitch, camera.zoom),
         shading: preset.shading,
         strand_width: preset.strands.width,
         min_pixel_width: 0.75,
@@ -280,23 +280,3 @@ pub fn render_preset(
         .ok_or_else(|| "renderer returned a short image".to_string())
 }
 
-/// The orbit camera for `--camera`: framing the whole scene, and drifting
-/// toward the face as it zooms in (a close-up is of the head, not of the
-/// middle of long hair).
-pub fn framed_camera(bounds: (glam::Vec3, glam::Vec3), camera: CameraArg) -> OrbitCamera {
-    let mut orbit = OrbitCamera::framing(bounds, camera.yaw, camera.pitch, camera.zoom);
-    let face = glam::Vec3::new(0.0, 1.0, 0.0);
-    orbit.target = orbit
-        .target
-        .lerp(face, (1.0 - 1.0 / camera.zoom).clamp(0.0, 1.0));
-    orbit
-}
-
-/// The box around the hair mesh and the head (the hair's full extent, with
-/// margin for styling that reaches out of the mesh).
-pub fn scene_bounds(mesh: &crate::hairmesh::HairMesh) -> (glam::Vec3, glam::Vec3) {
-    let (min, max) = mesh.bounds();
-    let head_min = glam::Vec3::new(-8.0, -24.0, -11.0);
-    let head_max = glam::Vec3::new(8.0, 12.5, 12.0);
-    (min.min(head_min) - 1.0, max.max(head_max) + 1.0)
-}

@@ -23,6 +23,7 @@
 //! * [`preset`]: the look as JSON, with the keys shared by the CLI and the URL.
 
 pub mod camera;
+pub mod app;
 pub mod cyhair;
 pub mod hairmesh;
 pub mod hash;
@@ -36,3 +37,5 @@ pub mod gpu;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

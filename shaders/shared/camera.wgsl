@@ -12,7 +12,7 @@ struct FrameUniforms {
     opacity_layers: vec4<f32>, // deep opacity layer ends, light-depth units past the first surface
     viewport: vec4<f32>,       // width, height, pixel size at unit distance, light texel size
     strand: vec4<f32>,         // root width, tip width fraction, opacity per strand, min width in pixels
-    misc: vec4<u32>,           // vertices per strand, strand count, encode sRGB in shader (1/0), unused
+    misc: vec4<u32>,           // vertices per strand, strand count, encode sRGB in shader (1/0), light-pass strand stride
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;

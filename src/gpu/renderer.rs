@@ -82,6 +82,19 @@ const STRAND_OPACITY: f32 = 0.5;
 /// enough that the nose does not shadow the whole mouth.
 const KEY_LIGHT: Vec3 = Vec3::new(-0.5, 0.6, 0.75);
 
+/// Strands the light passes skip between the ones they draw: shadows are
+/// smooth, so a quarter of a dense head of hair gives the same opacity for a
+/// quarter of the cost; sparse hair keeps every strand.
+pub fn shadow_stride(strand_count: u32) -> u32 {
+    if strand_count >= 40_000 {
+        4
+    } else if strand_count >= 10_000 {
+        2
+    } else {
+        1
+    }
+}
+
 /// Converts an sRGB component to linear.
 pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {
@@ -137,7 +150,9 @@ pub struct FrameTargets {
     msaa_color: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     resolved: wgpu::Texture,
-    resolved_view: wgpu::TextureView,
+    /// The final image (single-sampled; also bindable as a texture, which
+    /// is how the web viewer shows it inside egui).
+    pub resolved_view: wgpu::TextureView,
 }
 
 fn layout_entry(
@@ -532,9 +547,8 @@ impl Renderer {
         }
     }
 
-    /// Records the shadow passes and the camera pass into `encoder`, drawing
-    /// into `targets` (resolving into `output` when given, else into the
-    /// targets' own resolve texture).
+    /// Records the shadow passes (when `update_shadows`) and the camera pass
+    /// into `encoder`, drawing into `targets`.
     pub fn encode(
         &self,
         ctx: &GpuContext,
@@ -542,13 +556,22 @@ impl Renderer {
         hair: DrawnStrands<'_>,
         uniforms: &FrameUniforms,
         targets: &FrameTargets,
-        output: Option<&wgpu::TextureView>,
+        update_shadows: bool,
     ) {
-        let (strands, strands_group) = (hair.strands, hair.bind_group);
         ctx.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
+        // The shadow maps depend on the strands and the light only, not on
+        // the camera: a viewer that only orbits keeps them.
+        if update_shadows {
+            self.encode_shadows(encoder, hair);
+        }
+        self.encode_camera_pass(encoder, hair, targets);
+    }
+
+    fn encode_shadows(&self, encoder: &mut wgpu::CommandEncoder, hair: DrawnStrands<'_>) {
+        let (strands, strands_group) = (hair.strands, hair.bind_group);
         let ribbon_vertices = 0..strands.vertices_per_strand * 2;
-        let instances = 0..strands.strand_count;
+        let instances = 0..strands.strand_count.div_ceil(shadow_stride(strands.strand_count));
         let depth_only = |view| wgpu::RenderPassDepthStencilAttachment {
             view,
             depth_ops: Some(wgpu::Operations {
@@ -598,8 +621,19 @@ impl Renderer {
             pass.set_pipeline(&self.pipelines.hair_opacity);
             pass.draw(ribbon_vertices.clone(), instances.clone());
         }
+    }
+
+    fn encode_camera_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        hair: DrawnStrands<'_>,
+        targets: &FrameTargets,
+    ) {
+        let (strands, strands_group) = (hair.strands, hair.bind_group);
+        let ribbon_vertices = 0..strands.vertices_per_strand * 2;
+        let instances = 0..strands.strand_count;
         {
-            let resolve = output.unwrap_or(&targets.resolved_view);
+            let resolve = &targets.resolved_view;
             let (view, resolve_target) = match &targets.msaa_color {
                 Some(msaa) => (msaa, Some(resolve)),
                 None => (resolve, None),
@@ -665,7 +699,7 @@ impl Renderer {
             strands,
             bind_group: &group,
         };
-        self.encode(ctx, &mut encoder, hair, &uniforms, &targets, None);
+        self.encode(ctx, &mut encoder, hair, &uniforms, &targets, true);
         let padded_row = (settings.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let size = padded_row as u64 * settings.height as u64;
@@ -863,7 +897,9 @@ impl FrameTargets {
             "colour",
             format,
             1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
         );
         let resolved_view = resolved.create_view(&Default::default());
         FrameTargets {

@@ -1,0 +1,132 @@
+//! The look in the page's URL hash: readable `key=value` pairs joined by
+//! `&`, with the preset keys of the CLI, e.g.
+//! `#preset=curly&curl.rotations=5&strands.count=40000`.
+//!
+//! `preset=NAME` names the built-in the look starts from; only values that
+//! differ from it follow, in preset key order. Numbers are written in their
+//! shortest exact form, so decoding reproduces the look bit for bit. Unknown
+//! or malformed pairs are skipped with a notice and the rest still applies.
+//! `embed=1` is a page option, not part of the look.
+
+use crate::preset::{builtin_preset, flatten, Preset, DEFAULT_PRESET};
+use serde_json::Value;
+
+/// What a hash decodes to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UrlLook {
+    /// The built-in preset named by `preset=` (or the default).
+    pub base: String,
+    pub preset: Preset,
+    /// `embed=1`: show only the canvas.
+    pub embed: bool,
+    /// One line per pair that could not be applied.
+    pub notices: Vec<String>,
+}
+
+fn percent_encode(text: &str) -> String {
+    let mut out = String::new();
+    for byte in text.bytes() {
+        if byte.is_ascii_alphanumeric() || b"-._~,/".contains(&byte) {
+            out.push(byte as char);
+        } else {
+            out.push_str(&format!("%{byte:02X}"));
+        }
+    }
+    out
+}
+
+fn percent_decode(text: &str) -> Option<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'%' => {
+                let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+                out.push(u8::from_str_radix(hex, 16).ok()?);
+                i += 3;
+            }
+            b'+' => {
+                out.push(b' ');
+                i += 1;
+            }
+            byte => {
+                out.push(byte);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// A leaf value as it appears in the URL.
+fn format_value(value: &Value) -> String {
+    match value {
+        Value::String(s) => percent_encode(s),
+        Value::Array(items) => items.iter().map(format_value).collect::<Vec<_>>().join(","),
+        other => other.to_string(),
+    }
+}
+
+/// The hash (without `#`) for `preset`, relative to built-in `base`.
+pub fn encode(preset: &Preset, base: &str, embed: bool) -> String {
+    let base_preset = builtin_preset(base).unwrap_or_default();
+    let base_leaves = flatten(&base_preset.to_value());
+    let mut pairs = vec![format!("preset={}", percent_encode(base))];
+    for ((key, value), (_, base_value)) in flatten(&preset.to_value()).iter().zip(&base_leaves) {
+        if value != base_value {
+            pairs.push(format!("{key}={}", format_value(value)));
+        }
+    }
+    if embed {
+        pairs.push("embed=1".into());
+    }
+    pairs.join("&")
+}
+
+/// Decodes a hash (with or without the leading `#`).
+pub fn decode(hash: &str) -> UrlLook {
+    let hash = hash.strip_prefix('#').unwrap_or(hash);
+    let mut notices = Vec::new();
+    let pairs: Vec<(String, String)> = hash
+        .split('&')
+        .filter(|pair| !pair.is_empty())
+        .filter_map(|pair| {
+            let decoded = pair.split_once('=').and_then(|(k, v)| Some((percent_decode(k)?, percent_decode(v)?)));
+            if decoded.is_none() {
+                notices.push(format!("ignored {pair:?}: expected key=value"));
+            }
+            decoded
+        })
+        .collect();
+    let mut base = DEFAULT_PRESET.to_string();
+    let mut embed = false;
+    for (key, value) in &pairs {
+        match key.as_str() {
+            "preset" if builtin_preset(value).is_some() => base = value.clone(),
+            "preset" => notices.push(format!("ignored preset={value}: no built-in preset by that name")),
+            "embed" => embed = value == "1" || value == "true",
+            _ => {}
+        }
+    }
+    let mut preset = builtin_preset(&base).expect("base is a built-in");
+    let template = Preset::default().to_value();
+    for (key, value) in &pairs {
+        if key == "preset" || key == "embed" {
+            continue;
+        }
+        // Arrays travel as comma-separated numbers.
+        let is_array = key.split('.').try_fold(&template, |node, part| node.get(part)).is_some_and(Value::is_array);
+        let json = if is_array { format!("[{value}]") } else { value.clone() };
+        match preset.with_assignment(&format!("{key}={json}")) {
+            Ok(next) => preset = next,
+            Err(e) => notices.push(format!("ignored {key}={value}: {e}")),
+        }
+    }
+    UrlLook {
+        base,
+        preset,
+        embed,
+        notices,
+    }
+}

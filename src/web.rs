@@ -1,0 +1,184 @@
+//! The browser side: the wasm entry point, the page's JavaScript API
+//! (`window.hairmesh.preset()`, `data-state` on the canvas) and the small
+//! bits of DOM the viewer touches (URL hash, local storage, downloads,
+//! clipboard). Everything else is in [`crate::app`].
+
+use std::cell::RefCell;
+use wasm_bindgen::prelude::*;
+
+thread_local! {
+    static PRESET_JSON: RefCell<String> = const { RefCell::new(String::new()) };
+    static LOADED_FILES: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+    static CANVAS: RefCell<Option<web_sys::HtmlCanvasElement>> = const { RefCell::new(None) };
+    static EGUI: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
+}
+
+/// Lets page callbacks wake the viewer (egui repaints only on input).
+pub(crate) fn set_egui_context(ctx: &egui::Context) {
+    EGUI.with(|e| *e.borrow_mut() = Some(ctx.clone()));
+}
+
+const STORAGE_KEY: &str = "hairmesh.look";
+
+fn window() -> web_sys::Window {
+    web_sys::window().expect("a browser window")
+}
+
+/// Starts the viewer on `canvas`. The page calls this once WebGPU is known
+/// to exist; failures are reported on the page and as `data-state="error"`.
+#[wasm_bindgen]
+pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+    CANVAS.with(|c| *c.borrow_mut() = Some(canvas.clone()));
+    set_state("loading", "");
+    let mut options = eframe::WebOptions::default();
+    let mut setup = eframe::egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.instance_descriptor.backends = wgpu::Backends::BROWSER_WEBGPU;
+    setup.device_descriptor = std::sync::Arc::new(|adapter: &wgpu::Adapter| {
+        let supported = adapter.limits();
+        wgpu::DeviceDescriptor {
+            label: Some("hairmesh"),
+            required_limits: wgpu::Limits {
+                max_texture_dimension_2d: supported.max_texture_dimension_2d.min(8192),
+                max_storage_buffer_binding_size: supported.max_storage_buffer_binding_size,
+                max_buffer_size: supported.max_buffer_size,
+                ..wgpu::Limits::default()
+            },
+            ..Default::default()
+        }
+    });
+    options.wgpu_options.wgpu_setup = eframe::egui_wgpu::WgpuSetup::CreateNew(setup);
+    let result = eframe::WebRunner::new()
+        .start(
+            canvas,
+            options,
+            Box::new(|cc| {
+                let viewer = crate::app::viewer::Viewer::new(cc)?;
+                Ok(Box::new(viewer) as Box<dyn eframe::App>)
+            }),
+        )
+        .await;
+    if let Err(error) = &result {
+        let message = error.as_string().unwrap_or_else(|| format!("{error:?}"));
+        set_state("error", &message);
+    }
+    result
+}
+
+/// The current resolved preset as JSON (what `hairmesh preset` prints).
+#[wasm_bindgen]
+pub fn current_preset() -> String {
+    PRESET_JSON.with(|p| p.borrow().clone())
+}
+
+/// Hands the text of a dropped or picked file to the viewer.
+#[wasm_bindgen]
+pub fn load_preset_text(text: String) {
+    LOADED_FILES.with(|f| f.borrow_mut().push(text));
+    EGUI.with(|e| {
+        if let Some(ctx) = e.borrow().as_ref() {
+            ctx.request_repaint();
+        }
+    });
+}
+
+pub(crate) fn set_preset_json(json: &str) {
+    PRESET_JSON.with(|p| *p.borrow_mut() = json.to_string());
+}
+
+pub(crate) fn take_loaded_files() -> Vec<String> {
+    LOADED_FILES.with(|f| std::mem::take(&mut *f.borrow_mut()))
+}
+
+/// Sets `data-state` on the canvas; for "error" also shows the message.
+pub(crate) fn set_state(state: &str, message: &str) {
+    CANVAS.with(|c| {
+        if let Some(canvas) = c.borrow().as_ref() {
+            let _ = canvas.set_attribute("data-state", state);
+        }
+    });
+    let _ = js_sys::Reflect::get(&window(), &"hairmeshStatus".into())
+        .ok()
+        .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+        .map(|f| f.call2(&JsValue::NULL, &state.into(), &message.into()));
+}
+
+/// Mirrors the viewer's notice into `data-notice` on the canvas (empty when
+/// none), so that page scripts and tests can read it.
+pub(crate) fn set_notice(notice: Option<&str>) {
+    CANVAS.with(|c| {
+        if let Some(canvas) = c.borrow().as_ref() {
+            let _ = canvas.set_attribute("data-notice", notice.unwrap_or(""));
+        }
+    });
+}
+
+pub(crate) fn now_ms() -> f64 {
+    window().performance().map_or(0.0, |p| p.now())
+}
+
+pub(crate) fn location_hash() -> String {
+    window().location().hash().unwrap_or_default()
+}
+
+/// Replaces the hash without adding a history entry (edits are many).
+pub(crate) fn replace_hash(hash: &str) {
+    if let Ok(history) = window().history() {
+        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{hash}")));
+    }
+}
+
+pub(crate) fn stored_look() -> Option<(String, String)> {
+    let storage = window().local_storage().ok()??;
+    let base = storage.get_item(&format!("{STORAGE_KEY}.base")).ok()??;
+    let json = storage.get_item(STORAGE_KEY).ok()??;
+    Some((base, json))
+}
+
+pub(crate) fn store_look(base: &str, json: &str) {
+    if let Ok(Some(storage)) = window().local_storage() {
+        let _ = storage.set_item(STORAGE_KEY, json);
+        let _ = storage.set_item(&format!("{STORAGE_KEY}.base"), base);
+    }
+}
+
+/// Offers `text` as a file download.
+pub(crate) fn download(name: &str, text: &str) {
+    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type("application/json");
+    let Ok(blob) = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options) else { return };
+    let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else { return };
+    if let Some(anchor) = window()
+        .document()
+        .and_then(|d| d.create_element("a").ok())
+        .and_then(|a| a.dyn_into::<web_sys::HtmlAnchorElement>().ok())
+    {
+        anchor.set_href(&url);
+        anchor.set_download(name);
+        anchor.click();
+    }
+    let _ = web_sys::Url::revoke_object_url(&url);
+}
+
+/// Opens the page's file picker (defined in index.html).
+pub(crate) fn pick_file() {
+    let _ = js_sys::Reflect::get(&window(), &"hairmeshPickFile".into())
+        .ok()
+        .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+        .map(|f| f.call0(&JsValue::NULL));
+}
+
+/// Copies the page's URL with `hash` to the clipboard.
+pub(crate) fn copy_link(hash: &str) {
+    let location = window().location();
+    let base = format!(
+        "{}{}",
+        location.origin().unwrap_or_default(),
+        location.pathname().unwrap_or_default()
+    );
+    let _ = window()
+        .navigator()
+        .clipboard()
+        .write_text(&format!("{base}#{hash}"));
+}
+

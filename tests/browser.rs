@@ -1,0 +1,90 @@
+//! The web viewer end to end in headless Chromium (web/e2e.mjs): the page
+//! reaches `ready` with hair on the canvas, URL hashes reproduce the looks
+//! that `hairmesh preset` resolves for the same keys, a garbled hash still
+//! reaches `ready` with a notice, the look survives a reload, a bad preset
+//! file is refused, and `embed.html` shows two viewers.
+//!
+//! It builds the wasm first (web/build.sh). Without Chromium or Node.js the
+//! test shows as ignored with the reason, except under `CI`, where
+//! `.ci/run` installs them and their absence is a failure.
+
+use libtest_mimic::{Arguments, Failed, Trial};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn chromium() -> String {
+    std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".into())
+}
+
+fn missing_prerequisite() -> Option<String> {
+    if !Path::new(&chromium()).exists() {
+        return Some(format!("no Chromium at {} (apt-get install chromium)", chromium()));
+    }
+    if Command::new("node").arg("--version").output().is_err() {
+        return Some("no Node.js".into());
+    }
+    None
+}
+
+/// `hairmesh preset` for a look, as the JSON the page must report.
+fn cli_preset(args: &[&str]) -> Result<serde_json::Value, Failed> {
+    let out = Command::new(env!("CARGO_BIN_EXE_hairmesh")).arg("preset").args(args).output()?;
+    if !out.status.success() {
+        return Err(format!("hairmesh preset {args:?}: {}", String::from_utf8_lossy(&out.stderr)).into());
+    }
+    Ok(serde_json::from_slice(&out.stdout)?)
+}
+
+fn viewer_end_to_end() -> Result<(), Failed> {
+    let build = Command::new(root().join("web/build.sh")).env("WASM_OPT", "-O1").status()?;
+    if !build.success() {
+        return Err("web/build.sh failed".into());
+    }
+    // Each hash and the look the CLI resolves for the same keys. The last
+    // one is what the reload must restore. Strand counts are kept low: the
+    // browser draws with a CPU implementation of WebGPU here.
+    let expectations = serde_json::json!({
+        "": cli_preset(&[])?,
+        "preset=curly&curl.rotations=5&strands.count=20000":
+            cli_preset(&["--preset", "curly", "--set", "curl.rotations=5", "--set", "strands.count=20000"])?,
+        "preset=coily&garbled&curl.rotations=abc&strands.count=-4&no.such.key=1&%ZZ=1&clump.grid=12&strands.count=15000":
+            cli_preset(&["--preset", "coily", "--set", "clump.grid=12", "--set", "strands.count=15000"])?,
+        "preset=frizzy&shading.color=0.5,0.3,0.2&strands.count=12000":
+            cli_preset(&["--preset", "frizzy", "--set", "shading.color=[0.5,0.3,0.2]", "--set", "strands.count=12000"])?,
+    });
+    let dir = root().join("target/browser-test");
+    std::fs::create_dir_all(&dir)?;
+    let expectations_path = dir.join("expectations.json");
+    std::fs::write(&expectations_path, serde_json::to_vec_pretty(&expectations)?)?;
+    let status = Command::new("node")
+        .arg(root().join("web/e2e.mjs"))
+        .arg(root().join("target/site"))
+        .arg(&expectations_path)
+        .arg(dir.join("viewer.png"))
+        .env("CHROMIUM", chromium())
+        .status()?;
+    if !status.success() {
+        return Err("the browser checks failed (see above)".into());
+    }
+    Ok(())
+}
+
+fn main() {
+    let args = Arguments::from_args();
+    let mut trial = Trial::test("web_viewer_end_to_end", viewer_end_to_end);
+    match missing_prerequisite() {
+        Some(reason) if std::env::var_os("CI").is_some() => {
+            trial = Trial::test("web_viewer_end_to_end", move || Err(format!("under CI the browser test must run: {reason}").into()));
+        }
+        Some(reason) => {
+            println!("browser test ignored: {reason}");
+            trial = trial.with_ignored_flag(true);
+        }
+        None => {}
+    }
+    libtest_mimic::run(&args, vec![trial]).exit();
+}

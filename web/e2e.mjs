@@ -1,0 +1,133 @@
+// End-to-end test of the web viewer in headless Chromium (Debian's package,
+// driven by playwright-core; no browser is downloaded).
+//
+//   node web/e2e.mjs <site dir> <expectations.json> [screenshot.png]
+//
+// The expectations file (written by tests/browser.rs) maps a URL hash to the
+// preset JSON that `hairmesh preset` resolves for the same look. Exits
+// non-zero on the first failed check, printing what failed.
+import { chromium } from "playwright-core";
+import { PNG } from "pngjs";
+import { spawn } from "node:child_process";
+import { readFileSync, writeFileSync } from "node:fs";
+
+const [site, expectationsPath, screenshotPath] = process.argv.slice(2);
+const expectations = JSON.parse(readFileSync(expectationsPath, "utf8"));
+const READY_TIMEOUT = 600_000; // software WebGPU (SwiftShader) on 2 cores is slow
+const port = 20000 + Math.floor(Math.random() * 20000);
+const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", site], { stdio: "ignore" });
+const base = `http://127.0.0.1:${port}`;
+let failures = 0;
+let passes = 0;
+
+function check(condition, message) {
+  if (condition) {
+    passes++;
+    console.log(`ok   ${message}`);
+  } else {
+    failures++;
+    console.log(`FAIL ${message}`);
+  }
+}
+
+async function waitForServer() {
+  for (let i = 0; i < 100; i++) {
+    try { await fetch(base + "/index.html"); return; } catch { await new Promise((r) => setTimeout(r, 100)); }
+  }
+  throw new Error("the static server did not start");
+}
+
+async function waitReady(frameOrPage, label) {
+  const start = Date.now();
+  await frameOrPage.waitForSelector("canvas[data-state=ready], canvas[data-state=error]", { timeout: READY_TIMEOUT });
+  const state = await frameOrPage.getAttribute("canvas", "data-state");
+  const seconds = ((Date.now() - start) / 1000).toFixed(1);
+  const message = state === "error" ? await frameOrPage.textContent("#status") : "";
+  check(state === "ready", `${label} reaches ready (${seconds} s)${message ? ": " + message : ""}`);
+  return state === "ready";
+}
+
+function hairPixelFraction(png) {
+  const image = PNG.sync.read(png);
+  let hair = 0;
+  for (let i = 0; i < image.data.length; i += 4) {
+    const [r, g, b] = [image.data[i], image.data[i + 1], image.data[i + 2]];
+    // Brown hair: clearly redder than blue, unlike the grey backdrop.
+    if (r > b + 18 && r > 35) hair++;
+  }
+  return hair / (image.width * image.height);
+}
+
+const sameJson = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+
+await waitForServer();
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+  headless: false, // the flags below select the new headless mode explicitly
+  args: [
+    "--headless=new", "--no-sandbox", "--enable-unsafe-webgpu", "--enable-features=Vulkan",
+    "--use-vulkan=swiftshader", "--use-angle=vulkan", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--no-first-run",
+  ],
+});
+try {
+  const context = await browser.newContext({ viewport: { width: 1100, height: 760 } });
+  const page = await context.newPage();
+  page.on("console", (m) => { if (m.type() === "error") console.log(`  console: ${m.text()}`); });
+
+  // 1. The default look: ready, hair on the canvas, the resolved preset.
+  await page.goto(`${base}/index.html`);
+  if (await waitReady(page, "index.html")) {
+    const shot = await page.screenshot();
+    const fraction = hairPixelFraction(shot);
+    check(fraction > 0.02, `hair pixels on the canvas (${(fraction * 100).toFixed(1)}% of the page)`);
+    if (screenshotPath) writeFileSync(screenshotPath, shot);
+    const preset = await page.evaluate(() => window.hairmesh.preset());
+    check(sameJson(preset, expectations[""]), "window.hairmesh.preset() is the default preset");
+  }
+
+  // 2. Every hash reproduces the look `hairmesh preset` resolves for it.
+  for (const [hash, expected] of Object.entries(expectations)) {
+    if (hash === "") continue;
+    await page.goto(`${base}/index.html#${hash}`);
+    await page.reload(); // a hash-only navigation does not reload the page
+    if (await waitReady(page, `#${hash}`)) {
+      const preset = await page.evaluate(() => window.hairmesh.preset());
+      check(sameJson(preset, expected), `#${hash} reproduces its look`);
+      if (!sameJson(preset, expected)) console.log(JSON.stringify(preset), "\nvs\n", JSON.stringify(expected));
+      const notice = await page.getAttribute("canvas", "data-notice");
+      if (hash.includes("garbled")) check(notice && notice.length > 0, `#${hash} shows a notice: ${notice}`);
+    }
+  }
+
+  // 3. The last look survives a reload without a hash (local storage).
+  const last = Object.keys(expectations).filter((h) => h !== "").at(-1);
+  await page.goto(`${base}/index.html`);
+  await page.reload();
+  if (await waitReady(page, "index.html after a reload")) {
+    const preset = await page.evaluate(() => window.hairmesh.preset());
+    check(sameJson(preset, expectations[last]), "the last look survived the reload");
+    // 4. A bad preset file is refused with a notice; the look stays.
+    await page.evaluate(() => window.hairmesh.load("{ not json"));
+    await page.waitForFunction(() => document.querySelector("canvas").dataset.notice, null, { timeout: 60_000 });
+    const after = await page.evaluate(() => window.hairmesh.preset());
+    check(sameJson(after, preset), "a malformed preset file leaves the look as it was");
+    const notice = await page.getAttribute("canvas", "data-notice");
+    check(/preset not loaded/.test(notice ?? ""), `the bad file gets a one-line notice: ${notice}`);
+  }
+
+  // 5. The embedding example shows two viewers.
+  await page.goto(`${base}/embed.html`);
+  const frames = page.frames().filter((f) => f !== page.mainFrame());
+  check(frames.length === 2, `embed.html holds two viewers (${frames.length})`);
+  for (const frame of frames) await waitReady(frame, `embedded ${new URL(frame.url()).hash}`);
+  for (const frame of frames) {
+    const link = await frame.evaluate(() => document.querySelector("canvas").dataset.state);
+    check(link === "ready", `embedded viewer ${frame.name() || frame.url()} is drawing`);
+  }
+} finally {
+  await browser.close();
+  server.kill();
+}
+console.log(`${passes} passed, ${failures} failed`);
+process.exit(failures === 0 ? 0 : 1);
