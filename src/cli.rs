@@ -279,4 +279,3 @@ pub fn render_preset(
     image::RgbaImage::from_raw(size.0, size.1, pixels)
         .ok_or_else(|| "renderer returned a short image".to_string())
 }
-

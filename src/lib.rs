@@ -22,8 +22,8 @@
 //!   frame, styling and tangents.
 //! * [`preset`]: the look as JSON, with the keys shared by the CLI and the URL.
 
-pub mod camera;
 pub mod app;
+pub mod camera;
 pub mod cyhair;
 pub mod hairmesh;
 pub mod hash;

@@ -146,8 +146,12 @@ pub(crate) fn download(name: &str, text: &str) {
     let parts = js_sys::Array::of1(&JsValue::from_str(text));
     let options = web_sys::BlobPropertyBag::new();
     options.set_type("application/json");
-    let Ok(blob) = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options) else { return };
-    let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else { return };
+    let Ok(blob) = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options) else {
+        return;
+    };
+    let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else {
+        return;
+    };
     if let Some(anchor) = window()
         .document()
         .and_then(|d| d.create_element("a").ok())
@@ -181,4 +185,3 @@ pub(crate) fn copy_link(hash: &str) {
         .clipboard()
         .write_text(&format!("{base}#{hash}"));
 }
-

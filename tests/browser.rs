@@ -22,7 +22,10 @@ fn chromium() -> String {
 
 fn missing_prerequisite() -> Option<String> {
     if !Path::new(&chromium()).exists() {
-        return Some(format!("no Chromium at {} (apt-get install chromium)", chromium()));
+        return Some(format!(
+            "no Chromium at {} (apt-get install chromium)",
+            chromium()
+        ));
     }
     if Command::new("node").arg("--version").output().is_err() {
         return Some("no Node.js".into());
@@ -32,15 +35,24 @@ fn missing_prerequisite() -> Option<String> {
 
 /// `hairmesh preset` for a look, as the JSON the page must report.
 fn cli_preset(args: &[&str]) -> Result<serde_json::Value, Failed> {
-    let out = Command::new(env!("CARGO_BIN_EXE_hairmesh")).arg("preset").args(args).output()?;
+    let out = Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .arg("preset")
+        .args(args)
+        .output()?;
     if !out.status.success() {
-        return Err(format!("hairmesh preset {args:?}: {}", String::from_utf8_lossy(&out.stderr)).into());
+        return Err(format!(
+            "hairmesh preset {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+        .into());
     }
     Ok(serde_json::from_slice(&out.stdout)?)
 }
 
 fn viewer_end_to_end() -> Result<(), Failed> {
-    let build = Command::new(root().join("web/build.sh")).env("WASM_OPT", "-O1").status()?;
+    let build = Command::new(root().join("web/build.sh"))
+        .env("WASM_OPT", "-O1")
+        .status()?;
     if !build.success() {
         return Err("web/build.sh failed".into());
     }
@@ -49,8 +61,8 @@ fn viewer_end_to_end() -> Result<(), Failed> {
     // browser draws with a CPU implementation of WebGPU here.
     let expectations = serde_json::json!({
         "": cli_preset(&[])?,
-        "preset=curly&curl.rotations=5&strands.count=20000":
-            cli_preset(&["--preset", "curly", "--set", "curl.rotations=5", "--set", "strands.count=20000"])?,
+        "preset=curly&curl.rotations=7&strands.count=20000":
+            cli_preset(&["--preset", "curly", "--set", "curl.rotations=7", "--set", "strands.count=20000"])?,
         "preset=coily&garbled&curl.rotations=abc&strands.count=-4&no.such.key=1&%ZZ=1&clump.grid=12&strands.count=15000":
             cli_preset(&["--preset", "coily", "--set", "clump.grid=12", "--set", "strands.count=15000"])?,
         "preset=frizzy&shading.color=0.5,0.3,0.2&strands.count=12000":
@@ -59,7 +71,10 @@ fn viewer_end_to_end() -> Result<(), Failed> {
     let dir = root().join("target/browser-test");
     std::fs::create_dir_all(&dir)?;
     let expectations_path = dir.join("expectations.json");
-    std::fs::write(&expectations_path, serde_json::to_vec_pretty(&expectations)?)?;
+    std::fs::write(
+        &expectations_path,
+        serde_json::to_vec_pretty(&expectations)?,
+    )?;
     let status = Command::new("node")
         .arg(root().join("web/e2e.mjs"))
         .arg(root().join("target/site"))
@@ -78,7 +93,9 @@ fn main() {
     let mut trial = Trial::test("web_viewer_end_to_end", viewer_end_to_end);
     match missing_prerequisite() {
         Some(reason) if std::env::var_os("CI").is_some() => {
-            trial = Trial::test("web_viewer_end_to_end", move || Err(format!("under CI the browser test must run: {reason}").into()));
+            trial = Trial::test("web_viewer_end_to_end", move || {
+                Err(format!("under CI the browser test must run: {reason}").into())
+            });
         }
         Some(reason) => {
             println!("browser test ignored: {reason}");

@@ -58,7 +58,13 @@ function hairPixelFraction(png) {
   return hair / (image.width * image.height);
 }
 
-const sameJson = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+// Order-independent deep equality of two JSON values.
+const canonical = (value) =>
+  Array.isArray(value) ? value.map(canonical)
+    : value && typeof value === "object"
+      ? Object.fromEntries(Object.keys(value).sort().map((k) => [k, canonical(value[k])]))
+      : value;
+const sameJson = (a, b) => JSON.stringify(canonical(a)) === JSON.stringify(canonical(b));
 
 await waitForServer();
 const browser = await chromium.launch({
@@ -118,15 +124,35 @@ try {
 
   // 5. The embedding example shows two viewers.
   await page.goto(`${base}/embed.html`);
-  const frames = page.frames().filter((f) => f !== page.mainFrame());
-  check(frames.length === 2, `embed.html holds two viewers (${frames.length})`);
-  for (const frame of frames) await waitReady(frame, `embedded ${new URL(frame.url()).hash}`);
-  for (const frame of frames) {
-    const link = await frame.evaluate(() => document.querySelector("canvas").dataset.state);
-    check(link === "ready", `embedded viewer ${frame.name() || frame.url()} is drawing`);
+  const ids = await page.$$eval("iframe", (frames) => frames.map((f) => f.id));
+  check(ids.length === 2, `embed.html holds two viewers (${ids.join(", ")})`);
+  for (const id of ids) {
+    const start = Date.now();
+    const canvas = page.frameLocator(`#${id}`).locator("canvas[data-state=ready]");
+    await canvas.waitFor({ timeout: READY_TIMEOUT }).catch(() => {});
+    const ready = (await canvas.count()) === 1;
+    check(ready, `embedded viewer #${id} reaches ready (${((Date.now() - start) / 1000).toFixed(1)} s)`);
   }
+  if (screenshotPath) writeFileSync(screenshotPath.replace(/\.png$/, "-embed.png"), await page.screenshot());
 } finally {
   await browser.close();
+}
+
+// 6. Without WebGPU the page explains itself instead of staying blank.
+const plain = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+  headless: false,
+  args: ["--headless=new", "--no-sandbox", "--disable-features=WebGPU", "--no-first-run", "--disable-sync"],
+});
+try {
+  const page = await plain.newPage();
+  await page.goto(`${base}/index.html`);
+  await page.waitForSelector("canvas[data-state=error]", { timeout: 60_000 }).catch(() => {});
+  const state = await page.getAttribute("canvas", "data-state");
+  const text = await page.textContent("#status");
+  check(state === "error" && /WebGPU/.test(text) && /Chrome/.test(text), `without WebGPU the page says so: ${text}`);
+} finally {
+  await plain.close();
   server.kill();
 }
 console.log(`${passes} passed, ${failures} failed`);

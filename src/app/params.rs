@@ -8,8 +8,16 @@ use crate::preset::Preset;
 /// How a parameter is edited.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Kind {
-    Real { min: f32, max: f32, logarithmic: bool },
-    Count { min: u32, max: u32, logarithmic: bool },
+    Real {
+        min: f32,
+        max: f32,
+        logarithmic: bool,
+    },
+    Count {
+        min: u32,
+        max: u32,
+        logarithmic: bool,
+    },
 }
 
 /// One control of the overlay.
@@ -32,12 +40,47 @@ pub struct Section {
     pub params: &'static [ParamSpec],
 }
 
-const fn real(key: &'static str, label: &'static str, symbol: &'static str, min: f32, max: f32, tooltip: &'static str) -> ParamSpec {
-    ParamSpec { key, label, symbol, kind: Kind::Real { min, max, logarithmic: false }, tooltip }
+const fn real(
+    key: &'static str,
+    label: &'static str,
+    symbol: &'static str,
+    min: f32,
+    max: f32,
+    tooltip: &'static str,
+) -> ParamSpec {
+    ParamSpec {
+        key,
+        label,
+        symbol,
+        kind: Kind::Real {
+            min,
+            max,
+            logarithmic: false,
+        },
+        tooltip,
+    }
 }
 
-const fn count(key: &'static str, label: &'static str, min: u32, max: u32, logarithmic: bool, tooltip: &'static str) -> ParamSpec {
-    ParamSpec { key, label, symbol: "", kind: Kind::Count { min, max, logarithmic }, tooltip }
+const fn count(
+    key: &'static str,
+    label: &'static str,
+    symbol: &'static str,
+    min: u32,
+    max: u32,
+    logarithmic: bool,
+    tooltip: &'static str,
+) -> ParamSpec {
+    ParamSpec {
+        key,
+        label,
+        symbol,
+        kind: Kind::Count {
+            min,
+            max,
+            logarithmic,
+        },
+        tooltip,
+    }
 }
 
 /// Every section, in overlay order.
@@ -46,9 +89,9 @@ pub const SECTIONS: &[Section] = &[
         name: "strands",
         title: "Strands",
         params: &[
-            count("strands.count", "Count", 1000, 400_000, true, "Number of strands generated over the whole hair mesh."),
-            count("strands.segments", "Segments", 2, 64, false, "Segments per strand; vertices = segments + 1. Powers of two keep level of detail exact."),
-            count("strands.seed", "Seed", 0, 9999, false, "Seed of root positions and per-strand random numbers."),
+            count("strands.count", "Count", "", 1000, 400_000, true, "Number of strands generated over the whole hair mesh."),
+            count("strands.segments", "Segments", "", 2, 64, false, "Segments per strand; vertices = segments + 1. Powers of two keep level of detail exact."),
+            count("strands.seed", "Seed", "", 0, 9999, false, "Seed of root positions and per-strand random numbers."),
             real("strands.width", "Width (cm)", "", 0.002, 0.05, "Strand width at the root in cm; it tapers toward the tip."),
         ],
     },
@@ -99,7 +142,7 @@ pub const SECTIONS: &[Section] = &[
             real("clump.exponent", "Exponent", "b_clump", 0.0, 6.0, "How clumping grows from root to tip: w^b."),
             real("clump.noise_amount", "Noise amount", "n_clump", 0.0, 0.2, "Noise offset of the uv before the clump lookup: breaks up the grid of clumps."),
             real("clump.noise_frequency", "Noise frequency", "f_clump", 0.0, 60.0, "Frequency of that noise offset."),
-            count("clump.grid", "Grid (m x m)", 1, 128, false, "Clump centres per side of the uv square: more means more, thinner clumps."),
+            count("clump.grid", "Grid (m x m)", "m_clump", 1, 128, false, "Clump centres per side of the uv square: more means more, thinner clumps."),
             real("clump.percentage", "Percentage", "p_clump", 0.0, 1.0, "Fraction of strands that join a clump."),
             real("clump.variation", "Variation", "v_clump", 0.0, 1.0, "0: a clump's strands share frizz and kink and move as one lock; 1: each keeps its own."),
         ],

@@ -94,7 +94,9 @@ impl ViewerState {
     pub fn startup(hash: &str, stored: Option<(String, String)>) -> Self {
         let mut state = ViewerState::default();
         let hash = hash.trim_start_matches('#');
-        let has_look = hash.split('&').any(|pair| !pair.is_empty() && !pair.starts_with("embed="));
+        let has_look = hash
+            .split('&')
+            .any(|pair| !pair.is_empty() && !pair.starts_with("embed="));
         if !has_look {
             if let Some((base, json)) = stored {
                 if state.load_json(&json).is_ok() && builtin_preset(&base).is_some() {

@@ -35,12 +35,34 @@ fn param_control(ui: &mut egui::Ui, state: &mut ViewerState, spec: &ParamSpec) -
     };
     ui.label(label).on_hover_text(spec.tooltip);
     let changed = match (field_mut(&mut state.preset, spec.key), spec.kind) {
-        (Some(FieldMut::Real(value)), Kind::Real { min, max, logarithmic }) => ui
-            .add(egui::Slider::new(value, min..=max).logarithmic(logarithmic).clamping(egui::SliderClamping::Always))
+        (
+            Some(FieldMut::Real(value)),
+            Kind::Real {
+                min,
+                max,
+                logarithmic,
+            },
+        ) => ui
+            .add(
+                egui::Slider::new(value, min..=max)
+                    .logarithmic(logarithmic)
+                    .clamping(egui::SliderClamping::Always),
+            )
             .on_hover_text(format!("{}\nkey: {}", spec.tooltip, spec.key))
             .changed(),
-        (Some(FieldMut::Count(value)), Kind::Count { min, max, logarithmic }) => ui
-            .add(egui::Slider::new(value, min..=max).logarithmic(logarithmic).clamping(egui::SliderClamping::Always))
+        (
+            Some(FieldMut::Count(value)),
+            Kind::Count {
+                min,
+                max,
+                logarithmic,
+            },
+        ) => ui
+            .add(
+                egui::Slider::new(value, min..=max)
+                    .logarithmic(logarithmic)
+                    .clamping(egui::SliderClamping::Always),
+            )
             .on_hover_text(format!("{}\nkey: {}", spec.tooltip, spec.key))
             .changed(),
         _ => {
@@ -65,61 +87,96 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
         .resizable(true)
         .collapsible(true)
         .show(ctx, |ui| {
-            egui::ScrollArea::vertical().max_height(ctx.content_rect().height() - 80.0).show(ui, |ui| {
-                ui.label("Presets").on_hover_text("Built-in looks; editing starts from the one chosen.");
-                ui.horizontal_wrapped(|ui| {
-                    for (name, description) in builtin_presets() {
-                        if ui.selectable_label(state.base == name, name).on_hover_text(description).clicked() {
-                            state.choose_preset(name);
-                            actions.look_changed = true;
-                        }
-                    }
-                });
-                ui.horizontal(|ui| {
-                    actions.save |= ui.button("Save .json").on_hover_text("Download the current look as a preset file.").clicked();
-                    actions.load |= ui.button("Load…").on_hover_text("Load a preset file (or drop one on the page).").clicked();
-                    actions.copy_link |= ui.button("Copy link").on_hover_text("Copy a link that opens this exact look.").clicked();
-                });
-                if let Some(notice) = &state.notice {
-                    ui.colored_label(egui::Color32::from_rgb(255, 140, 110), notice);
-                }
-                ui.separator();
-                ui.horizontal(|ui| {
-                    ui.label("Hair mesh").on_hover_text("The hair mesh the strands grow in.");
-                    let current = state.preset.hair_mesh.clone();
-                    egui::ComboBox::from_id_salt("hair_mesh").selected_text(&current).show_ui(ui, |ui| {
-                        for name in builtin::NAMES {
-                            let label = ui.selectable_label(current == name, name).on_hover_text(builtin::describe(name).unwrap_or(""));
-                            if label.clicked() && current != name {
-                                state.choose_hair_mesh(name);
+            egui::ScrollArea::vertical()
+                .max_height(ctx.content_rect().height() - 80.0)
+                .show(ui, |ui| {
+                    ui.label("Presets")
+                        .on_hover_text("Built-in looks; editing starts from the one chosen.");
+                    ui.horizontal_wrapped(|ui| {
+                        for (name, description) in builtin_presets() {
+                            if ui
+                                .selectable_label(state.base == name, name)
+                                .on_hover_text(description)
+                                .clicked()
+                            {
+                                state.choose_preset(name);
                                 actions.look_changed = true;
                             }
                         }
                     });
-                });
-                for section in SECTIONS {
-                    egui::CollapsingHeader::new(section.title).default_open(matches!(section.name, "curl" | "clump")).show(ui, |ui| {
-                        egui::Grid::new(section.name).num_columns(2).striped(true).show(ui, |ui| {
-                            for spec in section.params {
-                                actions.look_changed |= param_control(ui, state, spec);
-                            }
-                            if section.name == "shading" {
-                                ui.label("Hair colour").on_hover_text("Base colour of the hair (sRGB).");
-                                let mut bytes = srgb_bytes(state.preset.shading.color);
-                                if ui.color_edit_button_srgb(&mut bytes).changed() {
-                                    state.preset.shading.color = bytes.map(|b| b as f32 / 255.0);
+                    ui.horizontal(|ui| {
+                        actions.save |= ui
+                            .button("Save .json")
+                            .on_hover_text("Download the current look as a preset file.")
+                            .clicked();
+                        actions.load |= ui
+                            .button("Load…")
+                            .on_hover_text("Load a preset file (or drop one on the page).")
+                            .clicked();
+                        actions.copy_link |= ui
+                            .button("Copy link")
+                            .on_hover_text("Copy a link that opens this exact look.")
+                            .clicked();
+                    });
+                    if let Some(notice) = &state.notice {
+                        ui.colored_label(egui::Color32::from_rgb(255, 140, 110), notice);
+                    }
+                    ui.separator();
+                    ui.horizontal(|ui| {
+                        ui.label("Hair mesh")
+                            .on_hover_text("The hair mesh the strands grow in.");
+                        let current = state.preset.hair_mesh.clone();
+                        egui::ComboBox::from_id_salt("hair_mesh")
+                            .selected_text(&current)
+                            .show_ui(ui, |ui| {
+                                for name in builtin::NAMES {
+                                    let label = ui
+                                        .selectable_label(current == name, name)
+                                        .on_hover_text(builtin::describe(name).unwrap_or(""));
+                                    if label.clicked() && current != name {
+                                        state.choose_hair_mesh(name);
+                                        actions.look_changed = true;
+                                    }
+                                }
+                            });
+                    });
+                    for section in SECTIONS {
+                        egui::CollapsingHeader::new(section.title)
+                            .default_open(matches!(section.name, "curl" | "clump"))
+                            .show(ui, |ui| {
+                                egui::Grid::new(section.name)
+                                    .num_columns(2)
+                                    .striped(true)
+                                    .show(ui, |ui| {
+                                        for spec in section.params {
+                                            actions.look_changed |= param_control(ui, state, spec);
+                                        }
+                                        if section.name == "shading" {
+                                            ui.label("Hair colour")
+                                                .on_hover_text("Base colour of the hair (sRGB).");
+                                            let mut bytes = srgb_bytes(state.preset.shading.color);
+                                            if ui.color_edit_button_srgb(&mut bytes).changed() {
+                                                state.preset.shading.color =
+                                                    bytes.map(|b| b as f32 / 255.0);
+                                                actions.look_changed = true;
+                                            }
+                                            ui.end_row();
+                                        }
+                                    });
+                                if ui
+                                    .small_button("Reset")
+                                    .on_hover_text(format!(
+                                        "Restore {} from the preset {}.",
+                                        section.title, state.base
+                                    ))
+                                    .clicked()
+                                {
+                                    state.reset_section(section.name);
                                     actions.look_changed = true;
                                 }
-                                ui.end_row();
-                            }
-                        });
-                        if ui.small_button("Reset").on_hover_text(format!("Restore {} from the preset {}.", section.title, state.base)).clicked() {
-                            state.reset_section(section.name);
-                            actions.look_changed = true;
-                        }
-                    });
-                }
-            });
+                            });
+                    }
+                });
         });
     egui::Area::new(egui::Id::unique("hairmesh-stats"))
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])

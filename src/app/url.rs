@@ -8,6 +8,7 @@
 //! or malformed pairs are skipped with a notice and the rest still applies.
 //! `embed=1` is a page option, not part of the look.
 
+use crate::hairmesh::builtin;
 use crate::preset::{builtin_preset, flatten, Preset, DEFAULT_PRESET};
 use serde_json::Value;
 
@@ -64,6 +65,10 @@ fn format_value(value: &Value) -> String {
     match value {
         Value::String(s) => percent_encode(s),
         Value::Array(items) => items.iter().map(format_value).collect::<Vec<_>>().join(","),
+        // Preset reals are f32: print the shortest text that reads back as
+        // the same f32, not the f64 widening (0.1f32 is "0.1", not
+        // "0.10000000149011612").
+        Value::Number(n) if n.is_f64() => format!("{}", n.as_f64().unwrap_or(0.0) as f32),
         other => other.to_string(),
     }
 }
@@ -92,7 +97,9 @@ pub fn decode(hash: &str) -> UrlLook {
         .split('&')
         .filter(|pair| !pair.is_empty())
         .filter_map(|pair| {
-            let decoded = pair.split_once('=').and_then(|(k, v)| Some((percent_decode(k)?, percent_decode(v)?)));
+            let decoded = pair
+                .split_once('=')
+                .and_then(|(k, v)| Some((percent_decode(k)?, percent_decode(v)?)));
             if decoded.is_none() {
                 notices.push(format!("ignored {pair:?}: expected key=value"));
             }
@@ -104,7 +111,9 @@ pub fn decode(hash: &str) -> UrlLook {
     for (key, value) in &pairs {
         match key.as_str() {
             "preset" if builtin_preset(value).is_some() => base = value.clone(),
-            "preset" => notices.push(format!("ignored preset={value}: no built-in preset by that name")),
+            "preset" => notices.push(format!(
+                "ignored preset={value}: no built-in preset by that name"
+            )),
             "embed" => embed = value == "1" || value == "true",
             _ => {}
         }
@@ -115,9 +124,24 @@ pub fn decode(hash: &str) -> UrlLook {
         if key == "preset" || key == "embed" {
             continue;
         }
+        // A page cannot read files: only built-in hair meshes.
+        if key == "hair_mesh" && builtin::builtin(value).is_none() {
+            notices.push(format!(
+                "ignored hair_mesh={value}: not a built-in hair mesh ({})",
+                builtin::NAMES.join(", ")
+            ));
+            continue;
+        }
         // Arrays travel as comma-separated numbers.
-        let is_array = key.split('.').try_fold(&template, |node, part| node.get(part)).is_some_and(Value::is_array);
-        let json = if is_array { format!("[{value}]") } else { value.clone() };
+        let is_array = key
+            .split('.')
+            .try_fold(&template, |node, part| node.get(part))
+            .is_some_and(Value::is_array);
+        let json = if is_array {
+            format!("[{value}]")
+        } else {
+            value.clone()
+        };
         match preset.with_assignment(&format!("{key}={json}")) {
             Ok(next) => preset = next,
             Err(e) => notices.push(format!("ignored {key}={value}: {e}")),

@@ -132,17 +132,40 @@ impl Viewer {
         let pixels_per_point = ui.ctx().pixels_per_point();
         let width = ((rect.width() * pixels_per_point).round() as u32).clamp(16, 4096);
         let height = ((rect.height() * pixels_per_point).round() as u32).clamp(16, 4096);
-        if self.targets.as_ref().is_none_or(|t| t.width != width || t.height != height) {
-            let targets = FrameTargets::new(&self.gpu, width, height, self.renderer.sample_count, WEB_COLOR_FORMAT);
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| t.width != width || t.height != height)
+        {
+            let targets = FrameTargets::new(
+                &self.gpu,
+                width,
+                height,
+                self.renderer.sample_count,
+                WEB_COLOR_FORMAT,
+            );
             let mut egui_renderer = self.render_state.renderer.write();
             match self.texture {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(&self.gpu.device, &targets.resolved_view, wgpu::FilterMode::Linear, id),
-                None => self.texture = Some(egui_renderer.register_native_texture(&self.gpu.device, &targets.resolved_view, wgpu::FilterMode::Linear)),
+                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                    &self.gpu.device,
+                    &targets.resolved_view,
+                    wgpu::FilterMode::Linear,
+                    id,
+                ),
+                None => {
+                    self.texture = Some(egui_renderer.register_native_texture(
+                        &self.gpu.device,
+                        &targets.resolved_view,
+                        wgpu::FilterMode::Linear,
+                    ))
+                }
             }
             self.targets = Some(targets);
             self.dirty_frame = true;
         }
-        let (Some(generated), Some(targets)) = (&self.generated, &self.targets) else { return };
+        let (Some(generated), Some(targets)) = (&self.generated, &self.targets) else {
+            return;
+        };
         let settings = RenderSettings {
             width,
             height,
@@ -152,7 +175,9 @@ impl Viewer {
             min_pixel_width: 0.75,
             scene_bounds: generated.bounds,
         };
-        let uniforms = self.renderer.frame_uniforms(&settings, &generated.strands, true);
+        let uniforms = self
+            .renderer
+            .frame_uniforms(&settings, &generated.strands, true);
         let key = (
             width,
             height,
@@ -169,7 +194,14 @@ impl Viewer {
                 strands: &generated.strands,
                 bind_group: &generated.bind_group,
             };
-            self.renderer.encode(&self.gpu, &mut encoder, hair, &uniforms, targets, self.dirty_shadows);
+            self.renderer.encode(
+                &self.gpu,
+                &mut encoder,
+                hair,
+                &uniforms,
+                targets,
+                self.dirty_shadows,
+            );
             self.gpu.queue.submit([encoder.finish()]);
             let gpu_ms = self.gpu_ms.clone();
             let ctx = ui.ctx().clone();
@@ -187,7 +219,12 @@ impl Viewer {
             self.last_uniforms_key = Some(key);
         }
         if let Some(texture) = self.texture {
-            ui.painter().image(texture, rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+            ui.painter().image(
+                texture,
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                egui::Color32::WHITE,
+            );
         }
     }
 
@@ -221,28 +258,39 @@ impl eframe::App for Viewer {
         }
         let stats = Stats {
             frame_ms: f64::from_bits(self.gpu_ms.load(Ordering::Relaxed)) as f32,
-            strands: self.generated.as_ref().map_or(0, |g| g.strands.strand_count),
-            vertices: self.generated.as_ref().map_or(0, |g| g.strands.strand_count as u64 * g.strands.vertices_per_strand as u64),
+            strands: self
+                .generated
+                .as_ref()
+                .map_or(0, |g| g.strands.strand_count),
+            vertices: self.generated.as_ref().map_or(0, |g| {
+                g.strands.strand_count as u64 * g.strands.vertices_per_strand as u64
+            }),
             adapter: self.gpu.adapter_info.name.clone(),
         };
-        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
-            let rect = ui.max_rect();
-            let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-            self.handle_camera_input(ui, &response);
-            if self.dirty_strands {
-                self.dirty_strands = false;
-                self.regenerate();
-            }
-            self.draw_hair(ui, rect);
-            if self.state.embed {
-                let link = format!("index.html#{}", super::url::encode(&self.state.preset, &self.state.base, false));
-                egui::Area::new(egui::Id::unique("hairmesh-open"))
-                    .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
-                    .show(&ctx, |ui| {
-                        ui.hyperlink_to("open in viewer ↗", link).on_hover_text("Open this look in the full viewer.");
-                    });
-            }
-        });
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                let rect = ui.max_rect();
+                let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+                self.handle_camera_input(ui, &response);
+                if self.dirty_strands {
+                    self.dirty_strands = false;
+                    self.regenerate();
+                }
+                self.draw_hair(ui, rect);
+                if self.state.embed {
+                    let link = format!(
+                        "index.html#{}",
+                        super::url::encode(&self.state.preset, &self.state.base, false)
+                    );
+                    egui::Area::new(egui::Id::unique("hairmesh-open"))
+                        .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
+                        .show(&ctx, |ui| {
+                            ui.hyperlink_to("open in viewer ↗", link)
+                                .on_hover_text("Open this look in the full viewer.");
+                        });
+                }
+            });
         if !self.state.embed {
             let actions = overlay(&ctx, &mut self.state, &stats);
             if actions.look_changed {

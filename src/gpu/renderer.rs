@@ -571,7 +571,9 @@ impl Renderer {
     fn encode_shadows(&self, encoder: &mut wgpu::CommandEncoder, hair: DrawnStrands<'_>) {
         let (strands, strands_group) = (hair.strands, hair.bind_group);
         let ribbon_vertices = 0..strands.vertices_per_strand * 2;
-        let instances = 0..strands.strand_count.div_ceil(shadow_stride(strands.strand_count));
+        let instances = 0..strands
+            .strand_count
+            .div_ceil(shadow_stride(strands.strand_count));
         let depth_only = |view| wgpu::RenderPassDepthStencilAttachment {
             view,
             depth_ops: Some(wgpu::Operations {

@@ -1,0 +1,218 @@
+//! The viewer's logic, natively: the URL codec, the start-up order (hash,
+//! then local storage, then default), bad files and links leaving the look
+//! as it was, per-section reset, and the overlay covering every parameter.
+
+use hairmesh::app::params::{field_mut, FieldMut, Kind, SECTIONS};
+use hairmesh::app::state::{ViewControls, ViewerState};
+use hairmesh::app::ui::{overlay, Stats};
+use hairmesh::app::url::{decode, encode};
+use hairmesh::preset::{builtin_preset, builtin_presets, preset_keys, Preset};
+
+#[test]
+fn a_hash_holds_only_the_differences_and_reproduces_the_look_exactly() {
+    let mut preset = builtin_preset("curly").unwrap();
+    preset.curl.rotations = 6.0;
+    preset.strands.count = 40_000;
+    preset.fuzz.amplitude = 0.123_456_79; // not a round number: must survive exactly
+    preset.shading.color = [0.5, 0.25, 0.125];
+    let hash = encode(&preset, "curly", false);
+    assert!(hash.starts_with("preset=curly&"), "{hash}");
+    assert!(hash.contains("curl.rotations=6"), "{hash}");
+    assert!(hash.contains("strands.count=40000"), "{hash}");
+    assert!(hash.contains("shading.color=0.5,0.25,0.125"), "{hash}");
+    assert!(!hash.contains("clump."), "unchanged keys stay out: {hash}");
+    let look = decode(&format!("#{hash}"));
+    assert_eq!(look.preset, preset);
+    assert_eq!(look.base, "curly");
+    assert!(look.notices.is_empty(), "{:?}", look.notices);
+    assert!(!look.embed);
+    // Every built-in round-trips to just its name.
+    for (name, _) in builtin_presets() {
+        let preset = builtin_preset(name).unwrap();
+        assert_eq!(encode(&preset, name, false), format!("preset={name}"));
+        assert_eq!(decode(&format!("preset={name}")).preset, preset);
+    }
+}
+
+#[test]
+fn the_issue_example_link_decodes() {
+    let look = decode("#preset=curly&curl.rotations=5&strands.count=40000");
+    let mut expected = builtin_preset("curly").unwrap();
+    expected.curl.rotations = 5.0; // curly's own value: the pair is redundant, and harmless
+    expected.strands.count = 40_000;
+    assert_eq!(look.preset, expected);
+}
+
+#[test]
+fn malformed_pairs_are_skipped_with_a_notice_and_the_rest_applies() {
+    let look = decode("#preset=coily&garbled&curl.rotations=abc&%ZZ=1&no.such.key=1&strands.count=-4&clump.grid=12&embed=1");
+    let mut expected = builtin_preset("coily").unwrap();
+    expected.clump.grid = 12;
+    assert_eq!(look.preset, expected);
+    assert!(look.embed);
+    assert_eq!(look.notices.len(), 5, "{:?}", look.notices);
+    let all = look.notices.join(" | ");
+    for culprit in [
+        "garbled",
+        "curl.rotations",
+        "%ZZ",
+        "no.such.key",
+        "strands.count",
+    ] {
+        assert!(all.contains(culprit), "{culprit} in {all}");
+    }
+    let unknown = decode("#preset=nonsense&curl.amplitude=0.3");
+    assert_eq!(
+        unknown.base, "wavy",
+        "an unknown preset name falls back to the default"
+    );
+    assert_eq!(unknown.preset.curl.amplitude, 0.3);
+    assert_eq!(unknown.notices.len(), 1);
+}
+
+#[test]
+fn startup_prefers_the_hash_then_local_storage_then_the_default() {
+    let stored = Some((
+        "frizzy".to_string(),
+        builtin_preset("frizzy").unwrap().to_json_pretty(),
+    ));
+    let from_hash = ViewerState::startup("#preset=coily", stored.clone());
+    assert_eq!(from_hash.preset, builtin_preset("coily").unwrap());
+    let from_storage = ViewerState::startup("", stored.clone());
+    assert_eq!(from_storage.preset, builtin_preset("frizzy").unwrap());
+    assert_eq!(from_storage.base, "frizzy");
+    // embed=1 alone is not a look: the stored one still applies.
+    let embedded = ViewerState::startup("#embed=1", stored);
+    assert!(embedded.embed);
+    assert_eq!(embedded.base, "frizzy");
+    assert_eq!(ViewerState::startup("", None), ViewerState::default());
+    let corrupt = ViewerState::startup("", Some(("wavy".into(), "{ corrupt".into())));
+    assert_eq!(corrupt.preset, ViewerState::default().preset);
+}
+
+#[test]
+fn a_bad_preset_file_or_link_leaves_the_look_as_it_was() {
+    let mut state = ViewerState::default();
+    state.choose_preset("curly");
+    state.preset.curl.rotations = 7.0;
+    let before = state.preset.clone();
+    for bad in [
+        "{ not json",
+        r#"{"curl": {"rotations": "many"}}"#,
+        r#"{"colour": 1}"#,
+        r#"{"hair_mesh": "/etc/passwd"}"#,
+    ] {
+        let err = state.load_json(bad).unwrap_err();
+        assert_eq!(state.preset, before, "{bad}");
+        assert!(!err.contains('\n'));
+        assert_eq!(state.notice.as_deref(), Some(err.as_str()));
+    }
+    let link = ViewerState::startup("#preset=curly&hair_mesh=/etc/passwd", None);
+    assert_eq!(link.preset, builtin_preset("curly").unwrap());
+    assert!(link.notice.is_some());
+    // A good file replaces the look and clears the notice.
+    let good = builtin_preset("clumped").unwrap().to_json_pretty();
+    state.load_json(&good).unwrap();
+    assert_eq!(state.preset, builtin_preset("clumped").unwrap());
+    assert!(state.notice.is_none());
+}
+
+#[test]
+fn reset_restores_one_section_from_the_base_preset() {
+    let mut state = ViewerState::default();
+    state.choose_preset("coily");
+    state.preset.curl.rotations = 1.0;
+    state.preset.kink.amplitude = 2.0;
+    state.reset_section("curl");
+    assert_eq!(state.preset.curl, builtin_preset("coily").unwrap().curl);
+    assert_eq!(state.preset.kink.amplitude, 2.0, "other sections untouched");
+}
+
+#[test]
+fn every_numeric_preset_key_has_a_bounded_control_within_the_preset_ranges() {
+    let mut preset = Preset::default();
+    let mut covered = Vec::new();
+    for section in SECTIONS {
+        for spec in section.params {
+            assert!(
+                spec.key.starts_with(section.name),
+                "{} in section {}",
+                spec.key,
+                section.name
+            );
+            assert!(!spec.tooltip.is_empty() && !spec.label.is_empty());
+            assert!(
+                field_mut(&mut preset, spec.key).is_some(),
+                "{} has no field",
+                spec.key
+            );
+            // The slider's extremes are valid preset values.
+            for extreme in 0..2 {
+                let mut p = Preset::default();
+                match (field_mut(&mut p, spec.key).unwrap(), spec.kind) {
+                    (FieldMut::Real(v), Kind::Real { min, max, .. }) => {
+                        *v = if extreme == 0 { min } else { max }
+                    }
+                    (FieldMut::Count(v), Kind::Count { min, max, .. }) => {
+                        *v = if extreme == 0 { min } else { max }
+                    }
+                    _ => panic!("{}: control kind does not match the field", spec.key),
+                }
+                p.validate().unwrap_or_else(|e| panic!("{}: {e}", spec.key));
+            }
+            covered.push(spec.key);
+        }
+    }
+    let editable_elsewhere = ["version", "hair_mesh", "shading.color"];
+    for key in preset_keys() {
+        if key.starts_with("shading.color") || editable_elsewhere.contains(&key.as_str()) {
+            continue;
+        }
+        assert!(covered.contains(&key.as_str()), "no control for {key}");
+    }
+    // Every parameter of Table 1 carries its symbol.
+    let symbols: Vec<&str> = SECTIONS
+        .iter()
+        .flat_map(|s| s.params.iter().map(|p| p.symbol))
+        .filter(|s| !s.is_empty())
+        .collect();
+    assert_eq!(symbols.len(), 22, "Table 1 has 22 parameters");
+}
+
+#[test]
+fn the_overlay_draws_without_a_gpu_and_reports_no_change_when_untouched() {
+    let ctx = egui::Context::default();
+    let mut state = ViewerState::default();
+    let before = state.clone();
+    let mut actions = None;
+    let mut output = ctx.run_pass(egui::RawInput::default(), |ctx| {
+        actions = Some(overlay(
+            ctx,
+            &mut state,
+            &Stats {
+                frame_ms: 1.5,
+                strands: 100,
+                vertices: 3300,
+                adapter: "test".into(),
+            },
+        ));
+    });
+    assert!(!output.shapes.is_empty(), "the overlay painted something");
+    output.textures_delta.clear();
+    assert_eq!(actions.unwrap(), Default::default());
+    assert_eq!(state, before);
+}
+
+#[test]
+fn camera_controls_stay_in_range() {
+    let mut view = ViewControls::default();
+    view.orbit(10_000.0, 10_000.0);
+    assert!((0.0..360.0).contains(&view.yaw));
+    assert!(view.pitch <= 80.0);
+    view.zoom_by(1e9);
+    assert_eq!(view.zoom, 12.0);
+    view.zoom_by(f32::NAN);
+    assert_eq!(view.zoom, 12.0);
+    view.pan_by(1e6, -1e6, 500.0);
+    assert!(view.pan.iter().all(|p| p.abs() <= 2.0));
+}
