@@ -166,40 +166,26 @@ fn wgsl_structs_match_their_rust_mirrors() {
             shade
         }),
     );
-    check(
-        "strands.wgsl",
-        "FrameUniforms",
-        size_of::<FrameUniforms>(),
-        members!(FrameUniforms {
-            view_proj,
-            light_view_proj,
-            eye,
-            light_dir,
-            hair_color,
-            skin_color,
-            opacity_layers,
-            viewport,
-            strand,
-            misc,
-        }),
-    );
-    check(
-        "head.wgsl",
-        "FrameUniforms",
-        size_of::<FrameUniforms>(),
-        members!(FrameUniforms {
-            view_proj,
-            light_view_proj,
-            eye,
-            light_dir,
-            hair_color,
-            skin_color,
-            opacity_layers,
-            viewport,
-            strand,
-            misc,
-        }),
-    );
+    // Both render shaders import shared/camera.wgsl; check the struct as each sees it.
+    for shader in ["strands.wgsl", "head.wgsl"] {
+        check(
+            shader,
+            "FrameUniforms",
+            size_of::<FrameUniforms>(),
+            members!(FrameUniforms {
+                view_proj,
+                light_view_proj,
+                eye,
+                light_dir,
+                hair_color,
+                skin_color,
+                opacity_layers,
+                viewport,
+                strand,
+                misc,
+            }),
+        );
+    }
 }
 
 #[test]

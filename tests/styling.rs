@@ -10,6 +10,14 @@ use hairmesh::style::{clump, curl, frizz, fuzz, kink, Clump, Curl, Frizz, Fuzz, 
 
 const WS: [f32; 5] = [0.1, 0.25, 0.5, 0.8, 1.0];
 
+/// The root uv of `strand`, as the generator computes it.
+fn root_uv(inputs: &hairmesh::strands::GeneratorInputs, seed: u32, strand: u32) -> Vec2 {
+    let root = hairmesh::strands::strand_root(&inputs.first_strand, seed, strand);
+    let face = inputs.mesh.faces[root.face as usize];
+    let weights = hairmesh::strands::face_corner_weights(&face, root.local);
+    hairmesh::strands::blend_uv(&inputs.mesh, &face, weights)
+}
+
 #[test]
 fn fuzz_grows_as_w_to_the_b_in_a_fixed_direction() {
     let params = Fuzz {
@@ -249,11 +257,7 @@ fn strands_of_a_clump_meet_their_reference_strand_at_thickness_zero() {
     // Group strands by the texel they clump to; all their tips coincide.
     let mut tips: std::collections::HashMap<(u32, u32), Vec<Vec3>> = Default::default();
     for strand in 0..3000u32 {
-        let root =
-            hairmesh::strands::strand_root(&inputs.first_strand, preset.strands.seed, strand);
-        let face = inputs.mesh.faces[root.face as usize];
-        let weights = hairmesh::strands::face_corner_weights(&face, root.local);
-        let uv = hairmesh::strands::blend_uv(&inputs.mesh, &face, weights);
+        let uv = root_uv(&inputs, preset.strands.seed, strand);
         let cell = clump::clump_cell(8, clump::clump_offset_uv(&preset.clump, uv));
         let tip = Vec3::from(styled[strand as usize * n + n - 1].position);
         tips.entry(cell).or_default().push(tip);
@@ -289,17 +293,7 @@ fn clump_thickness_sets_the_tip_distance_from_the_reference() {
     let (_, centre) = strands_of(&reference);
     let n = inputs.vertices_per_strand();
     for strand in 0..800usize {
-        let root = hairmesh::strands::strand_root(
-            &inputs.first_strand,
-            preset.strands.seed,
-            strand as u32,
-        );
-        let face = inputs.mesh.faces[root.face as usize];
-        let uv = hairmesh::strands::blend_uv(
-            &inputs.mesh,
-            &face,
-            hairmesh::strands::face_corner_weights(&face, root.local),
-        );
+        let uv = root_uv(&inputs, preset.strands.seed, strand as u32);
         let offset_uv = clump::clump_offset_uv(&preset.clump, uv);
         let h = clump::clump_distance(10, offset_uv, clump::clump_cell(10, offset_uv));
         let tip = Vec3::from(styled[strand * n + n - 1].position);
@@ -328,17 +322,7 @@ fn clump_variation_zero_gives_a_clump_one_frizz_and_kink() {
     let mut spread_same = 0.0f32;
     let mut by_cell: std::collections::HashMap<(u32, u32), Vec3> = Default::default();
     for strand in 0..2000usize {
-        let root = hairmesh::strands::strand_root(
-            &inputs.first_strand,
-            preset.strands.seed,
-            strand as u32,
-        );
-        let face = inputs.mesh.faces[root.face as usize];
-        let uv = hairmesh::strands::blend_uv(
-            &inputs.mesh,
-            &face,
-            hairmesh::strands::face_corner_weights(&face, root.local),
-        );
+        let uv = root_uv(&inputs, preset.strands.seed, strand as u32);
         let cell = clump::clump_cell(6, clump::clump_offset_uv(&preset.clump, uv));
         let tip = Vec3::from(styled[strand * n + n - 1].position);
         let first = *by_cell.entry(cell).or_insert(tip);

@@ -34,6 +34,7 @@ fn param_control(ui: &mut egui::Ui, state: &mut ViewerState, spec: &ParamSpec) -
         format!("{}  ({})", spec.label, spec.symbol)
     };
     ui.label(label).on_hover_text(spec.tooltip);
+    let hover = format!("{}\nkey: {}", spec.tooltip, spec.key);
     let changed = match (field_mut(&mut state.preset, spec.key), spec.kind) {
         (
             Some(FieldMut::Real(value)),
@@ -42,14 +43,7 @@ fn param_control(ui: &mut egui::Ui, state: &mut ViewerState, spec: &ParamSpec) -
                 max,
                 logarithmic,
             },
-        ) => ui
-            .add(
-                egui::Slider::new(value, min..=max)
-                    .logarithmic(logarithmic)
-                    .clamping(egui::SliderClamping::Always),
-            )
-            .on_hover_text(format!("{}\nkey: {}", spec.tooltip, spec.key))
-            .changed(),
+        ) => bounded_slider(ui, value, min..=max, logarithmic, &hover),
         (
             Some(FieldMut::Count(value)),
             Kind::Count {
@@ -57,14 +51,7 @@ fn param_control(ui: &mut egui::Ui, state: &mut ViewerState, spec: &ParamSpec) -
                 max,
                 logarithmic,
             },
-        ) => ui
-            .add(
-                egui::Slider::new(value, min..=max)
-                    .logarithmic(logarithmic)
-                    .clamping(egui::SliderClamping::Always),
-            )
-            .on_hover_text(format!("{}\nkey: {}", spec.tooltip, spec.key))
-            .changed(),
+        ) => bounded_slider(ui, value, min..=max, logarithmic, &hover),
         _ => {
             ui.label("?");
             false
@@ -72,6 +59,23 @@ fn param_control(ui: &mut egui::Ui, state: &mut ViewerState, spec: &ParamSpec) -
     };
     ui.end_row();
     changed
+}
+
+/// A slider that never leaves its range (typed values are clamped too).
+fn bounded_slider<T: egui::emath::Numeric>(
+    ui: &mut egui::Ui,
+    value: &mut T,
+    range: std::ops::RangeInclusive<T>,
+    logarithmic: bool,
+    hover: &str,
+) -> bool {
+    ui.add(
+        egui::Slider::new(value, range)
+            .logarithmic(logarithmic)
+            .clamping(egui::SliderClamping::Always),
+    )
+    .on_hover_text(hover)
+    .changed()
 }
 
 fn srgb_bytes(color: [f32; 3]) -> [u8; 3] {
