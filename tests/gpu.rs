@@ -289,6 +289,43 @@ fn render_cli_writes_a_png() -> Result<(), Failed> {
     Ok(())
 }
 
+/// The deep opacity map fills with hair opacity (so hair shadows hair), and
+/// the light passes draw real strands (their stride is set).
+fn hair_shadows_hair() -> Result<(), Failed> {
+    use hairmesh::gpu::renderer::{shadow_stride, COLOR_FORMAT};
+    use hairmesh::gpu::{RenderSettings, Renderer};
+    let ctx = gpu();
+    let mut preset = builtin_preset("straight").unwrap();
+    preset.strands.count = 20_000;
+    let mesh = preset.load_hair_mesh()?;
+    let strands = GpuGenerator::new(ctx).generate(ctx, &GeneratorInputs::new(&mesh, &preset))?;
+    let renderer = Renderer::new(ctx, COLOR_FORMAT);
+    let bounds = hairmesh::camera::scene_bounds(&mesh);
+    let settings = RenderSettings {
+        width: 64,
+        height: 64,
+        camera: hairmesh::camera::OrbitCamera::framing(bounds, 35.0, 10.0, 1.0),
+        shading: preset.shading,
+        strand_width: preset.strands.width,
+        min_pixel_width: 0.75,
+        scene_bounds: bounds,
+    };
+    renderer.render_to_image(ctx, &strands, &settings)?;
+    let coverage = renderer.opacity_coverage(ctx)?;
+    // The hair covers a good part of the light's view of the scene box.
+    if coverage < 0.05 {
+        return Err(format!(
+            "only {:.1}% of the deep opacity map holds hair",
+            coverage * 100.0
+        )
+        .into());
+    }
+    if renderer.frame_uniforms(&settings, &strands, false).misc[3] != shadow_stride(20_000) {
+        return Err("the light passes do not get their strand stride".into());
+    }
+    Ok(())
+}
+
 fn main() {
     let args = Arguments::from_args();
     let mut trials = Vec::new();
@@ -328,6 +365,7 @@ fn main() {
         "render_cli_writes_a_png",
         render_cli_writes_a_png,
     ));
+    trials.push(Trial::test("hair_shadows_hair", hair_shadows_hair));
     for (name, _) in builtin_presets() {
         trials.push(Trial::test(format!("snapshot::{name}"), move || {
             snapshot(name)

@@ -115,6 +115,7 @@ struct Pipelines {
 
 /// Shadow maps and the bind groups that read them.
 struct ShadowTargets {
+    opacity: wgpu::Texture,
     hair_depth_view: wgpu::TextureView,
     head_depth_view: wgpu::TextureView,
     opacity_view: wgpu::TextureView,
@@ -542,7 +543,7 @@ impl Renderer {
                 strands.vertices_per_strand,
                 strands.strand_count,
                 encode_srgb as u32,
-                0,
+                shadow_stride(strands.strand_count),
             ],
         }
     }
@@ -671,6 +672,41 @@ impl Renderer {
             pass.set_bind_group(1, strands_group, &[]);
             pass.draw(ribbon_vertices, instances);
         }
+    }
+
+    /// Fraction of deep opacity map texels whose deepest layer holds some
+    /// hair opacity after the last frame: a check that hair shadows hair.
+    pub fn opacity_coverage(&self, ctx: &GpuContext) -> Result<f32, GpuError> {
+        let row = SHADOW_MAP_SIZE * 8;
+        let size = row as u64 * SHADOW_MAP_SIZE as u64;
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("opacity readback"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoder.copy_texture_to_buffer(
+            self.shadows.opacity.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &staging,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row),
+                    rows_per_image: Some(SHADOW_MAP_SIZE),
+                },
+            },
+            self.shadows.opacity.size(),
+        );
+        ctx.queue.submit([encoder.finish()]);
+        let bytes = map_and_read(ctx, &staging, size)?;
+        // Each texel is four f16; any non-zero bit pattern in the last one
+        // (other than the sign) is a positive opacity.
+        let covered = bytes
+            .chunks_exact(8)
+            .filter(|texel| u16::from_le_bytes([texel[6], texel[7]]) & 0x7fff != 0)
+            .count();
+        Ok(covered as f32 / (SHADOW_MAP_SIZE * SHADOW_MAP_SIZE) as f32)
     }
 
     fn draw_head(&self, pass: &mut wgpu::RenderPass<'_>) {
@@ -809,14 +845,16 @@ impl ShadowTargets {
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC,
                 view_formats: &[],
             })
         };
         let hair_depth_view =
             texture("hair light depth", DEPTH_FORMAT).create_view(&Default::default());
         let head_depth_view = texture("head shadow", DEPTH_FORMAT).create_view(&Default::default());
-        let opacity_view = texture("deep opacity", OPACITY_FORMAT).create_view(&Default::default());
+        let opacity = texture("deep opacity", OPACITY_FORMAT);
+        let opacity_view = opacity.create_view(&Default::default());
         let light_depth_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("light depth"),
             layout: light_depth_layout,
@@ -844,6 +882,7 @@ impl ShadowTargets {
             ],
         });
         ShadowTargets {
+            opacity,
             hair_depth_view,
             head_depth_view,
             opacity_view,
