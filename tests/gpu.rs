@@ -36,8 +36,12 @@ fn gpu() -> &'static GpuContext {
 const COMPARE_STRANDS: u32 = 1500;
 
 fn compare(preset: Preset) -> Result<(), Failed> {
-    let mesh = preset.load_hair_mesh()?;
-    let inputs = GeneratorInputs::new(&mesh, &preset);
+    compare_on_mesh(&preset.load_hair_mesh()?, &preset)
+}
+
+/// Generates `preset` on `mesh` with both generators and compares them.
+fn compare_on_mesh(mesh: &hairmesh::hairmesh::HairMesh, preset: &Preset) -> Result<(), Failed> {
+    let inputs = GeneratorInputs::new(mesh, preset);
     let cpu = generate(&inputs);
     let ctx = gpu();
     let gpu_vertices = GpuGenerator::new(ctx)
@@ -345,17 +349,7 @@ fn main() {
     trials.push(Trial::test("gpu_equals_cpu::triangles", || {
         let mut preset = builtin_preset("coily").unwrap();
         preset.strands.count = COMPARE_STRANDS;
-        let mesh = triangulated(&preset.load_hair_mesh()?);
-        let inputs = GeneratorInputs::new(&mesh, &preset);
-        let ctx = gpu();
-        let gpu_vertices = GpuGenerator::new(ctx)
-            .generate(ctx, &inputs)?
-            .read_back(ctx)?;
-        compare_vertices(
-            &generate(&inputs),
-            &gpu_vertices,
-            mesh.bounding_box_diagonal(),
-        )
+        compare_on_mesh(&triangulated(&preset.load_hair_mesh()?), &preset)
     }));
     trials.push(Trial::test(
         "export_on_gpu_matches_cpu",

@@ -312,9 +312,10 @@ impl eframe::App for Viewer {
         }
         let hash = self.state.hash();
         if hash != self.last_hash {
+            let json = self.state.preset_json();
             web::replace_hash(&hash);
-            web::store_look(&self.state.base, &self.state.preset_json());
-            web::set_preset_json(&self.state.preset_json());
+            web::store_look(&self.state.base, &json);
+            web::set_preset_json(&json);
             self.last_hash = hash;
         }
     }

@@ -24,7 +24,6 @@ pub struct GpuStrands {
     pub vertices: wgpu::Buffer,
     pub strand_count: u32,
     pub vertices_per_strand: u32,
-    params: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
 
@@ -160,7 +159,6 @@ impl GpuGenerator {
             vertices,
             strand_count: inputs.params.strand_count,
             vertices_per_strand,
-            params,
             bind_group,
         })
     }
@@ -191,12 +189,6 @@ impl GpuGenerator {
 }
 
 impl GpuStrands {
-    /// Replaces the kernel parameters (same strand count and segments).
-    pub fn write_params(&self, ctx: &GpuContext, params: &crate::strands::GenerateParams) {
-        ctx.queue
-            .write_buffer(&self.params, 0, bytemuck::bytes_of(params));
-    }
-
     /// Copies the generated vertices back to the CPU.
     pub fn read_back(&self, ctx: &GpuContext) -> Result<Vec<StrandVertex>, GpuError> {
         let count = self.strand_count as usize * self.vertices_per_strand as usize;
