@@ -1,16 +1,20 @@
-// The fused strand generation kernel: hair mesh -> styled strand vertices.
-// One invocation per strand: root sampling, interpolation through the
-// layers, clumping, the styling frame, fuzz/frizz/kink/curl, tangents.
-// Mirrors `generate_strand` in src/strands.rs, which is its reference.
+// The fused strand generation kernel: hair meshes -> styled strand vertices.
+// One invocation per drawn strand: find its bundle in the frame's table,
+// root sampling, interpolation through the layers, clumping, the styling
+// frame, fuzz/frizz/kink/curl, tangents. Mirrors `generate_strand` in
+// src/strands.rs, which is its reference. All characters of a scene and all
+// levels of detail go through one dispatch.
 //
 // Bindings (group 0):
-//   0 params          GenerateParams                (uniform)
-//   1 mesh_vertices   MeshVertex[layers * vertices]  (layer-major)
-//   2 faces           vec4<u32>[faces]               (NO_CORNER for triangles)
-//   3 first_strand    u32[faces + 1]                 (strands per face, prefix sums)
-//   4 tip_texture     ClumpTexel[grid * grid]
-//   5 permutation     u32[256]                       (Improved Noise)
-//   6 strand_vertices StrandVertex[strands * (segments + 1)]  (output)
+//   0 uniforms        counts + Improved Noise permutation  (uniform)
+//   1 characters      Character[characters]
+//   2 mesh_vertices   MeshVertex[...]        (per character, layer-major)
+//   3 faces           vec4<u32>[...]         (NO_CORNER for triangles)
+//   4 first_strand    u32[...]               (per character: strands per face, prefix sums)
+//   5 tip_texture     ClumpTexel[...]        (per character: grid * grid)
+//   6 bundles         DrawnBundle[bundles + 1]  (this frame; sentinel last)
+//   7 strand_vertices StrandVertex[...]      (output)
+//   8 strand_records  StrandRecord[drawn strands]  (output)
 
 #import shared/types.wgsl
 #import shared/math.wgsl
@@ -23,42 +27,68 @@
 #import styling/curl.wgsl
 #import styling/clump.wgsl
 
-@group(0) @binding(0) var<uniform> params: GenerateParams;
-@group(0) @binding(1) var<storage, read> mesh_vertices: array<MeshVertex>;
-@group(0) @binding(2) var<storage, read> faces: array<vec4<u32>>;
-@group(0) @binding(3) var<storage, read> first_strand: array<u32>;
-@group(0) @binding(4) var<storage, read> tip_texture: array<ClumpTexel>;
-@group(0) @binding(5) var<storage, read> permutation: array<u32>;
-@group(0) @binding(6) var<storage, read_write> strand_vertices: array<StrandVertex>;
+// Keep in sync with `GenerateUniforms` in src/gpu/generator.rs.
+struct GenerateUniforms {
+    // x: drawn strands, y: drawn bundles, z: the explicit baseline's
+    // vertices per strand, w: unused.
+    counts: vec4<u32>,
+    permutation: array<vec4<u32>, 64>,
+}
+
+@group(0) @binding(0) var<uniform> uniforms: GenerateUniforms;
+@group(0) @binding(1) var<storage, read> characters: array<Character>;
+@group(0) @binding(2) var<storage, read> mesh_vertices: array<MeshVertex>;
+@group(0) @binding(3) var<storage, read> faces: array<vec4<u32>>;
+@group(0) @binding(4) var<storage, read> first_strand: array<u32>;
+@group(0) @binding(5) var<storage, read> tip_texture: array<ClumpTexel>;
+@group(0) @binding(6) var<storage, read> bundles: array<DrawnBundle>;
+@group(0) @binding(7) var<storage, read_write> strand_vertices: array<StrandVertex>;
+@group(0) @binding(8) var<storage, read_write> strand_records: array<StrandRecord>;
+
+// The current character's styling and the start of its hair mesh, read
+// once per invocation; the shared styling and hair mesh code reads these.
+var<private> params: GenerateParams;
+var<private> mesh_base: u32;
 
 // R2 sequence steps in 0.32 fixed point; keep in sync with src/strands.rs.
 const R2_STEP_X: u32 = 3242174889u;
 const R2_STEP_Y: u32 = 2447445413u;
 
 struct StrandRoot {
-    face: u32,
     face_local: vec2<f32>,
     key: u32,
 }
 
-fn strand_root(strand: u32) -> StrandRoot {
-    // The last face whose first strand is <= strand (partition point).
+// The root of the `index_in_face`-th strand of `face`: a function of the
+// seed, the face and the index only, so a prefix of a bundle (LOD) and a
+// moved hair mesh (animation) keep the same strands.
+fn strand_root(face: u32, index_in_face: u32) -> StrandRoot {
+    let face_hash = hash2(params.seed, face);
+    let x = face_hash + index_in_face * R2_STEP_X;
+    let y = pcg_hash(face_hash) + index_in_face * R2_STEP_Y;
+    return StrandRoot(vec2<f32>(unit_float(x), unit_float(y)), hash2(face_hash, index_in_face));
+}
+
+// The bundle holding drawn strand `strand`: the last one whose first
+// strand is <= strand (partition point over the sorted table).
+fn find_bundle(strand: u32) -> u32 {
     var lo = 0u;
-    var hi = params.face_count + 1u;
+    var hi = uniforms.counts.y + 1u;
     while (lo < hi) {
         let mid = (lo + hi) / 2u;
-        if (first_strand[mid] <= strand) {
+        if (bundles[mid].first_strand <= strand) {
             lo = mid + 1u;
         } else {
             hi = mid;
         }
     }
-    let face = lo - 1u;
-    let index_in_face = strand - first_strand[face];
-    let face_hash = hash2(params.seed, face);
-    let x = face_hash + index_in_face * R2_STEP_X;
-    let y = pcg_hash(face_hash) + index_in_face * R2_STEP_Y;
-    return StrandRoot(face, vec2<f32>(unit_float(x), unit_float(y)), hash2(face_hash, index_in_face));
+    return lo - 1u;
+}
+
+// Dispatches are two-dimensional past 65535 workgroups (WebGPU's limit per
+// dimension): rows of `groups.x` workgroups.
+fn strand_index(id: vec3<u32>, groups: vec3<u32>) -> u32 {
+    return id.y * groups.x * 64u + id.x;
 }
 
 fn reflect_about(t: vec3<f32>, segment: vec3<f32>) -> vec3<f32> {
@@ -67,15 +97,29 @@ fn reflect_about(t: vec3<f32>, segment: vec3<f32>) -> vec3<f32> {
 }
 
 @compute @workgroup_size(64)
-fn generate(@builtin(global_invocation_id) id: vec3<u32>) {
-    let strand = id.x + params.first_strand_offset;
-    if (strand >= params.strand_count) {
+fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let strand = strand_index(id, groups);
+    if (strand >= uniforms.counts.x) {
         return;
     }
-    let segments = params.segments;
-    let base = strand * (segments + 1u);
-    let root = strand_root(strand);
-    let face = faces[root.face];
+    let bundle_index = find_bundle(strand);
+    let bundle = bundles[bundle_index];
+    let character = characters[bundle.character];
+    params = character.params;
+    mesh_base = character.mesh_base;
+    let index_in_face = strand - bundle.first_strand;
+    let segments = bundle.segments;
+    let base = bundle.vertex_base + index_in_face * (segments + 1u);
+    let is_last = strand + 1u == bundles[bundle_index + 1u].first_strand;
+    strand_records[strand] = StrandRecord(
+        base,
+        bundle.character,
+        bundle.width_scale * select(1.0, bundle.last_width, is_last),
+        bundle.morph,
+    );
+
+    let root = strand_root(bundle.face, index_in_face);
+    let face = faces[character.face_base + bundle.face];
     let weights = face_corner_weights(face, root.face_local);
     let uv = blend_uv(face, weights);
     let xi_amplitude = strand_random(root.key, STREAM_FUZZ_AMPLITUDE);
@@ -93,9 +137,9 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>) {
         let grid = params.clump_grid;
         let offset_uv = clump_offset_uv(uv);
         let cell = clump_cell(offset_uv);
-        let texel = tip_texture[cell.y * grid + cell.x];
+        let texel = tip_texture[character.tip_base + cell.y * grid + cell.x];
         h = clump_distance(offset_uv, cell);
-        reference_face = faces[texel.face];
+        reference_face = faces[character.face_base + texel.face];
         reference_weights = face_corner_weights(reference_face, texel.face_local);
         noise_uv = mix(texel.uv, uv, params.clump_variation);
         curl_uv = texel.uv;
@@ -146,4 +190,47 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>) {
     let pn = strand_vertices[base + segments].position;
     let pm = strand_vertices[base + segments - 1u].position;
     strand_vertices[base + segments].tangent = reflect_about(strand_vertices[base + segments - 1u].tangent, pn - pm);
+}
+
+// The explicit baseline's per-frame work: no generation, only the records
+// that point the ribbons at strands stored once in `strand_vertices`
+// (every strand of every character at full detail, character by character,
+// `counts.z` vertices each). The LOD table picks the same strands as on
+// the fly; the draw's vertex step skips vertices for coarser levels.
+@compute @workgroup_size(64)
+fn select_explicit(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let strand = strand_index(id, groups);
+    if (strand >= uniforms.counts.x) {
+        return;
+    }
+    let bundle_index = find_bundle(strand);
+    let bundle = bundles[bundle_index];
+    let character = characters[bundle.character];
+    let index_in_face = strand - bundle.first_strand;
+    let stored = character.strand_base + first_strand[character.first_strand_base + bundle.face] + index_in_face;
+    let is_last = strand + 1u == bundles[bundle_index + 1u].first_strand;
+    strand_records[strand] = StrandRecord(
+        stored * uniforms.counts.z,
+        bundle.character,
+        bundle.width_scale * select(1.0, bundle.last_width, is_last),
+        bundle.morph,
+    );
+}
+
+// The bandwidth bound generation is measured against: the same vertices
+// and records written, one invocation per strand, with no work to compute
+// them.
+@compute @workgroup_size(64)
+fn write_limit(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let strand = strand_index(id, groups);
+    if (strand >= uniforms.counts.x) {
+        return;
+    }
+    let vertices = uniforms.counts.z;
+    let base = strand * vertices;
+    let p = vec3<f32>(f32(strand), 0.0, 0.0);
+    for (var k = 0u; k < vertices; k++) {
+        strand_vertices[base + k] = StrandVertex(p, f32(k), p, 0.5);
+    }
+    strand_records[strand] = StrandRecord(base, 0u, 1.0, 0.0);
 }

@@ -6,7 +6,34 @@
 struct HeadVertex {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) scalp: f32,
+    // Scalp weight under each of up to four hair meshes.
+    @location(2) scalp: vec4<f32>,
+}
+
+// Keep in sync with `HeadInstance` in src/gpu/renderer.rs: one character's head.
+struct HeadInstance {
+    @location(3) model_x: vec4<f32>,
+    @location(4) model_y: vec4<f32>,
+    @location(5) model_z: vec4<f32>,
+    @location(6) model_w: vec4<f32>,
+    // Linear hair albedo; w: which scalp weight (0-3) its hair mesh uses.
+    @location(7) hair: vec4<f32>,
+}
+
+struct PlacedHead {
+    world: vec3<f32>,
+    normal: vec3<f32>,
+    scalp: f32,
+}
+
+fn place_head(in: HeadVertex, instance: HeadInstance) -> PlacedHead {
+    let model = mat4x4<f32>(instance.model_x, instance.model_y, instance.model_z, instance.model_w);
+    let world = (model * vec4<f32>(in.position, 1.0)).xyz;
+    // Rotation and uniform scale only: the normal turns with the model.
+    let normal = normalize((model * vec4<f32>(in.normal, 0.0)).xyz);
+    let channel = u32(instance.hair.w + 0.5);
+    let scalp = dot(in.scalp, select(vec4<f32>(0.0), vec4<f32>(1.0), vec4<u32>(0u, 1u, 2u, 3u) == vec4<u32>(channel)));
+    return PlacedHead(world, normal, scalp);
 }
 
 struct HeadVarying {
@@ -14,16 +41,19 @@ struct HeadVarying {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) scalp: f32,
+    @location(3) @interpolate(flat) hair: vec3<f32>,
 }
 
 @vertex
-fn vs_head(in: HeadVertex) -> HeadVarying {
-    return HeadVarying(frame.view_proj * vec4<f32>(in.position, 1.0), in.position, in.normal, in.scalp);
+fn vs_head(in: HeadVertex, instance: HeadInstance) -> HeadVarying {
+    let head = place_head(in, instance);
+    return HeadVarying(frame.view_proj * vec4<f32>(head.world, 1.0), head.world, head.normal, head.scalp, instance.hair.rgb);
 }
 
 @vertex
-fn vs_head_light(in: HeadVertex) -> HeadVarying {
-    return HeadVarying(frame.light_view_proj * vec4<f32>(in.position, 1.0), in.position, in.normal, in.scalp);
+fn vs_head_light(in: HeadVertex, instance: HeadInstance) -> HeadVarying {
+    let head = place_head(in, instance);
+    return HeadVarying(frame.light_view_proj * vec4<f32>(head.world, 1.0), head.world, head.normal, head.scalp, instance.hair.rgb);
 }
 
 @fragment
@@ -40,7 +70,7 @@ fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let h = normalize(l + v);
     let specular = pow(max(dot(n, h), 0.0), 48.0) * 0.08;
     // Under the roots the scalp takes a darkened hair colour.
-    let albedo = mix(frame.skin_color.rgb, frame.hair_color.rgb * 0.7, in.scalp);
+    let albedo = mix(frame.skin_color.rgb, in.hair * 0.7, in.scalp);
     let colour = frame.light_dir.w * shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))
         + ambient_light(n) * albedo * 0.8;
     return finish_colour(colour);

@@ -1,6 +1,9 @@
 // Hair ribbons pulled straight from the generated strand buffer (no vertex
-// buffer, no CPU copy): instance = strand, two vertices per strand point,
-// drawn as a triangle strip facing the camera (or the light).
+// buffer, no CPU copy): instance = drawn strand, two vertices per strand
+// point, drawn as a triangle strip facing the camera (or the light). One
+// draw per level of detail: `draw` says which strands, with how many
+// vertices; odd vertices morph toward their neighbours' midpoint as the
+// bundle approaches the next coarser level (src/lod.rs).
 //
 // Shading: Kajiya-Kay diffuse with Scheuermann's two shifted specular lobes
 // (primary: white, shifted toward the tip; secondary: tinted by the hair,
@@ -8,10 +11,26 @@
 // opacity map so hair under hair is darker, plus a rim light and ambient.
 
 #import shared/types.wgsl
+#import shared/math.wgsl
 #import shared/hash.wgsl
 #import shared/camera.wgsl
 
+// Keep in sync with `DrawUniform` in src/gpu/renderer.rs.
+struct DrawUniform {
+    first_strand: u32,
+    end_strand: u32,
+    stride: u32,       // light passes: every stride-th strand
+    segments: u32,
+    vertex_step: u32,  // > 1 for the explicit baseline's coarser levels
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
 @group(1) @binding(0) var<storage, read> strand_vertices: array<StrandVertex>;
+@group(1) @binding(1) var<storage, read> strand_records: array<StrandRecord>;
+@group(1) @binding(2) var<storage, read> characters: array<Character>;
+@group(1) @binding(3) var<uniform> draw: DrawUniform;
 
 struct HairVarying {
     @builtin(position) clip: vec4<f32>,
@@ -21,6 +40,21 @@ struct HairVarying {
     @location(3) shade: f32,
     @location(4) across: f32,
     @location(5) coverage: f32,
+    @location(6) @interpolate(flat) colour: vec4<f32>,
+    @location(7) @interpolate(flat) variation: f32,
+}
+
+// Point k of a drawn strand, its odd points morphed toward the coarser level.
+fn strand_point(record: StrandRecord, k: u32) -> StrandVertex {
+    let step = draw.vertex_step;
+    var v = strand_vertices[record.vertex_base + k * step];
+    if ((k & 1u) == 1u && record.morph > 0.0) {
+        let a = strand_vertices[record.vertex_base + (k - 1u) * step].position;
+        let b = strand_vertices[record.vertex_base + (k + 1u) * step].position;
+        v.position = mix(v.position, 0.5 * (a + b), record.morph);
+        v.tangent = normalize_or(mix(v.tangent, normalize_or(b - a, v.tangent), record.morph), v.tangent);
+    }
+    return v;
 }
 
 // One ribbon vertex. `to_viewer` is the unit direction toward the camera or
@@ -28,7 +62,10 @@ struct HairVarying {
 fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspective: bool, light_dir: vec3<f32>, pixel_scale: f32) -> HairVarying {
     let k = vertex_index / 2u;
     let side = f32(vertex_index & 1u) * 2.0 - 1.0;
-    let v = strand_vertices[strand * frame.misc.x + k];
+    let record = strand_records[strand];
+    // Only the two vectors the ribbon needs, not the whole Character.
+    let look = characters[record.character].look;
+    let v = strand_point(record, k);
     var to_viewer = light_dir;
     var pixel = pixel_scale;
     if (perspective) {
@@ -46,7 +83,7 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     }
     // Taper toward the tip; never thinner than the minimum pixel width, and
     // whatever is drawn wider than the strand counts as partial coverage.
-    let width = frame.strand.x * mix(1.0, frame.strand.y, v.w);
+    let width = look.x * record.width * mix(1.0, frame.strand.y, v.w);
     let drawn = max(width, pixel * frame.strand.w * mix(1.0, 0.6, v.w));
     let world = v.position + across * (0.5 * side * drawn);
     var out: HairVarying;
@@ -57,26 +94,30 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.shade = v.shade;
     out.across = side;
     out.coverage = width / drawn;
+    out.colour = characters[record.character].hair_color;
+    out.variation = look.y;
     return out;
 }
 
 @vertex
-fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) strand: u32) -> HairVarying {
+fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
+    let strand = draw.first_strand + instance;
     return ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.viewport.z);
 }
 
-// The light passes draw every `misc.w`-th strand (instance i is strand
-// i * stride), each standing for the strands it skips: strands of a face are
-// an evenly spread low-discrepancy sequence, so a strided subset is too.
+// The light passes draw every `draw.stride`-th strand of the level (instance
+// i is strand i * stride), each standing for the strands it skips: strands
+// of a face are an evenly spread low-discrepancy sequence, so a strided
+// subset is too.
 @vertex
 fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
-    let strand = min(instance * frame.misc.w, frame.misc.y - 1u);
+    let strand = min(draw.first_strand + instance * draw.stride, draw.end_strand - 1u);
     return ribbon_vertex(vertex_index, strand, frame.light_view_proj, false, frame.light_dir.xyz, frame.viewport.w);
 }
 
 @fragment
 fn fs_hair_opacity(in: HairVarying) -> @location(0) vec4<f32> {
-    let opacity = frame.strand.z * in.coverage * f32(frame.misc.w);
+    let opacity = frame.strand.z * in.coverage * f32(draw.stride);
     return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), opacity);
 }
 
@@ -97,9 +138,9 @@ fn fs_hair(in: HairVarying) -> @location(0) vec4<f32> {
     let n = normalize(facing * sqrt(max(1.0 - in.across * in.across, 0.0)) + bitangent * in.across);
 
     // Strand albedo: per-strand variation, darker at the root, lighter tips.
-    let variation = (in.shade - 0.5) * 2.0 * frame.skin_color.w;
+    let variation = (in.shade - 0.5) * 2.0 * in.variation;
     let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
-    let albedo = frame.hair_color.rgb * (1.0 + 0.6 * variation) * root_shade * mix(1.0, 1.25, in.w * in.w);
+    let albedo = in.colour.rgb * (1.0 + 0.6 * variation) * root_shade * mix(1.0, 1.25, in.w * in.w);
 
     let shadow = light_transmittance(in.world, 0.0015);
     let t_dot_l = dot(t, l);
@@ -111,7 +152,7 @@ fn fs_hair(in: HairVarying) -> @location(0) vec4<f32> {
     let primary = strand_specular(normalize(t + n * (-0.08 + jitter)), h, 90.0);
     let sparkle = 0.6 + 0.8 * unit_float(pcg_hash(bitcast<u32>(in.shade) ^ u32(in.w * 24.0)));
     let secondary = strand_specular(normalize(t + n * (0.12 + jitter)), h, 18.0) * sparkle;
-    let specular = frame.hair_color.w * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
+    let specular = in.colour.w * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
 
     // A cool rim light from behind, unshadowed: separates hair from the background.
     let rim_dir = normalize(vec3<f32>(0.25, 0.35, -1.0));

@@ -1,10 +1,15 @@
 //! The `hairmesh` command line: argument parsing (clap) and the commands.
 //! Every failure is one line on stderr and a non-zero exit status.
 
-use crate::gpu::{GpuContext, GpuGenerator, RenderSettings, Renderer};
+use crate::gpu::frame::scene_camera;
+use crate::gpu::{
+    FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
+};
+use crate::lod::LodSettings;
+use crate::scene::{Motion, Scene};
 use crate::preset::{builtin_presets, Preset, DEFAULT_PRESET};
 use crate::strands::{generate, GeneratorInputs};
-use crate::{camera::OrbitCamera, cyhair, hairmesh::builtin};
+use crate::{cyhair, hairmesh::builtin};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -54,7 +59,12 @@ enum Command {
         /// Output file (.png).
         #[arg(long)]
         out: PathBuf,
+        #[command(flatten)]
+        scene: SceneArgs,
     },
+    /// Time generation and drawing of 1, 10 and 100 characters, with and
+    /// without LOD, on the fly and from stored (explicit) strands.
+    Bench(crate::bench::BenchArgs),
     /// Print the hair mesh's size next to the size of the strands it generates.
     Info(LookArgs),
 }
@@ -110,6 +120,82 @@ pub fn parse_camera(text: &str) -> Result<CameraArg, String> {
         _ => Err(format!(
             "expected front, three-quarter, side, back, top, close or YAW,PITCH[,ZOOM] (pitch within ±89, zoom 0.1..20), got {text:?}"
         )),
+    }
+}
+
+/// What `render` puts in front of the camera.
+#[derive(Args, Clone)]
+struct SceneArgs {
+    /// `single` (the look alone) or `crowd` (many characters, the look among them).
+    #[arg(long, value_enum, default_value_t = SceneKind::Single)]
+    scene: SceneKind,
+    /// Characters in the crowd.
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=crate::scene::MAX_CHARACTERS as i64))]
+    characters: u32,
+    /// Level of detail: `on` (the default) or `off` (every strand, every vertex).
+    #[arg(long, value_enum, default_value_t = Switch::On)]
+    lod: Switch,
+    /// LOD's α: a bundle this many pixels across gets all its strands.
+    #[arg(long, default_value_t = crate::lod::DEFAULT_LOD_PIXELS, value_parser = parse_lod_pixels)]
+    lod_pixels: f32,
+    /// Seconds into the animation (head turn and sway); 0 with `--still`.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_time)]
+    time: f32,
+    /// Draw strands stored once (the explicit baseline) instead of generating them.
+    #[arg(long)]
+    explicit: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SceneKind {
+    Single,
+    Crowd,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    On,
+    Off,
+}
+
+fn parse_lod_pixels(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if (0.5..=10_000.0).contains(&v) => Ok(v),
+        _ => Err(format!("expected a number of pixels in 0.5..=10000, got {text:?}")),
+    }
+}
+
+fn parse_time(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if v.is_finite() && v.abs() <= 1.0e6 => Ok(v),
+        _ => Err(format!("expected seconds (a finite number), got {text:?}")),
+    }
+}
+
+impl SceneArgs {
+    fn options(&self) -> RenderOptions {
+        RenderOptions {
+            characters: match self.scene {
+                SceneKind::Single => 1,
+                SceneKind::Crowd => self.characters,
+            },
+            frame: FrameOptions {
+                time: self.time,
+                motion: if self.time == 0.0 {
+                    Motion::STILL
+                } else {
+                    Motion::DEFAULT
+                },
+                lod: (self.lod == Switch::On).then_some(LodSettings {
+                    pixels: self.lod_pixels,
+                }),
+            },
+            mode: if self.explicit {
+                StrandMode::Explicit
+            } else {
+                StrandMode::OnTheFly
+            },
+        }
     }
 }
 
@@ -214,14 +300,16 @@ fn run(command: Command) -> Result<(), String> {
             size,
             camera,
             out,
+            scene,
         } => {
             let preset = look.resolve()?;
-            let image = render_preset(&preset, size, camera)?;
+            let image = render_scene(&preset, size, camera, &scene.options())?;
             image
                 .save(&out)
                 .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
             eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
         }
+        Command::Bench(args) => crate::bench::run(&args)?,
         Command::Info(look) => {
             let preset = look.resolve()?;
             let mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
@@ -248,33 +336,66 @@ fn run(command: Command) -> Result<(), String> {
     Ok(())
 }
 
-/// Generates and renders `preset` headless; shared by `render` and the tests.
+/// What `render` draws besides the look and the camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Characters: 1 is the look alone, more a crowd (see [`Scene::crowd`]).
+    pub characters: u32,
+    pub frame: FrameOptions,
+    pub mode: StrandMode,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            characters: 1,
+            frame: FrameOptions {
+                time: 0.0,
+                motion: Motion::STILL,
+                lod: None,
+            },
+            mode: StrandMode::OnTheFly,
+        }
+    }
+}
+
+/// Generates and renders `preset` headless at full detail, at rest; shared
+/// by `render` and the snapshot tests.
 pub fn render_preset(
     preset: &Preset,
     size: (u32, u32),
     camera: CameraArg,
 ) -> Result<image::RgbaImage, String> {
-    let mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
-    let inputs = GeneratorInputs::new(&mesh, preset);
+    render_scene(preset, size, camera, &RenderOptions::default())
+}
+
+/// Generates and renders a scene of `options.characters` wearing `preset`
+/// (a crowd when more than one) headless.
+pub fn render_scene(
+    preset: &Preset,
+    size: (u32, u32),
+    camera: CameraArg,
+    options: &RenderOptions,
+) -> Result<image::RgbaImage, String> {
+    let scene = if options.characters == 1 {
+        Scene::single(preset).map_err(|e| e.to_string())?
+    } else {
+        Scene::crowd(options.characters, preset)?
+    };
     let ctx = pollster::block_on(GpuContext::headless()).map_err(|e| e.to_string())?;
     let generator = GpuGenerator::new(&ctx);
-    let strands = generator
-        .generate(&ctx, &inputs)
-        .map_err(|e| e.to_string())?;
-    let renderer = Renderer::new(&ctx, crate::gpu::renderer::COLOR_FORMAT);
-    renderer.set_scalp(&ctx, &mesh);
-    let bounds = crate::camera::scene_bounds(&mesh);
+    let mut renderer = Renderer::new(&ctx, crate::gpu::renderer::COLOR_FORMAT);
     let settings = RenderSettings {
         width: size.0,
         height: size.1,
-        camera: OrbitCamera::focused(bounds, camera.yaw, camera.pitch, camera.zoom),
-        shading: preset.shading,
-        strand_width: preset.strands.width,
+        camera: scene_camera(&scene, camera.yaw, camera.pitch, camera.zoom),
         min_pixel_width: 0.75,
-        scene_bounds: bounds,
+        scene_bounds: scene.bounds(),
     };
-    let pixels = renderer
-        .render_to_image(&ctx, &strands, &settings)
+    let mut frame = SceneRenderer::new(&ctx, &generator, &mut renderer, scene, options.mode)
+        .map_err(|e| e.to_string())?;
+    let pixels = frame
+        .render_to_image(&ctx, &generator, &mut renderer, &settings, &options.frame)
         .map_err(|e| e.to_string())?;
     image::RgbaImage::from_raw(size.0, size.1, pixels)
         .ok_or_else(|| "renderer returned a short image".to_string())

@@ -21,6 +21,8 @@
 //! * [`strands`]: root sampling, interpolation through the layers, styling
 //!   frame, styling and tangents.
 //! * [`preset`]: the look as JSON, with the keys shared by the CLI and the URL.
+//! * [`scene`]: one character or a crowd, and the animation of hair meshes.
+//! * [`lod`]: which strands of which bundle a frame draws, with how many vertices.
 
 pub mod app;
 pub mod camera;
@@ -28,13 +30,17 @@ pub mod cyhair;
 pub mod hairmesh;
 pub mod hash;
 pub mod head;
+pub mod lod;
 pub mod noise;
 pub mod preset;
+pub mod scene;
 pub mod strands;
 pub mod style;
 
 pub mod gpu;
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod bench;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 #[cfg(target_arch = "wasm32")]

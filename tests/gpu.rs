@@ -1,6 +1,7 @@
 //! Tests that need a GPU adapter (lavapipe in CI): the WGSL kernel against
-//! the CPU reference, `export --on gpu`, and snapshot renders of every
-//! built-in preset. Without any adapter every test shows as *ignored*, with
+//! the CPU reference, `export --on gpu`, snapshot renders of every built-in
+//! preset, and scenes (LOD, crowds, animation, the explicit baseline,
+//! `bench`; in `gpu/scene.rs`). Without any adapter every test shows as *ignored*, with
 //! the reason printed; it is never counted as passed.
 //!
 //! Snapshots: `tests/snapshots/<preset>.png`, compared under one threshold
@@ -16,6 +17,8 @@ use hairmesh::strands::{generate, GeneratorInputs, StrandVertex};
 use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
+
+mod scene;
 
 fn context() -> &'static Result<GpuContext, String> {
     static CONTEXT: OnceLock<Result<GpuContext, String>> = OnceLock::new();
@@ -296,7 +299,7 @@ fn render_cli_writes_a_png() -> Result<(), Failed> {
 /// The deep opacity map fills with hair opacity (so hair shadows hair), and
 /// the light passes draw real strands (their stride is set).
 fn hair_shadows_hair() -> Result<(), Failed> {
-    use hairmesh::gpu::renderer::{shadow_stride, COLOR_FORMAT};
+    use hairmesh::gpu::renderer::COLOR_FORMAT;
     use hairmesh::gpu::{RenderSettings, Renderer};
     let ctx = gpu();
     let mut preset = builtin_preset("straight").unwrap();
@@ -309,8 +312,6 @@ fn hair_shadows_hair() -> Result<(), Failed> {
         width: 64,
         height: 64,
         camera: hairmesh::camera::OrbitCamera::framing(bounds, 35.0, 10.0, 1.0),
-        shading: preset.shading,
-        strand_width: preset.strands.width,
         min_pixel_width: 0.75,
         scene_bounds: bounds,
     };
@@ -323,9 +324,6 @@ fn hair_shadows_hair() -> Result<(), Failed> {
             coverage * 100.0
         )
         .into());
-    }
-    if renderer.frame_uniforms(&settings, &strands, false).misc[3] != shadow_stride(20_000) {
-        return Err("the light passes do not get their strand stride".into());
     }
     Ok(())
 }
@@ -360,6 +358,25 @@ fn main() {
         render_cli_writes_a_png,
     ));
     trials.push(Trial::test("hair_shadows_hair", hair_shadows_hair));
+    trials.push(Trial::test("lod::keeps_covered_area", scene::lod_keeps_covered_area));
+    trials.push(Trial::test(
+        "lod::small_camera_step_changes_little",
+        scene::lod_small_camera_step_changes_little,
+    ));
+    trials.push(Trial::test(
+        "crowd::fixed_dispatches_and_draws",
+        scene::crowd_renders_in_fixed_dispatches_and_draws,
+    ));
+    trials.push(Trial::test("crowd::render_cli", scene::render_cli_draws_a_crowd));
+    trials.push(Trial::test(
+        "animation::regenerates_the_same_strands",
+        scene::animation_regenerates_the_same_strands,
+    ));
+    trials.push(Trial::test(
+        "explicit::draws_the_same_picture",
+        scene::explicit_baseline_draws_the_same_picture,
+    ));
+    trials.push(Trial::test("bench::reports_json", scene::bench_reports_json));
     for (name, _) in builtin_presets() {
         trials.push(Trial::test(format!("snapshot::{name}"), move || {
             snapshot(name)

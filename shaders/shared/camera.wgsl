@@ -7,12 +7,11 @@ struct FrameUniforms {
     light_view_proj: mat4x4<f32>,
     eye: vec4<f32>,            // camera position
     light_dir: vec4<f32>,      // toward the key light (unit), w: intensity
-    hair_color: vec4<f32>,     // linear albedo, w: specular strength
-    skin_color: vec4<f32>,     // linear albedo, w: colour variation of strands
+    skin_color: vec4<f32>,     // linear albedo, w: unused
     opacity_layers: vec4<f32>, // deep opacity layer ends, light-depth units past the first surface
     viewport: vec4<f32>,       // width, height, pixel size at unit distance, light texel size
     strand: vec4<f32>,         // root width, tip width fraction, opacity per strand, min width in pixels
-    misc: vec4<u32>,           // vertices per strand, strand count, encode sRGB in shader (1/0), light-pass strand stride
+    misc: vec4<u32>,           // x: encode sRGB in shader (1/0), yzw: unused
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -105,7 +104,7 @@ fn ambient_light(direction: vec3<f32>) -> vec3<f32> {
 fn finish_colour(linear: vec3<f32>) -> vec4<f32> {
     let x = linear * 1.1;
     let mapped = clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
-    if (frame.misc.z == 1u) {
+    if (frame.misc.x == 1u) {
         let low = mapped * 12.92;
         let high = 1.055 * pow(mapped, vec3<f32>(1.0 / 2.4)) - 0.055;
         return vec4<f32>(select(high, low, mapped <= vec3<f32>(0.0031308)), 1.0);

@@ -2,10 +2,11 @@
 // blending and the styling frame. Mirrors src/strands.rs (`column_span`,
 // `catmull_rom_span`, `face_corner_weights`, `evaluate_point`,
 // `styling_frame`, `blend_uv`). The including shader binds
-// `params: GenerateParams` and `mesh_vertices: array<MeshVertex>`.
+// `params: GenerateParams`, `mesh_vertices: array<MeshVertex>` and
+// `mesh_base`, the first vertex of the current character's hair mesh.
 
 fn mesh_vertex(layer: u32, vertex: u32) -> MeshVertex {
-    return mesh_vertices[layer * params.vertices_per_layer + vertex];
+    return mesh_vertices[mesh_base + layer * params.vertices_per_layer + vertex];
 }
 
 struct CurveSpan {

@@ -1,9 +1,11 @@
 // Perlin's Improved Noise and its analytic gradient. Mirrors src/noise.rs
 // operation for operation. The including shader binds Perlin's permutation
-// table as `permutation: array<u32>` (256 entries).
+// table as `uniforms.permutation: array<vec4<u32>, 64>` (256 entries, four per
+// element: a uniform array's elements are 16 bytes apart).
 
 fn noise_perm(i: i32) -> i32 {
-    return i32(permutation[u32(i & 255)]);
+    let j = u32(i & 255);
+    return i32(uniforms.permutation[j >> 2u][j & 3u]);
 }
 
 fn noise_gradient_vector(hash: i32) -> vec3<f32> {

@@ -40,6 +40,43 @@ struct GenerateParams {
     _pad2: u32,
 }
 
+// Keep in sync with `CharacterGpu` in src/gpu/generator.rs: one character
+// of a scene, its styling and where its data starts in the shared arrays.
+struct Character {
+    params: GenerateParams,
+    mesh_base: u32,         // first MeshVertex
+    face_base: u32,         // first face
+    first_strand_base: u32, // first entry of its first_strand table
+    tip_base: u32,          // first ClumpTexel
+    strand_base: u32,       // its first strand in the explicit baseline's buffer
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+    hair_color: vec4<f32>,  // linear albedo, w: specular strength
+    look: vec4<f32>,        // x: root width (cm), y: colour variation
+}
+
+// Keep in sync with `DrawnBundle` in src/lod.rs: one bundle of a frame.
+struct DrawnBundle {
+    first_strand: u32,  // its first drawn strand
+    character: u32,
+    face: u32,          // face of the character's hair mesh
+    vertex_base: u32,   // first output vertex
+    segments: u32,
+    width_scale: f32,
+    last_width: f32,    // extra width factor of the last drawn strand
+    morph: f32,         // odd vertices toward the coarser level
+}
+
+// Keep in sync with `StrandRecord` in src/gpu/generator.rs: what the
+// ribbons need of a drawn strand besides its vertices.
+struct StrandRecord {
+    vertex_base: u32,
+    character: u32,
+    width: f32,         // width factor (LOD)
+    morph: f32,
+}
+
 // Keep in sync with `MeshVertex` in src/strands.rs.
 struct MeshVertex {
     point: vec4<f32>,    // position, w

@@ -13,6 +13,13 @@ pub struct GpuContext {
     pub msaa_samples: u32,
 }
 
+impl GpuContext {
+    /// Whether the device can write GPU timestamps in passes.
+    pub fn has_timestamps(&self) -> bool {
+        self.device.features().contains(wgpu::Features::TIMESTAMP_QUERY)
+    }
+}
+
 #[derive(Debug, Error)]
 pub enum GpuError {
     #[error("no GPU adapter found: {0}. Install a Vulkan driver; without a GPU, Mesa's lavapipe works (Debian/Ubuntu: apt-get install mesa-vulkan-drivers libvulkan1)")]
@@ -25,6 +32,8 @@ pub enum GpuError {
         needed: u64,
         limit: u64,
     },
+    #[error("{0}")]
+    Scene(String),
     #[error("reading back from the GPU failed: {0}")]
     Readback(String),
 }

@@ -1,30 +1,142 @@
-//! The strand generation kernel (`shaders/generate.wgsl`) on the GPU:
-//! uploads [`GeneratorInputs`], dispatches one invocation per strand, and
-//! leaves the styled vertices in a storage buffer that the renderer pulls
-//! from directly (or that [`GpuStrands::read_back`] copies out for export
-//! and the GPU-equals-CPU test).
+//! The strand generation kernel (`shaders/generate.wgsl`) on the GPU.
+//!
+//! ```text
+//!  SceneData (per scene)   characters[] · mesh_vertices[] (rewritten when posed)
+//!                          faces[] · first_strand[] · tip_texture[]
+//!  GpuStrands (per frame)  bundles[] (the LOD plan) ──generate──> strand_vertices[], strand_records[]
+//! ```
+//!
+//! Every character of a scene and every level of detail go through one
+//! dispatch: invocation i generates the frame's i-th drawn strand, finding
+//! its bundle in the plan's table (see [`crate::lod`]). The renderer pulls
+//! the vertices and records straight from the storage buffers.
+//!
+//! The explicit baseline ([`StrandMode::Explicit`]) generates every strand
+//! of every character once, at full detail, into a buffer it keeps, as an
+//! engine that stores a groom does; its frames only run a tiny kernel that
+//! writes the records pointing at the stored strands the plan draws.
 
 use super::shaders;
 use super::{GpuContext, GpuError};
+use crate::lod::{self, FramePlan, LevelRange};
 use crate::noise::PERMUTATION;
-use crate::strands::{GeneratorInputs, StrandVertex};
+use crate::preset::Shading;
+use crate::strands::{GenerateParams, GeneratorInputs, MeshVertex, StrandVertex};
+use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in generate.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
+/// Most workgroups per dispatch dimension (WebGPU's limit).
+const MAX_GROUPS_PER_DIMENSION: u32 = 65_535;
 
-/// The compiled kernel.
+/// One character on the GPU. Mirrors `Character` in shaders/shared/types.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct CharacterGpu {
+    pub params: GenerateParams,
+    pub mesh_base: u32,
+    pub face_base: u32,
+    pub first_strand_base: u32,
+    pub tip_base: u32,
+    pub strand_base: u32,
+    pub _pad: [u32; 3],
+    /// Linear albedo, specular strength.
+    pub hair_color: [f32; 4],
+    /// Root width (cm), colour variation, unused, unused.
+    pub look: [f32; 4],
+}
+
+/// What the ribbons read per drawn strand. Mirrors `StrandRecord`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct StrandRecord {
+    pub vertex_base: u32,
+    pub character: u32,
+    pub width: f32,
+    pub morph: f32,
+}
+
+/// Mirrors `GenerateUniforms` in generate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct GenerateUniforms {
+    counts: [u32; 4],
+    permutation: [u32; 256],
+}
+
+/// One character's inputs: its generator inputs and its shading.
+pub struct CharacterInputs {
+    pub inputs: GeneratorInputs,
+    pub shading: Shading,
+    pub width: f32,
+}
+
+/// How strands reach the screen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StrandMode {
+    /// Generated from the hair meshes every frame.
+    OnTheFly,
+    /// Generated once and stored; frames only draw them.
+    Explicit,
+}
+
+impl StrandMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            StrandMode::OnTheFly => "on_the_fly",
+            StrandMode::Explicit => "explicit",
+        }
+    }
+}
+
+/// The compiled kernels.
 pub struct GpuGenerator {
-    pipeline: wgpu::ComputePipeline,
+    generate: wgpu::ComputePipeline,
+    select_explicit: wgpu::ComputePipeline,
+    write_limit: wgpu::ComputePipeline,
     layout: wgpu::BindGroupLayout,
 }
 
-/// Generated strands living on the GPU, with the inputs they came from.
+/// A scene's hair meshes and looks on the GPU.
+pub struct SceneData {
+    pub characters: wgpu::Buffer,
+    mesh_vertices: wgpu::Buffer,
+    faces: wgpu::Buffer,
+    first_strand: wgpu::Buffer,
+    tip_texture: wgpu::Buffer,
+    /// Per character: strands per face, prefix sums (for planning frames).
+    pub first_strands: Vec<Vec<u32>>,
+    /// First MeshVertex of each character.
+    mesh_bases: Vec<u32>,
+    /// Segments of every strand (one count for the whole scene).
+    pub segments: u32,
+    /// Strands of all characters at full detail.
+    pub full_strands: u64,
+    /// Bytes of hair mesh data uploaded (vertices, faces, strand counts, tip textures, styling).
+    pub hair_mesh_bytes: u64,
+}
+
+/// A frame's generated strands: vertices, records, and the draws (one per
+/// level) that show them.
 pub struct GpuStrands {
+    pub mode: StrandMode,
     pub vertices: wgpu::Buffer,
-    pub strand_count: u32,
-    pub vertices_per_strand: u32,
+    pub records: wgpu::Buffer,
+    pub characters: wgpu::Buffer,
+    bundles: wgpu::Buffer,
+    uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    /// Drawn strands and vertices of the last prepared frame.
+    pub strand_count: u32,
+    pub vertex_count: u64,
+    /// Vertices per strand at full detail.
+    pub vertices_per_strand: u32,
+    pub levels: Vec<LevelRange>,
+    bundle_count: u32,
+    capacity_strands: u64,
+    capacity_vertices: u64,
+    capacity_bundles: u64,
 }
 
 fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -38,6 +150,35 @@ fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
         },
         count: None,
     }
+}
+
+fn storage_buffer(ctx: &GpuContext, label: &str, contents: &[u8]) -> wgpu::Buffer {
+    // Zero-length storage bindings are invalid; pad empty arrays.
+    let padded;
+    let contents = if contents.is_empty() {
+        padded = [0u8; 16];
+        &padded[..]
+    } else {
+        contents
+    };
+    ctx.device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        })
+}
+
+/// The largest storage binding the device allows.
+pub fn binding_limit(ctx: &GpuContext) -> u64 {
+    ctx.limits
+        .max_storage_buffer_binding_size
+        .min(ctx.limits.max_buffer_size)
+}
+
+/// Most vertices one frame's strand buffer can hold on this device.
+pub fn vertex_budget(ctx: &GpuContext) -> u64 {
+    binding_limit(ctx) / std::mem::size_of::<StrandVertex>() as u64
 }
 
 impl GpuGenerator {
@@ -58,8 +199,9 @@ impl GpuGenerator {
             },
             count: None,
         }];
-        entries.extend((1..=5).map(|b| storage_entry(b, true)));
-        entries.push(storage_entry(6, false));
+        entries.extend((1..=6).map(|b| storage_entry(b, true)));
+        entries.push(storage_entry(7, false));
+        entries.push(storage_entry(8, false));
         let layout = ctx
             .device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -73,132 +215,397 @@ impl GpuGenerator {
                 bind_group_layouts: &[Some(&layout)],
                 immediate_size: 0,
             });
-        let pipeline = ctx
-            .device
-            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("generate"),
-                layout: Some(&pipeline_layout),
-                module: &module,
-                entry_point: Some("generate"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
-        GpuGenerator { pipeline, layout }
-    }
-
-    /// Uploads the inputs and allocates the output buffer (generation itself
-    /// is recorded by [`GpuGenerator::dispatch`]).
-    pub fn upload(
-        &self,
-        ctx: &GpuContext,
-        inputs: &GeneratorInputs,
-    ) -> Result<GpuStrands, GpuError> {
-        let device = &ctx.device;
-        let vertices_per_strand = inputs.params.segments + 1;
-        let vertex_bytes = inputs.params.strand_count as u64
-            * vertices_per_strand as u64
-            * std::mem::size_of::<StrandVertex>() as u64;
-        let limit = ctx
-            .limits
-            .max_storage_buffer_binding_size
-            .min(ctx.limits.max_buffer_size);
-        if vertex_bytes > limit {
-            return Err(GpuError::TooLarge {
-                what: "the strand vertex buffer",
-                needed: vertex_bytes,
-                limit,
-            });
-        }
-        let storage = |label: &str, contents: &[u8]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-            })
+        let pipeline = |entry: &str| {
+            ctx.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry),
+                    layout: Some(&pipeline_layout),
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
         };
-        let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("generate params"),
-            contents: bytemuck::bytes_of(&inputs.params),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
-        let permutation: Vec<u32> = PERMUTATION.iter().map(|&p| p as u32).collect();
-        let mesh_vertices = storage("mesh vertices", bytemuck::cast_slice(&inputs.mesh.vertices));
-        let faces = storage("faces", bytemuck::cast_slice(&inputs.mesh.faces));
-        let first_strand = storage("first strand", bytemuck::cast_slice(&inputs.first_strand));
-        let tip_texture = storage("tip texture", bytemuck::cast_slice(&inputs.tip_texture));
-        let permutation = storage("permutation", bytemuck::cast_slice(&permutation));
-        let vertices = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("strand vertices"),
-            size: vertex_bytes.max(32),
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let buffers = [
-            &params,
-            &mesh_vertices,
-            &faces,
-            &first_strand,
-            &tip_texture,
-            &permutation,
-            &vertices,
-        ];
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .enumerate()
-            .map(|(binding, buffer)| wgpu::BindGroupEntry {
-                binding: binding as u32,
-                resource: buffer.as_entire_binding(),
-            })
-            .collect();
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("generate"),
-            layout: &self.layout,
-            entries: &entries,
-        });
-        Ok(GpuStrands {
-            vertices,
-            strand_count: inputs.params.strand_count,
-            vertices_per_strand,
-            bind_group,
-        })
+        GpuGenerator {
+            generate: pipeline("generate"),
+            select_explicit: pipeline("select_explicit"),
+            write_limit: pipeline("write_limit"),
+            layout,
+        }
     }
 
-    /// Records the generation of all strands into `encoder`.
-    pub fn dispatch(&self, encoder: &mut wgpu::CommandEncoder, strands: &GpuStrands) {
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("generate strands"),
-            timestamp_writes: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &strands.bind_group, &[]);
-        pass.dispatch_workgroups(strands.strand_count.div_ceil(WORKGROUP_SIZE), 1, 1);
-    }
-
-    /// Uploads, generates and waits: the strands are ready on return.
+    /// Generates one character's strands at full detail and waits: the
+    /// strands are ready on return (export, the GPU-equals-CPU test).
     pub fn generate(
         &self,
         ctx: &GpuContext,
         inputs: &GeneratorInputs,
     ) -> Result<GpuStrands, GpuError> {
-        let strands = self.upload(ctx, inputs)?;
+        let scene = SceneData::new(
+            ctx,
+            std::slice::from_ref(&CharacterInputs {
+                inputs: inputs.clone(),
+                shading: Shading::default(),
+                width: 0.008,
+            }),
+        )?;
+        let mut strands = GpuStrands::new(ctx, self, &scene, StrandMode::OnTheFly)?;
+        strands.prepare(ctx, self, &scene, &scene.full_plan())?;
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        self.dispatch(&mut encoder, &strands);
+        self.dispatch(&mut encoder, &strands, None);
         ctx.queue.submit([encoder.finish()]);
         Ok(strands)
+    }
+
+    /// Records the frame's generation (on the fly) or strand selection
+    /// (explicit) into `encoder`, with optional timestamps around the pass.
+    pub fn dispatch(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        strands: &GpuStrands,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        let pipeline = match strands.mode {
+            StrandMode::OnTheFly => &self.generate,
+            StrandMode::Explicit => &self.select_explicit,
+        };
+        self.run(encoder, pipeline, strands, strands.strand_count, timestamps);
+    }
+
+    /// Records the bandwidth bound: writing `strands` strands' vertices with
+    /// no work to compute them (see `write_limit` in generate.wgsl).
+    pub fn dispatch_write_limit(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        strands: &GpuStrands,
+        strand_count: u32,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        self.run(encoder, &self.write_limit, strands, strand_count, timestamps);
+    }
+
+    fn run(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        pipeline: &wgpu::ComputePipeline,
+        strands: &GpuStrands,
+        count: u32,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("generate strands"),
+            timestamp_writes: timestamps,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &strands.bind_group, &[]);
+        let groups = count.div_ceil(WORKGROUP_SIZE);
+        let x = groups.clamp(1, MAX_GROUPS_PER_DIMENSION);
+        pass.dispatch_workgroups(x, groups.div_ceil(x).max(1), 1);
+    }
+}
+
+impl SceneData {
+    /// Uploads every character's hair mesh, strand allocation, tip texture
+    /// and look. All characters must share one segment count.
+    pub fn new(ctx: &GpuContext, characters: &[CharacterInputs]) -> Result<Self, GpuError> {
+        let segments = characters.first().map_or(1, |c| c.inputs.params.segments);
+        if let Some(other) = characters
+            .iter()
+            .find(|c| c.inputs.params.segments != segments)
+        {
+            return Err(GpuError::Scene(format!(
+                "every character of a scene needs the same strands.segments ({segments}), one has {}",
+                other.inputs.params.segments
+            )));
+        }
+        let (mut gpu, mut mesh, mut faces, mut first, mut tips) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut first_strands = Vec::new();
+        let mut mesh_bases = Vec::new();
+        let mut strand_base = 0u64;
+        for c in characters {
+            let inputs = &c.inputs;
+            let linear = c.shading.color.map(super::renderer::srgb_to_linear);
+            mesh_bases.push(mesh.len() as u32);
+            gpu.push(CharacterGpu {
+                params: inputs.params,
+                mesh_base: mesh.len() as u32,
+                face_base: faces.len() as u32,
+                first_strand_base: first.len() as u32,
+                tip_base: tips.len() as u32,
+                strand_base: strand_base as u32,
+                _pad: [0; 3],
+                hair_color: [linear[0], linear[1], linear[2], c.shading.specular],
+                look: [c.width, c.shading.variation, 0.0, 0.0],
+            });
+            strand_base += inputs.params.strand_count as u64;
+            mesh.extend_from_slice(&inputs.mesh.vertices);
+            faces.extend_from_slice(&inputs.mesh.faces);
+            first.extend_from_slice(&inputs.first_strand);
+            tips.extend_from_slice(&inputs.tip_texture);
+            first_strands.push(inputs.first_strand.clone());
+        }
+        if strand_base > u32::MAX as u64 / (segments as u64 + 1) {
+            return Err(GpuError::Scene(format!(
+                "{strand_base} strands are more than one scene can index"
+            )));
+        }
+        let bytes = |n: usize, size: usize| (n * size) as u64;
+        let hair_mesh_bytes = bytes(gpu.len(), std::mem::size_of::<CharacterGpu>())
+            + bytes(mesh.len(), std::mem::size_of::<MeshVertex>())
+            + bytes(faces.len(), 16)
+            + bytes(first.len(), 4)
+            + bytes(tips.len(), std::mem::size_of::<crate::style::clump::ClumpTexel>());
+        Ok(SceneData {
+            characters: storage_buffer(ctx, "characters", bytemuck::cast_slice(&gpu)),
+            mesh_vertices: storage_buffer(ctx, "mesh vertices", bytemuck::cast_slice(&mesh)),
+            faces: storage_buffer(ctx, "faces", bytemuck::cast_slice(&faces)),
+            first_strand: storage_buffer(ctx, "first strand", bytemuck::cast_slice(&first)),
+            tip_texture: storage_buffer(ctx, "tip texture", bytemuck::cast_slice(&tips)),
+            first_strands,
+            mesh_bases,
+            segments,
+            full_strands: strand_base,
+            hair_mesh_bytes,
+        })
+    }
+
+    /// Replaces character `character`'s hair mesh vertices (a new pose; the
+    /// topology, uv and strand allocation stay).
+    pub fn write_pose(&self, ctx: &GpuContext, character: usize, vertices: &[MeshVertex]) {
+        let offset = self.mesh_bases[character] as u64 * std::mem::size_of::<MeshVertex>() as u64;
+        ctx.queue
+            .write_buffer(&self.mesh_vertices, offset, bytemuck::cast_slice(vertices));
+    }
+
+    /// Every strand of every character at full detail, in character and face order.
+    pub fn full_plan(&self) -> FramePlan {
+        let views: Vec<lod::CharacterView> = self
+            .first_strands
+            .iter()
+            .map(|first| lod::CharacterView {
+                first_strand: first,
+                extents: vec![lod::BundleExtent { centre: glam::Vec3::ZERO, radius: 0.0, size: 0.0 }; first.len() - 1],
+            })
+            .collect();
+        lod::plan_frame(&views, self.segments, &lod::ViewInfo::NONE, None, u64::MAX)
+            .expect("an unlimited budget always fits")
     }
 }
 
 impl GpuStrands {
-    /// Copies the generated vertices back to the CPU.
+    /// Frame buffers for `scene`. The explicit mode generates and stores
+    /// every strand now.
+    pub fn new(
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        scene: &SceneData,
+        mode: StrandMode,
+    ) -> Result<Self, GpuError> {
+        let vertices_per_strand = scene.segments + 1;
+        let vertices = empty_buffer(ctx, 32, "strand vertices");
+        let records = empty_buffer(ctx, 16, "strand records");
+        let bundles = empty_buffer(ctx, 32, "bundles");
+        let uniforms = ctx
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("generate uniforms"),
+                contents: bytemuck::bytes_of(&GenerateUniforms {
+                    counts: [0, 0, vertices_per_strand, 0],
+                    permutation: PERMUTATION.map(|p| p as u32),
+                }),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            });
+        let bind_group = bind(
+            ctx,
+            generator,
+            scene,
+            [&uniforms, &bundles, &vertices, &records],
+        );
+        let mut strands = GpuStrands {
+            mode: StrandMode::OnTheFly,
+            vertices,
+            records,
+            characters: scene.characters.clone(),
+            bundles,
+            uniforms,
+            bind_group,
+            strand_count: 0,
+            vertex_count: 0,
+            vertices_per_strand,
+            levels: Vec::new(),
+            bundle_count: 0,
+            capacity_strands: 0,
+            capacity_vertices: 0,
+            capacity_bundles: 0,
+        };
+        if mode == StrandMode::Explicit {
+            // Bake: one full-detail generation into the buffer that is kept.
+            strands.prepare(ctx, generator, scene, &scene.full_plan())?;
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            generator.dispatch(&mut encoder, &strands, None);
+            ctx.queue.submit([encoder.finish()]);
+            strands.mode = StrandMode::Explicit;
+        }
+        Ok(strands)
+    }
+
+    /// Bytes of the stored strands (the explicit baseline's memory).
+    pub fn stored_bytes(scene: &SceneData) -> u64 {
+        scene.full_strands * (scene.segments as u64 + 1) * std::mem::size_of::<StrandVertex>() as u64
+    }
+
+    /// Uploads `plan` (growing the buffers when needed) so that the next
+    /// dispatch generates, or selects, its strands.
+    pub fn prepare(
+        &mut self,
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        scene: &SceneData,
+        plan: &FramePlan,
+    ) -> Result<(), GpuError> {
+        let limit = binding_limit(ctx);
+        let vertex_size = std::mem::size_of::<StrandVertex>() as u64;
+        let needed_vertices = match self.mode {
+            StrandMode::OnTheFly => plan.vertices,
+            StrandMode::Explicit => self.capacity_vertices,
+        };
+        if needed_vertices * vertex_size > limit {
+            return Err(GpuError::TooLarge {
+                what: "the strand vertex buffer",
+                needed: needed_vertices * vertex_size,
+                limit,
+            });
+        }
+        let mut rebind = false;
+        let grow = |needed: u64| (needed + needed / 4).max(64);
+        if needed_vertices > self.capacity_vertices {
+            assert!(self.mode == StrandMode::OnTheFly, "explicit strands are baked once");
+            let capacity = grow(needed_vertices).min(limit / vertex_size);
+            self.vertices = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("strand vertices"),
+                size: capacity * vertex_size,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            self.capacity_vertices = capacity;
+            rebind = true;
+        }
+        if plan.strands as u64 > self.capacity_strands {
+            let capacity = grow(plan.strands as u64);
+            self.records = empty_buffer(ctx, capacity * 16, "strand records");
+            self.capacity_strands = capacity;
+            rebind = true;
+        }
+        if plan.bundles.len() as u64 > self.capacity_bundles {
+            let capacity = grow(plan.bundles.len() as u64);
+            self.bundles = empty_buffer(ctx, capacity * 32, "bundles");
+            self.capacity_bundles = capacity;
+            rebind = true;
+        }
+        if rebind {
+            self.bind_group = bind(
+                ctx,
+                generator,
+                scene,
+                [&self.uniforms, &self.bundles, &self.vertices, &self.records],
+            );
+        }
+        ctx.queue
+            .write_buffer(&self.bundles, 0, bytemuck::cast_slice(&plan.bundles));
+        self.bundle_count = plan.bundles.len() as u32 - 1;
+        let counts = [plan.strands, self.bundle_count, self.vertices_per_strand, 0];
+        ctx.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::cast_slice(&counts));
+        self.strand_count = plan.strands;
+        self.vertex_count = plan.vertices;
+        self.levels = plan.levels.clone();
+        Ok(())
+    }
+
+    /// Makes room for `strands` strands at full detail (the write-limit
+    /// kernel's output) and sets the count the next write-limit dispatch uses.
+    pub fn prepare_write_limit(
+        &mut self,
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        scene: &SceneData,
+        strands: u32,
+    ) -> Result<(), GpuError> {
+        let plan = FramePlan {
+            bundles: vec![Default::default()],
+            strands,
+            vertices: strands as u64 * self.vertices_per_strand as u64,
+            ..Default::default()
+        };
+        self.prepare(ctx, generator, scene, &plan)?;
+        let counts = [strands, 0, self.vertices_per_strand, 0];
+        ctx.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::cast_slice(&counts));
+        Ok(())
+    }
+
+    /// Copies the generated vertices back to the CPU (in plan order).
     pub fn read_back(&self, ctx: &GpuContext) -> Result<Vec<StrandVertex>, GpuError> {
-        let count = self.strand_count as usize * self.vertices_per_strand as usize;
         let bytes = read_buffer(
             ctx,
             &self.vertices,
-            (count * std::mem::size_of::<StrandVertex>()) as u64,
+            self.vertex_count * std::mem::size_of::<StrandVertex>() as u64,
         )?;
         Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
+
+    /// Copies the drawn strands' records back to the CPU.
+    pub fn read_records(&self, ctx: &GpuContext) -> Result<Vec<StrandRecord>, GpuError> {
+        let bytes = read_buffer(ctx, &self.records, self.strand_count as u64 * 16)?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
+    }
+}
+
+fn empty_buffer(ctx: &GpuContext, size: u64, label: &str) -> wgpu::Buffer {
+    ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage: wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_DST
+            | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    })
+}
+
+/// The kernels' bind group: the scene's arrays and a frame's
+/// [uniforms, bundles, vertices, records].
+fn bind(
+    ctx: &GpuContext,
+    generator: &GpuGenerator,
+    scene: &SceneData,
+    frame: [&wgpu::Buffer; 4],
+) -> wgpu::BindGroup {
+    let [uniforms, bundles, vertices, records] = frame;
+    let buffers = [
+        uniforms,
+        &scene.characters,
+        &scene.mesh_vertices,
+        &scene.faces,
+        &scene.first_strand,
+        &scene.tip_texture,
+        bundles,
+        vertices,
+        records,
+    ];
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .enumerate()
+        .map(|(binding, buffer)| wgpu::BindGroupEntry {
+            binding: binding as u32,
+            resource: buffer.as_entire_binding(),
+        })
+        .collect();
+    ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("generate"),
+        layout: &generator.layout,
+        entries: &entries,
+    })
 }
 
 /// Copies the first `size` bytes of `buffer` (which needs COPY_SRC) to the CPU.

@@ -2,8 +2,9 @@
 //! machine without a GPU) and in the browser (WebGPU).
 //!
 //! ```text
-//!  GeneratorInputs ──upload──> [mesh_vertices, faces, first_strand, tip_texture, permutation, params]
-//!                                   │  generate.wgsl, one invocation per strand
+//!  Scene ──upload──> SceneData [characters, mesh_vertices, faces, first_strand, tip_texture]
+//!  per frame: pose + LOD plan ──> bundles[]
+//!                                   │  generate.wgsl, one invocation per drawn strand, all characters
 //!                                   ▼
 //!                          strand_vertices (storage)  ──readback──> Vec<StrandVertex> (export, tests)
 //!                                   │  pulled by the vertex shader, never copied
@@ -13,10 +14,12 @@
 //! ```
 
 pub mod context;
+pub mod frame;
 pub mod generator;
 pub mod renderer;
 pub mod shaders;
 
 pub use context::{GpuContext, GpuError};
-pub use generator::{GpuGenerator, GpuStrands};
+pub use frame::{FrameOptions, FrameStats, SceneRenderer};
+pub use generator::{GpuGenerator, GpuStrands, StrandMode};
 pub use renderer::{Camera, RenderSettings, Renderer};

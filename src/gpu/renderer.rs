@@ -13,12 +13,12 @@
 //! of the opacity layers matters: a receiver must not count its own surface
 //! as occluder, which the layers (centimetres thick) cannot tell apart.
 //!
-//! ```text
-//! ```
-//!
 //! Hair vertices are pulled from the generator's storage buffer by instance
-//! (strand) and vertex index (point x side); nothing is copied through the
-//! CPU. Ribbons are drawn at least `min_pixel_width` pixels wide so that
+//! (drawn strand) and vertex index (point x side); nothing is copied through
+//! the CPU. Each pass draws the hair with one draw per level of detail
+//! (at most [`crate::lod::MAX_LEVELS`]) and the heads with one instanced
+//! draw, whatever the number of characters: per-character colours, widths
+//! and head transforms come from storage and instance buffers. Ribbons are drawn at least `min_pixel_width` pixels wide so that
 //! 100 000 sub-pixel strands still resolve through MSAA instead of
 //! flickering; the shadow passes weight each fragment by the width it really
 //! covers, so opacity stays physically proportioned.
@@ -41,7 +41,6 @@ pub struct FrameUniforms {
     pub light_view_proj: Mat4,
     pub eye: Vec4,
     pub light_dir: Vec4,
-    pub hair_color: Vec4,
     pub skin_color: Vec4,
     pub opacity_layers: Vec4,
     pub viewport: Vec4,
@@ -52,15 +51,13 @@ pub struct FrameUniforms {
 /// The camera's view of one frame.
 pub type Camera = OrbitCamera;
 
-/// Everything about a frame that is not geometry.
+/// Everything about a frame that is not geometry (the looks of the
+/// characters are in the scene's data).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderSettings {
     pub width: u32,
     pub height: u32,
     pub camera: Camera,
-    pub shading: Shading,
-    /// Strand width at the root, in cm.
-    pub strand_width: f32,
     /// Narrowest a ribbon is drawn, in pixels.
     pub min_pixel_width: f32,
     /// The box the light's shadow map must cover (hair and head).
@@ -92,6 +89,43 @@ pub fn shadow_stride(strand_count: u32) -> u32 {
         2
     } else {
         1
+    }
+}
+
+/// Per-draw uniforms, one 256-byte slot per level and pass (dynamic offset).
+/// Mirrors `DrawUniform` in shaders/strands.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct DrawUniform {
+    pub first_strand: u32,
+    pub end_strand: u32,
+    pub stride: u32,
+    pub segments: u32,
+    pub vertex_step: u32,
+    pub _pad: [u32; 3],
+}
+
+/// Bytes between draw uniform slots (WebGPU's default uniform offset alignment).
+const DRAW_SLOT: u64 = 256;
+/// Slots: the camera pass's levels, then the light passes'.
+const DRAW_SLOTS: usize = 2 * crate::lod::MAX_LEVELS;
+
+/// One character's head. Mirrors `HeadInstance` in shaders/head.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct HeadInstance {
+    pub model: Mat4,
+    /// Linear hair albedo (the scalp's tint); w: the scalp channel (0-3).
+    pub hair: Vec4,
+}
+
+impl HeadInstance {
+    pub fn new(model: Mat4, shading: &Shading, scalp_channel: u32) -> Self {
+        let c = shading.color.map(srgb_to_linear);
+        HeadInstance {
+            model,
+            hair: Vec4::new(c[0], c[1], c[2], scalp_channel as f32),
+        }
     }
 }
 
@@ -133,6 +167,9 @@ pub struct Renderer {
     head_vertices: wgpu::Buffer,
     head_indices: wgpu::Buffer,
     head_index_count: u32,
+    head_instances: wgpu::Buffer,
+    head_instance_count: u32,
+    draw_uniforms: wgpu::Buffer,
     pub sample_count: u32,
     pub color_format: wgpu::TextureFormat,
 }
@@ -187,17 +224,35 @@ impl Renderer {
                 },
             )],
         });
-        let strands_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("strand vertices"),
-            entries: &[layout_entry(
-                0,
+        let vertex_storage = |binding| {
+            layout_entry(
+                binding,
                 wgpu::ShaderStages::VERTEX,
                 wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Storage { read_only: true },
                     has_dynamic_offset: false,
                     min_binding_size: None,
                 },
-            )],
+            )
+        };
+        let strands_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("strands"),
+            entries: &[
+                vertex_storage(0),
+                vertex_storage(1),
+                vertex_storage(2),
+                layout_entry(
+                    3,
+                    wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: true,
+                        min_binding_size: wgpu::BufferSize::new(
+                            std::mem::size_of::<DrawUniform>() as u64,
+                        ),
+                    },
+                ),
+            ],
         });
         let depth_texture_entry = layout_entry(
             1,
@@ -268,11 +323,18 @@ impl Renderer {
         let main_layout_head = layout(&[Some(&frame_layout), None, Some(&shadow_layout)]);
         let background_layout = layout(&[Some(&frame_layout)]);
 
-        let head_buffers = [Some(wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<HeadVertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32],
-        })];
+        let head_buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<HeadVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<HeadInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4],
+            }),
+        ];
         let depth_state = |write: bool| wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
             depth_write_enabled: Some(write),
@@ -444,13 +506,24 @@ impl Renderer {
         let head = head_mesh();
         let head_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("head vertices"),
-            contents: bytemuck::cast_slice(&head_vertices(&head, None)),
+            contents: bytemuck::cast_slice(&head_vertices(&head, &[])),
             usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
         });
         let head_indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("head indices"),
             contents: bytemuck::cast_slice(&head.indices),
             usage: wgpu::BufferUsages::INDEX,
+        });
+        let head_instances = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("head instances"),
+            contents: bytemuck::bytes_of(&HeadInstance::new(Mat4::IDENTITY, &Shading::default(), 0)),
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        });
+        let draw_uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("draw uniforms"),
+            size: DRAW_SLOT * DRAW_SLOTS as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
         });
         Renderer {
             pipelines,
@@ -461,28 +534,71 @@ impl Renderer {
             head_vertices,
             head_indices,
             head_index_count: head.indices.len() as u32,
+            head_instances,
+            head_instance_count: 1,
+            draw_uniforms,
             sample_count,
             color_format,
         }
     }
 
-    /// Tints the scalp under `mesh`'s roots with the hair colour, so that
-    /// partings and sparse roots show hair-coloured scalp, not bare skin.
-    pub fn set_scalp(&self, ctx: &GpuContext, mesh: &HairMesh) {
-        let vertices = head_vertices(&head_mesh(), Some(mesh));
+    /// Tints the scalp under the roots of up to four hair meshes (scalp
+    /// channels 0-3, chosen per head by [`HeadInstance`]) with the hair
+    /// colour, so that partings and sparse roots show hair-coloured scalp.
+    pub fn set_scalps(&self, ctx: &GpuContext, meshes: &[&HairMesh]) {
+        let vertices = head_vertices(&head_mesh(), meshes);
         ctx.queue
             .write_buffer(&self.head_vertices, 0, bytemuck::cast_slice(&vertices));
     }
 
-    /// Binds a generated strand buffer for drawing.
+    /// The scalp of a single hair mesh (channel 0).
+    pub fn set_scalp(&self, ctx: &GpuContext, mesh: &HairMesh) {
+        self.set_scalps(ctx, &[mesh]);
+    }
+
+    /// The heads to draw (one per character).
+    pub fn set_heads(&mut self, ctx: &GpuContext, heads: &[HeadInstance]) {
+        let bytes: &[u8] = bytemuck::cast_slice(heads);
+        if bytes.len() as u64 > self.head_instances.size() {
+            self.head_instances = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("head instances"),
+                size: bytes.len() as u64,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+        }
+        ctx.queue.write_buffer(&self.head_instances, 0, bytes);
+        self.head_instance_count = heads.len() as u32;
+    }
+
+    /// Binds a frame's strands (vertices, records, characters) for drawing;
+    /// rebuild it when the strands' buffers change.
     pub fn strands_bind_group(&self, ctx: &GpuContext, strands: &GpuStrands) -> wgpu::BindGroup {
         ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("strand vertices"),
+            label: Some("strands"),
             layout: &self.strands_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: strands.vertices.as_entire_binding(),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: strands.vertices.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: strands.records.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: strands.characters.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &self.draw_uniforms,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(std::mem::size_of::<DrawUniform>() as u64),
+                    }),
+                },
+            ],
         })
     }
 
@@ -490,7 +606,6 @@ impl Renderer {
     pub fn frame_uniforms(
         &self,
         settings: &RenderSettings,
-        strands: &GpuStrands,
         encode_srgb: bool,
     ) -> FrameUniforms {
         let camera = &settings.camera;
@@ -512,19 +627,16 @@ impl Renderer {
             -radius, radius, -radius, radius, near, far,
         );
         let depth_range = far - near;
-        let shading = &settings.shading;
-        let hair = shading.color.map(srgb_to_linear);
         FrameUniforms {
             view_proj,
             light_view_proj: light_proj * light_view,
             eye: camera.eye().extend(1.0),
             light_dir: light.extend(2.2),
-            hair_color: Vec4::new(hair[0], hair[1], hair[2], shading.specular),
             skin_color: Vec4::new(
                 srgb_to_linear(0.80),
                 srgb_to_linear(0.60),
                 srgb_to_linear(0.50),
-                shading.variation,
+                0.0,
             ),
             opacity_layers: Vec4::from_array(OPACITY_LAYER_ENDS_CM) / depth_range,
             viewport: Vec4::new(
@@ -534,22 +646,19 @@ impl Renderer {
                 2.0 * radius / SHADOW_MAP_SIZE as f32,
             ),
             strand: Vec4::new(
-                settings.strand_width,
+                0.0,
                 0.35,
                 STRAND_OPACITY,
                 settings.min_pixel_width,
             ),
-            misc: [
-                strands.vertices_per_strand,
-                strands.strand_count,
-                encode_srgb as u32,
-                shadow_stride(strands.strand_count),
-            ],
+            misc: [encode_srgb as u32, 0, 0, 0],
         }
     }
 
     /// Records the shadow passes (when `update_shadows`) and the camera pass
-    /// into `encoder`, drawing into `targets`.
+    /// into `encoder`, drawing into `targets`. With `timestamps`, writes
+    /// query 2 at the start of the first pass and 3 at the end of the last.
+    #[allow(clippy::too_many_arguments)]
     pub fn encode(
         &self,
         ctx: &GpuContext,
@@ -558,23 +667,69 @@ impl Renderer {
         uniforms: &FrameUniforms,
         targets: &FrameTargets,
         update_shadows: bool,
+        timestamps: Option<&wgpu::QuerySet>,
     ) {
         ctx.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
+        self.write_draw_uniforms(ctx, hair.strands);
         // The shadow maps depend on the strands and the light only, not on
         // the camera: a viewer that only orbits keeps them.
         if update_shadows {
-            self.encode_shadows(encoder, hair);
+            self.encode_shadows(encoder, hair, timestamps);
         }
-        self.encode_camera_pass(encoder, hair, targets);
+        let start = (!update_shadows).then_some(timestamps).flatten();
+        self.encode_camera_pass(encoder, hair, targets, start, timestamps);
     }
 
-    fn encode_shadows(&self, encoder: &mut wgpu::CommandEncoder, hair: DrawnStrands<'_>) {
-        let (strands, strands_group) = (hair.strands, hair.bind_group);
-        let ribbon_vertices = 0..strands.vertices_per_strand * 2;
-        let instances = 0..strands
-            .strand_count
-            .div_ceil(shadow_stride(strands.strand_count));
+    /// One slot per level for the camera pass, then one per level for the
+    /// light passes (strided).
+    fn write_draw_uniforms(&self, ctx: &GpuContext, strands: &GpuStrands) {
+        let stride = shadow_stride(strands.strand_count);
+        let mut slots = vec![0u8; DRAW_SLOT as usize * DRAW_SLOTS];
+        for (i, level) in strands.levels.iter().enumerate().take(crate::lod::MAX_LEVELS) {
+            let vertex_step = match strands.mode {
+                super::StrandMode::OnTheFly => 1,
+                super::StrandMode::Explicit => 1 << level.level,
+            };
+            for (slot, stride) in [(i, 1), (crate::lod::MAX_LEVELS + i, stride)] {
+                let uniform = DrawUniform {
+                    first_strand: level.first_strand,
+                    end_strand: level.end_strand,
+                    stride,
+                    segments: level.segments,
+                    vertex_step,
+                    _pad: [0; 3],
+                };
+                let at = slot * DRAW_SLOT as usize;
+                slots[at..at + std::mem::size_of::<DrawUniform>()]
+                    .copy_from_slice(bytemuck::bytes_of(&uniform));
+            }
+        }
+        ctx.queue.write_buffer(&self.draw_uniforms, 0, &slots);
+    }
+
+    /// Draws every level of the hair into `pass`: strided for the light passes.
+    fn draw_hair(&self, pass: &mut wgpu::RenderPass<'_>, hair: DrawnStrands<'_>, light: bool) {
+        let strands = hair.strands;
+        let stride = if light {
+            shadow_stride(strands.strand_count)
+        } else {
+            1
+        };
+        for (i, level) in strands.levels.iter().enumerate().take(crate::lod::MAX_LEVELS) {
+            let slot = if light { crate::lod::MAX_LEVELS + i } else { i };
+            pass.set_bind_group(1, hair.bind_group, &[(slot as u64 * DRAW_SLOT) as u32]);
+            let count = level.end_strand - level.first_strand;
+            pass.draw(0..(level.segments + 1) * 2, 0..count.div_ceil(stride));
+        }
+    }
+
+    fn encode_shadows(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        hair: DrawnStrands<'_>,
+        timestamps: Option<&wgpu::QuerySet>,
+    ) {
         let depth_only = |view| wgpu::RenderPassDepthStencilAttachment {
             view,
             depth_ops: Some(wgpu::Operations {
@@ -587,6 +742,11 @@ impl Renderer {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("head shadow"),
                 depth_stencil_attachment: Some(depth_only(&self.shadows.head_depth_view)),
+                timestamp_writes: timestamps.map(|query_set| wgpu::RenderPassTimestampWrites {
+                    query_set,
+                    beginning_of_pass_write_index: Some(2),
+                    end_of_pass_write_index: None,
+                }),
                 ..Default::default()
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
@@ -600,9 +760,8 @@ impl Renderer {
                 ..Default::default()
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
-            pass.set_bind_group(1, strands_group, &[]);
             pass.set_pipeline(&self.pipelines.hair_depth);
-            pass.draw(ribbon_vertices.clone(), instances.clone());
+            self.draw_hair(&mut pass, hair, true);
         }
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -619,10 +778,9 @@ impl Renderer {
                 ..Default::default()
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
-            pass.set_bind_group(1, strands_group, &[]);
             pass.set_bind_group(2, &self.shadows.light_depth_group, &[]);
             pass.set_pipeline(&self.pipelines.hair_opacity);
-            pass.draw(ribbon_vertices.clone(), instances.clone());
+            self.draw_hair(&mut pass, hair, true);
         }
     }
 
@@ -631,10 +789,9 @@ impl Renderer {
         encoder: &mut wgpu::CommandEncoder,
         hair: DrawnStrands<'_>,
         targets: &FrameTargets,
+        start: Option<&wgpu::QuerySet>,
+        end: Option<&wgpu::QuerySet>,
     ) {
-        let (strands, strands_group) = (hair.strands, hair.bind_group);
-        let ribbon_vertices = 0..strands.vertices_per_strand * 2;
-        let instances = 0..strands.strand_count;
         {
             let resolve = &targets.resolved_view;
             let (view, resolve_target) = match &targets.msaa_color {
@@ -660,6 +817,11 @@ impl Renderer {
                     }),
                     stencil_ops: None,
                 }),
+                timestamp_writes: end.map(|query_set| wgpu::RenderPassTimestampWrites {
+                    query_set,
+                    beginning_of_pass_write_index: start.map(|_| 2),
+                    end_of_pass_write_index: Some(3),
+                }),
                 ..Default::default()
             });
             pass.set_bind_group(0, &self.frame_group, &[]);
@@ -669,8 +831,7 @@ impl Renderer {
             pass.set_pipeline(&self.pipelines.head);
             self.draw_head(&mut pass);
             pass.set_pipeline(&self.pipelines.hair);
-            pass.set_bind_group(1, strands_group, &[]);
-            pass.draw(ribbon_vertices, instances);
+            self.draw_hair(&mut pass, hair, false);
         }
     }
 
@@ -711,8 +872,9 @@ impl Renderer {
 
     fn draw_head(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_vertex_buffer(0, self.head_vertices.slice(..));
+        pass.set_vertex_buffer(1, self.head_instances.slice(..));
         pass.set_index_buffer(self.head_indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.head_index_count, 0, 0..1);
+        pass.draw_indexed(0..self.head_index_count, 0, 0..self.head_instance_count);
     }
 
     /// Renders one frame of already generated strands into an RGBA8 image
@@ -731,16 +893,28 @@ impl Renderer {
             self.color_format,
         );
         let group = self.strands_bind_group(ctx, strands);
-        let uniforms = self.frame_uniforms(settings, strands, false);
+        let uniforms = self.frame_uniforms(settings, false);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         let hair = DrawnStrands {
             strands,
             bind_group: &group,
         };
-        self.encode(ctx, &mut encoder, hair, &uniforms, &targets, true);
-        let padded_row = (settings.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+        self.encode(ctx, &mut encoder, hair, &uniforms, &targets, true, None);
+        self.read_image(ctx, encoder, &targets)
+    }
+
+    /// Finishes `encoder` with a copy of `targets`' image and reads it back
+    /// (RGBA8, rows top to bottom).
+    pub fn read_image(
+        &self,
+        ctx: &GpuContext,
+        mut encoder: wgpu::CommandEncoder,
+        targets: &FrameTargets,
+    ) -> Result<Vec<u8>, GpuError> {
+        let (width, height) = (targets.width, targets.height);
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let size = padded_row as u64 * settings.height as u64;
+        let size = padded_row as u64 * height as u64;
         let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("image readback"),
             size,
@@ -759,20 +933,20 @@ impl Renderer {
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(padded_row),
-                    rows_per_image: Some(settings.height),
+                    rows_per_image: Some(height),
                 },
             },
             wgpu::Extent3d {
-                width: settings.width,
-                height: settings.height,
+                width: width,
+                height: height,
                 depth_or_array_layers: 1,
             },
         );
         ctx.queue.submit([encoder.finish()]);
         let padded = map_and_read(ctx, &staging, size)?;
-        let mut pixels = Vec::with_capacity((settings.width * settings.height * 4) as usize);
+        let mut pixels = Vec::with_capacity((width * height * 4) as usize);
         for row in padded.chunks_exact(padded_row as usize) {
-            pixels.extend_from_slice(&row[..settings.width as usize * 4]);
+            pixels.extend_from_slice(&row[..width as usize * 4]);
         }
         Ok(pixels)
     }
@@ -784,16 +958,42 @@ impl Renderer {
 pub struct HeadVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
-    /// 1 under the hair's roots, 0 on bare skin.
-    pub scalp: f32,
+    /// Per scalp channel (one hair mesh each): 1 under its roots, 0 on bare skin.
+    pub scalp: [f32; 4],
 }
 
-/// The head's vertices, with the scalp weight for `hair` (none: all skin).
-/// A vertex is scalp when it lies within a couple of centimetres of the
-/// root layer, which is sampled finely face by face.
-pub fn head_vertices(head: &crate::head::TriangleMesh, hair: Option<&HairMesh>) -> Vec<HeadVertex> {
+/// The head's vertices, with the scalp weights of up to four hair meshes
+/// (none: all skin).
+pub fn head_vertices(head: &crate::head::TriangleMesh, hair: &[&HairMesh]) -> Vec<HeadVertex> {
+    let channels: Vec<Vec<f32>> = hair
+        .iter()
+        .take(4)
+        .map(|mesh| scalp_weights(head, mesh))
+        .collect();
+    head.positions
+        .iter()
+        .zip(&head.normals)
+        .enumerate()
+        .map(|(i, (p, n))| {
+            let mut scalp = [0.0; 4];
+            for (channel, weights) in channels.iter().enumerate() {
+                scalp[channel] = weights[i];
+            }
+            HeadVertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                scalp,
+            }
+        })
+        .collect()
+}
+
+/// Per head vertex, how much it is scalp under `mesh`: a vertex is scalp
+/// when it lies within a couple of centimetres of the root layer, which is
+/// sampled finely face by face.
+fn scalp_weights(head: &crate::head::TriangleMesh, mesh: &HairMesh) -> Vec<f32> {
     let mut roots = Vec::new();
-    if let Some(mesh) = hair {
+    {
         let arrays = crate::strands::HairMeshArrays::new(mesh);
         for face in &arrays.faces {
             for i in 0..=4 {
@@ -808,19 +1008,14 @@ pub fn head_vertices(head: &crate::head::TriangleMesh, hair: Option<&HairMesh>) 
     }
     head.positions
         .iter()
-        .zip(&head.normals)
-        .map(|(p, n)| {
+        .map(|p| {
             let nearest = roots
                 .iter()
                 .map(|r| r.distance_squared(*p))
                 .fold(f32::INFINITY, f32::min)
                 .sqrt();
             let scalp = 1.0 - ((nearest - 0.8) / 1.2).clamp(0.0, 1.0);
-            HeadVertex {
-                position: p.to_array(),
-                normal: n.to_array(),
-                scalp: scalp * scalp * (3.0 - 2.0 * scalp),
-            }
+            scalp * scalp * (3.0 - 2.0 * scalp)
         })
         .collect()
 }

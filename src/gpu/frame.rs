@@ -1,0 +1,310 @@
+//! One frame of a scene, start to end, shared by the CLI, the benchmark,
+//! the tests and the viewer:
+//!
+//! ```text
+//!  pose (CPU, hair meshes only) ─> plan LOD (CPU, bundles) ─> upload
+//!  ─> generate (1 dispatch) ─> shadows + camera (≤ 1 draw per level per pass, 1 head draw)
+//! ```
+//!
+//! On the fly, every frame regenerates the drawn strands from the posed
+//! hair meshes. The explicit baseline bakes every strand once (at the pose
+//! of its first frame) and its frames only select and draw stored strands.
+
+use super::generator::{vertex_budget, CharacterInputs, SceneData, StrandMode};
+use super::renderer::{DrawnStrands, FrameTargets, FrameUniforms, HeadInstance};
+use super::{GpuContext, GpuError, GpuGenerator, GpuStrands, RenderSettings, Renderer};
+use crate::camera::OrbitCamera;
+use crate::lod::{bundle_extents, plan_frame, CharacterView, FramePlan, LodSettings, ViewInfo};
+use crate::scene::{Motion, Scene};
+use crate::strands::{GeneratorInputs, HairMeshArrays};
+
+/// How a frame is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameOptions {
+    /// Seconds into the animation.
+    pub time: f32,
+    pub motion: Motion,
+    /// `None`: every strand at full detail.
+    pub lod: Option<LodSettings>,
+}
+
+/// What the last prepared frame draws.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    pub strands: u32,
+    pub vertices: u64,
+    pub bundles: u32,
+    /// Compute dispatches and hair draws per pass, for the whole scene.
+    pub dispatches: u32,
+    pub hair_draws_per_pass: u32,
+    pub head_draws_per_pass: u32,
+    /// The α used (raised above the requested one when the frame had to fit).
+    pub lod_pixels: Option<f32>,
+}
+
+/// A scene on the GPU with its frame buffers.
+pub struct SceneRenderer {
+    pub scene: Scene,
+    pub data: SceneData,
+    pub strands: GpuStrands,
+    group: Option<wgpu::BindGroup>,
+    pose_time: Option<(f32, Motion)>,
+    scalp_channels: Vec<u32>,
+    pub stats: FrameStats,
+}
+
+impl SceneRenderer {
+    /// Uploads `scene` (and, for the explicit baseline, bakes its strands at rest).
+    pub fn new(
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        renderer: &mut Renderer,
+        scene: Scene,
+        mode: StrandMode,
+    ) -> Result<Self, GpuError> {
+        let inputs: Vec<CharacterInputs> = scene
+            .characters
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let mut inputs = GeneratorInputs::new(&c.mesh, &c.preset);
+                // Strands are allocated from the rest mesh; the pose only
+                // moves the vertices.
+                inputs.mesh = HairMeshArrays::new(&scene.posed_mesh(i, 0.0, Motion::STILL));
+                CharacterInputs {
+                    inputs,
+                    shading: c.preset.shading,
+                    width: c.preset.strands.width,
+                }
+            })
+            .collect();
+        let data = SceneData::new(ctx, &inputs)?;
+        let strands = GpuStrands::new(ctx, generator, &data, mode)?;
+        // One scalp channel per distinct hair mesh (at most four).
+        let mut names: Vec<&str> = Vec::new();
+        let mut meshes = Vec::new();
+        let scalp_channels = scene
+            .characters
+            .iter()
+            .map(|c| match names.iter().position(|n| *n == c.mesh.name) {
+                Some(i) => i as u32,
+                None if names.len() < 4 => {
+                    names.push(&c.mesh.name);
+                    meshes.push(&c.mesh);
+                    names.len() as u32 - 1
+                }
+                None => 0,
+            })
+            .collect();
+        renderer.set_scalps(ctx, &meshes);
+        Ok(SceneRenderer {
+            data,
+            strands,
+            group: None,
+            pose_time: Some((0.0, Motion::STILL)),
+            scalp_channels,
+            scene,
+            stats: FrameStats::default(),
+        })
+    }
+
+    /// Poses the hair meshes and heads, plans the frame and uploads the plan.
+    pub fn prepare(
+        &mut self,
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        renderer: &mut Renderer,
+        settings: &RenderSettings,
+        options: &FrameOptions,
+    ) -> Result<FramePlan, GpuError> {
+        // The explicit baseline's strands stay where they were baked.
+        let motion = match self.strands.mode {
+            StrandMode::OnTheFly => options.motion,
+            StrandMode::Explicit => Motion::STILL,
+        };
+        let pose = (options.time, motion);
+        let posed: Vec<crate::hairmesh::HairMesh> = (0..self.scene.characters.len())
+            .map(|i| self.scene.posed_mesh(i, options.time, motion))
+            .collect();
+        if self.pose_time != Some(pose) {
+            for (i, mesh) in posed.iter().enumerate() {
+                self.data
+                    .write_pose(ctx, i, &HairMeshArrays::new(mesh).vertices);
+            }
+            self.pose_time = Some(pose);
+        }
+        let heads: Vec<HeadInstance> = self
+            .scene
+            .characters
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let model = glam::Mat4::from(self.scene.head_transform(i, options.time, motion));
+                HeadInstance::new(model, &c.preset.shading, self.scalp_channels[i])
+            })
+            .collect();
+        renderer.set_heads(ctx, &heads);
+
+        let camera = &settings.camera;
+        let aspect = settings.width as f32 / settings.height as f32;
+        let view = ViewInfo {
+            eye: camera.eye(),
+            view_proj: camera.projection(aspect) * camera.view(),
+            height: settings.height as f32,
+            tan_half_fov: (camera.fov_y_degrees.to_radians() * 0.5).tan(),
+        };
+        let views: Vec<CharacterView> = posed
+            .iter()
+            .zip(&self.data.first_strands)
+            .map(|(mesh, first)| CharacterView {
+                first_strand: first,
+                extents: bundle_extents(mesh),
+            })
+            .collect();
+        let plan = plan_frame(
+            &views,
+            self.data.segments,
+            &view,
+            options.lod,
+            vertex_budget(ctx),
+        )
+        .map_err(GpuError::Scene)?;
+        self.strands.prepare(ctx, generator, &self.data, &plan)?;
+        self.group = Some(renderer.strands_bind_group(ctx, &self.strands));
+        self.stats = FrameStats {
+            strands: plan.strands,
+            vertices: plan.vertices,
+            bundles: plan.bundles.len() as u32 - 1,
+            dispatches: 1,
+            hair_draws_per_pass: plan.levels.len() as u32,
+            head_draws_per_pass: 1,
+            lod_pixels: plan.lod_pixels,
+        };
+        Ok(plan)
+    }
+
+    /// Records the prepared frame: generation (or selection), then shadows
+    /// (when `update_shadows`) and the camera pass. Timestamps: 0-1 around
+    /// generation, 2-3 around drawing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn encode(
+        &self,
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        renderer: &Renderer,
+        encoder: &mut wgpu::CommandEncoder,
+        uniforms: &FrameUniforms,
+        targets: &FrameTargets,
+        update_shadows: bool,
+        timestamps: Option<&wgpu::QuerySet>,
+    ) {
+        generator.dispatch(
+            encoder,
+            &self.strands,
+            timestamps.map(|query_set| wgpu::ComputePassTimestampWrites {
+                query_set,
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1),
+            }),
+        );
+        self.encode_passes(ctx, renderer, encoder, uniforms, targets, update_shadows, timestamps);
+    }
+
+    /// Records the drawing alone (shadows and camera pass) of strands
+    /// already generated.
+    pub fn encode_draw(
+        &self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        encoder: &mut wgpu::CommandEncoder,
+        uniforms: &FrameUniforms,
+        targets: &FrameTargets,
+    ) {
+        self.encode_passes(ctx, renderer, encoder, uniforms, targets, true, None);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn encode_passes(
+        &self,
+        ctx: &GpuContext,
+        renderer: &Renderer,
+        encoder: &mut wgpu::CommandEncoder,
+        uniforms: &FrameUniforms,
+        targets: &FrameTargets,
+        update_shadows: bool,
+        timestamps: Option<&wgpu::QuerySet>,
+    ) {
+        let Some(group) = &self.group else {
+            return;
+        };
+        let hair = DrawnStrands {
+            strands: &self.strands,
+            bind_group: group,
+        };
+        renderer.encode(
+            ctx,
+            encoder,
+            hair,
+            uniforms,
+            targets,
+            update_shadows,
+            timestamps,
+        );
+    }
+
+    /// The frame's uniforms for `settings`.
+    pub fn uniforms(
+        &self,
+        renderer: &Renderer,
+        settings: &RenderSettings,
+        encode_srgb: bool,
+    ) -> FrameUniforms {
+        renderer.frame_uniforms(settings, encode_srgb)
+    }
+
+    /// Renders one frame to an RGBA8 image (rows top to bottom, sRGB).
+    pub fn render_to_image(
+        &mut self,
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        renderer: &mut Renderer,
+        settings: &RenderSettings,
+        options: &FrameOptions,
+    ) -> Result<Vec<u8>, GpuError> {
+        self.prepare(ctx, generator, renderer, settings, options)?;
+        let targets = FrameTargets::new(
+            ctx,
+            settings.width,
+            settings.height,
+            renderer.sample_count,
+            renderer.color_format,
+        );
+        let uniforms = self.uniforms(renderer, settings, false);
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        self.encode(
+            ctx,
+            generator,
+            renderer,
+            &mut encoder,
+            &uniforms,
+            &targets,
+            true,
+            None,
+        );
+        renderer.read_image(ctx, encoder, &targets)
+    }
+}
+
+/// The camera that frames `scene`: the single character's close framing,
+/// or the whole crowd (whose bounding sphere is mostly empty above and
+/// below a flat grid, hence the closer default).
+pub fn scene_camera(scene: &Scene, yaw: f32, pitch: f32, zoom: f32) -> OrbitCamera {
+    if scene.characters.len() == 1 {
+        OrbitCamera::focused(scene.bounds(), yaw, pitch, zoom)
+    } else {
+        OrbitCamera::framing(scene.bounds(), yaw, pitch, zoom * CROWD_ZOOM)
+    }
+}
+
+/// How much closer than its bounding sphere a crowd is framed.
+const CROWD_ZOOM: f32 = 1.45;

@@ -1,0 +1,332 @@
+//! GPU tests of scenes: level of detail on screen, crowds in a fixed number
+//! of dispatches and draws, animation regenerating the same strands, the
+//! explicit baseline drawing the same picture, and `hairmesh bench`.
+
+use super::{compare_vertices, gpu, images_match};
+use glam::Vec3;
+use hairmesh::camera::OrbitCamera;
+use hairmesh::gpu::renderer::COLOR_FORMAT;
+use hairmesh::gpu::{
+    FrameOptions, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
+};
+use hairmesh::lod::{level_count, LodSettings};
+use hairmesh::preset::{builtin_preset, Preset};
+use hairmesh::scene::{Motion, Scene};
+use hairmesh::strands::{generate, GeneratorInputs, HairMeshArrays};
+use libtest_mimic::Failed;
+
+struct Setup {
+    generator: GpuGenerator,
+    renderer: Renderer,
+    frame: SceneRenderer,
+}
+
+fn setup(scene: Scene, mode: StrandMode) -> Result<Setup, Failed> {
+    let ctx = gpu();
+    let generator = GpuGenerator::new(ctx);
+    let mut renderer = Renderer::new(ctx, COLOR_FORMAT);
+    let frame = SceneRenderer::new(ctx, &generator, &mut renderer, scene, mode)?;
+    Ok(Setup {
+        generator,
+        renderer,
+        frame,
+    })
+}
+
+impl Setup {
+    fn render(
+        &mut self,
+        size: u32,
+        camera: OrbitCamera,
+        options: FrameOptions,
+    ) -> Result<image::RgbaImage, Failed> {
+        let settings = RenderSettings {
+            width: size,
+            height: size,
+            camera,
+            min_pixel_width: 0.75,
+            scene_bounds: self.frame.scene.bounds(),
+        };
+        let pixels = self.frame.render_to_image(
+            gpu(),
+            &self.generator,
+            &mut self.renderer,
+            &settings,
+            &options,
+        )?;
+        Ok(image::RgbaImage::from_raw(size, size, pixels).ok_or("short image")?)
+    }
+}
+
+fn still(lod: Option<LodSettings>) -> FrameOptions {
+    FrameOptions {
+        time: 0.0,
+        motion: Motion::STILL,
+        lod,
+    }
+}
+
+/// A look with green hair, so that hair pixels are told apart from skin
+/// and backdrop by colour alone.
+fn green(name: &str, strands: u32) -> Preset {
+    let mut preset = builtin_preset(name).unwrap();
+    preset.strands.count = strands;
+    preset.shading.color = [0.1, 0.8, 0.1];
+    preset
+}
+
+fn hair_pixels(image: &image::RgbaImage) -> usize {
+    image
+        .pixels()
+        .filter(|p| {
+            let [r, g, b, _] = p.0.map(|c| c as i32);
+            g > r + 12 && g > b + 12
+        })
+        .count()
+}
+
+fn mean_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let total: u64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| x.abs_diff(*y) as u64)
+        .sum();
+    total as f64 / a.as_raw().len() as f64 / 255.0
+}
+
+/// From close-up to far away, LOD draws far fewer strands yet covers
+/// within 10% of the pixels the full hair covers.
+pub fn lod_keeps_covered_area() -> Result<(), Failed> {
+    let preset = green("straight", 12_000);
+    let mut setup = setup(Scene::single(&preset)?, StrandMode::OnTheFly)?;
+    let bounds = setup.frame.scene.bounds();
+    let mut far_strands = u32::MAX;
+    for zoom in [1.6f32, 0.8, 0.4, 0.2] {
+        let camera = OrbitCamera::focused(bounds, 25.0, 10.0, zoom);
+        let full = hair_pixels(&setup.render(200, camera, still(None))?);
+        let lod = hair_pixels(&setup.render(200, camera, still(Some(LodSettings::default())))?);
+        let drawn = setup.frame.stats.strands;
+        let change = (lod as f64 - full as f64) / full as f64;
+        println!("zoom {zoom}: {drawn} of 12000 strands, hair pixels {lod} vs {full} ({:+.1}%)", change * 100.0);
+        if full < 50 {
+            return Err(format!("only {full} hair pixels at zoom {zoom}").into());
+        }
+        if change.abs() > 0.10 {
+            return Err(format!(
+                "at zoom {zoom} LOD covers {lod} pixels where the full hair covers {full} ({:+.1}%)",
+                change * 100.0
+            )
+            .into());
+        }
+        far_strands = drawn;
+    }
+    if far_strands * 3 > 12_000 {
+        return Err(format!("far away LOD still draws {far_strands} of 12000 strands").into());
+    }
+    Ok(())
+}
+
+/// A 3% dolly changes the LOD image no more than it changes the full one
+/// (with a little slack): bundles do not pop between levels.
+pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
+    let preset = green("wavy", 12_000);
+    let mut setup = setup(Scene::single(&preset)?, StrandMode::OnTheFly)?;
+    let bounds = setup.frame.scene.bounds();
+    let near = OrbitCamera::focused(bounds, 25.0, 10.0, 0.5);
+    let mut far = near;
+    far.distance *= 1.03;
+    let lod = Some(LodSettings::default());
+    let lod_change = mean_difference(&setup.render(200, near, still(lod))?, &setup.render(200, far, still(lod))?);
+    let strands = setup.frame.stats.strands;
+    let full_change = mean_difference(&setup.render(200, near, still(None))?, &setup.render(200, far, still(None))?);
+    println!("LOD ({strands} strands) mean change {lod_change:.5}, full {full_change:.5}");
+    if strands >= 12_000 {
+        return Err("LOD is not active at this distance; the test would show nothing".into());
+    }
+    if lod_change > 1.5 * full_change + 0.002 {
+        return Err(format!(
+            "a small camera step changes the LOD image by {lod_change:.5}, the full one by {full_change:.5}"
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// 3 or 40 characters: one dispatch, one head draw, at most one hair draw
+/// per level; the crowd shows up in the image.
+pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
+    let mut preset = builtin_preset("wavy").unwrap();
+    preset.strands.count = 150;
+    let mut seen = Vec::new();
+    for count in [3u32, 40] {
+        let mut setup = setup(Scene::crowd(count, &preset)?, StrandMode::OnTheFly)?;
+        let camera = hairmesh::gpu::frame::scene_camera(&setup.frame.scene, 20.0, 12.0, 1.0);
+        let options = FrameOptions {
+            time: 1.5,
+            motion: Motion::DEFAULT,
+            lod: Some(LodSettings::default()),
+        };
+        let image = setup.render(160, camera, options)?;
+        let stats = setup.frame.stats;
+        println!("{count} characters: {stats:?}");
+        if stats.dispatches != 1
+            || stats.head_draws_per_pass != 1
+            || stats.hair_draws_per_pass > level_count(preset.strands.segments)
+            || stats.hair_draws_per_pass == 0
+        {
+            return Err(format!("{count} characters took {stats:?}").into());
+        }
+        let corner = *image.get_pixel(0, 0);
+        let busy = image
+            .pixels()
+            .filter(|p| p.0.iter().zip(corner.0).any(|(a, b)| a.abs_diff(b) > 30))
+            .count();
+        seen.push(busy);
+    }
+    if seen[1] <= seen[0] {
+        return Err(format!("40 characters cover no more of the image than 3: {seen:?}").into());
+    }
+    Ok(())
+}
+
+/// Animated: the strands the kernel regenerates from the moved hair mesh
+/// are the CPU reference's strands of that mesh (same roots, same random
+/// numbers: the styling stays attached), and a head turn alone moves every
+/// vertex rigidly with the head.
+pub fn animation_regenerates_the_same_strands() -> Result<(), Failed> {
+    let ctx = gpu();
+    let mut preset = builtin_preset("curly").unwrap();
+    preset.strands.count = 800;
+    let scene = Scene::single(&preset)?;
+    let rest = scene.characters[0].mesh.clone();
+    let diagonal = rest.bounding_box_diagonal();
+    let reference = |motion: Motion, time: f32| {
+        let mut inputs = GeneratorInputs::new(&rest, &preset);
+        inputs.mesh = HairMeshArrays::new(&scene.posed_mesh(0, time, motion));
+        generate(&inputs)
+    };
+    let mut setup = setup(scene.clone(), StrandMode::OnTheFly)?;
+    let camera = OrbitCamera::focused(scene.bounds(), 0.0, 0.0, 1.0);
+    for (motion, time) in [(Motion::DEFAULT, 1.3f32), (Motion::DEFAULT, 4.2)] {
+        setup.render(32, camera, FrameOptions { time, motion, lod: None })?;
+        let gpu_vertices = setup.frame.strands.read_back(ctx)?;
+        compare_vertices(&reference(motion, time), &gpu_vertices, diagonal)?;
+    }
+    // Head turn only: rigid motion of the rest strands.
+    let turn = Motion {
+        head_turn_degrees: 20.0,
+        sway_cm: 0.0,
+    };
+    let at_rest = reference(Motion::STILL, 0.0);
+    setup.render(32, camera, FrameOptions { time: 2.0, motion: turn, lod: None })?;
+    let turned = setup.frame.strands.read_back(ctx)?;
+    let head = scene.head_transform(0, 2.0, turn);
+    let worst = at_rest
+        .iter()
+        .zip(&turned)
+        .map(|(a, b)| head.transform_point3(Vec3::from(a.position)).distance(Vec3::from(b.position)))
+        .fold(0.0f32, f32::max);
+    println!("head turn: worst deviation from rigid {:.2e} of the diagonal", worst / diagonal);
+    if worst > 1e-4 * diagonal {
+        return Err(format!("a head turn moved strands by {worst} off the rigid motion").into());
+    }
+    Ok(())
+}
+
+/// The explicit baseline draws exactly the on-the-fly picture at full
+/// detail, and the same picture (snapshot threshold) with LOD.
+pub fn explicit_baseline_draws_the_same_picture() -> Result<(), Failed> {
+    let mut preset = builtin_preset("wavy").unwrap();
+    preset.strands.count = 4000;
+    let scene = Scene::single(&preset)?;
+    let bounds = scene.bounds();
+    let mut on_the_fly = setup(scene.clone(), StrandMode::OnTheFly)?;
+    let mut explicit = setup(scene, StrandMode::Explicit)?;
+    let close = OrbitCamera::focused(bounds, 25.0, 10.0, 1.0);
+    let a = on_the_fly.render(160, close, still(None))?;
+    let b = explicit.render(160, close, still(None))?;
+    if a != b {
+        let (_, fraction) = images_match(&a, &b);
+        return Err(format!("explicit differs from on the fly at full detail ({:.2}% of pixels)", fraction * 100.0).into());
+    }
+    let far = OrbitCamera::focused(bounds, 25.0, 10.0, 0.4);
+    let lod = still(Some(LodSettings::default()));
+    let a = on_the_fly.render(160, far, lod)?;
+    let b = explicit.render(160, far, lod)?;
+    if on_the_fly.frame.stats.strands != explicit.frame.stats.strands {
+        return Err("the two modes drew different strands".into());
+    }
+    let (same, fraction) = images_match(&a, &b);
+    println!("with LOD: {:.2}% of pixels differ", fraction * 100.0);
+    if !same {
+        return Err(format!("with LOD the pictures differ in {:.2}% of pixels", fraction * 100.0).into());
+    }
+    Ok(())
+}
+
+/// `hairmesh render --scene crowd` writes the crowd.
+pub fn render_cli_draws_a_crowd() -> Result<(), Failed> {
+    let path = std::env::temp_dir().join(format!("hairmesh-crowd-{}.png", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .args([
+            "render", "--scene", "crowd", "--characters", "12", "--time", "2.5", "--set",
+            "strands.count=200", "--size", "160x90", "--out",
+        ])
+        .arg(&path)
+        .output()?;
+    if !out.status.success() {
+        return Err(format!("render failed: {}", String::from_utf8_lossy(&out.stderr)).into());
+    }
+    let image = image::open(&path)?.to_rgba8();
+    if image.dimensions() != (160, 90) {
+        return Err(format!("wrong size {:?}", image.dimensions()).into());
+    }
+    Ok(())
+}
+
+/// `hairmesh bench --json` reports every key of every case.
+pub fn bench_reports_json() -> Result<(), Failed> {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .args([
+            "bench", "--quick", "--json", "--characters", "1,2", "--frames", "2", "--strands", "100",
+        ])
+        .output()?;
+    if !out.status.success() {
+        return Err(format!("bench failed: {}", String::from_utf8_lossy(&out.stderr)).into());
+    }
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout)?;
+    for key in ["adapter", "timer"] {
+        if !report[key].as_str().is_some_and(|s| !s.is_empty()) {
+            return Err(format!("no {key} in {report}").into());
+        }
+    }
+    let (mesh, explicit) = (report["hair_mesh_bytes"].as_u64(), report["explicit_bytes"].as_u64());
+    if mesh.is_none_or(|b| b == 0) || explicit != Some(100 * 17 * 32) {
+        return Err(format!("bytes: hair mesh {mesh:?}, explicit {explicit:?}").into());
+    }
+    if !report["write_limit_ms"].as_f64().is_some_and(|t| t > 0.0) {
+        return Err("no write_limit_ms".into());
+    }
+    let cases = report["cases"].as_array().ok_or("no cases")?;
+    if cases.len() != 8 {
+        return Err(format!("{} cases, expected 2 crowds x 2 LOD x 2 modes", cases.len()).into());
+    }
+    for case in cases {
+        for key in ["generate_ms", "draw_ms", "frame_ms"] {
+            if !case[key].as_f64().is_some_and(|t| t.is_finite() && t >= 0.0) {
+                return Err(format!("case {case} has no {key}").into());
+            }
+        }
+        let mode = case["mode"].as_str().unwrap_or("");
+        if !["on_the_fly", "explicit"].contains(&mode)
+            || case["characters"].as_u64().is_none()
+            || case["lod"].as_bool().is_none()
+            || case["strands"].as_u64().is_none_or(|s| s == 0)
+            || case["vertices"].as_u64().is_none_or(|v| v == 0)
+        {
+            return Err(format!("malformed case {case}").into());
+        }
+    }
+    Ok(())
+}
