@@ -91,11 +91,6 @@ fn strand_index(id: vec3<u32>, groups: vec3<u32>) -> u32 {
     return id.y * groups.x * 64u + id.x;
 }
 
-fn reflect_about(t: vec3<f32>, segment: vec3<f32>) -> vec3<f32> {
-    let e = normalize_or(segment, vec3<f32>(0.0));
-    return normalize_or(e * (2.0 * dot(t, e)) - t, e);
-}
-
 @compute @workgroup_size(64)
 fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let strand = strand_index(id, groups);

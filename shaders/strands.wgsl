@@ -44,10 +44,29 @@ struct HairVarying {
     @location(7) @interpolate(flat) variation: f32,
 }
 
+fn stored_position(record: StrandRecord, k: u32) -> vec3<f32> {
+    return strand_vertices[record.vertex_base + k * draw.vertex_step].position;
+}
+
 // Point k of a drawn strand, its odd points morphed toward the coarser level.
 fn strand_point(record: StrandRecord, k: u32) -> StrandVertex {
     let step = draw.vertex_step;
     var v = strand_vertices[record.vertex_base + k * step];
+    if (step > 1u) {
+        // A stored strand drawn with fewer vertices: tangents from the drawn
+        // neighbours, as the kernel computes them for a coarse strand (ends
+        // reflected about their end segment), so both modes shade alike.
+        let last = draw.segments;
+        if (k > 0u && k < last) {
+            v.tangent = normalize_or(stored_position(record, k + 1u) - stored_position(record, k - 1u), v.tangent);
+        } else if (k == 0u) {
+            let next = normalize_or(stored_position(record, 2u) - v.position, v.tangent);
+            v.tangent = reflect_about(next, stored_position(record, 1u) - v.position);
+        } else {
+            let previous = normalize_or(v.position - stored_position(record, last - 2u), v.tangent);
+            v.tangent = reflect_about(previous, v.position - stored_position(record, last - 1u));
+        }
+    }
     if ((k & 1u) == 1u && record.morph > 0.0) {
         let a = strand_vertices[record.vertex_base + (k - 1u) * step].position;
         let b = strand_vertices[record.vertex_base + (k + 1u) * step].position;

@@ -18,6 +18,7 @@ use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+#[path = "gpu/scene.rs"]
 mod scene;
 
 fn context() -> &'static Result<GpuContext, String> {

@@ -193,6 +193,8 @@ fn the_overlay_draws_without_a_gpu_and_reports_no_change_when_untouched() {
                 frame_ms: 1.5,
                 strands: 100,
                 vertices: 3300,
+                characters: 1,
+                draws: 1,
                 adapter: "test".into(),
             },
         ));
@@ -215,4 +217,52 @@ fn camera_controls_stay_in_range() {
     assert_eq!(view.zoom, 12.0);
     view.pan_by(1e6, -1e6, 500.0);
     assert!(view.pan.iter().all(|p| p.abs() <= 2.0));
+}
+
+#[test]
+fn scene_page_options_round_trip_and_bad_ones_are_named() {
+    use hairmesh::app::url::{encode_page, SceneControls};
+    let preset = builtin_preset("wavy").unwrap();
+    let scene = SceneControls {
+        crowd: Some(24),
+        lod: false,
+        lod_pixels: 40.0,
+        animate: true,
+        explicit: true,
+    };
+    let hash = encode_page(&preset, "wavy", false, &scene);
+    assert_eq!(
+        hash,
+        "preset=wavy&scene=crowd&characters=24&lod=0&lod_pixels=40&animate=1&explicit=1"
+    );
+    let look = decode(&hash);
+    assert_eq!(look.scene, scene);
+    assert_eq!(look.preset, preset, "page options are not part of the look");
+    assert!(look.notices.is_empty(), "{:?}", look.notices);
+    // The defaults write nothing; `scene=crowd` alone is the default crowd.
+    assert_eq!(encode_page(&preset, "wavy", false, &SceneControls::default()), "preset=wavy");
+    assert_eq!(decode("scene=crowd").scene.crowd, Some(100));
+
+    let bad = decode("#scene=mob&characters=100000&lod=maybe&lod_pixels=-3&animate=1");
+    assert_eq!(bad.notices.len(), 4, "{:?}", bad.notices);
+    let all = bad.notices.join(" | ");
+    for culprit in ["scene=mob", "characters=100000", "lod=maybe", "lod_pixels=-3"] {
+        assert!(all.contains(culprit), "{culprit} not named in {all}");
+    }
+    assert_eq!(bad.scene.crowd, None);
+    assert!(bad.scene.animate, "good pairs still apply");
+}
+
+#[test]
+fn page_options_alone_keep_the_stored_look() {
+    let mut saved = builtin_preset("coily").unwrap();
+    saved.curl.rotations = 3.5;
+    let state = ViewerState::startup(
+        "#scene=crowd&animate=1",
+        Some(("coily".into(), saved.to_json_pretty())),
+    );
+    assert_eq!(state.preset, saved);
+    assert_eq!(state.scene.crowd, Some(100));
+    assert!(state.scene.animate);
+    assert!(state.hash().contains("scene=crowd"));
 }

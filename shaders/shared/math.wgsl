@@ -28,3 +28,9 @@ fn any_orthonormal_vector(n: vec3<f32>) -> vec3<f32> {
     let b = n.x * n.y * a;
     return vec3<f32>(b, sign + n.y * n.y * a, -n.y);
 }
+
+// `t` reflected about the direction of `segment` (end tangents of strands).
+fn reflect_about(t: vec3<f32>, segment: vec3<f32>) -> vec3<f32> {
+    let e = normalize_or(segment, vec3<f32>(0.0));
+    return normalize_or(e * (2.0 * dot(t, e)) - t, e);
+}

@@ -58,6 +58,8 @@ pub struct ViewerState {
     pub view: ViewControls,
     /// `embed=1`: only the canvas and an "open in viewer" link.
     pub embed: bool,
+    /// One character or a crowd, LOD, animation, explicit strands.
+    pub scene: url::SceneControls,
     /// The latest one-line notice (a bad file, URL pairs that were skipped).
     pub notice: Option<String>,
 }
@@ -69,6 +71,7 @@ impl Default for ViewerState {
             base: DEFAULT_PRESET.into(),
             view: ViewControls::default(),
             embed: false,
+            scene: url::SceneControls::default(),
             notice: None,
         }
     }
@@ -96,7 +99,11 @@ impl ViewerState {
         let hash = hash.trim_start_matches('#');
         let has_look = hash
             .split('&')
-            .any(|pair| !pair.is_empty() && !pair.starts_with("embed="));
+            .filter(|pair| !pair.is_empty())
+            .any(|pair| {
+                let key = pair.split('=').next().unwrap_or("");
+                !url::PAGE_KEYS.contains(&key)
+            });
         if !has_look {
             if let Some((base, json)) = stored {
                 if state.load_json(&json).is_ok() && builtin_preset(&base).is_some() {
@@ -113,6 +120,7 @@ impl ViewerState {
     fn apply_hash(&mut self, hash: &str, has_look: bool) {
         let look = url::decode(hash);
         self.embed = look.embed;
+        self.scene = look.scene;
         if has_look {
             match check_web_look(&look.preset) {
                 Ok(()) => {
@@ -129,7 +137,7 @@ impl ViewerState {
 
     /// The hash that reproduces this look.
     pub fn hash(&self) -> String {
-        url::encode(&self.preset, &self.base, self.embed)
+        url::encode_page(&self.preset, &self.base, self.embed, &self.scene)
     }
 
     /// Switches to a built-in preset.

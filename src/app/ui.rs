@@ -1,10 +1,13 @@
 //! The egui overlay: a window with one section per styling operation
 //! (Fuzz, Frizz, Kink, Curl, Clumping) plus Strands, Shading, the hair mesh
-//! and the presets; every control is labelled, bounded and explained in its
-//! tooltip, and every section can be reset to its preset's values.
+//! and the presets, and the scene (one character or a crowd, LOD,
+//! animation, stored strands); every control is labelled, bounded and
+//! explained in its tooltip, and every section can be reset to its preset's
+//! values.
 
 use super::params::{field_mut, FieldMut, Kind, ParamSpec, SECTIONS};
 use super::state::ViewerState;
+use super::url::{DEFAULT_CROWD, MAX_CROWD};
 use crate::hairmesh::builtin;
 use crate::preset::builtin_presets;
 
@@ -14,6 +17,9 @@ pub struct Stats {
     pub frame_ms: f32,
     pub strands: u32,
     pub vertices: u64,
+    pub characters: u32,
+    /// Hair draws per pass (one per level of detail).
+    pub draws: u32,
     pub adapter: String,
 }
 
@@ -22,6 +28,10 @@ pub struct Stats {
 pub struct Actions {
     /// The look changed: regenerate and redraw.
     pub look_changed: bool,
+    /// The scene's make-up changed (crowd size, explicit strands): rebuild it.
+    pub scene_changed: bool,
+    /// How it is drawn changed (LOD, animation): redraw.
+    pub view_changed: bool,
     pub save: bool,
     pub load: bool,
     pub copy_link: bool,
@@ -82,6 +92,71 @@ fn srgb_bytes(color: [f32; 3]) -> [u8; 3] {
     color.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
 }
 
+/// One character or a crowd, LOD, play/pause and the explicit baseline.
+fn scene_controls(ui: &mut egui::Ui, state: &mut ViewerState, actions: &mut Actions) {
+    let scene = &mut state.scene;
+    ui.horizontal(|ui| {
+        ui.label("Scene")
+            .on_hover_text("One character wearing the look, or a crowd around it.");
+        if ui.selectable_label(scene.crowd.is_none(), "single").clicked() && scene.crowd.is_some() {
+            scene.crowd = None;
+            actions.scene_changed = true;
+        }
+        if ui
+            .selectable_label(scene.crowd.is_some(), "crowd")
+            .on_hover_text("Many characters, each with its own hair mesh variation and look, generated and drawn together.")
+            .clicked()
+            && scene.crowd.is_none()
+        {
+            scene.crowd = Some(DEFAULT_CROWD);
+            scene.animate = true;
+            actions.scene_changed = true;
+        }
+        let label = if scene.animate { "⏸ pause" } else { "▶ play" };
+        if ui
+            .button(label)
+            .on_hover_text("Animate: a head turn and a sway of the hair mesh; strands are regenerated from it every frame.")
+            .clicked()
+        {
+            scene.animate = !scene.animate;
+            actions.view_changed = true;
+        }
+    });
+    if let Some(count) = &mut scene.crowd {
+        ui.horizontal(|ui| {
+            ui.label("Characters");
+            let response = ui
+                .add(egui::Slider::new(count, 2..=MAX_CROWD).clamping(egui::SliderClamping::Always))
+                .on_hover_text("Characters in the crowd; all share the look's strand count.");
+            // Rebuild once the drag ends, not at every step.
+            if response.drag_stopped() || (response.changed() && !response.dragged()) {
+                actions.scene_changed = true;
+            }
+        });
+    }
+    ui.horizontal(|ui| {
+        actions.view_changed |= ui
+            .checkbox(&mut scene.lod, "LOD")
+            .on_hover_text("Level of detail: fewer, wider strands and fewer vertices for bundles small on screen, so the covered area stays.")
+            .changed();
+        if scene.lod {
+            actions.view_changed |= ui
+                .add(
+                    egui::Slider::new(&mut scene.lod_pixels, 4.0..=200.0)
+                        .logarithmic(true)
+                        .clamping(egui::SliderClamping::Always)
+                        .suffix(" px"),
+                )
+                .on_hover_text("α: a bundle this many pixels across gets all its strands.")
+                .changed();
+        }
+    });
+    actions.scene_changed |= ui
+        .checkbox(&mut scene.explicit, "Stored strands (explicit baseline)")
+        .on_hover_text("Generate every strand once and only draw them each frame, as engines that store grooms do (no animation).")
+        .changed();
+}
+
 /// Draws the overlay and applies the user's edits to `state`.
 pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> Actions {
     let mut actions = Actions::default();
@@ -122,6 +197,8 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                             .on_hover_text("Copy a link that opens this exact look.")
                             .clicked();
                     });
+                    ui.separator();
+                    scene_controls(ui, state, &mut actions);
                     if let Some(notice) = &state.notice {
                         ui.colored_label(egui::Color32::from_rgb(255, 140, 110), notice);
                     }
@@ -188,8 +265,13 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
         .show(ctx, |ui| {
             ui.label(
                 egui::RichText::new(format!(
-                    "{:.1} ms/frame\n{} strands\n{} vertices\n{}",
-                    stats.frame_ms, stats.strands, stats.vertices, stats.adapter
+                    "{:.1} ms/frame\n{} characters\n{} strands drawn\n{} vertices\n{} draws/pass\n{}",
+                    stats.frame_ms,
+                    stats.characters,
+                    stats.strands,
+                    stats.vertices,
+                    stats.draws,
+                    stats.adapter
                 ))
                 .monospace()
                 .color(egui::Color32::from_gray(220)),

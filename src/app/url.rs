@@ -6,11 +6,112 @@
 //! differ from it follow, in preset key order. Numbers are written in their
 //! shortest exact form, so decoding reproduces the look bit for bit. Unknown
 //! or malformed pairs are skipped with a notice and the rest still applies.
-//! `embed=1` is a page option, not part of the look.
+//! Page options are not part of the look: `embed=1` (only the canvas),
+//! `scene=crowd` with `characters=N`, `lod=0`, `lod_pixels=α`,
+//! `animate=1` and `explicit=1` (see [`SceneControls`]); only those that
+//! differ from the defaults are written.
 
 use crate::hairmesh::builtin;
 use crate::preset::{builtin_preset, flatten, Preset, DEFAULT_PRESET};
 use serde_json::Value;
+
+/// What the viewer shows besides the look: one character or a crowd, level
+/// of detail, animation, and strands on the fly or stored (explicit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneControls {
+    /// `Some(n)`: a crowd of n characters.
+    pub crowd: Option<u32>,
+    pub lod: bool,
+    /// LOD's α in pixels.
+    pub lod_pixels: f32,
+    /// Playing (head turn and sway); paused when false.
+    pub animate: bool,
+    pub explicit: bool,
+}
+
+/// Characters a crowd gets when none is asked for, and the most a page asks for.
+pub const DEFAULT_CROWD: u32 = 100;
+pub const MAX_CROWD: u32 = 256;
+
+impl Default for SceneControls {
+    fn default() -> Self {
+        SceneControls {
+            crowd: None,
+            lod: true,
+            lod_pixels: crate::lod::DEFAULT_LOD_PIXELS,
+            animate: false,
+            explicit: false,
+        }
+    }
+}
+
+/// Keys of page options (everything else in a hash is the look).
+pub const PAGE_KEYS: [&str; 7] = [
+    "embed",
+    "scene",
+    "characters",
+    "lod",
+    "lod_pixels",
+    "animate",
+    "explicit",
+];
+
+impl SceneControls {
+    fn pairs(&self) -> Vec<String> {
+        let default = SceneControls::default();
+        let mut pairs = Vec::new();
+        if let Some(n) = self.crowd {
+            pairs.push("scene=crowd".to_string());
+            if n != DEFAULT_CROWD {
+                pairs.push(format!("characters={n}"));
+            }
+        }
+        if !self.lod {
+            pairs.push("lod=0".into());
+        }
+        if self.lod_pixels != default.lod_pixels {
+            pairs.push(format!("lod_pixels={}", self.lod_pixels));
+        }
+        if self.animate {
+            pairs.push("animate=1".into());
+        }
+        if self.explicit {
+            pairs.push("explicit=1".into());
+        }
+        pairs
+    }
+
+    /// Applies one page pair; an error names what is wrong.
+    fn apply(&mut self, key: &str, value: &str) -> Result<(), String> {
+        let flag = |value: &str| match value {
+            "1" | "true" => Ok(true),
+            "0" | "false" => Ok(false),
+            _ => Err(format!("ignored {key}={value}: expected 0 or 1")),
+        };
+        match key {
+            "scene" => match value {
+                "crowd" => self.crowd = Some(self.crowd.unwrap_or(DEFAULT_CROWD)),
+                "single" => self.crowd = None,
+                _ => return Err(format!("ignored scene={value}: expected single or crowd")),
+            },
+            "characters" => match value.parse::<u32>() {
+                Ok(n) if (1..=MAX_CROWD).contains(&n) => {
+                    self.crowd = Some(n);
+                }
+                _ => return Err(format!("ignored characters={value}: expected 1..={MAX_CROWD}")),
+            },
+            "lod" => self.lod = flag(value)?,
+            "lod_pixels" => match value.parse::<f32>() {
+                Ok(v) if (1.0..=1000.0).contains(&v) => self.lod_pixels = v,
+                _ => return Err(format!("ignored lod_pixels={value}: expected 1..=1000")),
+            },
+            "animate" => self.animate = flag(value)?,
+            "explicit" => self.explicit = flag(value)?,
+            _ => {}
+        }
+        Ok(())
+    }
+}
 
 /// What a hash decodes to.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,6 +121,7 @@ pub struct UrlLook {
     pub preset: Preset,
     /// `embed=1`: show only the canvas.
     pub embed: bool,
+    pub scene: SceneControls,
     /// One line per pair that could not be applied.
     pub notices: Vec<String>,
 }
@@ -75,6 +177,11 @@ fn format_value(value: &Value) -> String {
 
 /// The hash (without `#`) for `preset`, relative to built-in `base`.
 pub fn encode(preset: &Preset, base: &str, embed: bool) -> String {
+    encode_page(preset, base, embed, &SceneControls::default())
+}
+
+/// [`encode`] with the scene's page options.
+pub fn encode_page(preset: &Preset, base: &str, embed: bool, scene: &SceneControls) -> String {
     let base_preset = builtin_preset(base).unwrap_or_default();
     let base_leaves = flatten(&base_preset.to_value());
     let mut pairs = vec![format!("preset={}", percent_encode(base))];
@@ -83,6 +190,7 @@ pub fn encode(preset: &Preset, base: &str, embed: bool) -> String {
             pairs.push(format!("{key}={}", format_value(value)));
         }
     }
+    pairs.extend(scene.pairs());
     if embed {
         pairs.push("embed=1".into());
     }
@@ -108,7 +216,14 @@ pub fn decode(hash: &str) -> UrlLook {
         .collect();
     let mut base = DEFAULT_PRESET.to_string();
     let mut embed = false;
+    let mut scene = SceneControls::default();
     for (key, value) in &pairs {
+        if PAGE_KEYS.contains(&key.as_str()) && key != "embed" {
+            if let Err(notice) = scene.apply(key, value) {
+                notices.push(notice);
+            }
+            continue;
+        }
         match key.as_str() {
             "preset" if builtin_preset(value).is_some() => base = value.clone(),
             "preset" => notices.push(format!(
@@ -121,7 +236,7 @@ pub fn decode(hash: &str) -> UrlLook {
     let mut preset = builtin_preset(&base).expect("base is a built-in");
     let template = Preset::default().to_value();
     for (key, value) in &pairs {
-        if key == "preset" || key == "embed" {
+        if key == "preset" || PAGE_KEYS.contains(&key.as_str()) {
             continue;
         }
         // A page cannot read files: only built-in hair meshes.
@@ -151,6 +266,7 @@ pub fn decode(hash: &str) -> UrlLook {
         base,
         preset,
         embed,
+        scene,
         notices,
     }
 }

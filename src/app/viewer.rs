@@ -1,15 +1,20 @@
 //! The eframe app of the web viewer: the overlay, camera input, and the
-//! hair drawn by the CLI's renderer into a texture shown in the central
-//! panel. Strands are regenerated when the look changes, shadow maps when
-//! the strands change, and the camera pass whenever anything changes.
+//! scene drawn by the CLI's renderer into a texture shown in the central
+//! panel. The scene (one character or a crowd) is rebuilt when the look or
+//! the scene's make-up changes; a frame is planned, generated and drawn
+//! whenever the camera, the size or the look changes, and every frame while
+//! the animation plays.
 
 use super::state::ViewerState;
 use super::ui::{overlay, Stats};
 use crate::camera::OrbitCamera;
-use crate::gpu::renderer::{DrawnStrands, FrameTargets};
-use crate::gpu::{GpuContext, GpuGenerator, GpuStrands, RenderSettings, Renderer};
-use crate::hairmesh::{builtin, HairMesh};
-use crate::strands::GeneratorInputs;
+use crate::gpu::frame::scene_camera;
+use crate::gpu::renderer::FrameTargets;
+use crate::gpu::{
+    FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
+};
+use crate::lod::LodSettings;
+use crate::scene::{Motion, Scene};
 use crate::web;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -19,10 +24,12 @@ use std::sync::Arc;
 /// it shows as gamma-encoded values.
 const WEB_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-struct Generated {
-    strands: GpuStrands,
-    bind_group: wgpu::BindGroup,
-    bounds: (glam::Vec3, glam::Vec3),
+/// What a scene was built from: a change rebuilds it.
+#[derive(Clone, Debug, PartialEq)]
+struct SceneKey {
+    look: crate::preset::Preset,
+    crowd: Option<u32>,
+    explicit: bool,
 }
 
 pub struct Viewer {
@@ -31,17 +38,19 @@ pub struct Viewer {
     gpu: GpuContext,
     generator: GpuGenerator,
     renderer: Renderer,
-    mesh: Option<HairMesh>,
-    generated: Option<Generated>,
+    frame: Option<SceneRenderer>,
+    scene_key: Option<SceneKey>,
     targets: Option<FrameTargets>,
     texture: Option<egui::TextureId>,
-    /// Set when the strands must be regenerated / the shadows redrawn / the frame redrawn.
-    dirty_strands: bool,
-    dirty_shadows: bool,
+    /// Set when the scene must be rebuilt / the frame redrawn.
+    dirty_scene: bool,
     dirty_frame: bool,
+    /// Seconds of animation played, and the clock of the last frame.
+    time: f32,
+    last_ms: Option<f64>,
     last_hash: String,
     last_notice: Option<String>,
-    last_uniforms_key: Option<(u32, u32, [u32; 4], [u32; 4])>,
+    last_settings: Option<RenderSettings>,
     /// Milliseconds from submitting the last frame to the GPU finishing it (f64 bits).
     gpu_ms: Arc<AtomicU64>,
     ready: bool,
@@ -72,60 +81,77 @@ impl Viewer {
             gpu,
             generator,
             renderer,
-            mesh: None,
-            generated: None,
+            frame: None,
+            scene_key: None,
             targets: None,
             texture: None,
-            dirty_strands: true,
-            dirty_shadows: true,
+            dirty_scene: true,
             dirty_frame: true,
+            time: 0.0,
+            last_ms: None,
             last_hash: String::new(),
             last_notice: Some(String::new()),
-            last_uniforms_key: None,
+            last_settings: None,
             gpu_ms: Arc::new(AtomicU64::new(0)),
             ready: false,
         })
     }
 
-    /// Regenerates the strands of the current look; on failure the previous
-    /// strands stay and the notice says why.
-    fn regenerate(&mut self) {
-        let preset = self.state.preset.clone();
-        let mesh = match &self.mesh {
-            Some(mesh) if mesh.name == preset.hair_mesh => mesh.clone(),
-            _ => match builtin::builtin(&preset.hair_mesh) {
-                Some(mesh) => {
-                    self.renderer.set_scalp(&self.gpu, &mesh);
-                    mesh
-                }
-                None => {
-                    self.state.notice = Some(format!("unknown hair mesh {:?}", preset.hair_mesh));
-                    return;
-                }
-            },
+    /// Rebuilds the scene when what it is made of changed; on failure the
+    /// previous scene stays and the notice says why.
+    fn rebuild_scene(&mut self) {
+        let key = SceneKey {
+            look: self.state.preset.clone(),
+            crowd: self.state.scene.crowd,
+            explicit: self.state.scene.explicit,
         };
-        let inputs = GeneratorInputs::new(&mesh, &preset);
-        match self.generator.generate(&self.gpu, &inputs) {
-            Ok(strands) => {
-                let bind_group = self.renderer.strands_bind_group(&self.gpu, &strands);
-                self.generated = Some(Generated {
-                    strands,
-                    bind_group,
-                    bounds: crate::camera::scene_bounds(&mesh),
-                });
-                self.mesh = Some(mesh);
-                self.dirty_shadows = true;
+        if self.scene_key.as_ref() == Some(&key) && self.frame.is_some() {
+            return;
+        }
+        let scene = match key.crowd {
+            None => Scene::single(&key.look).map_err(|e| e.to_string()),
+            Some(n) => Scene::crowd(n, &key.look),
+        };
+        let mode = if key.explicit {
+            StrandMode::Explicit
+        } else {
+            StrandMode::OnTheFly
+        };
+        let built = scene.and_then(|scene| {
+            SceneRenderer::new(&self.gpu, &self.generator, &mut self.renderer, scene, mode)
+                .map_err(|e| e.to_string())
+        });
+        match built {
+            Ok(frame) => {
+                self.frame = Some(frame);
+                self.scene_key = Some(key);
                 self.dirty_frame = true;
             }
-            Err(e) => self.state.notice = Some(e.to_string()),
+            Err(e) => self.state.notice = Some(e),
         }
     }
 
-    fn camera(&self, bounds: (glam::Vec3, glam::Vec3)) -> OrbitCamera {
+    fn camera(&self, scene: &Scene) -> OrbitCamera {
         let view = &self.state.view;
-        let mut camera = OrbitCamera::focused(bounds, view.yaw, view.pitch, view.zoom);
-        camera.pan(view.pan, bounds);
+        let mut camera = scene_camera(scene, view.yaw, view.pitch, view.zoom);
+        camera.pan(view.pan, scene.bounds());
         camera
+    }
+
+    fn frame_options(&self) -> FrameOptions {
+        let scene = &self.state.scene;
+        FrameOptions {
+            time: self.time,
+            // Paused mid-motion keeps the pose; never played is at rest.
+            motion: if scene.animate || self.time > 0.0 {
+                Motion::DEFAULT
+            } else {
+                Motion::STILL
+            },
+            lod: scene.lod.then_some(LodSettings {
+                pixels: scene.lod_pixels,
+            }),
+        }
     }
 
     fn draw_hair(&mut self, ui: &mut egui::Ui, rect: egui::Rect) {
@@ -163,44 +189,59 @@ impl Viewer {
             self.targets = Some(targets);
             self.dirty_frame = true;
         }
-        let (Some(generated), Some(targets)) = (&self.generated, &self.targets) else {
+        let Some(scene) = self.frame.as_ref().map(|f| &f.scene) else {
             return;
         };
         let settings = RenderSettings {
             width,
             height,
-            camera: self.camera(generated.bounds),
-            shading: self.state.preset.shading,
-            strand_width: self.state.preset.strands.width,
+            camera: self.camera(scene),
             min_pixel_width: 0.75,
-            scene_bounds: generated.bounds,
+            scene_bounds: scene.bounds(),
         };
-        let uniforms = self
-            .renderer
-            .frame_uniforms(&settings, &generated.strands, true);
-        let key = (
-            width,
-            height,
-            uniforms.eye.to_array().map(f32::to_bits),
-            uniforms.hair_color.to_array().map(f32::to_bits),
-        );
-        if self.last_uniforms_key != Some(key) {
+        if self.last_settings != Some(settings) {
             self.dirty_frame = true;
         }
+        if self.state.scene.animate {
+            let now = web::now_ms();
+            let step = self.last_ms.map_or(0.0, |last| ((now - last) / 1000.0) as f32);
+            // A hidden tab or a slow frame does not jump the motion.
+            self.time += step.clamp(0.0, 0.1);
+            self.last_ms = Some(now);
+            self.dirty_frame = true;
+            ui.ctx().request_repaint();
+        } else {
+            self.last_ms = None;
+        }
         if self.dirty_frame {
-            let start = web::now_ms();
-            let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-            let hair = DrawnStrands {
-                strands: &generated.strands,
-                bind_group: &generated.bind_group,
+            let options = self.frame_options();
+            let (Some(frame), Some(targets)) = (self.frame.as_mut(), self.targets.as_ref()) else {
+                return;
             };
-            self.renderer.encode(
+            let start = web::now_ms();
+            if let Err(e) = frame.prepare(
                 &self.gpu,
+                &self.generator,
+                &mut self.renderer,
+                &settings,
+                &options,
+            ) {
+                self.state.notice = Some(e.to_string());
+                self.state.scene.animate = false;
+                self.dirty_frame = false;
+                return;
+            }
+            let uniforms = frame.uniforms(&self.renderer, &settings, true);
+            let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+            frame.encode(
+                &self.gpu,
+                &self.generator,
+                &self.renderer,
                 &mut encoder,
-                hair,
                 &uniforms,
                 targets,
-                self.dirty_shadows,
+                true,
+                None,
             );
             self.gpu.queue.submit([encoder.finish()]);
             let gpu_ms = self.gpu_ms.clone();
@@ -214,9 +255,8 @@ impl Viewer {
                 ctx.request_repaint();
             });
             self.ready = true;
-            self.dirty_shadows = false;
             self.dirty_frame = false;
-            self.last_uniforms_key = Some(key);
+            self.last_settings = Some(settings);
         }
         if let Some(texture) = self.texture {
             ui.painter().image(
@@ -253,18 +293,16 @@ impl eframe::App for Viewer {
         let ctx = ui.ctx().clone();
         for text in web::take_loaded_files() {
             if self.state.load_json(&text).is_ok() {
-                self.dirty_strands = true;
+                self.dirty_scene = true;
             }
         }
+        let drawn = self.frame.as_ref().map(|f| f.stats).unwrap_or_default();
         let stats = Stats {
             frame_ms: f64::from_bits(self.gpu_ms.load(Ordering::Relaxed)) as f32,
-            strands: self
-                .generated
-                .as_ref()
-                .map_or(0, |g| g.strands.strand_count),
-            vertices: self.generated.as_ref().map_or(0, |g| {
-                g.strands.strand_count as u64 * g.strands.vertices_per_strand as u64
-            }),
+            strands: drawn.strands,
+            vertices: drawn.vertices,
+            characters: self.frame.as_ref().map_or(0, |f| f.scene.characters.len() as u32),
+            draws: drawn.hair_draws_per_pass,
             adapter: self.gpu.adapter_info.name.clone(),
         };
         egui::CentralPanel::default()
@@ -273,15 +311,20 @@ impl eframe::App for Viewer {
                 let rect = ui.max_rect();
                 let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
                 self.handle_camera_input(ui, &response);
-                if self.dirty_strands {
-                    self.dirty_strands = false;
-                    self.regenerate();
+                if self.dirty_scene {
+                    self.dirty_scene = false;
+                    self.rebuild_scene();
                 }
                 self.draw_hair(ui, rect);
                 if self.state.embed {
                     let link = format!(
                         "index.html#{}",
-                        super::url::encode(&self.state.preset, &self.state.base, false)
+                        super::url::encode_page(
+                            &self.state.preset,
+                            &self.state.base,
+                            false,
+                            &self.state.scene
+                        )
                     );
                     egui::Area::new(egui::Id::unique("hairmesh-open"))
                         .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
@@ -293,8 +336,11 @@ impl eframe::App for Viewer {
             });
         if !self.state.embed {
             let actions = overlay(&ctx, &mut self.state, &stats);
-            if actions.look_changed {
-                self.dirty_strands = true;
+            if actions.look_changed || actions.scene_changed {
+                self.dirty_scene = true;
+            }
+            if actions.view_changed {
+                self.dirty_frame = true;
             }
             if actions.save {
                 web::download("hairmesh-look.json", &self.state.preset_json());

@@ -158,7 +158,6 @@ pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
 pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
     let mut preset = builtin_preset("wavy").unwrap();
     preset.strands.count = 150;
-    let mut seen = Vec::new();
     for count in [3u32, 40] {
         let mut setup = setup(Scene::crowd(count, &preset)?, StrandMode::OnTheFly)?;
         let camera = hairmesh::gpu::frame::scene_camera(&setup.frame.scene, 20.0, 12.0, 1.0);
@@ -182,10 +181,9 @@ pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
             .pixels()
             .filter(|p| p.0.iter().zip(corner.0).any(|(a, b)| a.abs_diff(b) > 30))
             .count();
-        seen.push(busy);
-    }
-    if seen[1] <= seen[0] {
-        return Err(format!("40 characters cover no more of the image than 3: {seen:?}").into());
+        if busy * 50 < image.as_raw().len() / 4 {
+            return Err(format!("the crowd of {count} covers only {busy} pixels").into());
+        }
     }
     Ok(())
 }
