@@ -283,14 +283,12 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
                     mode,
                 ) {
                     Ok(case) => cases.push(case),
-                    Err(GpuError::TooLarge { .. } | GpuError::Scene(_)) => {
-                        skipped.push(Skipped {
-                            characters,
-                            lod,
-                            mode: mode.name(),
-                            reason: skip_reason(&one, characters, &ctx),
-                        })
-                    }
+                    Err(GpuError::TooLarge { .. } | GpuError::Scene(_)) => skipped.push(Skipped {
+                        characters,
+                        lod,
+                        mode: mode.name(),
+                        reason: skip_reason(&one, characters, &ctx),
+                    }),
                     Err(e) => return Err(e.to_string()),
                 }
             }
@@ -319,7 +317,7 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
 fn skip_reason(one: &SceneData, characters: u32, ctx: &GpuContext) -> String {
     format!(
         "{characters} characters' strands need {} MiB in one buffer; this adapter allows {} MiB",
-        GpuStrands::stored_bytes(one) * characters as u64 >> 20,
+        (GpuStrands::stored_bytes(one) * characters as u64) >> 20,
         crate::gpu::generator::binding_limit(ctx) >> 20
     )
 }
@@ -486,7 +484,15 @@ fn print_table(report: &Report) {
     println!();
     println!(
         "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9}",
-        "chars", "lod", "mode", "generate ms", "draw ms", "frame ms", "strands", "vertices", "Mstr/s"
+        "chars",
+        "lod",
+        "mode",
+        "generate ms",
+        "draw ms",
+        "frame ms",
+        "strands",
+        "vertices",
+        "Mstr/s"
     );
     let cell = |s: &Spread| format!("{:.2} [{:.2}-{:.2}]", s.median, s.p10, s.p90);
     for c in &report.cases {

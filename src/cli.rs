@@ -6,8 +6,8 @@ use crate::gpu::{
     FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
 };
 use crate::lod::LodSettings;
-use crate::scene::{Motion, Scene};
 use crate::preset::{builtin_presets, Preset, DEFAULT_PRESET};
+use crate::scene::{Motion, Scene};
 use crate::strands::{generate, GeneratorInputs};
 use crate::{cyhair, hairmesh::builtin};
 use clap::{Args, Parser, Subcommand};
@@ -161,7 +161,9 @@ pub enum Switch {
 fn parse_lod_pixels(text: &str) -> Result<f32, String> {
     match text.parse::<f32>() {
         Ok(v) if (0.5..=10_000.0).contains(&v) => Ok(v),
-        _ => Err(format!("expected a number of pixels in 0.5..=10000, got {text:?}")),
+        _ => Err(format!(
+            "expected a number of pixels in 0.5..=10000, got {text:?}"
+        )),
     }
 }
 

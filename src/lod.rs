@@ -95,7 +95,7 @@ pub struct BundleLod {
 pub fn level_count(segments: u32) -> u32 {
     let mut levels = 1;
     let mut s = segments;
-    while s % 2 == 0 && s / 2 >= MIN_SEGMENTS && (levels as usize) < MAX_LEVELS {
+    while s.is_multiple_of(2) && s / 2 >= MIN_SEGMENTS && (levels as usize) < MAX_LEVELS {
         s /= 2;
         levels += 1;
     }
@@ -140,7 +140,10 @@ pub fn bundle_lod(full: u32, detail: f32, delta: f32, levels: u32) -> BundleLod 
 
 /// The per-bundle offset δ ∈ [0, 1).
 pub fn bundle_offset(character: u32, face: u32) -> f32 {
-    unit_float(hash2(0x10d0_5eed ^ character.wrapping_mul(0x9e37_79b9), face))
+    unit_float(hash2(
+        0x10d0_5eed ^ character.wrapping_mul(0x9e37_79b9),
+        face,
+    ))
 }
 
 /// A bundle's extent in world space: centre and radius (for culling and

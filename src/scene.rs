@@ -160,7 +160,10 @@ impl Scene {
                 scale: 0.94 + 0.12 * random(5),
             };
             let (preset, mesh) = if i == 0 {
-                (base.clone(), base.load_hair_mesh().map_err(|e| e.to_string())?)
+                (
+                    base.clone(),
+                    base.load_hair_mesh().map_err(|e| e.to_string())?,
+                )
             } else {
                 let name = CROWD_PRESETS[(i as usize - 1) % CROWD_PRESETS.len()];
                 let mut preset = builtin_preset(name).expect("crowd presets are built in");
@@ -172,7 +175,8 @@ impl Scene {
                 let index = match rest_meshes.iter().position(|m| m.name == preset.hair_mesh) {
                     Some(index) => index,
                     None => {
-                        rest_meshes.push(builtin::builtin(&preset.hair_mesh).expect("built-in mesh"));
+                        rest_meshes
+                            .push(builtin::builtin(&preset.hair_mesh).expect("built-in mesh"));
                         rest_meshes.len() - 1
                     }
                 };
@@ -255,8 +259,8 @@ pub fn animate(mesh: &HairMesh, time: f32, motion: Motion, phase: f32) -> HairMe
         for p in &mut layer.positions {
             // A wave travelling down the hair: lower points lag behind.
             let angle = std::f32::consts::TAU * time / SWAY_PERIOD_S + phase - 0.06 * p.y;
-            let offset = Vec3::new(angle.sin(), 0.0, -0.4 * (angle * 0.7).cos())
-                * (motion.sway_cm * weight);
+            let offset =
+                Vec3::new(angle.sin(), 0.0, -0.4 * (angle * 0.7).cos()) * (motion.sway_cm * weight);
             *p = keep_outside_head(*p + offset);
         }
     }

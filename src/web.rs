@@ -8,6 +8,7 @@ use wasm_bindgen::prelude::*;
 
 thread_local! {
     static PRESET_JSON: RefCell<String> = const { RefCell::new(String::new()) };
+    static STATS_JSON: RefCell<String> = const { RefCell::new(String::new()) };
     static LOADED_FILES: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
     static CANVAS: RefCell<Option<web_sys::HtmlCanvasElement>> = const { RefCell::new(None) };
     static EGUI: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
@@ -68,6 +69,17 @@ pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
 #[wasm_bindgen]
 pub fn current_preset() -> String {
     PRESET_JSON.with(|p| p.borrow().clone())
+}
+
+/// What the last frame drew, as JSON: characters, strands, vertices, hair
+/// draws per pass and the animation time.
+#[wasm_bindgen]
+pub fn frame_stats() -> String {
+    STATS_JSON.with(|p| p.borrow().clone())
+}
+
+pub(crate) fn set_stats_json(json: String) {
+    STATS_JSON.with(|p| *p.borrow_mut() = json);
 }
 
 /// Hands the text of a dropped or picked file to the viewer.

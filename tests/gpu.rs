@@ -359,7 +359,10 @@ fn main() {
         render_cli_writes_a_png,
     ));
     trials.push(Trial::test("hair_shadows_hair", hair_shadows_hair));
-    trials.push(Trial::test("lod::keeps_covered_area", scene::lod_keeps_covered_area));
+    trials.push(Trial::test(
+        "lod::keeps_covered_area",
+        scene::lod_keeps_covered_area,
+    ));
     trials.push(Trial::test(
         "lod::small_camera_step_changes_little",
         scene::lod_small_camera_step_changes_little,
@@ -368,7 +371,10 @@ fn main() {
         "crowd::fixed_dispatches_and_draws",
         scene::crowd_renders_in_fixed_dispatches_and_draws,
     ));
-    trials.push(Trial::test("crowd::render_cli", scene::render_cli_draws_a_crowd));
+    trials.push(Trial::test(
+        "crowd::render_cli",
+        scene::render_cli_draws_a_crowd,
+    ));
     trials.push(Trial::test(
         "animation::regenerates_the_same_strands",
         scene::animation_regenerates_the_same_strands,
@@ -377,7 +383,10 @@ fn main() {
         "explicit::draws_the_same_picture",
         scene::explicit_baseline_draws_the_same_picture,
     ));
-    trials.push(Trial::test("bench::reports_json", scene::bench_reports_json));
+    trials.push(Trial::test(
+        "bench::reports_json",
+        scene::bench_reports_json,
+    ));
     for (name, _) in builtin_presets() {
         trials.push(Trial::test(format!("snapshot::{name}"), move || {
             snapshot(name)

@@ -5,8 +5,8 @@ use glam::Vec3;
 use hairmesh::camera::OrbitCamera;
 use hairmesh::hairmesh::builtin;
 use hairmesh::lod::{
-    bundle_extents, bundle_lod, bundle_offset, level_count, plan_frame, CharacterView,
-    LodSettings, ViewInfo, MAX_LEVELS,
+    bundle_extents, bundle_lod, bundle_offset, level_count, plan_frame, CharacterView, LodSettings,
+    ViewInfo, MAX_LEVELS,
 };
 use hairmesh::strands::allocate_strands;
 
@@ -41,12 +41,21 @@ fn strands_come_in_one_at_a_time_and_fade_in() {
     for i in 1..=20_000 {
         let detail = 0.01 + 0.99 * i as f32 / 20_000.0;
         let lod = bundle_lod(full, detail, 0.5, 4);
-        assert!(lod.strands >= previous.strands, "strand count went down as L grew");
-        assert!(lod.strands - previous.strands <= 1, "more than one strand appeared at once");
+        assert!(
+            lod.strands >= previous.strands,
+            "strand count went down as L grew"
+        );
+        assert!(
+            lod.strands - previous.strands <= 1,
+            "more than one strand appeared at once"
+        );
         if lod.strands == previous.strands + 1 && lod.strands < full {
             // The new strand starts (nearly) invisible: no pop.
             let new_width = lod.width_scale * lod.last_width;
-            assert!(new_width < 0.05 * lod.width_scale + 1e-3, "new strand appeared at width {new_width}");
+            assert!(
+                new_width < 0.05 * lod.width_scale + 1e-3,
+                "new strand appeared at width {new_width}"
+            );
         }
         previous = lod;
     }
@@ -58,7 +67,10 @@ fn bundle_offsets_stagger_the_steps() {
     let deltas: Vec<f32> = (0..200).map(|f| bundle_offset(3, f)).collect();
     assert!(deltas.iter().all(|d| (0.0..1.0).contains(d)));
     let mean = deltas.iter().sum::<f32>() / deltas.len() as f32;
-    assert!((mean - 0.5).abs() < 0.08, "offsets are not spread over [0, 1): mean {mean}");
+    assert!(
+        (mean - 0.5).abs() < 0.08,
+        "offsets are not spread over [0, 1): mean {mean}"
+    );
     // Bundles of the same size gain their 152nd strand at different L.
     let thresholds: std::collections::BTreeSet<u32> = deltas
         .iter()
@@ -68,7 +80,11 @@ fn bundle_offsets_stagger_the_steps() {
                 .unwrap()
         })
         .collect();
-    assert!(thresholds.len() > 50, "bundles change together: {} distinct steps", thresholds.len());
+    assert!(
+        thresholds.len() > 50,
+        "bundles change together: {} distinct steps",
+        thresholds.len()
+    );
     // And a character's offsets differ from another's.
     assert_ne!(bundle_offset(3, 10), bundle_offset(4, 10));
 }
@@ -89,11 +105,17 @@ fn vertex_levels_halve_and_morph_continuously() {
         let continuous = lod.level as f32 + lod.morph;
         let before = previous.0 as f32 + previous.1;
         assert!(continuous >= before - 1e-6, "detail grew as L fell");
-        assert!(continuous - before < 0.05, "the level jumped from {before} to {continuous}");
+        assert!(
+            continuous - before < 0.05,
+            "the level jumped from {before} to {continuous}"
+        );
         assert!((0.0..1.0).contains(&lod.morph));
         previous = (lod.level, lod.morph);
     }
-    assert_eq!(previous.0, 3, "the lowest detail reaches the coarsest level");
+    assert_eq!(
+        previous.0, 3,
+        "the lowest detail reaches the coarsest level"
+    );
 }
 
 /// A morphed odd vertex at m = 1 lies on the coarser polyline: the switch
@@ -151,8 +173,19 @@ fn plans_group_levels_and_lay_out_vertices() {
         extents: bundle_extents(&mesh),
     }];
     let camera = OrbitCamera::framing(bounds, 30.0, 10.0, 0.4);
-    let plan = plan_frame(&views, 32, &view_of(&camera, 300), Some(LodSettings::default()), u64::MAX).unwrap();
-    assert!(plan.strands > 0 && plan.strands < 20_000, "LOD drew {} of 20000", plan.strands);
+    let plan = plan_frame(
+        &views,
+        32,
+        &view_of(&camera, 300),
+        Some(LodSettings::default()),
+        u64::MAX,
+    )
+    .unwrap();
+    assert!(
+        plan.strands > 0 && plan.strands < 20_000,
+        "LOD drew {} of 20000",
+        plan.strands
+    );
     assert!(plan.levels.len() <= MAX_LEVELS);
     // Levels are contiguous, in order, and hold whole bundles.
     let mut next = 0;
@@ -179,7 +212,10 @@ fn plans_group_levels_and_lay_out_vertices() {
     assert_eq!(full.strands, 20_000);
     assert_eq!(full.levels.len(), 1);
     assert_eq!(full.vertices, 20_000 * 33);
-    let faces: Vec<u32> = full.bundles[..full.bundles.len() - 1].iter().map(|b| b.face).collect();
+    let faces: Vec<u32> = full.bundles[..full.bundles.len() - 1]
+        .iter()
+        .map(|b| b.face)
+        .collect();
     assert_eq!(faces, (0..mesh.faces.len() as u32).collect::<Vec<_>>());
 }
 
@@ -194,12 +230,24 @@ fn detail_falls_with_distance_and_culling_drops_what_is_not_seen() {
     }];
     let strands_at = |zoom: f32| {
         let camera = OrbitCamera::framing(bounds, 0.0, 10.0, zoom);
-        plan_frame(&views, 32, &view_of(&camera, 400), Some(LodSettings::default()), u64::MAX)
-            .unwrap()
-            .strands
+        plan_frame(
+            &views,
+            32,
+            &view_of(&camera, 400),
+            Some(LodSettings::default()),
+            u64::MAX,
+        )
+        .unwrap()
+        .strands
     };
-    let counts: Vec<u32> = [2.0, 1.0, 0.5, 0.25, 0.1].iter().map(|&z| strands_at(z)).collect();
-    assert!(counts.windows(2).all(|w| w[0] >= w[1]), "counts {counts:?} do not fall with distance");
+    let counts: Vec<u32> = [2.0, 1.0, 0.5, 0.25, 0.1]
+        .iter()
+        .map(|&z| strands_at(z))
+        .collect();
+    assert!(
+        counts.windows(2).all(|w| w[0] >= w[1]),
+        "counts {counts:?} do not fall with distance"
+    );
     assert!(counts[4] * 3 < counts[0], "far away still draws {counts:?}");
 
     // Looking away from the head: nothing is drawn.
@@ -211,8 +259,18 @@ fn detail_falls_with_distance_and_culling_drops_what_is_not_seen() {
         target: base.target + outward * (2.0 * base.distance),
         ..base
     };
-    assert!(camera.eye().distance(base.eye()) < 1e-3, "the camera should stand where it stood");
-    let plan = plan_frame(&views, 32, &view_of(&camera, 400), Some(LodSettings::default()), u64::MAX).unwrap();
+    assert!(
+        camera.eye().distance(base.eye()) < 1e-3,
+        "the camera should stand where it stood"
+    );
+    let plan = plan_frame(
+        &views,
+        32,
+        &view_of(&camera, 400),
+        Some(LodSettings::default()),
+        u64::MAX,
+    )
+    .unwrap();
     assert_eq!(plan.strands, 0, "bundles behind the camera were drawn");
 }
 

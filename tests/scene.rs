@@ -9,16 +9,25 @@ fn a_crowd_has_its_own_looks_and_meshes() {
     let base = builtin_preset("wavy").unwrap();
     let crowd = Scene::crowd(100, &base).unwrap();
     assert_eq!(crowd.characters.len(), 100);
-    assert_eq!(crowd.characters[0].preset, base, "character 0 wears the base look");
+    assert_eq!(
+        crowd.characters[0].preset, base,
+        "character 0 wears the base look"
+    );
     let colours: std::collections::BTreeSet<String> = crowd
         .characters
         .iter()
         .map(|c| format!("{:?}", c.preset.shading.color))
         .collect();
-    let meshes: std::collections::BTreeSet<&str> =
-        crowd.characters.iter().map(|c| c.mesh.name.as_str()).collect();
-    let seeds: std::collections::BTreeSet<u32> =
-        crowd.characters.iter().map(|c| c.preset.strands.seed).collect();
+    let meshes: std::collections::BTreeSet<&str> = crowd
+        .characters
+        .iter()
+        .map(|c| c.mesh.name.as_str())
+        .collect();
+    let seeds: std::collections::BTreeSet<u32> = crowd
+        .characters
+        .iter()
+        .map(|c| c.preset.strands.seed)
+        .collect();
     assert!(colours.len() > 20, "only {} hair colours", colours.len());
     assert!(meshes.len() >= 3, "hair meshes {meshes:?}");
     assert_eq!(seeds.len(), 100, "characters share strand seeds");
@@ -29,7 +38,11 @@ fn a_crowd_has_its_own_looks_and_meshes() {
         c.mesh.validate().unwrap();
         for layer in &c.mesh.layers[1..] {
             for p in &layer.positions {
-                assert!(outside_distance(*p) > 0.0, "{} has a vertex inside the head", c.mesh.name);
+                assert!(
+                    outside_distance(*p) > 0.0,
+                    "{} has a vertex inside the head",
+                    c.mesh.name
+                );
             }
         }
     }
@@ -50,8 +63,16 @@ fn still_motion_leaves_the_mesh_at_rest_and_roots_on_the_scalp() {
     let rest = &scene.characters[0].mesh;
     assert_eq!(&scene.posed_mesh(0, 3.7, Motion::STILL), rest);
     let swayed = animate(rest, 1.1, Motion::DEFAULT, 0.0);
-    assert_eq!(swayed.layers[0].positions, rest.layers[0].positions, "sway moved the roots");
-    let moved: f32 = swayed.layers.last().unwrap().positions.iter()
+    assert_eq!(
+        swayed.layers[0].positions, rest.layers[0].positions,
+        "sway moved the roots"
+    );
+    let moved: f32 = swayed
+        .layers
+        .last()
+        .unwrap()
+        .positions
+        .iter()
         .zip(&rest.layers.last().unwrap().positions)
         .map(|(a, b)| a.distance(*b))
         .fold(0.0, f32::max);
@@ -69,11 +90,18 @@ fn the_head_turn_moves_roots_rigidly_with_the_head() {
     let base = builtin_preset("straight").unwrap();
     let scene = Scene::single(&base).unwrap();
     let rest = &scene.characters[0].mesh;
-    let motion = Motion { head_turn_degrees: 20.0, sway_cm: 0.0 };
+    let motion = Motion {
+        head_turn_degrees: 20.0,
+        sway_cm: 0.0,
+    };
     for time in [0.5f32, 1.75, 4.0] {
         let head = scene.head_transform(0, time, motion);
         let posed = scene.posed_mesh(0, time, motion);
-        for (p, q) in posed.layers[0].positions.iter().zip(&rest.layers[0].positions) {
+        for (p, q) in posed.layers[0]
+            .positions
+            .iter()
+            .zip(&rest.layers[0].positions)
+        {
             assert!(p.distance(head.transform_point3(*q)) < 1e-4);
         }
     }

@@ -1,8 +1,10 @@
 //! Every shader parsed and validated by naga (no GPU needed), and every WGSL
 //! struct that Rust mirrors checked member by member against naga's layout.
 
-use hairmesh::gpu::renderer::{FrameUniforms, HeadVertex};
+use hairmesh::gpu::generator::{CharacterGpu, StrandRecord};
+use hairmesh::gpu::renderer::{DrawUniform, FrameUniforms, HeadInstance, HeadVertex};
 use hairmesh::gpu::shaders::{resolve, ENTRY_POINTS, SOURCES};
+use hairmesh::lod::DrawnBundle;
 use hairmesh::strands::{GenerateParams, MeshVertex, StrandVertex};
 use hairmesh::style::clump::ClumpTexel;
 use std::mem::{offset_of, size_of};
@@ -166,6 +168,61 @@ fn wgsl_structs_match_their_rust_mirrors() {
             shade
         }),
     );
+    check(
+        "generate.wgsl",
+        "Character",
+        size_of::<CharacterGpu>(),
+        members!(CharacterGpu {
+            params,
+            mesh_base,
+            face_base,
+            first_strand_base,
+            tip_base,
+            strand_base,
+            hair_color,
+            look
+        }),
+    );
+    check(
+        "generate.wgsl",
+        "DrawnBundle",
+        size_of::<DrawnBundle>(),
+        members!(DrawnBundle {
+            first_strand,
+            character,
+            face,
+            vertex_base,
+            segments,
+            width_scale,
+            last_width,
+            morph
+        }),
+    );
+    for shader in ["generate.wgsl", "strands.wgsl"] {
+        check(
+            shader,
+            "StrandRecord",
+            size_of::<StrandRecord>(),
+            members!(StrandRecord {
+                vertex_base,
+                character,
+                width,
+                morph
+            }),
+        );
+    }
+    check(
+        "strands.wgsl",
+        "DrawUniform",
+        size_of::<DrawUniform>(),
+        members!(DrawUniform {
+            first_strand,
+            end_strand,
+            stride,
+            segments,
+            vertex_step
+        }),
+    );
     // Both render shaders import shared/camera.wgsl; check the struct as each sees it.
     for shader in ["strands.wgsl", "head.wgsl"] {
         check(
@@ -177,7 +234,6 @@ fn wgsl_structs_match_their_rust_mirrors() {
                 light_view_proj,
                 eye,
                 light_dir,
-                hair_color,
                 skin_color,
                 opacity_layers,
                 viewport,
@@ -190,19 +246,23 @@ fn wgsl_structs_match_their_rust_mirrors() {
 
 #[test]
 fn head_vertex_matches_its_vertex_attributes() {
-    // head.wgsl reads locations 0, 1, 2 as vec3, vec3, f32 from one buffer
-    // (wgpu::vertex_attr_array packs them at 0, 12 and 24 bytes).
+    // head.wgsl reads locations 0, 1, 2 as vec3, vec3, vec4 from one buffer
+    // (wgpu::vertex_attr_array packs them at 0, 12 and 24 bytes), and 3-7
+    // as five vec4 from the instance buffer.
     assert_eq!(offset_of!(HeadVertex, position), 0);
     assert_eq!(offset_of!(HeadVertex, normal), 12);
     assert_eq!(offset_of!(HeadVertex, scalp), 24);
-    assert_eq!(size_of::<HeadVertex>(), 28);
+    assert_eq!(size_of::<HeadVertex>(), 40);
+    assert_eq!(offset_of!(HeadInstance, model), 0);
+    assert_eq!(offset_of!(HeadInstance, hair), 64);
+    assert_eq!(size_of::<HeadInstance>(), 80);
     let module = parse("head.wgsl");
     let vs = module
         .entry_points
         .iter()
         .find(|e| e.name == "vs_head")
         .unwrap();
-    assert_eq!(vs.function.arguments.len(), 1);
+    assert_eq!(vs.function.arguments.len(), 2, "vertex and instance");
 }
 
 #[test]

@@ -240,13 +240,21 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
     assert_eq!(look.preset, preset, "page options are not part of the look");
     assert!(look.notices.is_empty(), "{:?}", look.notices);
     // The defaults write nothing; `scene=crowd` alone is the default crowd.
-    assert_eq!(encode_page(&preset, "wavy", false, &SceneControls::default()), "preset=wavy");
+    assert_eq!(
+        encode_page(&preset, "wavy", false, &SceneControls::default()),
+        "preset=wavy"
+    );
     assert_eq!(decode("scene=crowd").scene.crowd, Some(100));
 
     let bad = decode("#scene=mob&characters=100000&lod=maybe&lod_pixels=-3&animate=1");
     assert_eq!(bad.notices.len(), 4, "{:?}", bad.notices);
     let all = bad.notices.join(" | ");
-    for culprit in ["scene=mob", "characters=100000", "lod=maybe", "lod_pixels=-3"] {
+    for culprit in [
+        "scene=mob",
+        "characters=100000",
+        "lod=maybe",
+        "lod_pixels=-3",
+    ] {
         assert!(all.contains(culprit), "{culprit} not named in {all}");
     }
     assert_eq!(bad.scene.crowd, None);

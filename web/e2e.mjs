@@ -122,7 +122,22 @@ try {
     check(/preset not loaded/.test(notice ?? ""), `the bad file gets a one-line notice: ${notice}`);
   }
 
-  // 5. The embedding example shows two viewers.
+  // 5. A crowd from the URL: one dispatch and a few draws for every
+  // character, LOD on, and the animation playing (frames keep coming and
+  // its clock advances).
+  await page.goto(`${base}/index.html#preset=wavy&strands.count=300&scene=crowd&characters=12&animate=1`);
+  await page.reload();
+  if (await waitReady(page, "crowd")) {
+    const first = await page.evaluate(() => window.hairmesh.stats());
+    await page.waitForTimeout(4000);
+    const later = await page.evaluate(() => window.hairmesh.stats());
+    check(first.characters === 12, `the crowd has 12 characters (${first.characters})`);
+    check(first.dispatches === 1 && first.draws_per_pass >= 1 && first.draws_per_pass <= 8,
+      `the crowd is one dispatch and ${first.draws_per_pass} draws per pass`);
+    check(later.time > first.time, `the animation plays (t = ${first.time?.toFixed(2)} s, then ${later.time?.toFixed(2)} s)`);
+  }
+
+  // 6. The embedding example shows two viewers.
   await page.goto(`${base}/embed.html`);
   const ids = await page.$$eval("iframe", (frames) => frames.map((f) => f.id));
   check(ids.length === 2, `embed.html holds two viewers (${ids.join(", ")})`);
@@ -138,7 +153,7 @@ try {
   await browser.close();
 }
 
-// 6. Without WebGPU the page explains itself instead of staying blank.
+// 7. Without WebGPU the page explains itself instead of staying blank.
 const plain = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
   headless: false,

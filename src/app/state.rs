@@ -97,13 +97,10 @@ impl ViewerState {
     pub fn startup(hash: &str, stored: Option<(String, String)>) -> Self {
         let mut state = ViewerState::default();
         let hash = hash.trim_start_matches('#');
-        let has_look = hash
-            .split('&')
-            .filter(|pair| !pair.is_empty())
-            .any(|pair| {
-                let key = pair.split('=').next().unwrap_or("");
-                !url::PAGE_KEYS.contains(&key)
-            });
+        let has_look = hash.split('&').filter(|pair| !pair.is_empty()).any(|pair| {
+            let key = pair.split('=').next().unwrap_or("");
+            !url::PAGE_KEYS.contains(&key)
+        });
         if !has_look {
             if let Some((base, json)) = stored {
                 if state.load_json(&json).is_ok() && builtin_preset(&base).is_some() {

@@ -98,7 +98,11 @@ impl SceneControls {
                 Ok(n) if (1..=MAX_CROWD).contains(&n) => {
                     self.crowd = Some(n);
                 }
-                _ => return Err(format!("ignored characters={value}: expected 1..={MAX_CROWD}")),
+                _ => {
+                    return Err(format!(
+                        "ignored characters={value}: expected 1..={MAX_CROWD}"
+                    ))
+                }
             },
             "lod" => self.lod = flag(value)?,
             "lod_pixels" => match value.parse::<f32>() {

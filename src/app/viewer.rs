@@ -204,7 +204,9 @@ impl Viewer {
         }
         if self.state.scene.animate {
             let now = web::now_ms();
-            let step = self.last_ms.map_or(0.0, |last| ((now - last) / 1000.0) as f32);
+            let step = self
+                .last_ms
+                .map_or(0.0, |last| ((now - last) / 1000.0) as f32);
             // A hidden tab or a slow frame does not jump the motion.
             self.time += step.clamp(0.0, 0.1);
             self.last_ms = Some(now);
@@ -257,6 +259,18 @@ impl Viewer {
             self.ready = true;
             self.dirty_frame = false;
             self.last_settings = Some(settings);
+            let stats = frame.stats;
+            web::set_stats_json(
+                serde_json::json!({
+                    "characters": frame.scene.characters.len(),
+                    "strands": stats.strands,
+                    "vertices": stats.vertices,
+                    "draws_per_pass": stats.hair_draws_per_pass,
+                    "dispatches": stats.dispatches,
+                    "time": self.time,
+                })
+                .to_string(),
+            );
         }
         if let Some(texture) = self.texture {
             ui.painter().image(
@@ -301,7 +315,10 @@ impl eframe::App for Viewer {
             frame_ms: f64::from_bits(self.gpu_ms.load(Ordering::Relaxed)) as f32,
             strands: drawn.strands,
             vertices: drawn.vertices,
-            characters: self.frame.as_ref().map_or(0, |f| f.scene.characters.len() as u32),
+            characters: self
+                .frame
+                .as_ref()
+                .map_or(0, |f| f.scene.characters.len() as u32),
             draws: drawn.hair_draws_per_pass,
             adapter: self.gpu.adapter_info.name.clone(),
         };

@@ -16,7 +16,9 @@ pub struct GpuContext {
 impl GpuContext {
     /// Whether the device can write GPU timestamps in passes.
     pub fn has_timestamps(&self) -> bool {
-        self.device.features().contains(wgpu::Features::TIMESTAMP_QUERY)
+        self.device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
     }
 }
 

@@ -207,7 +207,15 @@ impl SceneRenderer {
                 end_of_pass_write_index: Some(1),
             }),
         );
-        self.encode_passes(ctx, renderer, encoder, uniforms, targets, update_shadows, timestamps);
+        self.encode_passes(
+            ctx,
+            renderer,
+            encoder,
+            uniforms,
+            targets,
+            update_shadows,
+            timestamps,
+        );
     }
 
     /// Records the drawing alone (shadows and camera pass) of strands

@@ -281,7 +281,13 @@ impl GpuGenerator {
         strand_count: u32,
         timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
-        self.run(encoder, &self.write_limit, strands, strand_count, timestamps);
+        self.run(
+            encoder,
+            &self.write_limit,
+            strands,
+            strand_count,
+            timestamps,
+        );
     }
 
     fn run(
@@ -355,7 +361,10 @@ impl SceneData {
             + bytes(mesh.len(), std::mem::size_of::<MeshVertex>())
             + bytes(faces.len(), 16)
             + bytes(first.len(), 4)
-            + bytes(tips.len(), std::mem::size_of::<crate::style::clump::ClumpTexel>());
+            + bytes(
+                tips.len(),
+                std::mem::size_of::<crate::style::clump::ClumpTexel>(),
+            );
         Ok(SceneData {
             characters: storage_buffer(ctx, "characters", bytemuck::cast_slice(&gpu)),
             mesh_vertices: storage_buffer(ctx, "mesh vertices", bytemuck::cast_slice(&mesh)),
@@ -385,7 +394,14 @@ impl SceneData {
             .iter()
             .map(|first| lod::CharacterView {
                 first_strand: first,
-                extents: vec![lod::BundleExtent { centre: glam::Vec3::ZERO, radius: 0.0, size: 0.0 }; first.len() - 1],
+                extents: vec![
+                    lod::BundleExtent {
+                        centre: glam::Vec3::ZERO,
+                        radius: 0.0,
+                        size: 0.0
+                    };
+                    first.len() - 1
+                ],
             })
             .collect();
         lod::plan_frame(&views, self.segments, &lod::ViewInfo::NONE, None, u64::MAX)
@@ -452,7 +468,9 @@ impl GpuStrands {
 
     /// Bytes of the stored strands (the explicit baseline's memory).
     pub fn stored_bytes(scene: &SceneData) -> u64 {
-        scene.full_strands * (scene.segments as u64 + 1) * std::mem::size_of::<StrandVertex>() as u64
+        scene.full_strands
+            * (scene.segments as u64 + 1)
+            * std::mem::size_of::<StrandVertex>() as u64
     }
 
     /// Uploads `plan` (growing the buffers when needed) so that the next
@@ -480,7 +498,10 @@ impl GpuStrands {
         let mut rebind = false;
         let grow = |needed: u64| (needed + needed / 4).max(64);
         if needed_vertices > self.capacity_vertices {
-            assert!(self.mode == StrandMode::OnTheFly, "explicit strands are baked once");
+            assert!(
+                self.mode == StrandMode::OnTheFly,
+                "explicit strands are baked once"
+            );
             let capacity = grow(needed_vertices).min(limit / vertex_size);
             self.vertices = ctx.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("strand vertices"),

@@ -248,7 +248,7 @@ impl Renderer {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: true,
                         min_binding_size: wgpu::BufferSize::new(
-                            std::mem::size_of::<DrawUniform>() as u64,
+                            std::mem::size_of::<DrawUniform>() as u64
                         ),
                     },
                 ),
@@ -516,7 +516,11 @@ impl Renderer {
         });
         let head_instances = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("head instances"),
-            contents: bytemuck::bytes_of(&HeadInstance::new(Mat4::IDENTITY, &Shading::default(), 0)),
+            contents: bytemuck::bytes_of(&HeadInstance::new(
+                Mat4::IDENTITY,
+                &Shading::default(),
+                0,
+            )),
             usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
         });
         let draw_uniforms = device.create_buffer(&wgpu::BufferDescriptor {
@@ -603,11 +607,7 @@ impl Renderer {
     }
 
     /// The uniforms of a frame.
-    pub fn frame_uniforms(
-        &self,
-        settings: &RenderSettings,
-        encode_srgb: bool,
-    ) -> FrameUniforms {
+    pub fn frame_uniforms(&self, settings: &RenderSettings, encode_srgb: bool) -> FrameUniforms {
         let camera = &settings.camera;
         let aspect = settings.width as f32 / settings.height as f32;
         let view_proj = camera.projection(aspect) * camera.view();
@@ -645,12 +645,7 @@ impl Renderer {
                 camera.pixel_size_at_unit_distance(settings.height),
                 2.0 * radius / SHADOW_MAP_SIZE as f32,
             ),
-            strand: Vec4::new(
-                0.0,
-                0.35,
-                STRAND_OPACITY,
-                settings.min_pixel_width,
-            ),
+            strand: Vec4::new(0.0, 0.35, STRAND_OPACITY, settings.min_pixel_width),
             misc: [encode_srgb as u32, 0, 0, 0],
         }
     }
@@ -686,7 +681,12 @@ impl Renderer {
     fn write_draw_uniforms(&self, ctx: &GpuContext, strands: &GpuStrands) {
         let stride = shadow_stride(strands.strand_count);
         let mut slots = vec![0u8; DRAW_SLOT as usize * DRAW_SLOTS];
-        for (i, level) in strands.levels.iter().enumerate().take(crate::lod::MAX_LEVELS) {
+        for (i, level) in strands
+            .levels
+            .iter()
+            .enumerate()
+            .take(crate::lod::MAX_LEVELS)
+        {
             let vertex_step = match strands.mode {
                 super::StrandMode::OnTheFly => 1,
                 super::StrandMode::Explicit => 1 << level.level,
@@ -716,7 +716,12 @@ impl Renderer {
         } else {
             1
         };
-        for (i, level) in strands.levels.iter().enumerate().take(crate::lod::MAX_LEVELS) {
+        for (i, level) in strands
+            .levels
+            .iter()
+            .enumerate()
+            .take(crate::lod::MAX_LEVELS)
+        {
             let slot = if light { crate::lod::MAX_LEVELS + i } else { i };
             pass.set_bind_group(1, hair.bind_group, &[(slot as u64 * DRAW_SLOT) as u32]);
             let count = level.end_strand - level.first_strand;
@@ -937,8 +942,8 @@ impl Renderer {
                 },
             },
             wgpu::Extent3d {
-                width: width,
-                height: height,
+                width,
+                height,
                 depth_or_array_layers: 1,
             },
         );

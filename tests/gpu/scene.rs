@@ -108,7 +108,10 @@ pub fn lod_keeps_covered_area() -> Result<(), Failed> {
         let lod = hair_pixels(&setup.render(200, camera, still(Some(LodSettings::default())))?);
         let drawn = setup.frame.stats.strands;
         let change = (lod as f64 - full as f64) / full as f64;
-        println!("zoom {zoom}: {drawn} of 12000 strands, hair pixels {lod} vs {full} ({:+.1}%)", change * 100.0);
+        println!(
+            "zoom {zoom}: {drawn} of 12000 strands, hair pixels {lod} vs {full} ({:+.1}%)",
+            change * 100.0
+        );
         if full < 50 {
             return Err(format!("only {full} hair pixels at zoom {zoom}").into());
         }
@@ -137,9 +140,15 @@ pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
     let mut far = near;
     far.distance *= 1.03;
     let lod = Some(LodSettings::default());
-    let lod_change = mean_difference(&setup.render(200, near, still(lod))?, &setup.render(200, far, still(lod))?);
+    let lod_change = mean_difference(
+        &setup.render(200, near, still(lod))?,
+        &setup.render(200, far, still(lod))?,
+    );
     let strands = setup.frame.stats.strands;
-    let full_change = mean_difference(&setup.render(200, near, still(None))?, &setup.render(200, far, still(None))?);
+    let full_change = mean_difference(
+        &setup.render(200, near, still(None))?,
+        &setup.render(200, far, still(None))?,
+    );
     println!("LOD ({strands} strands) mean change {lod_change:.5}, full {full_change:.5}");
     if strands >= 12_000 {
         return Err("LOD is not active at this distance; the test would show nothing".into());
@@ -207,7 +216,15 @@ pub fn animation_regenerates_the_same_strands() -> Result<(), Failed> {
     let mut setup = setup(scene.clone(), StrandMode::OnTheFly)?;
     let camera = OrbitCamera::focused(scene.bounds(), 0.0, 0.0, 1.0);
     for (motion, time) in [(Motion::DEFAULT, 1.3f32), (Motion::DEFAULT, 4.2)] {
-        setup.render(32, camera, FrameOptions { time, motion, lod: None })?;
+        setup.render(
+            32,
+            camera,
+            FrameOptions {
+                time,
+                motion,
+                lod: None,
+            },
+        )?;
         let gpu_vertices = setup.frame.strands.read_back(ctx)?;
         compare_vertices(&reference(motion, time), &gpu_vertices, diagonal)?;
     }
@@ -217,15 +234,29 @@ pub fn animation_regenerates_the_same_strands() -> Result<(), Failed> {
         sway_cm: 0.0,
     };
     let at_rest = reference(Motion::STILL, 0.0);
-    setup.render(32, camera, FrameOptions { time: 2.0, motion: turn, lod: None })?;
+    setup.render(
+        32,
+        camera,
+        FrameOptions {
+            time: 2.0,
+            motion: turn,
+            lod: None,
+        },
+    )?;
     let turned = setup.frame.strands.read_back(ctx)?;
     let head = scene.head_transform(0, 2.0, turn);
     let worst = at_rest
         .iter()
         .zip(&turned)
-        .map(|(a, b)| head.transform_point3(Vec3::from(a.position)).distance(Vec3::from(b.position)))
+        .map(|(a, b)| {
+            head.transform_point3(Vec3::from(a.position))
+                .distance(Vec3::from(b.position))
+        })
         .fold(0.0f32, f32::max);
-    println!("head turn: worst deviation from rigid {:.2e} of the diagonal", worst / diagonal);
+    println!(
+        "head turn: worst deviation from rigid {:.2e} of the diagonal",
+        worst / diagonal
+    );
     if worst > 1e-4 * diagonal {
         return Err(format!("a head turn moved strands by {worst} off the rigid motion").into());
     }
@@ -246,7 +277,11 @@ pub fn explicit_baseline_draws_the_same_picture() -> Result<(), Failed> {
     let b = explicit.render(160, close, still(None))?;
     if a != b {
         let (_, fraction) = images_match(&a, &b);
-        return Err(format!("explicit differs from on the fly at full detail ({:.2}% of pixels)", fraction * 100.0).into());
+        return Err(format!(
+            "explicit differs from on the fly at full detail ({:.2}% of pixels)",
+            fraction * 100.0
+        )
+        .into());
     }
     let far = OrbitCamera::focused(bounds, 25.0, 10.0, 0.4);
     let lod = still(Some(LodSettings::default()));
@@ -258,7 +293,11 @@ pub fn explicit_baseline_draws_the_same_picture() -> Result<(), Failed> {
     let (same, fraction) = images_match(&a, &b);
     println!("with LOD: {:.2}% of pixels differ", fraction * 100.0);
     if !same {
-        return Err(format!("with LOD the pictures differ in {:.2}% of pixels", fraction * 100.0).into());
+        return Err(format!(
+            "with LOD the pictures differ in {:.2}% of pixels",
+            fraction * 100.0
+        )
+        .into());
     }
     Ok(())
 }
@@ -268,8 +307,18 @@ pub fn render_cli_draws_a_crowd() -> Result<(), Failed> {
     let path = std::env::temp_dir().join(format!("hairmesh-crowd-{}.png", std::process::id()));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
         .args([
-            "render", "--scene", "crowd", "--characters", "12", "--time", "2.5", "--set",
-            "strands.count=200", "--size", "160x90", "--out",
+            "render",
+            "--scene",
+            "crowd",
+            "--characters",
+            "12",
+            "--time",
+            "2.5",
+            "--set",
+            "strands.count=200",
+            "--size",
+            "160x90",
+            "--out",
         ])
         .arg(&path)
         .output()?;
@@ -287,7 +336,15 @@ pub fn render_cli_draws_a_crowd() -> Result<(), Failed> {
 pub fn bench_reports_json() -> Result<(), Failed> {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
         .args([
-            "bench", "--quick", "--json", "--characters", "1,2", "--frames", "2", "--strands", "100",
+            "bench",
+            "--quick",
+            "--json",
+            "--characters",
+            "1,2",
+            "--frames",
+            "2",
+            "--strands",
+            "100",
         ])
         .output()?;
     if !out.status.success() {
@@ -295,11 +352,14 @@ pub fn bench_reports_json() -> Result<(), Failed> {
     }
     let report: serde_json::Value = serde_json::from_slice(&out.stdout)?;
     for key in ["adapter", "timer"] {
-        if !report[key].as_str().is_some_and(|s| !s.is_empty()) {
+        if report[key].as_str().is_none_or(|s| s.is_empty()) {
             return Err(format!("no {key} in {report}").into());
         }
     }
-    let (mesh, explicit) = (report["hair_mesh_bytes"].as_u64(), report["explicit_bytes"].as_u64());
+    let (mesh, explicit) = (
+        report["hair_mesh_bytes"].as_u64(),
+        report["explicit_bytes"].as_u64(),
+    );
     if mesh.is_none_or(|b| b == 0) || explicit != Some(100 * 17 * 32) {
         return Err(format!("bytes: hair mesh {mesh:?}, explicit {explicit:?}").into());
     }
@@ -312,7 +372,10 @@ pub fn bench_reports_json() -> Result<(), Failed> {
     }
     for case in cases {
         for key in ["generate_ms", "draw_ms", "frame_ms"] {
-            if !case[key].as_f64().is_some_and(|t| t.is_finite() && t >= 0.0) {
+            if !case[key]
+                .as_f64()
+                .is_some_and(|t| t.is_finite() && t >= 0.0)
+            {
                 return Err(format!("case {case} has no {key}").into());
             }
         }
