@@ -129,7 +129,8 @@ try {
   await page.reload();
   if (await waitReady(page, "crowd")) {
     const first = await page.evaluate(() => window.hairmesh.stats());
-    await page.waitForTimeout(4000);
+    // SwiftShader draws a frame every few seconds here: wait for the next ones.
+    await page.waitForFunction((t) => window.hairmesh.stats().time > t, first.time, { timeout: 120_000 }).catch(() => {});
     const later = await page.evaluate(() => window.hairmesh.stats());
     check(first.characters === 12, `the crowd has 12 characters (${first.characters})`);
     check(first.dispatches === 1 && first.draws_per_pass >= 1 && first.draws_per_pass <= 8,
