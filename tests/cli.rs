@@ -290,6 +290,12 @@ fn render_rejects_bad_sizes_and_cameras() {
         ["--size", "big"],
         ["--camera", "sideways"],
         ["--camera", "10,95"],
+        ["--scene", "mob"],
+        ["--characters", "0"],
+        ["--characters", "5000"],
+        ["--lod", "maybe"],
+        ["--lod-pixels", "-3"],
+        ["--time", "NaN"],
     ] {
         let out = hairmesh(&[
             "render",
@@ -302,4 +308,24 @@ fn render_rejects_bad_sizes_and_cameras() {
         assert!(stderr(&out).contains(args[1]), "{args:?}: {}", stderr(&out));
         assert!(!stderr(&out).contains("panicked"));
     }
+}
+
+#[test]
+fn bench_rejects_bad_arguments_before_touching_the_gpu() {
+    for args in [
+        ["--characters", "0"],
+        ["--characters", "1,x"],
+        ["--frames", "0"],
+        ["--strands", "-1"],
+        ["--timer", "sundial"],
+    ] {
+        let out = hairmesh(&["bench", args[0], args[1]]);
+        assert!(!out.status.success(), "{args:?}");
+        let err = stderr(&out);
+        assert!(err.contains(args[1]) || err.contains(args[0]), "{args:?}: {err}");
+        assert!(!err.contains("panicked"));
+    }
+    let out = hairmesh(&["bench", "--preset", "no-such-look"]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("no-such-look"), "{}", stderr(&out));
 }
