@@ -91,6 +91,20 @@ fn strand_index(id: vec3<u32>, groups: vec3<u32>) -> u32 {
     return id.y * groups.x * 64u + id.x;
 }
 
+// What the ribbons need of drawn strand `strand` of bundle `bundle_index`,
+// whose vertices start at `vertex_base`: the last strand of a bundle fades
+// in (its extra width factor), the others are drawn at the bundle's width.
+fn write_record(strand: u32, bundle_index: u32, vertex_base: u32) {
+    let bundle = bundles[bundle_index];
+    let is_last = strand + 1u == bundles[bundle_index + 1u].first_strand;
+    strand_records[strand] = StrandRecord(
+        vertex_base,
+        bundle.character,
+        bundle.width_scale * select(1.0, bundle.last_width, is_last),
+        bundle.morph,
+    );
+}
+
 @compute @workgroup_size(64)
 fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let strand = strand_index(id, groups);
@@ -105,13 +119,7 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroup
     let index_in_face = strand - bundle.first_strand;
     let segments = bundle.segments;
     let base = bundle.vertex_base + index_in_face * (segments + 1u);
-    let is_last = strand + 1u == bundles[bundle_index + 1u].first_strand;
-    strand_records[strand] = StrandRecord(
-        base,
-        bundle.character,
-        bundle.width_scale * select(1.0, bundle.last_width, is_last),
-        bundle.morph,
-    );
+    write_record(strand, bundle_index, base);
 
     let root = strand_root(bundle.face, index_in_face);
     let face = faces[character.face_base + bundle.face];
@@ -203,13 +211,7 @@ fn select_explicit(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wo
     let character = characters[bundle.character];
     let index_in_face = strand - bundle.first_strand;
     let stored = character.strand_base + first_strand[character.first_strand_base + bundle.face] + index_in_face;
-    let is_last = strand + 1u == bundles[bundle_index + 1u].first_strand;
-    strand_records[strand] = StrandRecord(
-        stored * uniforms.counts.z,
-        bundle.character,
-        bundle.width_scale * select(1.0, bundle.last_width, is_last),
-        bundle.morph,
-    );
+    write_record(strand, bundle_index, stored * uniforms.counts.z);
 }
 
 // The bandwidth bound generation is measured against: the same vertices

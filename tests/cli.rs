@@ -322,7 +322,10 @@ fn bench_rejects_bad_arguments_before_touching_the_gpu() {
         let out = hairmesh(&["bench", args[0], args[1]]);
         assert!(!out.status.success(), "{args:?}");
         let err = stderr(&out);
-        assert!(err.contains(args[1]) || err.contains(args[0]), "{args:?}: {err}");
+        assert!(
+            err.contains(args[1]) || err.contains(args[0]),
+            "{args:?}: {err}"
+        );
         assert!(!err.contains("panicked"));
     }
     let out = hairmesh(&["bench", "--preset", "no-such-look"]);

@@ -265,26 +265,36 @@ fn export_on_gpu_matches_cpu() -> Result<(), Failed> {
     Ok(())
 }
 
-fn render_cli_writes_a_png() -> Result<(), Failed> {
-    let path = std::env::temp_dir().join(format!("hairmesh-render-{}.png", std::process::id()));
+/// Runs `hairmesh render ARGS --out TMP.png` and reads the image, which
+/// must be `size` pixels.
+fn render_with_cli(args: &[&str], size: (u32, u32)) -> Result<image::RgbaImage, Failed> {
+    let path = std::env::temp_dir().join(format!(
+        "hairmesh-render-{}-{}.png",
+        std::process::id(),
+        args.join("_").replace(['/', '='], "-")
+    ));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
-        .args([
-            "render",
-            "--set",
-            "strands.count=5000",
-            "--size",
-            "96x64",
-            "--out",
-        ])
+        .arg("render")
+        .args(args)
+        .arg("--out")
         .arg(&path)
         .output()?;
     if !out.status.success() {
         return Err(format!("render failed: {}", String::from_utf8_lossy(&out.stderr)).into());
     }
     let image = image::open(&path)?.to_rgba8();
-    if image.dimensions() != (96, 64) {
+    let _ = std::fs::remove_file(&path);
+    if image.dimensions() != size {
         return Err(format!("wrong size {:?}", image.dimensions()).into());
     }
+    Ok(image)
+}
+
+fn render_cli_writes_a_png() -> Result<(), Failed> {
+    let image = render_with_cli(
+        &["--set", "strands.count=5000", "--size", "96x64"],
+        (96, 64),
+    )?;
     // Hair pixels: the centre column holds some brownish (red > blue) pixels
     // that are not the grey backdrop.
     let hair = image

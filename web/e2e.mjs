@@ -136,6 +136,7 @@ try {
     check(first.dispatches === 1 && first.draws_per_pass >= 1 && first.draws_per_pass <= 8,
       `the crowd is one dispatch and ${first.draws_per_pass} draws per pass`);
     check(later.time > first.time, `the animation plays (t = ${first.time?.toFixed(2)} s, then ${later.time?.toFixed(2)} s)`);
+    if (screenshotPath) writeFileSync(screenshotPath.replace(/\.png$/, "-crowd.png"), await page.screenshot());
   }
 
   // 6. The embedding example shows two viewers.

@@ -304,30 +304,22 @@ pub fn explicit_baseline_draws_the_same_picture() -> Result<(), Failed> {
 
 /// `hairmesh render --scene crowd` writes the crowd.
 pub fn render_cli_draws_a_crowd() -> Result<(), Failed> {
-    let path = std::env::temp_dir().join(format!("hairmesh-crowd-{}.png", std::process::id()));
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
-        .args([
-            "render",
-            "--scene",
-            "crowd",
-            "--characters",
-            "12",
-            "--time",
-            "2.5",
-            "--set",
-            "strands.count=200",
-            "--size",
-            "160x90",
-            "--out",
-        ])
-        .arg(&path)
-        .output()?;
-    if !out.status.success() {
-        return Err(format!("render failed: {}", String::from_utf8_lossy(&out.stderr)).into());
-    }
-    let image = image::open(&path)?.to_rgba8();
-    if image.dimensions() != (160, 90) {
-        return Err(format!("wrong size {:?}", image.dimensions()).into());
+    let args = [
+        "--scene",
+        "crowd",
+        "--characters",
+        "12",
+        "--time",
+        "2.5",
+        "--set",
+        "strands.count=200",
+        "--size",
+        "160x90",
+    ];
+    let image = super::render_with_cli(&args, (160, 90))?;
+    let corner = *image.get_pixel(0, 0);
+    if image.pixels().all(|p| *p == corner) {
+        return Err("the crowd image is blank".into());
     }
     Ok(())
 }
