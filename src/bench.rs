@@ -283,12 +283,15 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
                     mode,
                 ) {
                     Ok(case) => cases.push(case),
-                    Err(GpuError::TooLarge { .. } | GpuError::Scene(_)) => skipped.push(Skipped {
-                        characters,
-                        lod,
-                        mode: mode.name(),
-                        reason: skip_reason(&one, characters, &ctx),
-                    }),
+                    // Too big for this adapter's buffers: say so, measure the rest.
+                    Err(e @ (GpuError::TooLarge { .. } | GpuError::Scene(_))) => {
+                        skipped.push(Skipped {
+                            characters,
+                            lod,
+                            mode: mode.name(),
+                            reason: e.to_string(),
+                        })
+                    }
                     Err(e) => return Err(e.to_string()),
                 }
             }
@@ -312,14 +315,6 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
         cases,
         skipped,
     })
-}
-
-fn skip_reason(one: &SceneData, characters: u32, ctx: &GpuContext) -> String {
-    format!(
-        "{characters} characters' strands need {} MiB in one buffer; this adapter allows {} MiB",
-        (GpuStrands::stored_bytes(one) * characters as u64) >> 20,
-        crate::gpu::generator::binding_limit(ctx) >> 20
-    )
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -133,8 +133,9 @@ try {
     await page.waitForFunction((t) => window.hairmesh.stats().time > t, first.time, { timeout: 120_000 }).catch(() => {});
     const later = await page.evaluate(() => window.hairmesh.stats());
     check(first.characters === 12, `the crowd has 12 characters (${first.characters})`);
-    check(first.dispatches === 1 && first.draws_per_pass >= 1 && first.draws_per_pass <= 8,
-      `the crowd is one dispatch and ${first.draws_per_pass} draws per pass`);
+    check(first.dispatches === 1 && first.draws_per_pass >= 1 && first.draws_per_pass <= 8
+      && first.hair_draws === 3 * first.draws_per_pass && first.head_draws === 2,
+      `the crowd is one dispatch, ${first.hair_draws} hair draws and ${first.head_draws} head draws`);
     check(later.time > first.time, `the animation plays (t = ${first.time?.toFixed(2)} s, then ${later.time?.toFixed(2)} s)`);
     if (screenshotPath) writeFileSync(screenshotPath.replace(/\.png$/, "-crowd.png"), await page.screenshot());
   }

@@ -112,7 +112,8 @@ fn scene_controls(ui: &mut egui::Ui, state: &mut ViewerState, actions: &mut Acti
             scene.animate = true;
             actions.scene_changed = true;
         }
-        let label = if scene.animate { "⏸ pause" } else { "▶ play" };
+        // Plain words: egui's default fonts have no pause symbol.
+        let label = if scene.animate { "pause" } else { "▶ play" };
         if ui
             .button(label)
             .on_hover_text("Animate: a head turn and a sway of the hair mesh; strands are regenerated from it every frame.")
@@ -265,7 +266,7 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
         .show(ctx, |ui| {
             ui.label(
                 egui::RichText::new(format!(
-                    "{:.1} ms/frame\n{} characters\n{} strands drawn\n{} vertices\n{} draws/pass\n{}",
+                    "{:.1} ms/frame\n{} characters\n{} strands\n{} vertices\n{} draws/pass\n{}",
                     stats.frame_ms,
                     stats.characters,
                     stats.strands,

@@ -266,6 +266,8 @@ impl Viewer {
                     "strands": stats.strands,
                     "vertices": stats.vertices,
                     "draws_per_pass": stats.hair_draws_per_pass,
+                    "hair_draws": stats.hair_draws,
+                    "head_draws": stats.head_draws,
                     "dispatches": stats.dispatches,
                     "time": self.time,
                 })

@@ -34,10 +34,13 @@ pub struct FrameStats {
     pub strands: u32,
     pub vertices: u64,
     pub bundles: u32,
-    /// Compute dispatches and hair draws per pass, for the whole scene.
+    /// Compute dispatches, hair draws and head draws recorded for the last
+    /// frame (all passes), for the whole scene; and the hair draws of each
+    /// pass (one per level of detail).
     pub dispatches: u32,
+    pub hair_draws: u32,
+    pub head_draws: u32,
     pub hair_draws_per_pass: u32,
-    pub head_draws_per_pass: u32,
     /// The α used (raised above the requested one when the frame had to fit).
     pub lod_pixels: Option<f32>,
 }
@@ -175,9 +178,10 @@ impl SceneRenderer {
             strands: plan.strands,
             vertices: plan.vertices,
             bundles: plan.bundles.len() as u32 - 1,
-            dispatches: 1,
+            dispatches: 0,
+            hair_draws: 0,
+            head_draws: 0,
             hair_draws_per_pass: plan.levels.len() as u32,
-            head_draws_per_pass: 1,
             lod_pixels: plan.lod_pixels,
         };
         Ok(plan)
@@ -188,7 +192,7 @@ impl SceneRenderer {
     /// generation, 2-3 around drawing.
     #[allow(clippy::too_many_arguments)]
     pub fn encode(
-        &self,
+        &mut self,
         ctx: &GpuContext,
         generator: &GpuGenerator,
         renderer: &Renderer,
@@ -216,6 +220,13 @@ impl SceneRenderer {
             update_shadows,
             timestamps,
         );
+        self.count_calls(generator, renderer);
+    }
+
+    /// Records what this frame's encoding really issued.
+    fn count_calls(&mut self, generator: &GpuGenerator, renderer: &Renderer) {
+        self.stats.dispatches = generator.take_dispatch_count();
+        (self.stats.hair_draws, self.stats.head_draws) = renderer.take_draw_counts();
     }
 
     /// Records the drawing alone (shadows and camera pass) of strands

@@ -96,6 +96,8 @@ pub struct GpuGenerator {
     select_explicit: wgpu::ComputePipeline,
     write_limit: wgpu::ComputePipeline,
     layout: wgpu::BindGroupLayout,
+    /// Dispatches recorded since the last [`GpuGenerator::take_dispatch_count`].
+    dispatches: std::sync::atomic::AtomicU32,
 }
 
 /// A scene's hair meshes and looks on the GPU.
@@ -231,6 +233,7 @@ impl GpuGenerator {
             select_explicit: pipeline("select_explicit"),
             write_limit: pipeline("write_limit"),
             layout,
+            dispatches: Default::default(),
         }
     }
 
@@ -307,6 +310,14 @@ impl GpuGenerator {
         let groups = count.div_ceil(WORKGROUP_SIZE);
         let x = groups.clamp(1, MAX_GROUPS_PER_DIMENSION);
         pass.dispatch_workgroups(x, groups.div_ceil(x).max(1), 1);
+        self.dispatches
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Dispatches recorded since the last call.
+    pub fn take_dispatch_count(&self) -> u32 {
+        self.dispatches
+            .swap(0, std::sync::atomic::Ordering::Relaxed)
     }
 }
 
@@ -559,11 +570,7 @@ impl GpuStrands {
             vertices: strands as u64 * self.vertices_per_strand as u64,
             ..Default::default()
         };
-        self.prepare(ctx, generator, scene, &plan)?;
-        let counts = [strands, 0, self.vertices_per_strand, 0];
-        ctx.queue
-            .write_buffer(&self.uniforms, 0, bytemuck::cast_slice(&counts));
-        Ok(())
+        self.prepare(ctx, generator, scene, &plan)
     }
 
     /// Copies the generated vertices back to the CPU (in plan order).

@@ -31,6 +31,7 @@ use crate::head::head_mesh;
 use crate::preset::Shading;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
+use std::sync::atomic::{AtomicU32, Ordering};
 use wgpu::util::DeviceExt;
 
 /// Per-frame uniforms. Mirrors `FrameUniforms` in shaders/shared/camera.wgsl.
@@ -170,6 +171,9 @@ pub struct Renderer {
     head_instances: wgpu::Buffer,
     head_instance_count: u32,
     draw_uniforms: wgpu::Buffer,
+    /// Hair and head draw calls recorded since the last [`Renderer::take_draw_counts`].
+    hair_draws: AtomicU32,
+    head_draws: AtomicU32,
     pub sample_count: u32,
     pub color_format: wgpu::TextureFormat,
 }
@@ -541,6 +545,8 @@ impl Renderer {
             head_instances,
             head_instance_count: 1,
             draw_uniforms,
+            hair_draws: AtomicU32::new(0),
+            head_draws: AtomicU32::new(0),
             sample_count,
             color_format,
         }
@@ -726,6 +732,7 @@ impl Renderer {
             pass.set_bind_group(1, hair.bind_group, &[(slot as u64 * DRAW_SLOT) as u32]);
             let count = level.end_strand - level.first_strand;
             pass.draw(0..(level.segments + 1) * 2, 0..count.div_ceil(stride));
+            self.hair_draws.fetch_add(1, Ordering::Relaxed);
         }
     }
 
@@ -840,6 +847,15 @@ impl Renderer {
         }
     }
 
+    /// (hair draws, head draws) recorded since the last call: what a frame
+    /// really cost in draw calls, for the stats and the tests.
+    pub fn take_draw_counts(&self) -> (u32, u32) {
+        (
+            self.hair_draws.swap(0, Ordering::Relaxed),
+            self.head_draws.swap(0, Ordering::Relaxed),
+        )
+    }
+
     /// Fraction of deep opacity map texels whose deepest layer holds some
     /// hair opacity after the last frame: a check that hair shadows hair.
     pub fn opacity_coverage(&self, ctx: &GpuContext) -> Result<f32, GpuError> {
@@ -880,6 +896,7 @@ impl Renderer {
         pass.set_vertex_buffer(1, self.head_instances.slice(..));
         pass.set_index_buffer(self.head_indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.head_index_count, 0, 0..self.head_instance_count);
+        self.head_draws.fetch_add(1, Ordering::Relaxed);
     }
 
     /// Renders one frame of already generated strands into an RGBA8 image

@@ -162,8 +162,9 @@ pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
     Ok(())
 }
 
-/// 3 or 40 characters: one dispatch, one head draw, at most one hair draw
-/// per level; the crowd shows up in the image.
+/// 3 or 40 characters: one dispatch, one head draw and at most one hair
+/// draw per level in each pass (counted as recorded); the crowd shows up in
+/// the image.
 pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
     let mut preset = builtin_preset("wavy").unwrap();
     preset.strands.count = 150;
@@ -178,9 +179,13 @@ pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
         let image = setup.render(160, camera, options)?;
         let stats = setup.frame.stats;
         println!("{count} characters: {stats:?}");
+        // Three passes draw hair (light depth, deep opacity, camera), two the
+        // heads (head shadow, camera); one dispatch generates everything.
+        let levels = level_count(preset.strands.segments);
         if stats.dispatches != 1
-            || stats.head_draws_per_pass != 1
-            || stats.hair_draws_per_pass > level_count(preset.strands.segments)
+            || stats.head_draws != 2
+            || stats.hair_draws != 3 * stats.hair_draws_per_pass
+            || stats.hair_draws_per_pass > levels
             || stats.hair_draws_per_pass == 0
         {
             return Err(format!("{count} characters took {stats:?}").into());
