@@ -52,9 +52,8 @@ pub struct BenchArgs {
     pub preset: String,
     /// How to time generation and drawing: GPU timestamp queries, the wall
     /// clock around separate submissions, or `auto`: timestamps where the
-    /// adapter has them and is a real GPU (lavapipe writes a compute pass's
-    /// end timestamp before its threads finish, so its compute times are
-    /// not measured by them).
+    /// adapter has them and is a real GPU (lavapipe's timestamps do not
+    /// bracket compute work: they put a 10 ms generation at 0.02 ms).
     #[arg(long, value_enum, default_value_t = TimerChoice::Auto)]
     pub timer: TimerChoice,
 }
