@@ -154,6 +154,31 @@ fn a_fully_morphed_level_is_the_next_coarser_one() {
     assert_eq!(morphed(0.0), points);
 }
 
+/// A built-in hair mesh with its strands allocated, as the planner sees it.
+struct Planned {
+    mesh: hairmesh::hairmesh::HairMesh,
+    first: Vec<u32>,
+}
+
+impl Planned {
+    fn new(name: &str, strands: u32) -> Self {
+        let mesh = builtin::builtin(name).unwrap();
+        let first = allocate_strands(&mesh, strands);
+        Planned { mesh, first }
+    }
+
+    fn views(&self) -> [CharacterView<'_>; 1] {
+        [CharacterView {
+            first_strand: &self.first,
+            extents: bundle_extents(&self.mesh),
+        }]
+    }
+
+    fn bounds(&self) -> (Vec3, Vec3) {
+        hairmesh::camera::scene_bounds(&self.mesh)
+    }
+}
+
 fn view_of(camera: &OrbitCamera, height: u32) -> ViewInfo {
     ViewInfo {
         eye: camera.eye(),
@@ -165,13 +190,10 @@ fn view_of(camera: &OrbitCamera, height: u32) -> ViewInfo {
 
 #[test]
 fn plans_group_levels_and_lay_out_vertices() {
-    let mesh = builtin::builtin("long").unwrap();
-    let first = allocate_strands(&mesh, 20_000);
-    let bounds = hairmesh::camera::scene_bounds(&mesh);
-    let views = [CharacterView {
-        first_strand: &first,
-        extents: bundle_extents(&mesh),
-    }];
+    let planned = Planned::new("long", 20_000);
+    let (mesh, first) = (&planned.mesh, &planned.first);
+    let bounds = planned.bounds();
+    let views = planned.views();
     let camera = OrbitCamera::framing(bounds, 30.0, 10.0, 0.4);
     let plan = plan_frame(
         &views,
@@ -221,13 +243,9 @@ fn plans_group_levels_and_lay_out_vertices() {
 
 #[test]
 fn detail_falls_with_distance_and_culling_drops_what_is_not_seen() {
-    let mesh = builtin::builtin("bob").unwrap();
-    let first = allocate_strands(&mesh, 20_000);
-    let bounds = hairmesh::camera::scene_bounds(&mesh);
-    let views = [CharacterView {
-        first_strand: &first,
-        extents: bundle_extents(&mesh),
-    }];
+    let planned = Planned::new("bob", 20_000);
+    let bounds = planned.bounds();
+    let views = planned.views();
     let strands_at = |zoom: f32| {
         let camera = OrbitCamera::framing(bounds, 0.0, 10.0, zoom);
         plan_frame(
@@ -276,13 +294,9 @@ fn detail_falls_with_distance_and_culling_drops_what_is_not_seen() {
 
 #[test]
 fn a_frame_over_budget_lowers_detail_or_says_why() {
-    let mesh = builtin::builtin("long").unwrap();
-    let first = allocate_strands(&mesh, 50_000);
-    let views = [CharacterView {
-        first_strand: &first,
-        extents: bundle_extents(&mesh),
-    }];
-    let camera = OrbitCamera::framing(hairmesh::camera::scene_bounds(&mesh), 0.0, 0.0, 1.0);
+    let planned = Planned::new("long", 50_000);
+    let views = planned.views();
+    let camera = OrbitCamera::framing(planned.bounds(), 0.0, 0.0, 1.0);
     let view = view_of(&camera, 2000);
     let budget = 200_000;
     let plan = plan_frame(&views, 32, &view, Some(LodSettings::default()), budget).unwrap();
