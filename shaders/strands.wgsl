@@ -103,7 +103,8 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     // Taper toward the tip; never thinner than the minimum pixel width, and
     // whatever is drawn wider than the strand counts as partial coverage.
     let width = look.x * record.width * mix(1.0, frame.strand.y, v.w);
-    let drawn = max(width, pixel * frame.strand.w * mix(1.0, 0.6, v.w));
+    // A strand fading in under LOD (record.width < 1) fades its minimum width too.
+    let drawn = max(width, pixel * frame.strand.w * mix(1.0, 0.6, v.w) * min(record.width, 1.0));
     let world = v.position + across * (0.5 * side * drawn);
     var out: HairVarying;
     out.clip = view_proj * vec4<f32>(world, 1.0);

@@ -136,7 +136,8 @@ pub struct Report {
     pub segments: u32,
     pub hair_mesh_bytes: u64,
     pub explicit_bytes: u64,
-    pub write_limit_ms: f64,
+    /// `None` when one character's vertices do not fit one buffer here.
+    pub write_limit_ms: Option<f64>,
     pub cases: Vec<Case>,
     pub skipped: Vec<Skipped>,
 }
@@ -261,8 +262,12 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
         )
         .map_err(|e| e.to_string())?
     };
-    let write_limit_ms = measure_write_limit(&ctx, &generator, &one, timer.as_ref(), config.frames)
-        .map_err(|e| e.to_string())?;
+    let write_limit_ms =
+        match measure_write_limit(&ctx, &generator, &one, timer.as_ref(), config.frames) {
+            Ok(ms) => Some(ms),
+            Err(GpuError::TooLarge { .. }) => None,
+            Err(e) => return Err(e.to_string()),
+        };
 
     let mut cases = Vec::new();
     let mut skipped = Vec::new();
@@ -471,10 +476,12 @@ fn print_table(report: &Report) {
         report.explicit_bytes as f64 / (1024.0 * 1024.0),
         report.explicit_bytes as f64 / report.hair_mesh_bytes as f64
     );
-    println!(
-        "write limit      {:.3} ms to write one character's vertex bytes",
-        report.write_limit_ms
-    );
+    match report.write_limit_ms {
+        Some(ms) => println!("write limit      {ms:.3} ms to write one character's vertex bytes"),
+        None => println!(
+            "write limit      not measured: one character's vertices exceed one buffer here"
+        ),
+    }
     println!();
     println!(
         "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9}",

@@ -15,15 +15,20 @@
 //!
 //! so the drawn width sums to exactly N strands' worth at every L (coverage
 //! is kept), and as L grows the next strand fades in from zero width rather
-//! than popping. δ staggers the distances at which bundles gain a strand.
+//! than popping (the renderer's minimum ribbon width fades with it). Where
+//! strands are thinner than that minimum even when widened, the minimum
+//! decides and fewer strands cover less, except where hair overlaps, which
+//! in a head of hair is nearly everywhere (tests/gpu.rs measures it). δ staggers the distances at which bundles gain a strand.
 //!
 //! Vertices: a level j draws S / 2^j segments (S the strands' segment count,
 //! halved while it stays even and at least [`MIN_SEGMENTS`]). The continuous
 //! level `j + m = -log2(L) · VERTEX_RATE` picks j, and m ∈ [0, 1) morphs the
 //! odd vertices of level j toward the midpoint of their neighbours (in the
 //! vertex shader); at m = 1 they lie on the coarser polyline, which is level
-//! j + 1, so dropping them changes nothing. Bundles entirely outside the
-//! view frustum are culled. Bundles are grouped by level so that each level
+//! j + 1, so dropping them changes nothing. Bundles are culled when neither
+//! they nor the shadow they cast (swept away from the light across the
+//! scene) touch the view frustum: hair outside the picture still shadows
+//! hair in it. Bundles are grouped by level so that each level
 //! is one draw: a frame has at most [`MAX_LEVELS`] draws per pass, whatever
 //! the number of characters.
 
@@ -199,6 +204,10 @@ pub struct ViewInfo {
     pub height: f32,
     /// tan of half the vertical field of view.
     pub tan_half_fov: f32,
+    /// Unit direction toward the key light, and how far shadows reach (the
+    /// scene's diameter): culling keeps bundles whose shadows are in view.
+    pub light_dir: Vec3,
+    pub shadow_reach: f32,
 }
 
 impl ViewInfo {
@@ -208,6 +217,8 @@ impl ViewInfo {
         view_proj: Mat4::IDENTITY,
         height: 1.0,
         tan_half_fov: 1.0,
+        light_dir: Vec3::Y,
+        shadow_reach: 0.0,
     };
 
     /// The six frustum planes (inward normals) of a [0, 1]-depth projection.
@@ -233,6 +244,8 @@ pub struct LevelRange {
     pub end_strand: u32,
     /// Halvings from the full segment count (the explicit baseline's vertex step is 2^level).
     pub level: u32,
+    /// Bundles in the range.
+    pub bundles: u32,
 }
 
 /// A frame's drawn bundles, grouped by level.
@@ -311,8 +324,14 @@ fn plan_with(
                     morph: 0.0,
                 },
                 Some(settings) => {
-                    let centre = extent.centre.extend(1.0);
-                    if planes.iter().any(|p| p.dot(centre) < -extent.radius) {
+                    // The capsule from the bundle to where its shadow falls
+                    // is outside when both ends are behind one plane.
+                    let near = extent.centre.extend(1.0);
+                    let far = (extent.centre - view.light_dir * view.shadow_reach).extend(1.0);
+                    if planes
+                        .iter()
+                        .any(|p| p.dot(near) < -extent.radius && p.dot(far) < -extent.radius)
+                    {
                         continue;
                     }
                     let distance = view.eye.distance(extent.centre).max(1e-3);
@@ -341,6 +360,7 @@ fn plan_with(
     let (mut strand, mut vertex) = (0u32, 0u64);
     for (level, bundles) in by_level.into_iter().enumerate() {
         let first = strand;
+        let bundle_count = bundles.len() as u32;
         let level_segments = segments >> level;
         for (mut bundle, count) in bundles {
             bundle.first_strand = strand;
@@ -355,6 +375,7 @@ fn plan_with(
                 first_strand: first,
                 end_strand: strand,
                 level: level as u32,
+                bundles: bundle_count,
             });
         }
     }

@@ -185,7 +185,43 @@ fn view_of(camera: &OrbitCamera, height: u32) -> ViewInfo {
         view_proj: camera.projection(1.0) * camera.view(),
         height: height as f32,
         tan_half_fov: (camera.fov_y_degrees.to_radians() * 0.5).tan(),
+        light_dir: Vec3::Y,
+        shadow_reach: 0.0,
     }
+}
+
+#[test]
+fn culling_keeps_hair_whose_shadow_falls_in_view() {
+    let planned = Planned::new("long", 20_000);
+    let views = planned.views();
+    // Looking at the floor below the hair, lit from straight above: no
+    // hair is in the picture, but all of it shadows what is.
+    let camera = OrbitCamera {
+        target: Vec3::new(0.0, -70.0, 0.0),
+        yaw_degrees: 0.0,
+        pitch_degrees: 0.0,
+        distance: 20.0,
+        fov_y_degrees: 30.0,
+    };
+    let lod = Some(LodSettings::default());
+    let unlit = plan_frame(&views, 32, &view_of(&camera, 300), lod, u64::MAX).unwrap();
+    let lit_from_above = ViewInfo {
+        light_dir: Vec3::Y,
+        shadow_reach: 80.0,
+        ..view_of(&camera, 300)
+    };
+    let lit = plan_frame(&views, 32, &lit_from_above, lod, u64::MAX).unwrap();
+    let faces = |plan: &hairmesh::lod::FramePlan| plan.bundles.len() - 1;
+    assert_eq!(
+        faces(&unlit),
+        0,
+        "hair out of view, casting no shadow into it, was drawn"
+    );
+    assert_eq!(
+        faces(&lit),
+        planned.mesh.faces.len(),
+        "bundles above the view that shadow it were culled"
+    );
 }
 
 #[test]

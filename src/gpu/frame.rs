@@ -125,7 +125,12 @@ impl SceneRenderer {
             StrandMode::OnTheFly => options.motion,
             StrandMode::Explicit => Motion::STILL,
         };
-        let pose = (options.time, motion);
+        // A still scene has one pose, whatever the clock says.
+        let pose = if motion == Motion::STILL {
+            (0.0, motion)
+        } else {
+            (options.time, motion)
+        };
         let posed: Vec<crate::hairmesh::HairMesh> = (0..self.scene.characters.len())
             .map(|i| self.scene.posed_mesh(i, options.time, motion))
             .collect();
@@ -155,6 +160,8 @@ impl SceneRenderer {
             view_proj: camera.projection(aspect) * camera.view(),
             height: settings.height as f32,
             tan_half_fov: (camera.fov_y_degrees.to_radians() * 0.5).tan(),
+            light_dir: super::renderer::KEY_LIGHT.normalize(),
+            shadow_reach: (settings.scene_bounds.1 - settings.scene_bounds.0).length(),
         };
         let views: Vec<CharacterView> = posed
             .iter()

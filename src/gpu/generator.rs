@@ -467,8 +467,11 @@ impl GpuStrands {
             capacity_bundles: 0,
         };
         if mode == StrandMode::Explicit {
-            // Bake: one full-detail generation into the buffer that is kept.
-            strands.prepare(ctx, generator, scene, &scene.full_plan())?;
+            // Bake: one full-detail generation into the buffer that is kept,
+            // allocated at exactly its size.
+            let plan = scene.full_plan();
+            strands.reserve_vertices(ctx, generator, scene, plan.vertices)?;
+            strands.prepare(ctx, generator, scene, &plan)?;
             let mut encoder = ctx.device.create_command_encoder(&Default::default());
             generator.dispatch(&mut encoder, &strands, None);
             ctx.queue.submit([encoder.finish()]);
@@ -482,6 +485,39 @@ impl GpuStrands {
         scene.full_strands
             * (scene.segments as u64 + 1)
             * std::mem::size_of::<StrandVertex>() as u64
+    }
+
+    /// Allocates room for exactly `vertices` vertices.
+    fn reserve_vertices(
+        &mut self,
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        scene: &SceneData,
+        vertices: u64,
+    ) -> Result<(), GpuError> {
+        let bytes = vertices * std::mem::size_of::<StrandVertex>() as u64;
+        let limit = binding_limit(ctx);
+        if bytes > limit {
+            return Err(GpuError::TooLarge {
+                what: "the stored strands",
+                needed: bytes,
+                limit,
+            });
+        }
+        self.vertices = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("stored strands"),
+            size: bytes.max(32),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        self.capacity_vertices = vertices;
+        self.bind_group = bind(
+            ctx,
+            generator,
+            scene,
+            [&self.uniforms, &self.bundles, &self.vertices, &self.records],
+        );
+        Ok(())
     }
 
     /// Uploads `plan` (growing the buffers when needed) so that the next

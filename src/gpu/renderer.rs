@@ -78,11 +78,27 @@ const OPACITY_LAYER_ENDS_CM: [f32; 4] = [0.3, 1.0, 2.5, 7.0];
 const STRAND_OPACITY: f32 = 0.5;
 /// Key light, toward the light: above, left and in front of the face, low
 /// enough that the nose does not shadow the whole mouth.
-const KEY_LIGHT: Vec3 = Vec3::new(-0.5, 0.6, 0.75);
+pub const KEY_LIGHT: Vec3 = Vec3::new(-0.5, 0.6, 0.75);
 
-/// Strands the light passes skip between the ones they draw: shadows are
-/// smooth, so a quarter of a dense head of hair gives the same opacity for a
-/// quarter of the cost; sparse hair keeps every strand.
+/// Strands the light passes skip between the ones they draw in `level`:
+/// shadows are smooth, so a quarter of a dense head of hair gives the same
+/// opacity for a quarter of the cost; sparse hair keeps every strand. A
+/// level whose bundles hold few strands each (LOD far away) keeps every
+/// strand too: striding across bundles of one to three strands would skip
+/// whole bundles.
+pub fn level_shadow_stride(level: &crate::lod::LevelRange, strand_count: u32) -> u32 {
+    let strands = level.end_strand - level.first_strand;
+    if strands < MIN_STRANDS_PER_STRIDED_BUNDLE * level.bundles.max(1) {
+        1
+    } else {
+        shadow_stride(strand_count)
+    }
+}
+
+/// Bundles of a level drawn strided must hold this many strands on average.
+const MIN_STRANDS_PER_STRIDED_BUNDLE: u32 = 32;
+
+/// The light passes' stride for a frame of `strand_count` evenly spread strands.
 pub fn shadow_stride(strand_count: u32) -> u32 {
     if strand_count >= 40_000 {
         4
@@ -685,7 +701,6 @@ impl Renderer {
     /// One slot per level for the camera pass, then one per level for the
     /// light passes (strided).
     fn write_draw_uniforms(&self, ctx: &GpuContext, strands: &GpuStrands) {
-        let stride = shadow_stride(strands.strand_count);
         let mut slots = vec![0u8; DRAW_SLOT as usize * DRAW_SLOTS];
         for (i, level) in strands
             .levels
@@ -693,6 +708,7 @@ impl Renderer {
             .enumerate()
             .take(crate::lod::MAX_LEVELS)
         {
+            let stride = level_shadow_stride(level, strands.strand_count);
             let vertex_step = match strands.mode {
                 super::StrandMode::OnTheFly => 1,
                 super::StrandMode::Explicit => 1 << level.level,
@@ -717,17 +733,17 @@ impl Renderer {
     /// Draws every level of the hair into `pass`: strided for the light passes.
     fn draw_hair(&self, pass: &mut wgpu::RenderPass<'_>, hair: DrawnStrands<'_>, light: bool) {
         let strands = hair.strands;
-        let stride = if light {
-            shadow_stride(strands.strand_count)
-        } else {
-            1
-        };
         for (i, level) in strands
             .levels
             .iter()
             .enumerate()
             .take(crate::lod::MAX_LEVELS)
         {
+            let stride = if light {
+                level_shadow_stride(level, strands.strand_count)
+            } else {
+                1
+            };
             let slot = if light { crate::lod::MAX_LEVELS + i } else { i };
             pass.set_bind_group(1, hair.bind_group, &[(slot as u64 * DRAW_SLOT) as u32]);
             let count = level.end_strand - level.first_strand;
