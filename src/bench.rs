@@ -484,7 +484,7 @@ fn print_table(report: &Report) {
     }
     println!();
     println!(
-        "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9}",
+        "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9} {:>9}",
         "chars",
         "lod",
         "mode",
@@ -493,12 +493,13 @@ fn print_table(report: &Report) {
         "frame ms",
         "strands",
         "vertices",
-        "Mstr/s"
+        "Mstr/s",
+        "Mvtx/s"
     );
     let cell = |s: &Spread| format!("{:.2} [{:.2}-{:.2}]", s.median, s.p10, s.p90);
     for c in &report.cases {
         println!(
-            "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9.3}",
+            "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9.3} {:>9.3}",
             c.characters,
             if c.lod { "on" } else { "off" },
             c.mode,
@@ -507,7 +508,8 @@ fn print_table(report: &Report) {
             cell(&c.spread_ms.frame),
             c.strands,
             c.vertices,
-            c.strands_per_s / 1e6
+            c.strands_per_s / 1e6,
+            c.vertices_per_s / 1e6
         );
     }
     for s in &report.skipped {
