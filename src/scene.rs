@@ -139,9 +139,6 @@ impl Scene {
         }
         let columns = (count as f32).sqrt().ceil() as u32;
         let mut characters = Vec::with_capacity(count as usize);
-        // Building (fitting) a built-in mesh takes a noticeable fraction of a
-        // second: build each one once.
-        let mut rest_meshes: Vec<HairMesh> = Vec::new();
         for i in 0..count {
             let key = hash2(0x00c0_ffee, i);
             let random = |stream: u32| unit_float(hash2(key, stream));
@@ -172,15 +169,8 @@ impl Scene {
                 let colour = PALETTE[(hash2(key, 6) % PALETTE.len() as u32) as usize];
                 let jitter = 0.9 + 0.2 * random(7);
                 preset.shading.color = colour.map(|c| (c * jitter).min(1.0));
-                let index = match rest_meshes.iter().position(|m| m.name == preset.hair_mesh) {
-                    Some(index) => index,
-                    None => {
-                        rest_meshes
-                            .push(builtin::builtin(&preset.hair_mesh).expect("built-in mesh"));
-                        rest_meshes.len() - 1
-                    }
-                };
-                let mesh = vary_length(&rest_meshes[index], 0.85 + 0.3 * random(8));
+                let rest = builtin::builtin(&preset.hair_mesh).expect("built-in mesh");
+                let mesh = vary_length(&rest, 0.85 + 0.3 * random(8));
                 (preset, mesh)
             };
             characters.push(Character {

@@ -32,8 +32,24 @@ pub fn describe(name: &str) -> Option<&'static str> {
     })
 }
 
-/// Builds the built-in hair mesh `name`, or `None` if there is none by that name.
+/// The built-in hair mesh `name`, or `None` if there is none by that name.
+/// Fitting a mesh over the head takes a noticeable fraction of a second and
+/// its result never changes, so each one is built once per process (the
+/// viewer rebuilds crowds, and asks for meshes, at every edit).
 pub fn builtin(name: &str) -> Option<HairMesh> {
+    static BUILT: std::sync::Mutex<Vec<HairMesh>> = std::sync::Mutex::new(Vec::new());
+    let mut built = BUILT
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(mesh) = built.iter().find(|m| m.name == name) {
+        return Some(mesh.clone());
+    }
+    let mesh = build_builtin(name)?;
+    built.push(mesh.clone());
+    Some(mesh)
+}
+
+fn build_builtin(name: &str) -> Option<HairMesh> {
     let mesh = match name {
         "long" => build(name, ScalpGrid::parted(4, 9), long_layers),
         "bob" => build(name, ScalpGrid::parted(4, 9), bob_layers),
