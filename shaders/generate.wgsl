@@ -91,6 +91,21 @@ fn strand_index(id: vec3<u32>, groups: vec3<u32>) -> u32 {
     return id.y * groups.x * 64u + id.x;
 }
 
+// Drawn strand `strand`'s bundle (its index and entry), its character and
+// its index within the bundle's face.
+struct DrawnStrand {
+    bundle_index: u32,
+    bundle: DrawnBundle,
+    character: Character,
+    index_in_face: u32,
+}
+
+fn drawn_strand(strand: u32) -> DrawnStrand {
+    let bundle_index = find_bundle(strand);
+    let bundle = bundles[bundle_index];
+    return DrawnStrand(bundle_index, bundle, characters[bundle.character], strand - bundle.first_strand);
+}
+
 // What the ribbons need of drawn strand `strand` of bundle `bundle_index`,
 // whose vertices start at `vertex_base`: the last strand of a bundle fades
 // in (its extra width factor), the others are drawn at the bundle's width.
@@ -111,15 +126,15 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroup
     if (strand >= uniforms.counts.x) {
         return;
     }
-    let bundle_index = find_bundle(strand);
-    let bundle = bundles[bundle_index];
-    let character = characters[bundle.character];
+    let drawn = drawn_strand(strand);
+    let bundle = drawn.bundle;
+    let character = drawn.character;
+    let index_in_face = drawn.index_in_face;
     params = character.params;
     mesh_base = character.mesh_base;
-    let index_in_face = strand - bundle.first_strand;
     let segments = bundle.segments;
     let base = bundle.vertex_base + index_in_face * (segments + 1u);
-    write_record(strand, bundle_index, base);
+    write_record(strand, drawn.bundle_index, base);
 
     let root = strand_root(bundle.face, index_in_face);
     let face = faces[character.face_base + bundle.face];
@@ -206,12 +221,10 @@ fn select_explicit(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wo
     if (strand >= uniforms.counts.x) {
         return;
     }
-    let bundle_index = find_bundle(strand);
-    let bundle = bundles[bundle_index];
-    let character = characters[bundle.character];
-    let index_in_face = strand - bundle.first_strand;
-    let stored = character.strand_base + first_strand[character.first_strand_base + bundle.face] + index_in_face;
-    write_record(strand, bundle_index, stored * uniforms.counts.z);
+    let drawn = drawn_strand(strand);
+    let character = drawn.character;
+    let stored = character.strand_base + first_strand[character.first_strand_base + drawn.bundle.face] + drawn.index_in_face;
+    write_record(strand, drawn.bundle_index, stored * uniforms.counts.z);
 }
 
 // The bandwidth bound generation is measured against: the same vertices

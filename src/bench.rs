@@ -351,7 +351,7 @@ fn measure_case(
     for index in 0..=config.frames {
         let start = Instant::now();
         frame.prepare(ctx, generator, renderer, &settings, &options)?;
-        let uniforms = frame.uniforms(renderer, &settings, false);
+        let uniforms = renderer.frame_uniforms(&settings, false);
         let (generate_ms, draw_ms) = match timer {
             Some(timer) => {
                 let mut encoder = ctx.device.create_command_encoder(&Default::default());

@@ -233,7 +233,9 @@ impl ViewInfo {
 pub struct CharacterView<'a> {
     /// Strands per face, prefix sums (`first_strand[f]..first_strand[f+1]`).
     pub first_strand: &'a [u32],
-    pub extents: Vec<BundleExtent>,
+    /// Per face, where it is (see [`bundle_extents`]); read only with LOD,
+    /// so a plan without LOD may pass none.
+    pub extents: &'a [BundleExtent],
 }
 
 /// One level's strands: a contiguous range of drawn strands, one draw.
@@ -310,8 +312,8 @@ fn plan_with(
     let planes = view.planes();
     let mut by_level: Vec<Vec<(DrawnBundle, u32)>> = vec![Vec::new(); levels as usize];
     for (c, character) in characters.iter().enumerate() {
-        for (f, extent) in character.extents.iter().enumerate() {
-            let full = character.first_strand[f + 1] - character.first_strand[f];
+        for (f, face_strands) in character.first_strand.windows(2).enumerate() {
+            let full = face_strands[1] - face_strands[0];
             if full == 0 {
                 continue;
             }
@@ -324,6 +326,7 @@ fn plan_with(
                     morph: 0.0,
                 },
                 Some(settings) => {
+                    let extent = &character.extents[f];
                     // The capsule from the bundle to where its shadow falls
                     // is outside when both ends are behind one plane.
                     let near = extent.centre.extend(1.0);

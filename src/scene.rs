@@ -220,11 +220,6 @@ impl Scene {
         }
         (min, max)
     }
-
-    /// Bytes of hair mesh data the GPU holds for the whole scene.
-    pub fn hair_mesh_bytes(&self) -> usize {
-        self.characters.iter().map(|c| c.mesh.byte_size()).sum()
-    }
 }
 
 /// The head's turn and nod at `time`, about the top of the neck.

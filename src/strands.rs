@@ -411,8 +411,15 @@ pub struct StyleSections {
 impl GeneratorInputs {
     /// Prepares a hair mesh and a (validated) preset for generation.
     pub fn new(mesh: &HairMesh, preset: &Preset) -> Self {
-        let arrays = HairMeshArrays::new(mesh);
-        let first_strand = allocate_strands(mesh, preset.strands.count);
+        Self::posed(mesh, mesh, preset)
+    }
+
+    /// Prepares `posed`, a moved copy of the hair mesh `rest`: strands are
+    /// allocated over the rest mesh (so a pose never changes which strands
+    /// exist) and grow from the posed one.
+    pub fn posed(rest: &HairMesh, posed: &HairMesh, preset: &Preset) -> Self {
+        let arrays = HairMeshArrays::new(posed);
+        let first_strand = allocate_strands(rest, preset.strands.count);
         let tip_texture = style::clump::build_tip_texture(&arrays, &preset.clump);
         let (fuzz, frizz, kink, curl, clump) = (
             preset.fuzz,
@@ -425,7 +432,7 @@ impl GeneratorInputs {
             strand_count: preset.strands.count,
             segments: preset.strands.segments,
             seed: preset.strands.seed,
-            face_count: mesh.faces.len() as u32,
+            face_count: rest.faces.len() as u32,
             layer_count: arrays.layer_count,
             vertices_per_layer: arrays.vertices_per_layer,
             clump_grid: clump.grid.max(1),

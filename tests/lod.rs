@@ -158,19 +158,25 @@ fn a_fully_morphed_level_is_the_next_coarser_one() {
 struct Planned {
     mesh: hairmesh::hairmesh::HairMesh,
     first: Vec<u32>,
+    extents: Vec<hairmesh::lod::BundleExtent>,
 }
 
 impl Planned {
     fn new(name: &str, strands: u32) -> Self {
         let mesh = builtin::builtin(name).unwrap();
         let first = allocate_strands(&mesh, strands);
-        Planned { mesh, first }
+        let extents = bundle_extents(&mesh);
+        Planned {
+            mesh,
+            first,
+            extents,
+        }
     }
 
     fn views(&self) -> [CharacterView<'_>; 1] {
         [CharacterView {
             first_strand: &self.first,
-            extents: bundle_extents(&self.mesh),
+            extents: &self.extents,
         }]
     }
 

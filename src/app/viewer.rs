@@ -233,7 +233,7 @@ impl Viewer {
                 self.dirty_frame = false;
                 return;
             }
-            let uniforms = frame.uniforms(&self.renderer, &settings, true);
+            let uniforms = self.renderer.frame_uniforms(&settings, true);
             let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
             frame.encode(
                 &self.gpu,

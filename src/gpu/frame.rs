@@ -14,7 +14,9 @@ use super::generator::{vertex_budget, CharacterInputs, SceneData, StrandMode};
 use super::renderer::{DrawnStrands, FrameTargets, FrameUniforms, HeadInstance};
 use super::{GpuContext, GpuError, GpuGenerator, GpuStrands, RenderSettings, Renderer};
 use crate::camera::OrbitCamera;
-use crate::lod::{bundle_extents, plan_frame, CharacterView, FramePlan, LodSettings, ViewInfo};
+use crate::lod::{
+    bundle_extents, plan_frame, BundleExtent, CharacterView, FramePlan, LodSettings, ViewInfo,
+};
 use crate::scene::{Motion, Scene};
 use crate::strands::{GeneratorInputs, HairMeshArrays};
 
@@ -51,7 +53,9 @@ pub struct SceneRenderer {
     pub data: SceneData,
     pub strands: GpuStrands,
     group: Option<wgpu::BindGroup>,
-    pose_time: Option<(f32, Motion)>,
+    /// The pose uploaded last (time, motion) and its bundles' extents.
+    pose: (f32, Motion),
+    extents: Vec<Vec<BundleExtent>>,
     scalp_channels: Vec<u32>,
     pub stats: FrameStats,
 }
@@ -70,12 +74,9 @@ impl SceneRenderer {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let mut inputs = GeneratorInputs::new(&c.mesh, &c.preset);
-                // Strands are allocated from the rest mesh; the pose only
-                // moves the vertices.
-                inputs.mesh = HairMeshArrays::new(&scene.posed_mesh(i, 0.0, Motion::STILL));
+                let placed = scene.posed_mesh(i, 0.0, Motion::STILL);
                 CharacterInputs {
-                    inputs,
+                    inputs: GeneratorInputs::posed(&c.mesh, &placed, &c.preset),
                     shading: c.preset.shading,
                     width: c.preset.strands.width,
                 }
@@ -100,11 +101,15 @@ impl SceneRenderer {
             })
             .collect();
         renderer.set_scalps(ctx, &meshes);
+        let extents = (0..scene.characters.len())
+            .map(|i| bundle_extents(&scene.posed_mesh(i, 0.0, Motion::STILL)))
+            .collect();
         Ok(SceneRenderer {
             data,
             strands,
             group: None,
-            pose_time: Some((0.0, Motion::STILL)),
+            pose: (0.0, Motion::STILL),
+            extents,
             scalp_channels,
             scene,
             stats: FrameStats::default(),
@@ -131,15 +136,15 @@ impl SceneRenderer {
         } else {
             (options.time, motion)
         };
-        let posed: Vec<crate::hairmesh::HairMesh> = (0..self.scene.characters.len())
-            .map(|i| self.scene.posed_mesh(i, options.time, motion))
-            .collect();
-        if self.pose_time != Some(pose) {
-            for (i, mesh) in posed.iter().enumerate() {
+        // Only a new pose moves the hair meshes (and their bundles).
+        if self.pose != pose {
+            for i in 0..self.scene.characters.len() {
+                let mesh = self.scene.posed_mesh(i, options.time, motion);
                 self.data
-                    .write_pose(ctx, i, &HairMeshArrays::new(mesh).vertices);
+                    .write_pose(ctx, i, &HairMeshArrays::new(&mesh).vertices);
+                self.extents[i] = bundle_extents(&mesh);
             }
-            self.pose_time = Some(pose);
+            self.pose = pose;
         }
         let heads: Vec<HeadInstance> = self
             .scene
@@ -163,12 +168,13 @@ impl SceneRenderer {
             light_dir: super::renderer::KEY_LIGHT.normalize(),
             shadow_reach: (settings.scene_bounds.1 - settings.scene_bounds.0).length(),
         };
-        let views: Vec<CharacterView> = posed
+        let views: Vec<CharacterView> = self
+            .extents
             .iter()
             .zip(&self.data.first_strands)
-            .map(|(mesh, first)| CharacterView {
+            .map(|(extents, first)| CharacterView {
                 first_strand: first,
-                extents: bundle_extents(mesh),
+                extents,
             })
             .collect();
         let plan = plan_frame(
@@ -278,16 +284,6 @@ impl SceneRenderer {
         );
     }
 
-    /// The frame's uniforms for `settings`.
-    pub fn uniforms(
-        &self,
-        renderer: &Renderer,
-        settings: &RenderSettings,
-        encode_srgb: bool,
-    ) -> FrameUniforms {
-        renderer.frame_uniforms(settings, encode_srgb)
-    }
-
     /// Renders one frame to an RGBA8 image (rows top to bottom, sRGB).
     pub fn render_to_image(
         &mut self,
@@ -305,7 +301,7 @@ impl SceneRenderer {
             renderer.sample_count,
             renderer.color_format,
         );
-        let uniforms = self.uniforms(renderer, settings, false);
+        let uniforms = renderer.frame_uniforms(settings, false);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         self.encode(
             ctx,

@@ -405,14 +405,7 @@ impl SceneData {
             .iter()
             .map(|first| lod::CharacterView {
                 first_strand: first,
-                extents: vec![
-                    lod::BundleExtent {
-                        centre: glam::Vec3::ZERO,
-                        radius: 0.0,
-                        size: 0.0
-                    };
-                    first.len() - 1
-                ],
+                extents: &[],
             })
             .collect();
         lod::plan_frame(&views, self.segments, &lod::ViewInfo::NONE, None, u64::MAX)
@@ -616,12 +609,6 @@ impl GpuStrands {
             &self.vertices,
             self.vertex_count * std::mem::size_of::<StrandVertex>() as u64,
         )?;
-        Ok(bytemuck::pod_collect_to_vec(&bytes))
-    }
-
-    /// Copies the drawn strands' records back to the CPU.
-    pub fn read_records(&self, ctx: &GpuContext) -> Result<Vec<StrandRecord>, GpuError> {
-        let bytes = read_buffer(ctx, &self.records, self.strand_count as u64 * 16)?;
         Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
 }

@@ -577,11 +577,6 @@ impl Renderer {
             .write_buffer(&self.head_vertices, 0, bytemuck::cast_slice(&vertices));
     }
 
-    /// The scalp of a single hair mesh (channel 0).
-    pub fn set_scalp(&self, ctx: &GpuContext, mesh: &HairMesh) {
-        self.set_scalps(ctx, &[mesh]);
-    }
-
     /// The heads to draw (one per character).
     pub fn set_heads(&mut self, ctx: &GpuContext, heads: &[HeadInstance]) {
         let bytes: &[u8] = bytemuck::cast_slice(heads);

@@ -12,7 +12,7 @@ use hairmesh::gpu::{
 use hairmesh::lod::{level_count, LodSettings};
 use hairmesh::preset::{builtin_preset, Preset};
 use hairmesh::scene::{Motion, Scene};
-use hairmesh::strands::{generate, GeneratorInputs, HairMeshArrays};
+use hairmesh::strands::{generate, GeneratorInputs};
 use libtest_mimic::Failed;
 
 struct Setup {
@@ -214,9 +214,11 @@ pub fn animation_regenerates_the_same_strands() -> Result<(), Failed> {
     let rest = scene.characters[0].mesh.clone();
     let diagonal = rest.bounding_box_diagonal();
     let reference = |motion: Motion, time: f32| {
-        let mut inputs = GeneratorInputs::new(&rest, &preset);
-        inputs.mesh = HairMeshArrays::new(&scene.posed_mesh(0, time, motion));
-        generate(&inputs)
+        generate(&GeneratorInputs::posed(
+            &rest,
+            &scene.posed_mesh(0, time, motion),
+            &preset,
+        ))
     };
     let mut setup = setup(scene.clone(), StrandMode::OnTheFly)?;
     let camera = OrbitCamera::focused(scene.bounds(), 0.0, 0.0, 1.0);
