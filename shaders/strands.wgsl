@@ -5,15 +5,21 @@
 // vertices; odd vertices morph toward their neighbours' midpoint as the
 // bundle approaches the next coarser level (src/lod.rs).
 //
-// Shading: Kajiya-Kay diffuse with Scheuermann's two shifted specular lobes
-// (primary: white, shifted toward the tip; secondary: tinted by the hair,
-// shifted toward the root, broken up per strand), lit through the deep
-// opacity map so hair under hair is darker, plus a rim light and ambient.
+// Shading: the physical fibre model of shading/fibre.wgsl (R, TT, TRT and
+// multiple scattering, colour from absorption), lit by the key light
+// through the deep opacity map and by a dim unshadowed back light, plus
+// ambient; or Kajiya-Kay for comparison.
+//
+// Coverage: a strand is far thinner than a pixel, so its ribbon is drawn
+// at least `frame.strand.w` pixels wide and its fragments carry the real
+// fraction they cover (`coverage`) as alpha, blended without depending on
+// draw order (weighted blended OIT, resolved by composite.wgsl).
 
 #import shared/types.wgsl
 #import shared/math.wgsl
 #import shared/hash.wgsl
 #import shared/camera.wgsl
+#import shading/fibre.wgsl
 
 // Keep in sync with `DrawUniform` in src/gpu/renderer.rs.
 struct DrawUniform {
@@ -40,8 +46,9 @@ struct HairVarying {
     @location(3) shade: f32,
     @location(4) across: f32,
     @location(5) coverage: f32,
-    @location(6) @interpolate(flat) colour: vec4<f32>,
+    @location(6) @interpolate(flat) absorption: vec4<f32>,  // σa, specular strength
     @location(7) @interpolate(flat) variation: f32,
+    @location(8) @interpolate(flat) fibre: vec4<f32>,
 }
 
 fn stored_position(record: StrandRecord, k: u32) -> vec3<f32> {
@@ -114,8 +121,9 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.shade = v.shade;
     out.across = side;
     out.coverage = width / drawn;
-    out.colour = characters[record.character].hair_color;
+    out.absorption = characters[record.character].absorption;
     out.variation = look.y;
+    out.fibre = characters[record.character].fibre;
     return out;
 }
 
@@ -147,8 +155,49 @@ fn strand_specular(tangent: vec3<f32>, half_vector: vec3<f32>, exponent: f32) ->
     return smoothstep(-1.0, 0.0, t_dot_h) * pow(sin_th, exponent);
 }
 
+// Today's model before the physical one, kept for comparison
+// (`shading.model = "kajiya_kay"`): Kajiya-Kay diffuse with Scheuermann's
+// two shifted highlights.
+fn kajiya_kay(in: HairVarying, t: vec3<f32>, n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
+    let t_dot_l = dot(t, l);
+    let kajiya = sqrt(max(1.0 - t_dot_l * t_dot_l, 0.0));
+    let diffuse = mix(kajiya, max(dot(n, l) * 0.5 + 0.5, 0.0), 0.4);
+    let h = normalize(l + v);
+    let jitter = (in.shade - 0.5) * 0.1;
+    let primary = strand_specular(normalize(t + n * (-0.08 + jitter)), h, 90.0);
+    let secondary = strand_specular(normalize(t + n * (0.12 + jitter)), h, 18.0);
+    return albedo * diffuse + in.absorption.w * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
+}
+
+// Radiance from one directional light of unit irradiance: the three lobes
+// through the hair's own shadow, and multiple scattering through the
+// forward-scattering transmittance of the same optical depth.
+fn physical(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, specular: f32, albedo: vec3<f32>) -> vec3<f32> {
+    let lobes = fibre_lobes(fibre, t, l, v);
+    let single = (lobes.r + lobes.trt) * specular + lobes.tt;
+    let multiple = multiple_scattering_transmittance(fibre.sigma_a, depth)
+        * albedo * multiple_scattering_lobe(t, l, v);
+    return single * exp(-depth) + multiple;
+}
+
+// Per-fragment outputs of weighted blended order-independent transparency
+// (McGuire and Bavoil 2013): premultiplied colour and coverage weighted by
+// depth into one target, the product of (1 - coverage) into the other.
+struct HairFragment {
+    @location(0) accumulation: vec4<f32>,
+    @location(1) revealage: vec4<f32>,
+}
+
+// Weight of a fragment `distance` from the eye: falls by e every
+// `frame.oit.y` cm behind the nearest hair can be, so that the outer hair
+// dominates as it does in a sorted blend. Clamped so that f16 sums keep
+// their precision; hair farther back shares the smallest weight.
+fn oit_weight(distance: f32) -> f32 {
+    return clamp(exp(-(distance - frame.oit.x) / frame.oit.y), 1e-4, 1.0);
+}
+
 @fragment
-fn fs_hair(in: HairVarying) -> @location(0) vec4<f32> {
+fn fs_hair(in: HairVarying) -> HairFragment {
     let t = normalize(in.tangent);
     let v = normalize(frame.eye.xyz - in.world);
     let l = frame.light_dir.xyz;
@@ -157,31 +206,35 @@ fn fs_hair(in: HairVarying) -> @location(0) vec4<f32> {
     let bitangent = cross(t, facing);
     let n = normalize(facing * sqrt(max(1.0 - in.across * in.across, 0.0)) + bitangent * in.across);
 
-    // Strand albedo: per-strand variation, darker at the root, lighter tips.
+    // Per-strand pigment variation, and tips a little lighter (weathered).
     let variation = (in.shade - 0.5) * 2.0 * in.variation;
-    let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
-    let albedo = in.colour.rgb * (1.0 + 0.6 * variation) * root_shade * mix(1.0, 1.25, in.w * in.w);
+    let sigma_a = in.absorption.rgb * (1.0 - 0.45 * variation) * mix(1.0, 0.8, in.w * in.w);
+    let albedo = colour_from_sigma_a(sigma_a);
+    let fibre = Fibre(sigma_a, in.fibre.x, in.fibre.y);
 
-    let shadow = light_transmittance(in.world, 0.0015);
-    let t_dot_l = dot(t, l);
-    let kajiya = sqrt(max(1.0 - t_dot_l * t_dot_l, 0.0));
-    let diffuse = mix(kajiya, max(dot(n, l) * 0.5 + 0.5, 0.0), 0.4);
-
-    let h = normalize(l + v);
-    let jitter = (in.shade - 0.5) * 0.1;
-    let primary = strand_specular(normalize(t + n * (-0.08 + jitter)), h, 90.0);
-    let sparkle = 0.6 + 0.8 * unit_float(pcg_hash(bitcast<u32>(in.shade) ^ u32(in.w * 24.0)));
-    let secondary = strand_specular(normalize(t + n * (0.12 + jitter)), h, 18.0) * sparkle;
-    let specular = in.colour.w * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
-
-    // A cool rim light from behind, unshadowed: separates hair from the background.
-    let rim_dir = normalize(vec3<f32>(0.25, 0.35, -1.0));
-    let rim_t = dot(t, rim_dir);
-    let rim = pow(sqrt(max(1.0 - rim_t * rim_t, 0.0)), 6.0) * pow(max(1.0 - max(dot(v, n), 0.0), 0.0), 2.0);
-    let light = frame.light_dir.w;
-    let ambient = ambient_light(n) * albedo * (0.25 + 0.5 * shadow);
-    let colour = light * shadow * (albedo * diffuse + specular)
-        + ambient
-        + vec3<f32>(0.55, 0.6, 0.7) * albedo * rim * 0.8;
-    return finish_colour(colour);
+    let visible = light_visibility(in.world, 0.0015);
+    // light_dir.w is the radiance of a white Lambertian surface facing the
+    // light (the head's convention), E/π; the fibre lobes take irradiance E.
+    let key = 3.14159265 * frame.light_dir.w * visible.y;
+    let ambient = ambient_light(n) * albedo * (0.3 + 0.5 * exp(-visible.x));
+    var colour: vec3<f32>;
+    if (in.fibre.z > 0.5) {
+        let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
+        let kk_albedo = albedo * root_shade * mix(1.0, 1.25, in.w * in.w);
+        colour = frame.light_dir.w * visible.y * exp(-visible.x) * kajiya_kay(in, t, n, v, l, kk_albedo)
+            + ambient * root_shade;
+    } else {
+        // A dim light from behind, unshadowed: what makes hair glow at the
+        // silhouette against a studio backdrop.
+        let back = normalize(vec3<f32>(-l.x, 0.35, -l.z));
+        colour = key * physical(fibre, t, v, l, visible.x, in.absorption.w, albedo)
+            + 0.5 * 3.14159265 * physical(fibre, t, v, back, 0.0, in.absorption.w, albedo)
+            + ambient;
+    }
+    let alpha = clamp(in.coverage, 0.0, 1.0);
+    let weight = alpha * oit_weight(distance(frame.eye.xyz, in.world));
+    var out: HairFragment;
+    out.accumulation = vec4<f32>(colour * weight, weight);
+    out.revealage = vec4<f32>(alpha);
+    return out;
 }

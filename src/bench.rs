@@ -242,13 +242,7 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
     let timer = Timer::new(&ctx, args.timer);
     let generator = GpuGenerator::new(&ctx);
     let mut renderer = Renderer::new(&ctx, COLOR_FORMAT);
-    let targets = FrameTargets::new(
-        &ctx,
-        config.size.0,
-        config.size.1,
-        renderer.sample_count,
-        COLOR_FORMAT,
-    );
+    let targets = FrameTargets::new(&ctx, &renderer, config.size.0, config.size.1);
 
     let one = {
         let mesh = config.preset.load_hair_mesh().map_err(|e| e.to_string())?;
@@ -334,13 +328,7 @@ fn measure_case(
     mode: StrandMode,
 ) -> Result<Case, GpuError> {
     let characters = scene.characters.len() as u32;
-    let settings = RenderSettings {
-        width: config.size.0,
-        height: config.size.1,
-        camera: scene_camera(&scene, 20.0, 12.0, 1.0),
-        min_pixel_width: 0.75,
-        scene_bounds: scene.bounds(),
-    };
+    let settings = RenderSettings::new(config.size.0, config.size.1, scene_camera(&scene, 20.0, 12.0, 1.0), scene.bounds());
     let options = FrameOptions {
         time: 0.0,
         motion: Motion::STILL,

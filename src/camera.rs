@@ -95,3 +95,51 @@ impl OrbitCamera {
         2.0 * (self.fov_y_degrees.to_radians() * 0.5).tan() / height as f32
     }
 }
+
+/// Direction of the key light, in the orbit camera's angles: yaw 0, pitch
+/// 0 is light from straight in front of the face (where the `front` camera
+/// looks from); yaw turns toward the character's left, pitch raises it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightDirection {
+    pub yaw_degrees: f32,
+    pub pitch_degrees: f32,
+}
+
+impl Default for LightDirection {
+    /// Above, to the character's right and in front: a classic key light
+    /// that models the face from the three-quarter camera on the other side.
+    fn default() -> Self {
+        LightDirection {
+            yaw_degrees: -35.0,
+            pitch_degrees: 35.0,
+        }
+    }
+}
+
+impl LightDirection {
+    /// The unit vector toward the light.
+    pub fn to_vector(self) -> Vec3 {
+        let (yaw, pitch) = (self.yaw_degrees.to_radians(), self.pitch_degrees.to_radians());
+        Vec3::new(yaw.sin() * pitch.cos(), pitch.sin(), yaw.cos() * pitch.cos())
+    }
+}
+
+impl LightDirection {
+    /// Parses `YAW,PITCH` in degrees (negative numbers welcome); pitch
+    /// within ±90.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let numbers: Result<Vec<f32>, _> =
+            text.split(',').map(|s| s.trim().parse::<f32>()).collect();
+        match numbers.as_deref() {
+            Ok([yaw, pitch]) if yaw.is_finite() && (-90.0..=90.0).contains(pitch) => {
+                Ok(LightDirection {
+                    yaw_degrees: *yaw,
+                    pitch_degrees: *pitch,
+                })
+            }
+            _ => Err(format!(
+                "expected YAW,PITCH in degrees (pitch within ±90), got {text:?}"
+            )),
+        }
+    }
+}

@@ -5,6 +5,7 @@ use crate::gpu::frame::scene_camera;
 use crate::gpu::{
     FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
 };
+use crate::camera::LightDirection;
 use crate::lod::LodSettings;
 use crate::preset::{builtin_presets, Preset, DEFAULT_PRESET};
 use crate::scene::{Motion, Scene};
@@ -54,7 +55,7 @@ enum Command {
         size: (u32, u32),
         /// A named view (front, three-quarter, side, back, top) or YAW,PITCH[,ZOOM]
         /// in degrees (yaw turns from the face toward the character's left).
-        #[arg(long, default_value = "three-quarter", value_parser = parse_camera)]
+        #[arg(long, default_value = "three-quarter", value_parser = parse_camera, allow_hyphen_values = true)]
         camera: CameraArg,
         /// Output file (.png).
         #[arg(long)]
@@ -67,6 +68,24 @@ enum Command {
     Bench(crate::bench::BenchArgs),
     /// Print the hair mesh's size next to the size of the strands it generates.
     Info(LookArgs),
+    /// Measure anti-aliasing: a SIZE x SIZE frame as the viewer draws it
+    /// against the same scene rendered 4x larger and box-filtered down
+    /// (mean error on hair pixels, brightness ratio, orbit-step shimmer).
+    Aa {
+        #[command(flatten)]
+        look: LookArgs,
+        /// Frame size in pixels (the reference is 4x that per side).
+        #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(16..=2048))]
+        size: u32,
+        /// The view, as for `render`.
+        #[arg(long, default_value = "three-quarter", value_parser = parse_camera, allow_hyphen_values = true)]
+        camera: CameraArg,
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Print the figures as JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -136,11 +155,16 @@ struct SceneArgs {
     #[arg(long, value_enum, default_value_t = Switch::On)]
     lod: Switch,
     /// LOD's α: a bundle this many pixels across gets all its strands.
-    #[arg(long, default_value_t = crate::lod::DEFAULT_LOD_PIXELS, value_parser = parse_lod_pixels)]
+    #[arg(long, default_value_t = crate::lod::DEFAULT_LOD_PIXELS, value_parser = parse_lod_pixels, allow_hyphen_values = true)]
     lod_pixels: f32,
-    /// Seconds into the animation (head turn and sway); 0 with `--still`.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_time)]
+    /// Seconds into the animation (head turn and sway); 0 is at rest.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_hyphen_values = true)]
     time: f32,
+    /// Where the key light comes from, YAW,PITCH in degrees: 0,0 is light
+    /// from the front camera's position; yaw turns toward the character's
+    /// left, pitch raises it.
+    #[arg(long, default_value = "-35,35", value_parser = LightDirection::parse, allow_hyphen_values = true)]
+    light: LightDirection,
     /// Draw strands stored once (the explicit baseline) instead of generating them.
     #[arg(long)]
     explicit: bool,
@@ -197,6 +221,7 @@ impl SceneArgs {
             } else {
                 StrandMode::OnTheFly
             },
+            light: self.light,
         }
     }
 }
@@ -312,6 +337,24 @@ fn run(command: Command) -> Result<(), String> {
             eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
         }
         Command::Bench(args) => crate::bench::run(&args)?,
+        Command::Aa {
+            look,
+            size,
+            camera,
+            scene,
+            json,
+        } => {
+            let preset = look.resolve()?;
+            let report = crate::aa::measure(&preset, size, camera, &scene.options())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report).expect("plain numbers"));
+            } else {
+                println!("hair pixels  {}", report.hair_pixels);
+                println!("error        {:.2}/255 (mean absolute RGB on hair pixels)", report.error);
+                println!("brightness   {:+.1}% (mean hair luminance vs the reference)", (report.brightness - 1.0) * 100.0);
+                println!("shimmer      {:.2}x (orbit-step change vs the reference's)", report.shimmer);
+            }
+        }
         Command::Info(look) => {
             let preset = look.resolve()?;
             let mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
@@ -345,6 +388,7 @@ pub struct RenderOptions {
     pub characters: u32,
     pub frame: FrameOptions,
     pub mode: StrandMode,
+    pub light: LightDirection,
 }
 
 impl Default for RenderOptions {
@@ -357,6 +401,7 @@ impl Default for RenderOptions {
                 lod: None,
             },
             mode: StrandMode::OnTheFly,
+            light: LightDirection::default(),
         }
     }
 }
@@ -388,11 +433,13 @@ pub fn render_scene(
     let generator = GpuGenerator::new(&ctx);
     let mut renderer = Renderer::new(&ctx, crate::gpu::renderer::COLOR_FORMAT);
     let settings = RenderSettings {
-        width: size.0,
-        height: size.1,
-        camera: scene_camera(&scene, camera.yaw, camera.pitch, camera.zoom),
-        min_pixel_width: 0.75,
-        scene_bounds: scene.bounds(),
+        light: options.light,
+        ..RenderSettings::new(
+            size.0,
+            size.1,
+            scene_camera(&scene, camera.yaw, camera.pitch, camera.zoom),
+            scene.bounds(),
+        )
     };
     let mut frame = SceneRenderer::new(&ctx, &generator, &mut renderer, scene, options.mode)
         .map_err(|e| e.to_string())?;

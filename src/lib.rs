@@ -22,6 +22,8 @@
 //!   frame, styling and tangents.
 //! * [`preset`]: the look as JSON, with the keys shared by the CLI and the URL.
 //! * [`scene`]: one character or a crowd, and the animation of hair meshes.
+//! * [`shading`]: fibre shading (R, TT, TRT, multiple scattering) and hair colour
+//!   from melanin, the CPU twin of `shaders/shading/fibre.wgsl`.
 //! * [`lod`]: which strands of which bundle a frame draws, with how many vertices.
 
 pub mod app;
@@ -34,11 +36,14 @@ pub mod lod;
 pub mod noise;
 pub mod preset;
 pub mod scene;
+pub mod shading;
 pub mod strands;
 pub mod style;
 
 pub mod gpu;
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod aa;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
 #[cfg(not(target_arch = "wasm32"))]

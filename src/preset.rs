@@ -4,7 +4,9 @@
 //! { "version": 1, "hair_mesh": "long",
 //!   "strands": { "count": 100000, "segments": 32, "seed": 1, "width": 0.008 },
 //!   "fuzz": { ... }, "frizz": { ... }, "kink": { ... }, "curl": { ... }, "clump": { ... },
-//!   "shading": { "color": [0.24, 0.15, 0.09], "specular": 1.0, "variation": 0.3 } }
+//!   "shading": { "model": "physical", "melanin": 0.55, "melanin_redness": 0.3,
+//!                "tint": [1, 1, 1], "roughness": 0.35, "cuticle_tilt": 2.0,
+//!                "specular": 1.0, "variation": 0.3 } }
 //! ```
 //!
 //! Keys are fixed and shared by preset files, `--set` on the CLI and the
@@ -37,6 +39,11 @@ pub const MAX_LENGTH: f32 = 100.0;
 /// Largest exponent and frequency accepted.
 pub const MAX_EXPONENT: f32 = 64.0;
 pub const MAX_FREQUENCY: f32 = 1000.0;
+/// Narrowest highlight: below this the Gaussian lobes are narrower than a
+/// real cuticle's scatter and alias.
+pub const MIN_ROUGHNESS: f32 = 0.1;
+/// Largest cuticle tilt, degrees (human hair: about 2 to 4).
+pub const MAX_CUTICLE_TILT: f32 = 10.0;
 
 /// Strand generation parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -64,13 +71,43 @@ impl Default for Strands {
     }
 }
 
+/// Which fibre shading model draws the hair.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShadingModel {
+    /// R, TT and TRT lobes plus multiple scattering (src/shading.rs).
+    #[default]
+    Physical,
+    /// Kajiya-Kay with Scheuermann's two shifted highlights, kept for comparison.
+    KajiyaKay,
+}
+
+impl ShadingModel {
+    pub const NAMES: [&'static str; 2] = ["physical", "kajiya_kay"];
+}
+
 /// How the hair is shaded (rendering only: it never changes the strands).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Shading {
-    /// Base hair colour, sRGB components in [0, 1].
-    pub color: [f32; 3],
-    /// Strength of the two specular highlights (1 is natural, 0 is matte).
+    /// `physical` (the default) or `kajiya_kay`.
+    pub model: ShadingModel,
+    /// Pigment: 0 white, about 0.25 blond, 0.5 light brown, 0.75 brown, 1 black.
+    pub melanin: f32,
+    /// Share of the melanin that is red pheomelanin, in [0, 1].
+    pub melanin_redness: f32,
+    /// A dye on top of the melanin, sRGB in [0, 1] (white: none).
+    pub tint: [f32; 3],
+    /// Longitudinal roughness: width of the highlights (β_R = roughness²).
+    pub roughness: f32,
+    /// Tilt of the cuticle scales, degrees: shifts the two highlights apart.
+    pub cuticle_tilt: f32,
+    /// A direct hair colour (sRGB), which replaces melanin and tint when
+    /// set: older presets set it. It becomes the absorption that gives a
+    /// volume of hair this colour (Chiang et al. 2016).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub color: Option<[f32; 3]>,
+    /// Strength of the highlights (1 is natural, 0 is matte).
     pub specular: f32,
     /// Strand-to-strand colour variation in [0, 1].
     pub variation: f32,
@@ -79,12 +116,61 @@ pub struct Shading {
 impl Default for Shading {
     fn default() -> Self {
         Shading {
-            color: [0.24, 0.15, 0.09],
+            model: ShadingModel::Physical,
+            melanin: 0.55,
+            melanin_redness: 0.3,
+            tint: [1.0, 1.0, 1.0],
+            roughness: 0.35,
+            cuticle_tilt: 2.0,
+            color: None,
             specular: 1.0,
             variation: 0.3,
         }
     }
 }
+
+impl Shading {
+    /// The fibre's absorption per unit radius (linear RGB): from `color`
+    /// when set, else melanin plus the dye.
+    pub fn sigma_a(&self) -> glam::Vec3 {
+        use crate::shading::{sigma_a_from_colour, sigma_a_from_melanin};
+        let linear = |c: [f32; 3]| glam::Vec3::from_array(c.map(srgb_to_linear));
+        match self.color {
+            Some(colour) => sigma_a_from_colour(linear(colour)),
+            None => {
+                sigma_a_from_melanin(self.melanin, self.melanin_redness)
+                    + sigma_a_from_colour(linear(self.tint))
+            }
+        }
+    }
+
+    /// The linear colour of a volume of this hair (the scalp's tint, the
+    /// Kajiya-Kay albedo).
+    pub fn albedo(&self) -> glam::Vec3 {
+        crate::shading::colour_from_sigma_a(self.sigma_a())
+    }
+}
+
+/// Converts an sRGB component to linear.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Converts a linear component to sRGB.
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Keys that may be absent (and are set to `null` to remove them).
+pub const OPTIONAL_KEYS: [&str; 1] = ["shading.color"];
 
 /// A complete look: hair mesh, strands, the five styling operations and shading.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -357,9 +443,17 @@ pub fn flatten(value: &Value) -> Vec<(String, Value)> {
     out
 }
 
+/// The default preset as JSON with every optional key present: what the
+/// type of a key is checked against.
+pub fn key_template() -> Value {
+    let mut template = Preset::default();
+    template.shading.color = Some([0.0; 3]);
+    template.to_value()
+}
+
 /// Every key a preset has, dotted, in document order.
 pub fn preset_keys() -> Vec<String> {
-    flatten(&Preset::default().to_value())
+    flatten(&key_template())
         .into_iter()
         .map(|(k, _)| k)
         .collect()
@@ -432,11 +526,19 @@ impl Preset {
 
     /// Overlays the keys present in `value` on `base`.
     pub fn from_value(base: &Preset, value: &Value) -> Result<Preset, PresetError> {
-        let template = Preset::default().to_value();
+        let template = key_template();
         let mut unknown = Vec::new();
         for (key, leaf) in flatten(value) {
             match get_path(&template, &key) {
                 None => unknown.push(key),
+                Some(_) if leaf.is_null() && OPTIONAL_KEYS.contains(&key.as_str()) => {}
+                Some(_) if key == "shading.model" && !leaf.as_str().is_some_and(|m| ShadingModel::NAMES.contains(&m)) => {
+                    return Err(PresetError::OutOfRange {
+                        key,
+                        value: leaf.to_string(),
+                        rule: format!("must be one of {}", ShadingModel::NAMES.join(", ")),
+                    })
+                }
                 Some(expected) if !type_matches(expected, &leaf) => {
                     return Err(PresetError::WrongType {
                         key,
@@ -467,7 +569,7 @@ impl Preset {
             .split_once('=')
             .ok_or_else(|| PresetError::SetSyntax(assignment.to_string()))?;
         let key = key.trim();
-        let template = Preset::default().to_value();
+        let template = key_template();
         let expected = match get_path(&template, key) {
             None => return Err(PresetError::UnknownKeys(vec![key.to_string()])),
             Some(expected) => expected,
@@ -524,12 +626,21 @@ impl Preset {
                 ),
             ));
         }
-        let real_checks: [(&str, f32, f32, f32); 27] = [
-            ("shading.color[0]", self.shading.color[0], 0.0, 1.0),
-            ("shading.color[1]", self.shading.color[1], 0.0, 1.0),
-            ("shading.color[2]", self.shading.color[2], 0.0, 1.0),
-            ("shading.specular", self.shading.specular, 0.0, 4.0),
-            ("shading.variation", self.shading.variation, 0.0, 1.0),
+        let sh = &self.shading;
+        let colour = sh.color.unwrap_or([0.0; 3]);
+        let real_checks: [(&str, f32, f32, f32); 34] = [
+            ("shading.melanin", sh.melanin, 0.0, 1.0),
+            ("shading.melanin_redness", sh.melanin_redness, 0.0, 1.0),
+            ("shading.tint[0]", sh.tint[0], 0.0, 1.0),
+            ("shading.tint[1]", sh.tint[1], 0.0, 1.0),
+            ("shading.tint[2]", sh.tint[2], 0.0, 1.0),
+            ("shading.roughness", sh.roughness, MIN_ROUGHNESS, 1.0),
+            ("shading.cuticle_tilt", sh.cuticle_tilt, 0.0, MAX_CUTICLE_TILT),
+            ("shading.color[0]", colour[0], 0.0, 1.0),
+            ("shading.color[1]", colour[1], 0.0, 1.0),
+            ("shading.color[2]", colour[2], 0.0, 1.0),
+            ("shading.specular", sh.specular, 0.0, 4.0),
+            ("shading.variation", sh.variation, 0.0, 1.0),
             ("strands.width", self.strands.width, 0.0, MAX_LENGTH),
             ("fuzz.amplitude", self.fuzz.amplitude, 0.0, MAX_LENGTH),
             (

@@ -102,15 +102,17 @@ pub struct Scene {
 }
 
 /// Natural hair colours (sRGB) the crowd draws from.
-const PALETTE: [[f32; 3]; 8] = [
-    [0.07, 0.05, 0.04],
-    [0.15, 0.10, 0.07],
-    [0.22, 0.15, 0.10],
-    [0.26, 0.14, 0.09],
-    [0.42, 0.33, 0.23],
-    [0.56, 0.47, 0.34],
-    [0.30, 0.15, 0.08],
-    [0.035, 0.03, 0.03],
+/// Natural hair shades as (melanin, redness): from black through browns,
+/// auburn and red to blond.
+const PALETTE: [[f32; 2]; 8] = [
+    [0.95, 0.1],
+    [0.8, 0.2],
+    [0.65, 0.25],
+    [0.55, 0.5],
+    [0.4, 0.3],
+    [0.25, 0.3],
+    [0.5, 0.9],
+    [0.9, 0.05],
 ];
 /// Looks the crowd cycles through after character 0.
 const CROWD_PRESETS: [&str; 7] = [
@@ -166,9 +168,11 @@ impl Scene {
                 let mut preset = builtin_preset(name).expect("crowd presets are built in");
                 preset.strands = base.strands;
                 preset.strands.seed = hash2(base.strands.seed, i);
-                let colour = PALETTE[(hash2(key, 6) % PALETTE.len() as u32) as usize];
-                let jitter = 0.9 + 0.2 * random(7);
-                preset.shading.color = colour.map(|c| (c * jitter).min(1.0));
+                let [melanin, redness] = PALETTE[(hash2(key, 6) % PALETTE.len() as u32) as usize];
+                let jitter = 0.94 + 0.12 * random(7);
+                preset.shading.melanin = (melanin * jitter).min(1.0);
+                preset.shading.melanin_redness = redness;
+                preset.shading.color = None;
                 let rest = builtin::builtin(&preset.hair_mesh).expect("built-in mesh");
                 let mesh = vary_length(&rest, 0.85 + 0.3 * random(8));
                 (preset, mesh)

@@ -319,13 +319,7 @@ fn hair_shadows_hair() -> Result<(), Failed> {
     let strands = GpuGenerator::new(ctx).generate(ctx, &GeneratorInputs::new(&mesh, &preset))?;
     let renderer = Renderer::new(ctx, COLOR_FORMAT);
     let bounds = hairmesh::camera::scene_bounds(&mesh);
-    let settings = RenderSettings {
-        width: 64,
-        height: 64,
-        camera: hairmesh::camera::OrbitCamera::framing(bounds, 35.0, 10.0, 1.0),
-        min_pixel_width: 0.75,
-        scene_bounds: bounds,
-    };
+    let settings = RenderSettings::new(64, 64, hairmesh::camera::OrbitCamera::framing(bounds, 35.0, 10.0, 1.0), bounds);
     renderer.render_to_image(ctx, &strands, &settings)?;
     let coverage = renderer.opacity_coverage(ctx)?;
     // The hair covers a good part of the light's view of the scene box.

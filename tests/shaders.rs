@@ -179,8 +179,9 @@ fn wgsl_structs_match_their_rust_mirrors() {
             first_strand_base,
             tip_base,
             strand_base,
-            hair_color,
-            look
+            absorption,
+            look,
+            fibre
         }),
     );
     check(
@@ -224,7 +225,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
         }),
     );
     // Both render shaders import shared/camera.wgsl; check the struct as each sees it.
-    for shader in ["strands.wgsl", "head.wgsl"] {
+    for shader in ["strands.wgsl", "head.wgsl", "composite.wgsl"] {
         check(
             shader,
             "FrameUniforms",
@@ -239,6 +240,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
                 viewport,
                 strand,
                 misc,
+                oit,
             }),
         );
     }

@@ -14,7 +14,7 @@ fn a_hash_holds_only_the_differences_and_reproduces_the_look_exactly() {
     preset.curl.rotations = 6.0;
     preset.strands.count = 40_000;
     preset.fuzz.amplitude = 0.123_456_79; // not a round number: must survive exactly
-    preset.shading.color = [0.5, 0.25, 0.125];
+    preset.shading.color = Some([0.5, 0.25, 0.125]);
     let hash = encode(&preset, "curly", false);
     assert!(hash.starts_with("preset=curly&"), "{hash}");
     assert!(hash.contains("curl.rotations=6"), "{hash}");
@@ -229,11 +229,15 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
         lod_pixels: 40.0,
         animate: true,
         explicit: true,
+        light: hairmesh::camera::LightDirection {
+            yaw_degrees: -120.5,
+            pitch_degrees: -10.0,
+        },
     };
     let hash = encode_page(&preset, "wavy", false, &scene);
     assert_eq!(
         hash,
-        "preset=wavy&scene=crowd&characters=24&lod=0&lod_pixels=40&animate=1&explicit=1"
+        "preset=wavy&scene=crowd&characters=24&lod=0&lod_pixels=40&animate=1&explicit=1&light=-120.5,-10"
     );
     let look = decode(&hash);
     assert_eq!(look.scene, scene);
@@ -246,14 +250,15 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
     );
     assert_eq!(decode("scene=crowd").scene.crowd, Some(100));
 
-    let bad = decode("#scene=mob&characters=100000&lod=maybe&lod_pixels=-3&animate=1");
-    assert_eq!(bad.notices.len(), 4, "{:?}", bad.notices);
+    let bad = decode("#scene=mob&characters=100000&lod=maybe&lod_pixels=-3&light=10,95&animate=1");
+    assert_eq!(bad.notices.len(), 5, "{:?}", bad.notices);
     let all = bad.notices.join(" | ");
     for culprit in [
         "scene=mob",
         "characters=100000",
         "lod=maybe",
         "lod_pixels=-3",
+        "light=10,95",
     ] {
         assert!(all.contains(culprit), "{culprit} not named in {all}");
     }

@@ -12,6 +12,7 @@ struct FrameUniforms {
     viewport: vec4<f32>,       // width, height, pixel size at unit distance, light texel size
     strand: vec4<f32>,         // root width, tip width fraction, opacity per strand, min width in pixels
     misc: vec4<u32>,           // x: encode sRGB in shader (1/0), yzw: unused
+    oit: vec4<f32>,            // x: nearest distance hair can have, y: depth weight scale (cm), zw: unused
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -69,9 +70,16 @@ fn head_visibility(p: vec3<f32>, bias: f32) -> f32 {
 // first hair surface) so that its edges do not stair-step, times the head's
 // visibility.
 fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
+    let visible = light_visibility(world, bias);
+    return exp(-visible.x) * visible.y;
+}
+
+// What the key light meets on its way to `world`: x, the hair's optical
+// depth (filtered as its transmittance is); y, the head's visibility.
+fn light_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
     let p = light_space(world);
     if (any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0) {
-        return 1.0;
+        return vec2<f32>(0.0, 1.0);
     }
     let size = vec2<i32>(textureDimensions(hair_depth));
     let position = p.xy * vec2<f32>(size) - 0.5;
@@ -82,7 +90,7 @@ fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
         taps[i] = exp(-opacity_at(p, base + vec2<i32>(i & 1, i >> 1u), bias));
     }
     let hair = mix(mix(taps[0], taps[1], f.x), mix(taps[2], taps[3], f.x), f.y);
-    return hair * head_visibility(p, bias);
+    return vec2<f32>(-log(max(hair, 1e-6)), head_visibility(p, bias));
 }
 
 // Opacity written by one fragment at light depth `z` into the four layers:

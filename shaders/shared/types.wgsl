@@ -52,8 +52,9 @@ struct Character {
     _pad0: u32,
     _pad1: u32,
     _pad2: u32,
-    hair_color: vec4<f32>,  // linear albedo, w: specular strength
+    absorption: vec4<f32>,  // σa per unit fibre radius (linear RGB), w: specular strength
     look: vec4<f32>,        // x: root width (cm), y: colour variation
+    fibre: vec4<f32>,       // x: roughness, y: cuticle tilt (rad), z: model (0 physical, 1 Kajiya-Kay)
 }
 
 // Keep in sync with `DrawnBundle` in src/lod.rs: one bundle of a frame.

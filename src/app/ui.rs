@@ -234,15 +234,7 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                                             actions.look_changed |= param_control(ui, state, spec);
                                         }
                                         if section.name == "shading" {
-                                            ui.label("Hair colour")
-                                                .on_hover_text("Base colour of the hair (sRGB).");
-                                            let mut bytes = srgb_bytes(state.preset.shading.color);
-                                            if ui.color_edit_button_srgb(&mut bytes).changed() {
-                                                state.preset.shading.color =
-                                                    bytes.map(|b| b as f32 / 255.0);
-                                                actions.look_changed = true;
-                                            }
-                                            ui.end_row();
+                                            actions.look_changed |= shading_controls(ui, &mut state.preset.shading);
                                         }
                                     });
                                 if ui
@@ -279,4 +271,55 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
             );
         });
     actions
+}
+
+/// The shading controls that are not sliders: the model, the dye and the
+/// optional direct colour of older presets. Returns whether the look changed.
+fn shading_controls(ui: &mut egui::Ui, shading: &mut crate::preset::Shading) -> bool {
+    use crate::preset::ShadingModel;
+    let mut changed = false;
+    ui.label("Model").on_hover_text(
+        "Physical: R, TT and TRT lobes with multiple scattering (Marschner, Karis). \
+         Kajiya-Kay: the older empirical model, for comparison.",
+    );
+    ui.horizontal(|ui| {
+        for (model, label) in [
+            (ShadingModel::Physical, "physical"),
+            (ShadingModel::KajiyaKay, "Kajiya-Kay"),
+        ] {
+            changed |= ui.radio_value(&mut shading.model, model, label).changed();
+        }
+    });
+    ui.end_row();
+    ui.label("Dye tint")
+        .on_hover_text("A dye colour on top of the melanin (white: none).");
+    let mut tint = srgb_bytes(shading.tint);
+    if ui.color_edit_button_srgb(&mut tint).changed() {
+        shading.tint = tint.map(|b| b as f32 / 255.0);
+        changed = true;
+    }
+    ui.end_row();
+    ui.label("Direct colour").on_hover_text(
+        "Set a hair colour directly instead of melanin and dye (older presets do); \
+         it becomes the absorption that gives a head of hair this colour.",
+    );
+    ui.horizontal(|ui| {
+        let mut direct = shading.color.is_some();
+        if ui.checkbox(&mut direct, "").changed() {
+            shading.color = direct.then(|| {
+                let albedo = shading.albedo().to_array();
+                albedo.map(crate::preset::linear_to_srgb)
+            });
+            changed = true;
+        }
+        if let Some(colour) = shading.color.as_mut() {
+            let mut bytes = srgb_bytes(*colour);
+            if ui.color_edit_button_srgb(&mut bytes).changed() {
+                *colour = bytes.map(|b| b as f32 / 255.0);
+                changed = true;
+            }
+        }
+    });
+    ui.end_row();
+    changed
 }

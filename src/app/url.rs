@@ -8,9 +8,10 @@
 //! or malformed pairs are skipped with a notice and the rest still applies.
 //! Page options are not part of the look: `embed=1` (only the canvas),
 //! `scene=crowd` with `characters=N`, `lod=0`, `lod_pixels=α`,
-//! `animate=1` and `explicit=1` (see [`SceneControls`]); only those that
+//! `animate=1`, `explicit=1` and `light=YAW,PITCH` (see [`SceneControls`]); only those that
 //! differ from the defaults are written.
 
+use crate::camera::LightDirection;
 use crate::hairmesh::builtin;
 use crate::preset::{builtin_preset, flatten, Preset, DEFAULT_PRESET};
 use serde_json::Value;
@@ -27,6 +28,8 @@ pub struct SceneControls {
     /// Playing (head turn and sway); paused when false.
     pub animate: bool,
     pub explicit: bool,
+    /// Where the key light comes from.
+    pub light: LightDirection,
 }
 
 /// Characters a crowd gets when none is asked for, and the most a page asks for.
@@ -41,12 +44,13 @@ impl Default for SceneControls {
             lod_pixels: crate::lod::DEFAULT_LOD_PIXELS,
             animate: false,
             explicit: false,
+            light: LightDirection::default(),
         }
     }
 }
 
 /// Keys of page options (everything else in a hash is the look).
-pub const PAGE_KEYS: [&str; 7] = [
+pub const PAGE_KEYS: [&str; 8] = [
     "embed",
     "scene",
     "characters",
@@ -54,6 +58,7 @@ pub const PAGE_KEYS: [&str; 7] = [
     "lod_pixels",
     "animate",
     "explicit",
+    "light",
 ];
 
 impl SceneControls {
@@ -77,6 +82,12 @@ impl SceneControls {
         }
         if self.explicit {
             pairs.push("explicit=1".into());
+        }
+        if self.light != default.light {
+            pairs.push(format!(
+                "light={},{}",
+                self.light.yaw_degrees, self.light.pitch_degrees
+            ));
         }
         pairs
     }
@@ -111,6 +122,10 @@ impl SceneControls {
             },
             "animate" => self.animate = flag(value)?,
             "explicit" => self.explicit = flag(value)?,
+            "light" => {
+                self.light = LightDirection::parse(value)
+                    .map_err(|e| format!("ignored light={value}: {e}"))?
+            }
             _ => {}
         }
         Ok(())
@@ -188,10 +203,19 @@ pub fn encode(preset: &Preset, base: &str, embed: bool) -> String {
 pub fn encode_page(preset: &Preset, base: &str, embed: bool, scene: &SceneControls) -> String {
     let base_preset = builtin_preset(base).unwrap_or_default();
     let base_leaves = flatten(&base_preset.to_value());
+    let leaves = flatten(&preset.to_value());
     let mut pairs = vec![format!("preset={}", percent_encode(base))];
-    for ((key, value), (_, base_value)) in flatten(&preset.to_value()).iter().zip(&base_leaves) {
-        if value != base_value {
-            pairs.push(format!("{key}={}", format_value(value)));
+    // In preset key order; an optional key the base sets and the look does
+    // not (e.g. `shading.color`) travels as `null`.
+    for key in crate::preset::preset_keys() {
+        let value = leaves.iter().find(|(k, _)| *k == key).map(|(_, v)| v);
+        let base_value = base_leaves.iter().find(|(k, _)| *k == key).map(|(_, v)| v);
+        match (value, base_value) {
+            (Some(value), base_value) if Some(value) != base_value => {
+                pairs.push(format!("{key}={}", format_value(value)))
+            }
+            (None, Some(_)) => pairs.push(format!("{key}=null")),
+            _ => {}
         }
     }
     pairs.extend(scene.pairs());
@@ -238,7 +262,7 @@ pub fn decode(hash: &str) -> UrlLook {
         }
     }
     let mut preset = builtin_preset(&base).expect("base is a built-in");
-    let template = Preset::default().to_value();
+    let template = crate::preset::key_template();
     for (key, value) in &pairs {
         if key == "preset" || PAGE_KEYS.contains(&key.as_str()) {
             continue;
@@ -256,7 +280,7 @@ pub fn decode(hash: &str) -> UrlLook {
             .split('.')
             .try_fold(&template, |node, part| node.get(part))
             .is_some_and(Value::is_array);
-        let json = if is_array {
+        let json = if is_array && value != "null" {
             format!("[{value}]")
         } else {
             value.clone()

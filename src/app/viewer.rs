@@ -163,13 +163,7 @@ impl Viewer {
             .as_ref()
             .is_none_or(|t| t.width != width || t.height != height)
         {
-            let targets = FrameTargets::new(
-                &self.gpu,
-                width,
-                height,
-                self.renderer.sample_count,
-                WEB_COLOR_FORMAT,
-            );
+            let targets = FrameTargets::new(&self.gpu, &self.renderer, width, height);
             let mut egui_renderer = self.render_state.renderer.write();
             match self.texture {
                 Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
@@ -193,11 +187,8 @@ impl Viewer {
             return;
         };
         let settings = RenderSettings {
-            width,
-            height,
-            camera: self.camera(scene),
-            min_pixel_width: 0.75,
-            scene_bounds: scene.bounds(),
+            light: self.state.scene.light,
+            ..RenderSettings::new(width, height, self.camera(scene), scene.bounds())
         };
         if self.last_settings != Some(settings) {
             self.dirty_frame = true;

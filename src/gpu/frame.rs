@@ -165,7 +165,7 @@ impl SceneRenderer {
             view_proj: camera.projection(aspect) * camera.view(),
             height: settings.height as f32,
             tan_half_fov: (camera.fov_y_degrees.to_radians() * 0.5).tan(),
-            light_dir: super::renderer::KEY_LIGHT.normalize(),
+            light_dir: settings.light.to_vector(),
             shadow_reach: (settings.scene_bounds.1 - settings.scene_bounds.0).length(),
         };
         let views: Vec<CharacterView> = self
@@ -294,13 +294,7 @@ impl SceneRenderer {
         options: &FrameOptions,
     ) -> Result<Vec<u8>, GpuError> {
         self.prepare(ctx, generator, renderer, settings, options)?;
-        let targets = FrameTargets::new(
-            ctx,
-            settings.width,
-            settings.height,
-            renderer.sample_count,
-            renderer.color_format,
-        );
+        let targets = FrameTargets::new(ctx, renderer, settings.width, settings.height);
         let uniforms = renderer.frame_uniforms(settings, false);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         self.encode(

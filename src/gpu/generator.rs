@@ -20,7 +20,7 @@ use super::shaders;
 use super::{GpuContext, GpuError};
 use crate::lod::{self, FramePlan, LevelRange};
 use crate::noise::PERMUTATION;
-use crate::preset::Shading;
+use crate::preset::{Shading, ShadingModel};
 use crate::strands::{GenerateParams, GeneratorInputs, MeshVertex, StrandVertex};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
@@ -41,10 +41,13 @@ pub struct CharacterGpu {
     pub tip_base: u32,
     pub strand_base: u32,
     pub _pad: [u32; 3],
-    /// Linear albedo, specular strength.
-    pub hair_color: [f32; 4],
+    /// The fibre's absorption σa per unit radius (linear RGB), specular strength.
+    pub absorption: [f32; 4],
     /// Root width (cm), colour variation, unused, unused.
     pub look: [f32; 4],
+    /// Longitudinal roughness, cuticle tilt (radians), shading model
+    /// (0 physical, 1 Kajiya-Kay), unused.
+    pub fibre: [f32; 4],
 }
 
 /// What the ribbons read per drawn strand. Mirrors `StrandRecord`.
@@ -342,7 +345,7 @@ impl SceneData {
         let mut strand_base = 0u64;
         for c in characters {
             let inputs = &c.inputs;
-            let linear = c.shading.color.map(super::renderer::srgb_to_linear);
+            let sigma_a = c.shading.sigma_a();
             mesh_bases.push(mesh.len() as u32);
             gpu.push(CharacterGpu {
                 params: inputs.params,
@@ -352,8 +355,17 @@ impl SceneData {
                 tip_base: tips.len() as u32,
                 strand_base: strand_base as u32,
                 _pad: [0; 3],
-                hair_color: [linear[0], linear[1], linear[2], c.shading.specular],
+                absorption: sigma_a.extend(c.shading.specular).to_array(),
                 look: [c.width, c.shading.variation, 0.0, 0.0],
+                fibre: [
+                    c.shading.roughness,
+                    c.shading.cuticle_tilt.to_radians(),
+                    match c.shading.model {
+                        ShadingModel::Physical => 0.0,
+                        ShadingModel::KajiyaKay => 1.0,
+                    },
+                    0.0,
+                ],
             });
             strand_base += inputs.params.strand_count as u64;
             mesh.extend_from_slice(&inputs.mesh.vertices);

@@ -5,8 +5,19 @@
 //!  pass 1  head shadow    head from the light                    -> Depth32Float 1024²
 //!  pass 2  hair depth     hair ribbons facing the light          -> Depth32Float 1024² (first hair)
 //!  pass 3  deep opacity   hair ribbons, additive                 -> Rgba16Float 1024², 4 layers
-//!  pass 4  camera         backdrop, head, hair (4x MSAA)         -> resolved colour
+//!  pass 4  opaque         backdrop, heads (4x MSAA)              -> colour, depth
+//!  pass 5  hair           ribbons, weighted blended OIT (4x MSAA) -> Rgba16Float sums, R16Float product
+//!  pass 6  composite      hair resolved over the opaque colour   -> resolved colour
 //! ```
+//!
+//! Hair is a translucent mass of fibres far thinner than a pixel. Each
+//! ribbon is drawn at least [`DEFAULT_MIN_PIXEL_WIDTH`] pixels wide and its
+//! fragments carry the fraction of that width the strand really covers as
+//! alpha; weighted blended order-independent transparency (McGuire and
+//! Bavoil 2013) sums them in any order, with weights that fall off with
+//! depth so the outer hair dominates. One pass, no sorting, cost linear in
+//! the fragments drawn: the coverage of a pixel then matches a supersampled
+//! render instead of every strand covering whole samples (see `hairmesh aa`).
 //!
 //! Light reaching a point is the hair's transmittance from the deep opacity
 //! map times the head's shadow-map visibility. Keeping the opaque head out
@@ -47,6 +58,9 @@ pub struct FrameUniforms {
     pub viewport: Vec4,
     pub strand: Vec4,
     pub misc: [u32; 4],
+    /// x: the nearest distance from the eye that hair can have (the scene
+    /// bounds' near side), y: the depth scale of the hair's blend weights, cm.
+    pub oit: Vec4,
 }
 
 /// The camera's view of one frame.
@@ -63,7 +77,34 @@ pub struct RenderSettings {
     pub min_pixel_width: f32,
     /// The box the light's shadow map must cover (hair and head).
     pub scene_bounds: (Vec3, Vec3),
+    /// Where the key light comes from.
+    pub light: LightDirection,
 }
+
+impl RenderSettings {
+    /// A frame of `width` x `height` of `scene_bounds` seen by `camera`,
+    /// with the default ribbon width and key light.
+    pub fn new(width: u32, height: u32, camera: Camera, scene_bounds: (Vec3, Vec3)) -> Self {
+        RenderSettings {
+            width,
+            height,
+            camera,
+            min_pixel_width: DEFAULT_MIN_PIXEL_WIDTH,
+            scene_bounds,
+            light: LightDirection::default(),
+        }
+    }
+}
+
+pub use crate::camera::LightDirection;
+
+/// Narrowest a ribbon is drawn, in pixels: wide enough that a strand's
+/// coverage is spread smoothly over the pixels it crosses (its alpha is
+/// the rest), narrow enough to stay sharp.
+pub const DEFAULT_MIN_PIXEL_WIDTH: f32 = 1.0;
+/// Depth over which the hair's blend weights fall by e, cm: about the
+/// depth into a head of hair that a viewer sees.
+const OIT_DEPTH_SCALE_CM: f32 = 1.5;
 
 /// Resolution of the light's depth and deep opacity maps.
 pub const SHADOW_MAP_SIZE: u32 = 1024;
@@ -71,14 +112,15 @@ pub const SHADOW_MAP_SIZE: u32 = 1024;
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// The hair's weighted colour and weight sums (blendable in core WebGPU).
+const ACCUMULATION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// The product of the hair fragments' (1 - alpha).
+const REVEALAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 /// Ends of the four deep opacity layers, in cm past the first surface the
 /// light sees: thin near the surface where the shadow gradient is steep.
 const OPACITY_LAYER_ENDS_CM: [f32; 4] = [0.3, 1.0, 2.5, 7.0];
 /// Fraction of light a single strand absorbs where it covers a texel fully.
 const STRAND_OPACITY: f32 = 0.5;
-/// Key light, toward the light: above, left and in front of the face, low
-/// enough that the nose does not shadow the whole mouth.
-pub const KEY_LIGHT: Vec3 = Vec3::new(-0.5, 0.6, 0.75);
 
 /// Strands the light passes skip between the ones they draw in `level`:
 /// shadows are smooth, so a quarter of a dense head of hair gives the same
@@ -138,22 +180,14 @@ pub struct HeadInstance {
 
 impl HeadInstance {
     pub fn new(model: Mat4, shading: &Shading, scalp_channel: u32) -> Self {
-        let c = shading.color.map(srgb_to_linear);
         HeadInstance {
             model,
-            hair: Vec4::new(c[0], c[1], c[2], scalp_channel as f32),
+            hair: shading.albedo().extend(scalp_channel as f32),
         }
     }
 }
 
-/// Converts an sRGB component to linear.
-pub fn srgb_to_linear(c: f32) -> f32 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
+pub use crate::preset::srgb_to_linear;
 
 struct Pipelines {
     hair_depth: wgpu::RenderPipeline,
@@ -162,6 +196,7 @@ struct Pipelines {
     background: wgpu::RenderPipeline,
     head: wgpu::RenderPipeline,
     hair: wgpu::RenderPipeline,
+    composite: wgpu::RenderPipeline,
 }
 
 /// Shadow maps and the bind groups that read them.
@@ -187,6 +222,7 @@ pub struct Renderer {
     head_instances: wgpu::Buffer,
     head_instance_count: u32,
     draw_uniforms: wgpu::Buffer,
+    hair_layers_layout: wgpu::BindGroupLayout,
     /// Hair and head draw calls recorded since the last [`Renderer::take_draw_counts`].
     hair_draws: AtomicU32,
     head_draws: AtomicU32,
@@ -211,6 +247,13 @@ pub struct FrameTargets {
     /// The final image (single-sampled; also bindable as a texture, which
     /// is how the web viewer shows it inside egui).
     pub resolved_view: wgpu::TextureView,
+    /// The hair's blend sums, multisampled (None without MSAA) and resolved.
+    msaa_accumulation: Option<wgpu::TextureView>,
+    msaa_revealage: Option<wgpu::TextureView>,
+    accumulation: wgpu::TextureView,
+    revealage: wgpu::TextureView,
+    /// The resolved sums, as the composite pass reads them.
+    hair_layers: wgpu::BindGroup,
 }
 
 fn layout_entry(
@@ -321,6 +364,7 @@ impl Renderer {
         };
         let strands_module = module("strands.wgsl");
         let head_module = module("head.wgsl");
+        let composite_module = module("composite.wgsl");
         let layout = |groups: &[Option<&wgpu::BindGroupLayout>]| {
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: None,
@@ -342,6 +386,23 @@ impl Renderer {
         ]);
         let main_layout_head = layout(&[Some(&frame_layout), None, Some(&shadow_layout)]);
         let background_layout = layout(&[Some(&frame_layout)]);
+        let unfiltered = |binding| {
+            layout_entry(
+                binding,
+                wgpu::ShaderStages::FRAGMENT,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+            )
+        };
+        let hair_layers_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("hair layers"),
+                entries: &[unfiltered(0), unfiltered(1)],
+            });
+        let composite_layout = layout(&[Some(&frame_layout), Some(&hair_layers_layout)]);
 
         let head_buffers = [
             Some(wgpu::VertexBufferLayout {
@@ -391,12 +452,12 @@ impl Renderer {
             fragment: Option<&'a str>,
             buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
             primitive: wgpu::PrimitiveState,
-            target: Option<wgpu::ColorTargetState>,
+            targets: &'a [Option<wgpu::ColorTargetState>],
             depth: Option<wgpu::DepthStencilState>,
             samples: u32,
         }
         let build = |spec: Spec| {
-            let targets = [spec.target.clone()];
+            let targets = spec.targets;
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(spec.label),
                 layout: Some(spec.layout),
@@ -410,7 +471,7 @@ impl Renderer {
                     module: spec.module,
                     entry_point: Some(entry),
                     compilation_options: Default::default(),
-                    targets: &targets,
+                    targets,
                 }),
                 primitive: spec.primitive,
                 depth_stencil: spec.depth,
@@ -422,16 +483,43 @@ impl Renderer {
                 cache: None,
             })
         };
-        let opacity_target = Some(wgpu::ColorTargetState {
+        let opacity_target = [Some(wgpu::ColorTargetState {
             format: OPACITY_FORMAT,
             blend: Some(additive),
             write_mask: wgpu::ColorWrites::ALL,
-        });
-        let color_target = Some(wgpu::ColorTargetState {
+        })];
+        let color_target = [Some(wgpu::ColorTargetState {
             format: color_format,
             blend: None,
             write_mask: wgpu::ColorWrites::ALL,
-        });
+        })];
+        // Weighted blended OIT: sums of weighted colour and weight, and the
+        // product of (1 - alpha), whatever the order of the fragments.
+        let product = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::Zero,
+            dst_factor: wgpu::BlendFactor::OneMinusSrc,
+            operation: wgpu::BlendOperation::Add,
+        };
+        let oit_targets = [
+            Some(wgpu::ColorTargetState {
+                format: ACCUMULATION_FORMAT,
+                blend: Some(additive),
+                write_mask: wgpu::ColorWrites::ALL,
+            }),
+            Some(wgpu::ColorTargetState {
+                format: REVEALAGE_FORMAT,
+                blend: Some(wgpu::BlendState {
+                    color: product,
+                    alpha: product,
+                }),
+                write_mask: wgpu::ColorWrites::ALL,
+            }),
+        ];
+        let composite_target = [Some(wgpu::ColorTargetState {
+            format: color_format,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
         let pipelines = Pipelines {
             hair_depth: build(Spec {
                 label: "hair light depth",
@@ -441,7 +529,7 @@ impl Renderer {
                 fragment: None,
                 buffers: &[],
                 primitive: strip,
-                target: None,
+                targets: &[],
                 depth: Some(depth_state(true)),
                 samples: 1,
             }),
@@ -453,7 +541,7 @@ impl Renderer {
                 fragment: None,
                 buffers: &head_buffers,
                 primitive: Default::default(),
-                target: None,
+                targets: &[],
                 depth: Some(depth_state(true)),
                 samples: 1,
             }),
@@ -465,7 +553,7 @@ impl Renderer {
                 fragment: Some("fs_hair_opacity"),
                 buffers: &[],
                 primitive: strip,
-                target: opacity_target,
+                targets: &opacity_target,
                 depth: None,
                 samples: 1,
             }),
@@ -477,7 +565,7 @@ impl Renderer {
                 fragment: Some("fs_background"),
                 buffers: &[],
                 primitive: Default::default(),
-                target: color_target.clone(),
+                targets: &color_target,
                 depth: Some(depth_state(false)),
                 samples: sample_count,
             }),
@@ -489,7 +577,7 @@ impl Renderer {
                 fragment: Some("fs_head"),
                 buffers: &head_buffers,
                 primitive: Default::default(),
-                target: color_target.clone(),
+                targets: &color_target,
                 depth: Some(depth_state(true)),
                 samples: sample_count,
             }),
@@ -501,9 +589,25 @@ impl Renderer {
                 fragment: Some("fs_hair"),
                 buffers: &[],
                 primitive: strip,
-                target: color_target,
-                depth: Some(depth_state(true)),
+                targets: &oit_targets,
+                // Tested against the heads, never written: hair is blended.
+                depth: Some(wgpu::DepthStencilState {
+                    depth_write_enabled: Some(false),
+                    ..depth_state(true)
+                }),
                 samples: sample_count,
+            }),
+            composite: build(Spec {
+                label: "composite",
+                layout: &composite_layout,
+                module: &composite_module,
+                vertex: "vs_composite",
+                fragment: Some("fs_composite"),
+                buffers: &[],
+                primitive: Default::default(),
+                targets: &composite_target,
+                depth: None,
+                samples: 1,
             }),
         };
 
@@ -561,6 +665,7 @@ impl Renderer {
             head_instances,
             head_instance_count: 1,
             draw_uniforms,
+            hair_layers_layout,
             hair_draws: AtomicU32::new(0),
             head_draws: AtomicU32::new(0),
             sample_count,
@@ -631,7 +736,7 @@ impl Renderer {
         let (min, max) = settings.scene_bounds;
         let centre = (min + max) * 0.5;
         let radius = (max - min).length() * 0.5;
-        let light = KEY_LIGHT.normalize();
+        let light = settings.light.to_vector();
         let light_eye = centre + light * (radius * 2.0);
         let up = if light.y.abs() > 0.95 {
             Vec3::Z
@@ -664,6 +769,12 @@ impl Renderer {
             ),
             strand: Vec4::new(0.0, 0.35, STRAND_OPACITY, settings.min_pixel_width),
             misc: [encode_srgb as u32, 0, 0, 0],
+            oit: Vec4::new(
+                (camera.eye().distance(centre) - radius).max(0.0),
+                OIT_DEPTH_SCALE_CM,
+                0.0,
+                0.0,
+            ),
         }
     }
 
@@ -807,6 +918,9 @@ impl Renderer {
         }
     }
 
+    /// The camera's view in three passes: the opaque backdrop and heads
+    /// (MSAA, depth kept), the hair's blend sums tested against that depth,
+    /// and their resolve over the opaque image.
     fn encode_camera_pass(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -815,35 +929,45 @@ impl Renderer {
         start: Option<&wgpu::QuerySet>,
         end: Option<&wgpu::QuerySet>,
     ) {
-        {
-            let resolve = &targets.resolved_view;
-            let (view, resolve_target) = match &targets.msaa_color {
-                Some(msaa) => (msaa, Some(resolve)),
-                None => (resolve, None),
+        fn attachment<'a>(
+            msaa: &'a Option<wgpu::TextureView>,
+            resolved: &'a wgpu::TextureView,
+            clear: wgpu::Color,
+        ) -> Option<wgpu::RenderPassColorAttachment<'a>> {
+            let (view, resolve_target) = match msaa {
+                Some(msaa) => (msaa, Some(resolved)),
+                None => (resolved, None),
             };
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
+        }
+        {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("camera"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
+                label: Some("opaque"),
+                color_attachments: &[attachment(
+                    &targets.msaa_color,
+                    &targets.resolved_view,
+                    wgpu::Color::BLACK,
+                )],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
+                        store: wgpu::StoreOp::Store,
                     }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: end.map(|query_set| wgpu::RenderPassTimestampWrites {
+                timestamp_writes: start.map(|query_set| wgpu::RenderPassTimestampWrites {
                     query_set,
-                    beginning_of_pass_write_index: start.map(|_| 2),
-                    end_of_pass_write_index: Some(3),
+                    beginning_of_pass_write_index: Some(2),
+                    end_of_pass_write_index: None,
                 }),
                 ..Default::default()
             });
@@ -853,8 +977,60 @@ impl Renderer {
             pass.set_bind_group(2, &self.shadows.shadow_group, &[]);
             pass.set_pipeline(&self.pipelines.head);
             self.draw_head(&mut pass);
+        }
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("hair"),
+                color_attachments: &[
+                    attachment(
+                        &targets.msaa_accumulation,
+                        &targets.accumulation,
+                        wgpu::Color::TRANSPARENT,
+                    ),
+                    attachment(
+                        &targets.msaa_revealage,
+                        &targets.revealage,
+                        wgpu::Color::WHITE,
+                    ),
+                ],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                ..Default::default()
+            });
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_bind_group(2, &self.shadows.shadow_group, &[]);
             pass.set_pipeline(&self.pipelines.hair);
             self.draw_hair(&mut pass, hair, false);
+        }
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("composite"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &targets.resolved_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                timestamp_writes: end.map(|query_set| wgpu::RenderPassTimestampWrites {
+                    query_set,
+                    beginning_of_pass_write_index: None,
+                    end_of_pass_write_index: Some(3),
+                }),
+                ..Default::default()
+            });
+            pass.set_bind_group(0, &self.frame_group, &[]);
+            pass.set_bind_group(1, &targets.hair_layers, &[]);
+            pass.set_pipeline(&self.pipelines.composite);
+            pass.draw(0..3, 0..1);
         }
     }
 
@@ -918,13 +1094,7 @@ impl Renderer {
         strands: &GpuStrands,
         settings: &RenderSettings,
     ) -> Result<Vec<u8>, GpuError> {
-        let targets = FrameTargets::new(
-            ctx,
-            settings.width,
-            settings.height,
-            self.sample_count,
-            self.color_format,
-        );
+        let targets = FrameTargets::new(ctx, self, settings.width, settings.height);
         let group = self.strands_bind_group(ctx, strands);
         let uniforms = self.frame_uniforms(settings, false);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
@@ -1121,56 +1291,74 @@ impl ShadowTargets {
 }
 
 impl FrameTargets {
-    pub fn new(
-        ctx: &GpuContext,
-        width: u32,
-        height: u32,
-        sample_count: u32,
-        format: wgpu::TextureFormat,
-    ) -> Self {
+    /// Attachments of `width` x `height` for `renderer`'s pipelines.
+    pub fn new(ctx: &GpuContext, renderer: &Renderer, width: u32, height: u32) -> Self {
         let device = &ctx.device;
+        let sample_count = renderer.sample_count;
         let size = wgpu::Extent3d {
             width,
             height,
             depth_or_array_layers: 1,
         };
         let texture = |label: &str, format, samples, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let multisampled = |label: &str, format| {
+            (sample_count > 1).then(|| {
+                texture(
+                    label,
+                    format,
+                    sample_count,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT,
+                )
             })
         };
-        let msaa_color = (sample_count > 1).then(|| {
-            texture(
-                "msaa colour",
-                format,
-                sample_count,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            )
-            .create_view(&Default::default())
-        });
+        let readable = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let msaa_color = multisampled("msaa colour", renderer.color_format);
         let depth = texture(
             "depth",
             DEPTH_FORMAT,
             sample_count,
             wgpu::TextureUsages::RENDER_ATTACHMENT,
-        )
-        .create_view(&Default::default());
-        let resolved = texture(
-            "colour",
-            format,
-            1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::COPY_SRC
-                | wgpu::TextureUsages::TEXTURE_BINDING,
         );
+        let resolved = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("colour"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: renderer.color_format,
+            usage: readable | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
         let resolved_view = resolved.create_view(&Default::default());
+        let accumulation = texture("hair accumulation", ACCUMULATION_FORMAT, 1, readable);
+        let revealage = texture("hair revealage", REVEALAGE_FORMAT, 1, readable);
+        let hair_layers = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("hair layers"),
+            layout: &renderer.hair_layers_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&accumulation),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&revealage),
+                },
+            ],
+        });
         FrameTargets {
             width,
             height,
@@ -1178,6 +1366,11 @@ impl FrameTargets {
             depth,
             resolved,
             resolved_view,
+            msaa_accumulation: multisampled("msaa hair accumulation", ACCUMULATION_FORMAT),
+            msaa_revealage: multisampled("msaa hair revealage", REVEALAGE_FORMAT),
+            accumulation,
+            revealage,
+            hair_layers,
         }
     }
 }

@@ -51,13 +51,23 @@ pub const SOURCES: &[(&str, &str)] = &[
         "styling/clump.wgsl",
         include_str!("../../shaders/styling/clump.wgsl"),
     ),
+    (
+        "shading/fibre.wgsl",
+        include_str!("../../shaders/shading/fibre.wgsl"),
+    ),
     ("generate.wgsl", include_str!("../../shaders/generate.wgsl")),
     ("strands.wgsl", include_str!("../../shaders/strands.wgsl")),
     ("head.wgsl", include_str!("../../shaders/head.wgsl")),
+    ("composite.wgsl", include_str!("../../shaders/composite.wgsl")),
 ];
 
 /// The shaders that are compiled into pipelines (the rest are imported).
-pub const ENTRY_POINTS: &[&str] = &["generate.wgsl", "strands.wgsl", "head.wgsl"];
+pub const ENTRY_POINTS: &[&str] = &[
+    "generate.wgsl",
+    "strands.wgsl",
+    "head.wgsl",
+    "composite.wgsl",
+];
 
 fn source(path: &str) -> &'static str {
     SOURCES

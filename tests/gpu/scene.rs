@@ -40,13 +40,7 @@ impl Setup {
         camera: OrbitCamera,
         options: FrameOptions,
     ) -> Result<image::RgbaImage, Failed> {
-        let settings = RenderSettings {
-            width: size,
-            height: size,
-            camera,
-            min_pixel_width: 0.75,
-            scene_bounds: self.frame.scene.bounds(),
-        };
+        let settings = RenderSettings::new(size, size, camera, self.frame.scene.bounds());
         let pixels = self.frame.render_to_image(
             gpu(),
             &self.generator,
@@ -71,7 +65,7 @@ fn still(lod: Option<LodSettings>) -> FrameOptions {
 fn green(name: &str, strands: u32) -> Preset {
     let mut preset = builtin_preset(name).unwrap();
     preset.strands.count = strands;
-    preset.shading.color = [0.1, 0.8, 0.1];
+    preset.shading.color = Some([0.1, 0.8, 0.1]);
     preset
 }
 

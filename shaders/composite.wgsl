@@ -1,0 +1,31 @@
+// Resolves the hair's weighted blended order-independent transparency
+// (McGuire and Bavoil 2013) over the opaque image (backdrop and heads):
+//
+//   colour = tonemap(Σ c α w / Σ α w) · (1 - Π (1 - α)) + opaque · Π (1 - α)
+//
+// drawn as one full-screen triangle whose output is blended onto the
+// resolved opaque colour (src α = 1 - revealage). Both inputs are the MSAA
+// resolves of the hair pass, so each pixel averages its samples' sums.
+
+#import shared/camera.wgsl
+
+@group(1) @binding(0) var accumulation: texture_2d<f32>;
+@group(1) @binding(1) var revealage: texture_2d<f32>;
+
+@vertex
+fn vs_composite(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn fs_composite(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let texel = vec2<i32>(position.xy);
+    let sum = textureLoad(accumulation, texel, 0);
+    let covered = 1.0 - textureLoad(revealage, texel, 0).r;
+    if (sum.a <= 1e-7 || covered <= 0.0) {
+        discard;
+    }
+    let hair = finish_colour(sum.rgb / sum.a);
+    return vec4<f32>(hair.rgb, clamp(covered, 0.0, 1.0));
+}

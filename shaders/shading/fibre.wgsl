@@ -1,0 +1,99 @@
+// Physically based fibre shading. Twin of src/shading.rs: the same function
+// names, constants and order of operations; the derivation and the papers
+// are in that module's docs, and tests/shading.rs checks its energy bounds.
+//
+//   R    Marschner 2003 / Karis 2016: M = g(β, sin θi + sin θo + 2α),
+//        N = cos(φ/2) / 4, A = F(η, cos(½ angle(ωi, ωo)))
+//   TT   Karis 2016: M = g(β/2, … - α), N = exp(-3.65 cos φ - 3.98),
+//        A = (1 - F)² exp(-σa 2 cos γt / cos θd)   (Beer, pbrt-v4 / Chiang 2016)
+//   TRT  Karis 2016: M = g(2β, … - 3α), N = exp(17 cos φ - 16.78),
+//        A = (1 - F)² F exp(-σa 3.2 / cos θd), F at h = √3/2
+//   multiple scattering: forward-scattered light goes on through the deep
+//        opacity map's optical depth (after dual scattering, Zinke 2008),
+//        scattered by Karis's wrapped diffuse (normalised) with Chiang
+//        2016's volume albedo exp(-√σa D(βn)).
+
+const ETA: f32 = 1.55;
+// Keep in sync with src/shading.rs.
+const MULTIPLE_SCATTERING_NORM: f32 = 0.31830988; // 1/π
+const COLOUR_FIT_DENOMINATOR: f32 = 5.887853; // D(βn = 0.3), Chiang 2016 eq. 9
+
+struct Fibre {
+    sigma_a: vec3<f32>,
+    roughness: f32,
+    cuticle_tilt: f32,
+}
+
+struct Lobes {
+    r: vec3<f32>,
+    tt: vec3<f32>,
+    trt: vec3<f32>,
+}
+
+fn gaussian(beta: f32, x: f32) -> f32 {
+    return exp(-0.5 * x * x / (beta * beta)) / (2.5066283 * beta);
+}
+
+fn fresnel(cos_theta: f32) -> f32 {
+    let f0 = ((1.0 - ETA) / (1.0 + ETA)) * ((1.0 - ETA) / (1.0 + ETA));
+    let m = clamp(1.0 - cos_theta, 0.0, 1.0);
+    return f0 + (1.0 - f0) * (m * m * m * m * m);
+}
+
+fn colour_from_sigma_a(sigma_a: vec3<f32>) -> vec3<f32> {
+    return exp(-sqrt(max(sigma_a, vec3<f32>(0.0))) * COLOUR_FIT_DENOMINATOR);
+}
+
+fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer: vec3<f32>) -> Lobes {
+    let axis = -tangent;
+    let sin_i = clamp(dot(axis, to_light), -1.0, 1.0);
+    let sin_o = clamp(dot(axis, to_viewer), -1.0, 1.0);
+    let cos_theta_d = cos(0.5 * abs(asin(sin_o) - asin(sin_i)));
+    let light_perp = to_light - axis * sin_i;
+    let viewer_perp = to_viewer - axis * sin_o;
+    let cos_phi = dot(light_perp, viewer_perp)
+        / sqrt(dot(light_perp, light_perp) * dot(viewer_perp, viewer_perp) + 1e-4);
+    let cos_half_phi = sqrt(clamp(0.5 + 0.5 * cos_phi, 0.0, 1.0));
+    let eta_prime = 1.19 / cos_theta_d + 0.36 * cos_theta_d;
+    let alpha = fibre.cuticle_tilt;
+    let beta_r = max(fibre.roughness * fibre.roughness, 1e-3);
+    let sum = sin_i + sin_o;
+
+    var out: Lobes;
+    let m_r = gaussian(beta_r, sum + 2.0 * alpha);
+    let n_r = 0.25 * cos_half_phi;
+    let a_r = fresnel(sqrt(clamp(0.5 + 0.5 * dot(to_light, to_viewer), 0.0, 1.0)));
+    out.r = vec3<f32>(m_r * n_r * a_r);
+
+    let m_tt = gaussian(0.5 * beta_r, sum - alpha);
+    let a = 1.0 / eta_prime;
+    let h = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
+    let f_tt = fresnel(cos_theta_d * sqrt(clamp(1.0 - h * h, 0.0, 1.0)));
+    let chord = 2.0 * sqrt(clamp(1.0 - h * h * a * a, 0.0, 1.0)) / cos_theta_d;
+    let t_tt = exp(-fibre.sigma_a * chord);
+    let n_tt = exp(-3.65 * cos_phi - 3.98);
+    out.tt = t_tt * (m_tt * n_tt * (1.0 - f_tt) * (1.0 - f_tt));
+
+    let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);
+    let f_trt = fresnel(cos_theta_d * 0.5);
+    let t_trt = exp(-fibre.sigma_a * (3.2 / cos_theta_d));
+    let n_trt = exp(17.0 * cos_phi - 16.78);
+    out.trt = t_trt * (m_trt * n_trt * (1.0 - f_trt) * (1.0 - f_trt) * f_trt);
+    return out;
+}
+
+fn forward_scattering(sigma_a: vec3<f32>) -> vec3<f32> {
+    let f = fresnel(1.0);
+    return exp(-sigma_a * 2.0) * ((1.0 - f) * (1.0 - f));
+}
+
+fn multiple_scattering_transmittance(sigma_a: vec3<f32>, depth: f32) -> vec3<f32> {
+    return exp(-(vec3<f32>(1.0) - forward_scattering(sigma_a)) * depth);
+}
+
+fn multiple_scattering_lobe(tangent: vec3<f32>, to_light: vec3<f32>, to_viewer: vec3<f32>) -> f32 {
+    let facing = normalize_or(to_viewer - tangent * dot(tangent, to_viewer), vec3<f32>(0.0));
+    let wrap = 1.0;
+    let wrapped = max((dot(facing, to_light) + wrap) / ((1.0 + wrap) * (1.0 + wrap)), 0.0);
+    return wrapped * MULTIPLE_SCATTERING_NORM;
+}

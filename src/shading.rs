@@ -1,0 +1,197 @@
+//! Physically based fibre shading: the CPU twin of `shaders/shading/fibre.wgsl`
+//! (same function names, same constants, same order of operations), and
+//! the colour of hair from melanin.
+//!
+//! A hair fibre is a rough dielectric cylinder (Marschner et al. 2003).
+//! Light leaves it along three paths, each the product of a longitudinal
+//! term `M_p`, an azimuthal term `N_p` and an attenuation `A_p`:
+//!
+//! ```text
+//!   R    reflected off the cuticle          white, shifted toward the root by -2 alpha
+//!   TT   transmitted through the fibre      coloured, forward: backlit hair glows
+//!   TRT  reflected once inside              coloured, shifted toward the tip by 3 alpha
+//! ```
+//!
+//! The closed forms are Karis's real-time fit ("Physically Based Hair
+//! Shading in Unreal", SIGGRAPH 2016 course): `M_p` a normalised Gaussian
+//! in `sin θi + sin θo - α_p` of width `β_p` (from the roughness: TT half
+//! of R, TRT twice); `N_R = cos(φ/2) / 4`, `N_TT = exp(-3.65 cos φ - 3.98)`,
+//! `N_TRT = exp(17 cos φ - 16.78)`; Schlick's Fresnel with η = 1.55 and
+//! the modified index `η' = 1.19 / cos θd + 0.36 cos θd`. The lobe shifts
+//! follow Marschner (α_R = -2α, α_TT = α, α_TRT = 3α with α the cuticle
+//! tilt). Absorption is Beer's law along the refracted path with the
+//! absorption coefficient σa per unit fibre radius (pbrt-v4 and Chiang et
+//! al. 2016): `exp(-σa · 2 cos γt / cos θd)` for TT, where Karis writes
+//! the same thing as a base colour `C = exp(-4 σa)` raised to a power, and
+//! `exp(-σa · 3.2 / cos θd)` for TRT (his fit of the doubled path).
+//!
+//! Multiple scattering (light bounced between many fibres, what makes
+//! blond hair look blond and lets light through thick hair) follows the
+//! spirit of dual scattering (Zinke et al. 2008): of the light a fibre
+//! intercepts, the forward-scattered fraction `a_f` goes on, so the light
+//! reaching a point through `S` units of deep-opacity-map optical depth is
+//! `exp(-S (1 - a_f))`, per colour channel, where single scattering gets
+//! `exp(-S)`. That light is scattered by a soft lobe (Karis's wrapped
+//! diffuse, normalised here so that it returns what it receives) with the
+//! albedo of a hair volume, `exp(-√σa · D(βn))`, the
+//! colour Chiang et al. 2016 fit to path-traced hair; inverting it gives
+//! σa from an RGB colour, which is how `shading.color` presets keep their
+//! meaning.
+//!
+//! `tests/shading.rs` integrates every lobe over the sphere of outgoing
+//! directions (white furnace): none returns more than it receives.
+
+use glam::Vec3;
+
+/// Refractive index of keratin.
+pub const ETA: f32 = 1.55;
+/// Azimuthal roughness βn at which Chiang's colour fit is evaluated.
+pub const AZIMUTHAL_ROUGHNESS: f32 = 0.3;
+/// Absorption per unit fibre radius of eumelanin and pheomelanin, linear RGB
+/// (the values of Blender's Principled Hair, after Chiang et al. 2016).
+pub const EUMELANIN_SIGMA_A: Vec3 = Vec3::new(0.506, 0.841, 1.653);
+pub const PHEOMELANIN_SIGMA_A: Vec3 = Vec3::new(0.343, 0.733, 1.924);
+/// Normalisation of the multiple-scattering lobe: its wrapped cosine
+/// `(n·l + 1) / 4` averages 1/4 over the sphere of viewers, so `1/π`
+/// makes it return exactly what it receives (`tests/shading.rs`).
+pub const MULTIPLE_SCATTERING_NORM: f32 = std::f32::consts::FRAC_1_PI;
+
+/// What a fibre needs to be shaded, as the shader receives it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fibre {
+    /// Absorption coefficient per unit radius, linear RGB.
+    pub sigma_a: Vec3,
+    /// Longitudinal roughness (β_R = roughness²).
+    pub roughness: f32,
+    /// Cuticle tilt α, radians.
+    pub cuticle_tilt: f32,
+}
+
+/// The three single-scattering lobes for one pair of directions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lobes {
+    pub r: Vec3,
+    pub tt: Vec3,
+    pub trt: Vec3,
+}
+
+/// Absorption of a fibre with `melanin` (0 white .. 1 black) of which
+/// `redness` is pheomelanin (Blender's Principled Hair mapping).
+pub fn sigma_a_from_melanin(melanin: f32, redness: f32) -> Vec3 {
+    let quantity = -(1.0 - melanin).max(1e-4).ln();
+    let eumelanin = quantity * (1.0 - redness);
+    let pheomelanin = quantity * redness;
+    EUMELANIN_SIGMA_A * eumelanin + PHEOMELANIN_SIGMA_A * pheomelanin
+}
+
+/// Chiang et al. 2016's denominator D(βn) of the colour ↔ σa fit.
+fn colour_fit_denominator(beta_n: f32) -> f32 {
+    let b = beta_n;
+    5.969 - 0.215 * b + 2.532 * b * b - 10.73 * b.powi(3) + 5.574 * b.powi(4) + 0.245 * b.powi(5)
+}
+
+/// σa that gives a hair volume the linear colour `colour` (Chiang 2016,
+/// eq. 9): `σa = (ln c / D(βn))²`.
+pub fn sigma_a_from_colour(colour: Vec3) -> Vec3 {
+    let d = colour_fit_denominator(AZIMUTHAL_ROUGHNESS);
+    let channel = |c: f32| (c.max(1e-4).ln() / d).powi(2);
+    Vec3::new(channel(colour.x), channel(colour.y), channel(colour.z))
+}
+
+/// The colour of a hair volume of absorption `sigma_a`: the inverse of
+/// [`sigma_a_from_colour`].
+pub fn colour_from_sigma_a(sigma_a: Vec3) -> Vec3 {
+    let d = colour_fit_denominator(AZIMUTHAL_ROUGHNESS);
+    let channel = |s: f32| (-s.max(0.0).sqrt() * d).exp();
+    Vec3::new(channel(sigma_a.x), channel(sigma_a.y), channel(sigma_a.z))
+}
+
+/// Normalised Gaussian of width `beta` (Karis's `Hair_g`).
+pub fn gaussian(beta: f32, x: f32) -> f32 {
+    (-0.5 * x * x / (beta * beta)).exp() / ((2.0 * std::f32::consts::PI).sqrt() * beta)
+}
+
+/// Schlick's Fresnel reflectance of keratin at `cos_theta`.
+pub fn fresnel(cos_theta: f32) -> f32 {
+    let f0 = ((1.0 - ETA) / (1.0 + ETA)).powi(2);
+    f0 + (1.0 - f0) * (1.0 - cos_theta).clamp(0.0, 1.0).powi(5)
+}
+
+/// The single-scattering lobes of a fibre along `tangent` (root to tip)
+/// lit from `to_light` and seen from `to_viewer` (unit vectors). Each lobe
+/// is radiance per unit irradiance perpendicular to the light, the
+/// integrand of `L_o = ∫ S L_i dω_i`: as in pbrt, the cylinder's
+/// projected-area cosine is part of S, so a directional light of
+/// irradiance E gives `L_o = S E`.
+pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3) -> Lobes {
+    // Karis's convention: the fibre axis points toward the root, so that a
+    // negative shift moves the highlight toward the root.
+    let axis = -tangent;
+    let sin_i = axis.dot(to_light).clamp(-1.0, 1.0);
+    let sin_o = axis.dot(to_viewer).clamp(-1.0, 1.0);
+    let cos_theta_d = (0.5 * (sin_o.asin() - sin_i.asin()).abs()).cos();
+    let light_perp = to_light - axis * sin_i;
+    let viewer_perp = to_viewer - axis * sin_o;
+    let cos_phi = light_perp.dot(viewer_perp)
+        / (light_perp.length_squared() * viewer_perp.length_squared() + 1e-4).sqrt();
+    let cos_half_phi = (0.5 + 0.5 * cos_phi).clamp(0.0, 1.0).sqrt();
+    let eta_prime = 1.19 / cos_theta_d + 0.36 * cos_theta_d;
+    let alpha = fibre.cuticle_tilt;
+    let beta_r = (fibre.roughness * fibre.roughness).max(1e-3);
+    let sum = sin_i + sin_o;
+
+    // R: Fresnel at the half angle between the two directions.
+    let m_r = gaussian(beta_r, sum + 2.0 * alpha);
+    let n_r = 0.25 * cos_half_phi;
+    let a_r = fresnel((0.5 + 0.5 * to_light.dot(to_viewer)).clamp(0.0, 1.0).sqrt());
+    let r = Vec3::splat(m_r * n_r * a_r);
+
+    // TT: Karis's fit of the exit offset h for the azimuth, two
+    // transmissions, Beer's law along the chord 2 cos γt (radius 1).
+    let m_tt = gaussian(0.5 * beta_r, sum - alpha);
+    let a = 1.0 / eta_prime;
+    let h = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
+    let f_tt = fresnel(cos_theta_d * (1.0 - h * h).clamp(0.0, 1.0).sqrt());
+    let chord = 2.0 * (1.0 - h * h * a * a).clamp(0.0, 1.0).sqrt() / cos_theta_d;
+    let t_tt = exp3(-fibre.sigma_a * chord);
+    let n_tt = (-3.65 * cos_phi - 3.98).exp();
+    let tt = t_tt * (m_tt * n_tt * (1.0 - f_tt) * (1.0 - f_tt));
+
+    // TRT: evaluated at h = √3/2, twice the path.
+    let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);
+    let f_trt = fresnel(cos_theta_d * 0.5);
+    let t_trt = exp3(-fibre.sigma_a * (3.2 / cos_theta_d));
+    let n_trt = (17.0 * cos_phi - 16.78).exp();
+    let trt = t_trt * (m_trt * n_trt * (1.0 - f_trt) * (1.0 - f_trt) * f_trt);
+    Lobes { r, tt, trt }
+}
+
+/// Fraction of intercepted light a fibre scatters forward (the TT
+/// lobe's attenuation at normal incidence straight through): what keeps
+/// going through a thick head of hair.
+pub fn forward_scattering(sigma_a: Vec3) -> Vec3 {
+    let f = fresnel(1.0);
+    exp3(-sigma_a * 2.0) * ((1.0 - f) * (1.0 - f))
+}
+
+/// Light reaching a point through deep-opacity optical depth `depth`, for
+/// the multiple-scattering term: the forward-scattered share goes on.
+pub fn multiple_scattering_transmittance(sigma_a: Vec3, depth: f32) -> Vec3 {
+    exp3(-(Vec3::ONE - forward_scattering(sigma_a)) * depth)
+}
+
+/// The multiple-scattering lobe (without its albedo): Karis's wrapped
+/// diffuse about the fibre's view-facing normal (wrap 1), normalised so
+/// that it returns what it receives. (Karis also blends in 1/3 of
+/// Kajiya-Kay's `1 - |t·l|`, which is constant over the viewers and would
+/// return up to 4x the energy: left out.)
+pub fn multiple_scattering_lobe(tangent: Vec3, to_light: Vec3, to_viewer: Vec3) -> f32 {
+    let facing = (to_viewer - tangent * tangent.dot(to_viewer)).normalize_or_zero();
+    let wrap = 1.0;
+    let wrapped = ((facing.dot(to_light) + wrap) / ((1.0 + wrap) * (1.0 + wrap))).max(0.0);
+    wrapped * MULTIPLE_SCATTERING_NORM
+}
+
+fn exp3(v: Vec3) -> Vec3 {
+    Vec3::new(v.x.exp(), v.y.exp(), v.z.exp())
+}
