@@ -1,9 +1,9 @@
 // Resolves the hair's weighted blended order-independent transparency
 // (McGuire and Bavoil 2013) over the opaque image (backdrop and heads):
 //
-//   colour = tonemap(Σ c α w / Σ α w) · (1 - Π (1 - α)) + opaque · Π (1 - α)
+//   colour = (Σ c α w / Σ α w) · (1 - Π (1 - α)) + opaque · Π (1 - α)
 //
-// drawn as one full-screen triangle whose output is blended onto the
+// with c each fragment's tone-mapped colour, drawn as one full-screen triangle whose output is blended onto the
 // resolved opaque colour (src α = 1 - revealage). Both inputs are the MSAA
 // resolves of the hair pass, so each pixel averages its samples' sums.
 
@@ -26,6 +26,6 @@ fn fs_composite(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32
     if (sum.a <= 1e-7 || covered <= 0.0) {
         discard;
     }
-    let hair = finish_colour(sum.rgb / sum.a);
-    return vec4<f32>(hair.rgb, clamp(covered, 0.0, 1.0));
+    // The fragments were tone mapped (and encoded, for the web) already.
+    return vec4<f32>(sum.rgb / sum.a, clamp(covered, 0.0, 1.0));
 }

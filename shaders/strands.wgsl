@@ -190,10 +190,16 @@ struct HairFragment {
 
 // Weight of a fragment `distance` from the eye: falls by e every
 // `frame.oit.y` cm behind the nearest hair can be, so that the outer hair
-// dominates as it does in a sorted blend. Clamped so that f16 sums keep
-// their precision; hair farther back shares the smallest weight.
+// dominates as it does in a sorted blend; hair more than ~7 depth scales
+// back shares the smallest weight. Scaled so that what a fragment adds to
+// the f16 sums stays a normal number: CPU drivers flush f16 subnormals to
+// zero, which drops the faint contributions of deep hair from the colour
+// sum more than from the weight sum and darkens the picture. The largest
+// sums (hundreds of opaque layers at full weight) stay far below f16's
+// 65504.
+const OIT_WEIGHT_SCALE: f32 = 256.0;
 fn oit_weight(distance: f32) -> f32 {
-    return clamp(exp(-(distance - frame.oit.x) / frame.oit.y), 1e-4, 1.0);
+    return clamp(exp(-(distance - frame.oit.x) / frame.oit.y), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
 }
 
 @fragment
@@ -233,8 +239,13 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     }
     let alpha = clamp(in.coverage, 0.0, 1.0);
     let weight = alpha * oit_weight(distance(frame.eye.xyz, in.world));
+    // Tone mapped per fragment, as the opaque surfaces are before the MSAA
+    // resolve averages them: blending radiance first would put the average
+    // of a pixel's strands through the curve's toe, darker than the
+    // average of their pictures (a supersampled render's box filter).
+    let mapped = finish_colour(colour).rgb;
     var out: HairFragment;
-    out.accumulation = vec4<f32>(colour * weight, weight);
+    out.accumulation = vec4<f32>(mapped * weight, weight);
     out.revealage = vec4<f32>(alpha);
     return out;
 }

@@ -13,7 +13,7 @@
 //!   degrees of orbit apart, in the frame over the same in the reference.
 //!   1.0 flickers no more than the supersampled picture.
 
-use crate::cli::{render_scene, CameraArg, RenderOptions};
+use crate::cli::{CameraArg, Headless, RenderOptions};
 use crate::preset::Preset;
 use image::RgbaImage;
 
@@ -126,13 +126,14 @@ pub fn measure(
         ..*options
     };
     let big = (size * SUPERSAMPLING, size * SUPERSAMPLING);
-    let frame_a = render_scene(preset, (size, size), camera, options)?;
-    let frame_b = render_scene(preset, (size, size), stepped, options)?;
-    let reference_a = render_scene(preset, big, camera, &reference_options)?;
-    let reference_b = render_scene(preset, big, stepped, &reference_options)?;
+    let mut gpu = Headless::new()?;
+    let frame_a = gpu.render(preset, (size, size), camera, options)?;
+    let frame_b = gpu.render(preset, (size, size), stepped, options)?;
+    let reference_a = gpu.render(preset, big, camera, &reference_options)?;
+    let reference_b = gpu.render(preset, big, stepped, &reference_options)?;
     let bare = preset
         .with_assignment("strands.count=1")
         .map_err(|e| e.to_string())?;
-    let one_strand = render_scene(&bare, big, camera, &reference_options)?;
+    let one_strand = gpu.render(&bare, big, camera, &reference_options)?;
     compare(&frame_a, &frame_b, &reference_a, &reference_b, &one_strand)
 }

@@ -165,6 +165,10 @@ struct SceneArgs {
     /// left, pitch raises it.
     #[arg(long, default_value = "-35,35", value_parser = LightDirection::parse, allow_hyphen_values = true)]
     light: LightDirection,
+    /// Narrowest a strand's ribbon is drawn, in pixels; what it covers less
+    /// than that is its alpha.
+    #[arg(long, default_value_t = crate::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH, value_parser = parse_ribbon_pixels)]
+    ribbon_pixels: f32,
     /// Draw strands stored once (the explicit baseline) instead of generating them.
     #[arg(long)]
     explicit: bool,
@@ -188,6 +192,13 @@ fn parse_lod_pixels(text: &str) -> Result<f32, String> {
         _ => Err(format!(
             "expected a number of pixels in 0.5..=10000, got {text:?}"
         )),
+    }
+}
+
+fn parse_ribbon_pixels(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if (0.25..=8.0).contains(&v) => Ok(v),
+        _ => Err(format!("expected a width in pixels in 0.25..=8, got {text:?}")),
     }
 }
 
@@ -222,6 +233,7 @@ impl SceneArgs {
                 StrandMode::OnTheFly
             },
             light: self.light,
+            ribbon_pixels: self.ribbon_pixels,
         }
     }
 }
@@ -389,6 +401,8 @@ pub struct RenderOptions {
     pub frame: FrameOptions,
     pub mode: StrandMode,
     pub light: LightDirection,
+    /// Narrowest ribbon, pixels.
+    pub ribbon_pixels: f32,
 }
 
 impl Default for RenderOptions {
@@ -402,6 +416,7 @@ impl Default for RenderOptions {
             },
             mode: StrandMode::OnTheFly,
             light: LightDirection::default(),
+            ribbon_pixels: crate::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH,
         }
     }
 }
@@ -424,28 +439,59 @@ pub fn render_scene(
     camera: CameraArg,
     options: &RenderOptions,
 ) -> Result<image::RgbaImage, String> {
-    let scene = if options.characters == 1 {
-        Scene::single(preset).map_err(|e| e.to_string())?
-    } else {
-        Scene::crowd(options.characters, preset)?
-    };
-    let ctx = pollster::block_on(GpuContext::headless()).map_err(|e| e.to_string())?;
-    let generator = GpuGenerator::new(&ctx);
-    let mut renderer = Renderer::new(&ctx, crate::gpu::renderer::COLOR_FORMAT);
-    let settings = RenderSettings {
-        light: options.light,
-        ..RenderSettings::new(
-            size.0,
-            size.1,
-            scene_camera(&scene, camera.yaw, camera.pitch, camera.zoom),
-            scene.bounds(),
-        )
-    };
-    let mut frame = SceneRenderer::new(&ctx, &generator, &mut renderer, scene, options.mode)
-        .map_err(|e| e.to_string())?;
-    let pixels = frame
-        .render_to_image(&ctx, &generator, &mut renderer, &settings, &options.frame)
-        .map_err(|e| e.to_string())?;
-    image::RgbaImage::from_raw(size.0, size.1, pixels)
-        .ok_or_else(|| "renderer returned a short image".to_string())
+    Headless::new()?.render(preset, size, camera, options)
+}
+
+/// A headless device with its generator and renderer, for several renders
+/// (the pipelines are built once).
+pub struct Headless {
+    ctx: GpuContext,
+    generator: GpuGenerator,
+    renderer: Renderer,
+}
+
+impl Headless {
+    pub fn new() -> Result<Self, String> {
+        let ctx = pollster::block_on(GpuContext::headless()).map_err(|e| e.to_string())?;
+        let generator = GpuGenerator::new(&ctx);
+        let renderer = Renderer::new(&ctx, crate::gpu::renderer::COLOR_FORMAT);
+        Ok(Headless {
+            ctx,
+            generator,
+            renderer,
+        })
+    }
+
+    /// Generates and renders `options.characters` wearing `preset`.
+    pub fn render(
+        &mut self,
+        preset: &Preset,
+        size: (u32, u32),
+        camera: CameraArg,
+        options: &RenderOptions,
+    ) -> Result<image::RgbaImage, String> {
+        let scene = if options.characters == 1 {
+            Scene::single(preset).map_err(|e| e.to_string())?
+        } else {
+            Scene::crowd(options.characters, preset)?
+        };
+        let settings = RenderSettings {
+            light: options.light,
+            min_pixel_width: options.ribbon_pixels,
+            ..RenderSettings::new(
+                size.0,
+                size.1,
+                scene_camera(&scene, camera.yaw, camera.pitch, camera.zoom),
+                scene.bounds(),
+            )
+        };
+        let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
+        let mut frame = SceneRenderer::new(ctx, generator, renderer, scene, options.mode)
+            .map_err(|e| e.to_string())?;
+        let pixels = frame
+            .render_to_image(ctx, generator, renderer, &settings, &options.frame)
+            .map_err(|e| e.to_string())?;
+        image::RgbaImage::from_raw(size.0, size.1, pixels)
+            .ok_or_else(|| "renderer returned a short image".to_string())
+    }
 }

@@ -20,6 +20,8 @@ use std::sync::OnceLock;
 
 #[path = "gpu/scene.rs"]
 mod scene;
+#[path = "gpu/look.rs"]
+mod look;
 
 fn context() -> &'static Result<GpuContext, String> {
     static CONTEXT: OnceLock<Result<GpuContext, String>> = OnceLock::new();
@@ -391,6 +393,17 @@ fn main() {
         "bench::reports_json",
         scene::bench_reports_json,
     ));
+    trials.push(Trial::test("look::melanin_darkens_hair", look::melanin_darkens_hair));
+    trials.push(Trial::test("look::redness_reddens_hair", look::redness_reddens_hair));
+    trials.push(Trial::test(
+        "look::backlit_blond_glows_at_the_silhouette",
+        look::backlit_blond_glows_at_the_silhouette,
+    ));
+    for (name, _) in builtin_presets() {
+        trials.push(Trial::test(format!("look::antialiasing::{name}"), move || {
+            look::antialiasing(name)
+        }));
+    }
     for (name, _) in builtin_presets() {
         trials.push(Trial::test(format!("snapshot::{name}"), move || {
             snapshot(name)

@@ -55,9 +55,62 @@ fn the_preset_keys_are_the_documented_ones() {
         "clump.grid",
         "clump.percentage",
         "clump.variation",
+        "shading.model",
+        "shading.melanin",
+        "shading.melanin_redness",
+        "shading.tint",
+        "shading.roughness",
+        "shading.cuticle_tilt",
+        "shading.color",
     ] {
         assert!(keys.iter().any(|k| k == key), "missing key {key}");
     }
+}
+
+#[test]
+fn shading_keys_parse_check_and_keep_old_colour_presets() {
+    use hairmesh::preset::ShadingModel;
+    let default = Preset::default();
+    assert_eq!(default.shading.model, ShadingModel::Physical, "physical by default");
+    assert_eq!(default.shading.color, None);
+    let set = default
+        .with_assignment("shading.model=kajiya_kay")
+        .and_then(|p| p.with_assignment("shading.melanin=0.8"))
+        .and_then(|p| p.with_assignment("shading.tint=[1, 0.5, 0.5]"))
+        .and_then(|p| p.with_assignment("shading.cuticle_tilt=3"))
+        .unwrap();
+    assert_eq!(set.shading.model, ShadingModel::KajiyaKay);
+    assert_eq!(set.shading.melanin, 0.8);
+    assert_eq!(set.shading.tint, [1.0, 0.5, 0.5]);
+    // Every bad value is named.
+    for (assignment, named) in [
+        ("shading.model=phong", "shading.model"),
+        ("shading.melanin=1.5", "shading.melanin"),
+        ("shading.melanin_redness=-0.1", "shading.melanin_redness"),
+        ("shading.roughness=0", "shading.roughness"),
+        ("shading.cuticle_tilt=45", "shading.cuticle_tilt"),
+        ("shading.tint=[2, 1, 1]", "shading.tint[0]"),
+        ("shading.color=[0.5, 0.5]", "shading.color"),
+    ] {
+        let err = default.with_assignment(assignment).unwrap_err().to_string();
+        assert!(err.contains(named), "{assignment}: {err}");
+    }
+    // An older preset with a direct colour loads and keeps it: the colour
+    // is the albedo of the hair volume, so it maps to absorption and back.
+    let old = Preset::from_json(
+        r#"{"version": 1, "shading": {"color": [0.24, 0.15, 0.09], "specular": 1.0, "variation": 0.3}}"#,
+    )
+    .unwrap();
+    assert_eq!(old.shading.color, Some([0.24, 0.15, 0.09]));
+    let albedo = old.shading.albedo().to_array().map(hairmesh::preset::linear_to_srgb);
+    for (a, b) in albedo.iter().zip([0.24, 0.15, 0.09]) {
+        assert!((a - b).abs() < 1e-3, "{albedo:?}");
+    }
+    // It round-trips through JSON, and `null` removes it again.
+    assert_eq!(Preset::from_json(&old.to_json_pretty()).unwrap(), old);
+    let cleared = old.with_assignment("shading.color=null").unwrap();
+    assert_eq!(cleared.shading.color, None);
+    assert!(!Preset::default().to_json_pretty().contains("color"));
 }
 
 #[test]

@@ -163,9 +163,11 @@ fn every_numeric_preset_key_has_a_bounded_control_within_the_preset_ranges() {
             covered.push(spec.key);
         }
     }
-    let editable_elsewhere = ["version", "hair_mesh", "shading.color"];
+    // The hair mesh, the shading model and the two colour pickers have
+    // controls of their own (not sliders).
+    let editable_elsewhere = ["version", "hair_mesh", "shading.model", "shading.tint", "shading.color"];
     for key in preset_keys() {
-        if key.starts_with("shading.color") || editable_elsewhere.contains(&key.as_str()) {
+        if editable_elsewhere.contains(&key.as_str()) {
             continue;
         }
         assert!(covered.contains(&key.as_str()), "no control for {key}");

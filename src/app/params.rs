@@ -153,8 +153,8 @@ pub const SECTIONS: &[Section] = &[
         params: &[
             real("shading.melanin", "Melanin", "", 0.0, 1.0, "Pigment of the fibre: 0 white, 0.25 blond, 0.5 light brown, 0.75 brown, 1 black (ignored while a direct colour is set)."),
             real("shading.melanin_redness", "Redness", "", 0.0, 1.0, "Share of red pheomelanin in the pigment: 0 ash, 1 red."),
-            real("shading.roughness", "Roughness", "β", 0.1, 1.0, "Longitudinal roughness: how wide the highlights spread along the hair (β_R = roughness²)."),
-            real("shading.cuticle_tilt", "Cuticle tilt (°)", "α", 0.0, 10.0, "Tilt of the cuticle scales: moves the white highlight toward the root and the coloured one toward the tip."),
+            real("shading.roughness", "Roughness", "", 0.1, 1.0, "Longitudinal roughness: how wide the highlights spread along the hair (β_R = roughness²)."),
+            real("shading.cuticle_tilt", "Cuticle tilt (°)", "", 0.0, 10.0, "Tilt of the cuticle scales: moves the white highlight toward the root and the coloured one toward the tip."),
             real("shading.specular", "Specular", "", 0.0, 4.0, "Strength of the highlights (R and TRT; 1 is physical)."),
             real("shading.variation", "Colour variation", "", 0.0, 1.0, "How much strands differ in colour from one another."),
         ],

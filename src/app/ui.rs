@@ -156,6 +156,25 @@ fn scene_controls(ui: &mut egui::Ui, state: &mut ViewerState, actions: &mut Acti
         .checkbox(&mut scene.explicit, "Stored strands (explicit baseline)")
         .on_hover_text("Generate every strand once and only draw them each frame, as engines that store grooms do (no animation).")
         .changed();
+    ui.horizontal(|ui| {
+        ui.label("Light").on_hover_text(
+            "Where the key light comes from, in degrees: yaw 0, pitch 0 is from the front of the face; \
+             yaw turns toward the character's left. Try yaw 180 for backlit hair.",
+        );
+        let light = &mut scene.light;
+        for (value, range, suffix) in [
+            (&mut light.yaw_degrees, -180.0..=180.0, "° yaw"),
+            (&mut light.pitch_degrees, -89.0..=89.0, "° pitch"),
+        ] {
+            actions.view_changed |= ui
+                .add(
+                    egui::Slider::new(value, range)
+                        .clamping(egui::SliderClamping::Always)
+                        .suffix(suffix),
+                )
+                .changed();
+        }
+    });
 }
 
 /// Draws the overlay and applies the user's edits to `state`.

@@ -1,0 +1,184 @@
+//! The look on rendered pixels: anti-aliasing against a supersampled
+//! render (`hairmesh aa`) on every built-in look, and the colour laws of
+//! the physical fibre model (melanin darkens, redness reddens, blond hair
+//! lit from behind glows at its silhouette).
+
+use hairmesh::cli::{parse_camera, CameraArg, Headless, RenderOptions};
+use hairmesh::preset::{builtin_preset, Preset};
+use libtest_mimic::Failed;
+
+/// The figures every built-in look must reach at 256 px (issue 9), one
+/// real-time frame as the viewer draws it (LOD on) against the 4x
+/// supersampled reference.
+pub const AA_SIZE: u32 = 256;
+const MAX_ERROR: f32 = 5.0;
+const MAX_BRIGHTNESS_OFF: f32 = 0.03;
+const MAX_SHIMMER: f32 = 1.4;
+
+pub fn antialiasing(name: &str) -> Result<(), Failed> {
+    let preset = builtin_preset(name).unwrap();
+    let report = hairmesh::aa::measure(
+        &preset,
+        AA_SIZE,
+        parse_camera("three-quarter")?,
+        &RenderOptions {
+            frame: hairmesh::gpu::FrameOptions {
+                lod: Some(hairmesh::lod::LodSettings::default()),
+                ..RenderOptions::default().frame
+            },
+            ..RenderOptions::default()
+        },
+    )?;
+    println!(
+        "{name}: error {:.2}/255, brightness {:+.1}%, shimmer {:.2}x over {} hair pixels",
+        report.error,
+        (report.brightness - 1.0) * 100.0,
+        report.shimmer,
+        report.hair_pixels
+    );
+    if report.error > MAX_ERROR
+        || (report.brightness - 1.0).abs() > MAX_BRIGHTNESS_OFF
+        || report.shimmer > MAX_SHIMMER
+    {
+        return Err(format!(
+            "{name}: error {:.2}/255 (at most {MAX_ERROR}), brightness {:+.1}% (within ±{}%), shimmer {:.2}x (at most {MAX_SHIMMER})",
+            report.error,
+            (report.brightness - 1.0) * 100.0,
+            MAX_BRIGHTNESS_OFF * 100.0,
+            report.shimmer
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// A small render of straight hair with `edits`, its hair pixels (those
+/// that differ from the same scene with one strand) and the image.
+struct Probe {
+    hair: Vec<[f32; 3]>,
+    silhouette: Vec<[f32; 3]>,
+}
+
+const PROBE_SIZE: (u32, u32) = (120, 120);
+
+fn probe(gpu: &mut Headless, camera: CameraArg, light: &str, edits: &[&str]) -> Result<Probe, Failed> {
+    let mut preset: Preset = builtin_preset("straight").unwrap();
+    preset.strands.count = 8000;
+    for edit in edits {
+        preset = preset.with_assignment(edit)?;
+    }
+    let options = RenderOptions {
+        light: hairmesh::camera::LightDirection::parse(light)?,
+        ..RenderOptions::default()
+    };
+    let image = gpu.render(&preset, PROBE_SIZE, camera, &options)?;
+    let bare = gpu.render(&preset.with_assignment("strands.count=1")?, PROBE_SIZE, camera, &options)?;
+    let (w, h) = PROBE_SIZE;
+    let is_hair = |x: u32, y: u32| {
+        let (a, b) = (image.get_pixel(x, y).0, bare.get_pixel(x, y).0);
+        (0..3).any(|c| a[c].abs_diff(b[c]) > 6)
+    };
+    let rgb = |x, y| {
+        let p = image.get_pixel(x, y).0;
+        [p[0] as f32 / 255.0, p[1] as f32 / 255.0, p[2] as f32 / 255.0]
+    };
+    let mut out = Probe { hair: Vec::new(), silhouette: Vec::new() };
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            if !is_hair(x, y) {
+                continue;
+            }
+            out.hair.push(rgb(x, y));
+            // Hair next to background (not hair, and the one-strand render
+            // shows the backdrop there, not the head).
+            let edge = [(x - 1, y), (x + 1, y), (x, y - 1), (x, y + 1)]
+                .iter()
+                .any(|&(u, v)| !is_hair(u, v) && bare.get_pixel(u, v).0 == bare.get_pixel(1, 1).0);
+            if edge {
+                out.silhouette.push(rgb(x, y));
+            }
+        }
+    }
+    if out.hair.len() < 500 {
+        return Err(format!("only {} hair pixels in the probe", out.hair.len()).into());
+    }
+    Ok(out)
+}
+
+fn mean(pixels: &[[f32; 3]]) -> [f32; 3] {
+    let mut sum = [0.0; 3];
+    for p in pixels {
+        for c in 0..3 {
+            sum[c] += p[c] / pixels.len() as f32;
+        }
+    }
+    sum
+}
+
+fn luminance(rgb: [f32; 3]) -> f32 {
+    0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
+}
+
+pub fn melanin_darkens_hair() -> Result<(), Failed> {
+    let mut gpu = Headless::new()?;
+    let camera = parse_camera("three-quarter")?;
+    let mut previous = f32::INFINITY;
+    let mut seen = Vec::new();
+    for melanin in ["0.1", "0.3", "0.5", "0.7", "0.9"] {
+        let p = probe(&mut gpu, camera, "-35,35", &[&format!("shading.melanin={melanin}")])?;
+        let lum = luminance(mean(&p.hair));
+        seen.push(format!("{melanin}: {lum:.3}"));
+        if lum >= previous {
+            return Err(format!("hair does not darken with melanin: {}", seen.join(", ")).into());
+        }
+        previous = lum;
+    }
+    println!("mean hair luminance by melanin: {}", seen.join(", "));
+    Ok(())
+}
+
+pub fn redness_reddens_hair() -> Result<(), Failed> {
+    let mut gpu = Headless::new()?;
+    let camera = parse_camera("three-quarter")?;
+    let mut previous = 0.0;
+    let mut seen = Vec::new();
+    for redness in ["0", "0.5", "1"] {
+        let p = probe(&mut gpu, camera, "-35,35", &["shading.melanin=0.5", &format!("shading.melanin_redness={redness}")])?;
+        let [r, _, b] = mean(&p.hair);
+        let ratio = r / b.max(1e-4);
+        seen.push(format!("{redness}: {ratio:.2}"));
+        if ratio <= previous {
+            return Err(format!("red/blue does not grow with redness: {}", seen.join(", ")).into());
+        }
+        previous = ratio;
+    }
+    println!("red/blue by redness: {}", seen.join(", "));
+    Ok(())
+}
+
+/// Blond hair lit from straight behind glows at its silhouette (light
+/// through the fibres, TT): far brighter than black hair there, and than
+/// the same blond hair lit from the front there.
+pub fn backlit_blond_glows_at_the_silhouette() -> Result<(), Failed> {
+    let mut gpu = Headless::new()?;
+    let camera = parse_camera("front")?;
+    let blond_back = probe(&mut gpu, camera, "180,10", &["shading.melanin=0.2"])?;
+    let black_back = probe(&mut gpu, camera, "180,10", &["shading.melanin=0.95"])?;
+    let rim = luminance(mean(&blond_back.silhouette));
+    let dark_rim = luminance(mean(&black_back.silhouette));
+    let inside = luminance(mean(&blond_back.hair));
+    println!(
+        "backlit silhouette: blond {rim:.3} over {} pixels, black {dark_rim:.3}; blond hair overall {inside:.3}",
+        blond_back.silhouette.len()
+    );
+    if blond_back.silhouette.len() < 50 {
+        return Err("too few silhouette pixels".into());
+    }
+    if rim < 2.0 * dark_rim || rim < 1.15 * inside {
+        return Err(format!(
+            "no glow: blond silhouette {rim:.3}, black silhouette {dark_rim:.3}, blond hair overall {inside:.3}"
+        )
+        .into());
+    }
+    Ok(())
+}
