@@ -71,7 +71,14 @@ fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let specular = pow(max(dot(n, h), 0.0), 48.0) * 0.08;
     // Under the roots the scalp takes a darkened hair colour.
     let albedo = mix(frame.skin_color.rgb, in.hair * 0.7, in.scalp);
-    let colour = frame.light_dir.w * shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))
+    // Light scattered under the skin reaches a little way into shadows,
+    // reddened; a dim fill from the other side keeps shadowed features
+    // (the nose's shadow above the lip) from reading as holes.
+    let bleed = vec3<f32>(1.0, 0.45, 0.3) * (sqrt(shadow) - shadow) * max(wrap, 0.0) * 0.35;
+    let fill_dir = normalize(vec3<f32>(-l.x, 0.2, max(l.z, 0.3)));
+    let fill = 0.22 * max((dot(n, fill_dir) + 0.5) / 1.5, 0.0);
+    let colour = frame.light_dir.w * (shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))
+            + albedo * (bleed + fill))
         + ambient_light(n) * albedo * 0.8;
     return finish_colour(colour);
 }

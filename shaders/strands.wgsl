@@ -202,6 +202,9 @@ fn oit_weight(distance: f32) -> f32 {
     return clamp(exp(-(distance - frame.oit.x) / frame.oit.y), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
 }
 
+// Lobe width added per radian of tangent change across a pixel.
+const SPECULAR_AA: f32 = 0.5;
+
 @fragment
 fn fs_hair(in: HairVarying) -> HairFragment {
     let t = normalize(in.tangent);
@@ -216,7 +219,16 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     let variation = (in.shade - 0.5) * 2.0 * in.variation;
     let sigma_a = in.absorption.rgb * (1.0 - 0.45 * variation) * mix(1.0, 0.8, in.w * in.w);
     let albedo = colour_from_sigma_a(sigma_a);
-    let fibre = Fibre(sigma_a, in.fibre.x, in.fibre.y);
+    // Specular anti-aliasing: where the fibre turns within a pixel (curls
+    // and coils far away), one shading sample per pixel would catch the
+    // highlight at a random point of the turn and flicker as the view
+    // moves. Widen the longitudinal lobes by the tangent's change across
+    // the pixel instead, as Toksvig's filtering does for normals; a
+    // supersampled render averages the same spread of directions.
+    let turn = length(fwidth(t));
+    let beta = in.fibre.x * in.fibre.x;
+    let roughness = sqrt(sqrt(beta * beta + SPECULAR_AA * SPECULAR_AA * turn * turn));
+    let fibre = Fibre(sigma_a, roughness, in.fibre.y);
 
     let visible = light_visibility(in.world, 0.0015);
     // light_dir.w is the radiance of a white Lambertian surface facing the

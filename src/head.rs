@@ -13,11 +13,55 @@ const NECK_TOP: Vec3 = Vec3::new(0.0, -4.0, -1.6);
 const NECK_BOTTOM: Vec3 = Vec3::new(0.0, -27.0, -2.8);
 const NECK_RADIUS: f32 = 5.4;
 
-/// A smooth bump on the head surface around the direction `centre`.
-fn bump(direction: Vec3, centre: Vec3, width: f32, height: f32) -> f32 {
-    // 2 (1 - cos angle) ~ angle^2 for small angles, and stays cheap.
-    let angle_sq = 2.0 * (1.0 - direction.dot(centre.normalize()));
-    height * (-angle_sq / (width * width)).exp()
+/// A face feature: an elliptical bump at (`yaw`, `pitch`) radians from the
+/// face's axis (+z; yaw toward +x), `width` across and `tall` high (both
+/// angular radii), tilted by `roll`.
+fn feature(d: Vec3, yaw: f32, pitch: f32, width: f32, tall: f32, roll: f32, height: f32) -> f32 {
+    let (dyaw, dpitch) = (d.x.atan2(d.z) - yaw, d.y.clamp(-1.0, 1.0).asin() - pitch);
+    let (s, c) = roll.sin_cos();
+    let (across, up) = (c * dyaw + s * dpitch, -s * dyaw + c * dpitch);
+    let q = (across / width).powi(2) + (up / tall).powi(2);
+    if q > 16.0 {
+        0.0
+    } else {
+        height * (-q).exp()
+    }
+}
+
+/// The face: nose (bridge, tip, wings), brow ridge, eyes in their sockets
+/// with lids, cheekbones, lips with a closed mouth line, chin and jaw
+/// angles, sculpted as sums of smooth bumps so that the surface stays
+/// star-shaped (exact inside test) and its normal smooth. Sizes follow an
+/// adult's proportions on a 15 cm wide head.
+fn face_relief(d: Vec3) -> f32 {
+    if d.z < -0.2 {
+        return 0.0;
+    }
+    let mirrored = Vec3::new(d.x.abs(), d.y, d.z);
+    let m = |yaw, pitch, w, t, roll, h| feature(mirrored, yaw, pitch, w, t, roll, h);
+    let c = |yaw, pitch, w, t, h| feature(d, yaw, pitch, w, t, 0.0, h);
+    // Nose: a bridge from the brow down to a rounded tip, small wings.
+    c(0.0, -0.04, 0.065, 0.16, 1.3)
+        + c(0.0, -0.17, 0.085, 0.075, 1.9)
+        + c(0.0, -0.215, 0.07, 0.04, 0.4)
+        + m(0.11, -0.2, 0.055, 0.045, 0.0, 0.6)
+        // Brow ridge and forehead.
+        + m(0.28, 0.2, 0.26, 0.07, -0.15, 0.55)
+        + c(0.0, 0.35, 0.5, 0.25, 0.35)
+        // Eye sockets, the eyeballs in them, and the upper lids' crease.
+        + m(0.33, 0.07, 0.17, 0.1, 0.0, -1.2)
+        + m(0.33, 0.065, 0.1, 0.065, 0.0, 0.75)
+        + m(0.33, 0.11, 0.12, 0.025, 0.0, 0.18)
+        // Cheekbones and the soft cheeks under them.
+        + m(0.52, -0.06, 0.16, 0.1, 0.3, 0.55)
+        + m(0.45, -0.3, 0.22, 0.18, 0.0, 0.35)
+        // Philtrum, lips and the closed line between them, chin and jaw.
+        + c(0.0, -0.32, 0.06, 0.05, 0.25)
+        + c(0.0, -0.375, 0.17, 0.035, 0.55)
+        + c(0.0, -0.44, 0.15, 0.04, 0.45)
+        + c(0.0, -0.41, 0.16, 0.008, -0.2)
+        + c(0.0, -0.66, 0.2, 0.12, 0.8)
+        + m(0.78, -0.55, 0.18, 0.14, 0.0, 0.6)
 }
 
 /// Distance from the head's centre to its surface along unit vector `d`.
@@ -32,17 +76,13 @@ pub fn head_radius(d: Vec3) -> f32 {
         10.2
     };
     let skull = 1.0 / ((d.x / ax).powi(2) + (d.y / ay).powi(2) + (d.z / az).powi(2)).sqrt();
-    skull
-        + bump(d, Vec3::new(0.0, -0.16, 1.0), 0.17, 2.2) // nose
-        + bump(d, Vec3::new(0.0, -0.36, 1.0), 0.12, 0.5) // lips
-        + bump(d, Vec3::new(0.0, 0.16, 1.0), 0.45, 0.55) // brow
-        + bump(d, Vec3::new(0.32, 0.06, 0.94), 0.13, -0.9) // eye sockets
-        + bump(d, Vec3::new(-0.32, 0.06, 0.94), 0.13, -0.9)
-        + bump(d, Vec3::new(0.0, -0.75, 0.66), 0.25, 0.9) // chin
-        + bump(d, Vec3::new(1.0, -0.02, -0.08), 0.15, 1.5) // ears
-        + bump(d, Vec3::new(-1.0, -0.02, -0.08), 0.15, 1.5)
-        + bump(d, Vec3::new(0.55, -0.35, 0.75), 0.35, 0.5) // cheeks
-        + bump(d, Vec3::new(-0.55, -0.35, 0.75), 0.35, 0.5)
+    let ear = |side: f32| {
+        let e = Vec3::new(side * d.x, d.y, d.z);
+        // A shell taller than wide, tilted back, with its rim.
+        feature(Vec3::new(-e.z, e.y, e.x), 0.08, -0.02, 0.09, 0.2, 0.25, 1.6)
+            + feature(Vec3::new(-e.z, e.y, e.x), 0.12, 0.0, 0.05, 0.16, 0.25, 0.4)
+    };
+    skull + face_relief(d) + ear(1.0) + ear(-1.0)
 }
 
 /// Signed distance-like measure of how far `p` is outside the head and neck
@@ -136,11 +176,12 @@ fn head_normal(p: Vec3) -> Vec3 {
     .normalize_or(Vec3::Y)
 }
 
-/// The head and neck as a triangle mesh (about 3 700 vertices).
+/// The head and neck as a triangle mesh (about 20 000 vertices: enough for
+/// the face's features).
 pub fn head_mesh() -> TriangleMesh {
     use std::f32::consts::{PI, TAU};
     let mut mesh = TriangleMesh::default();
-    let (rings, segments) = (48, 64);
+    let (rings, segments) = (120, 160);
     // The azimuth starts at the back of the head, so the seam is never in view
     // from the front.
     mesh.add_grid(

@@ -247,8 +247,13 @@ struct BuiltinPreset {
 const BUILTIN_PRESETS: &[BuiltinPreset] = &[
     BuiltinPreset {
         name: "straight",
-        description: "long straight hair, no styling: the plain hair mesh interpolation",
-        make: || Preset::default(),
+        description: "long straight dark-blond hair, no styling: the plain hair mesh interpolation",
+        make: || {
+            let mut p = Preset::default();
+            p.shading.melanin = 0.35;
+            p.shading.melanin_redness = 0.2;
+            p
+        },
     },
     BuiltinPreset {
         name: "wavy",
@@ -277,26 +282,30 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
     },
     BuiltinPreset {
         name: "curly",
-        description: "bob of springy ringlet curls",
+        description: "bob of defined ringlets (type 3B: locks that curl together, ~1.6 cm loops)",
         make: || {
             let mut p = Preset::default();
             p.hair_mesh = "bob".into();
+            // Curl follows the clump centre's uv (the supplement), so a
+            // clump of strands spirals as one lock: a ringlet.
             p.curl = Curl {
-                amplitude: 0.7,
-                amplitude_exponent: 0.4,
+                amplitude: 0.8,
+                amplitude_exponent: 0.25,
                 distribution_exponent: 1.0,
                 frequency: 12.0,
-                rotations: 5.0,
+                rotations: 6.0,
             };
             p.clump = Clump {
-                percentage: 0.85,
-                thickness: 0.35,
-                grid: 36,
+                percentage: 0.95,
+                thickness: 0.3,
+                exponent: 0.5,
+                grid: 20,
                 noise_amount: 0.01,
-                variation: 0.1,
+                variation: 0.0,
                 ..Clump::default()
             };
-            p.fuzz.amplitude = 0.15;
+            p.fuzz.amplitude = 0.05;
+            p.shading.melanin = 0.7;
             p
         },
     },
@@ -331,6 +340,8 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
                 ..Clump::default()
             };
             p.fuzz.amplitude = 0.3;
+            p.shading.melanin = 0.9;
+            p.shading.melanin_redness = 0.1;
             p
         },
     },
@@ -351,6 +362,8 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
             p.kink.amplitude = 0.25;
             p.kink.frequency_w = 3.0;
             p.fuzz.amplitude = 0.1;
+            p.shading.melanin = 0.65;
+            p.shading.melanin_redness = 0.15;
             p
         },
     },
@@ -376,6 +389,9 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
                 frequency_uv: 40.0,
                 frequency_w: 12.0,
             };
+            p.shading.melanin = 0.25;
+            p.shading.melanin_redness = 0.35;
+            p.shading.roughness = 0.5;
             p
         },
     },
@@ -400,6 +416,8 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
                 ..Clump::default()
             };
             p.fuzz.amplitude = 0.1;
+            p.shading.melanin = 0.5;
+            p.shading.melanin_redness = 0.85;
             p
         },
     },

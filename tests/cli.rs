@@ -296,6 +296,9 @@ fn render_rejects_bad_sizes_and_cameras() {
         ["--lod", "maybe"],
         ["--lod-pixels", "-3"],
         ["--time", "NaN"],
+        ["--light", "10,95"],
+        ["--light", "-10"],
+        ["--ribbon-pixels", "0"],
     ] {
         let out = hairmesh(&[
             "render",
@@ -307,6 +310,30 @@ fn render_rejects_bad_sizes_and_cameras() {
         assert!(!out.status.success(), "{args:?}");
         assert!(stderr(&out).contains(args[1]), "{args:?}: {}", stderr(&out));
         assert!(!stderr(&out).contains("panicked"));
+    }
+}
+
+#[test]
+fn negative_numbers_are_values_not_flags() {
+    // An unknown preset fails after the arguments parse and before any GPU
+    // work: the error must be about the preset, not "unexpected argument".
+    for command in ["render", "aa"] {
+        let out = hairmesh(&[
+            command,
+            "--preset",
+            "no-such-look",
+            "--camera",
+            "-30,8",
+            "--time",
+            "-1",
+            "--light",
+            "-20,-5",
+            "--out",
+            "/tmp/hairmesh-never-written.png",
+        ][..if command == "aa" { 9 } else { 11 }]);
+        assert!(!out.status.success());
+        let err = stderr(&out);
+        assert!(err.contains("no-such-look") && !err.contains("unexpected"), "{command}: {err}");
     }
 }
 

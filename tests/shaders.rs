@@ -29,12 +29,32 @@ fn every_entry_shader_validates() {
 }
 
 #[test]
+fn compute_workgroup_sizes_are_the_dispatch_constant() {
+    // The dispatch divides by WORKGROUP_SIZE: every kernel must declare it.
+    let module = parse("generate.wgsl");
+    let kernels: Vec<_> = module
+        .entry_points
+        .iter()
+        .filter(|e| e.stage == naga::ShaderStage::Compute)
+        .collect();
+    assert!(kernels.len() >= 3, "generate, select, write limit");
+    for kernel in kernels {
+        assert_eq!(
+            kernel.workgroup_size,
+            [hairmesh::gpu::generator::WORKGROUP_SIZE, 1, 1],
+            "{}",
+            kernel.name
+        );
+    }
+}
+
+#[test]
 fn every_shader_file_is_embedded_and_used() {
     // Each file in shaders/ is listed in SOURCES, and each listed file is
     // reached from some entry shader.
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders");
     let mut on_disk = Vec::new();
-    for sub in ["", "shared/", "styling/"] {
+    for sub in ["", "shared/", "styling/", "shading/"] {
         for entry in std::fs::read_dir(format!("{dir}/{sub}")).unwrap() {
             let name = entry.unwrap().file_name().into_string().unwrap();
             if name.ends_with(".wgsl") {
