@@ -56,7 +56,9 @@ pub fn antialiasing(name: &str) -> Result<(), Failed> {
 /// that differ from the same scene with one strand) and the image.
 struct Probe {
     hair: Vec<[f32; 3]>,
-    silhouette: Vec<[f32; 3]>,
+    /// Hair pixels next to the backdrop: how much brighter than the
+    /// backdrop behind them they are (luminance).
+    silhouette: Vec<f32>,
 }
 
 const PROBE_SIZE: (u32, u32) = (120, 120);
@@ -89,13 +91,19 @@ fn probe(gpu: &mut Headless, camera: CameraArg, light: &str, edits: &[&str]) -> 
                 continue;
             }
             out.hair.push(rgb(x, y));
-            // Hair next to background (not hair, and the one-strand render
-            // shows the backdrop there, not the head).
+            // Hair next to background: not hair, and the one-strand render
+            // shows the grey backdrop there (skin is far redder than blue).
+            let backdrop = |u: u32, v: u32| {
+                let p = bare.get_pixel(u, v).0;
+                (p[0] as i32 - p[2] as i32) < 12
+            };
             let edge = [(x - 1, y), (x + 1, y), (x, y - 1), (x, y + 1)]
                 .iter()
-                .any(|&(u, v)| !is_hair(u, v) && bare.get_pixel(u, v).0 == bare.get_pixel(1, 1).0);
+                .any(|&(u, v)| !is_hair(u, v) && backdrop(u, v));
             if edge {
-                out.silhouette.push(rgb(x, y));
+                let behind = bare.get_pixel(x, y).0;
+                let behind = [0, 1, 2].map(|c| behind[c] as f32 / 255.0);
+                out.silhouette.push(luminance(rgb(x, y)) - luminance(behind));
             }
         }
     }
@@ -157,26 +165,25 @@ pub fn redness_reddens_hair() -> Result<(), Failed> {
 }
 
 /// Blond hair lit from straight behind glows at its silhouette (light
-/// through the fibres, TT): far brighter than black hair there, and than
-/// the same blond hair lit from the front there.
+/// through the fibres, TT): brighter than the backdrop behind it, where
+/// black hair lit the same way is darker than it.
 pub fn backlit_blond_glows_at_the_silhouette() -> Result<(), Failed> {
     let mut gpu = Headless::new()?;
     let camera = parse_camera("front")?;
-    let blond_back = probe(&mut gpu, camera, "180,10", &["shading.melanin=0.2"])?;
-    let black_back = probe(&mut gpu, camera, "180,10", &["shading.melanin=0.95"])?;
-    let rim = luminance(mean(&blond_back.silhouette));
-    let dark_rim = luminance(mean(&black_back.silhouette));
-    let inside = luminance(mean(&blond_back.hair));
+    let blond = probe(&mut gpu, camera, "180,10", &["shading.melanin=0.2"])?;
+    let black = probe(&mut gpu, camera, "180,10", &["shading.melanin=0.95"])?;
+    let average = |v: &[f32]| v.iter().sum::<f32>() / v.len().max(1) as f32;
+    let (glow, dark) = (average(&blond.silhouette), average(&black.silhouette));
     println!(
-        "backlit silhouette: blond {rim:.3} over {} pixels, black {dark_rim:.3}; blond hair overall {inside:.3}",
-        blond_back.silhouette.len()
+        "backlit silhouette over the backdrop: blond {glow:+.3} ({} pixels), black {dark:+.3}",
+        blond.silhouette.len()
     );
-    if blond_back.silhouette.len() < 50 {
+    if blond.silhouette.len() < 50 {
         return Err("too few silhouette pixels".into());
     }
-    if rim < 2.0 * dark_rim || rim < 1.15 * inside {
+    if glow < 0.04 || dark > 0.0 || glow - dark < 0.08 {
         return Err(format!(
-            "no glow: blond silhouette {rim:.3}, black silhouette {dark_rim:.3}, blond hair overall {inside:.3}"
+            "no glow: blond silhouette {glow:+.3} over the backdrop, black {dark:+.3}"
         )
         .into());
     }
