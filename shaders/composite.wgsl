@@ -9,8 +9,8 @@
 
 #import shared/camera.wgsl
 
-@group(1) @binding(0) var accumulation: texture_2d<f32>;
-@group(1) @binding(1) var revealage: texture_2d<f32>;
+@group(1) @binding(0) var accumulation: texture_multisampled_2d<f32>;
+@group(1) @binding(1) var revealage: texture_multisampled_2d<f32>;
 
 @vertex
 fn vs_composite(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
@@ -19,10 +19,10 @@ fn vs_composite(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f3
 }
 
 @fragment
-fn fs_composite(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+fn fs_composite(@builtin(position) position: vec4<f32>, @builtin(sample_index) sample: u32) -> @location(0) vec4<f32> {
     let texel = vec2<i32>(position.xy);
-    let sum = textureLoad(accumulation, texel, 0);
-    let covered = 1.0 - textureLoad(revealage, texel, 0).r;
+    let sum = textureLoad(accumulation, texel, i32(sample));
+    let covered = 1.0 - textureLoad(revealage, texel, i32(sample)).r;
     if (sum.a <= 1e-7 || covered <= 0.0) {
         discard;
     }

@@ -68,7 +68,9 @@ fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let scatter = vec3<f32>(1.0, 0.55, 0.4) * max(wrap - max(n_dot_l, 0.0), 0.0) * 0.5;
     let shadow = light_transmittance(in.world + n * 0.12, 0.002);
     let h = normalize(l + v);
-    let specular = pow(max(dot(n, h), 0.0), 48.0) * 0.08;
+    // A broad sheen: skin is rough, and a tight highlight on the face's
+    // small features would flicker under a moving camera.
+    let specular = pow(max(dot(n, h), 0.0), 14.0) * 0.05;
     // Under the roots the scalp takes a darkened hair colour.
     let albedo = mix(frame.skin_color.rgb, in.hair * 0.7, in.scalp);
     // Light scattered under the skin reaches a little way into shadows,

@@ -202,8 +202,10 @@ fn oit_weight(distance: f32) -> f32 {
     return clamp(exp(-(distance - frame.oit.x) / frame.oit.y), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
 }
 
-// Lobe width added per radian of tangent change across a pixel.
-const SPECULAR_AA: f32 = 0.5;
+// Lobe width added per radian of tangent change across a pixel, and the
+// roughest it may make a fibre.
+const SPECULAR_AA: f32 = 0.25;
+const SPECULAR_AA_MAX_ROUGHNESS: f32 = 0.55;
 
 @fragment
 fn fs_hair(in: HairVarying) -> HairFragment {
@@ -227,7 +229,11 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     // supersampled render averages the same spread of directions.
     let turn = length(fwidth(t));
     let beta = in.fibre.x * in.fibre.x;
-    let roughness = sqrt(sqrt(beta * beta + SPECULAR_AA * SPECULAR_AA * turn * turn));
+    // Capped: much wider Gaussians than this lose energy to the ends of
+    // the sin θ range (measured: coily 6.6% darker than its supersampled
+    // reference without the cap).
+    let widened = sqrt(sqrt(beta * beta + SPECULAR_AA * SPECULAR_AA * turn * turn));
+    let roughness = min(widened, max(in.fibre.x, SPECULAR_AA_MAX_ROUGHNESS));
     let fibre = Fibre(sigma_a, roughness, in.fibre.y);
 
     let visible = light_visibility(in.world, 0.0015);

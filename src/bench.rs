@@ -328,7 +328,12 @@ fn measure_case(
     mode: StrandMode,
 ) -> Result<Case, GpuError> {
     let characters = scene.characters.len() as u32;
-    let settings = RenderSettings::new(config.size.0, config.size.1, scene_camera(&scene, 20.0, 12.0, 1.0), scene.bounds());
+    let settings = RenderSettings::new(
+        config.size.0,
+        config.size.1,
+        scene_camera(&scene, 20.0, 12.0, 1.0),
+        scene.bounds(),
+    );
     let options = FrameOptions {
         time: 0.0,
         motion: Motion::STILL,

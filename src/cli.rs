@@ -1,11 +1,11 @@
 //! The `hairmesh` command line: argument parsing (clap) and the commands.
 //! Every failure is one line on stderr and a non-zero exit status.
 
+use crate::camera::LightDirection;
 use crate::gpu::frame::scene_camera;
 use crate::gpu::{
     FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
 };
-use crate::camera::LightDirection;
 use crate::lod::LodSettings;
 use crate::preset::{builtin_presets, Preset, DEFAULT_PRESET};
 use crate::scene::{Motion, Scene};
@@ -198,7 +198,9 @@ fn parse_lod_pixels(text: &str) -> Result<f32, String> {
 fn parse_ribbon_pixels(text: &str) -> Result<f32, String> {
     match text.parse::<f32>() {
         Ok(v) if (0.25..=8.0).contains(&v) => Ok(v),
-        _ => Err(format!("expected a width in pixels in 0.25..=8, got {text:?}")),
+        _ => Err(format!(
+            "expected a width in pixels in 0.25..=8, got {text:?}"
+        )),
     }
 }
 
@@ -359,12 +361,24 @@ fn run(command: Command) -> Result<(), String> {
             let preset = look.resolve()?;
             let report = crate::aa::measure(&preset, size, camera, &scene.options())?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&report).expect("plain numbers"));
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).expect("plain numbers")
+                );
             } else {
                 println!("hair pixels  {}", report.hair_pixels);
-                println!("error        {:.2}/255 (mean absolute RGB on hair pixels)", report.error);
-                println!("brightness   {:+.1}% (mean hair luminance vs the reference)", (report.brightness - 1.0) * 100.0);
-                println!("shimmer      {:.2}x (orbit-step change vs the reference's)", report.shimmer);
+                println!(
+                    "error        {:.2}/255 (mean absolute RGB on hair pixels)",
+                    report.error
+                );
+                println!(
+                    "brightness   {:+.1}% (mean hair luminance vs the reference)",
+                    (report.brightness - 1.0) * 100.0
+                );
+                println!(
+                    "shimmer      {:.2}x (orbit-step change vs the reference's)",
+                    report.shimmer
+                );
             }
         }
         Command::Info(look) => {

@@ -45,9 +45,9 @@ fn face_relief(d: Vec3) -> f32 {
         + c(0.0, -0.17, 0.085, 0.075, 1.9)
         + c(0.0, -0.215, 0.07, 0.04, 0.4)
         + m(0.11, -0.2, 0.055, 0.045, 0.0, 0.6)
-        // Brow ridge and forehead.
+        // Brow ridge (the forehead above stays the skull's: the hair
+        // meshes are fitted around it).
         + m(0.28, 0.2, 0.26, 0.07, -0.15, 0.55)
-        + c(0.0, 0.35, 0.5, 0.25, 0.35)
         // Eye sockets, the eyeballs in them, and the upper lids' crease.
         + m(0.33, 0.07, 0.17, 0.1, 0.0, -1.2)
         + m(0.33, 0.065, 0.1, 0.065, 0.0, 0.75)
@@ -181,7 +181,7 @@ fn head_normal(p: Vec3) -> Vec3 {
 pub fn head_mesh() -> TriangleMesh {
     use std::f32::consts::{PI, TAU};
     let mut mesh = TriangleMesh::default();
-    let (rings, segments) = (120, 160);
+    let (rings, segments) = (96, 128);
     // The azimuth starts at the back of the head, so the seam is never in view
     // from the front.
     mesh.add_grid(

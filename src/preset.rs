@@ -550,7 +550,12 @@ impl Preset {
             match get_path(&template, &key) {
                 None => unknown.push(key),
                 Some(_) if leaf.is_null() && OPTIONAL_KEYS.contains(&key.as_str()) => {}
-                Some(_) if key == "shading.model" && !leaf.as_str().is_some_and(|m| ShadingModel::NAMES.contains(&m)) => {
+                Some(_)
+                    if key == "shading.model"
+                        && !leaf
+                            .as_str()
+                            .is_some_and(|m| ShadingModel::NAMES.contains(&m)) =>
+                {
                     return Err(PresetError::OutOfRange {
                         key,
                         value: leaf.to_string(),
@@ -653,7 +658,12 @@ impl Preset {
             ("shading.tint[1]", sh.tint[1], 0.0, 1.0),
             ("shading.tint[2]", sh.tint[2], 0.0, 1.0),
             ("shading.roughness", sh.roughness, MIN_ROUGHNESS, 1.0),
-            ("shading.cuticle_tilt", sh.cuticle_tilt, 0.0, MAX_CUTICLE_TILT),
+            (
+                "shading.cuticle_tilt",
+                sh.cuticle_tilt,
+                0.0,
+                MAX_CUTICLE_TILT,
+            ),
             ("shading.color[0]", colour[0], 0.0, 1.0),
             ("shading.color[1]", colour[1], 0.0, 1.0),
             ("shading.color[2]", colour[2], 0.0, 1.0),

@@ -318,22 +318,27 @@ fn negative_numbers_are_values_not_flags() {
     // An unknown preset fails after the arguments parse and before any GPU
     // work: the error must be about the preset, not "unexpected argument".
     for command in ["render", "aa"] {
-        let out = hairmesh(&[
-            command,
-            "--preset",
-            "no-such-look",
-            "--camera",
-            "-30,8",
-            "--time",
-            "-1",
-            "--light",
-            "-20,-5",
-            "--out",
-            "/tmp/hairmesh-never-written.png",
-        ][..if command == "aa" { 9 } else { 11 }]);
+        let out = hairmesh(
+            &[
+                command,
+                "--preset",
+                "no-such-look",
+                "--camera",
+                "-30,8",
+                "--time",
+                "-1",
+                "--light",
+                "-20,-5",
+                "--out",
+                "/tmp/hairmesh-never-written.png",
+            ][..if command == "aa" { 9 } else { 11 }],
+        );
         assert!(!out.status.success());
         let err = stderr(&out);
-        assert!(err.contains("no-such-look") && !err.contains("unexpected"), "{command}: {err}");
+        assert!(
+            err.contains("no-such-look") && !err.contains("unexpected"),
+            "{command}: {err}"
+        );
     }
 }
 

@@ -18,10 +18,10 @@ use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-#[path = "gpu/scene.rs"]
-mod scene;
 #[path = "gpu/look.rs"]
 mod look;
+#[path = "gpu/scene.rs"]
+mod scene;
 
 fn context() -> &'static Result<GpuContext, String> {
     static CONTEXT: OnceLock<Result<GpuContext, String>> = OnceLock::new();
@@ -321,7 +321,12 @@ fn hair_shadows_hair() -> Result<(), Failed> {
     let strands = GpuGenerator::new(ctx).generate(ctx, &GeneratorInputs::new(&mesh, &preset))?;
     let renderer = Renderer::new(ctx, COLOR_FORMAT);
     let bounds = hairmesh::camera::scene_bounds(&mesh);
-    let settings = RenderSettings::new(64, 64, hairmesh::camera::OrbitCamera::framing(bounds, 35.0, 10.0, 1.0), bounds);
+    let settings = RenderSettings::new(
+        64,
+        64,
+        hairmesh::camera::OrbitCamera::framing(bounds, 35.0, 10.0, 1.0),
+        bounds,
+    );
     renderer.render_to_image(ctx, &strands, &settings)?;
     let coverage = renderer.opacity_coverage(ctx)?;
     // The hair covers a good part of the light's view of the scene box.
@@ -393,16 +398,23 @@ fn main() {
         "bench::reports_json",
         scene::bench_reports_json,
     ));
-    trials.push(Trial::test("look::melanin_darkens_hair", look::melanin_darkens_hair));
-    trials.push(Trial::test("look::redness_reddens_hair", look::redness_reddens_hair));
+    trials.push(Trial::test(
+        "look::melanin_darkens_hair",
+        look::melanin_darkens_hair,
+    ));
+    trials.push(Trial::test(
+        "look::redness_reddens_hair",
+        look::redness_reddens_hair,
+    ));
     trials.push(Trial::test(
         "look::backlit_blond_glows_at_the_silhouette",
         look::backlit_blond_glows_at_the_silhouette,
     ));
     for (name, _) in builtin_presets() {
-        trials.push(Trial::test(format!("look::antialiasing::{name}"), move || {
-            look::antialiasing(name)
-        }));
+        trials.push(Trial::test(
+            format!("look::antialiasing::{name}"),
+            move || look::antialiasing(name),
+        ));
     }
     for (name, _) in builtin_presets() {
         trials.push(Trial::test(format!("snapshot::{name}"), move || {

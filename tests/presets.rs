@@ -71,7 +71,11 @@ fn the_preset_keys_are_the_documented_ones() {
 fn shading_keys_parse_check_and_keep_old_colour_presets() {
     use hairmesh::preset::ShadingModel;
     let default = Preset::default();
-    assert_eq!(default.shading.model, ShadingModel::Physical, "physical by default");
+    assert_eq!(
+        default.shading.model,
+        ShadingModel::Physical,
+        "physical by default"
+    );
     assert_eq!(default.shading.color, None);
     let set = default
         .with_assignment("shading.model=kajiya_kay")
@@ -102,7 +106,11 @@ fn shading_keys_parse_check_and_keep_old_colour_presets() {
     )
     .unwrap();
     assert_eq!(old.shading.color, Some([0.24, 0.15, 0.09]));
-    let albedo = old.shading.albedo().to_array().map(hairmesh::preset::linear_to_srgb);
+    let albedo = old
+        .shading
+        .albedo()
+        .to_array()
+        .map(hairmesh::preset::linear_to_srgb);
     for (a, b) in albedo.iter().zip([0.24, 0.15, 0.09]) {
         assert!((a - b).abs() < 1e-3, "{albedo:?}");
     }

@@ -16,7 +16,12 @@ fn a_crowd_has_its_own_looks_and_meshes() {
     let colours: std::collections::BTreeSet<String> = crowd
         .characters
         .iter()
-        .map(|c| format!("{:?}", (c.preset.shading.melanin, c.preset.shading.melanin_redness)))
+        .map(|c| {
+            format!(
+                "{:?}",
+                (c.preset.shading.melanin, c.preset.shading.melanin_redness)
+            )
+        })
         .collect();
     let meshes: std::collections::BTreeSet<&str> = crowd
         .characters

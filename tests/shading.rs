@@ -11,7 +11,11 @@ use std::f32::consts::PI;
 /// Directions on the unit sphere around a fibre along +Y, as (longitudinal
 /// angle θ from the normal plane, azimuth φ): the fibre frame of Marschner.
 fn direction(theta: f32, phi: f32) -> Vec3 {
-    Vec3::new(theta.cos() * phi.sin(), theta.sin(), theta.cos() * phi.cos())
+    Vec3::new(
+        theta.cos() * phi.sin(),
+        theta.sin(),
+        theta.cos() * phi.cos(),
+    )
 }
 
 /// ∫ lobe(ωi, ωo) dωo over the sphere (dω = cos θ dθ dφ), midpoint rule.
@@ -52,10 +56,7 @@ fn no_lobe_returns_more_energy_than_it_receives() {
         for theta_i_degrees in [-70.0f32, -30.0, 0.0, 20.0, 60.0] {
             let to_light = direction(theta_i_degrees.to_radians(), 0.0);
             let pick = |f: fn(&Lobes) -> Vec3| {
-                integrate(|to_viewer| {
-                    f(&fibre_lobes(&fibre, TANGENT, to_light, to_viewer))
-                })
-                .x
+                integrate(|to_viewer| f(&fibre_lobes(&fibre, TANGENT, to_light, to_viewer))).x
             };
             let r = pick(|l| l.r);
             let tt = pick(|l| l.tt);
@@ -70,29 +71,47 @@ fn no_lobe_returns_more_energy_than_it_receives() {
             }
             // Each lobe returns something (the test could fail the other way
             // if a lobe were accidentally zero).
-            assert!(r > 0.01 && tt > 0.05 && trt > 0.001 && ms > 0.1,
-                "roughness {roughness}, θi {theta_i_degrees}: R {r} TT {tt} TRT {trt} MS {ms}");
+            assert!(
+                r > 0.01 && tt > 0.05 && trt > 0.001 && ms > 0.1,
+                "roughness {roughness}, θi {theta_i_degrees}: R {r} TT {tt} TRT {trt} MS {ms}"
+            );
         }
     }
-    eprintln!("largest returned energy: R {:.3} TT {:.3} TRT {:.3} MS {:.3} R+TT+TRT {:.3}",
-        worst[0], worst[1], worst[2], worst[3], worst[4]);
+    eprintln!(
+        "largest returned energy: R {:.3} TT {:.3} TRT {:.3} MS {:.3} R+TT+TRT {:.3}",
+        worst[0], worst[1], worst[2], worst[3], worst[4]
+    );
     // 1% above 1 allowed for the midpoint rule on the narrowest lobes.
     for (name, value) in ["R", "TT", "TRT", "multiple scattering"].iter().zip(worst) {
-        assert!(value <= 1.01, "{name} returns {value} of the energy it receives");
+        assert!(
+            value <= 1.01,
+            "{name} returns {value} of the energy it receives"
+        );
     }
     // Together, Karis's three fits return up to 1.8% more than they receive
     // (measured: 1.018 at θi = -30 degrees), because each lobe takes its
     // Fresnel factor at its own angle where Marschner's share one exit
     // offset h. Bounded here so that a change that makes it worse fails.
-    assert!(worst[4] <= 1.02, "R+TT+TRT returns {} of the energy it receives", worst[4]);
+    assert!(
+        worst[4] <= 1.02,
+        "R+TT+TRT returns {} of the energy it receives",
+        worst[4]
+    );
 }
 
 #[test]
 fn absorption_only_removes_energy() {
     let to_light = direction(0.3, 0.4);
     let clear = white(0.35);
-    let brown = Fibre { sigma_a: sigma_a_from_melanin(0.6, 0.2), ..clear };
-    for to_viewer in [direction(0.1, 2.9), direction(-0.4, 1.0), direction(0.0, -3.0)] {
+    let brown = Fibre {
+        sigma_a: sigma_a_from_melanin(0.6, 0.2),
+        ..clear
+    };
+    for to_viewer in [
+        direction(0.1, 2.9),
+        direction(-0.4, 1.0),
+        direction(0.0, -3.0),
+    ] {
         let a = fibre_lobes(&clear, TANGENT, to_light, to_viewer);
         let b = fibre_lobes(&brown, TANGENT, to_light, to_viewer);
         assert_eq!(a.r, b.r, "R is a surface reflection, white");
@@ -104,11 +123,19 @@ fn absorption_only_removes_energy() {
 #[test]
 fn backlit_hair_transmits_forward() {
     // Light behind the fibre, viewer in front: TT dominates R there.
-    let fibre = Fibre { sigma_a: sigma_a_from_melanin(0.2, 0.2), ..white(0.35) };
+    let fibre = Fibre {
+        sigma_a: sigma_a_from_melanin(0.2, 0.2),
+        ..white(0.35)
+    };
     let to_light = direction(0.05, PI);
     let to_viewer = direction(0.0, 0.0);
     let lobes = fibre_lobes(&fibre, TANGENT, to_light, to_viewer);
-    assert!(lobes.tt.x > 5.0 * lobes.r.x, "TT {} vs R {}", lobes.tt.x, lobes.r.x);
+    assert!(
+        lobes.tt.x > 5.0 * lobes.r.x,
+        "TT {} vs R {}",
+        lobes.tt.x,
+        lobes.r.x
+    );
 }
 
 #[test]
@@ -116,23 +143,36 @@ fn melanin_darkens_and_redness_reddens() {
     let mut previous = Vec3::splat(f32::INFINITY);
     for step in 0..=10 {
         let colour = colour_from_sigma_a(sigma_a_from_melanin(step as f32 / 10.0, 0.3));
-        assert!(colour.cmplt(previous).all() || step == 0, "melanin {step}/10: {colour} not darker than {previous}");
+        assert!(
+            colour.cmplt(previous).all() || step == 0,
+            "melanin {step}/10: {colour} not darker than {previous}"
+        );
         previous = colour;
     }
     let mut previous_ratio = 0.0;
     for step in 0..=10 {
         let colour = colour_from_sigma_a(sigma_a_from_melanin(0.4, step as f32 / 10.0));
         let ratio = colour.x / colour.z;
-        assert!(ratio > previous_ratio, "redness {step}/10: red/blue {ratio}");
+        assert!(
+            ratio > previous_ratio,
+            "redness {step}/10: red/blue {ratio}"
+        );
         previous_ratio = ratio;
     }
 }
 
 #[test]
 fn an_rgb_colour_maps_to_absorption_and_back() {
-    for colour in [Vec3::new(0.047, 0.019, 0.0087), Vec3::new(0.6, 0.45, 0.25), Vec3::splat(0.9)] {
+    for colour in [
+        Vec3::new(0.047, 0.019, 0.0087),
+        Vec3::new(0.6, 0.45, 0.25),
+        Vec3::splat(0.9),
+    ] {
         let back = colour_from_sigma_a(sigma_a_from_colour(colour));
-        assert!((back - colour).abs().max_element() < 1e-4 * colour.max_element().max(1.0), "{colour} -> {back}");
+        assert!(
+            (back - colour).abs().max_element() < 1e-4 * colour.max_element().max(1.0),
+            "{colour} -> {back}"
+        );
     }
 }
 
@@ -141,6 +181,12 @@ fn thick_light_hair_lets_more_light_through_than_dark() {
     let depth = 6.0;
     let blond = multiple_scattering_transmittance(sigma_a_from_melanin(0.2, 0.2), depth);
     let black = multiple_scattering_transmittance(sigma_a_from_melanin(0.95, 0.1), depth);
-    assert!(blond.x > 10.0 * black.x && blond.x > (-depth).exp() * 10.0, "{blond} {black}");
-    assert!(black.x >= (-depth).exp(), "never less than the single-scattering shadow");
+    assert!(
+        blond.x > 10.0 * black.x && blond.x > (-depth).exp() * 10.0,
+        "{blond} {black}"
+    );
+    assert!(
+        black.x >= (-depth).exp(),
+        "never less than the single-scattering shadow"
+    );
 }

@@ -165,7 +165,13 @@ fn every_numeric_preset_key_has_a_bounded_control_within_the_preset_ranges() {
     }
     // The hair mesh, the shading model and the two colour pickers have
     // controls of their own (not sliders).
-    let editable_elsewhere = ["version", "hair_mesh", "shading.model", "shading.tint", "shading.color"];
+    let editable_elsewhere = [
+        "version",
+        "hair_mesh",
+        "shading.model",
+        "shading.tint",
+        "shading.color",
+    ];
     for key in preset_keys() {
         if editable_elsewhere.contains(&key.as_str()) {
             continue;

@@ -253,7 +253,8 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                                             actions.look_changed |= param_control(ui, state, spec);
                                         }
                                         if section.name == "shading" {
-                                            actions.look_changed |= shading_controls(ui, &mut state.preset.shading);
+                                            actions.look_changed |=
+                                                shading_controls(ui, &mut state.preset.shading);
                                         }
                                     });
                                 if ui

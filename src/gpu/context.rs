@@ -88,8 +88,12 @@ impl GpuContext {
                 .flags
                 .sample_count_supported(4)
         };
+        // The hair's blend targets are multisampled too (WebGPU guarantees
+        // 4x for both formats).
         let msaa_samples = if supports_4x(super::renderer::COLOR_FORMAT)
             && supports_4x(wgpu::TextureFormat::Depth32Float)
+            && supports_4x(wgpu::TextureFormat::Rgba16Float)
+            && supports_4x(wgpu::TextureFormat::R16Float)
         {
             4
         } else {

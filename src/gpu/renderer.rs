@@ -5,9 +5,9 @@
 //!  pass 1  head shadow    head from the light                    -> Depth32Float 1024²
 //!  pass 2  hair depth     hair ribbons facing the light          -> Depth32Float 1024² (first hair)
 //!  pass 3  deep opacity   hair ribbons, additive                 -> Rgba16Float 1024², 4 layers
-//!  pass 4  opaque         backdrop, heads (4x MSAA)              -> colour, depth
+//!  pass 4  opaque         backdrop, heads (4x MSAA)              -> colour, depth (per sample)
 //!  pass 5  hair           ribbons, weighted blended OIT (4x MSAA) -> Rgba16Float sums, R16Float product
-//!  pass 6  composite      hair resolved over the opaque colour   -> resolved colour
+//!  pass 6  composite      hair over the opaque colour, per sample -> MSAA resolve -> final colour
 //! ```
 //!
 //! Hair is a translucent mass of fibres far thinner than a pixel. Each
@@ -247,12 +247,10 @@ pub struct FrameTargets {
     /// The final image (single-sampled; also bindable as a texture, which
     /// is how the web viewer shows it inside egui).
     pub resolved_view: wgpu::TextureView,
-    /// The hair's blend sums, multisampled (None without MSAA) and resolved.
-    msaa_accumulation: Option<wgpu::TextureView>,
-    msaa_revealage: Option<wgpu::TextureView>,
+    /// The hair's blend sums, one per sample.
     accumulation: wgpu::TextureView,
     revealage: wgpu::TextureView,
-    /// The resolved sums, as the composite pass reads them.
+    /// The sums, as the composite pass reads them.
     hair_layers: wgpu::BindGroup,
 }
 
@@ -364,7 +362,17 @@ impl Renderer {
         };
         let strands_module = module("strands.wgsl");
         let head_module = module("head.wgsl");
-        let composite_module = module("composite.wgsl");
+        // Per-sample composite over MSAA targets; plain textures without MSAA.
+        let composite_source = super::shaders::resolve("composite.wgsl");
+        let composite_source = if sample_count > 1 {
+            composite_source
+        } else {
+            composite_source.replace("texture_multisampled_2d", "texture_2d")
+        };
+        let composite_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("composite.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(composite_source.into()),
+        });
         let layout = |groups: &[Option<&wgpu::BindGroupLayout>]| {
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: None,
@@ -393,7 +401,7 @@ impl Renderer {
                 wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Float { filterable: false },
                     view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
+                    multisampled: sample_count > 1,
                 },
             )
         };
@@ -607,7 +615,7 @@ impl Renderer {
                 primitive: Default::default(),
                 targets: &composite_target,
                 depth: None,
-                samples: 1,
+                samples: sample_count,
             }),
         };
 
@@ -930,31 +938,33 @@ impl Renderer {
         end: Option<&wgpu::QuerySet>,
     ) {
         fn attachment<'a>(
-            msaa: &'a Option<wgpu::TextureView>,
-            resolved: &'a wgpu::TextureView,
-            clear: wgpu::Color,
+            view: &'a wgpu::TextureView,
+            resolve_target: Option<&'a wgpu::TextureView>,
+            load: wgpu::LoadOp<wgpu::Color>,
         ) -> Option<wgpu::RenderPassColorAttachment<'a>> {
-            let (view, resolve_target) = match msaa {
-                Some(msaa) => (msaa, Some(resolved)),
-                None => (resolved, None),
-            };
             Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
                 resolve_target,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(clear),
+                    load,
                     store: wgpu::StoreOp::Store,
                 },
             })
         }
+        // The opaque colour stays multisampled until the composite resolves it.
+        let colour = targets
+            .msaa_color
+            .as_ref()
+            .unwrap_or(&targets.resolved_view);
+        let resolve = targets.msaa_color.as_ref().map(|_| &targets.resolved_view);
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("opaque"),
                 color_attachments: &[attachment(
-                    &targets.msaa_color,
-                    &targets.resolved_view,
-                    wgpu::Color::BLACK,
+                    colour,
+                    None,
+                    wgpu::LoadOp::Clear(wgpu::Color::BLACK),
                 )],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth,
@@ -983,14 +993,14 @@ impl Renderer {
                 label: Some("hair"),
                 color_attachments: &[
                     attachment(
-                        &targets.msaa_accumulation,
                         &targets.accumulation,
-                        wgpu::Color::TRANSPARENT,
+                        None,
+                        wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
                     ),
                     attachment(
-                        &targets.msaa_revealage,
                         &targets.revealage,
-                        wgpu::Color::WHITE,
+                        None,
+                        wgpu::LoadOp::Clear(wgpu::Color::WHITE),
                     ),
                 ],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -1011,15 +1021,7 @@ impl Renderer {
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("composite"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &targets.resolved_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
+                color_attachments: &[attachment(colour, resolve, wgpu::LoadOp::Load)],
                 timestamp_writes: end.map(|query_set| wgpu::RenderPassTimestampWrites {
                     query_set,
                     beginning_of_pass_write_index: None,
@@ -1324,7 +1326,8 @@ impl FrameTargets {
                 )
             })
         };
-        let readable = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let readable =
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
         let msaa_color = multisampled("msaa colour", renderer.color_format);
         let depth = texture(
             "depth",
@@ -1343,8 +1346,13 @@ impl FrameTargets {
             view_formats: &[],
         });
         let resolved_view = resolved.create_view(&Default::default());
-        let accumulation = texture("hair accumulation", ACCUMULATION_FORMAT, 1, readable);
-        let revealage = texture("hair revealage", REVEALAGE_FORMAT, 1, readable);
+        let accumulation = texture(
+            "hair accumulation",
+            ACCUMULATION_FORMAT,
+            sample_count,
+            readable,
+        );
+        let revealage = texture("hair revealage", REVEALAGE_FORMAT, sample_count, readable);
         let hair_layers = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("hair layers"),
             layout: &renderer.hair_layers_layout,
@@ -1366,8 +1374,6 @@ impl FrameTargets {
             depth,
             resolved,
             resolved_view,
-            msaa_accumulation: multisampled("msaa hair accumulation", ACCUMULATION_FORMAT),
-            msaa_revealage: multisampled("msaa hair revealage", REVEALAGE_FORMAT),
             accumulation,
             revealage,
             hair_layers,

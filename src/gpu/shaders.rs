@@ -58,7 +58,10 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("generate.wgsl", include_str!("../../shaders/generate.wgsl")),
     ("strands.wgsl", include_str!("../../shaders/strands.wgsl")),
     ("head.wgsl", include_str!("../../shaders/head.wgsl")),
-    ("composite.wgsl", include_str!("../../shaders/composite.wgsl")),
+    (
+        "composite.wgsl",
+        include_str!("../../shaders/composite.wgsl"),
+    ),
 ];
 
 /// The shaders that are compiled into pipelines (the rest are imported).

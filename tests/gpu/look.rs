@@ -63,7 +63,12 @@ struct Probe {
 
 const PROBE_SIZE: (u32, u32) = (120, 120);
 
-fn probe(gpu: &mut Headless, camera: CameraArg, light: &str, edits: &[&str]) -> Result<Probe, Failed> {
+fn probe(
+    gpu: &mut Headless,
+    camera: CameraArg,
+    light: &str,
+    edits: &[&str],
+) -> Result<Probe, Failed> {
     let mut preset: Preset = builtin_preset("straight").unwrap();
     preset.strands.count = 8000;
     for edit in edits {
@@ -74,7 +79,12 @@ fn probe(gpu: &mut Headless, camera: CameraArg, light: &str, edits: &[&str]) -> 
         ..RenderOptions::default()
     };
     let image = gpu.render(&preset, PROBE_SIZE, camera, &options)?;
-    let bare = gpu.render(&preset.with_assignment("strands.count=1")?, PROBE_SIZE, camera, &options)?;
+    let bare = gpu.render(
+        &preset.with_assignment("strands.count=1")?,
+        PROBE_SIZE,
+        camera,
+        &options,
+    )?;
     let (w, h) = PROBE_SIZE;
     let is_hair = |x: u32, y: u32| {
         let (a, b) = (image.get_pixel(x, y).0, bare.get_pixel(x, y).0);
@@ -82,9 +92,16 @@ fn probe(gpu: &mut Headless, camera: CameraArg, light: &str, edits: &[&str]) -> 
     };
     let rgb = |x, y| {
         let p = image.get_pixel(x, y).0;
-        [p[0] as f32 / 255.0, p[1] as f32 / 255.0, p[2] as f32 / 255.0]
+        [
+            p[0] as f32 / 255.0,
+            p[1] as f32 / 255.0,
+            p[2] as f32 / 255.0,
+        ]
     };
-    let mut out = Probe { hair: Vec::new(), silhouette: Vec::new() };
+    let mut out = Probe {
+        hair: Vec::new(),
+        silhouette: Vec::new(),
+    };
     for y in 1..h - 1 {
         for x in 1..w - 1 {
             if !is_hair(x, y) {
@@ -103,7 +120,8 @@ fn probe(gpu: &mut Headless, camera: CameraArg, light: &str, edits: &[&str]) -> 
             if edge {
                 let behind = bare.get_pixel(x, y).0;
                 let behind = [0, 1, 2].map(|c| behind[c] as f32 / 255.0);
-                out.silhouette.push(luminance(rgb(x, y)) - luminance(behind));
+                out.silhouette
+                    .push(luminance(rgb(x, y)) - luminance(behind));
             }
         }
     }
@@ -133,7 +151,12 @@ pub fn melanin_darkens_hair() -> Result<(), Failed> {
     let mut previous = f32::INFINITY;
     let mut seen = Vec::new();
     for melanin in ["0.1", "0.3", "0.5", "0.7", "0.9"] {
-        let p = probe(&mut gpu, camera, "-35,35", &[&format!("shading.melanin={melanin}")])?;
+        let p = probe(
+            &mut gpu,
+            camera,
+            "-35,35",
+            &[&format!("shading.melanin={melanin}")],
+        )?;
         let lum = luminance(mean(&p.hair));
         seen.push(format!("{melanin}: {lum:.3}"));
         if lum >= previous {
@@ -151,7 +174,15 @@ pub fn redness_reddens_hair() -> Result<(), Failed> {
     let mut previous = 0.0;
     let mut seen = Vec::new();
     for redness in ["0", "0.5", "1"] {
-        let p = probe(&mut gpu, camera, "-35,35", &["shading.melanin=0.5", &format!("shading.melanin_redness={redness}")])?;
+        let p = probe(
+            &mut gpu,
+            camera,
+            "-35,35",
+            &[
+                "shading.melanin=0.5",
+                &format!("shading.melanin_redness={redness}"),
+            ],
+        )?;
         let [r, _, b] = mean(&p.hair);
         let ratio = r / b.max(1e-4);
         seen.push(format!("{redness}: {ratio:.2}"));
