@@ -11,13 +11,13 @@ use hairmesh::preset::{builtin_preset, builtin_presets, preset_keys, Preset};
 #[test]
 fn a_hash_holds_only_the_differences_and_reproduces_the_look_exactly() {
     let mut preset = builtin_preset("curly").unwrap();
-    preset.curl.rotations = 6.0;
+    preset.curl.rotations = 7.0;
     preset.strands.count = 40_000;
     preset.fuzz.amplitude = 0.123_456_79; // not a round number: must survive exactly
     preset.shading.color = Some([0.5, 0.25, 0.125]);
     let hash = encode(&preset, "curly", false);
     assert!(hash.starts_with("preset=curly&"), "{hash}");
-    assert!(hash.contains("curl.rotations=6"), "{hash}");
+    assert!(hash.contains("curl.rotations=7"), "{hash}");
     assert!(hash.contains("strands.count=40000"), "{hash}");
     assert!(hash.contains("shading.color=0.5,0.25,0.125"), "{hash}");
     assert!(!hash.contains("clump."), "unchanged keys stay out: {hash}");
