@@ -53,7 +53,8 @@ pub fn box_filter(image: &RgbaImage, factor: u32) -> Vec<[f32; 3]> {
     out
 }
 
-fn luminance(rgb: &[f32; 3]) -> f32 {
+/// Rec. 709 luminance of stored (sRGB) values in 0..1.
+pub fn luminance(rgb: &[f32; 3]) -> f32 {
     0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
 }
 

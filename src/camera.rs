@@ -64,16 +64,7 @@ impl OrbitCamera {
     }
 
     pub fn eye(&self) -> Vec3 {
-        let (yaw, pitch) = (
-            self.yaw_degrees.to_radians(),
-            self.pitch_degrees.to_radians(),
-        );
-        self.target
-            + Vec3::new(
-                yaw.sin() * pitch.cos(),
-                pitch.sin(),
-                yaw.cos() * pitch.cos(),
-            ) * self.distance
+        self.target + orbit_direction(self.yaw_degrees, self.pitch_degrees) * self.distance
     }
 
     pub fn view(&self) -> Mat4 {
@@ -116,22 +107,31 @@ impl Default for LightDirection {
     }
 }
 
-impl LightDirection {
-    /// The unit vector toward the light.
-    pub fn to_vector(self) -> Vec3 {
-        let (yaw, pitch) = (
-            self.yaw_degrees.to_radians(),
-            self.pitch_degrees.to_radians(),
-        );
-        Vec3::new(
-            yaw.sin() * pitch.cos(),
-            pitch.sin(),
-            yaw.cos() * pitch.cos(),
-        )
+/// The unit vector `yaw` degrees around from +z toward +x and `pitch`
+/// degrees up: where the orbit camera and the key light sit.
+fn orbit_direction(yaw_degrees: f32, pitch_degrees: f32) -> Vec3 {
+    let (yaw, pitch) = (yaw_degrees.to_radians(), pitch_degrees.to_radians());
+    Vec3::new(
+        yaw.sin() * pitch.cos(),
+        pitch.sin(),
+        yaw.cos() * pitch.cos(),
+    )
+}
+
+/// `YAW,PITCH`, as [`LightDirection::parse`] reads it (the CLI default and
+/// the URL pair).
+impl std::fmt::Display for LightDirection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{},{}", self.yaw_degrees, self.pitch_degrees)
     }
 }
 
 impl LightDirection {
+    /// The unit vector toward the light.
+    pub fn to_vector(self) -> Vec3 {
+        orbit_direction(self.yaw_degrees, self.pitch_degrees)
+    }
+
     /// Parses `YAW,PITCH` in degrees (negative numbers welcome); pitch
     /// within ±90.
     pub fn parse(text: &str) -> Result<Self, String> {

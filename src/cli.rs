@@ -163,7 +163,7 @@ struct SceneArgs {
     /// Where the key light comes from, YAW,PITCH in degrees: 0,0 is light
     /// from the front camera's position; yaw turns toward the character's
     /// left, pitch raises it.
-    #[arg(long, default_value = "-35,35", value_parser = LightDirection::parse, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = LightDirection::default(), value_parser = LightDirection::parse, allow_hyphen_values = true)]
     light: LightDirection,
     /// Narrowest a strand's ribbon is drawn, in pixels; what it covers less
     /// than that is its alpha.

@@ -84,10 +84,7 @@ impl SceneControls {
             pairs.push("explicit=1".into());
         }
         if self.light != default.light {
-            pairs.push(format!(
-                "light={},{}",
-                self.light.yaw_degrees, self.light.pitch_degrees
-            ));
+            pairs.push(format!("light={}", self.light));
         }
         pairs
     }

@@ -1316,19 +1316,16 @@ impl FrameTargets {
                 })
                 .create_view(&Default::default())
         };
-        let multisampled = |label: &str, format| {
-            (sample_count > 1).then(|| {
-                texture(
-                    label,
-                    format,
-                    sample_count,
-                    wgpu::TextureUsages::RENDER_ATTACHMENT,
-                )
-            })
-        };
         let readable =
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
-        let msaa_color = multisampled("msaa colour", renderer.color_format);
+        let msaa_color = (sample_count > 1).then(|| {
+            texture(
+                "msaa colour",
+                renderer.color_format,
+                sample_count,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+        });
         let depth = texture(
             "depth",
             DEPTH_FORMAT,

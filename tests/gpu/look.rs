@@ -142,7 +142,7 @@ fn mean(pixels: &[[f32; 3]]) -> [f32; 3] {
 }
 
 fn luminance(rgb: [f32; 3]) -> f32 {
-    0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
+    hairmesh::aa::luminance(&rgb)
 }
 
 pub fn melanin_darkens_hair() -> Result<(), Failed> {
