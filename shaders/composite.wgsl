@@ -3,14 +3,15 @@
 //
 //   colour = (Σ c α w / Σ α w) · (1 - Π (1 - α)) + opaque · Π (1 - α)
 //
-// with c each fragment's tone-mapped colour, drawn as one full-screen triangle whose output is blended onto the
-// resolved opaque colour (src α = 1 - revealage). Both inputs are the MSAA
-// resolves of the hair pass, so each pixel averages its samples' sums.
+// with c each fragment's tone-mapped colour, drawn as one full-screen
+// triangle whose output is blended onto the opaque colour (src α = 1 -
+// revealage). It runs per MSAA sample, each sample's sums over the same
+// sample's opaque colour, before the resolve: hair edges against the head
+// then resolve as the head's own edges do. Without MSAA the renderer swaps
+// the multisampled textures for plain ones.
 
-#import shared/camera.wgsl
-
-@group(1) @binding(0) var accumulation: texture_multisampled_2d<f32>;
-@group(1) @binding(1) var revealage: texture_multisampled_2d<f32>;
+@group(0) @binding(0) var accumulation: texture_multisampled_2d<f32>;
+@group(0) @binding(1) var revealage: texture_multisampled_2d<f32>;
 
 @vertex
 fn vs_composite(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {

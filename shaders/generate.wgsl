@@ -27,7 +27,7 @@
 #import styling/curl.wgsl
 #import styling/clump.wgsl
 
-// Keep in sync with `GenerateUniforms` in src/gpu/generator.rs.
+// Keep in sync with `GenerateUniforms` in src/layout.rs.
 struct GenerateUniforms {
     // x: drawn strands, y: drawn bundles, z: the explicit baseline's
     // vertices per strand, w: unused.

@@ -2,7 +2,7 @@
 
 #import shared/camera.wgsl
 
-// Keep in sync with `HeadVertex` in src/gpu/renderer.rs.
+// Keep in sync with `HeadVertex` in src/layout.rs.
 struct HeadVertex {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -10,7 +10,7 @@ struct HeadVertex {
     @location(2) scalp: vec4<f32>,
 }
 
-// Keep in sync with `HeadInstance` in src/gpu/renderer.rs: one character's head.
+// Keep in sync with `HeadInstance` in src/layout.rs: one character's head.
 struct HeadInstance {
     @location(3) model_x: vec4<f32>,
     @location(4) model_y: vec4<f32>,
@@ -59,8 +59,8 @@ fn vs_head_light(in: HeadVertex, instance: HeadInstance) -> HeadVarying {
 @fragment
 fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
-    let v = normalize(frame.eye.xyz - in.world);
-    let l = frame.light_dir.xyz;
+    let v = normalize(frame.eye - in.world);
+    let l = frame.light_dir;
     let n_dot_l = dot(n, l);
     // Wrapped diffuse with a reddish terminator: a cheap stand-in for skin's
     // subsurface scattering.
@@ -72,14 +72,14 @@ fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     // small features would flicker under a moving camera.
     let specular = pow(max(dot(n, h), 0.0), 14.0) * 0.05;
     // Under the roots the scalp takes a darkened hair colour.
-    let albedo = mix(frame.skin_color.rgb, in.hair * 0.7, in.scalp);
+    let albedo = mix(frame.skin_color, in.hair * 0.7, in.scalp);
     // Light scattered under the skin reaches a little way into shadows,
     // reddened; a dim fill from the other side keeps shadowed features
     // (the nose's shadow above the lip) from reading as holes.
     let bleed = vec3<f32>(1.0, 0.45, 0.3) * (sqrt(shadow) - shadow) * max(wrap, 0.0) * 0.35;
     let fill_dir = normalize(vec3<f32>(-l.x, 0.2, max(l.z, 0.3)));
     let fill = 0.22 * max((dot(n, fill_dir) + 0.5) / 1.5, 0.0);
-    let colour = frame.light_dir.w * (shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))
+    let colour = frame.light_intensity * (shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))
             + albedo * (bleed + fill))
         + ambient_light(n) * albedo * 0.8;
     return finish_colour(colour);

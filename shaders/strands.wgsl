@@ -11,7 +11,7 @@
 // ambient; or Kajiya-Kay for comparison.
 //
 // Coverage: a strand is far thinner than a pixel, so its ribbon is drawn
-// at least `frame.strand.w` pixels wide and its fragments carry the real
+// at least `frame.min_pixel_width` pixels wide and its fragments carry the real
 // fraction they cover (`coverage`) as alpha, blended without depending on
 // draw order (weighted blended OIT, resolved by composite.wgsl).
 
@@ -21,7 +21,7 @@
 #import shared/camera.wgsl
 #import shading/fibre.wgsl
 
-// Keep in sync with `DrawUniform` in src/gpu/renderer.rs.
+// Keep in sync with `DrawUniform` in src/layout.rs.
 struct DrawUniform {
     first_strand: u32,
     end_strand: u32,
@@ -46,9 +46,13 @@ struct HairVarying {
     @location(3) shade: f32,
     @location(4) across: f32,
     @location(5) coverage: f32,
-    @location(6) @interpolate(flat) absorption: vec4<f32>,  // σa, specular strength
-    @location(7) @interpolate(flat) variation: f32,
-    @location(8) @interpolate(flat) fibre: vec4<f32>,
+    // The character's fibre (see `Character`), constant along a strand.
+    @location(6) @interpolate(flat) sigma_a: vec3<f32>,
+    @location(7) @interpolate(flat) specular: f32,
+    @location(8) @interpolate(flat) variation: f32,
+    @location(9) @interpolate(flat) roughness: f32,
+    @location(10) @interpolate(flat) cuticle_tilt: f32,
+    @location(11) @interpolate(flat) shading_model: u32,
 }
 
 fn stored_position(record: StrandRecord, k: u32) -> vec3<f32> {
@@ -89,13 +93,13 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     let k = vertex_index / 2u;
     let side = f32(vertex_index & 1u) * 2.0 - 1.0;
     let record = strand_records[strand];
-    // Only the two vectors the ribbon needs, not the whole Character.
-    let look = characters[record.character].look;
+    // Field by field, not the whole Character (its GenerateParams are 128 bytes).
+    let c = record.character;
     let v = strand_point(record, k);
     var to_viewer = light_dir;
     var pixel = pixel_scale;
     if (perspective) {
-        let offset = frame.eye.xyz - v.position;
+        let offset = frame.eye - v.position;
         let distance = length(offset);
         to_viewer = offset / max(distance, 1e-6);
         pixel = pixel_scale * distance;
@@ -109,9 +113,9 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     }
     // Taper toward the tip; never thinner than the minimum pixel width, and
     // whatever is drawn wider than the strand counts as partial coverage.
-    let width = look.x * record.width * mix(1.0, frame.strand.y, v.w);
+    let width = characters[c].root_width * record.width * mix(1.0, frame.tip_width_fraction, v.w);
     // A strand fading in under LOD (record.width < 1) fades its minimum width too.
-    let drawn = max(width, pixel * frame.strand.w * mix(1.0, 0.6, v.w) * min(record.width, 1.0));
+    let drawn = max(width, pixel * frame.min_pixel_width * mix(1.0, 0.6, v.w) * min(record.width, 1.0));
     let world = v.position + across * (0.5 * side * drawn);
     var out: HairVarying;
     out.clip = view_proj * vec4<f32>(world, 1.0);
@@ -121,16 +125,19 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.shade = v.shade;
     out.across = side;
     out.coverage = width / drawn;
-    out.absorption = characters[record.character].absorption;
-    out.variation = look.y;
-    out.fibre = characters[record.character].fibre;
+    out.sigma_a = characters[c].sigma_a;
+    out.specular = characters[c].specular;
+    out.variation = characters[c].color_variation;
+    out.roughness = characters[c].roughness;
+    out.cuticle_tilt = characters[c].cuticle_tilt;
+    out.shading_model = characters[c].shading_model;
     return out;
 }
 
 @vertex
 fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
     let strand = draw.first_strand + instance;
-    return ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.viewport.z);
+    return ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.pixel_size);
 }
 
 // The light passes draw every `draw.stride`-th strand of the level (instance
@@ -140,12 +147,12 @@ fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 @vertex
 fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
     let strand = min(draw.first_strand + instance * draw.stride, draw.end_strand - 1u);
-    return ribbon_vertex(vertex_index, strand, frame.light_view_proj, false, frame.light_dir.xyz, frame.viewport.w);
+    return ribbon_vertex(vertex_index, strand, frame.light_view_proj, false, frame.light_dir, frame.light_texel_size);
 }
 
 @fragment
 fn fs_hair_opacity(in: HairVarying) -> @location(0) vec4<f32> {
-    let opacity = frame.strand.z * in.coverage * f32(draw.stride);
+    let opacity = frame.strand_opacity * in.coverage * f32(draw.stride);
     return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), opacity);
 }
 
@@ -166,7 +173,7 @@ fn kajiya_kay(in: HairVarying, t: vec3<f32>, n: vec3<f32>, v: vec3<f32>, l: vec3
     let jitter = (in.shade - 0.5) * 0.1;
     let primary = strand_specular(normalize(t + n * (-0.08 + jitter)), h, 90.0);
     let secondary = strand_specular(normalize(t + n * (0.12 + jitter)), h, 18.0);
-    return albedo * diffuse + in.absorption.w * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
+    return albedo * diffuse + in.specular * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
 }
 
 // Radiance from one directional light of unit irradiance: the three lobes
@@ -189,7 +196,7 @@ struct HairFragment {
 }
 
 // Weight of a fragment `distance` from the eye: falls by e every
-// `frame.oit.y` cm behind the nearest hair can be, so that the outer hair
+// `frame.oit_depth_scale` cm behind the nearest hair can be, so that the outer hair
 // dominates as it does in a sorted blend; hair more than ~7 depth scales
 // back shares the smallest weight. Scaled so that what a fragment adds to
 // the f16 sums stays a normal number: CPU drivers flush f16 subnormals to
@@ -199,7 +206,7 @@ struct HairFragment {
 // 65504.
 const OIT_WEIGHT_SCALE: f32 = 256.0;
 fn oit_weight(distance: f32) -> f32 {
-    return clamp(exp(-(distance - frame.oit.x) / frame.oit.y), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
+    return clamp(exp(-(distance - frame.nearest_hair_distance) / frame.oit_depth_scale), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
 }
 
 // Lobe width added per radian of tangent change across a pixel, and the
@@ -210,8 +217,8 @@ const SPECULAR_AA_MAX_ROUGHNESS: f32 = 0.55;
 @fragment
 fn fs_hair(in: HairVarying) -> HairFragment {
     let t = normalize(in.tangent);
-    let v = normalize(frame.eye.xyz - in.world);
-    let l = frame.light_dir.xyz;
+    let v = normalize(frame.eye - in.world);
+    let l = frame.light_dir;
     // A cylinder's normal across the ribbon, from its facing direction.
     let facing = normalize(v - t * dot(v, t) + vec3<f32>(1e-6));
     let bitangent = cross(t, facing);
@@ -219,7 +226,7 @@ fn fs_hair(in: HairVarying) -> HairFragment {
 
     // Per-strand pigment variation, and tips a little lighter (weathered).
     let variation = (in.shade - 0.5) * 2.0 * in.variation;
-    let sigma_a = in.absorption.rgb * (1.0 - 0.45 * variation) * mix(1.0, 0.8, in.w * in.w);
+    let sigma_a = in.sigma_a * (1.0 - 0.45 * variation) * mix(1.0, 0.8, in.w * in.w);
     let albedo = colour_from_sigma_a(sigma_a);
     // Specular anti-aliasing: where the fibre turns within a pixel (curls
     // and coils far away), one shading sample per pixel would catch the
@@ -228,35 +235,35 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     // the pixel instead, as Toksvig's filtering does for normals; a
     // supersampled render averages the same spread of directions.
     let turn = length(fwidth(t));
-    let beta = in.fibre.x * in.fibre.x;
+    let beta = in.roughness * in.roughness;
     // Capped: much wider Gaussians than this lose energy to the ends of
     // the sin θ range (measured: coily 6.6% darker than its supersampled
     // reference without the cap).
     let widened = sqrt(sqrt(beta * beta + SPECULAR_AA * SPECULAR_AA * turn * turn));
-    let roughness = min(widened, max(in.fibre.x, SPECULAR_AA_MAX_ROUGHNESS));
-    let fibre = Fibre(sigma_a, roughness, in.fibre.y);
+    let roughness = min(widened, max(in.roughness, SPECULAR_AA_MAX_ROUGHNESS));
+    let fibre = Fibre(sigma_a, roughness, in.cuticle_tilt);
 
     let visible = light_visibility(in.world, 0.0015);
-    // light_dir.w is the radiance of a white Lambertian surface facing the
+    // light_intensity is the radiance of a white Lambertian surface facing the
     // light (the head's convention), E/π; the fibre lobes take irradiance E.
-    let key = 3.14159265 * frame.light_dir.w * visible.y;
+    let key = 3.14159265 * frame.light_intensity * visible.y;
     let ambient = ambient_light(n) * albedo * (0.3 + 0.5 * exp(-visible.x));
     var colour: vec3<f32>;
-    if (in.fibre.z > 0.5) {
+    if (in.shading_model == 1u) {
         let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
         let kk_albedo = albedo * root_shade * mix(1.0, 1.25, in.w * in.w);
-        colour = frame.light_dir.w * visible.y * exp(-visible.x) * kajiya_kay(in, t, n, v, l, kk_albedo)
+        colour = frame.light_intensity * visible.y * exp(-visible.x) * kajiya_kay(in, t, n, v, l, kk_albedo)
             + ambient * root_shade;
     } else {
         // A dim light from behind, unshadowed: what makes hair glow at the
         // silhouette against a studio backdrop.
         let back = normalize(vec3<f32>(-l.x, 0.35, -l.z));
-        colour = key * physical(fibre, t, v, l, visible.x, in.absorption.w, albedo)
-            + 0.5 * 3.14159265 * physical(fibre, t, v, back, 0.0, in.absorption.w, albedo)
+        colour = key * physical(fibre, t, v, l, visible.x, in.specular, albedo)
+            + 0.5 * 3.14159265 * physical(fibre, t, v, back, 0.0, in.specular, albedo)
             + ambient;
     }
     let alpha = clamp(in.coverage, 0.0, 1.0);
-    let weight = alpha * oit_weight(distance(frame.eye.xyz, in.world));
+    let weight = alpha * oit_weight(distance(frame.eye, in.world));
     // Tone mapped per fragment, as the opaque surfaces are before the MSAA
     // resolve averages them: blending radiance first would put the average
     // of a pixel's strands through the curve's toe, darker than the

@@ -32,6 +32,7 @@ pub mod cyhair;
 pub mod hairmesh;
 pub mod hash;
 pub mod head;
+pub mod layout;
 pub mod lod;
 pub mod noise;
 pub mod preset;

@@ -34,7 +34,7 @@
 
 use crate::hairmesh::{face_corners, HairMesh};
 use crate::hash::{hash2, unit_float};
-use bytemuck::{Pod, Zeroable};
+pub use crate::layout::DrawnBundle;
 use glam::{Mat4, Vec3, Vec4};
 
 /// Fewest segments vertex LOD goes down to.
@@ -62,28 +62,6 @@ impl Default for LodSettings {
             pixels: DEFAULT_LOD_PIXELS,
         }
     }
-}
-
-/// One drawn bundle as the kernel reads it. Mirrors `DrawnBundle` in
-/// shaders/shared/types.wgsl (32 bytes).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct DrawnBundle {
-    /// Index of the bundle's first strand among the frame's drawn strands.
-    pub first_strand: u32,
-    pub character: u32,
-    /// Face of the character's hair mesh.
-    pub face: u32,
-    /// First output vertex of the bundle's first strand.
-    pub vertex_base: u32,
-    /// Segments each strand of this bundle is generated with.
-    pub segments: u32,
-    /// Width factor of every drawn strand (N / c).
-    pub width_scale: f32,
-    /// Extra factor of the last drawn strand (its fade-in).
-    pub last_width: f32,
-    /// Morph of the odd vertices toward the next coarser level.
-    pub morph: f32,
 }
 
 /// The detail of one bundle.

@@ -42,30 +42,15 @@
 
 use crate::hairmesh::{face_corners, HairMesh, NO_CORNER};
 use crate::hash::{hash2, pcg_hash, strand_random, unit_float, Stream};
+pub use crate::layout::{GenerateParams, MeshVertex, StrandVertex};
 use crate::preset::Preset;
 use crate::style::{self, clump::ClumpTexel};
-use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3};
 
 /// R2 sequence increments, 1/phi2 and 1/phi2^2 (phi2 the plastic number) in
 /// 0.32 fixed point.
 pub const R2_STEP_X: u32 = 3_242_174_889;
 pub const R2_STEP_Y: u32 = 2_447_445_413;
-
-/// One layer vertex as the kernel reads it. Mirrors `MeshVertex` in
-/// `shaders/shared/types.wgsl` (48 bytes). Packing the uv into the frames'
-/// spare lanes keeps the kernel within WebGPU's default of 8 storage
-/// buffers per stage.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct MeshVertex {
-    /// Position (xyz) and w.
-    pub point: [f32; 4],
-    /// Unnormalized u-hat (xyz) and the column's u.
-    pub frame_u: [f32; 4],
-    /// Unnormalized v-hat (xyz) and the column's v.
-    pub frame_v: [f32; 4],
-}
 
 /// The hair mesh flattened into the arrays the kernel binds.
 #[derive(Clone, Debug, Default)]
@@ -336,56 +321,6 @@ pub fn allocate_strands(mesh: &HairMesh, strand_count: u32) -> Vec<u32> {
         first.push(running);
     }
     first
-}
-
-/// Uniform parameters of the kernel. Mirrors `GenerateParams` in
-/// `shaders/shared/types.wgsl`: keep the field order in sync.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct GenerateParams {
-    pub strand_count: u32,
-    pub segments: u32,
-    pub seed: u32,
-    pub face_count: u32,
-    pub layer_count: u32,
-    pub vertices_per_layer: u32,
-    pub clump_grid: u32,
-    pub first_strand_offset: u32,
-    pub fuzz_amplitude: f32,
-    pub fuzz_amplitude_exponent: f32,
-    pub fuzz_distribution_exponent: f32,
-    pub frizz_amplitude: f32,
-    pub frizz_amplitude_exponent: f32,
-    pub frizz_frequency: f32,
-    pub kink_amplitude: f32,
-    pub kink_amplitude_exponent: f32,
-    pub kink_frequency_uv: f32,
-    pub kink_frequency_w: f32,
-    pub curl_amplitude: f32,
-    pub curl_amplitude_exponent: f32,
-    pub curl_distribution_exponent: f32,
-    pub curl_frequency: f32,
-    pub curl_rotations: f32,
-    pub clump_thickness: f32,
-    pub clump_exponent: f32,
-    pub clump_noise_amount: f32,
-    pub clump_noise_frequency: f32,
-    pub clump_percentage: f32,
-    pub clump_variation: f32,
-    pub _pad: [u32; 3],
-}
-
-/// One generated strand vertex. Mirrors `StrandVertex` in
-/// `shaders/shared/types.wgsl` (32 bytes).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct StrandVertex {
-    pub position: [f32; 3],
-    /// Texture-space w of the vertex (0 at the root, 1 at the tip).
-    pub w: f32,
-    pub tangent: [f32; 3],
-    /// A per-strand random number in [0, 1), for shading variation.
-    pub shade: f32,
 }
 
 /// Everything the generator reads.

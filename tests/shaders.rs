@@ -1,12 +1,14 @@
-//! Every shader parsed and validated by naga (no GPU needed), and every WGSL
-//! struct that Rust mirrors checked member by member against naga's layout.
+//! Every shader parsed and validated by naga (no GPU needed); every WGSL
+//! struct that Rust mirrors (`hairmesh::layout`) checked member by member
+//! against naga's layout; every binding checked against the one table the
+//! Rust binds by (`hairmesh::gpu::bindings`).
 
-use hairmesh::gpu::generator::{CharacterGpu, StrandRecord};
-use hairmesh::gpu::renderer::{DrawUniform, FrameUniforms, HeadInstance, HeadVertex};
+use hairmesh::gpu::bindings;
 use hairmesh::gpu::shaders::{resolve, ENTRY_POINTS, SOURCES};
-use hairmesh::lod::DrawnBundle;
-use hairmesh::strands::{GenerateParams, MeshVertex, StrandVertex};
-use hairmesh::style::clump::ClumpTexel;
+use hairmesh::layout::{
+    CharacterGpu, ClumpTexel, DrawUniform, DrawnBundle, FrameUniforms, GenerateParams,
+    GenerateUniforms, HeadInstance, HeadVertex, MeshVertex, StrandRecord, StrandVertex,
+};
 use std::mem::{offset_of, size_of};
 
 fn parse(path: &str) -> naga::Module {
@@ -159,6 +161,15 @@ fn wgsl_structs_match_their_rust_mirrors() {
     );
     check(
         "generate.wgsl",
+        "GenerateUniforms",
+        size_of::<GenerateUniforms>(),
+        members!(GenerateUniforms {
+            counts,
+            permutation
+        }),
+    );
+    check(
+        "generate.wgsl",
         "MeshVertex",
         size_of::<MeshVertex>(),
         members!(MeshVertex {
@@ -199,9 +210,13 @@ fn wgsl_structs_match_their_rust_mirrors() {
             first_strand_base,
             tip_base,
             strand_base,
-            absorption,
-            look,
-            fibre
+            sigma_a,
+            specular,
+            root_width,
+            color_variation,
+            roughness,
+            cuticle_tilt,
+            shading_model,
         }),
     );
     check(
@@ -245,7 +260,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
         }),
     );
     // Both render shaders import shared/camera.wgsl; check the struct as each sees it.
-    for shader in ["strands.wgsl", "head.wgsl", "composite.wgsl"] {
+    for shader in ["strands.wgsl", "head.wgsl"] {
         check(
             shader,
             "FrameUniforms",
@@ -254,15 +269,79 @@ fn wgsl_structs_match_their_rust_mirrors() {
                 view_proj,
                 light_view_proj,
                 eye,
+                encode_srgb,
                 light_dir,
+                light_intensity,
                 skin_color,
+                nearest_hair_distance,
                 opacity_layers,
-                viewport,
-                strand,
-                misc,
-                oit,
+                pixel_size,
+                light_texel_size,
+                tip_width_fraction,
+                strand_opacity,
+                min_pixel_width,
+                oit_depth_scale,
             }),
         );
+    }
+}
+
+/// (name, group, binding) of every global that some entry point of a
+/// shader reads or writes (an import may declare bindings a shader leaves
+/// unused; its pipelines need not bind them).
+fn wgsl_bindings(path: &str) -> Vec<(String, u32, u32)> {
+    let module = parse(path);
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .unwrap();
+    module
+        .global_variables
+        .iter()
+        .filter(|(handle, _)| {
+            (0..module.entry_points.len()).any(|i| !info.get_entry_point(i)[*handle].is_empty())
+        })
+        .filter_map(|(_, var)| {
+            let binding = var.binding.as_ref()?;
+            Some((var.name.clone()?, binding.group, binding.binding))
+        })
+        .collect()
+}
+
+#[test]
+fn bindings_match_the_table_the_rust_binds_by() {
+    for (shader, table) in bindings::SHADERS {
+        let bound = wgsl_bindings(shader);
+        assert!(!bound.is_empty(), "{shader} binds nothing");
+        for (name, group, binding) in &bound {
+            let slot = table
+                .iter()
+                .find(|slot| slot.name == name)
+                .unwrap_or_else(|| panic!("{shader}: `{name}` is not in its bindings table"));
+            assert_eq!(
+                (slot.group, slot.binding),
+                (*group, *binding),
+                "{shader}: `{name}` is bound at @group({group}) @binding({binding})"
+            );
+        }
+    }
+    // Every slot of a table is read by some shader that binds by it, and no
+    // two slots of a table share a place.
+    for (_, table) in bindings::SHADERS {
+        for slot in *table {
+            let used = bindings::SHADERS
+                .iter()
+                .filter(|(_, t)| std::ptr::eq(*t, *table))
+                .any(|(shader, _)| wgsl_bindings(shader).iter().any(|(n, ..)| n == slot.name));
+            assert!(used, "{} is bound by no shader", slot.name);
+            let same_place = table
+                .iter()
+                .filter(|s| (s.group, s.binding) == (slot.group, slot.binding))
+                .count();
+            assert_eq!(same_place, 1, "{} shares its place", slot.name);
+        }
     }
 }
 

@@ -1,18 +1,25 @@
 // Per-frame uniforms and the lighting shared by the head and the hair:
 // deep opacity map lookup, tone mapping. Keep `FrameUniforms` in sync with
-// src/gpu/renderer.rs (tests/shader_layout.rs checks it).
+// src/layout.rs (tests/shaders.rs checks it).
 
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
     light_view_proj: mat4x4<f32>,
-    eye: vec4<f32>,            // camera position
-    light_dir: vec4<f32>,      // toward the key light (unit), w: intensity
-    skin_color: vec4<f32>,     // linear albedo, w: unused
-    opacity_layers: vec4<f32>, // deep opacity layer ends, light-depth units past the first surface
-    viewport: vec4<f32>,       // width, height, pixel size at unit distance, light texel size
-    strand: vec4<f32>,         // root width, tip width fraction, opacity per strand, min width in pixels
-    misc: vec4<u32>,           // x: encode sRGB in shader (1/0), yzw: unused
-    oit: vec4<f32>,            // x: nearest distance hair can have, y: depth weight scale (cm), zw: unused
+    eye: vec3<f32>,                // camera position, cm
+    encode_srgb: u32,              // 1: encode sRGB here (the target format does not)
+    light_dir: vec3<f32>,          // toward the key light (unit)
+    light_intensity: f32,
+    skin_color: vec3<f32>,         // linear albedo
+    nearest_hair_distance: f32,    // from the eye, cm: where the blend weights start
+    opacity_layers: vec4<f32>,     // deep opacity layer ends, light-depth units past the first surface
+    pixel_size: f32,               // a pixel's size at unit distance from the eye
+    light_texel_size: f32,         // a shadow map texel, cm
+    tip_width_fraction: f32,       // a strand's tip width over its root width
+    strand_opacity: f32,           // light a strand absorbs over a whole shadow texel
+    min_pixel_width: f32,          // narrowest a ribbon is drawn, pixels
+    oit_depth_scale: f32,          // cm over which the blend weights fall by e
+    _pad0: f32,
+    _pad1: f32,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -112,7 +119,7 @@ fn ambient_light(direction: vec3<f32>) -> vec3<f32> {
 fn finish_colour(linear: vec3<f32>) -> vec4<f32> {
     let x = linear * 1.1;
     let mapped = clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
-    if (frame.misc.x == 1u) {
+    if (frame.encode_srgb == 1u) {
         let low = mapped * 12.92;
         let high = 1.055 * pow(mapped, vec3<f32>(1.0 / 2.4)) - 0.055;
         return vec4<f32>(select(high, low, mapped <= vec3<f32>(0.0031308)), 1.0);

@@ -1,10 +1,10 @@
 // Structs shared by the kernels and the renderer. Each mirrors a #[repr(C)]
-// Rust struct (src/strands.rs, src/style/clump.rs, src/gpu/renderer.rs);
-// tests/shader_layout.rs checks sizes and offsets against naga's layout.
+// Rust struct (src/layout.rs);
+// tests/shaders.rs checks sizes and offsets against naga's layout.
 
 const NO_CORNER: u32 = 0xffffffffu;
 
-// Keep in sync with `GenerateParams` in src/strands.rs.
+// Keep in sync with `GenerateParams` in src/layout.rs.
 struct GenerateParams {
     strand_count: u32,
     segments: u32,
@@ -40,7 +40,7 @@ struct GenerateParams {
     _pad2: u32,
 }
 
-// Keep in sync with `CharacterGpu` in src/gpu/generator.rs: one character
+// Keep in sync with `CharacterGpu` in src/layout.rs: one character
 // of a scene, its styling and where its data starts in the shared arrays.
 struct Character {
     params: GenerateParams,
@@ -52,12 +52,19 @@ struct Character {
     _pad0: u32,
     _pad1: u32,
     _pad2: u32,
-    absorption: vec4<f32>,  // σa per unit fibre radius (linear RGB), w: specular strength
-    look: vec4<f32>,        // x: root width (cm), y: colour variation
-    fibre: vec4<f32>,       // x: roughness, y: cuticle tilt (rad), z: model (0 physical, 1 Kajiya-Kay)
+    sigma_a: vec3<f32>,     // the fibre's absorption per unit radius (linear RGB)
+    specular: f32,          // strength of the specular lobes
+    root_width: f32,        // cm
+    color_variation: f32,   // 0..1
+    roughness: f32,         // longitudinal
+    cuticle_tilt: f32,      // radians
+    shading_model: u32,     // 0 physical, 1 Kajiya-Kay
+    _pad3: u32,
+    _pad4: u32,
+    _pad5: u32,
 }
 
-// Keep in sync with `DrawnBundle` in src/lod.rs: one bundle of a frame.
+// Keep in sync with `DrawnBundle` in src/layout.rs: one bundle of a frame.
 struct DrawnBundle {
     first_strand: u32,  // its first drawn strand
     character: u32,
@@ -69,7 +76,7 @@ struct DrawnBundle {
     morph: f32,         // odd vertices toward the coarser level
 }
 
-// Keep in sync with `StrandRecord` in src/gpu/generator.rs: what the
+// Keep in sync with `StrandRecord` in src/layout.rs: what the
 // ribbons need of a drawn strand besides its vertices.
 struct StrandRecord {
     vertex_base: u32,
@@ -78,14 +85,14 @@ struct StrandRecord {
     morph: f32,
 }
 
-// Keep in sync with `MeshVertex` in src/strands.rs.
+// Keep in sync with `MeshVertex` in src/layout.rs.
 struct MeshVertex {
     point: vec4<f32>,    // position, w
     frame_u: vec4<f32>,  // unnormalized u-hat, u of the column
     frame_v: vec4<f32>,  // unnormalized v-hat, v of the column
 }
 
-// Keep in sync with `ClumpTexel` in src/style/clump.rs.
+// Keep in sync with `ClumpTexel` in src/layout.rs.
 struct ClumpTexel {
     uv: vec2<f32>,
     face_local: vec2<f32>,
@@ -93,7 +100,7 @@ struct ClumpTexel {
     _pad: u32,
 }
 
-// Keep in sync with `StrandVertex` in src/strands.rs.
+// Keep in sync with `StrandVertex` in src/layout.rs.
 struct StrandVertex {
     position: vec3<f32>,
     w: f32,

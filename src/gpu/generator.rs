@@ -16,57 +16,21 @@
 //! engine that stores a groom does; its frames only run a tiny kernel that
 //! writes the records pointing at the stored strands the plan draws.
 
+use super::bindings::generate as slots;
 use super::shaders;
 use super::{GpuContext, GpuError};
+use crate::layout::GenerateUniforms;
+pub use crate::layout::{CharacterGpu, StrandRecord};
 use crate::lod::{self, FramePlan, LevelRange};
 use crate::noise::PERMUTATION;
 use crate::preset::{Shading, ShadingModel};
-use crate::strands::{GenerateParams, GeneratorInputs, MeshVertex, StrandVertex};
-use bytemuck::{Pod, Zeroable};
+use crate::strands::{GeneratorInputs, MeshVertex, StrandVertex};
 use wgpu::util::DeviceExt;
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in generate.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Most workgroups per dispatch dimension (WebGPU's limit).
 const MAX_GROUPS_PER_DIMENSION: u32 = 65_535;
-
-/// One character on the GPU. Mirrors `Character` in shaders/shared/types.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct CharacterGpu {
-    pub params: GenerateParams,
-    pub mesh_base: u32,
-    pub face_base: u32,
-    pub first_strand_base: u32,
-    pub tip_base: u32,
-    pub strand_base: u32,
-    pub _pad: [u32; 3],
-    /// The fibre's absorption σa per unit radius (linear RGB), specular strength.
-    pub absorption: [f32; 4],
-    /// Root width (cm), colour variation, unused, unused.
-    pub look: [f32; 4],
-    /// Longitudinal roughness, cuticle tilt (radians), shading model
-    /// (0 physical, 1 Kajiya-Kay), unused.
-    pub fibre: [f32; 4],
-}
-
-/// What the ribbons read per drawn strand. Mirrors `StrandRecord`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct StrandRecord {
-    pub vertex_base: u32,
-    pub character: u32,
-    pub width: f32,
-    pub morph: f32,
-}
-
-/// Mirrors `GenerateUniforms` in generate.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-struct GenerateUniforms {
-    counts: [u32; 4],
-    permutation: [u32; 256],
-}
 
 /// One character's inputs: its generator inputs and its shading.
 pub struct CharacterInputs {
@@ -194,19 +158,26 @@ impl GpuGenerator {
                 label: Some("generate.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(shaders::resolve("generate.wgsl").into()),
             });
-        let mut entries = vec![wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        }];
-        entries.extend((1..=6).map(|b| storage_entry(b, true)));
-        entries.push(storage_entry(7, false));
-        entries.push(storage_entry(8, false));
+        let written = [slots::STRAND_VERTICES, slots::STRAND_RECORDS];
+        let entries: Vec<wgpu::BindGroupLayoutEntry> = slots::ALL
+            .iter()
+            .map(|slot| {
+                if *slot == slots::UNIFORMS {
+                    wgpu::BindGroupLayoutEntry {
+                        binding: slot.binding,
+                        visibility: wgpu::ShaderStages::COMPUTE,
+                        ty: wgpu::BindingType::Buffer {
+                            ty: wgpu::BufferBindingType::Uniform,
+                            has_dynamic_offset: false,
+                            min_binding_size: None,
+                        },
+                        count: None,
+                    }
+                } else {
+                    storage_entry(slot.binding, !written.contains(slot))
+                }
+            })
+            .collect();
         let layout = ctx
             .device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -354,18 +325,18 @@ impl SceneData {
                 first_strand_base: first.len() as u32,
                 tip_base: tips.len() as u32,
                 strand_base: strand_base as u32,
-                _pad: [0; 3],
-                absorption: sigma_a.extend(c.shading.specular).to_array(),
-                look: [c.width, c.shading.variation, 0.0, 0.0],
-                fibre: [
-                    c.shading.roughness,
-                    c.shading.cuticle_tilt.to_radians(),
-                    match c.shading.model {
-                        ShadingModel::Physical => 0.0,
-                        ShadingModel::KajiyaKay => 1.0,
-                    },
-                    0.0,
-                ],
+                _pad0: [0; 3],
+                sigma_a: sigma_a.to_array(),
+                specular: c.shading.specular,
+                root_width: c.width,
+                color_variation: c.shading.variation,
+                roughness: c.shading.roughness,
+                cuticle_tilt: c.shading.cuticle_tilt.to_radians(),
+                shading_model: match c.shading.model {
+                    ShadingModel::Physical => 0,
+                    ShadingModel::KajiyaKay => 1,
+                },
+                _pad1: [0; 3],
             });
             strand_base += inputs.params.strand_count as u64;
             mesh.extend_from_slice(&inputs.mesh.vertices);
@@ -646,21 +617,20 @@ fn bind(
 ) -> wgpu::BindGroup {
     let [uniforms, bundles, vertices, records] = frame;
     let buffers = [
-        uniforms,
-        &scene.characters,
-        &scene.mesh_vertices,
-        &scene.faces,
-        &scene.first_strand,
-        &scene.tip_texture,
-        bundles,
-        vertices,
-        records,
+        (slots::UNIFORMS, uniforms),
+        (slots::CHARACTERS, &scene.characters),
+        (slots::MESH_VERTICES, &scene.mesh_vertices),
+        (slots::FACES, &scene.faces),
+        (slots::FIRST_STRAND, &scene.first_strand),
+        (slots::TIP_TEXTURE, &scene.tip_texture),
+        (slots::BUNDLES, bundles),
+        (slots::STRAND_VERTICES, vertices),
+        (slots::STRAND_RECORDS, records),
     ];
     let entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
-        .enumerate()
-        .map(|(binding, buffer)| wgpu::BindGroupEntry {
-            binding: binding as u32,
+        .map(|(slot, buffer)| wgpu::BindGroupEntry {
+            binding: slot.binding,
             resource: buffer.as_entire_binding(),
         })
         .collect();

@@ -13,6 +13,7 @@
 //!  camera view: head (head.wgsl) + ribbons (strands.wgsl), MSAA 4x ──> image
 //! ```
 
+pub mod bindings;
 pub mod context;
 pub mod frame;
 pub mod generator;

@@ -31,9 +31,9 @@
 //! Mirrors `shaders/styling/clump.wgsl`.
 
 use super::pow_safe;
+pub use crate::layout::ClumpTexel;
 use crate::noise::noise_gradient;
 use crate::strands::{blend_uv, face_corner_weights, HairMeshArrays};
-use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -68,20 +68,6 @@ impl Default for Clump {
             variation: 0.0,
         }
     }
-}
-
-/// One texel of the tip texture. Layout mirrors `ClumpTexel` in
-/// `shaders/shared/types.wgsl` (24 bytes, align 8).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct ClumpTexel {
-    /// Original (unperturbed) root uv of the reference strand.
-    pub uv: [f32; 2],
-    /// Face-local coordinates of the reference strand's root.
-    pub face_local: [f32; 2],
-    /// Root face of the reference strand.
-    pub face: u32,
-    pub _pad: u32,
 }
 
 /// The uv of a strand as the clump grid sees it.

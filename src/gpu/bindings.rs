@@ -1,0 +1,98 @@
+//! Where every resource a shader reads is bound, named as the shader names
+//! it: one table per shader family, used by the Rust that builds the bind
+//! group layouts and bind groups, and checked against every shader's
+//! `@group(g) @binding(b) var name` by `tests/shaders.rs`. A binding moved
+//! on one side only fails that test instead of binding the wrong buffer.
+//!
+//! ```text
+//!  generate.wgsl          group 0: uniforms, the scene's arrays, a frame's bundles and outputs
+//!  strands.wgsl head.wgsl group 0: frame   1: strands (hair only)   2: shadow maps
+//!  composite.wgsl         group 0: the hair's blend sums
+//! ```
+
+/// One bound resource: the shader's variable name and where it sits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Slot {
+    pub name: &'static str,
+    pub group: u32,
+    pub binding: u32,
+}
+
+const fn slot(name: &'static str, group: u32, binding: u32) -> Slot {
+    Slot {
+        name,
+        group,
+        binding,
+    }
+}
+
+/// The generation kernels (`generate.wgsl`), one group.
+pub mod generate {
+    use super::{slot, Slot};
+    pub const UNIFORMS: Slot = slot("uniforms", 0, 0);
+    pub const CHARACTERS: Slot = slot("characters", 0, 1);
+    pub const MESH_VERTICES: Slot = slot("mesh_vertices", 0, 2);
+    pub const FACES: Slot = slot("faces", 0, 3);
+    pub const FIRST_STRAND: Slot = slot("first_strand", 0, 4);
+    pub const TIP_TEXTURE: Slot = slot("tip_texture", 0, 5);
+    pub const BUNDLES: Slot = slot("bundles", 0, 6);
+    /// Written by the kernels.
+    pub const STRAND_VERTICES: Slot = slot("strand_vertices", 0, 7);
+    /// Written by the kernels.
+    pub const STRAND_RECORDS: Slot = slot("strand_records", 0, 8);
+    pub const ALL: &[Slot] = &[
+        UNIFORMS,
+        CHARACTERS,
+        MESH_VERTICES,
+        FACES,
+        FIRST_STRAND,
+        TIP_TEXTURE,
+        BUNDLES,
+        STRAND_VERTICES,
+        STRAND_RECORDS,
+    ];
+}
+
+/// The hair ribbons (`strands.wgsl`) and the head (`head.wgsl`).
+pub mod render {
+    use super::{slot, Slot};
+    pub const FRAME_GROUP: u32 = 0;
+    pub const STRANDS_GROUP: u32 = 1;
+    pub const SHADOWS_GROUP: u32 = 2;
+    pub const FRAME: Slot = slot("frame", FRAME_GROUP, 0);
+    pub const STRAND_VERTICES: Slot = slot("strand_vertices", STRANDS_GROUP, 0);
+    pub const STRAND_RECORDS: Slot = slot("strand_records", STRANDS_GROUP, 1);
+    pub const CHARACTERS: Slot = slot("characters", STRANDS_GROUP, 2);
+    /// The level's draw uniforms, at a dynamic offset.
+    pub const DRAW: Slot = slot("draw", STRANDS_GROUP, 3);
+    pub const OPACITY_MAP: Slot = slot("opacity_map", SHADOWS_GROUP, 0);
+    pub const HAIR_DEPTH: Slot = slot("hair_depth", SHADOWS_GROUP, 1);
+    pub const HEAD_DEPTH: Slot = slot("head_depth", SHADOWS_GROUP, 2);
+    pub const ALL: &[Slot] = &[
+        FRAME,
+        STRAND_VERTICES,
+        STRAND_RECORDS,
+        CHARACTERS,
+        DRAW,
+        OPACITY_MAP,
+        HAIR_DEPTH,
+        HEAD_DEPTH,
+    ];
+}
+
+/// The composite pass (`composite.wgsl`).
+pub mod composite {
+    use super::{slot, Slot};
+    pub const HAIR_LAYERS_GROUP: u32 = 0;
+    pub const ACCUMULATION: Slot = slot("accumulation", HAIR_LAYERS_GROUP, 0);
+    pub const REVEALAGE: Slot = slot("revealage", HAIR_LAYERS_GROUP, 1);
+    pub const ALL: &[Slot] = &[ACCUMULATION, REVEALAGE];
+}
+
+/// Every shader with bindings and the table it binds by.
+pub const SHADERS: &[(&str, &[Slot])] = &[
+    ("generate.wgsl", generate::ALL),
+    ("strands.wgsl", render::ALL),
+    ("head.wgsl", render::ALL),
+    ("composite.wgsl", composite::ALL),
+];

@@ -1,0 +1,260 @@
+//! The opaque scene (`shaders/head.wgsl`): the backdrop, and the heads, one
+//! instanced draw for every character, in the light's depth and in the
+//! camera's opaque pass. The head is [`crate::head::head_mesh`]; each
+//! instance carries its transform, its hair's colour and which of up to
+//! four scalp channels (one per hair mesh) tints the skin under its roots.
+
+use super::passes::Phase;
+use super::pipeline::{self, build_pipeline, pipeline_layout, target, Layouts, PipelineSpec};
+use crate::gpu::bindings::render as slots;
+use crate::gpu::GpuContext;
+use crate::hairmesh::HairMesh;
+use crate::head::{head_mesh, TriangleMesh};
+use crate::layout::{HeadInstance, HeadVertex};
+use crate::preset::Shading;
+use glam::{Mat4, Vec2};
+use std::sync::atomic::{AtomicU32, Ordering};
+use wgpu::util::DeviceExt;
+
+impl HeadInstance {
+    pub fn new(model: Mat4, shading: &Shading, scalp_channel: u32) -> Self {
+        HeadInstance {
+            model,
+            hair: shading.albedo().extend(scalp_channel as f32),
+        }
+    }
+}
+
+/// The backdrop's and the heads' pipelines and geometry.
+pub(super) struct HeadDraw {
+    light_depth: wgpu::RenderPipeline,
+    shaded: wgpu::RenderPipeline,
+    backdrop: wgpu::RenderPipeline,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    instances: wgpu::Buffer,
+    instance_count: u32,
+    /// Head draw calls recorded since the last [`HeadDraw::take_draws`].
+    draws: AtomicU32,
+}
+
+impl HeadDraw {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        color_format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> Self {
+        let module = pipeline::shader_module(
+            device,
+            "head.wgsl",
+            crate::gpu::shaders::resolve("head.wgsl"),
+        );
+        let frame_only = pipeline_layout(device, &[(slots::FRAME_GROUP, &layouts.frame)]);
+        let shaded_layout = pipeline_layout(
+            device,
+            &[
+                (slots::FRAME_GROUP, &layouts.frame),
+                (slots::SHADOWS_GROUP, &layouts.shadows),
+            ],
+        );
+        let buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<HeadVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<HeadInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4],
+            }),
+        ];
+        let colour = [target(color_format, None)];
+        let head = |label, layout, vertex, fragment, targets, samples| PipelineSpec {
+            label,
+            layout,
+            module: &module,
+            vertex,
+            fragment,
+            buffers: &buffers,
+            primitive: Default::default(),
+            targets,
+            depth: Some(pipeline::depth_state(true)),
+            samples,
+        };
+        let light_depth = build_pipeline(
+            device,
+            head(
+                "head light depth",
+                &frame_only,
+                "vs_head_light",
+                None,
+                &[],
+                1,
+            ),
+        );
+        let shaded = build_pipeline(
+            device,
+            head(
+                "head",
+                &shaded_layout,
+                "vs_head",
+                Some("fs_head"),
+                &colour,
+                sample_count,
+            ),
+        );
+        let backdrop = build_pipeline(
+            device,
+            PipelineSpec {
+                buffers: &[],
+                // At the far plane: never tested, never written.
+                depth: Some(pipeline::depth_state(false)),
+                ..head(
+                    "backdrop",
+                    &frame_only,
+                    "vs_background",
+                    Some("fs_background"),
+                    &colour,
+                    sample_count,
+                )
+            },
+        );
+
+        let mesh = head_mesh();
+        HeadDraw {
+            light_depth,
+            shaded,
+            backdrop,
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("head vertices"),
+                contents: bytemuck::cast_slice(&head_vertices(&mesh, &[])),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("head indices"),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            index_count: mesh.indices.len() as u32,
+            instances: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("head instances"),
+                contents: bytemuck::bytes_of(&HeadInstance::new(
+                    Mat4::IDENTITY,
+                    &Shading::default(),
+                    0,
+                )),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            }),
+            instance_count: 1,
+            draws: AtomicU32::new(0),
+        }
+    }
+
+    /// Tints the scalp under the roots of up to four hair meshes (scalp
+    /// channels 0-3, chosen per head by [`HeadInstance`]) with the hair
+    /// colour, so that partings and sparse roots show hair-coloured scalp.
+    pub fn set_scalps(&self, ctx: &GpuContext, meshes: &[&HairMesh]) {
+        let vertices = head_vertices(&head_mesh(), meshes);
+        ctx.queue
+            .write_buffer(&self.vertices, 0, bytemuck::cast_slice(&vertices));
+    }
+
+    /// The heads to draw (one per character).
+    pub fn set_heads(&mut self, ctx: &GpuContext, heads: &[HeadInstance]) {
+        let bytes: &[u8] = bytemuck::cast_slice(heads);
+        if bytes.len() as u64 > self.instances.size() {
+            self.instances = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("head instances"),
+                size: bytes.len() as u64,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+        }
+        ctx.queue.write_buffer(&self.instances, 0, bytes);
+        self.instance_count = heads.len() as u32;
+    }
+
+    /// The backdrop, a full-screen triangle (first in the opaque pass).
+    pub fn draw_backdrop(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_pipeline(&self.backdrop);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Every head, one instanced draw with `phase`'s pipeline.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, phase: Phase) {
+        let pipeline = match phase {
+            Phase::LightDepth => &self.light_depth,
+            Phase::Opaque => &self.shaded,
+            Phase::DeepOpacity | Phase::Hair => return,
+        };
+        pass.set_pipeline(pipeline);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, self.instances.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.index_count, 0, 0..self.instance_count);
+        self.draws.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Draw calls recorded since the last call.
+    pub fn take_draws(&self) -> u32 {
+        self.draws.swap(0, Ordering::Relaxed)
+    }
+}
+
+/// The head's vertices, with the scalp weights of up to four hair meshes
+/// (none: all skin).
+pub fn head_vertices(head: &TriangleMesh, hair: &[&HairMesh]) -> Vec<HeadVertex> {
+    let channels: Vec<Vec<f32>> = hair
+        .iter()
+        .take(4)
+        .map(|mesh| scalp_weights(head, mesh))
+        .collect();
+    head.positions
+        .iter()
+        .zip(&head.normals)
+        .enumerate()
+        .map(|(i, (p, n))| {
+            let mut scalp = [0.0; 4];
+            for (channel, weights) in channels.iter().enumerate() {
+                scalp[channel] = weights[i];
+            }
+            HeadVertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                scalp,
+            }
+        })
+        .collect()
+}
+
+/// Per head vertex, how much it is scalp under `mesh`: a vertex is scalp
+/// when it lies within a couple of centimetres of the root layer, which is
+/// sampled finely face by face.
+fn scalp_weights(head: &TriangleMesh, mesh: &HairMesh) -> Vec<f32> {
+    let mut roots = Vec::new();
+    let arrays = crate::strands::HairMeshArrays::new(mesh);
+    for face in &arrays.faces {
+        for i in 0..=4 {
+            for j in 0..=4 {
+                let local = Vec2::new(i as f32, j as f32) / 4.0;
+                let weights = crate::strands::face_corner_weights(face, local);
+                roots.push(crate::strands::evaluate_point(&arrays, face, weights, 0.0).position);
+            }
+        }
+    }
+    head.positions
+        .iter()
+        .map(|p| {
+            let nearest = roots
+                .iter()
+                .map(|r| r.distance_squared(*p))
+                .fold(f32::INFINITY, f32::min)
+                .sqrt();
+            let scalp = 1.0 - ((nearest - 0.8) / 1.2).clamp(0.0, 1.0);
+            scalp * scalp * (3.0 - 2.0 * scalp)
+        })
+        .collect()
+}

@@ -1,0 +1,248 @@
+//! Every struct that Rust and WGSL share, in one place, with named fields.
+//!
+//! Each mirrors the WGSL struct of the same name (the file is in its doc)
+//! member for member: the same names, in the same order, at the same
+//! offsets. `tests/shaders.rs` reads every shader with naga and checks each
+//! struct here field by field against naga's layout, so a lane added on
+//! one side only fails a test instead of shading garbage.
+//!
+//! ```text
+//!  shaders/shared/types.wgsl   MeshVertex  GenerateParams  StrandVertex  ClumpTexel
+//!                              DrawnBundle  Character  StrandRecord
+//!  shaders/generate.wgsl       GenerateUniforms
+//!  shaders/shared/camera.wgsl  FrameUniforms
+//!  shaders/strands.wgsl        DrawUniform
+//!  shaders/head.wgsl           HeadVertex  HeadInstance   (vertex attributes)
+//! ```
+//!
+//! Members named `_pad*` only fill out WGSL's alignment (a `vec3` or
+//! `vec4` starts on 16 bytes); the checks skip them. A `vec3` followed by a
+//! scalar packs into one 16-byte lane on both sides.
+//!
+//! The types stay re-exported where they are used (`strands`, `lod`,
+//! `gpu::generator`, `gpu::renderer`); their methods live with the code
+//! that fills them.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3, Vec4};
+
+/// One layer vertex as the kernel reads it. Mirrors `MeshVertex` in
+/// `shaders/shared/types.wgsl` (48 bytes). Packing the uv into the frames'
+/// spare lanes keeps the kernel within WebGPU's default of 8 storage
+/// buffers per stage.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct MeshVertex {
+    /// Position (xyz) and w.
+    pub point: [f32; 4],
+    /// Unnormalized u-hat (xyz) and the column's u.
+    pub frame_u: [f32; 4],
+    /// Unnormalized v-hat (xyz) and the column's v.
+    pub frame_v: [f32; 4],
+}
+
+/// Uniform parameters of the kernel. Mirrors `GenerateParams` in
+/// `shaders/shared/types.wgsl`: keep the field order in sync.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GenerateParams {
+    pub strand_count: u32,
+    pub segments: u32,
+    pub seed: u32,
+    pub face_count: u32,
+    pub layer_count: u32,
+    pub vertices_per_layer: u32,
+    pub clump_grid: u32,
+    pub first_strand_offset: u32,
+    pub fuzz_amplitude: f32,
+    pub fuzz_amplitude_exponent: f32,
+    pub fuzz_distribution_exponent: f32,
+    pub frizz_amplitude: f32,
+    pub frizz_amplitude_exponent: f32,
+    pub frizz_frequency: f32,
+    pub kink_amplitude: f32,
+    pub kink_amplitude_exponent: f32,
+    pub kink_frequency_uv: f32,
+    pub kink_frequency_w: f32,
+    pub curl_amplitude: f32,
+    pub curl_amplitude_exponent: f32,
+    pub curl_distribution_exponent: f32,
+    pub curl_frequency: f32,
+    pub curl_rotations: f32,
+    pub clump_thickness: f32,
+    pub clump_exponent: f32,
+    pub clump_noise_amount: f32,
+    pub clump_noise_frequency: f32,
+    pub clump_percentage: f32,
+    pub clump_variation: f32,
+    pub _pad: [u32; 3],
+}
+
+/// One generated strand vertex. Mirrors `StrandVertex` in
+/// `shaders/shared/types.wgsl` (32 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct StrandVertex {
+    pub position: [f32; 3],
+    /// Texture-space w of the vertex (0 at the root, 1 at the tip).
+    pub w: f32,
+    pub tangent: [f32; 3],
+    /// A per-strand random number in [0, 1), for shading variation.
+    pub shade: f32,
+}
+
+/// One texel of the tip texture. Layout mirrors `ClumpTexel` in
+/// `shaders/shared/types.wgsl` (24 bytes, align 8).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ClumpTexel {
+    /// Original (unperturbed) root uv of the reference strand.
+    pub uv: [f32; 2],
+    /// Face-local coordinates of the reference strand's root.
+    pub face_local: [f32; 2],
+    /// Root face of the reference strand.
+    pub face: u32,
+    pub _pad: u32,
+}
+
+/// One drawn bundle as the kernel reads it. Mirrors `DrawnBundle` in
+/// shaders/shared/types.wgsl (32 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct DrawnBundle {
+    /// Index of the bundle's first strand among the frame's drawn strands.
+    pub first_strand: u32,
+    pub character: u32,
+    /// Face of the character's hair mesh.
+    pub face: u32,
+    /// First output vertex of the bundle's first strand.
+    pub vertex_base: u32,
+    /// Segments each strand of this bundle is generated with.
+    pub segments: u32,
+    /// Width factor of every drawn strand (N / c).
+    pub width_scale: f32,
+    /// Extra factor of the last drawn strand (its fade-in).
+    pub last_width: f32,
+    /// Morph of the odd vertices toward the next coarser level.
+    pub morph: f32,
+}
+
+/// One character on the GPU. Mirrors `Character` in shaders/shared/types.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct CharacterGpu {
+    pub params: GenerateParams,
+    /// First `MeshVertex` of its hair mesh.
+    pub mesh_base: u32,
+    /// First face.
+    pub face_base: u32,
+    /// First entry of its `first_strand` table.
+    pub first_strand_base: u32,
+    /// First `ClumpTexel` of its tip texture.
+    pub tip_base: u32,
+    /// Its first strand in the explicit baseline's buffer.
+    pub strand_base: u32,
+    pub _pad0: [u32; 3],
+    /// The fibre's absorption σa per unit radius (linear RGB).
+    pub sigma_a: [f32; 3],
+    /// Strength of the specular lobes.
+    pub specular: f32,
+    /// Strand width at the root, cm.
+    pub root_width: f32,
+    /// How much the strands' colour varies, 0..1.
+    pub color_variation: f32,
+    /// Longitudinal roughness.
+    pub roughness: f32,
+    /// Cuticle tilt, radians.
+    pub cuticle_tilt: f32,
+    /// 0: physical, 1: Kajiya-Kay (`ShadingModel`).
+    pub shading_model: u32,
+    pub _pad1: [u32; 3],
+}
+
+/// What the ribbons read per drawn strand. Mirrors `StrandRecord`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct StrandRecord {
+    pub vertex_base: u32,
+    pub character: u32,
+    pub width: f32,
+    pub morph: f32,
+}
+
+/// Mirrors `GenerateUniforms` in generate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct GenerateUniforms {
+    pub counts: [u32; 4],
+    pub permutation: [u32; 256],
+}
+
+/// Per-frame uniforms. Mirrors `FrameUniforms` in shaders/shared/camera.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct FrameUniforms {
+    pub view_proj: Mat4,
+    pub light_view_proj: Mat4,
+    /// The camera's position, cm.
+    pub eye: Vec3,
+    /// 1: the shaders encode sRGB themselves (a canvas whose format is not
+    /// sRGB); 0: the target's format does.
+    pub encode_srgb: u32,
+    /// Toward the key light, unit length.
+    pub light_dir: Vec3,
+    pub light_intensity: f32,
+    /// The skin's linear albedo.
+    pub skin_color: Vec3,
+    /// The nearest distance from the eye that hair can have (the scene
+    /// bounds' near side), cm: where the hair's blend weights start.
+    pub nearest_hair_distance: f32,
+    /// Ends of the four deep opacity layers, in light-depth units past the
+    /// first surface the light sees.
+    pub opacity_layers: Vec4,
+    /// A pixel's size at unit distance from the eye.
+    pub pixel_size: f32,
+    /// A shadow map texel's size, cm.
+    pub light_texel_size: f32,
+    /// A strand's width at the tip, as a fraction of its root width.
+    pub tip_width_fraction: f32,
+    /// Fraction of light a strand absorbs where it covers a shadow texel fully.
+    pub strand_opacity: f32,
+    /// Narrowest a ribbon is drawn, pixels.
+    pub min_pixel_width: f32,
+    /// Depth over which the hair's blend weights fall by e, cm.
+    pub oit_depth_scale: f32,
+    pub _pad: [f32; 2],
+}
+
+/// Per-draw uniforms, one 256-byte slot per level and pass (dynamic offset).
+/// Mirrors `DrawUniform` in shaders/strands.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct DrawUniform {
+    pub first_strand: u32,
+    pub end_strand: u32,
+    pub stride: u32,
+    pub segments: u32,
+    pub vertex_step: u32,
+    pub _pad: [u32; 3],
+}
+
+/// One character's head. Mirrors `HeadInstance` in shaders/head.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct HeadInstance {
+    pub model: Mat4,
+    /// Linear hair albedo (the scalp's tint); w: the scalp channel (0-3).
+    pub hair: Vec4,
+}
+
+/// One head vertex. Mirrors `HeadVertex` in shaders/head.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct HeadVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    /// Per scalp channel (one hair mesh each): 1 under its roots, 0 on bare skin.
+    pub scalp: [f32; 4],
+}
