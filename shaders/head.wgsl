@@ -8,6 +8,8 @@ struct HeadVertex {
     @location(1) normal: vec3<f32>,
     // Scalp weight under each of up to four hair meshes.
     @location(2) scalp: vec4<f32>,
+    // 1 on a hair tie (drawn only with its own hair mesh's channel), 0 on the head.
+    @location(8) tie: f32,
 }
 
 // Keep in sync with `HeadInstance` in src/layout.rs: one character's head.
@@ -24,6 +26,7 @@ struct PlacedHead {
     world: vec3<f32>,
     normal: vec3<f32>,
     scalp: f32,
+    tie: f32,
 }
 
 fn place_head(in: HeadVertex, instance: HeadInstance) -> PlacedHead {
@@ -33,7 +36,16 @@ fn place_head(in: HeadVertex, instance: HeadInstance) -> PlacedHead {
     let normal = normalize((model * vec4<f32>(in.normal, 0.0)).xyz);
     let channel = u32(instance.hair.w + 0.5);
     let scalp = dot(in.scalp, select(vec4<f32>(0.0), vec4<f32>(1.0), vec4<u32>(0u, 1u, 2u, 3u) == vec4<u32>(channel)));
-    return PlacedHead(world, normal, scalp);
+    return PlacedHead(world, normal, scalp, in.tie);
+}
+
+// Clip position of a head vertex, or one behind the near plane (so its
+// triangles are clipped away) for a tie that belongs to another hair mesh.
+fn head_clip(head: PlacedHead, view_proj: mat4x4<f32>) -> vec4<f32> {
+    if (head.tie > 0.5 && head.scalp < 0.5) {
+        return vec4<f32>(0.0, 0.0, -2.0, 1.0);
+    }
+    return view_proj * vec4<f32>(head.world, 1.0);
 }
 
 struct HeadVarying {
@@ -42,19 +54,23 @@ struct HeadVarying {
     @location(1) normal: vec3<f32>,
     @location(2) scalp: f32,
     @location(3) @interpolate(flat) hair: vec3<f32>,
+    @location(4) tie: f32,
 }
 
 @vertex
 fn vs_head(in: HeadVertex, instance: HeadInstance) -> HeadVarying {
     let head = place_head(in, instance);
-    return HeadVarying(frame.view_proj * vec4<f32>(head.world, 1.0), head.world, head.normal, head.scalp, instance.hair.rgb);
+    return HeadVarying(head_clip(head, frame.view_proj), head.world, head.normal, head.scalp, instance.hair.rgb, head.tie);
 }
 
 @vertex
 fn vs_head_light(in: HeadVertex, instance: HeadInstance) -> HeadVarying {
     let head = place_head(in, instance);
-    return HeadVarying(frame.light_view_proj * vec4<f32>(head.world, 1.0), head.world, head.normal, head.scalp, instance.hair.rgb);
+    return HeadVarying(head_clip(head, frame.light_view_proj), head.world, head.normal, head.scalp, instance.hair.rgb, head.tie);
 }
+
+// A hair tie's linear albedo: a near-black fabric elastic.
+const TIE_ALBEDO: vec3<f32> = vec3<f32>(0.018, 0.016, 0.016);
 
 @fragment
 fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
@@ -62,21 +78,23 @@ fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let v = normalize(frame.eye - in.world);
     let l = frame.light_dir;
     let n_dot_l = dot(n, l);
+    // A tie is a dark, slightly glossy elastic: no light under its surface.
+    let skin = 1.0 - in.tie;
     // Wrapped diffuse with a reddish terminator: a cheap stand-in for skin's
     // subsurface scattering.
     let wrap = max((n_dot_l + 0.3) / 1.3, 0.0);
-    let scatter = vec3<f32>(1.0, 0.55, 0.4) * max(wrap - max(n_dot_l, 0.0), 0.0) * 0.5;
+    let scatter = vec3<f32>(1.0, 0.55, 0.4) * max(wrap - max(n_dot_l, 0.0), 0.0) * 0.5 * skin;
     let shadow = light_transmittance(in.world + n * 0.12, 0.002);
     let h = normalize(l + v);
     // A broad sheen: skin is rough, and a tight highlight on the face's
     // small features would flicker under a moving camera.
-    let specular = pow(max(dot(n, h), 0.0), 14.0) * 0.05;
+    let specular = mix(pow(max(dot(n, h), 0.0), 14.0) * 0.05, pow(max(dot(n, h), 0.0), 24.0) * 0.12, in.tie);
     // Under the roots the scalp takes a darkened hair colour.
-    let albedo = mix(frame.skin_color, in.hair * 0.7, in.scalp);
+    let albedo = mix(mix(frame.skin_color, in.hair * 0.7, in.scalp), TIE_ALBEDO, in.tie);
     // Light scattered under the skin reaches a little way into shadows,
     // reddened; a dim fill from the other side keeps shadowed features
     // (the nose's shadow above the lip) from reading as holes.
-    let bleed = vec3<f32>(1.0, 0.45, 0.3) * (sqrt(shadow) - shadow) * max(wrap, 0.0) * 0.35;
+    let bleed = vec3<f32>(1.0, 0.45, 0.3) * (sqrt(shadow) - shadow) * max(wrap, 0.0) * 0.35 * skin;
     let fill_dir = normalize(vec3<f32>(-l.x, 0.2, max(l.z, 0.3)));
     let fill = 0.22 * max((dot(n, fill_dir) + 0.5) / 1.5, 0.0);
     let colour = frame.light_intensity * (shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))

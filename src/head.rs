@@ -216,3 +216,55 @@ pub fn head_mesh() -> TriangleMesh {
     );
     mesh
 }
+
+/// A hair tie's band: its thickness (radial) and its width (along the
+/// hair), cm.
+pub const TIE_THICKNESS: f32 = 0.44;
+pub const TIE_WIDTH: f32 = 0.76;
+
+/// A hair tie as a triangle mesh: a ring of flattened cross-section (an
+/// elastic band, wider along the hair than it is thick) hugging the
+/// gathered hair's disc.
+pub fn tie_mesh(tie: &crate::hairmesh::Tie) -> TriangleMesh {
+    use std::f32::consts::TAU;
+    const HALF_THICKNESS: f32 = TIE_THICKNESS / 2.0;
+    const HALF_WIDTH: f32 = TIE_WIDTH / 2.0;
+    let axis = tie.axis.normalize();
+    let side = axis.any_orthonormal_vector();
+    let other = axis.cross(side);
+    let ring_radius = tie.radius + HALF_THICKNESS;
+    let (around, across) = (48, 12);
+    let mut mesh = TriangleMesh::default();
+    // Rows go round the tube, columns round the ring; both angles advance
+    // so that the grid's faces point outward.
+    let point_and_normal = |r: usize, c: usize| {
+        let (tube, ring) = (
+            TAU * r as f32 / across as f32,
+            TAU * c as f32 / around as f32,
+        );
+        let outward = side * ring.cos() + other * ring.sin();
+        let (radial, along) = (tube.cos(), tube.sin());
+        let point = tie.centre
+            + outward * (ring_radius + HALF_THICKNESS * radial)
+            + axis * (HALF_WIDTH * along);
+        // The normal of the elliptical tube.
+        let normal =
+            (outward * (radial / HALF_THICKNESS) + axis * (along / HALF_WIDTH)).normalize();
+        (point, normal)
+    };
+    let base = mesh.positions.len();
+    mesh.add_grid(
+        across,
+        around,
+        |r, c| point_and_normal(r, c).0,
+        |_| Vec3::ZERO,
+    );
+    // add_grid asks for a normal by position; the tube's is known exactly
+    // by grid coordinates, so fill them in afterwards.
+    for r in 0..=across {
+        for c in 0..=around {
+            mesh.normals[base + r * (around + 1) + c] = point_and_normal(r, c).1;
+        }
+    }
+    mesh
+}

@@ -212,7 +212,9 @@ pub struct FrameUniforms {
     pub min_pixel_width: f32,
     /// Depth over which the hair's blend weights fall by e, cm.
     pub oit_depth_scale: f32,
-    pub _pad: [f32; 2],
+    /// The light's depth range (far - near), cm: light depths to lengths.
+    pub light_depth_range: f32,
+    pub _pad: f32,
 }
 
 /// Per-draw uniforms, one 256-byte slot per level and pass (dynamic offset).
@@ -243,6 +245,10 @@ pub struct HeadInstance {
 pub struct HeadVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
-    /// Per scalp channel (one hair mesh each): 1 under its roots, 0 on bare skin.
+    /// Per scalp channel (one hair mesh each): 1 under its roots, 0 on bare
+    /// skin. A tie's vertices are 1 in their hair mesh's channel.
     pub scalp: [f32; 4],
+    /// 1 on a hair tie ([`crate::hairmesh::Tie`]), 0 on the head: a tie is
+    /// drawn only on heads whose scalp channel is its hair mesh's.
+    pub tie: f32,
 }

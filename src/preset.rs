@@ -346,6 +346,67 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
         },
     },
     BuiltinPreset {
+        name: "bangs",
+        description: "a sleek black chin-length bob with full bangs cut straight above the brow",
+        make: || {
+            let mut p = Preset::default();
+            p.hair_mesh = "bangs".into();
+            // Straight and heavy: a little clumping so the cut edge reads
+            // in locks, barely any fuzz.
+            p.clump = Clump {
+                percentage: 0.3,
+                thickness: 0.7,
+                exponent: 3.0,
+                grid: 40,
+                ..Clump::default()
+            };
+            p.fuzz.amplitude = 0.03;
+            p.shading.melanin = 0.85;
+            p.shading.melanin_redness = 0.15;
+            p
+        },
+    },
+    BuiltinPreset {
+        name: "afro",
+        description: "a round afro of tight type 4 coils, picked out into a soft halo",
+        make: || {
+            let mut p = Preset::default();
+            p.hair_mesh = "afro".into();
+            // Coils of 7 mm, 14 turns: the most the 32 segments resolve
+            // and still within the anti-aliasing bounds at 256 px (tighter
+            // coils, finer frizz: -3.5% darker than supersampled).
+            p.curl = Curl {
+                amplitude: 0.35,
+                amplitude_exponent: 0.2,
+                distribution_exponent: 1.0,
+                frequency: 25.0,
+                rotations: 14.0,
+            };
+            p.kink = Kink {
+                amplitude: 0.3,
+                frequency_w: 8.0,
+                ..Kink::default()
+            };
+            p.frizz = Frizz {
+                amplitude: 0.5,
+                amplitude_exponent: 0.5,
+                frequency: 30.0,
+            };
+            // Picked out: a few loose clumps only, the halo stays even.
+            p.clump = Clump {
+                percentage: 0.3,
+                thickness: 0.5,
+                grid: 64,
+                variation: 0.3,
+                ..Clump::default()
+            };
+            p.fuzz.amplitude = 0.4;
+            p.shading.melanin = 0.92;
+            p.shading.melanin_redness = 0.1;
+            p
+        },
+    },
+    BuiltinPreset {
         name: "clumped",
         description: "long hair gathered into distinct locks",
         make: || {
@@ -397,7 +458,7 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
     },
     BuiltinPreset {
         name: "ponytail",
-        description: "hair gathered into a gently waved ponytail",
+        description: "auburn hair combed back into a round, gently waved ponytail held by a tie",
         make: || {
             let mut p = Preset::default();
             p.hair_mesh = "ponytail".into();
@@ -416,7 +477,8 @@ const BUILTIN_PRESETS: &[BuiltinPreset] = &[
                 ..Clump::default()
             };
             p.fuzz.amplitude = 0.1;
-            p.shading.melanin = 0.5;
+            // Auburn: light enough that the dark tie shows against it.
+            p.shading.melanin = 0.38;
             p.shading.melanin_redness = 0.85;
             p
         },

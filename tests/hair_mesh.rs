@@ -4,7 +4,7 @@
 mod common;
 
 use glam::{Vec2, Vec3};
-use hairmesh::hairmesh::{builtin, file, HairMesh, Layer, MeshError, NO_CORNER};
+use hairmesh::hairmesh::{builtin, file, HairMesh, Layer, MeshError, Tie, NO_CORNER};
 use hairmesh::head;
 use hairmesh::strands::{allocate_strands, strand_root, HairMeshArrays};
 
@@ -139,6 +139,22 @@ fn broken_mesh_files_give_one_line_errors() {
             "unknown field `extra`",
         ),
         (&good.replace("\"uv\"", "\"uvs\""), "unknown field `uvs`"),
+        (
+            &good.replacen(
+                "\"faces\"",
+                "\"ties\": [{\"centre\": [0, 1, 0], \"axis\": [0, 1, 0], \"radius\": -1}], \"faces\"",
+                1,
+            ),
+            "tie 0: radius is -1, it must be in (0, 30] cm",
+        ),
+        (
+            &good.replacen(
+                "\"faces\"",
+                "\"ties\": [{\"centre\": [0, 1, 0], \"axis\": [0, 0, 0], \"radius\": 1}], \"faces\"",
+                1,
+            ),
+            "tie 0: axis must not be zero",
+        ),
     ];
     for (text, expected) in cases {
         let message = file::from_json(text).unwrap_err().to_string();
@@ -160,8 +176,10 @@ fn built_in_meshes_are_small_distinct_and_valid() {
     for name in builtin::NAMES {
         let mesh = builtin::builtin(name).unwrap();
         mesh.validate().unwrap();
+        // Hundreds of vertices, as the paper's (the ponytail, combed round
+        // the head to its tie and out along the tail, has the most layers).
         assert!(
-            mesh.vertex_count() < 400,
+            mesh.vertex_count() < 700,
             "{name} has {} vertices",
             mesh.vertex_count()
         );
@@ -179,8 +197,76 @@ fn built_in_meshes_are_small_distinct_and_valid() {
         by_name("ponytail").2.z < -14.0,
         "the tail hangs behind the head"
     );
+    let afro = by_name("afro").1;
+    assert!(afro.x > 28.0, "the afro is {} cm wide", afro.x);
+    assert!(
+        (afro.x - afro.y).abs() < 0.3 * afro.x,
+        "and round: {afro:?}"
+    );
+    assert!(
+        by_name("bangs").2.y > -20.0,
+        "the bob with bangs stops at the jaw"
+    );
+    // Only the ponytail is tied.
+    for name in builtin::NAMES {
+        assert_eq!(
+            builtin::builtin(name).unwrap().ties.is_empty(),
+            name != "ponytail",
+            "{name}"
+        );
+    }
     // Deterministic: built twice, bit for bit the same.
     assert_eq!(builtin::builtin("long"), builtin::builtin("long"));
+}
+
+#[test]
+fn the_ponytail_passes_through_its_tie_and_the_bangs_stop_above_the_brow() {
+    let mut preset = common::small("straight", 4000);
+    preset.hair_mesh = "ponytail".into();
+    let tie: Tie = preset.load_hair_mesh().unwrap().ties[0];
+    let (inputs, vertices) = common::strands_of(&preset);
+    let points = inputs.params.segments as usize + 1;
+    for (index, strand) in vertices.chunks(points).enumerate() {
+        // Every strand, as drawn (a polyline), passes through the band:
+        // within its outer edge of the tie's centre (hidden in the band
+        // where the polyline cuts the corner of the hair's fast convergence).
+        let closest = strand
+            .windows(2)
+            .map(|pair| {
+                let (a, b) = (Vec3::from(pair[0].position), Vec3::from(pair[1].position));
+                let t = ((tie.centre - a).dot(b - a) / (b - a).length_squared().max(1e-12))
+                    .clamp(0.0, 1.0);
+                a.lerp(b, t).distance(tie.centre)
+            })
+            .fold(f32::INFINITY, f32::min);
+        assert!(
+            closest <= tie.radius + head::TIE_THICKNESS,
+            "strand {index} passes {closest:.2} cm from the tie's centre, outside its {} cm band",
+            tie.radius + head::TIE_THICKNESS
+        );
+    }
+    // Bangs: every strand in front of the face ends above the brow ridge
+    // (about 2 cm up), none hangs in front of the eyes.
+    let mut preset = common::small("bangs", 4000);
+    preset.strands.count = 4000;
+    let (inputs, vertices) = common::strands_of(&preset);
+    let points = inputs.params.segments as usize + 1;
+    let mut bangs = 0;
+    for strand in vertices.chunks(points) {
+        let tip = Vec3::from(strand[points - 1].position);
+        if tip.z > 8.0 && tip.x.abs() < 4.0 {
+            bangs += 1;
+            assert!(
+                tip.y > 2.2,
+                "a strand of the bangs ends at y = {:.2}, over the eyes",
+                tip.y
+            );
+        }
+    }
+    assert!(
+        bangs > 200,
+        "only {bangs} strands end in front of the forehead"
+    );
 }
 
 #[test]

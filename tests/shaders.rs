@@ -281,6 +281,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
                 strand_opacity,
                 min_pixel_width,
                 oit_depth_scale,
+                light_depth_range,
             }),
         );
     }
@@ -347,13 +348,14 @@ fn bindings_match_the_table_the_rust_binds_by() {
 
 #[test]
 fn head_vertex_matches_its_vertex_attributes() {
-    // head.wgsl reads locations 0, 1, 2 as vec3, vec3, vec4 from one buffer
-    // (wgpu::vertex_attr_array packs them at 0, 12 and 24 bytes), and 3-7
-    // as five vec4 from the instance buffer.
+    // head.wgsl reads locations 0, 1, 2, 8 as vec3, vec3, vec4, f32 from one
+    // buffer (wgpu::vertex_attr_array packs them at 0, 12, 24 and 40 bytes),
+    // and 3-7 as five vec4 from the instance buffer.
     assert_eq!(offset_of!(HeadVertex, position), 0);
     assert_eq!(offset_of!(HeadVertex, normal), 12);
     assert_eq!(offset_of!(HeadVertex, scalp), 24);
-    assert_eq!(size_of::<HeadVertex>(), 40);
+    assert_eq!(offset_of!(HeadVertex, tie), 40);
+    assert_eq!(size_of::<HeadVertex>(), 44);
     assert_eq!(offset_of!(HeadInstance, model), 0);
     assert_eq!(offset_of!(HeadInstance, hair), 64);
     assert_eq!(size_of::<HeadInstance>(), 80);

@@ -18,8 +18,8 @@ struct FrameUniforms {
     strand_opacity: f32,           // light a strand absorbs over a whole shadow texel
     min_pixel_width: f32,          // narrowest a ribbon is drawn, pixels
     oit_depth_scale: f32,          // cm over which the blend weights fall by e
+    light_depth_range: f32,        // the light's far - near, cm
     _pad0: f32,
-    _pad1: f32,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -56,17 +56,48 @@ fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32) -> f32 {
     return layers.w;
 }
 
-// Fraction of a 3x3 footprint of head shadow-map texels (1.5 texels apart,
-// about 1 mm here) that sees `p`: percentage-closer filtering, which gives
-// the head's shadows the soft edge of a studio light.
+// The key light's angular size as a penumbra's growth: a receiver d cm
+// behind the edge of what shadows it sees a penumbra about d * this wide
+// (a studio softbox some 8 degrees across).
+const LIGHT_PENUMBRA_PER_CM: f32 = 0.14;
+// How far (in shadow-map texels) the blocker search looks around a point.
+const BLOCKER_SEARCH_TEXELS: f32 = 10.0;
+
+fn head_depth_at(texel: vec2<f32>) -> f32 {
+    let size = vec2<i32>(textureDimensions(head_depth));
+    return textureLoad(head_depth, clamp(vec2<i32>(texel), vec2<i32>(0), size - 1), 0);
+}
+
+// Fraction of the key light that the heads let reach `p`: percentage-closer
+// soft shadows (Fernando 2005). A 3x3 blocker search finds how far behind
+// the head `p` lies; the filter footprint then grows with that distance, so
+// hair centimetres behind the head gets the wide, soft shadow edge of an
+// area light while the face's own shadows (the nose on the lip) stay
+// crisp, at least 1.5 texels (about 1 mm).
 fn head_visibility(p: vec3<f32>, bias: f32) -> f32 {
     let size = vec2<f32>(textureDimensions(head_depth));
+    let centre = p.xy * size;
+    var blocker_depth = 0.0;
+    var blockers = 0.0;
+    for (var dy = -1; dy <= 1; dy++) {
+        for (var dx = -1; dx <= 1; dx++) {
+            let depth = head_depth_at(centre + vec2<f32>(f32(dx), f32(dy)) * BLOCKER_SEARCH_TEXELS);
+            if (p.z - bias > depth) {
+                blocker_depth += depth;
+                blockers += 1.0;
+            }
+        }
+    }
+    if (blockers == 0.0) {
+        return 1.0;
+    }
+    let behind_cm = max(p.z - blocker_depth / blockers, 0.0) * frame.light_depth_range;
+    let spacing = clamp(0.5 * behind_cm * LIGHT_PENUMBRA_PER_CM / frame.light_texel_size, 1.5, BLOCKER_SEARCH_TEXELS);
     var visible = 0.0;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
-            let offset = vec2<f32>(f32(dx), f32(dy)) * 1.5;
-            let texel = clamp(vec2<i32>(p.xy * size + offset), vec2<i32>(0), vec2<i32>(size) - 1);
-            visible += select(0.0, 1.0, p.z - bias <= textureLoad(head_depth, texel, 0));
+            let depth = head_depth_at(centre + vec2<f32>(f32(dx), f32(dy)) * spacing);
+            visible += select(0.0, 1.0, p.z - bias <= depth);
         }
     }
     return visible / 9.0;

@@ -11,7 +11,7 @@
 //! head, and w is set by chord length so that uniform steps of w are
 //! (nearly) uniform steps along the hair.
 
-use super::{HairMesh, Layer, NO_CORNER};
+use super::{HairMesh, Layer, Tie, NO_CORNER};
 use crate::head::{head_radius, outside_distance};
 use crate::strands::{
     catmull_rom_span, column_span, evaluate_point, face_corner_weights, HairMeshArrays,
@@ -19,15 +19,19 @@ use crate::strands::{
 use glam::{Vec2, Vec3};
 
 /// The names of the built-in hair meshes, in the order `hairmesh` lists them.
-pub const NAMES: [&str; 4] = ["long", "bob", "ponytail", "volume"];
+pub const NAMES: [&str; 6] = ["long", "bob", "bangs", "ponytail", "volume", "afro"];
 
 /// A one-line description of each built-in hair mesh.
 pub fn describe(name: &str) -> Option<&'static str> {
     Some(match name {
         "long" => "long straight hair with a centre part, falling past the shoulders",
         "bob" => "chin-length bob with a fringe",
+        "bangs" => "chin-length bob with full bangs cut straight above the brow, no parting",
         "ponytail" => "hair gathered at the back of the head into a ponytail",
         "volume" => "voluminous hair standing out all around the head",
+        "afro" => {
+            "a round afro: hair standing straight out from the scalp to a sphere about 34 cm across"
+        }
         _ => return None,
     })
 }
@@ -53,8 +57,16 @@ fn build_builtin(name: &str) -> Option<HairMesh> {
     let mesh = match name {
         "long" => build(name, ScalpGrid::parted(4, 9), long_layers),
         "bob" => build(name, ScalpGrid::parted(4, 9), bob_layers),
-        "ponytail" => build(name, ScalpGrid::new(8, 8), ponytail_layers),
+        "bangs" => build(
+            name,
+            ScalpGrid::cross_parted(8, 3, 6, BANGS_PART),
+            bangs_layers,
+        ),
+        "ponytail" => build_with_w(name, ScalpGrid::new(9, 9), ponytail_layers, ponytail_w)
+            .with_ties(vec![PONYTAIL_TIE])
+            .expect("the ponytail's tie is valid"),
         "volume" => build(name, ScalpGrid::new(10, 9), volume_layers),
+        "afro" => build(name, ScalpGrid::new(8, 8), afro_layers),
         _ => return None,
     };
     Some(mesh)
@@ -67,13 +79,22 @@ const ROOT_LIFT: f32 = 0.45;
 /// Clearance kept between the head and any hair when fitting.
 const CLEARANCE: f32 = 0.35;
 
-/// The scalp grid: columns across (u) at the lateral angles `alphas`, `rows`
-/// front to back (v). With `part` set, no faces join column `part - 1` to
-/// column `part`: the hair is parted there, each side combed its own way.
+/// The scalp grid: columns across (u) at the lateral angles `alphas`, rows
+/// front to back (v) at the sagittal angles `betas`. With `part` set, no
+/// faces join column `part - 1` to column `part`: the hair is parted there,
+/// each side combed its own way. With `cross_part`, no faces join row
+/// `cross_part - 1` to row `cross_part`: a parting across the head (the
+/// one that sections bangs off from the hair behind them).
 struct ScalpGrid {
     alphas: Vec<f32>,
-    rows: usize,
+    betas: Vec<f32>,
     part: Option<usize>,
+    cross_part: Option<usize>,
+}
+
+/// `count` angles from `first` to `last`, evenly spaced.
+fn spaced(first: f32, last: f32, count: usize) -> impl Iterator<Item = f32> {
+    (0..count).map(move |i| first + (last - first) * i as f32 / (count - 1) as f32)
 }
 
 /// Lateral half-angle of the scalp, from the centre line toward the ears.
@@ -93,8 +114,21 @@ impl ScalpGrid {
             .collect();
         ScalpGrid {
             alphas,
-            rows,
+            betas: spaced(HAIRLINE, NAPE, rows).collect(),
             part: None,
+            cross_part: None,
+        }
+    }
+
+    /// A grid with no side parting but one across the head at sagittal
+    /// angle `at`: `front_rows` rows before it, `back_rows` after.
+    fn cross_parted(columns: usize, front_rows: usize, back_rows: usize, at: f32) -> Self {
+        let mut betas: Vec<f32> = spaced(HAIRLINE, at - PART_HALF_WIDTH, front_rows).collect();
+        betas.extend(spaced(at + PART_HALF_WIDTH, NAPE, back_rows));
+        ScalpGrid {
+            betas,
+            cross_part: Some(front_rows),
+            ..ScalpGrid::new(columns, 2)
         }
     }
 
@@ -108,8 +142,9 @@ impl ScalpGrid {
         alphas.extend((0..columns_per_side).map(side));
         ScalpGrid {
             alphas,
-            rows,
+            betas: spaced(HAIRLINE, NAPE, rows).collect(),
             part: Some(columns_per_side),
+            cross_part: None,
         }
     }
 
@@ -119,9 +154,9 @@ impl ScalpGrid {
 
     /// Root direction and uv of grid vertex (column, row).
     fn root(&self, column: usize, row: usize) -> (Vec3, Vec2) {
-        let t = row as f32 / (self.rows - 1) as f32;
+        let beta = self.betas[row];
+        let t = (beta - HAIRLINE) / (NAPE - HAIRLINE);
         let alpha = self.alphas[column];
-        let beta = HAIRLINE + t * (NAPE - HAIRLINE);
         let (a, b) = (alpha.to_radians(), beta.to_radians());
         let direction = Vec3::new(a.sin(), a.cos() * b.sin(), a.cos() * b.cos());
         // uv proportional to the angles, the longer side spanning [0, 1].
@@ -207,20 +242,115 @@ fn bob_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
     ]
 }
 
-fn ponytail_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
-    let tie_direction = Vec3::new(0.0, 0.2, -1.0);
-    let tie = shell(tie_direction, 1.0);
-    // Keep the arrangement of the roots in the tie and tail, so that bundles
-    // stay proper (non-degenerate) prisms.
-    let spread = Vec3::new(uv.x - 0.4, 0.5 - uv.y, 0.0);
+/// Where the ponytail is gathered: at the back of the head a little above
+/// its middle, the hair leaving backward and slightly down.
+const PONYTAIL_TIE: Tie = Tie {
+    centre: Vec3::new(0.0, 2.6, -11.6),
+    axis: Vec3::new(0.0, -0.25, -0.97),
+    radius: 1.1,
+};
+/// Largest u of the scalp grid's roots (its uv spans [0, 1] along v).
+const SCALP_U_MAX: f32 = 2.0 * LATERAL_EXTENT / (NAPE - HAIRLINE);
+
+/// Square [-1, 1]² to the unit disc, keeping the grid's order (so bundles
+/// stay proper prisms): Fong's elliptical grid mapping.
+fn square_to_disc(p: Vec2) -> Vec2 {
+    Vec2::new(
+        p.x * (1.0 - 0.5 * p.y * p.y).sqrt(),
+        p.y * (1.0 - 0.5 * p.x * p.x).sqrt(),
+    )
+}
+
+/// Height of the bangs' straight cut: just above the brow ridge.
+const BANGS_CUT_Y: f32 = 2.8;
+/// Sagittal angle of the parting that sections the bangs off, just in front
+/// of the top of the head.
+const BANGS_PART: f32 = 80.0;
+
+fn bangs_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
+    // The bangs are a wedge of the front and top of the scalp; the columns
+    // between them and the sides sweep diagonally, framing the face.
+    let across = (uv.x - 0.5 * SCALP_U_MAX).abs();
+    let in_front = uv.y < (BANGS_PART - HAIRLINE) / (NAPE - HAIRLINE);
+    let fringe = if in_front {
+        smoothstep(0.36, 0.22, across)
+    } else {
+        0.0
+    };
+    // Behind the bangs, with no side parting, the hair is combed back: the
+    // middle of the top straight back, the sides turning to fall past the
+    // temples, the lower hair toward its own azimuth; hair from higher on
+    // the head lies over the hair below. The fall turns monotonically with
+    // the root's lateral angle, so no bundle spans the head.
+    let height = root.y / 11.6;
+    let layer = height.clamp(0.0, 1.0);
+    let lateral = root.x.clamp(-1.0, 1.0).asin().to_degrees();
+    let combed = 180.0 - 115.0 * smoothstep(0.0, 62.0, lateral.abs());
+    let fall = lateral.signum() * azimuth_of(root).abs().max(combed);
+    let side = azimuth_elevation(fall, -38.0 - 6.0 * height);
+    // Forward over the forehead, spread a little wider than the roots.
+    let front = azimuth_elevation(lateral * 1.1, 17.0);
+    let target = nlerp(side, front, fringe);
+    let end = shell(target, 1.6 + 1.0 * layer);
+    let inward = -Vec3::new(end.x, 0.0, end.z).normalize_or_zero();
+    // The bob's ends turn under a little; the bangs fall to the cut.
+    let tucked = end + Vec3::new(0.0, -3.3, 0.0) + inward * 0.9;
+    // The hair from the hairline, under the rest, stops a little higher so
+    // that the bangs' outer hair covers it down to the cut.
+    let cut_y = BANGS_CUT_Y + 0.8 * (1.0 - layer);
+    let cut = Vec3::new(end.x, cut_y.min(end.y - 0.3), end.z) - inward * 0.2;
     vec![
         shell(root, ROOT_LIFT),
-        shell(nlerp(root, tie_direction, 0.4), 0.6),
-        shell(nlerp(root, tie_direction, 0.75), 0.8),
-        tie + spread * 1.6 + Vec3::new(0.0, 0.0, -0.6),
-        tie + spread * 3.0 + Vec3::new(0.0, -4.0, -5.0),
-        tie + spread * 3.6 + Vec3::new(0.0, -24.0, -6.0),
+        shell(nlerp(root, target, 0.35), 1.0),
+        shell(nlerp(root, target, 0.7), 1.6),
+        end,
+        tucked.lerp(cut, fringe),
     ]
+}
+
+fn ponytail_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
+    let tie = PONYTAIL_TIE;
+    let tie_direction = tie.centre.normalize();
+    // Each root keeps its place in the gathered hair: left to right across,
+    // the front's roots (which come over the crown) on top and outside, the
+    // nape's underneath.
+    let disc = square_to_disc(Vec2::new(2.0 * uv.x / SCALP_U_MAX - 1.0, 1.0 - 2.0 * uv.y));
+    // The tail's round cross-section where it runs along `direction` (in
+    // the y-z plane): across is x, "up" turns with the tail.
+    let section = |direction: Vec3, radius: f32| {
+        let up = Vec3::new(0.0, -direction.z, direction.y).normalize();
+        (Vec3::X * disc.x + up * disc.y) * radius
+    };
+    let along = |distance: f32, drop: f32| {
+        tie.centre + tie.axis.normalize() * distance + Vec3::new(0.0, -drop, 0.0)
+    };
+    let falling = Vec3::new(0.0, -1.0, -0.15).normalize();
+    // Combed flat over the scalp toward the tie: the front's roots travel
+    // some 130 degrees round the head, so the layers follow it closely
+    // enough that the curve through them never cuts into it.
+    let mut layers = vec![shell(root, ROOT_LIFT)];
+    for (t, offset) in [(0.3, 0.6), (0.6, 0.75), (0.85, 1.05)] {
+        layers.push(shell(slerp(root, tie_direction, t), offset));
+    }
+    layers.extend([
+        // Tight in the tie, then fanning out as it falls, tips a little closer.
+        tie.centre + section(tie.axis, tie.radius * 0.75),
+        along(2.6, 1.2) + section(Vec3::new(0.0, -0.55, -0.83), 1.7),
+        along(4.5, 7.5) + section(falling, 2.5),
+        along(5.0, 22.0) + section(falling, 1.9),
+    ]);
+    layers
+}
+
+/// The unit direction a fraction `t` of the way from `a` to `b` along the
+/// great circle (by angle, unlike [`nlerp`]).
+fn slerp(a: Vec3, b: Vec3, t: f32) -> Vec3 {
+    let (a, b) = (a.normalize(), b.normalize());
+    let angle = a.dot(b).clamp(-1.0, 1.0).acos();
+    if angle < 1e-4 {
+        return a;
+    }
+    ((a * ((1.0 - t) * angle).sin() + b * (t * angle).sin()) / angle.sin()).normalize()
 }
 
 fn volume_layers(root: Vec3, _uv: Vec2) -> Vec<Vec3> {
@@ -233,23 +363,51 @@ fn volume_layers(root: Vec3, _uv: Vec2) -> Vec<Vec3> {
     ]
 }
 
+/// The afro's sphere: hair grows straight out from this centre (behind and
+/// above the head's) to this radius, so the silhouette is round and the
+/// face stays clear below the brow.
+const AFRO_CENTRE: Vec3 = Vec3::new(0.0, 3.0, -3.0);
+const AFRO_RADIUS: f32 = 17.0;
+
+fn afro_layers(root: Vec3, _uv: Vec2) -> Vec<Vec3> {
+    let start = shell(root, ROOT_LIFT);
+    let outward = (start - AFRO_CENTRE).normalize();
+    let from_centre = start.distance(AFRO_CENTRE);
+    // Lifted off the scalp along its normal first, then radial from the centre.
+    let lifted = shell(root, 1.5);
+    let at = |t: f32| AFRO_CENTRE + outward * (from_centre + t * (AFRO_RADIUS - from_centre));
+    vec![start, lifted.lerp(at(0.15), 0.5), at(0.4), at(0.7), at(1.0)]
+}
+
+/// How a style sets the w of a column's points.
+type WRule = fn(&[Vec3]) -> Vec<f32>;
+
 fn build(name: &str, grid: ScalpGrid, layers_of: fn(Vec3, Vec2) -> Vec<Vec3>) -> HairMesh {
+    build_with_w(name, grid, layers_of, chord_length_w)
+}
+
+fn build_with_w(
+    name: &str,
+    grid: ScalpGrid,
+    layers_of: fn(Vec3, Vec2) -> Vec<Vec3>,
+    w_of: WRule,
+) -> HairMesh {
     let mut uv = Vec::new();
     let mut columns = Vec::new();
-    for row in 0..grid.rows {
+    for row in 0..grid.betas.len() {
         for column in 0..grid.columns() {
             let (direction, root_uv) = grid.root(column, row);
             uv.push(root_uv);
             let mut points = layers_of(direction, root_uv);
-            fit_outside_head(&mut points);
+            fit_outside_head(&mut points, w_of);
             columns.push(points);
         }
     }
     let mut faces = Vec::new();
     let columns_u32 = grid.columns() as u32;
-    for row in 0..grid.rows as u32 - 1 {
+    for row in 0..grid.betas.len() as u32 - 1 {
         for column in 0..columns_u32 - 1 {
-            if grid.part == Some(column as usize + 1) {
+            if grid.part == Some(column as usize + 1) || grid.cross_part == Some(row as usize + 1) {
                 continue;
             }
             let at = |c: u32, r: u32| r * columns_u32 + c;
@@ -269,7 +427,7 @@ fn build(name: &str, grid: ScalpGrid, layers_of: fn(Vec3, Vec2) -> Vec<Vec3>) ->
         })
         .collect();
     for points in &columns {
-        for ((layer, point), w) in layers.iter_mut().zip(points).zip(chord_length_w(points)) {
+        for ((layer, point), w) in layers.iter_mut().zip(points).zip(w_of(points)) {
             layer.positions.push(*point);
             layer.w.push(w);
         }
@@ -279,6 +437,7 @@ fn build(name: &str, grid: ScalpGrid, layers_of: fn(Vec3, Vec2) -> Vec<Vec3>) ->
         faces,
         uv,
         layers,
+        ties: Vec::new(),
     };
     fit_bundles_outside_head(&mut mesh);
     mesh.validate().expect("built-in hair meshes are valid");
@@ -349,13 +508,38 @@ fn chord_length_w(points: &[Vec3]) -> Vec<f32> {
     w
 }
 
+/// The ponytail's w: chord length from the root to the tie, and from the
+/// tie to the tip, each stretched over its own part of [0, 1] so that every
+/// column reaches the tie at the same w. A strand blends its face's corner
+/// columns at one w; were the tie at different w in each (the front's hair
+/// travels 20 cm to it, the nape's 3 cm), the strand would be at the tie in
+/// one corner and well before it in another, and pass outside the band.
+fn ponytail_w(points: &[Vec3]) -> Vec<f32> {
+    let (head, tail) = points.split_at(PONYTAIL_TIE_LAYER + 1);
+    let to_tie = chord_length_w(head);
+    let mut from_tie = vec![head[PONYTAIL_TIE_LAYER]];
+    from_tie.extend_from_slice(tail);
+    let after = chord_length_w(&from_tie);
+    let mut w: Vec<f32> = to_tie.iter().map(|w| w * PONYTAIL_TIE_W).collect();
+    w.extend(
+        after[1..]
+            .iter()
+            .map(|w| PONYTAIL_TIE_W + w * (1.0 - PONYTAIL_TIE_W)),
+    );
+    w
+}
+/// The ponytail's tie layer and its w (about where the tie is along the
+/// longest strands).
+const PONYTAIL_TIE_LAYER: usize = 4;
+const PONYTAIL_TIE_W: f32 = 0.45;
+
 /// Pushes the non-root points of one column out from the head's centre until
 /// the curve through them (the one the strand generator evaluates, with
 /// chord-length w) keeps [`CLEARANCE`] from the head everywhere.
-fn fit_outside_head(points: &mut [Vec3]) {
+fn fit_outside_head(points: &mut [Vec3], w_of: WRule) {
     const SAMPLES: usize = 160;
     for _ in 0..64 {
-        let w = chord_length_w(points);
+        let w = w_of(points);
         let mut worst: Option<(u32, f32)> = None;
         for i in 0..=SAMPLES {
             let at = i as f32 / SAMPLES as f32;

@@ -22,7 +22,7 @@
 //! layer's index divided by the last index (uniform steps). Unknown fields are
 //! rejected by name, and the loaded mesh is validated ([`super::HairMesh::validate`]).
 
-use super::{Face, HairMesh, Layer, MeshError, NO_CORNER};
+use super::{Face, HairMesh, Layer, MeshError, Tie, NO_CORNER};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -45,6 +45,16 @@ struct HairMeshFile {
     faces: Vec<Vec<u32>>,
     uv: Vec<[f32; 2]>,
     layers: Vec<LayerFile>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    ties: Vec<TieFile>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TieFile {
+    centre: [f32; 3],
+    axis: [f32; 3],
+    radius: f32,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -119,7 +129,16 @@ pub fn from_json(text: &str) -> Result<HairMesh, FileError> {
         })
         .collect();
     let uv = file.uv.into_iter().map(Vec2::from).collect();
-    Ok(HairMesh::new(file.name, faces, uv, layers)?)
+    let ties = file
+        .ties
+        .iter()
+        .map(|tie| Tie {
+            centre: Vec3::from(tie.centre),
+            axis: Vec3::from(tie.axis),
+            radius: tie.radius,
+        })
+        .collect();
+    Ok(HairMesh::new(file.name, faces, uv, layers)?.with_ties(ties)?)
 }
 
 /// Reads and validates a hair mesh file.
@@ -150,6 +169,15 @@ pub fn to_json(mesh: &HairMesh) -> String {
             .map(|layer| LayerFile {
                 positions: layer.positions.iter().map(|p| p.to_array()).collect(),
                 w: Some(layer.w.clone()),
+            })
+            .collect(),
+        ties: mesh
+            .ties
+            .iter()
+            .map(|tie| TieFile {
+                centre: tie.centre.to_array(),
+                axis: tie.axis.to_array(),
+                radius: tie.radius,
             })
             .collect(),
     };

@@ -58,7 +58,24 @@ pub struct HairMesh {
     pub faces: Vec<Face>,
     pub uv: Vec<Vec2>,
     pub layers: Vec<Layer>,
+    /// Bands that gather the hair (a ponytail's elastic), drawn with the head.
+    pub ties: Vec<Tie>,
 }
+
+/// An elastic band around gathered hair: a flat ring around `centre`, in
+/// the plane normal to `axis` (the direction the hair runs through it),
+/// hugging hair that fills a disc of `radius`. It is drawn, not simulated:
+/// the hair mesh's layers must gather the hair inside it themselves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tie {
+    pub centre: Vec3,
+    pub axis: Vec3,
+    /// Radius of the gathered hair inside the band, cm.
+    pub radius: f32,
+}
+
+/// The largest tie radius accepted, cm (a band around a whole head).
+pub const MAX_TIE_RADIUS: f32 = 30.0;
 
 /// Everything that can be wrong with a hair mesh, each naming the culprit.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -103,6 +120,8 @@ pub enum MeshError {
         layer: usize,
         vertex: usize,
     },
+    #[error("tie {tie}: {problem}")]
+    BadTie { tie: usize, problem: String },
     #[error("uv of vertex {vertex} is not finite")]
     NonFiniteUv { vertex: usize },
     #[error("w of vertex {vertex} is {found} in layer {layer}: w must be 0 on the root layer, 1 on the tip layer and increase strictly in between")]
@@ -126,9 +145,17 @@ impl HairMesh {
             faces,
             uv,
             layers,
+            ties: Vec::new(),
         };
         mesh.validate()?;
         Ok(mesh)
+    }
+
+    /// The same hair mesh with `ties` drawn around it.
+    pub fn with_ties(mut self, ties: Vec<Tie>) -> Result<Self, MeshError> {
+        self.ties = ties;
+        self.validate()?;
+        Ok(self)
     }
 
     /// Vertices per layer.
@@ -155,6 +182,27 @@ impl HairMesh {
 
     /// Checks every invariant listed in the module docs.
     pub fn validate(&self) -> Result<(), MeshError> {
+        for (index, tie) in self.ties.iter().enumerate() {
+            let problem =
+                if !tie.centre.is_finite() || !tie.axis.is_finite() || !tie.radius.is_finite() {
+                    Some("centre, axis and radius must be finite numbers".to_string())
+                } else if tie.axis.length() < 1e-6 {
+                    Some("axis must not be zero".to_string())
+                } else if !(tie.radius > 0.0 && tie.radius <= MAX_TIE_RADIUS) {
+                    Some(format!(
+                        "radius is {}, it must be in (0, {MAX_TIE_RADIUS}] cm",
+                        tie.radius
+                    ))
+                } else {
+                    None
+                };
+            if let Some(problem) = problem {
+                return Err(MeshError::BadTie {
+                    tie: index,
+                    problem,
+                });
+            }
+        }
         if self.layers.len() < 3 {
             return Err(MeshError::TooFewLayers {
                 found: self.layers.len(),

@@ -9,7 +9,7 @@ use super::pipeline::{self, build_pipeline, pipeline_layout, target, Layouts, Pi
 use crate::gpu::bindings::render as slots;
 use crate::gpu::GpuContext;
 use crate::hairmesh::HairMesh;
-use crate::head::{head_mesh, TriangleMesh};
+use crate::head::{head_mesh, tie_mesh, TriangleMesh};
 use crate::layout::{HeadInstance, HeadVertex};
 use crate::preset::Shading;
 use glam::{Mat4, Vec2};
@@ -63,7 +63,7 @@ impl HeadDraw {
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<HeadVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4],
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 8 => Float32],
             }),
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<HeadInstance>() as u64,
@@ -131,7 +131,7 @@ impl HeadDraw {
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("head vertices"),
                 contents: bytemuck::cast_slice(&head_vertices(&mesh, &[])),
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                usage: wgpu::BufferUsages::VERTEX,
             }),
             indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("head indices"),
@@ -156,10 +156,48 @@ impl HeadDraw {
     /// Tints the scalp under the roots of up to four hair meshes (scalp
     /// channels 0-3, chosen per head by [`HeadInstance`]) with the hair
     /// colour, so that partings and sparse roots show hair-coloured scalp.
-    pub fn set_scalps(&self, ctx: &GpuContext, meshes: &[&HairMesh]) {
-        let vertices = head_vertices(&head_mesh(), meshes);
-        ctx.queue
-            .write_buffer(&self.vertices, 0, bytemuck::cast_slice(&vertices));
+    /// The ties of those hair meshes are drawn too, each on the heads of
+    /// its channel.
+    pub fn set_scalps(&mut self, ctx: &GpuContext, meshes: &[&HairMesh]) {
+        let head = head_mesh();
+        let mut vertices = head_vertices(&head, meshes);
+        let mut indices = head.indices;
+        for (channel, mesh) in meshes.iter().take(4).enumerate() {
+            for tie in &mesh.ties {
+                let ring = tie_mesh(tie);
+                let base = vertices.len() as u32;
+                indices.extend(ring.indices.iter().map(|i| base + i));
+                let mut scalp = [0.0; 4];
+                scalp[channel] = 1.0;
+                vertices.extend(ring.positions.iter().zip(&ring.normals).map(|(p, n)| {
+                    HeadVertex {
+                        position: p.to_array(),
+                        normal: n.to_array(),
+                        scalp,
+                        tie: 1.0,
+                    }
+                }));
+            }
+        }
+        let buffer = |label, contents: &[u8], usage| {
+            ctx.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage,
+                })
+        };
+        self.vertices = buffer(
+            "head vertices",
+            bytemuck::cast_slice(&vertices),
+            wgpu::BufferUsages::VERTEX,
+        );
+        self.indices = buffer(
+            "head indices",
+            bytemuck::cast_slice(&indices),
+            wgpu::BufferUsages::INDEX,
+        );
+        self.index_count = indices.len() as u32;
     }
 
     /// The heads to draw (one per character).
@@ -225,6 +263,7 @@ pub fn head_vertices(head: &TriangleMesh, hair: &[&HairMesh]) -> Vec<HeadVertex>
                 position: p.to_array(),
                 normal: n.to_array(),
                 scalp,
+                tie: 0.0,
             }
         })
         .collect()

@@ -161,8 +161,9 @@ impl Renderer {
     }
 
     /// Tints the scalp under the roots of up to four hair meshes (scalp
-    /// channels 0-3, chosen per head by [`HeadInstance`]) with the hair colour.
-    pub fn set_scalps(&self, ctx: &GpuContext, meshes: &[&HairMesh]) {
+    /// channels 0-3, chosen per head by [`HeadInstance`]) with the hair
+    /// colour, and draws their ties.
+    pub fn set_scalps(&mut self, ctx: &GpuContext, meshes: &[&HairMesh]) {
         self.head.set_scalps(ctx, meshes);
     }
 
@@ -200,7 +201,8 @@ impl Renderer {
             strand_opacity: hair::STRAND_OPACITY,
             min_pixel_width: settings.min_pixel_width,
             oit_depth_scale: OIT_DEPTH_SCALE_CM,
-            _pad: [0.0; 2],
+            light_depth_range: light.depth_range,
+            _pad: 0.0,
         }
     }
 

@@ -33,6 +33,8 @@ pub(super) struct LightView {
     pub texel_size: f32,
     /// [`OPACITY_LAYER_ENDS_CM`] in the projection's depth units.
     pub opacity_layers: Vec4,
+    /// Far minus near, cm: one unit of the projection's depth.
+    pub depth_range: f32,
 }
 
 impl LightView {
@@ -58,6 +60,7 @@ impl LightView {
             view_proj: projection * view,
             texel_size: 2.0 * radius / SHADOW_MAP_SIZE as f32,
             opacity_layers: Vec4::from_array(OPACITY_LAYER_ENDS_CM) / (far - near),
+            depth_range: far - near,
         }
     }
 }
