@@ -210,18 +210,15 @@ fn elapsed_ms(start: Instant) -> f64 {
     start.elapsed().as_secs_f64() * 1e3
 }
 
-/// Runs the benchmark and prints its report.
-pub fn run(args: &BenchArgs) -> Result<(), String> {
+/// Runs the benchmark and returns its report, as text or JSON.
+pub fn run(args: &BenchArgs) -> Result<String, String> {
     let report = measure(args).map_err(|e| e.to_string())?;
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
-        );
+        let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+        Ok(json + "\n")
     } else {
-        print_table(&report);
+        Ok(table(&report))
     }
-    Ok(())
 }
 
 /// Measures every case of `args`.
@@ -452,31 +449,43 @@ fn measure_write_limit(
     Ok(Spread::of(&samples).median)
 }
 
-fn print_table(report: &Report) {
-    println!("adapter          {}", report.adapter);
-    println!("timer            {}", report.timer);
-    println!(
+/// The report as the table `hairmesh bench` prints.
+fn table(report: &Report) -> String {
+    use std::fmt::Write;
+    // Writing to a String cannot fail: the results are dropped.
+    let mut out = String::new();
+    let _ = writeln!(out, "adapter          {}", report.adapter);
+    let _ = writeln!(out, "timer            {}", report.timer);
+    let _ = writeln!(
+        out,
         "frame            {}x{}, {} timed frames per case (median, p10-p90 in brackets)",
         report.width, report.height, report.frames
     );
-    println!(
+    let _ = writeln!(
+        out,
         "per character    {} strands x {} segments",
         report.strands_per_character, report.segments
     );
-    println!(
+    let _ = writeln!(
+        out,
         "memory           hair mesh {:.1} KiB vs explicit strands {:.1} MiB ({:.0}x)",
         report.hair_mesh_bytes as f64 / 1024.0,
         report.explicit_bytes as f64 / (1024.0 * 1024.0),
         report.explicit_bytes as f64 / report.hair_mesh_bytes as f64
     );
-    match report.write_limit_ms {
-        Some(ms) => println!("write limit      {ms:.3} ms to write one character's vertex bytes"),
-        None => println!(
+    let _ = match report.write_limit_ms {
+        Some(ms) => writeln!(
+            out,
+            "write limit      {ms:.3} ms to write one character's vertex bytes"
+        ),
+        None => writeln!(
+            out,
             "write limit      not measured: one character's vertices exceed one buffer here"
         ),
-    }
-    println!();
-    println!(
+    };
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
         "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9} {:>9}",
         "chars",
         "lod",
@@ -491,7 +500,8 @@ fn print_table(report: &Report) {
     );
     let cell = |s: &Spread| format!("{:.2} [{:.2}-{:.2}]", s.median, s.p10, s.p90);
     for c in &report.cases {
-        println!(
+        let _ = writeln!(
+            out,
             "{:>5} {:>4} {:>10} {:>24} {:>24} {:>24} {:>9} {:>10} {:>9.3} {:>9.3}",
             c.characters,
             if c.lod { "on" } else { "off" },
@@ -506,7 +516,8 @@ fn print_table(report: &Report) {
         );
     }
     for s in &report.skipped {
-        println!(
+        let _ = writeln!(
+            out,
             "{:>5} {:>4} {:>10} skipped: {}",
             s.characters,
             if s.lod { "on" } else { "off" },
@@ -514,4 +525,5 @@ fn print_table(report: &Report) {
             s.reason
         );
     }
+    out
 }

@@ -10,7 +10,7 @@ use crate::lod::LodSettings;
 use crate::preset::{builtin_presets, Preset, DEFAULT_PRESET};
 use crate::scene::{Motion, Scene};
 use crate::strands::{generate, GeneratorInputs};
-use crate::{cyhair, hairmesh::builtin};
+use crate::{cyhair, files, hairmesh::builtin};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -262,6 +262,19 @@ impl LookArgs {
         }
         Ok(preset)
     }
+
+    /// The files this look reads (its preset file, its hair mesh file): an
+    /// output must not overwrite them.
+    fn input_files(&self, preset: &Preset) -> Vec<PathBuf> {
+        let mut files = Vec::new();
+        if crate::preset::builtin_preset(&self.preset).is_none() {
+            files.push(PathBuf::from(&self.preset));
+        }
+        if builtin::builtin(&preset.hair_mesh).is_none() {
+            files.push(PathBuf::from(&preset.hair_mesh));
+        }
+        files
+    }
 }
 
 /// Entry point of the binary.
@@ -271,8 +284,17 @@ pub fn main() -> ExitCode {
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
     }
+    // A write past a file size limit (`ulimit -f`) then fails with EFBIG,
+    // which the atomic writer reports and cleans up after, instead of the
+    // signal killing the process with a temporary file left behind.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to "ignore" before any other
+    // thread exists has no preconditions.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
     let cli = Cli::parse();
-    match run(cli.command) {
+    match run(cli.command).and_then(|text| print_stdout(&text)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("error: {message}");
@@ -281,21 +303,46 @@ pub fn main() -> ExitCode {
     }
 }
 
-fn run(command: Command) -> Result<(), String> {
+/// Writes a command's report to standard output. A reader that stopped
+/// reading (`hairmesh preset | head -c 10`) is not an error: it has what it
+/// wanted. Any other failure (a full disk) is one, named.
+fn print_stdout(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(format!("cannot write to standard output: {e}"))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Runs `command`; returns what it prints on standard output (progress and
+/// notes go to standard error as they happen).
+fn run(command: Command) -> Result<String, String> {
+    use std::fmt::Write;
+    // Writing to a String cannot fail: the results are dropped.
+    let mut out = String::new();
     match command {
         Command::Presets => {
             for (name, description) in builtin_presets() {
-                println!("{name:<10} {description}");
+                let _ = writeln!(out, "{name:<10} {description}");
             }
         }
         Command::Meshes => {
             for name in builtin::NAMES {
-                println!("{name:<10} {}", builtin::describe(name).unwrap_or(""));
+                let _ = writeln!(out, "{name:<10} {}", builtin::describe(name).unwrap_or(""));
             }
         }
-        Command::Preset(look) => println!("{}", look.resolve()?.to_json_pretty()),
+        Command::Preset(look) => {
+            let _ = writeln!(out, "{}", look.resolve()?.to_json_pretty());
+        }
         Command::Export { look, out, on } => {
             let preset = look.resolve()?;
+            files::check_output(&out, &["hair"], &look.input_files(&preset))?;
             let mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
             let inputs = GeneratorInputs::new(&mesh, &preset);
             let vertices = match on {
@@ -311,24 +358,21 @@ fn run(command: Command) -> Result<(), String> {
                     strands.read_back(&ctx).map_err(|e| e.to_string())?
                 }
             };
-            let file = std::fs::File::create(&out)
-                .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-            let mut writer = std::io::BufWriter::new(file);
-            cyhair::write_hair(
-                &mut writer,
-                preset.strands.count,
-                preset.strands.segments,
-                preset.strands.width,
-                [0.3, 0.2, 0.1],
-                &format!(
-                    "hairmesh {} on {}",
-                    env!("CARGO_PKG_VERSION"),
-                    preset.hair_mesh
-                ),
-                vertices.iter().map(|v| v.position),
-            )
-            .and_then(|()| std::io::Write::flush(&mut writer))
-            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            files::write_atomically(&out, |writer| {
+                cyhair::write_hair(
+                    writer,
+                    preset.strands.count,
+                    preset.strands.segments,
+                    preset.strands.width,
+                    [0.3, 0.2, 0.1],
+                    &format!(
+                        "hairmesh {} on {}",
+                        env!("CARGO_PKG_VERSION"),
+                        preset.hair_mesh
+                    ),
+                    vertices.iter().map(|v| v.position),
+                )
+            })?;
             eprintln!(
                 "wrote {} strands x {} points to {}",
                 preset.strands.count,
@@ -344,13 +388,16 @@ fn run(command: Command) -> Result<(), String> {
             scene,
         } => {
             let preset = look.resolve()?;
+            files::check_output(&out, &["png"], &look.input_files(&preset))?;
             let image = render_scene(&preset, size, camera, &scene.options())?;
-            image
-                .save(&out)
-                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            files::write_atomically(&out, |writer| {
+                image
+                    .write_to(writer, image::ImageFormat::Png)
+                    .map_err(std::io::Error::other)
+            })?;
             eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
         }
-        Command::Bench(args) => crate::bench::run(&args)?,
+        Command::Bench(args) => out = crate::bench::run(&args)?,
         Command::Aa {
             look,
             size,
@@ -361,21 +408,25 @@ fn run(command: Command) -> Result<(), String> {
             let preset = look.resolve()?;
             let report = crate::aa::measure(&preset, size, camera, &scene.options())?;
             if json {
-                println!(
+                let _ = writeln!(
+                    out,
                     "{}",
                     serde_json::to_string_pretty(&report).expect("plain numbers")
                 );
             } else {
-                println!("hair pixels  {}", report.hair_pixels);
-                println!(
+                let _ = writeln!(out, "hair pixels  {}", report.hair_pixels);
+                let _ = writeln!(
+                    out,
                     "error        {:.2}/255 (mean absolute RGB on hair pixels)",
                     report.error
                 );
-                println!(
+                let _ = writeln!(
+                    out,
                     "brightness   {:+.1}% (mean hair luminance vs the reference)",
                     (report.brightness - 1.0) * 100.0
                 );
-                println!(
+                let _ = writeln!(
+                    out,
                     "shimmer      {:.2}x (orbit-step change vs the reference's)",
                     report.shimmer
                 );
@@ -387,24 +438,29 @@ fn run(command: Command) -> Result<(), String> {
             let points = preset.strands.count as u64 * (preset.strands.segments as u64 + 1);
             let mesh_bytes = mesh.byte_size() as u64;
             let explicit_bytes = points * 12;
-            println!(
+            let _ = writeln!(
+                out,
                 "hair mesh        {} ({} layers)",
                 mesh.name,
                 mesh.layer_count()
             );
-            println!("hair mesh vertices {}", mesh.vertex_count());
-            println!("hair mesh faces  {}", mesh.faces.len());
-            println!("hair mesh bytes  {mesh_bytes}");
-            println!("strands          {}", preset.strands.count);
-            println!("strand vertices  {points}");
-            println!("explicit bytes   {explicit_bytes} (positions only, as in a .hair file)");
-            println!(
+            let _ = writeln!(out, "hair mesh vertices {}", mesh.vertex_count());
+            let _ = writeln!(out, "hair mesh faces  {}", mesh.faces.len());
+            let _ = writeln!(out, "hair mesh bytes  {mesh_bytes}");
+            let _ = writeln!(out, "strands          {}", preset.strands.count);
+            let _ = writeln!(out, "strand vertices  {points}");
+            let _ = writeln!(
+                out,
+                "explicit bytes   {explicit_bytes} (positions only, as in a .hair file)"
+            );
+            let _ = writeln!(
+                out,
                 "ratio            {:.0}x smaller as a hair mesh",
                 explicit_bytes as f64 / mesh_bytes as f64
             );
         }
     }
-    Ok(())
+    Ok(out)
 }
 
 /// What `render` draws besides the look and the camera.

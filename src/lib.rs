@@ -29,6 +29,7 @@
 pub mod app;
 pub mod camera;
 pub mod cyhair;
+pub mod files;
 pub mod hairmesh;
 pub mod hash;
 pub mod head;

@@ -65,7 +65,13 @@ fn fade_derivative(t: f32) -> f32 {
 /// Improved Noise at `p` and its analytic gradient, as `(value, gradient)`.
 pub fn noise_with_gradient(p: Vec3) -> (f32, Vec3) {
     let cell = p.floor();
-    let (xi, yi, zi) = (cell.x as i32, cell.y as i32, cell.z as i32);
+    // The lattice repeats every 256 cells (the table is indexed mod 256),
+    // so reduce the cell first: the sums below then stay within 0..=511
+    // whatever the input (no overflow at 2^31, the same on the GPU), and
+    // the result is bit for bit the reference's. Exact in f32: for
+    // |x| >= 2^32 the cell is a multiple of 256 and this gives 0.
+    let lattice = cell - 256.0 * (cell / 256.0).floor();
+    let (xi, yi, zi) = (lattice.x as i32, lattice.y as i32, lattice.z as i32);
     let f = p - cell;
     let (u, v, w) = (fade(f.x), fade(f.y), fade(f.z));
     let (du, dv, dw) = (

@@ -233,6 +233,8 @@ pub enum PresetError {
     Io { path: String, message: String },
     #[error("hair_mesh {name:?} is neither a built-in ({}) nor a readable file: {message}", builtin::NAMES.join(", "))]
     HairMesh { name: String, message: String },
+    #[error("hair_mesh {name:?}: {message}")]
+    InvalidHairMesh { name: String, message: String },
 }
 
 /// A built-in preset: name, description, and how it differs from the default.
@@ -828,9 +830,17 @@ impl Preset {
         if let Some(mesh) = builtin::builtin(&self.hair_mesh) {
             return Ok(mesh);
         }
-        hairmesh::file::load(Path::new(&self.hair_mesh)).map_err(|e| PresetError::HairMesh {
-            name: self.hair_mesh.clone(),
-            message: e.to_string(),
+        let name = self.hair_mesh.clone();
+        hairmesh::file::load(Path::new(&self.hair_mesh)).map_err(|e| match e {
+            // Not there or not readable: perhaps a misspelt built-in.
+            hairmesh::file::FileError::Io { message, .. } => {
+                PresetError::HairMesh { name, message }
+            }
+            // Read, but not a valid hair mesh: say what is wrong with it.
+            invalid => PresetError::InvalidHairMesh {
+                name,
+                message: invalid.to_string(),
+            },
         })
     }
 
@@ -843,9 +853,9 @@ impl Preset {
         if !path.exists() && !name_or_path.ends_with(".json") {
             return Err(PresetError::UnknownPreset(name_or_path.to_string()));
         }
-        let text = std::fs::read_to_string(path).map_err(|e| PresetError::Io {
+        let text = crate::files::read_text(path).map_err(|message| PresetError::Io {
             path: name_or_path.to_string(),
-            message: e.to_string(),
+            message,
         })?;
         Preset::from_json(&text)
     }

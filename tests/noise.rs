@@ -74,3 +74,26 @@ fn gradient_is_the_derivative_of_the_value() {
         );
     }
 }
+
+#[test]
+fn any_coordinate_is_finite_and_the_lattice_repeats_every_256_cells() {
+    // Styling frequencies times uv outside [0, 1] reach 2^31 and beyond:
+    // no overflow (the test build checks), a finite result, and the same
+    // value as the same point 256 cells over, since the table wraps.
+    for p in [
+        Vec3::new(2f32.powi(31), 3.25, -7.5),
+        Vec3::new(-2f32.powi(31), 2f32.powi(40), 1e30),
+        Vec3::splat(f32::MAX),
+        Vec3::splat(f32::MIN),
+    ] {
+        let (value, gradient) = noise_with_gradient(p);
+        assert!(
+            value.is_finite() && gradient.is_finite(),
+            "{p}: {value} {gradient}"
+        );
+    }
+    for p in [Vec3::new(0.25, 1.5, 2.75), Vec3::new(-3.125, 0.5, 7.0625)] {
+        let shifted = p + Vec3::new(256.0, -512.0, 256.0 * 40.0);
+        assert_eq!(noise_with_gradient(p), noise_with_gradient(shifted), "{p}");
+    }
+}

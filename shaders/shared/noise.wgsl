@@ -40,9 +40,12 @@ struct NoiseSample {
 
 fn noise_with_gradient(p: vec3<f32>) -> NoiseSample {
     let cell = floor(p);
-    let xi = i32(cell.x);
-    let yi = i32(cell.y);
-    let zi = i32(cell.z);
+    // The lattice repeats every 256 cells: reduce the cell first, as
+    // src/noise.rs does, so no input overflows the sums below.
+    let lattice = cell - 256.0 * floor(cell / 256.0);
+    let xi = i32(lattice.x);
+    let yi = i32(lattice.y);
+    let zi = i32(lattice.z);
     let f = p - cell;
     let u = noise_fade(f.x);
     let v = noise_fade(f.y);

@@ -72,11 +72,8 @@ fn default_unit() -> String {
 /// Why a hair mesh file could not be read.
 #[derive(Debug, Error)]
 pub enum FileError {
-    #[error("cannot read hair mesh file {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error("cannot read hair mesh file {path}: {message}")]
+    Io { path: String, message: String },
     #[error("hair mesh JSON is malformed: {0}")]
     Json(#[from] serde_json::Error),
     #[error("not a hair mesh file: \"format\" is {0:?}, expected \"{FORMAT}\"")]
@@ -143,9 +140,9 @@ pub fn from_json(text: &str) -> Result<HairMesh, FileError> {
 
 /// Reads and validates a hair mesh file.
 pub fn load(path: &Path) -> Result<HairMesh, FileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| FileError::Io {
+    let text = crate::files::read_text(path).map_err(|message| FileError::Io {
         path: path.display().to_string(),
-        source,
+        message,
     })?;
     from_json(&text)
 }
