@@ -7,7 +7,7 @@ use crate::gpu::{
     FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
 };
 use crate::lod::LodSettings;
-use crate::preset::{builtin_presets, Preset, DEFAULT_PRESET};
+use crate::preset::{builtin_presets, Preset, PresetError, DEFAULT_PRESET};
 use crate::scene::{Motion, Scene};
 use crate::strands::{generate, GeneratorInputs};
 use crate::{cyhair, files, hairmesh::builtin};
@@ -254,11 +254,18 @@ struct LookArgs {
 
 impl LookArgs {
     fn resolve(&self) -> Result<Preset, String> {
-        let mut preset = Preset::resolve(&self.preset).map_err(|e| e.to_string())?;
+        // Every error's first words name the argument that caused it.
+        let mut preset = Preset::resolve(&self.preset).map_err(|e| match e {
+            PresetError::UnknownPreset(_) | PresetError::Io { .. } => e.to_string(),
+            _ => format!("--preset {}: {e}", self.preset),
+        })?;
         for assignment in &self.set {
             preset = preset
                 .with_assignment(assignment)
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| format!("--set {assignment}: {e}"))?;
+        }
+        if let Some(note) = preset.memory_note() {
+            eprintln!("{note}");
         }
         Ok(preset)
     }
@@ -453,11 +460,20 @@ fn run(command: Command) -> Result<String, String> {
                 out,
                 "explicit bytes   {explicit_bytes} (positions only, as in a .hair file)"
             );
-            let _ = writeln!(
-                out,
-                "ratio            {:.0}x smaller as a hair mesh",
-                explicit_bytes as f64 / mesh_bytes as f64
-            );
+            let ratio = explicit_bytes as f64 / mesh_bytes as f64;
+            let _ = if ratio >= 1.0 {
+                let digits = if ratio < 10.0 { 1 } else { 0 };
+                writeln!(
+                    out,
+                    "ratio            {ratio:.digits$}x smaller as a hair mesh"
+                )
+            } else {
+                writeln!(
+                    out,
+                    "ratio            {:.1}x larger as a hair mesh (it has more vertices than its strands)",
+                    1.0 / ratio
+                )
+            };
         }
     }
     Ok(out)

@@ -33,6 +33,7 @@ pub mod files;
 pub mod hairmesh;
 pub mod hash;
 pub mod head;
+pub mod json;
 pub mod layout;
 pub mod lod;
 pub mod noise;

@@ -24,6 +24,8 @@ use thiserror::Error;
 
 /// The preset format version this code writes and the newest it reads.
 pub const PRESET_VERSION: u32 = 1;
+/// The oldest preset format version this code reads (the first one).
+pub const MIN_PRESET_VERSION: u32 = 1;
 
 /// The largest strand count accepted (the paper's models are 100 000).
 pub const MAX_STRANDS: u32 = 4_000_000;
@@ -223,9 +225,9 @@ pub enum PresetError {
         value: String,
         rule: String,
     },
-    #[error("preset version {0} is newer than this hairmesh understands ({PRESET_VERSION})")]
+    #[error("version = {0} is not supported: this hairmesh reads preset version {MIN_PRESET_VERSION}..={PRESET_VERSION}")]
     Version(u32),
-    #[error("--set expects KEY=VALUE, got {0:?}")]
+    #[error("{0:?} is not KEY=VALUE (e.g. curl.rotations=5; `hairmesh preset` shows every key)")]
     SetSyntax(String),
     #[error("unknown preset {0:?} (try `hairmesh presets`)")]
     UnknownPreset(String),
@@ -586,7 +588,32 @@ fn set_path(root: &mut Value, key: &str, value: Value) {
     node[parts[parts.len() - 1]] = value;
 }
 
+/// Generated strands larger than this get a note on their memory.
+pub const LARGE_STRAND_BYTES: u64 = 1 << 30;
+
 impl Preset {
+    /// Bytes the generated strands take in memory, on the CPU (export) and
+    /// on the GPU (one frame's vertex buffer) alike: 32 bytes per vertex
+    /// (position, w, tangent, shade), `segments + 1` vertices per strand.
+    pub fn strand_bytes(&self) -> u64 {
+        self.strands.count as u64
+            * (self.strands.segments as u64 + 1)
+            * std::mem::size_of::<crate::layout::StrandVertex>() as u64
+    }
+
+    /// A one-line note on the memory a look needs, when it is large enough
+    /// to matter (the documented maxima take gigabytes).
+    pub fn memory_note(&self) -> Option<String> {
+        let bytes = self.strand_bytes();
+        (bytes > LARGE_STRAND_BYTES).then(|| {
+            format!(
+                "note: {} strands x {} vertices take {:.1} GiB of memory once generated (32 bytes per vertex)",
+                self.strands.count,
+                self.strands.segments + 1,
+                bytes as f64 / (1u64 << 30) as f64
+            )
+        })
+    }
     pub fn to_value(&self) -> Value {
         serde_json::to_value(self).expect("presets always serialize")
     }
@@ -598,8 +625,8 @@ impl Preset {
     /// Parses a preset document: unknown keys and wrong types are reported by
     /// their dotted key, missing keys take defaults, and the result is validated.
     pub fn from_json(text: &str) -> Result<Preset, PresetError> {
-        let value: Value =
-            serde_json::from_str(text).map_err(|e| PresetError::Json(e.to_string()))?;
+        let value =
+            crate::json::parse_strict(text).map_err(|e| PresetError::Json(e.to_string()))?;
         if !value.is_object() {
             return Err(PresetError::Json("the top level must be an object".into()));
         }
@@ -656,12 +683,15 @@ impl Preset {
             .split_once('=')
             .ok_or_else(|| PresetError::SetSyntax(assignment.to_string()))?;
         let key = key.trim();
+        if key.is_empty() {
+            return Err(PresetError::SetSyntax(assignment.to_string()));
+        }
         let template = key_template();
         let expected = match get_path(&template, key) {
             None => return Err(PresetError::UnknownKeys(vec![key.to_string()])),
             Some(expected) => expected,
         };
-        let value = match serde_json::from_str::<Value>(raw.trim()) {
+        let value = match crate::json::parse_strict(raw.trim()) {
             Ok(value) => value,
             Err(_) if expected.is_string() => Value::String(raw.to_string()),
             Err(_) => {
@@ -679,7 +709,7 @@ impl Preset {
 
     /// Checks every value against its range, naming the first offender.
     pub fn validate(&self) -> Result<(), PresetError> {
-        if self.version > PRESET_VERSION {
+        if !(MIN_PRESET_VERSION..=PRESET_VERSION).contains(&self.version) {
             return Err(PresetError::Version(self.version));
         }
         let out_of_range = |key: &str, value: String, rule: String| PresetError::OutOfRange {

@@ -364,3 +364,282 @@ fn bench_rejects_bad_arguments_before_touching_the_gpu() {
     assert!(!out.status.success());
     assert!(stderr(&out).contains("no-such-look"), "{}", stderr(&out));
 }
+
+/// Runs `script` in bash with `$HAIRMESH` set to the binary (for pipes,
+/// redirections and `ulimit`).
+fn bash(script: &str) -> Output {
+    Command::new("bash")
+        .arg("-c")
+        .arg(script)
+        .env("HAIRMESH", env!("CARGO_BIN_EXE_hairmesh"))
+        .output()
+        .expect("run bash")
+}
+
+/// A fresh, empty directory for one test.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("hairmesh-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Files in `dir` (temporary files of an atomic write included).
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn assert_one_line_error(out: &Output, expected: &str, what: &str) {
+    let err = stderr(out);
+    assert!(!out.status.success(), "{what} should fail");
+    assert_ne!(out.status.code(), Some(101), "{what} panicked: {err}");
+    assert!(err.contains(expected), "{what}: {err:?} lacks {expected:?}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{what}: {err:?}");
+}
+
+#[test]
+fn a_closed_pipe_is_not_an_error_and_a_full_disk_is_named() {
+    let out = bash("set -o pipefail; \"$HAIRMESH\" preset --preset curly | head -c 10 >/dev/null");
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(stderr(&out), "");
+    let out = bash("\"$HAIRMESH\" meshes > /dev/full");
+    assert_one_line_error(
+        &out,
+        "cannot write to standard output",
+        "meshes > /dev/full",
+    );
+}
+
+#[test]
+fn reads_are_bounded_before_they_are_whole() {
+    let out = hairmesh(&["preset", "--preset", "/dev/zero"]);
+    assert_one_line_error(&out, "larger than the 64 MiB limit", "--preset /dev/zero");
+    let out = hairmesh(&["info", "--set", "hair_mesh=/dev/zero"]);
+    assert_one_line_error(&out, "larger than the 64 MiB limit", "hair_mesh=/dev/zero");
+}
+
+#[test]
+fn outputs_are_checked_before_work_and_never_overwrite_an_input() {
+    let dir = scratch("outputs");
+    let look = dir.join("look.json");
+    let look_text = "{\"version\": 1, \"strands\": {\"count\": 10}}";
+    std::fs::write(&look, look_text).unwrap();
+    let mesh = dir.join("mesh.hair");
+    let mesh_text =
+        hairmesh::hairmesh::file::to_json(&hairmesh::hairmesh::builtin::builtin("bob").unwrap());
+    std::fs::write(&mesh, &mesh_text).unwrap();
+    let look_arg = look.to_str().unwrap();
+    let mesh_set = format!("hair_mesh={}", mesh.display());
+    let in_dir = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["export".into(), "--out".into(), in_dir("x.jpg")],
+            "unsupported extension .jpg; this command writes .hair",
+        ),
+        (
+            vec!["export".into(), "--out".into(), in_dir("x.usda")],
+            "unsupported extension .usda",
+        ),
+        (
+            vec!["render".into(), "--out".into(), in_dir("x.jpg")],
+            "unsupported extension .jpg; this command writes .png",
+        ),
+        (
+            vec!["export".into(), "--out".into(), in_dir("noextension")],
+            "unsupported extension (none)",
+        ),
+        (
+            vec![
+                "export".into(),
+                "--out".into(),
+                dir.to_str().unwrap().into(),
+            ],
+            "unsupported extension",
+        ),
+        (
+            vec![
+                "export".into(),
+                "--preset".into(),
+                look_arg.into(),
+                "--out".into(),
+                look_arg.into(),
+            ],
+            "unsupported extension .json",
+        ),
+        (
+            vec![
+                "export".into(),
+                "--preset".into(),
+                look_arg.into(),
+                "--set".into(),
+                mesh_set.clone(),
+                "--out".into(),
+                mesh.to_str().unwrap().into(),
+            ],
+            "is an input of this command",
+        ),
+        (
+            vec![
+                "export".into(),
+                "--set".into(),
+                "strands.count=4000000".into(),
+                "--out".into(),
+                in_dir("missing/x.hair"),
+            ],
+            "does not exist",
+        ),
+    ];
+    for (args, expected) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = hairmesh(&args);
+        // The memory note of a 4M-strand look may precede the error.
+        let out = Output {
+            stderr: stderr(&out)
+                .lines()
+                .filter(|l| !l.starts_with("note:"))
+                .collect::<Vec<_>>()
+                .join("\n")
+                .into_bytes(),
+            ..out
+        };
+        assert_one_line_error(&out, expected, &format!("{args:?}"));
+    }
+    // Nothing was written, and the inputs are as they were.
+    assert_eq!(listing(&dir), ["look.json", "mesh.hair"]);
+    assert_eq!(std::fs::read_to_string(&look).unwrap(), look_text);
+    assert_eq!(std::fs::read_to_string(&mesh).unwrap(), mesh_text);
+}
+
+#[test]
+fn a_write_that_fails_part_way_leaves_the_previous_file_and_no_partial_one() {
+    let dir = scratch("partial");
+    let target = dir.join("strands.hair");
+    std::fs::write(&target, "the previous export").unwrap();
+    // 64 KiB file size limit: the export (10 000 strands, about 4 MB) fails
+    // part way with EFBIG.
+    let out = bash(&format!(
+        "ulimit -f 64; \"$HAIRMESH\" export --set strands.count=10000 --out {}",
+        target.display()
+    ));
+    assert_one_line_error(&out, "File too large", "export past ulimit -f");
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        "the previous export"
+    );
+    assert_eq!(listing(&dir), ["strands.hair"]);
+    // Without the limit, the same command replaces the file whole.
+    let out = hairmesh(&[
+        "export",
+        "--set",
+        "strands.count=10000",
+        "--out",
+        target.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(&std::fs::read(&target).unwrap()[..4], b"HAIR");
+    assert_eq!(listing(&dir), ["strands.hair"]);
+}
+
+#[test]
+fn nonsense_in_presets_and_hair_mesh_files_is_named() {
+    let fuzz_case = |name: &str| {
+        format!(
+            "hair_mesh={}/tests/data/fuzz/hair_mesh/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    };
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["preset".into(), "--set".into(), "=5".into()],
+            "--set =5: \"=5\" is not KEY=VALUE",
+        ),
+        (
+            vec!["preset".into(), "--set".into(), "curl.rotations=1e40".into()],
+            "--set curl.rotations=1e40: curl.rotations = inf is out of range: must be in [-1000, 1000]",
+        ),
+        (
+            vec!["preset".into(), "--set".into(), "version=0".into()],
+            "version = 0 is not supported",
+        ),
+        (
+            vec!["info".into(), "--set".into(), fuzz_case("tiny-w-step.refused.json")],
+            "steps by 1e-7 from layer 0 to layer 1: each step must be at least 0.001",
+        ),
+        (
+            vec!["info".into(), "--set".into(), fuzz_case("quad-with-no-corner-marker.refused.json")],
+            "face 0 refers to vertex 4294967295, but layers have only 4 vertices",
+        ),
+        (
+            vec!["info".into(), "--set".into(), fuzz_case("a-million-cm-wide.refused.json")],
+            "coordinates must lie within ±10000 cm",
+        ),
+        (
+            vec!["info".into(), "--set".into(), fuzz_case("version-0.refused.json")],
+            "version 0 is not supported",
+        ),
+        (
+            vec!["info".into(), "--set".into(), fuzz_case("duplicate-key.refused.json")],
+            "duplicate field `version`",
+        ),
+    ];
+    for (args, expected) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        assert_one_line_error(&hairmesh(&args), expected, &format!("{args:?}"));
+    }
+    // A read but invalid hair mesh file is not called unreadable.
+    let out = hairmesh(&["info", "--set", &fuzz_case("tiny-w-step.refused.json")]);
+    assert!(
+        !stderr(&out).contains("neither a built-in"),
+        "{}",
+        stderr(&out)
+    );
+    // A preset file's errors name the file.
+    let dir = scratch("nonsense");
+    let look = dir.join("dup.json");
+    std::fs::write(&look, "{\"version\": 1, \"version\": 1}").unwrap();
+    let out = hairmesh(&["preset", "--preset", look.to_str().unwrap()]);
+    assert_one_line_error(
+        &out,
+        &format!(
+            "--preset {}: preset JSON is malformed: duplicate key \"version\"",
+            look.display()
+        ),
+        "duplicate key",
+    );
+}
+
+#[test]
+fn info_says_larger_when_the_hair_mesh_outweighs_its_strands() {
+    let out = hairmesh(&["info", "--set", "strands.count=1"]);
+    assert!(out.status.success());
+    assert!(
+        stdout(&out).contains("larger as a hair mesh"),
+        "{}",
+        stdout(&out)
+    );
+    let out = hairmesh(&["info"]);
+    assert!(stdout(&out).contains("smaller as a hair mesh"));
+}
+
+#[test]
+fn the_documented_maxima_come_with_a_note_on_their_memory() {
+    let out = hairmesh(&[
+        "preset",
+        "--set",
+        "strands.count=4000000",
+        "--set",
+        "strands.segments=32",
+    ]);
+    assert!(out.status.success());
+    assert!(
+        stderr(&out).contains("note: 4000000 strands x 33 vertices take 3.9 GiB"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(stderr(&hairmesh(&["preset"])), "");
+}

@@ -87,6 +87,28 @@ fn each_invalid_mesh_is_rejected_with_the_culprit_named() {
             "degenerate in uv",
         ),
         (build(|f, _, _| f.clear()), "no faces"),
+        (
+            build(|_, _, l| l[1].w[2] = 1e-7),
+            "w of vertex 2 steps by 1e-7 from layer 0 to layer 1: each step must be at least 0.001",
+        ),
+        (
+            build(|_, _, l| l[2].positions[4].y = 1e20),
+            "position of vertex 4 in layer 2 is [2.0, 1e20, 0.5]: coordinates must lie within ±10000 cm",
+        ),
+        (
+            build(|_, _, l| {
+                for layer in l.iter_mut() {
+                    for p in layer.positions.iter_mut() {
+                        *p *= 1e6;
+                    }
+                }
+            }),
+            "within ±10000 cm",
+        ),
+        (
+            build(|_, uv, _| uv[1] = Vec2::new(3e6, 0.0)),
+            "uv of vertex 1 is [3000000.0, 0.0]: uv must lie within ±1000",
+        ),
     ];
     for (result, expected) in cases {
         let message = result.expect_err(expected).to_string();
@@ -96,6 +118,26 @@ fn each_invalid_mesh_is_rejected_with_the_culprit_named() {
         );
         assert!(!message.contains('\n'), "one line: {message:?}");
     }
+}
+
+#[test]
+fn a_small_face_in_a_large_mesh_is_not_degenerate() {
+    // A 1 mm face 90 m from the others: small against the mesh's size, but
+    // a proper quad. Degeneracy is judged against the face's own edges.
+    let mesh = build(|_, _, l| {
+        for layer in l.iter_mut() {
+            layer.positions[4].x = 9000.0;
+        }
+    });
+    assert!(mesh.is_ok(), "{mesh:?}");
+    let small = build(|_, _, l| {
+        for layer in l.iter_mut() {
+            for p in layer.positions.iter_mut() {
+                *p *= 1e-3;
+            }
+        }
+    });
+    assert!(small.is_ok(), "{small:?}");
 }
 
 #[test]
@@ -139,6 +181,18 @@ fn broken_mesh_files_give_one_line_errors() {
             "unknown field `extra`",
         ),
         (&good.replace("\"uv\"", "\"uvs\""), "unknown field `uvs`"),
+        (
+            &good.replace("\"version\": 1", "\"version\": 0") as &str,
+            "version 0 is not supported: this hairmesh reads version 1..=1",
+        ),
+        (
+            &good.replacen("\"version\": 1", "\"version\": 1, \"version\": 1", 1),
+            "duplicate field `version`",
+        ),
+        (
+            &good.replacen("[\n      1,\n      4,\n      2\n    ]", "[1, 4, 2, 4294967295]", 1),
+            "face 1 refers to vertex 4294967295, but layers have only 5 vertices",
+        ),
         (
             &good.replacen(
                 "\"faces\"",

@@ -145,7 +145,16 @@ fn bad_documents_and_values_are_one_line_errors() {
     let cases = [
         ("{", "malformed"),
         ("[1, 2]", "top level must be an object"),
-        (r#"{"version": 2}"#, "version 2 is newer"),
+        (r#"{"version": 2}"#, "version = 2 is not supported"),
+        (r#"{"version": 0}"#, "version = 0 is not supported"),
+        (
+            r#"{"version": 1, "curl": {"amplitude": 0.5}, "curl": {}}"#,
+            "duplicate key \"curl\"",
+        ),
+        (
+            r#"{"curl": {"amplitude": 0.5, "amplitude": 0.1}}"#,
+            "duplicate key \"amplitude\"",
+        ),
         (
             r#"{"strands": {"count": -3}}"#,
             "strands.count expects a non-negative integer",
@@ -228,6 +237,8 @@ fn set_assignments_apply_and_are_checked() {
         ("strands.count=5000000000", "non-negative integer"),
         ("fuzz.amplitude=[1]", "expects a number"),
         ("no-equals-sign", "KEY=VALUE"),
+        ("=5", "\"=5\" is not KEY=VALUE"),
+        (" =5", "is not KEY=VALUE"),
         ("clump.variation=2", "out of range"),
     ] {
         let err = base

@@ -28,11 +28,14 @@ pub enum GpuError {
     NoAdapter(String),
     #[error("the GPU adapter refused a device: {0}")]
     Device(String),
-    #[error("{what} needs {needed} bytes in one buffer, but this adapter allows {limit}; lower strands.count or strands.segments")]
+    #[error(
+        "{what} needs {needed} bytes in one buffer, but this adapter allows {limit}; {remedy}"
+    )]
     TooLarge {
         what: &'static str,
         needed: u64,
         limit: u64,
+        remedy: &'static str,
     },
     #[error("{0}")]
     Scene(String),

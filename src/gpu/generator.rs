@@ -138,6 +138,9 @@ fn storage_buffer(ctx: &GpuContext, label: &str, contents: &[u8]) -> wgpu::Buffe
         })
 }
 
+/// What to do about strands that do not fit one buffer.
+const STRAND_REMEDY: &str = "lower strands.count or strands.segments";
+
 /// The largest storage binding the device allows.
 pub fn binding_limit(ctx: &GpuContext) -> u64 {
     ctx.limits
@@ -359,6 +362,34 @@ impl SceneData {
                 tips.len(),
                 std::mem::size_of::<crate::style::clump::ClumpTexel>(),
             );
+        // Each input is one storage binding: one too big for the device is
+        // refused here, with the limit named, rather than by wgpu's
+        // validation (a panic) when it is bound.
+        let limit = binding_limit(ctx);
+        for (what, needed) in [
+            (
+                "the hair mesh vertices",
+                bytes(mesh.len(), std::mem::size_of::<MeshVertex>()),
+            ),
+            ("the hair mesh faces", bytes(faces.len(), 16)),
+            ("the strand allocation", bytes(first.len(), 4)),
+            (
+                "the tip texture",
+                bytes(
+                    tips.len(),
+                    std::mem::size_of::<crate::style::clump::ClumpTexel>(),
+                ),
+            ),
+        ] {
+            if needed > limit {
+                return Err(GpuError::TooLarge {
+                    what,
+                    needed,
+                    limit,
+                    remedy: "use a hair mesh with fewer vertices and faces, or lower strands.count",
+                });
+            }
+        }
         Ok(SceneData {
             characters: storage_buffer(ctx, "characters", bytemuck::cast_slice(&gpu)),
             mesh_vertices: storage_buffer(ctx, "mesh vertices", bytemuck::cast_slice(&mesh)),
@@ -478,6 +509,7 @@ impl GpuStrands {
                 what: "the stored strands",
                 needed: bytes,
                 limit,
+                remedy: STRAND_REMEDY,
             });
         }
         self.vertices = ctx.device.create_buffer(&wgpu::BufferDescriptor {
@@ -516,6 +548,7 @@ impl GpuStrands {
                 what: "the strand vertex buffer",
                 needed: needed_vertices * vertex_size,
                 limit,
+                remedy: STRAND_REMEDY,
             });
         }
         let mut rebind = false;

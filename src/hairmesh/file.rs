@@ -78,7 +78,7 @@ pub enum FileError {
     Json(#[from] serde_json::Error),
     #[error("not a hair mesh file: \"format\" is {0:?}, expected \"{FORMAT}\"")]
     Format(String),
-    #[error("hair mesh file version {0} is not supported (this hairmesh reads version {VERSION})")]
+    #[error("hair mesh file version {0} is not supported: this hairmesh reads version {VERSION}..={VERSION}")]
     Version(u32),
     #[error("hair mesh unit {0:?} is not supported (only \"cm\")")]
     Unit(String),
@@ -102,6 +102,16 @@ pub fn from_json(text: &str) -> Result<HairMesh, FileError> {
     for (index, corners) in file.faces.iter().enumerate() {
         faces.push(match corners.as_slice() {
             &[a, b, c] => [a, b, c, NO_CORNER],
+            // The fourth slot's "no corner" marker is not a vertex index:
+            // written as one, it is out of range, not a triangle.
+            &[_, _, _, NO_CORNER] => {
+                return Err(MeshError::IndexOutOfRange {
+                    face: index,
+                    index: NO_CORNER,
+                    vertex_count: file.layers.first().map_or(0, |l| l.positions.len()),
+                }
+                .into())
+            }
             &[a, b, c, d] => [a, b, c, d],
             other => {
                 return Err(MeshError::FaceArity {

@@ -76,6 +76,18 @@ pub struct Tie {
 
 /// The largest tie radius accepted, cm (a band around a whole head).
 pub const MAX_TIE_RADIUS: f32 = 30.0;
+/// Largest coordinate magnitude of a hair mesh vertex or tie, cm (100 m).
+/// Past it f32 positions are coarser than a hair's width (1e-3 cm steps
+/// at 1e4), and a typo'd exponent is caught here rather than drawn.
+pub const MAX_COORDINATE: f32 = 1e4;
+/// Largest uv magnitude: uv is a scalp parametrization over [0, 1]^2;
+/// beyond this bound the clump grid and noise lose their precision.
+pub const MAX_UV: f32 = 1e3;
+/// Smallest step of w from one layer to the next. The column spline's
+/// tangents divide by w steps and scale by their ratio: a step of 1e-7
+/// next to one of 0.5 throws a vertex 10^6 times its layer's offset away,
+/// and steps below f32's resolution give NaN.
+pub const MIN_W_STEP: f32 = 1e-3;
 
 /// Everything that can be wrong with a hair mesh, each naming the culprit.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -108,8 +120,28 @@ pub enum MeshError {
     },
     #[error("face {face} uses vertex {index} twice")]
     RepeatedCorner { face: usize, index: u32 },
-    #[error("face {face} is degenerate (zero area) in layer {layer}")]
-    DegenerateFace { face: usize, layer: usize },
+    #[error("face {face} is degenerate in layer {layer}: its corners coincide or lie on one line (area {area:e} cm² for edges up to {edge:e} cm)")]
+    DegenerateFace {
+        face: usize,
+        layer: usize,
+        area: f32,
+        edge: f32,
+    },
+    #[error("{what} of vertex {vertex} in layer {layer} is {value:?}: coordinates must lie within ±{MAX_COORDINATE} cm")]
+    OutOfBounds {
+        what: &'static str,
+        layer: usize,
+        vertex: usize,
+        value: [f32; 3],
+    },
+    #[error("uv of vertex {vertex} is {value:?}: uv must lie within ±{MAX_UV} (the scalp is parametrized over [0, 1]²)")]
+    UvOutOfBounds { vertex: usize, value: [f32; 2] },
+    #[error("w of vertex {vertex} steps by {step:e} from layer {} to layer {layer}: each step must be at least {MIN_W_STEP} to interpolate", layer - 1)]
+    WStepTooSmall {
+        vertex: usize,
+        layer: usize,
+        step: f32,
+    },
     #[error(
         "face {face} is degenerate in uv (zero uv area): the scalp parametrization must be 2D"
     )]
@@ -186,6 +218,11 @@ impl HairMesh {
             let problem =
                 if !tie.centre.is_finite() || !tie.axis.is_finite() || !tie.radius.is_finite() {
                     Some("centre, axis and radius must be finite numbers".to_string())
+                } else if tie.centre.abs().max_element() > MAX_COORDINATE {
+                    Some(format!(
+                        "centre {:?} is beyond ±{MAX_COORDINATE} cm",
+                        tie.centre.to_array()
+                    ))
                 } else if tie.axis.length() < 1e-6 {
                     Some("axis must not be zero".to_string())
                 } else if !(tie.radius > 0.0 && tie.radius <= MAX_TIE_RADIUS) {
@@ -242,6 +279,14 @@ impl HairMesh {
                         vertex,
                     });
                 }
+                if p.abs().max_element() > MAX_COORDINATE {
+                    return Err(MeshError::OutOfBounds {
+                        what: "position",
+                        layer: layer_index,
+                        vertex,
+                        value: p.to_array(),
+                    });
+                }
             }
         }
         if self.uv.len() != vertex_count {
@@ -252,6 +297,16 @@ impl HairMesh {
         }
         if let Some(vertex) = self.uv.iter().position(|uv| !uv.is_finite()) {
             return Err(MeshError::NonFiniteUv { vertex });
+        }
+        if let Some(vertex) = self
+            .uv
+            .iter()
+            .position(|uv| uv.abs().max_element() > MAX_UV)
+        {
+            return Err(MeshError::UvOutOfBounds {
+                vertex,
+                value: self.uv[vertex].to_array(),
+            });
         }
         self.validate_w()?;
         self.validate_faces(vertex_count)
@@ -275,6 +330,13 @@ impl HairMesh {
                         found: w,
                     });
                 }
+                if layer_index > 0 && w - previous < MIN_W_STEP {
+                    return Err(MeshError::WStepTooSmall {
+                        vertex,
+                        layer: layer_index,
+                        step: w - previous,
+                    });
+                }
                 previous = w;
             }
         }
@@ -282,7 +344,6 @@ impl HairMesh {
     }
 
     fn validate_faces(&self, vertex_count: usize) -> Result<(), MeshError> {
-        let scale = self.bounding_box_diagonal().max(f32::MIN_POSITIVE);
         for (face_index, face) in self.faces.iter().enumerate() {
             let corners = face_corners(face);
             for (i, &index) in corners.iter().enumerate() {
@@ -300,14 +361,24 @@ impl HairMesh {
                     });
                 }
             }
-            // Relative thresholds: a face is degenerate when its area is
-            // negligible against the mesh's own size, whatever the unit.
+            // A face is degenerate when its area is negligible against its
+            // own longest edge squared (a sliver or a point), whatever its
+            // size: a small face in a large mesh is not degenerate.
             for (layer_index, layer) in self.layers.iter().enumerate() {
-                let area = polygon_area(corners.iter().map(|&i| layer.positions[i as usize]));
-                if area.is_nan() || area <= 1e-10 * scale * scale {
+                let points: Vec<Vec3> = corners
+                    .iter()
+                    .map(|&i| layer.positions[i as usize])
+                    .collect();
+                let edge = (0..points.len())
+                    .map(|i| points[i].distance(points[(i + 1) % points.len()]))
+                    .fold(0.0f32, f32::max);
+                let area = polygon_area(points.iter().copied());
+                if area.is_nan() || edge == 0.0 || area <= 1e-6 * edge * edge {
                     return Err(MeshError::DegenerateFace {
                         face: face_index,
                         layer: layer_index,
+                        area,
+                        edge,
                     });
                 }
             }
