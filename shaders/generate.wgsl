@@ -103,7 +103,7 @@ struct DrawnStrand {
 fn drawn_strand(strand: u32) -> DrawnStrand {
     let bundle_index = find_bundle(strand);
     let bundle = bundles[bundle_index];
-    return DrawnStrand(bundle_index, bundle, characters[bundle.character], strand - bundle.first_strand);
+    return DrawnStrand(bundle_index, bundle, characters[bundle.character], bundle.first_in_face + strand - bundle.first_strand);
 }
 
 // What the ribbons need of drawn strand `strand` of bundle `bundle_index`,
@@ -133,7 +133,7 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroup
     params = character.params;
     mesh_base = character.mesh_base;
     let segments = bundle.segments;
-    let base = bundle.vertex_base + index_in_face * (segments + 1u);
+    let base = bundle.vertex_base + (strand - bundle.first_strand) * (segments + 1u);
     write_record(strand, drawn.bundle_index, base);
 
     let root = strand_root(bundle.face, index_in_face);

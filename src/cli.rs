@@ -359,10 +359,9 @@ fn run(command: Command) -> Result<String, String> {
                         pollster::block_on(GpuContext::headless()).map_err(|e| e.to_string())?;
                     eprintln!("adapter: {}", ctx.describe());
                     let generator = GpuGenerator::new(&ctx);
-                    let strands = generator
-                        .generate(&ctx, &inputs)
-                        .map_err(|e| e.to_string())?;
-                    strands.read_back(&ctx).map_err(|e| e.to_string())?
+                    generator
+                        .generate_and_read_back(&ctx, &inputs, u64::MAX)
+                        .map_err(|e| e.to_string())?
                 }
             };
             files::write_atomically(&out, |writer| {

@@ -106,7 +106,7 @@ pub struct ClumpTexel {
 }
 
 /// One drawn bundle as the kernel reads it. Mirrors `DrawnBundle` in
-/// shaders/shared/types.wgsl (32 bytes).
+/// shaders/shared/types.wgsl (36 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct DrawnBundle {
@@ -125,6 +125,9 @@ pub struct DrawnBundle {
     pub last_width: f32,
     /// Morph of the odd vertices toward the next coarser level.
     pub morph: f32,
+    /// Index within its face of the bundle's first strand: 0, except where
+    /// a face's strands are split across dispatches (`FramePlan::split`).
+    pub first_in_face: u32,
 }
 
 /// One character on the GPU. Mirrors `Character` in shaders/shared/types.wgsl.

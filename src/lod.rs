@@ -241,6 +241,66 @@ pub struct FramePlan {
     pub lod_pixels: Option<f32>,
 }
 
+impl FramePlan {
+    /// Splits a plan of one level (every strand at full detail, as
+    /// `SceneData::full_plan`) into plans of at most `max_vertices`
+    /// vertices each, in order: generating them one after the other yields
+    /// the same strands as the whole plan, for a look that does not fit one
+    /// buffer. A face whose strands straddle two plans appears in both, the
+    /// second part starting at `first_in_face`.
+    pub fn split(&self, max_vertices: u64) -> Result<Vec<FramePlan>, String> {
+        let mut plans = Vec::new();
+        let mut chunk = FramePlan::default();
+        let finish = |chunk: &mut FramePlan, plans: &mut Vec<FramePlan>| {
+            let mut done = std::mem::take(chunk);
+            done.bundles.push(DrawnBundle {
+                first_strand: done.strands,
+                ..Default::default()
+            });
+            done.levels = vec![LevelRange {
+                segments: done.bundles[0].segments,
+                first_strand: 0,
+                end_strand: done.strands,
+                level: 0,
+                bundles: done.bundles.len() as u32 - 1,
+            }];
+            plans.push(done);
+        };
+        for pair in self.bundles.windows(2) {
+            let (bundle, next) = (pair[0], pair[1]);
+            let per_strand = bundle.segments as u64 + 1;
+            if per_strand > max_vertices {
+                return Err(format!(
+                    "one strand has {per_strand} vertices, more than one buffer holds ({max_vertices})"
+                ));
+            }
+            let mut first = bundle.first_in_face;
+            let end = bundle.first_in_face + (next.first_strand - bundle.first_strand);
+            while first < end {
+                let room = ((max_vertices - chunk.vertices) / per_strand) as u32;
+                if room == 0 {
+                    finish(&mut chunk, &mut plans);
+                    continue;
+                }
+                let strands = room.min(end - first);
+                chunk.bundles.push(DrawnBundle {
+                    first_strand: chunk.strands,
+                    vertex_base: chunk.vertices as u32,
+                    first_in_face: first,
+                    ..bundle
+                });
+                chunk.strands += strands;
+                chunk.vertices += strands as u64 * per_strand;
+                first += strands;
+            }
+        }
+        if !chunk.bundles.is_empty() {
+            finish(&mut chunk, &mut plans);
+        }
+        Ok(plans)
+    }
+}
+
 /// Plans a frame. `lod: None` draws every strand with every vertex (and
 /// culls nothing); with LOD, when the frame would need more than
 /// `vertex_budget` vertices, α is raised until it fits.
@@ -330,6 +390,8 @@ fn plan_with(
                 width_scale: detail.width_scale,
                 last_width: detail.last_width,
                 morph: detail.morph,
+                // LOD draws a prefix of each face's strands.
+                first_in_face: 0,
             };
             by_level[detail.level as usize].push((bundle, detail.strands));
         }

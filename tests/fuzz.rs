@@ -130,18 +130,18 @@ fn mutate(text: &str, rng: &mut Rng, pieces: &[&str]) -> String {
                 bytes.splice(start..end, piece.bytes());
             }
             // Delete a span.
-            2 => {
+            3 => {
                 let end = (at + 1 + rng.below(40)).min(bytes.len());
                 bytes.drain(at..end);
             }
             // Repeat a span (duplicate keys, extra array items).
-            3 => {
+            4 => {
                 let end = (at + 1 + rng.below(80)).min(bytes.len());
                 let span: Vec<u8> = bytes[at..end].to_vec();
                 bytes.splice(end..end, span);
             }
             // Change one byte.
-            4 => {
+            5 => {
                 const REPLACEMENTS: &[u8] = b" ,:[]{}\"0-9e.x\\";
                 bytes[at] = REPLACEMENTS[rng.below(REPLACEMENTS.len())];
             }

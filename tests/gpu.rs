@@ -309,6 +309,34 @@ fn render_cli_writes_a_png() -> Result<(), Failed> {
     Ok(())
 }
 
+/// A look generated in several dispatches (as one too big for a buffer
+/// is) gives the strands of one dispatch, bit for bit and in order.
+fn a_look_split_across_dispatches_is_the_same_strands() -> Result<(), Failed> {
+    let ctx = gpu();
+    let mut preset = builtin_preset("curly").unwrap();
+    preset.strands.count = COMPARE_STRANDS;
+    let inputs = GeneratorInputs::new(&preset.load_hair_mesh()?, &preset);
+    let generator = GpuGenerator::new(ctx);
+    let whole = generator.generate(ctx, &inputs)?.read_back(ctx)?;
+    let total = whole.len() as u64;
+    // Not a multiple of a strand's vertices: faces split part way.
+    let split = generator.generate_and_read_back(ctx, &inputs, total / 5 + 7)?;
+    if split.len() != whole.len() {
+        return Err(format!("{} vertices split, {} whole", split.len(), whole.len()).into());
+    }
+    if let Some(i) = (0..whole.len()).find(|&i| whole[i] != split[i]) {
+        return Err(format!("vertex {i}: {:?} split, {:?} whole", split[i], whole[i]).into());
+    }
+    // A strand cannot be split: named, not drawn wrong.
+    let err = generator
+        .generate_and_read_back(ctx, &inputs, 10)
+        .expect_err("a strand has more than 10 vertices");
+    if !err.to_string().contains("one strand has") {
+        return Err(format!("unexpected error: {err}").into());
+    }
+    Ok(())
+}
+
 /// The deep opacity map fills with hair opacity (so hair shadows hair), and
 /// the light passes draw real strands (their stride is set).
 fn hair_shadows_hair() -> Result<(), Failed> {
@@ -364,6 +392,10 @@ fn main() {
     trials.push(Trial::test(
         "export_on_gpu_matches_cpu",
         export_on_gpu_matches_cpu,
+    ));
+    trials.push(Trial::test(
+        "a_look_split_across_dispatches_is_the_same_strands",
+        a_look_split_across_dispatches_is_the_same_strands,
     ));
     trials.push(Trial::test(
         "render_cli_writes_a_png",

@@ -231,7 +231,8 @@ fn wgsl_structs_match_their_rust_mirrors() {
             segments,
             width_scale,
             last_width,
-            morph
+            morph,
+            first_in_face
         }),
     );
     for shader in ["generate.wgsl", "strands.wgsl"] {

@@ -74,6 +74,7 @@ struct DrawnBundle {
     width_scale: f32,
     last_width: f32,    // extra width factor of the last drawn strand
     morph: f32,         // odd vertices toward the coarser level
+    first_in_face: u32, // index in its face of its first strand
 }
 
 // Keep in sync with `StrandRecord` in src/layout.rs: what the

@@ -19,8 +19,8 @@
 use super::bindings::generate as slots;
 use super::shaders;
 use super::{GpuContext, GpuError};
-use crate::layout::GenerateUniforms;
 pub use crate::layout::{CharacterGpu, StrandRecord};
+use crate::layout::{DrawnBundle, GenerateUniforms};
 use crate::lod::{self, FramePlan, LevelRange};
 use crate::noise::PERMUTATION;
 use crate::preset::{Shading, ShadingModel};
@@ -237,6 +237,41 @@ impl GpuGenerator {
         Ok(strands)
     }
 
+    /// Generates one character's strands at full detail and reads them
+    /// back in strand order (the CPU reference's order). A look larger than
+    /// one buffer (the device's binding limit, or `max_vertices` when
+    /// smaller) is generated in several dispatches of whole faces, each
+    /// read back before the next, so any look that fits in memory exports.
+    pub fn generate_and_read_back(
+        &self,
+        ctx: &GpuContext,
+        inputs: &GeneratorInputs,
+        max_vertices: u64,
+    ) -> Result<Vec<StrandVertex>, GpuError> {
+        let scene = SceneData::new(
+            ctx,
+            std::slice::from_ref(&CharacterInputs {
+                inputs: inputs.clone(),
+                shading: Shading::default(),
+                width: 0.008,
+            }),
+        )?;
+        let mut strands = GpuStrands::new(ctx, self, &scene, StrandMode::OnTheFly)?;
+        let full = scene.full_plan();
+        let chunks = full
+            .split(max_vertices.min(vertex_budget(ctx)))
+            .map_err(GpuError::Scene)?;
+        let mut vertices = Vec::with_capacity(full.vertices as usize);
+        for chunk in &chunks {
+            strands.prepare(ctx, self, &scene, chunk)?;
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            self.dispatch(&mut encoder, &strands, None);
+            ctx.queue.submit([encoder.finish()]);
+            vertices.extend(strands.read_back(ctx)?);
+        }
+        Ok(vertices)
+    }
+
     /// Records the frame's generation (on the fly) or strand selection
     /// (explicit) into `encoder`, with optional timestamps around the pass.
     pub fn dispatch(
@@ -439,7 +474,7 @@ impl GpuStrands {
         let vertices_per_strand = scene.segments + 1;
         let vertices = empty_buffer(ctx, 32, "strand vertices");
         let records = empty_buffer(ctx, 16, "strand records");
-        let bundles = empty_buffer(ctx, 32, "bundles");
+        let bundles = empty_buffer(ctx, std::mem::size_of::<DrawnBundle>() as u64, "bundles");
         let uniforms = ctx
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -576,7 +611,11 @@ impl GpuStrands {
         }
         if plan.bundles.len() as u64 > self.capacity_bundles {
             let capacity = grow(plan.bundles.len() as u64);
-            self.bundles = empty_buffer(ctx, capacity * 32, "bundles");
+            self.bundles = empty_buffer(
+                ctx,
+                capacity * std::mem::size_of::<DrawnBundle>() as u64,
+                "bundles",
+            );
             self.capacity_bundles = capacity;
             rebind = true;
         }
