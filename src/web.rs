@@ -3,7 +3,7 @@
 //! bits of DOM the viewer touches (URL hash, local storage, downloads,
 //! clipboard). Everything else is in [`crate::app`].
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use wasm_bindgen::prelude::*;
 
 thread_local! {
@@ -12,6 +12,15 @@ thread_local! {
     static LOADED_FILES: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
     static CANVAS: RefCell<Option<web_sys::HtmlCanvasElement>> = const { RefCell::new(None) };
     static EGUI: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
+    /// The running viewer, so that a lost device can tear it down.
+    static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
+    /// The current device, for `simulate_device_loss`.
+    static DEVICE: RefCell<Option<wgpu::Device>> = const { RefCell::new(None) };
+    /// Counts devices: a lost callback of an older one (dropped on purpose
+    /// while recovering) is ignored.
+    static DEVICE_GENERATION: Cell<u32> = const { Cell::new(0) };
+    /// The notice a recovered viewer shows once it is back.
+    static RECOVERY_NOTICE: RefCell<Option<String>> = const { RefCell::new(None) };
 }
 
 /// Lets page callbacks wake the viewer (egui repaints only on input).
@@ -30,6 +39,60 @@ fn window() -> web_sys::Window {
 #[wasm_bindgen]
 pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     CANVAS.with(|c| *c.borrow_mut() = Some(canvas.clone()));
+    launch(canvas).await
+}
+
+/// Registers the viewer's device: when it is lost (a driver reset, a GPU
+/// process crash, out of memory), the viewer is torn down and started
+/// again on a new device. The look survives because every edit is already
+/// in the URL hash and local storage, which a starting viewer reads.
+pub(crate) fn watch_device(device: &wgpu::Device) {
+    let generation = DEVICE_GENERATION.with(Cell::get);
+    DEVICE.with(|d| *d.borrow_mut() = Some(device.clone()));
+    device.set_device_lost_callback(move |reason, message| {
+        device_lost(generation, format!("{reason:?}: {message}"));
+    });
+}
+
+fn device_lost(generation: u32, message: String) {
+    if DEVICE_GENERATION.with(Cell::get) != generation {
+        return;
+    }
+    DEVICE_GENERATION.with(|g| g.set(generation + 1));
+    let notice = format!("the GPU device was lost ({message}); the look was restored on a new one");
+    set_state("lost", &notice);
+    set_notice(Some(&notice));
+    RECOVERY_NOTICE.with(|n| *n.borrow_mut() = Some(notice));
+    wasm_bindgen_futures::spawn_local(async {
+        if let Some(runner) = RUNNER.with(|r| r.borrow_mut().take()) {
+            runner.destroy();
+        }
+        DEVICE.with(|d| d.borrow_mut().take());
+        if let Some(canvas) = CANVAS.with(|c| c.borrow().clone()) {
+            // `launch` reports its own failure on the page.
+            let _ = launch(canvas).await;
+        }
+    });
+}
+
+/// The notice of a recovery, once: a viewer started after a lost device
+/// shows it.
+pub(crate) fn take_recovery_notice() -> Option<String> {
+    RECOVERY_NOTICE.with(|n| n.borrow_mut().take())
+}
+
+/// Destroys the current device, as a driver reset would lose it (for the
+/// browser test of recovery, and for trying it by hand from the console).
+#[wasm_bindgen]
+pub fn simulate_device_loss() {
+    DEVICE.with(|d| {
+        if let Some(device) = d.borrow().as_ref() {
+            device.destroy();
+        }
+    });
+}
+
+async fn launch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     set_state("loading", "");
     let mut options = eframe::WebOptions::default();
     let mut setup = eframe::egui_wgpu::WgpuSetupCreateNew::without_display_handle();
@@ -48,7 +111,8 @@ pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
         }
     });
     options.wgpu_options.wgpu_setup = eframe::egui_wgpu::WgpuSetup::CreateNew(setup);
-    let result = eframe::WebRunner::new()
+    let runner = eframe::WebRunner::new();
+    let result = runner
         .start(
             canvas,
             options,
@@ -58,6 +122,7 @@ pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
             }),
         )
         .await;
+    RUNNER.with(|r| *r.borrow_mut() = Some(runner));
     if let Err(error) = &result {
         let message = error.as_string().unwrap_or_else(|| format!("{error:?}"));
         set_state("error", &message);

@@ -71,6 +71,15 @@ fn malformed_pairs_are_skipped_with_a_notice_and_the_rest_applies() {
 }
 
 #[test]
+fn a_key_given_twice_takes_its_last_value_with_a_notice() {
+    let look = decode("#preset=wavy&curl.rotations=2&strands.count=500&curl.rotations=3");
+    assert_eq!(look.preset.curl.rotations, 3.0);
+    assert_eq!(look.preset.strands.count, 500);
+    assert_eq!(look.notices.len(), 1, "{:?}", look.notices);
+    assert!(look.notices[0].contains("curl.rotations is given more than once"));
+}
+
+#[test]
 fn startup_prefers_the_hash_then_local_storage_then_the_default() {
     let stored = Some((
         "frizzy".to_string(),

@@ -120,6 +120,25 @@ try {
     check(sameJson(after, preset), "a malformed preset file leaves the look as it was");
     const notice = await page.getAttribute("canvas", "data-notice");
     check(/preset not loaded/.test(notice ?? ""), `the bad file gets a one-line notice: ${notice}`);
+
+    // 4b. A lost GPU device (destroyed on purpose, as a driver reset would
+    // lose it): a notice, then the same look on a new device.
+    await page.evaluate(() => window.hairmesh.loseDevice());
+    await page.waitForSelector("canvas[data-state=lost]", { timeout: 30_000 }).catch(() => {});
+    const lostText = await page.textContent("#status");
+    check(/device was lost/.test(lostText ?? ""), `a lost device shows a notice: ${lostText}`);
+    await page.waitForFunction(
+      () => document.querySelector("canvas").dataset.state !== "lost", null, { timeout: READY_TIMEOUT },
+    ).catch(() => {});
+    if (await waitReady(page, "the viewer after a lost device")) {
+      const restored = await page.evaluate(() => window.hairmesh.preset());
+      check(sameJson(restored, preset), "the look came back on the new device");
+      const restoredNotice = await page.getAttribute("canvas", "data-notice");
+      check(/device was lost/.test(restoredNotice ?? ""), `data-notice says what happened: ${restoredNotice}`);
+      await page.waitForTimeout(1000);
+      const fraction = hairPixelFraction(await page.screenshot());
+      check(fraction > 0.02, `hair on the canvas again (${(fraction * 100).toFixed(1)}% of the page)`);
+    }
   }
 
   // 5. A crowd from the URL: one dispatch and a few draws for every

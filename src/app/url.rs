@@ -239,6 +239,17 @@ pub fn decode(hash: &str) -> UrlLook {
             decoded
         })
         .collect();
+    // A key given twice is probably a link edited by hand: the last value
+    // applies, as in a browser's own query parsing, and the notice says so.
+    for (index, (key, _)) in pairs.iter().enumerate() {
+        if pairs[..index].iter().any(|(earlier, _)| earlier == key)
+            && !pairs[index + 1..].iter().any(|(later, _)| later == key)
+        {
+            notices.push(format!(
+                "{key} is given more than once; the last value applies"
+            ));
+        }
+    }
     let mut base = DEFAULT_PRESET.to_string();
     let mut embed = false;
     let mut scene = SceneControls::default();

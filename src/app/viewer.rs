@@ -63,6 +63,7 @@ impl Viewer {
             .clone()
             .ok_or("this browser gave no WebGPU device")?;
         web::set_egui_context(&cc.egui_ctx);
+        web::watch_device(&render_state.device);
         let gpu = GpuContext {
             device: render_state.device.clone(),
             queue: render_state.queue.clone(),
@@ -73,7 +74,10 @@ impl Viewer {
         };
         let generator = GpuGenerator::new(&gpu);
         let renderer = Renderer::new(&gpu, WEB_COLOR_FORMAT);
-        let state = ViewerState::startup(&web::location_hash(), web::stored_look());
+        let mut state = ViewerState::startup(&web::location_hash(), web::stored_look());
+        if let Some(notice) = web::take_recovery_notice() {
+            state.notice = Some(notice);
+        }
         web::set_preset_json(&state.preset_json());
         Ok(Viewer {
             state,
