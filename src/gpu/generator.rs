@@ -240,8 +240,9 @@ impl GpuGenerator {
     /// Generates one character's strands at full detail and reads them
     /// back in strand order (the CPU reference's order). A look larger than
     /// one buffer (the device's binding limit, or `max_vertices` when
-    /// smaller) is generated in several dispatches of whole faces, each
-    /// read back before the next, so any look that fits in memory exports.
+    /// smaller) is generated in several dispatches (`FramePlan::split`,
+    /// which cuts a face's strands part way where it must), each read back
+    /// before the next, so any look that fits in memory exports.
     pub fn generate_and_read_back(
         &self,
         ctx: &GpuContext,
