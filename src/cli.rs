@@ -2,6 +2,7 @@
 //! Every failure is one line on stderr and a non-zero exit status.
 
 use crate::camera::LightDirection;
+use crate::formats::{self, StrandExport};
 use crate::gpu::frame::scene_camera;
 use crate::gpu::{
     FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
@@ -10,7 +11,7 @@ use crate::lod::LodSettings;
 use crate::preset::{builtin_presets, Preset, PresetError, DEFAULT_PRESET};
 use crate::scene::{Motion, Scene};
 use crate::strands::{generate, GeneratorInputs};
-use crate::{cyhair, files, hairmesh::builtin};
+use crate::{files, hairmesh::builtin};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,11 +36,12 @@ enum Command {
     Meshes,
     /// Print the resolved preset as JSON.
     Preset(LookArgs),
-    /// Write the generated strands as a cyHair .hair file.
+    /// Write the generated strands as a cyHair .hair file or a USD layer
+    /// of BasisCurves (.usda), by the output's extension.
     Export {
         #[command(flatten)]
         look: LookArgs,
-        /// Output file (.hair).
+        /// Output file: .hair (cyHair) or .usda (text USD).
         #[arg(long)]
         out: PathBuf,
         /// Generate on the CPU (the reference) or the GPU (read back).
@@ -349,7 +351,7 @@ fn run(command: Command) -> Result<String, String> {
         }
         Command::Export { look, out, on } => {
             let preset = look.resolve()?;
-            files::check_output(&out, &["hair"], &look.input_files(&preset))?;
+            files::check_output(&out, &["hair", "usda"], &look.input_files(&preset))?;
             let mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
             let inputs = GeneratorInputs::new(&mesh, &preset);
             let vertices = match on {
@@ -364,20 +366,16 @@ fn run(command: Command) -> Result<String, String> {
                         .map_err(|e| e.to_string())?
                 }
             };
+            let strands = StrandExport::new(&preset, &inputs, &vertices);
+            let usd = out
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("usda"));
             files::write_atomically(&out, |writer| {
-                cyhair::write_hair(
-                    writer,
-                    preset.strands.count,
-                    preset.strands.segments,
-                    preset.strands.width,
-                    [0.3, 0.2, 0.1],
-                    &format!(
-                        "hairmesh {} on {}",
-                        env!("CARGO_PKG_VERSION"),
-                        preset.hair_mesh
-                    ),
-                    vertices.iter().map(|v| v.position),
-                )
+                if usd {
+                    formats::usd::write_usda(writer, std::slice::from_ref(&strands))
+                } else {
+                    formats::cyhair::write_hair(writer, &strands)
+                }
             })?;
             eprintln!(
                 "wrote {} strands x {} points to {}",

@@ -10,7 +10,7 @@
 //!                                   │
 //!           strands::generate (CPU reference, mirrors the WGSL kernel)
 //!                                   │
-//!                          StrandVertex buffer ──► cyhair (.hair export)
+//!                          StrandVertex buffer ──► formats (.hair, .usda export)
 //! ```
 //!
 //! * [`hairmesh`]: the hair mesh model, its validation, its JSON format and
@@ -28,8 +28,8 @@
 
 pub mod app;
 pub mod camera;
-pub mod cyhair;
 pub mod files;
+pub mod formats;
 pub mod hairmesh;
 pub mod hash;
 pub mod head;

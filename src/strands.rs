@@ -450,6 +450,14 @@ pub fn blend_uv(mesh: &HairMeshArrays, face: &[u32; 4], weights: [f32; 4]) -> Ve
     uv
 }
 
+/// The root uv of strand `strand` (what clumping and the noises read; the
+/// exports' `st`).
+pub fn strand_root_uv(inputs: &GeneratorInputs, strand: u32) -> Vec2 {
+    let root = strand_root(&inputs.first_strand, inputs.params.seed, strand);
+    let face = inputs.mesh.faces[root.face as usize];
+    blend_uv(&inputs.mesh, &face, face_corner_weights(&face, root.local))
+}
+
 /// Generates strand `strand` into `out` (`segments + 1` vertices, root first).
 pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandVertex]) {
     let mesh = &inputs.mesh;

@@ -62,6 +62,7 @@ fn read_hair(bytes: &[u8]) -> (Vec<u32>, Vec<[f32; 3]>) {
         }
     }
     assert_eq!(offset, bytes.len(), "no trailing bytes");
+    assert_eq!(flags & (4 | 16), 4 | 16, "thickness and colour arrays");
     assert_eq!(segments.iter().map(|s| s + 1).sum::<u32>(), points);
     (segments, pts)
 }
@@ -439,11 +440,11 @@ fn outputs_are_checked_before_work_and_never_overwrite_an_input() {
     let cases: Vec<(Vec<String>, &str)> = vec![
         (
             vec!["export".into(), "--out".into(), in_dir("x.jpg")],
-            "unsupported extension .jpg; this command writes .hair",
+            "unsupported extension .jpg; this command writes .hair or .usda",
         ),
         (
-            vec!["export".into(), "--out".into(), in_dir("x.usda")],
-            "unsupported extension .usda",
+            vec!["export".into(), "--out".into(), in_dir("x.obj")],
+            "unsupported extension .obj; this command writes .hair or .usda",
         ),
         (
             vec!["render".into(), "--out".into(), in_dir("x.jpg")],
@@ -642,4 +643,115 @@ fn the_documented_maxima_come_with_a_note_on_their_memory() {
         stderr(&out)
     );
     assert_eq!(stderr(&hairmesh(&["preset"])), "");
+}
+
+/// The thickness array of a `.hair` file with points, thickness and colour
+/// arrays (the export's layout), read from the specification's offsets.
+fn hair_thickness(bytes: &[u8]) -> Vec<f32> {
+    let points = u32::from_le_bytes(bytes[8..12].try_into().unwrap()) as usize;
+    let start = 128 + 12 * points;
+    bytes[start..start + 4 * points]
+        .chunks(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect()
+}
+
+/// A Python with Pixar's `usd-core`: `.ci/run` makes it in
+/// `target/usd-venv`; made here the same way when missing.
+fn usd_python() -> std::path::PathBuf {
+    let venv = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/usd-venv");
+    let python = venv.join("bin/python");
+    let has_usd = |python: &std::path::Path| {
+        Command::new(python)
+            .args(["-c", "import pxr.Usd"])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if !has_usd(&python) {
+        let made = bash(&format!(
+            "python3 -m venv {0} && {0}/bin/pip install -q usd-core=={1}",
+            venv.display(),
+            USD_CORE_VERSION
+        ));
+        assert!(
+            made.status.success() && has_usd(&python),
+            "cannot set up usd-core in {}: {}",
+            venv.display(),
+            stderr(&made)
+        );
+    }
+    python
+}
+
+/// The `usd-core` release the USD test reads with (`.ci/run` installs it).
+const USD_CORE_VERSION: &str = "26.11";
+
+#[test]
+fn usd_core_reads_the_usda_export_and_its_points_equal_the_hair_export() {
+    let dir = scratch("usd");
+    let (hair, usda) = (dir.join("look.hair"), dir.join("look.usda"));
+    for out in [&hair, &usda] {
+        let out = hairmesh(&[
+            "export",
+            "--preset",
+            "curly",
+            "--set",
+            "strands.count=400",
+            "--set",
+            "strands.segments=12",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let hair_bytes = std::fs::read(&hair).unwrap();
+    let (segments, points) = read_hair(&hair_bytes);
+    let thickness = hair_thickness(&hair_bytes);
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/read_usda.py");
+    let read = Command::new(usd_python())
+        .arg(script)
+        .arg(&usda)
+        .output()
+        .expect("run the USD reader");
+    assert!(read.status.success(), "{}", stderr(&read));
+    let report: serde_json::Value = serde_json::from_slice(&read.stdout).expect("JSON report");
+    assert_eq!(report["up_axis"], "Y");
+    assert_eq!(report["meters_per_unit"], 0.01);
+    let prims = report["curves"].as_array().unwrap();
+    assert_eq!(prims.len(), 1, "one BasisCurves prim per character");
+    let curves = &prims[0];
+    assert_eq!(curves["path"], "/hair/character_0");
+    assert_eq!(curves["type"], "linear");
+    assert_eq!(curves["wrap"], "nonperiodic");
+    let counts: Vec<u64> = serde_json::from_value(curves["counts"].clone()).unwrap();
+    assert_eq!(
+        counts,
+        segments.iter().map(|s| *s as u64 + 1).collect::<Vec<_>>()
+    );
+    let usd_points: Vec<[f32; 3]> = serde_json::from_value(curves["points"].clone()).unwrap();
+    assert_eq!(
+        usd_points, points,
+        "USD points equal the .hair points, bit for bit"
+    );
+    let widths: Vec<f32> = serde_json::from_value(curves["widths"].clone()).unwrap();
+    assert_eq!(curves["widths_interpolation"], "vertex");
+    assert_eq!(widths, thickness, "USD widths equal the .hair thickness");
+    // Tapering: root 0.008 cm, tip 35% of it.
+    assert_eq!(widths[0], 0.008);
+    assert!((widths[12] - 0.0028).abs() < 1e-6, "{}", widths[12]);
+    let extent: Vec<[f32; 3]> = serde_json::from_value(curves["extent"].clone()).unwrap();
+    let computed: Vec<[f32; 3]> =
+        serde_json::from_value(curves["computed_extent"].clone()).unwrap();
+    for (a, b) in extent.iter().flatten().zip(computed.iter().flatten()) {
+        assert!(
+            (a - b).abs() < 1e-5,
+            "extent {extent:?} vs USD's {computed:?}"
+        );
+    }
+    assert_eq!(curves["st_interpolation"], "uniform");
+    assert_eq!(curves["st_count"], 400);
+    assert_eq!(curves["color_interpolation"], "uniform");
+    let colours: Vec<[f32; 3]> = serde_json::from_value(curves["colors"].clone()).unwrap();
+    assert_eq!(colours.len(), 400);
+    assert!(colours.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
 }

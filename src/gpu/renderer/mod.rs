@@ -47,7 +47,7 @@ mod pipeline;
 mod shadows;
 
 pub use self::composite::FrameTargets;
-pub use self::hair::{level_shadow_stride, shadow_stride};
+pub use self::hair::{level_shadow_stride, shadow_stride, TIP_WIDTH_FRACTION};
 pub use self::head::head_vertices;
 pub use self::pipeline::COLOR_FORMAT;
 pub use self::shadows::SHADOW_MAP_SIZE;
