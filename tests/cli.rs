@@ -755,3 +755,35 @@ fn usd_core_reads_the_usda_export_and_its_points_equal_the_hair_export() {
     assert_eq!(colours.len(), 400);
     assert!(colours.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
 }
+
+#[test]
+fn an_atomic_write_that_fails_part_way_keeps_the_previous_file() {
+    // The writer `render` and `export` share, failing after some bytes as a
+    // full disk would (render's PNG path cannot run under `ulimit -f`:
+    // lavapipe itself needs to write files to start).
+    let dir = scratch("atomic");
+    let target = dir.join("picture.png");
+    std::fs::write(&target, "the previous picture").unwrap();
+    let result = hairmesh::files::write_atomically(&target, |writer| {
+        use std::io::Write;
+        writer.write_all(&[0u8; 100_000])?;
+        Err(std::io::Error::other("disk full"))
+    });
+    let err = result.expect_err("the writer failed");
+    assert!(
+        err.contains("cannot write") && err.contains("disk full"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        "the previous picture"
+    );
+    assert_eq!(listing(&dir), ["picture.png"]);
+    // And a write that succeeds replaces the file whole.
+    hairmesh::files::write_atomically(&target, |writer| {
+        std::io::Write::write_all(writer, b"a new picture")
+    })
+    .unwrap();
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "a new picture");
+    assert_eq!(listing(&dir), ["picture.png"]);
+}
