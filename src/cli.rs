@@ -455,7 +455,7 @@ fn run(command: Command) -> Result<String, String> {
             let _ = writeln!(out, "strand vertices  {points}");
             let _ = writeln!(
                 out,
-                "explicit bytes   {explicit_bytes} (positions only, as in a .hair file)"
+                "explicit bytes   {explicit_bytes} (positions only, 12 bytes a point; a .hair export adds 16 for thickness and colour)"
             );
             let ratio = explicit_bytes as f64 / mesh_bytes as f64;
             let _ = if ratio >= 1.0 {

@@ -607,10 +607,11 @@ impl Preset {
         let bytes = self.strand_bytes();
         (bytes > LARGE_STRAND_BYTES).then(|| {
             format!(
-                "note: {} strands x {} vertices take {:.1} GiB of memory once generated (32 bytes per vertex)",
+                "note: {} strands x {} vertices take {:.1} GiB of memory once generated ({} bytes per vertex)",
                 self.strands.count,
                 self.strands.segments + 1,
-                bytes as f64 / (1u64 << 30) as f64
+                bytes as f64 / (1u64 << 30) as f64,
+                std::mem::size_of::<crate::layout::StrandVertex>()
             )
         })
     }

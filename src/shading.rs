@@ -98,6 +98,15 @@ pub fn sigma_a_from_colour(colour: Vec3) -> Vec3 {
     Vec3::new(channel(colour.x), channel(colour.y), channel(colour.z))
 }
 
+/// One strand's absorption at `w`: the look's `sigma_a` varied per strand
+/// by its `shade` (0..1) times the look's `variation`, and a little lighter
+/// toward the tip (weathered). The CPU twin of the pigment lines of
+/// `shaders/strands.wgsl`.
+pub fn strand_sigma_a(sigma_a: Vec3, shade: f32, variation: f32, w: f32) -> Vec3 {
+    let varied = (shade - 0.5) * 2.0 * variation;
+    sigma_a * (1.0 - 0.45 * varied) * (1.0 + (0.8 - 1.0) * w * w)
+}
+
 /// The colour of a hair volume of absorption `sigma_a`: the inverse of
 /// [`sigma_a_from_colour`].
 pub fn colour_from_sigma_a(sigma_a: Vec3) -> Vec3 {

@@ -247,16 +247,7 @@ fn bad_input_is_a_one_line_error_and_a_failing_exit() {
         (vec!["info", "--set", "fuzz.amplitude=-1"], "fuzz.amplitude"),
     ];
     for (args, expected) in cases {
-        let out = hairmesh(&args);
-        let err = stderr(&out);
-        assert!(!out.status.success(), "{args:?} should fail");
-        assert!(err.contains(expected), "{args:?}: {err:?}");
-        assert_eq!(
-            err.trim_end().lines().count(),
-            1,
-            "{args:?}: one line, got {err:?}"
-        );
-        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+        assert_one_line_error(&hairmesh(&args), expected, &format!("{args:?}"));
     }
 }
 
@@ -399,6 +390,7 @@ fn assert_one_line_error(out: &Output, expected: &str, what: &str) {
     let err = stderr(out);
     assert!(!out.status.success(), "{what} should fail");
     assert_ne!(out.status.code(), Some(101), "{what} panicked: {err}");
+    assert!(!err.contains("panicked"), "{what} panicked: {err}");
     assert!(err.contains(expected), "{what}: {err:?} lacks {expected:?}");
     assert_eq!(err.trim_end().lines().count(), 1, "{what}: {err:?}");
 }

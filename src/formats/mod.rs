@@ -70,12 +70,16 @@ impl<'a> StrandExport<'a> {
     }
 
     /// Linear RGB colour at `vertex`: the shader's pigment, varied per
-    /// strand and a little lighter toward the tip (`strands.wgsl`).
+    /// strand and a little lighter toward the tip.
     pub fn colour(&self, vertex: &StrandVertex) -> [f32; 3] {
-        let variation = (vertex.shade - 0.5) * 2.0 * self.variation;
-        let tip = 1.0 + (0.8 - 1.0) * vertex.w * vertex.w;
-        crate::shading::colour_from_sigma_a(self.sigma_a * (1.0 - 0.45 * variation) * tip)
-            .to_array()
+        use crate::shading::{colour_from_sigma_a, strand_sigma_a};
+        colour_from_sigma_a(strand_sigma_a(
+            self.sigma_a,
+            vertex.shade,
+            self.variation,
+            vertex.w,
+        ))
+        .to_array()
     }
 
     /// The strands' bounds, widened by half the widest width (the extent

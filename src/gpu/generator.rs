@@ -221,6 +221,19 @@ impl GpuGenerator {
         ctx: &GpuContext,
         inputs: &GeneratorInputs,
     ) -> Result<GpuStrands, GpuError> {
+        let (scene, mut strands) = self.one_character(ctx, inputs)?;
+        strands.prepare(ctx, self, &scene, &scene.full_plan())?;
+        self.submit_generation(ctx, &strands);
+        Ok(strands)
+    }
+
+    /// The scene of one character generated from `inputs` (default
+    /// shading: only the strands matter), with its frame buffers.
+    fn one_character(
+        &self,
+        ctx: &GpuContext,
+        inputs: &GeneratorInputs,
+    ) -> Result<(SceneData, GpuStrands), GpuError> {
         let scene = SceneData::new(
             ctx,
             std::slice::from_ref(&CharacterInputs {
@@ -229,12 +242,15 @@ impl GpuGenerator {
                 width: 0.008,
             }),
         )?;
-        let mut strands = GpuStrands::new(ctx, self, &scene, StrandMode::OnTheFly)?;
-        strands.prepare(ctx, self, &scene, &scene.full_plan())?;
+        let strands = GpuStrands::new(ctx, self, &scene, StrandMode::OnTheFly)?;
+        Ok((scene, strands))
+    }
+
+    /// Records and submits the prepared plan's generation.
+    fn submit_generation(&self, ctx: &GpuContext, strands: &GpuStrands) {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        self.dispatch(&mut encoder, &strands, None);
+        self.dispatch(&mut encoder, strands, None);
         ctx.queue.submit([encoder.finish()]);
-        Ok(strands)
     }
 
     /// Generates one character's strands at full detail and reads them
@@ -249,15 +265,7 @@ impl GpuGenerator {
         inputs: &GeneratorInputs,
         max_vertices: u64,
     ) -> Result<Vec<StrandVertex>, GpuError> {
-        let scene = SceneData::new(
-            ctx,
-            std::slice::from_ref(&CharacterInputs {
-                inputs: inputs.clone(),
-                shading: Shading::default(),
-                width: 0.008,
-            }),
-        )?;
-        let mut strands = GpuStrands::new(ctx, self, &scene, StrandMode::OnTheFly)?;
+        let (scene, mut strands) = self.one_character(ctx, inputs)?;
         let full = scene.full_plan();
         let chunks = full
             .split(max_vertices.min(vertex_budget(ctx)))
@@ -265,9 +273,7 @@ impl GpuGenerator {
         let mut vertices = Vec::with_capacity(full.vertices as usize);
         for chunk in &chunks {
             strands.prepare(ctx, self, &scene, chunk)?;
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            self.dispatch(&mut encoder, &strands, None);
-            ctx.queue.submit([encoder.finish()]);
+            self.submit_generation(ctx, &strands);
             vertices.extend(strands.read_back(ctx)?);
         }
         Ok(vertices)
@@ -389,34 +395,21 @@ impl SceneData {
                 "{strand_base} strands are more than one scene can index"
             )));
         }
-        let bytes = |n: usize, size: usize| (n * size) as u64;
-        let hair_mesh_bytes = bytes(gpu.len(), std::mem::size_of::<CharacterGpu>())
-            + bytes(mesh.len(), std::mem::size_of::<MeshVertex>())
-            + bytes(faces.len(), 16)
-            + bytes(first.len(), 4)
-            + bytes(
-                tips.len(),
-                std::mem::size_of::<crate::style::clump::ClumpTexel>(),
-            );
+        let characters: &[u8] = bytemuck::cast_slice(&gpu);
+        let inputs: [(&'static str, &[u8]); 4] = [
+            ("the hair mesh vertices", bytemuck::cast_slice(&mesh)),
+            ("the hair mesh faces", bytemuck::cast_slice(&faces)),
+            ("the strand allocation", bytemuck::cast_slice(&first)),
+            ("the tip texture", bytemuck::cast_slice(&tips)),
+        ];
+        let hair_mesh_bytes =
+            (characters.len() + inputs.iter().map(|(_, b)| b.len()).sum::<usize>()) as u64;
         // Each input is one storage binding: one too big for the device is
         // refused here, with the limit named, rather than by wgpu's
         // validation (a panic) when it is bound.
         let limit = binding_limit(ctx);
-        for (what, needed) in [
-            (
-                "the hair mesh vertices",
-                bytes(mesh.len(), std::mem::size_of::<MeshVertex>()),
-            ),
-            ("the hair mesh faces", bytes(faces.len(), 16)),
-            ("the strand allocation", bytes(first.len(), 4)),
-            (
-                "the tip texture",
-                bytes(
-                    tips.len(),
-                    std::mem::size_of::<crate::style::clump::ClumpTexel>(),
-                ),
-            ),
-        ] {
+        for (what, contents) in inputs {
+            let needed = contents.len() as u64;
             if needed > limit {
                 return Err(GpuError::TooLarge {
                     what,
@@ -426,12 +419,13 @@ impl SceneData {
                 });
             }
         }
+        let [mesh_vertices, face_bytes, first_strand, tip_texture] = inputs.map(|(_, b)| b);
         Ok(SceneData {
-            characters: storage_buffer(ctx, "characters", bytemuck::cast_slice(&gpu)),
-            mesh_vertices: storage_buffer(ctx, "mesh vertices", bytemuck::cast_slice(&mesh)),
-            faces: storage_buffer(ctx, "faces", bytemuck::cast_slice(&faces)),
-            first_strand: storage_buffer(ctx, "first strand", bytemuck::cast_slice(&first)),
-            tip_texture: storage_buffer(ctx, "tip texture", bytemuck::cast_slice(&tips)),
+            characters: storage_buffer(ctx, "characters", characters),
+            mesh_vertices: storage_buffer(ctx, "mesh vertices", mesh_vertices),
+            faces: storage_buffer(ctx, "faces", face_bytes),
+            first_strand: storage_buffer(ctx, "first strand", first_strand),
+            tip_texture: storage_buffer(ctx, "tip texture", tip_texture),
             first_strands,
             mesh_bases,
             segments,
@@ -515,9 +509,7 @@ impl GpuStrands {
             let plan = scene.full_plan();
             strands.reserve_vertices(ctx, generator, scene, plan.vertices)?;
             strands.prepare(ctx, generator, scene, &plan)?;
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            generator.dispatch(&mut encoder, &strands, None);
-            ctx.queue.submit([encoder.finish()]);
+            generator.submit_generation(ctx, &strands);
             strands.mode = StrandMode::Explicit;
         }
         Ok(strands)
