@@ -20,21 +20,27 @@ pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
 /// Reads `path` as UTF-8 text of at most [`MAX_INPUT_BYTES`].
 pub fn read_text(path: &Path) -> Result<String, String> {
+    let bytes = read_bytes(path, MAX_INPUT_BYTES)?;
+    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text ({e})"))
+}
+
+/// Reads `path` whole if it holds at most `limit` bytes.
+pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
     // Reading one byte more than the limit tells an oversized input from
     // one exactly at it, also for files whose size metadata cannot be
     // trusted (pipes, /dev/zero).
     let mut bytes = Vec::new();
-    file.take(MAX_INPUT_BYTES + 1)
+    file.take(limit + 1)
         .read_to_end(&mut bytes)
         .map_err(|e| e.to_string())?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
+    if bytes.len() as u64 > limit {
         return Err(format!(
             "larger than the {} MiB limit for an input file",
-            MAX_INPUT_BYTES >> 20
+            limit >> 20
         ));
     }
-    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text ({e})"))
+    Ok(bytes)
 }
 
 /// Where `path` is or would be, made absolute (its directory resolved, so

@@ -11,10 +11,13 @@
 //!           strands::generate (CPU reference, mirrors the WGSL kernel)
 //!                                   │
 //!                          StrandVertex buffer ──► formats (.hair, .usda export)
+//!   formats (.hair, .usda grooms in; .obj hair meshes in and out)
 //! ```
 //!
-//! * [`hairmesh`]: the hair mesh model, its validation, its JSON format and
-//!   the built-in hair meshes fitted to the built-in [`head`].
+//! * [`hairmesh`]: the hair mesh model, its validation, its JSON format, its
+//!   evaluation (corner curves through the layers, points inside a bundle) and
+//!   the built-in hair meshes fitted to the built-in [`head`]. It depends on
+//!   neither strands nor styling: data flows hairmesh -> strands -> style.
 //! * [`style`]: the five styling operations of the paper's supplement.
 //! * [`noise`] and [`hash`]: Improved Noise and integer hashing, bit-for-bit
 //!   the same as the WGSL in `shaders/shared/`.

@@ -862,7 +862,7 @@ impl Preset {
             return Ok(mesh);
         }
         let name = self.hair_mesh.clone();
-        hairmesh::file::load(Path::new(&self.hair_mesh)).map_err(|e| match e {
+        crate::formats::load_hair_mesh(Path::new(&self.hair_mesh)).map_err(|e| match e {
             // Not there or not readable: perhaps a misspelt built-in.
             hairmesh::file::FileError::Io { message, .. } => {
                 PresetError::HairMesh { name, message }

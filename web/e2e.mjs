@@ -47,7 +47,28 @@ async function waitReady(frameOrPage, label) {
   return state === "ready";
 }
 
+// Playwright's screenshot waits for the page's next frame; SwiftShader on two
+// busy cores can take tens of seconds to draw one (an animated crowd most of
+// all), so wait longer than its 30 s default. A screenshot that still does not
+// come back is a failed check (when it measures something) or a skipped
+// artifact, never a crash of the whole run.
+const SCREENSHOT_TIMEOUT = 240_000;
+async function screenshot(page, label) {
+  try {
+    return await page.screenshot({ timeout: SCREENSHOT_TIMEOUT });
+  } catch (error) {
+    console.log(`  no screenshot of ${label}: ${error.message.split("\n")[0]}`);
+    return null;
+  }
+}
+async function saveArtifact(page, label, path) {
+  if (!path) return;
+  const shot = await screenshot(page, label);
+  if (shot) writeFileSync(path, shot);
+}
+
 function hairPixelFraction(png) {
+  if (!png) return 0;
   const image = PNG.sync.read(png);
   let hair = 0;
   for (let i = 0; i < image.data.length; i += 4) {
@@ -84,10 +105,10 @@ try {
   // 1. The default look: ready, hair on the canvas, the resolved preset.
   await page.goto(`${base}/index.html`);
   if (await waitReady(page, "index.html")) {
-    const shot = await page.screenshot();
+    const shot = await screenshot(page, "the default look");
     const fraction = hairPixelFraction(shot);
     check(fraction > 0.02, `hair pixels on the canvas (${(fraction * 100).toFixed(1)}% of the page)`);
-    if (screenshotPath) writeFileSync(screenshotPath, shot);
+    if (screenshotPath && shot) writeFileSync(screenshotPath, shot);
     const preset = await page.evaluate(() => window.hairmesh.preset());
     check(sameJson(preset, expectations[""]), "window.hairmesh.preset() is the default preset");
   }
@@ -136,7 +157,7 @@ try {
       const restoredNotice = await page.getAttribute("canvas", "data-notice");
       check(/device was lost/.test(restoredNotice ?? ""), `data-notice says what happened: ${restoredNotice}`);
       await page.waitForTimeout(1000);
-      const fraction = hairPixelFraction(await page.screenshot());
+      const fraction = hairPixelFraction(await screenshot(page, "the restored viewer"));
       check(fraction > 0.02, `hair on the canvas again (${(fraction * 100).toFixed(1)}% of the page)`);
     }
   }
@@ -156,7 +177,7 @@ try {
       && first.hair_draws === 3 * first.draws_per_pass && first.head_draws === 2,
       `the crowd is one dispatch, ${first.hair_draws} hair draws and ${first.head_draws} head draws`);
     check(later.time > first.time, `the animation plays (t = ${first.time?.toFixed(2)} s, then ${later.time?.toFixed(2)} s)`);
-    if (screenshotPath) writeFileSync(screenshotPath.replace(/\.png$/, "-crowd.png"), await page.screenshot());
+    await saveArtifact(page, "the crowd", screenshotPath?.replace(/\.png$/, "-crowd.png"));
   }
 
   // 6. The embedding example shows two viewers.
@@ -170,7 +191,7 @@ try {
     const ready = (await canvas.count()) === 1;
     check(ready, `embedded viewer #${id} reaches ready (${((Date.now() - start) / 1000).toFixed(1)} s)`);
   }
-  if (screenshotPath) writeFileSync(screenshotPath.replace(/\.png$/, "-embed.png"), await page.screenshot());
+  await saveArtifact(page, "embed.html", screenshotPath?.replace(/\.png$/, "-embed.png"));
 } finally {
   await browser.close();
 }

@@ -1,6 +1,11 @@
-//! Groom file formats: generated strands out, as cyHair `.hair`
-//! ([`cyhair`]) and as a text USD layer of `BasisCurves` ([`usd`]).
+//! File formats other than the project's own JSON:
 //!
+//! * grooms (explicit strands) out and in: cyHair `.hair` ([`cyhair`]) and
+//!   a text USD layer of `BasisCurves` ([`usd`]); read into a [`groom::Groom`];
+//! * hair meshes in and out as Wavefront OBJ ([`obj`]), beside the JSON of
+//!   [`crate::hairmesh::file`]: [`load_hair_mesh`] picks by extension.
+//!
+//! The export:
 //! Both formats carry the same strands ([`StrandExport`]): the generated
 //! points (root first, at uniform steps of w, so linear curves through them
 //! are exact), a width per point that tapers from `strands.width` at the
@@ -10,7 +15,13 @@
 //! Lengths are centimetres, +Y is up.
 
 pub mod cyhair;
+pub mod groom;
+pub mod obj;
 pub mod usd;
+
+use crate::hairmesh::file::FileError;
+use crate::hairmesh::HairMesh;
+use std::path::Path;
 
 use crate::layout::StrandVertex;
 use crate::preset::Preset;
@@ -95,4 +106,25 @@ impl<'a> StrandExport<'a> {
         let half = Vec3::splat(self.root_width * 0.5);
         (min - half, max + half)
     }
+}
+
+/// Reads and validates a hair mesh file: OBJ when the name ends in `.obj`,
+/// else the JSON format.
+pub fn load_hair_mesh(path: &Path) -> Result<HairMesh, FileError> {
+    let text = crate::files::read_text(path).map_err(|message| FileError::Io {
+        path: path.display().to_string(),
+        message,
+    })?;
+    if has_extension(path, "obj") {
+        let stem = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        obj::from_obj(&text, &stem)
+    } else {
+        crate::hairmesh::file::from_json(&text)
+    }
+}
+
+/// Whether `path`'s extension is `extension` (ASCII case ignored).
+pub fn has_extension(path: &Path, extension: &str) -> bool {
+    path.extension()
+        .is_some_and(|e| e.to_string_lossy().eq_ignore_ascii_case(extension))
 }

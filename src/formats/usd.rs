@@ -1,4 +1,5 @@
-//! Writer for a text USD layer (`.usda`) of `BasisCurves`.
+//! A text USD layer (`.usda`) of `BasisCurves`: writer, and reader
+//! ([`read_usda`], in `usd/reader.rs`).
 //!
 //! The layer is what a groom tool reads from USD: stage metadata
 //! `upAxis = "Y"` and `metersPerUnit = 0.01` (centimetres), a root `Xform`
@@ -18,6 +19,9 @@
 
 use super::StrandExport;
 use std::io::{self, Write};
+
+mod reader;
+pub use reader::read_usda;
 
 /// Writes `characters` (one `BasisCurves` prim each) as a `.usda` layer.
 pub fn write_usda(out: &mut impl Write, characters: &[StrandExport]) -> io::Result<()> {

@@ -18,7 +18,8 @@ use crate::lod::{
     bundle_extents, plan_frame, BundleExtent, CharacterView, FramePlan, LodSettings, ViewInfo,
 };
 use crate::scene::{Motion, Scene};
-use crate::strands::{GeneratorInputs, HairMeshArrays};
+use crate::hairmesh::evaluate::HairMeshArrays;
+use crate::strands::GeneratorInputs;
 
 /// How a frame is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -13,7 +13,7 @@
 
 use super::{HairMesh, Layer, Tie, NO_CORNER};
 use crate::head::{head_radius, outside_distance};
-use crate::strands::{
+use super::evaluate::{
     catmull_rom_span, column_span, evaluate_point, face_corner_weights, HairMeshArrays,
 };
 use glam::{Vec2, Vec3};

@@ -84,6 +84,9 @@ pub enum FileError {
     Unit(String),
     #[error("invalid hair mesh: {0}")]
     Invalid(#[from] MeshError),
+    /// A line of an OBJ hair mesh (`crate::formats::obj`); line 0: the file as a whole.
+    #[error("{}", if *line == 0 { format!("hair mesh OBJ: {message}") } else { format!("hair mesh OBJ line {line}: {message}") })]
+    Obj { line: usize, message: String },
 }
 
 /// Parses and validates a hair mesh from JSON text.

@@ -24,6 +24,7 @@
 //! is in [`file`] and documented in the README.
 
 pub mod builtin;
+pub mod evaluate;
 pub mod file;
 
 use glam::{Vec2, Vec3};

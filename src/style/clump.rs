@@ -33,7 +33,7 @@
 use super::pow_safe;
 pub use crate::layout::ClumpTexel;
 use crate::noise::noise_gradient;
-use crate::strands::{blend_uv, face_corner_weights, HairMeshArrays};
+use crate::hairmesh::evaluate::{blend_uv, face_corner_weights, HairMeshArrays};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 

@@ -274,13 +274,13 @@ pub fn head_vertices(head: &TriangleMesh, hair: &[&HairMesh]) -> Vec<HeadVertex>
 /// sampled finely face by face.
 fn scalp_weights(head: &TriangleMesh, mesh: &HairMesh) -> Vec<f32> {
     let mut roots = Vec::new();
-    let arrays = crate::strands::HairMeshArrays::new(mesh);
+    let arrays = crate::hairmesh::evaluate::HairMeshArrays::new(mesh);
     for face in &arrays.faces {
         for i in 0..=4 {
             for j in 0..=4 {
                 let local = Vec2::new(i as f32, j as f32) / 4.0;
-                let weights = crate::strands::face_corner_weights(face, local);
-                roots.push(crate::strands::evaluate_point(&arrays, face, weights, 0.0).position);
+                let weights = crate::hairmesh::evaluate::face_corner_weights(face, local);
+                roots.push(crate::hairmesh::evaluate::evaluate_point(&arrays, face, weights, 0.0).position);
             }
         }
     }

@@ -1,0 +1,420 @@
+//! A groom: explicit strands read from a file (cyHair `.hair` or a text USD
+//! layer), to be drawn by the same renderer as generated hair.
+//!
+//! ```text
+//!  .hair ─cyhair::read_hair─┐
+//!                           ├─> Groom (points, counts, widths; file units, file up axis)
+//!  .usda ─usd::read_usda────┘      ─place(up, scale)─> Y-up centimetres
+//!                                  ─drawable(budget)─> StrandVertex[strands x (S+1)], root widths
+//! ```
+//!
+//! **Placement.** The renderer, the head and the camera work in Y-up
+//! centimetres. USD records its up axis and units (`upAxis`,
+//! `metersPerUnit`), and its strands are converted from them; cyHair records
+//! neither, so a `.hair` file is taken as Y-up centimetres (what
+//! `hairmesh export` writes) unless `--up z` or `--scale` say otherwise.
+//! Z-up is turned to Y-up by a rotation of -90° about X ((x, y, z) ->
+//! (x, z, -y)), which keeps the handedness.
+//!
+//! **Drawing.** The renderer draws every strand with one vertex count: a
+//! groom whose strands all have `S + 1` points is drawn from its points as
+//! they are; otherwise each strand is resampled at `S + 1` points evenly
+//! spaced along its length (S the most points of a strand, at most
+//! [`MAX_DRAWN_SEGMENTS`]), which keeps a polyline exactly where it had
+//! fewer points. Each strand is drawn with its root width, tapering as
+//! generated hair does; its stored colours are reported, and the look's
+//! shading (melanin, roughness) colours it, live in the viewer.
+
+use crate::hash::{pcg_hash, unit_float};
+use crate::layout::StrandVertex;
+use glam::Vec3;
+use std::path::Path;
+
+/// The largest groom file read, bytes: a 100 000-strand groom is about
+/// 100 MB as `.hair` and 150 MB as `.usda`.
+pub const MAX_GROOM_BYTES: u64 = 1 << 30;
+/// Most segments a drawn groom strand has.
+pub const MAX_DRAWN_SEGMENTS: u32 = 64;
+/// Largest coordinate magnitude of a placed groom, cm (100 m): past it a
+/// wrong unit is far more likely than a real groom.
+pub const MAX_COORDINATE: f32 = 1e4;
+
+/// Which axis a file's "up" is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(not(target_arch = "wasm32"), derive(clap::ValueEnum))]
+pub enum UpAxis {
+    Y,
+    Z,
+}
+
+impl UpAxis {
+    pub fn name(self) -> &'static str {
+        match self {
+            UpAxis::Y => "Y",
+            UpAxis::Z => "Z",
+        }
+    }
+}
+
+/// Strands as a file holds them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Groom {
+    /// "cyHair" or "USD".
+    pub format: &'static str,
+    /// Every strand's points, root first, strand after strand.
+    pub points: Vec<Vec3>,
+    /// Points of each strand (each at least 2).
+    pub counts: Vec<u32>,
+    /// Width (diameter) of every point, in the file's units; `None` where
+    /// the file gives none (the look's width is drawn).
+    pub widths: Option<Vec<f32>>,
+    /// The up axis the file records (`None`: the format records none).
+    pub up_axis: Option<UpAxis>,
+    /// Metres per file unit, where the file records it.
+    pub meters_per_unit: Option<f64>,
+    /// What was read but not used, or worked around (one line each).
+    pub notes: Vec<String>,
+}
+
+/// How a groom was placed in Y-up centimetres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    pub up_axis: UpAxis,
+    /// Whether the up axis came from the file (else assumed or `--up`).
+    pub up_from_file: bool,
+    pub cm_per_unit: f32,
+    /// Where the scale came from: "the file", "--scale", "assumed".
+    pub scale_source: &'static str,
+}
+
+impl Groom {
+    /// Reads a groom file, choosing the reader by extension.
+    pub fn read(path: &Path) -> Result<Groom, String> {
+        let shown = path.display();
+        let extension = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        if !matches!(extension.as_str(), "hair" | "usda" | "usd" | "usdc" | "usdz") {
+            return Err(format!(
+                "groom {shown}: unsupported extension; a groom is a cyHair .hair or a text USD .usda file"
+            ));
+        }
+        let bytes = crate::files::read_bytes(path, MAX_GROOM_BYTES)
+            .map_err(|e| format!("cannot read groom {shown}: {e}"))?;
+        Self::from_bytes(&extension, &bytes).map_err(|e| format!("groom {shown}: {e}"))
+    }
+
+    /// Parses a groom from `bytes`, in the format `extension` names.
+    pub fn from_bytes(extension: &str, bytes: &[u8]) -> Result<Groom, String> {
+        match extension {
+            "hair" => super::cyhair::read_hair(bytes),
+            _ if bytes.starts_with(b"PXR-USDC") || bytes.starts_with(b"PK\x03\x04") => Err(
+                "binary USD (usdc or usdz) is not read: convert it to text with `usdcat IN -o OUT.usda`"
+                    .into(),
+            ),
+            _ => {
+                let text = std::str::from_utf8(bytes)
+                    .map_err(|e| format!("not a text USD layer: not UTF-8 ({e})"))?;
+                super::usd::read_usda(text)
+            }
+        }
+    }
+
+    /// A groom from parsed arrays: checks that the counts add up and every
+    /// point is finite, and drops strands of a single point (nothing to
+    /// draw) with a note.
+    pub fn new(
+        format: &'static str,
+        points: Vec<Vec3>,
+        counts: Vec<u32>,
+        widths: Option<Vec<f32>>,
+    ) -> Result<Groom, String> {
+        let total: u64 = counts.iter().map(|&c| c as u64).sum();
+        if total != points.len() as u64 {
+            return Err(format!(
+                "the strands' point counts add up to {total}, but there are {} points",
+                points.len()
+            ));
+        }
+        if let Some(widths) = &widths {
+            if widths.len() != points.len() {
+                return Err(format!(
+                    "{} widths for {} points",
+                    widths.len(),
+                    points.len()
+                ));
+            }
+        }
+        let mut first = 0usize;
+        for (strand, &count) in counts.iter().enumerate() {
+            for k in 0..count as usize {
+                let p = points[first + k];
+                if !p.is_finite() {
+                    return Err(format!(
+                        "point {k} of strand {strand} is {:?}: every point must be finite",
+                        p.to_array()
+                    ));
+                }
+                if let Some(w) = widths.as_ref().map(|w| w[first + k]) {
+                    if !(w.is_finite() && w >= 0.0) {
+                        return Err(format!(
+                            "the width of point {k} of strand {strand} is {w}: widths must be finite and not negative"
+                        ));
+                    }
+                }
+            }
+            first += count as usize;
+        }
+        let mut groom = Groom {
+            format,
+            points,
+            counts,
+            widths,
+            ..Groom::default()
+        };
+        let single = groom.counts.iter().filter(|&&c| c < 2).count();
+        if single > 0 {
+            groom.keep_strands(|count| count >= 2);
+            groom.notes.push(format!(
+                "{single} strand(s) of fewer than 2 points skipped (nothing to draw)"
+            ));
+        }
+        if groom.counts.is_empty() {
+            return Err("no strands".into());
+        }
+        Ok(groom)
+    }
+
+    fn keep_strands(&mut self, keep: impl Fn(u32) -> bool) {
+        let (mut points, mut counts) = (Vec::new(), Vec::new());
+        let mut widths = self.widths.as_ref().map(|_| Vec::new());
+        let mut first = 0usize;
+        for &count in &self.counts {
+            let range = first..first + count as usize;
+            if keep(count) {
+                counts.push(count);
+                points.extend_from_slice(&self.points[range.clone()]);
+                if let (Some(out), Some(all)) = (widths.as_mut(), self.widths.as_ref()) {
+                    out.extend_from_slice(&all[range]);
+                }
+            }
+            first += count as usize;
+        }
+        (self.points, self.counts, self.widths) = (points, counts, widths);
+    }
+
+    pub fn strand_count(&self) -> usize {
+        self.counts.len()
+    }
+
+    /// Converts the groom to Y-up centimetres: `up` and `scale` (cm per
+    /// file unit) override what the file records.
+    pub fn place(&mut self, up: Option<UpAxis>, scale: Option<f32>) -> Result<Placement, String> {
+        let up_axis = up.or(self.up_axis).unwrap_or(UpAxis::Y);
+        let (cm_per_unit, scale_source) = match (scale, self.meters_per_unit) {
+            (Some(s), _) => (s, "--scale"),
+            (None, Some(m)) => ((m * 100.0) as f32, "the file"),
+            (None, None) => (1.0, "assumed"),
+        };
+        if !(cm_per_unit.is_finite() && cm_per_unit > 0.0) {
+            return Err(format!(
+                "the scale is {cm_per_unit} cm per unit: it must be a positive number"
+            ));
+        }
+        for p in &mut self.points {
+            let q = match up_axis {
+                UpAxis::Y => *p,
+                UpAxis::Z => Vec3::new(p.x, p.z, -p.y),
+            };
+            *p = q * cm_per_unit;
+        }
+        if let Some(widths) = &mut self.widths {
+            widths.iter_mut().for_each(|w| *w *= cm_per_unit);
+        }
+        let (min, max) = self.bounds();
+        let largest = min.abs().max(max.abs()).max_element();
+        if largest > MAX_COORDINATE {
+            return Err(format!(
+                "placed at {cm_per_unit} cm per unit, the groom reaches {largest:e} cm from the origin (more than {MAX_COORDINATE} cm): give its units with --scale"
+            ));
+        }
+        Ok(Placement {
+            up_axis,
+            up_from_file: up.is_none() && self.up_axis.is_some(),
+            cm_per_unit,
+            scale_source,
+        })
+    }
+
+    /// The box around every point.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        self.points.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        )
+    }
+
+    /// A report of the groom and its placement, for the CLI and the viewer.
+    pub fn describe(&self, placement: &Placement) -> String {
+        let (min, max) = self.bounds();
+        let size = max - min;
+        let up = if placement.up_from_file {
+            format!("up axis {} (from the file)", placement.up_axis.name())
+        } else if self.up_axis.is_some() {
+            format!("up axis {} (--up)", placement.up_axis.name())
+        } else {
+            format!(
+                "up axis {} ({} records none; --up z turns a Z-up groom)",
+                placement.up_axis.name(),
+                self.format
+            )
+        };
+        let units = match placement.scale_source {
+            "assumed" => format!(
+                "units assumed cm ({} records none; --scale gives cm per unit)",
+                self.format
+            ),
+            source => format!("{} cm per unit ({source})", placement.cm_per_unit),
+        };
+        format!(
+            "{} groom: {} strands, {} points; {up}; {units}; {:.1} x {:.1} x {:.1} cm",
+            self.format,
+            self.strand_count(),
+            self.points.len(),
+            size.x,
+            size.y,
+            size.z
+        )
+    }
+
+    /// The strands as the renderer draws them: `S + 1` vertices each (see
+    /// the module docs), no more than `max_vertices` in all, and each
+    /// strand's root width (cm; `default_width` where the file has none).
+    pub fn drawable(&self, default_width: f32, max_vertices: u64) -> DrawableGroom {
+        let strands = self.strand_count() as u64;
+        let longest = self.counts.iter().copied().max().unwrap_or(2);
+        let budget = (max_vertices / strands.max(1)).saturating_sub(1).max(1);
+        let segments = (longest - 1).min(MAX_DRAWN_SEGMENTS).min(budget as u32).max(1);
+        let per_strand = segments as usize + 1;
+        let mut vertices = vec![StrandVertex::default(); self.strand_count() * per_strand];
+        let mut root_widths = Vec::with_capacity(self.strand_count());
+        let mut first = 0usize;
+        for (strand, (&count, out)) in self
+            .counts
+            .iter()
+            .zip(vertices.chunks_mut(per_strand))
+            .enumerate()
+        {
+            let points = &self.points[first..first + count as usize];
+            root_widths.push(self.widths.as_ref().map_or(default_width, |w| w[first]));
+            first += count as usize;
+            let mut arc = Vec::with_capacity(points.len());
+            let mut length = 0.0f32;
+            for (k, p) in points.iter().enumerate() {
+                if k > 0 {
+                    length += p.distance(points[k - 1]);
+                }
+                arc.push(length);
+            }
+            let w_of = |a: f32| if length > 0.0 { a / length } else { 0.0 };
+            let shade = unit_float(pcg_hash(strand as u32 ^ 0x9e37_79b9));
+            if points.len() == per_strand {
+                for (k, v) in out.iter_mut().enumerate() {
+                    v.position = points[k].to_array();
+                    v.w = w_of(arc[k]);
+                    v.shade = shade;
+                }
+            } else {
+                // Evenly along the length, walking the polyline once.
+                let mut segment = 0usize;
+                for (k, v) in out.iter_mut().enumerate() {
+                    let target = length * k as f32 / segments as f32;
+                    while segment + 2 < points.len() && arc[segment + 1] < target {
+                        segment += 1;
+                    }
+                    let span = arc[segment + 1] - arc[segment];
+                    let t = if span > 0.0 {
+                        ((target - arc[segment]) / span).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    v.position = points[segment].lerp(points[segment + 1], t).to_array();
+                    v.w = k as f32 / segments as f32;
+                    v.shade = shade;
+                }
+            }
+            crate::strands::write_tangents(out);
+        }
+        DrawableGroom {
+            vertices,
+            root_widths,
+            segments,
+        }
+    }
+}
+
+/// A groom as the renderer draws it.
+pub struct DrawableGroom {
+    /// `segments + 1` vertices per strand, strand after strand.
+    pub vertices: Vec<StrandVertex>,
+    /// Each strand's width at the root, cm.
+    pub root_widths: Vec<f32>,
+    pub segments: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_strands() -> Groom {
+        let points = vec![
+            Vec3::ZERO,
+            Vec3::new(0.0, -1.0, 0.0),
+            Vec3::new(0.0, -3.0, 0.0),
+            Vec3::X,
+            Vec3::new(1.0, -4.0, 0.0),
+        ];
+        Groom::new("test", points, vec![3, 2], Some(vec![0.1; 5])).unwrap()
+    }
+
+    #[test]
+    fn counts_that_do_not_add_up_and_nan_points_are_refused() {
+        let e = Groom::new("t", vec![Vec3::ZERO; 5], vec![3, 3], None).unwrap_err();
+        assert!(e.contains("add up to 6, but there are 5 points"), "{e}");
+        let mut points = vec![Vec3::ZERO; 4];
+        points[3].y = f32::NAN;
+        let e = Groom::new("t", points, vec![2, 2], None).unwrap_err();
+        assert!(e.contains("point 1 of strand 1"), "{e}");
+        let e = Groom::new("t", vec![Vec3::ZERO; 1], vec![1], None).unwrap_err();
+        assert_eq!(e, "no strands");
+    }
+
+    #[test]
+    fn z_up_turns_to_y_up_and_scale_applies_to_points_and_widths() {
+        let mut groom = two_strands();
+        groom.meters_per_unit = Some(0.1);
+        let placement = groom.place(Some(UpAxis::Z), None).unwrap();
+        assert_eq!(placement.cm_per_unit, 10.0);
+        assert_eq!(groom.points[1], Vec3::new(0.0, 0.0, 10.0));
+        assert_eq!(groom.widths.as_ref().unwrap()[0], 1.0);
+        let mut far = two_strands();
+        let e = far.place(None, Some(1e5)).unwrap_err();
+        assert!(e.contains("--scale"), "{e}");
+    }
+
+    #[test]
+    fn strands_are_resampled_evenly_along_their_length() {
+        let drawable = two_strands().drawable(0.01, u64::MAX);
+        assert_eq!(drawable.segments, 2);
+        // The second strand (2 points, length 4) gets a midpoint.
+        let mid = Vec3::from(drawable.vertices[4].position);
+        assert!((mid - Vec3::new(1.0, -2.0, 0.0)).length() < 1e-6);
+        // The first keeps its points; w follows its length.
+        assert_eq!(drawable.vertices[1].position, [0.0, -1.0, 0.0]);
+        assert!((drawable.vertices[1].w - 1.0 / 3.0).abs() < 1e-6);
+        assert_eq!(drawable.root_widths, vec![0.1, 0.1]);
+        // A budget of 4 vertices for 2 strands leaves one segment each.
+        assert_eq!(two_strands().drawable(0.01, 4).segments, 1);
+    }
+}
