@@ -7,12 +7,14 @@ use glam::{Mat4, Vec3};
 /// The middle of the built-in head's face, where close-ups look.
 const FACE: Vec3 = Vec3::new(0.0, 1.0, 0.0);
 
+/// The box around the built-in head (and its neck), cm.
+pub const HEAD_BOUNDS: (Vec3, Vec3) = (Vec3::new(-8.0, -24.0, -11.0), Vec3::new(8.0, 12.5, 12.0));
+
 /// The box around a hair mesh and the built-in head, with a margin for
 /// styling that reaches out of the mesh.
 pub fn scene_bounds(mesh: &HairMesh) -> (Vec3, Vec3) {
     let (min, max) = mesh.bounds();
-    let head_min = Vec3::new(-8.0, -24.0, -11.0);
-    let head_max = Vec3::new(8.0, 12.5, 12.0);
+    let (head_min, head_max) = HEAD_BOUNDS;
     (min.min(head_min) - 1.0, max.max(head_max) + 1.0)
 }
 

@@ -2,6 +2,7 @@
 //! Every failure is one line on stderr and a non-zero exit status.
 
 use crate::camera::LightDirection;
+use crate::formats::groom::Groom;
 use crate::formats::{self, StrandExport};
 use crate::gpu::frame::scene_camera;
 use crate::gpu::{
@@ -64,6 +65,17 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         scene: SceneArgs,
+        #[command(flatten)]
+        groom: GroomArgs,
+    },
+    /// Convert a hair mesh (a built-in name, or a .json or .obj file) to
+    /// hair mesh JSON or OBJ, by the output's extension.
+    Mesh {
+        /// A built-in hair mesh name (see `hairmesh meshes`) or a file.
+        mesh: String,
+        /// Output file: .json (hairmesh's format) or .obj (one object per layer).
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Time generation and drawing of 1, 10 and 100 characters, with and
     /// without LOD, on the fly and from stored (explicit) strands.
@@ -174,6 +186,34 @@ struct SceneArgs {
     /// Draw strands stored once (the explicit baseline) instead of generating them.
     #[arg(long)]
     explicit: bool,
+}
+
+/// `render --groom`: strands read from a file instead of generated.
+#[derive(Args, Clone)]
+struct GroomArgs {
+    /// Draw the strands of a groom file (cyHair .hair or text USD .usda)
+    /// with the look's shading, instead of generating the look.
+    #[arg(long)]
+    groom: Option<PathBuf>,
+    /// The groom's up axis (default: what the file records; Y for .hair,
+    /// which records none).
+    #[arg(long, value_enum, requires = "groom")]
+    up: Option<crate::formats::groom::UpAxis>,
+    /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
+    #[arg(long, value_parser = parse_scale, requires = "groom")]
+    scale: Option<f32>,
+    /// Draw the built-in head with the groom: on or off.
+    #[arg(long, value_enum, default_value_t = Switch::On)]
+    head: Switch,
+}
+
+fn parse_scale(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if v.is_finite() && v > 0.0 && (1e-6..=1e6).contains(&v) => Ok(v),
+        _ => Err(format!(
+            "expected centimetres per unit, a positive number within 1e-6..=1e6, got {text:?}"
+        )),
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -390,16 +430,72 @@ fn run(command: Command) -> Result<String, String> {
             camera,
             out,
             scene,
+            groom,
         } => {
             let preset = look.resolve()?;
-            files::check_output(&out, &["png"], &look.input_files(&preset))?;
-            let image = render_scene(&preset, size, camera, &scene.options())?;
+            let mut inputs = look.input_files(&preset);
+            inputs.extend(groom.groom.clone());
+            files::check_output(&out, &["png"], &inputs)?;
+            let image = match &groom.groom {
+                Some(path) => {
+                    if scene.scene == SceneKind::Crowd || scene.explicit {
+                        return Err("--groom draws one groom: --scene crowd and --explicit do not apply".into());
+                    }
+                    let mut strands = Groom::read(path)?;
+                    let placement = strands
+                        .place(groom.up, groom.scale)
+                        .map_err(|e| format!("groom {}: {e}", path.display()))?;
+                    eprintln!("{}", strands.describe(&placement));
+                    for note in &strands.notes {
+                        eprintln!("note: {note}");
+                    }
+                    let options = GroomRender {
+                        head: groom.head == Switch::On,
+                        light: scene.light,
+                        ribbon_pixels: scene.ribbon_pixels,
+                        framing: None,
+                    };
+                    Headless::new()?.render_groom(&strands, &preset, size, camera, &options)?
+                }
+                None if groom.head == Switch::Off => {
+                    return Err("--head off applies to --groom; a generated look is drawn on its head".into())
+                }
+                None => render_scene(&preset, size, camera, &scene.options())?,
+            };
             files::write_atomically(&out, |writer| {
                 image
                     .write_to(writer, image::ImageFormat::Png)
                     .map_err(std::io::Error::other)
             })?;
             eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
+        }
+        Command::Mesh { mesh, out: path } => {
+            let preset = Preset {
+                hair_mesh: mesh.clone(),
+                ..Preset::default()
+            };
+            let inputs: Vec<PathBuf> = builtin::builtin(&mesh)
+                .is_none()
+                .then(|| PathBuf::from(&mesh))
+                .into_iter()
+                .collect();
+            files::check_output(&path, &["json", "obj"], &inputs)?;
+            let hair_mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
+            let text = if formats::has_extension(&path, "obj") {
+                formats::obj::to_obj(&hair_mesh)
+            } else {
+                crate::hairmesh::file::to_json(&hair_mesh)
+            };
+            files::write_atomically(&path, |writer| {
+                std::io::Write::write_all(writer, text.as_bytes())
+            })?;
+            eprintln!(
+                "wrote hair mesh {} ({} layers, {} faces) to {}",
+                hair_mesh.name,
+                hair_mesh.layer_count(),
+                hair_mesh.faces.len(),
+                path.display()
+            );
         }
         Command::Bench(args) => out = crate::bench::run(&args)?,
         Command::Aa {
@@ -504,6 +600,18 @@ impl Default for RenderOptions {
     }
 }
 
+/// How `render --groom` draws a groom.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroomRender {
+    /// Draw the built-in head.
+    pub head: bool,
+    pub light: LightDirection,
+    pub ribbon_pixels: f32,
+    /// The box the camera frames and the shadows cover; `None`: the groom's
+    /// (and the head's). The tests give a look's, to compare like with like.
+    pub framing: Option<(glam::Vec3, glam::Vec3)>,
+}
+
 /// Generates and renders `preset` headless at full detail, at rest; shared
 /// by `render` and the snapshot tests.
 pub fn render_preset(
@@ -573,6 +681,43 @@ impl Headless {
             .map_err(|e| e.to_string())?;
         let pixels = frame
             .render_to_image(ctx, generator, renderer, &settings, &options.frame)
+            .map_err(|e| e.to_string())?;
+        image::RgbaImage::from_raw(size.0, size.1, pixels)
+            .ok_or_else(|| "renderer returned a short image".to_string())
+    }
+
+    /// Draws `groom` (placed) with `preset`'s shading and width.
+    pub fn render_groom(
+        &mut self,
+        groom: &Groom,
+        preset: &Preset,
+        size: (u32, u32),
+        camera: CameraArg,
+        options: &GroomRender,
+    ) -> Result<image::RgbaImage, String> {
+        let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
+        let drawn = crate::gpu::GroomRenderer::new(
+            ctx,
+            generator,
+            renderer,
+            groom,
+            &preset.shading,
+            preset.strands.width,
+            options.head,
+        )
+        .map_err(|e| e.to_string())?;
+        let bounds = options.framing.unwrap_or_else(|| drawn.scene_bounds());
+        let view = match options.framing {
+            Some(framing) => crate::camera::OrbitCamera::focused(framing, camera.yaw, camera.pitch, camera.zoom),
+            None => drawn.camera(camera.yaw, camera.pitch, camera.zoom),
+        };
+        let settings = RenderSettings {
+            light: options.light,
+            min_pixel_width: options.ribbon_pixels,
+            ..RenderSettings::new(size.0, size.1, view, bounds)
+        };
+        let pixels = drawn
+            .render_to_image(ctx, renderer, &settings)
             .map_err(|e| e.to_string())?;
         image::RgbaImage::from_raw(size.0, size.1, pixels)
             .ok_or_else(|| "renderer returned a short image".to_string())

@@ -340,7 +340,63 @@ impl GpuGenerator {
     }
 }
 
+impl CharacterGpu {
+    /// A character's generation parameters and shading (its table offsets zero).
+    pub fn look(params: crate::layout::GenerateParams, shading: &Shading, width: f32) -> Self {
+        CharacterGpu {
+            params,
+            mesh_base: 0,
+            face_base: 0,
+            first_strand_base: 0,
+            tip_base: 0,
+            strand_base: 0,
+            _pad0: [0; 3],
+            sigma_a: shading.sigma_a().to_array(),
+            specular: shading.specular,
+            root_width: width,
+            color_variation: shading.variation,
+            roughness: shading.roughness,
+            cuticle_tilt: shading.cuticle_tilt.to_radians(),
+            shading_model: match shading.model {
+                ShadingModel::Physical => 0,
+                ShadingModel::KajiyaKay => 1,
+            },
+            _pad1: [0; 3],
+        }
+    }
+}
+
 impl SceneData {
+    /// A scene of one character that has no hair mesh: strands given whole
+    /// (a groom read from a file) are drawn with its shading and `width`,
+    /// and nothing is generated.
+    pub fn stored(ctx: &GpuContext, shading: &Shading, width: f32) -> Self {
+        let params = bytemuck::Zeroable::zeroed();
+        let character = CharacterGpu::look(params, shading, width);
+        SceneData {
+            characters: storage_buffer(ctx, "characters", bytemuck::bytes_of(&character)),
+            mesh_vertices: storage_buffer(ctx, "mesh vertices", &[]),
+            faces: storage_buffer(ctx, "faces", &[]),
+            first_strand: storage_buffer(ctx, "first strand", &[]),
+            tip_texture: storage_buffer(ctx, "tip texture", &[]),
+            first_strands: vec![vec![0]],
+            mesh_bases: vec![0],
+            segments: 1,
+            full_strands: 0,
+            hair_mesh_bytes: 0,
+        }
+    }
+
+    /// Rewrites character `character`'s shading and root width (a live look edit).
+    pub fn write_shading(&self, ctx: &GpuContext, character: usize, shading: &Shading, width: f32) {
+        let look = CharacterGpu::look(bytemuck::Zeroable::zeroed(), shading, width);
+        // The shading fields follow the parameters and table offsets.
+        let start = std::mem::offset_of!(CharacterGpu, sigma_a);
+        let bytes = &bytemuck::bytes_of(&look)[start..];
+        let offset = (character * std::mem::size_of::<CharacterGpu>() + start) as u64;
+        ctx.queue.write_buffer(&self.characters, offset, bytes);
+    }
+
     /// Uploads every character's hair mesh, strand allocation, tip texture
     /// and look. All characters must share one segment count.
     pub fn new(ctx: &GpuContext, characters: &[CharacterInputs]) -> Result<Self, GpuError> {
@@ -361,27 +417,14 @@ impl SceneData {
         let mut strand_base = 0u64;
         for c in characters {
             let inputs = &c.inputs;
-            let sigma_a = c.shading.sigma_a();
             mesh_bases.push(mesh.len() as u32);
             gpu.push(CharacterGpu {
-                params: inputs.params,
                 mesh_base: mesh.len() as u32,
                 face_base: faces.len() as u32,
                 first_strand_base: first.len() as u32,
                 tip_base: tips.len() as u32,
                 strand_base: strand_base as u32,
-                _pad0: [0; 3],
-                sigma_a: sigma_a.to_array(),
-                specular: c.shading.specular,
-                root_width: c.width,
-                color_variation: c.shading.variation,
-                roughness: c.shading.roughness,
-                cuticle_tilt: c.shading.cuticle_tilt.to_radians(),
-                shading_model: match c.shading.model {
-                    ShadingModel::Physical => 0,
-                    ShadingModel::KajiyaKay => 1,
-                },
-                _pad1: [0; 3],
+                ..CharacterGpu::look(inputs.params, &c.shading, c.width)
             });
             strand_base += inputs.params.strand_count as u64;
             mesh.extend_from_slice(&inputs.mesh.vertices);
@@ -515,6 +558,58 @@ impl GpuStrands {
         Ok(strands)
     }
 
+    /// Strands given whole (a groom read from a file), stored and drawn as
+    /// the explicit baseline draws its baked strands: `vertices` holds
+    /// `segments + 1` per strand and `widths` each strand's width relative
+    /// to the scene's character width. `scene` is [`SceneData::stored`].
+    pub fn stored(
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        scene: &SceneData,
+        vertices: &[StrandVertex],
+        widths: &[f32],
+        segments: u32,
+    ) -> Result<Self, GpuError> {
+        let mut strands = GpuStrands::new(ctx, generator, scene, StrandMode::OnTheFly)?;
+        let per_strand = segments as u64 + 1;
+        strands.reserve_vertices(ctx, generator, scene, vertices.len() as u64)?;
+        ctx.queue
+            .write_buffer(&strands.vertices, 0, bytemuck::cast_slice(vertices));
+        let records: Vec<StrandRecord> = widths
+            .iter()
+            .enumerate()
+            .map(|(strand, &width)| StrandRecord {
+                vertex_base: (strand as u64 * per_strand) as u32,
+                character: 0,
+                width,
+                morph: 0.0,
+            })
+            .collect();
+        let record_bytes: &[u8] = bytemuck::cast_slice(&records);
+        if record_bytes.len() as u64 > binding_limit(ctx) {
+            return Err(GpuError::TooLarge {
+                what: "the strand records",
+                needed: record_bytes.len() as u64,
+                limit: binding_limit(ctx),
+                remedy: "draw a groom with fewer strands",
+            });
+        }
+        strands.records = storage_buffer(ctx, "stored strand records", record_bytes);
+        strands.capacity_strands = records.len() as u64;
+        strands.strand_count = records.len() as u32;
+        strands.vertex_count = vertices.len() as u64;
+        strands.vertices_per_strand = segments + 1;
+        strands.levels = vec![LevelRange {
+            segments,
+            first_strand: 0,
+            end_strand: records.len() as u32,
+            level: 0,
+            bundles: 1,
+        }];
+        strands.mode = StrandMode::Explicit;
+        Ok(strands)
+    }
+
     /// Bytes of the stored strands (the explicit baseline's memory).
     pub fn stored_bytes(scene: &SceneData) -> u64 {
         scene.full_strands
@@ -543,7 +638,9 @@ impl GpuStrands {
         self.vertices = ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("stored strands"),
             size: bytes.max(32),
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_SRC
+                | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         self.capacity_vertices = vertices;

@@ -17,10 +17,12 @@ pub mod bindings;
 pub mod context;
 pub mod frame;
 pub mod generator;
+pub mod groom;
 pub mod renderer;
 pub mod shaders;
 
 pub use context::{GpuContext, GpuError};
 pub use frame::{FrameOptions, FrameStats, SceneRenderer};
 pub use generator::{GpuGenerator, GpuStrands, StrandMode};
+pub use groom::GroomRenderer;
 pub use renderer::{Camera, RenderSettings, Renderer};

@@ -12,7 +12,7 @@ use crate::hairmesh::HairMesh;
 use crate::head::{head_mesh, tie_mesh, TriangleMesh};
 use crate::layout::{HeadInstance, HeadVertex};
 use crate::preset::Shading;
-use glam::{Mat4, Vec2};
+use glam::{Mat4, Vec2, Vec3};
 use std::sync::atomic::{AtomicU32, Ordering};
 use wgpu::util::DeviceExt;
 
@@ -159,8 +159,15 @@ impl HeadDraw {
     /// The ties of those hair meshes are drawn too, each on the heads of
     /// its channel.
     pub fn set_scalps(&mut self, ctx: &GpuContext, meshes: &[&HairMesh]) {
+        let roots: Vec<Vec<Vec3>> = meshes.iter().take(4).map(|mesh| root_samples(mesh)).collect();
+        self.set_scalp_roots(ctx, &roots, meshes);
+    }
+
+    /// Tints the scalp near `roots` (one set per channel) and draws the
+    /// ties of `meshes` (channel k: `meshes[k]`).
+    pub fn set_scalp_roots(&mut self, ctx: &GpuContext, roots: &[Vec<Vec3>], meshes: &[&HairMesh]) {
         let head = head_mesh();
-        let mut vertices = head_vertices(&head, meshes);
+        let mut vertices = head_vertices_over_roots(&head, roots);
         let mut indices = head.indices;
         for (channel, mesh) in meshes.iter().take(4).enumerate() {
             for tie in &mesh.ties {
@@ -245,10 +252,17 @@ impl HeadDraw {
 /// The head's vertices, with the scalp weights of up to four hair meshes
 /// (none: all skin).
 pub fn head_vertices(head: &TriangleMesh, hair: &[&HairMesh]) -> Vec<HeadVertex> {
-    let channels: Vec<Vec<f32>> = hair
+    let roots: Vec<Vec<Vec3>> = hair.iter().take(4).map(|mesh| root_samples(mesh)).collect();
+    head_vertices_over_roots(head, &roots)
+}
+
+/// The head's vertices, scalp (channel k) wherever it lies within a couple
+/// of centimetres of a point of `roots[k]`.
+pub fn head_vertices_over_roots(head: &TriangleMesh, roots: &[Vec<Vec3>]) -> Vec<HeadVertex> {
+    let channels: Vec<Vec<f32>> = roots
         .iter()
         .take(4)
-        .map(|mesh| scalp_weights(head, mesh))
+        .map(|roots| scalp_weights(head, roots))
         .collect();
     head.positions
         .iter()
@@ -269,10 +283,8 @@ pub fn head_vertices(head: &TriangleMesh, hair: &[&HairMesh]) -> Vec<HeadVertex>
         .collect()
 }
 
-/// Per head vertex, how much it is scalp under `mesh`: a vertex is scalp
-/// when it lies within a couple of centimetres of the root layer, which is
-/// sampled finely face by face.
-fn scalp_weights(head: &TriangleMesh, mesh: &HairMesh) -> Vec<f32> {
+/// The root layer of `mesh`, sampled finely face by face.
+fn root_samples(mesh: &HairMesh) -> Vec<Vec3> {
     let mut roots = Vec::new();
     let arrays = crate::hairmesh::evaluate::HairMeshArrays::new(mesh);
     for face in &arrays.faces {
@@ -284,6 +296,12 @@ fn scalp_weights(head: &TriangleMesh, mesh: &HairMesh) -> Vec<f32> {
             }
         }
     }
+    roots
+}
+
+/// Per head vertex, how much it is scalp under `roots`: fully within 0.8 cm
+/// of a root, fading out over the next 1.2 cm.
+fn scalp_weights(head: &TriangleMesh, roots: &[Vec3]) -> Vec<f32> {
     head.positions
         .iter()
         .map(|p| {

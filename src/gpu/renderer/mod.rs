@@ -167,6 +167,11 @@ impl Renderer {
         self.head.set_scalps(ctx, meshes);
     }
 
+    /// Tints the scalp near `roots` (a groom's roots: channel 0), no ties.
+    pub fn set_scalp_roots(&mut self, ctx: &GpuContext, roots: &[Vec3]) {
+        self.head.set_scalp_roots(ctx, &[roots.to_vec()], &[]);
+    }
+
     /// The heads to draw (one per character).
     pub fn set_heads(&mut self, ctx: &GpuContext, heads: &[HeadInstance]) {
         self.head.set_heads(ctx, heads);
