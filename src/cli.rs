@@ -68,6 +68,18 @@ enum Command {
         #[command(flatten)]
         groom: GroomArgs,
     },
+    /// Read a groom file (.hair or .usda) and report what it holds: strands,
+    /// points, up axis, units and size as `render --groom` would place it.
+    Groom {
+        /// A cyHair .hair or text USD .usda file.
+        file: PathBuf,
+        /// The groom's up axis (default: what the file records).
+        #[arg(long, value_enum)]
+        up: Option<crate::formats::groom::UpAxis>,
+        /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
+        #[arg(long, value_parser = parse_scale)]
+        scale: Option<f32>,
+    },
     /// Convert a hair mesh (a built-in name, or a .json or .obj file) to
     /// hair mesh JSON or OBJ, by the output's extension.
     Mesh {
@@ -439,7 +451,10 @@ fn run(command: Command) -> Result<String, String> {
             let image = match &groom.groom {
                 Some(path) => {
                     if scene.scene == SceneKind::Crowd || scene.explicit {
-                        return Err("--groom draws one groom: --scene crowd and --explicit do not apply".into());
+                        return Err(
+                            "--groom draws one groom: --scene crowd and --explicit do not apply"
+                                .into(),
+                        );
                     }
                     let mut strands = Groom::read(path)?;
                     let placement = strands
@@ -458,7 +473,10 @@ fn run(command: Command) -> Result<String, String> {
                     Headless::new()?.render_groom(&strands, &preset, size, camera, &options)?
                 }
                 None if groom.head == Switch::Off => {
-                    return Err("--head off applies to --groom; a generated look is drawn on its head".into())
+                    return Err(
+                        "--head off applies to --groom; a generated look is drawn on its head"
+                            .into(),
+                    )
                 }
                 None => render_scene(&preset, size, camera, &scene.options())?,
             };
@@ -468,6 +486,22 @@ fn run(command: Command) -> Result<String, String> {
                     .map_err(std::io::Error::other)
             })?;
             eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
+        }
+        Command::Groom { file, up, scale } => {
+            let mut groom = Groom::read(&file)?;
+            let placement = groom
+                .place(up, scale)
+                .map_err(|e| format!("groom {}: {e}", file.display()))?;
+            let _ = writeln!(out, "{}", groom.describe(&placement));
+            let (min, max) = groom.bounds();
+            let _ = writeln!(
+                out,
+                "bounds: ({:.2}, {:.2}, {:.2}) to ({:.2}, {:.2}, {:.2}) cm, Y up",
+                min.x, min.y, min.z, max.x, max.y, max.z
+            );
+            for note in &groom.notes {
+                let _ = writeln!(out, "note: {note}");
+            }
         }
         Command::Mesh { mesh, out: path } => {
             let preset = Preset {
@@ -708,7 +742,9 @@ impl Headless {
         .map_err(|e| e.to_string())?;
         let bounds = options.framing.unwrap_or_else(|| drawn.scene_bounds());
         let view = match options.framing {
-            Some(framing) => crate::camera::OrbitCamera::focused(framing, camera.yaw, camera.pitch, camera.zoom),
+            Some(framing) => {
+                crate::camera::OrbitCamera::focused(framing, camera.yaw, camera.pitch, camera.zoom)
+            }
             None => drawn.camera(camera.yaw, camera.pitch, camera.zoom),
         };
         let settings = RenderSettings {

@@ -779,3 +779,255 @@ fn an_atomic_write_that_fails_part_way_keeps_the_previous_file() {
     assert_eq!(std::fs::read_to_string(&target).unwrap(), "a new picture");
     assert_eq!(listing(&dir), ["picture.png"]);
 }
+
+#[test]
+fn a_builtin_hair_mesh_converted_to_obj_and_back_generates_the_same_strands() {
+    let dir = scratch("obj");
+    let (obj, json) = (dir.join("bob.obj"), dir.join("bob.json"));
+    let out = hairmesh(&["mesh", "bob", "--out", obj.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&obj).unwrap();
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("o ")).count(),
+        5,
+        "one object per layer"
+    );
+    assert!(text.contains("\nvt "), "root uv as vt");
+    // OBJ back to JSON equals the built-in mesh's JSON.
+    let out = hairmesh(&[
+        "mesh",
+        obj.to_str().unwrap(),
+        "--out",
+        json.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let direct = dir.join("direct.json");
+    assert!(
+        hairmesh(&["mesh", "bob", "--out", direct.to_str().unwrap()])
+            .status
+            .success()
+    );
+    assert_eq!(
+        std::fs::read(&json).unwrap(),
+        std::fs::read(&direct).unwrap()
+    );
+    // The strands of hair_mesh=F.obj are the strands of the built-in, bit for bit.
+    let export = |mesh: &str, name: &str| {
+        let file = dir.join(name);
+        let out = hairmesh(&[
+            "export",
+            "--preset",
+            "wavy",
+            "--set",
+            &format!("hair_mesh={mesh:?}"),
+            "--set",
+            "strands.count=2000",
+            "--out",
+            file.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        std::fs::read(file).unwrap()
+    };
+    let (from_obj, builtin) = (
+        export(obj.to_str().unwrap(), "obj.hair"),
+        export("bob", "builtin.hair"),
+    );
+    // Past the header (whose info line names the hair mesh).
+    assert_eq!(from_obj.len(), builtin.len());
+    assert!(from_obj[128..] == builtin[128..], "strands differ");
+}
+
+#[test]
+fn broken_hair_mesh_and_groom_files_get_one_clear_error_each() {
+    let dir = scratch("broken-files");
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    // OBJ hair meshes, through hair_mesh=F.obj.
+    let obj = {
+        let out = dir.join("bob.obj");
+        assert!(hairmesh(&["mesh", "bob", "--out", out.to_str().unwrap()])
+            .status
+            .success());
+        std::fs::read_to_string(out).unwrap()
+    };
+    let second_layer = obj.find("o layer_01").unwrap();
+    let obj_cases = [
+        (
+            "missing-vertex.obj",
+            obj.replacen("\nv ", "\n# v ", 1),
+            "vertex index 72 is out of range",
+        ),
+        (
+            "garbage.obj",
+            obj.replacen("\nv ", "\nv x ", 1),
+            "is not a finite number",
+        ),
+        (
+            "unknown.obj",
+            format!("curv 1 2\n{obj}"),
+            "unknown OBJ statement \"curv\"",
+        ),
+        ("no-objects.obj", String::from("# nothing\n"), "no objects"),
+        (
+            "truncated.obj",
+            obj[..second_layer + 40].to_string(),
+            "vertices, but the root layer has 72",
+        ),
+    ];
+    for (name, text, expected) in obj_cases {
+        let path = write(name, text.as_bytes());
+        let out = hairmesh(&[
+            "preset",
+            "--set",
+            &format!("hair_mesh={path:?}"),
+            "--set",
+            "strands.count=10",
+        ]);
+        let out = if out.status.success() {
+            hairmesh(&["info", "--set", &format!("hair_mesh={path:?}")])
+        } else {
+            out
+        };
+        assert_one_line_error(&out, expected, name);
+    }
+    // Grooms: every reader's failure is named before any GPU work.
+    let hair = dir.join("look.hair");
+    let usda = dir.join("look.usda");
+    for file in [&hair, &usda] {
+        let out = hairmesh(&[
+            "export",
+            "--set",
+            "strands.count=20",
+            "--set",
+            "strands.segments=4",
+            "--out",
+            file.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let hair_bytes = std::fs::read(&hair).unwrap();
+    let usda_text = std::fs::read_to_string(&usda).unwrap();
+    let mut nan_hair = hair_bytes.clone();
+    nan_hair[128..132].copy_from_slice(&f32::NAN.to_le_bytes());
+    let first_point = usda_text.find("points = [(").unwrap() + "points = [(".len();
+    let groom_cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        (
+            "truncated.hair",
+            hair_bytes[..hair_bytes.len() / 2].to_vec(),
+            "truncated: the thickness array",
+        ),
+        (
+            "short.hair",
+            hair_bytes[..60].to_vec(),
+            "shorter than the 128-byte cyHair header",
+        ),
+        ("nan.hair", nan_hair, "point 0 of strand 0 is [NaN"),
+        (
+            "truncated.usda",
+            usda_text.as_bytes()[..usda_text.len() / 2].to_vec(),
+            "truncated",
+        ),
+        (
+            "counts.usda",
+            usda_text.replacen("[5, 5", "[5, 6", 1).into_bytes(),
+            "add up to 101, but there are 100 points",
+        ),
+        (
+            "nan.usda",
+            format!(
+                "{}nan, {}",
+                &usda_text[..first_point],
+                &usda_text[first_point..]
+            )
+            .into_bytes(),
+            "is not a list of (x, y, z)",
+        ),
+        (
+            "nurbs.usda",
+            usda_text.replace("BasisCurves", "NurbsCurves").into_bytes(),
+            "only BasisCurves are read",
+        ),
+        ("binary.usdc", b"PXR-USDC\0\0\0\0".to_vec(), "binary USD"),
+        (
+            "hair.obj",
+            hair_bytes[..200].to_vec(),
+            "unsupported extension",
+        ),
+    ];
+    for (name, bytes, expected) in groom_cases {
+        let path = write(name, &bytes);
+        let out = hairmesh(&["groom", &path]);
+        assert_one_line_error(&out, expected, name);
+        let png = dir.join("out.png");
+        let out = hairmesh(&["render", "--groom", &path, "--out", png.to_str().unwrap()]);
+        assert_one_line_error(&out, expected, &format!("render --groom {name}"));
+        assert!(!png.exists());
+    }
+    // A good groom is reported with its placement.
+    let out = hairmesh(&[
+        "groom",
+        hair.to_str().unwrap(),
+        "--up",
+        "z",
+        "--scale",
+        "10",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report = stdout(&out);
+    assert!(
+        report.contains(
+            "cyHair groom: 20 strands, 100 points; up axis Z (--up); 10 cm per unit (--scale)"
+        ),
+        "{report}"
+    );
+}
+
+#[test]
+fn the_usda_reader_reads_what_usd_core_writes() {
+    let dir = scratch("usd-in");
+    let file = dir.join("groom.usda");
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/write_usda.py");
+    let written = Command::new(usd_python())
+        .arg(script)
+        .arg(&file)
+        .output()
+        .expect("run usd-core");
+    assert!(written.status.success(), "{}", stderr(&written));
+    let report: serde_json::Value = serde_json::from_slice(&written.stdout).expect("JSON");
+    let roots: Vec<[f64; 3]> = serde_json::from_value(report["roots"].clone()).unwrap();
+    let mut groom = hairmesh::formats::groom::Groom::read(&file).unwrap();
+    assert_eq!(groom.counts.len(), 3);
+    // Pinned B-splines of 5 and 4 points (each end repeated twice, as Hydra
+    // expands them): 6 and 5 segments of 4 samples, plus the end; the
+    // periodic triangle closes on its first point.
+    assert_eq!(groom.counts, vec![25, 21, 4]);
+    let placement = groom.place(None, None).unwrap();
+    assert_eq!(placement.up_axis, hairmesh::formats::groom::UpAxis::Z);
+    assert!(placement.up_from_file);
+    assert!((placement.cm_per_unit - 0.1).abs() < 1e-7);
+    // USD's own transform of each curve's first point, Z-up mm to Y-up cm.
+    let firsts = [0usize, 25, 46];
+    for (root, &first) in roots.iter().zip(&firsts) {
+        let expected = glam::Vec3::new(root[0] as f32, root[2] as f32, -root[1] as f32) * 0.1;
+        let got = groom.points[first];
+        assert!(
+            (got - expected).length() < 1e-4,
+            "root {got} vs USD's {expected}"
+        );
+    }
+    let widths = groom.widths.as_ref().unwrap();
+    // Varying widths, 0.2 at the first root (x 0.1 cm per mm), 0.05 at its tip.
+    assert!(
+        (widths[0] - 0.02).abs() < 1e-6 && (widths[24] - 0.005).abs() < 1e-6,
+        "{:?}",
+        &widths[..25]
+    );
+    assert!(widths[46..].iter().all(|w| (w - 0.05).abs() < 1e-6));
+    // The scalp mesh is seen, not drawn.
+    let out = hairmesh(&["groom", file.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).contains("USD groom: 3 strands, 50 points; up axis Z (from the file); 0.1 cm per unit (the file)"), "{}", stdout(&out));
+}

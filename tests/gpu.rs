@@ -18,6 +18,8 @@ use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+#[path = "gpu/groom.rs"]
+mod groom;
 #[path = "gpu/look.rs"]
 mod look;
 #[path = "gpu/scene.rs"]
@@ -267,6 +269,14 @@ fn export_on_gpu_matches_cpu() -> Result<(), Failed> {
     Ok(())
 }
 
+/// A fresh directory under the system's temporary directory.
+fn scratch_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hairmesh-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    dir
+}
+
 /// Runs `hairmesh render ARGS --out TMP.png` and reads the image, which
 /// must be `size` pixels.
 fn render_with_cli(args: &[&str], size: (u32, u32)) -> Result<image::RgbaImage, Failed> {
@@ -441,6 +451,14 @@ fn main() {
     trials.push(Trial::test(
         "look::backlit_blond_glows_at_the_silhouette",
         look::backlit_blond_glows_at_the_silhouette,
+    ));
+    trials.push(Trial::test(
+        "groom::hair_and_usda_of_one_look_draw_the_same_picture",
+        groom::hair_and_usda_of_one_look_draw_the_same_picture,
+    ));
+    trials.push(Trial::test(
+        "groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels",
+        groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels,
     ));
     for (name, _) in builtin_presets() {
         trials.push(Trial::test(

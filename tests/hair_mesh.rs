@@ -4,9 +4,9 @@
 mod common;
 
 use glam::{Vec2, Vec3};
+use hairmesh::hairmesh::evaluate::HairMeshArrays;
 use hairmesh::hairmesh::{builtin, file, HairMesh, Layer, MeshError, Tie, NO_CORNER};
 use hairmesh::head;
-use hairmesh::hairmesh::evaluate::HairMeshArrays;
 use hairmesh::strands::{allocate_strands, strand_root};
 
 /// A small valid mesh: one quad and one triangle, three layers.
@@ -411,8 +411,10 @@ fn roots_of_a_prefix_are_well_spread() {
     let arrays = HairMeshArrays::new(&mesh);
     for strand in 0..1000 {
         let root = strand_root(&first, 1, strand);
-        let weights =
-            hairmesh::hairmesh::evaluate::face_corner_weights(&arrays.faces[root.face as usize], root.local);
+        let weights = hairmesh::hairmesh::evaluate::face_corner_weights(
+            &arrays.faces[root.face as usize],
+            root.local,
+        );
         assert!(weights.iter().all(|w| (0.0..=1.0).contains(w)));
         assert!((weights.iter().sum::<f32>() - 1.0).abs() < 1e-5);
     }

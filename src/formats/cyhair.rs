@@ -96,7 +96,10 @@ pub fn read_hair(bytes: &[u8]) -> Result<Groom, String> {
     let default_thickness = f32::from_bits(word(20));
     let known = FLAG_SEGMENTS | FLAG_POINTS | FLAG_THICKNESS | FLAG_TRANSPARENCY | FLAG_COLOR;
     if flags & !known != 0 {
-        return Err(format!("unknown array flags {:#x} in the header", flags & !known));
+        return Err(format!(
+            "unknown array flags {:#x} in the header",
+            flags & !known
+        ));
     }
     if flags & FLAG_POINTS == 0 {
         return Err("the file has no points array (flag 2 is not set)".into());

@@ -82,6 +82,8 @@ pub struct Placement {
     pub up_axis: UpAxis,
     /// Whether the up axis came from the file (else assumed or `--up`).
     pub up_from_file: bool,
+    /// Whether `--up` gave it.
+    pub up_given: bool,
     pub cm_per_unit: f32,
     /// Where the scale came from: "the file", "--scale", "assumed".
     pub scale_source: &'static str,
@@ -95,7 +97,10 @@ impl Groom {
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase())
             .unwrap_or_default();
-        if !matches!(extension.as_str(), "hair" | "usda" | "usd" | "usdc" | "usdz") {
+        if !matches!(
+            extension.as_str(),
+            "hair" | "usda" | "usd" | "usdc" | "usdz"
+        ) {
             return Err(format!(
                 "groom {shown}: unsupported extension; a groom is a cyHair .hair or a text USD .usda file"
             ));
@@ -242,6 +247,7 @@ impl Groom {
         Ok(Placement {
             up_axis,
             up_from_file: up.is_none() && self.up_axis.is_some(),
+            up_given: up.is_some(),
             cm_per_unit,
             scale_source,
         })
@@ -261,7 +267,7 @@ impl Groom {
         let size = max - min;
         let up = if placement.up_from_file {
             format!("up axis {} (from the file)", placement.up_axis.name())
-        } else if self.up_axis.is_some() {
+        } else if placement.up_given {
             format!("up axis {} (--up)", placement.up_axis.name())
         } else {
             format!(
@@ -295,7 +301,10 @@ impl Groom {
         let strands = self.strand_count() as u64;
         let longest = self.counts.iter().copied().max().unwrap_or(2);
         let budget = (max_vertices / strands.max(1)).saturating_sub(1).max(1);
-        let segments = (longest - 1).min(MAX_DRAWN_SEGMENTS).min(budget as u32).max(1);
+        let segments = (longest - 1)
+            .min(MAX_DRAWN_SEGMENTS)
+            .min(budget as u32)
+            .max(1);
         let per_strand = segments as usize + 1;
         let mut vertices = vec![StrandVertex::default(); self.strand_count() * per_strand];
         let mut root_widths = Vec::with_capacity(self.strand_count());

@@ -116,7 +116,9 @@ pub fn load_hair_mesh(path: &Path) -> Result<HairMesh, FileError> {
         message,
     })?;
     if has_extension(path, "obj") {
-        let stem = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let stem = path
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         obj::from_obj(&text, &stem)
     } else {
         crate::hairmesh::file::from_json(&text)

@@ -53,7 +53,13 @@ pub fn to_obj(mesh: &HairMesh) -> String {
         let _ = writeln!(
             out,
             "# tie {} {} {} {} {} {} {}",
-            tie.centre.x, tie.centre.y, tie.centre.z, tie.axis.x, tie.axis.y, tie.axis.z, tie.radius
+            tie.centre.x,
+            tie.centre.y,
+            tie.centre.z,
+            tie.axis.x,
+            tie.axis.y,
+            tie.axis.z,
+            tie.radius
         );
     }
     let per_layer = mesh.vertices_per_layer();
@@ -167,7 +173,10 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
             }),
             "v" => {
                 let object = objects.last_mut().ok_or_else(|| {
-                    error(line_number, "a vertex before the first \"o\" (one object per layer)".into())
+                    error(
+                        line_number,
+                        "a vertex before the first \"o\" (one object per layer)".into(),
+                    )
                 })?;
                 // x y z, then an optional weight or vertex colour (ignored).
                 let p = numbers(3..=7, "a vertex (x y z)")?;
@@ -179,13 +188,16 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
                 uvs.push(Vec2::new(t[0], t.get(1).copied().unwrap_or(0.0)));
             }
             "f" => {
-                let object = objects.last_mut().ok_or_else(|| {
-                    error(line_number, "a face before the first \"o\"".into())
-                })?;
+                let object = objects
+                    .last_mut()
+                    .ok_or_else(|| error(line_number, "a face before the first \"o\"".into()))?;
                 if !(3..=4).contains(&rest.len()) {
                     return Err(error(
                         line_number,
-                        format!("a face has {} corners; faces must be triangles or quads", rest.len()),
+                        format!(
+                            "a face has {} corners; faces must be triangles or quads",
+                            rest.len()
+                        ),
                     ));
                 }
                 let mut corners = Vec::with_capacity(4);
@@ -238,12 +250,16 @@ fn assemble(
     for (line, corners) in &root.faces {
         let mut face = [NO_CORNER; 4];
         for (slot, &(v, t)) in corners.iter().enumerate() {
-            let local = v.checked_sub(root.first_vertex).filter(|&l| l < per_layer).ok_or_else(|| {
-                FileError::Obj {
+            let local = v
+                .checked_sub(root.first_vertex)
+                .filter(|&l| l < per_layer)
+                .ok_or_else(|| FileError::Obj {
                     line: *line,
-                    message: format!("a face of the root layer uses vertex {} of another object", v + 1),
-                }
-            })?;
+                    message: format!(
+                        "a face of the root layer uses vertex {} of another object",
+                        v + 1
+                    ),
+                })?;
             face[slot] = local as u32;
             if let Some(t) = t {
                 let value = uvs[t];
@@ -267,15 +283,13 @@ fn assemble(
     }
     let uv: Vec<Vec2> = match uv.iter().position(Option::is_none) {
         None => uv.into_iter().flatten().collect(),
-        Some(vertex) if !faces.is_empty() => {
-            return Err(object_error(
-                root,
-                format!(
-                    "vertex {} of the root layer has no uv: give its faces texture coordinates (v/vt)",
-                    vertex + 1
-                ),
-            ))
-        }
+        Some(vertex) if !faces.is_empty() => return Err(object_error(
+            root,
+            format!(
+                "vertex {} of the root layer has no uv: give its faces texture coordinates (v/vt)",
+                vertex + 1
+            ),
+        )),
         Some(_) => Vec::new(),
     };
     let last = objects.len().saturating_sub(1).max(1) as f32;
@@ -313,15 +327,13 @@ fn assemble(
             None => vec![index as f32 / last; per_layer],
             Some(values) if values.len() == 1 => vec![values[0]; per_layer],
             Some(values) if values.len() == per_layer => values.clone(),
-            Some(values) => {
-                return Err(object_error(
-                    object,
-                    format!(
-                        "\"# w\" has {} values: give one for the layer or one per vertex ({per_layer})",
-                        values.len()
-                    ),
-                ))
-            }
+            Some(values) => return Err(object_error(
+                object,
+                format!(
+                    "\"# w\" has {} values: give one for the layer or one per vertex ({per_layer})",
+                    values.len()
+                ),
+            )),
         };
         layers.push(Layer {
             positions: object.positions.clone(),
@@ -408,19 +420,46 @@ mod tests {
         let good = quad_layers(["", "", ""]);
         let cases = [
             (good.replace("v 1 -2 0\n", ""), "layer 1 has 3 vertices"),
-            (good.replace("f 1/1 2/2 3/3 4/4", "f 1/1 2/2 3/3 9/4"), "vertex index 9 is out of range"),
-            (good.replace("vt 0 1\n", "vt 0 1\nvt 5 5\n").replace("4/4", "4/5").replace("f 1/1", "f 4/4 3/3 2/2\nf 1/1"), "two uvs"),
+            (
+                good.replace("f 1/1 2/2 3/3 4/4", "f 1/1 2/2 3/3 9/4"),
+                "vertex index 9 is out of range",
+            ),
+            (
+                good.replace("vt 0 1\n", "vt 0 1\nvt 5 5\n")
+                    .replace("4/4", "4/5")
+                    .replace("f 1/1", "f 4/4 3/3 2/2\nf 1/1"),
+                "two uvs",
+            ),
             (good.replace("f 1/1 2/2 3/3 4/4", "f 1 2 3 4"), "has no uv"),
-            (good.replace("v 0 0 0", "v 0 nan 0"), "line 3: \"nan\" is not a finite number"),
-            (good.replace("o layer1\n", "o layer1\ncurv 1 2\n"), "unknown OBJ statement \"curv\""),
-            (format!("{good}f 5 6 7\n"), "faces differ from the root layer's"),
-            (good.replace("o layer2\n", "o layer2\n# w 1 2\n"), "\"# w\" has 2 values"),
+            (
+                good.replace("v 0 0 0", "v 0 nan 0"),
+                "line 3: \"nan\" is not a finite number",
+            ),
+            (
+                good.replace("o layer1\n", "o layer1\ncurv 1 2\n"),
+                "unknown OBJ statement \"curv\"",
+            ),
+            (
+                format!("{good}f 5 6 7\n"),
+                "faces differ from the root layer's",
+            ),
+            (
+                good.replace("o layer2\n", "o layer2\n# w 1 2\n"),
+                "\"# w\" has 2 values",
+            ),
             (String::new(), "no objects"),
-            (good.replace("o layer1", "o layer1\n# w 0").replace("o layer2", "o layer2\n# w 0"), "w of vertex"),
+            (
+                good.replace("o layer1", "o layer1\n# w 0")
+                    .replace("o layer2", "o layer2\n# w 0"),
+                "w of vertex",
+            ),
         ];
         for (text, expected) in cases {
             let message = from_obj(&text, "q").unwrap_err().to_string();
-            assert!(message.contains(expected), "{message:?} should say {expected:?}");
+            assert!(
+                message.contains(expected),
+                "{message:?} should say {expected:?}"
+            );
             assert!(!message.contains('\n'), "one line: {message:?}");
         }
     }

@@ -14,11 +14,11 @@ use super::generator::{vertex_budget, CharacterInputs, SceneData, StrandMode};
 use super::renderer::{DrawnStrands, FrameTargets, FrameUniforms, HeadInstance};
 use super::{GpuContext, GpuError, GpuGenerator, GpuStrands, RenderSettings, Renderer};
 use crate::camera::OrbitCamera;
+use crate::hairmesh::evaluate::HairMeshArrays;
 use crate::lod::{
     bundle_extents, plan_frame, BundleExtent, CharacterView, FramePlan, LodSettings, ViewInfo,
 };
 use crate::scene::{Motion, Scene};
-use crate::hairmesh::evaluate::HairMeshArrays;
 use crate::strands::GeneratorInputs;
 
 /// How a frame is drawn.

@@ -38,7 +38,15 @@ impl GroomRenderer {
         head: bool,
     ) -> Result<Self, GpuError> {
         let drawable = groom.drawable(default_width, vertex_budget(ctx));
-        Self::from_drawable(ctx, generator, renderer, &drawable, groom.bounds(), shading, head)
+        Self::from_drawable(
+            ctx,
+            generator,
+            renderer,
+            &drawable,
+            groom.bounds(),
+            shading,
+            head,
+        )
     }
 
     fn from_drawable(
@@ -54,7 +62,11 @@ impl GroomRenderer {
         // draws exactly as generated hair of that width.
         let mut sorted = drawable.root_widths.clone();
         sorted.sort_by(f32::total_cmp);
-        let width = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0).max(1e-6);
+        let width = sorted
+            .get(sorted.len() / 2)
+            .copied()
+            .unwrap_or(0.0)
+            .max(1e-6);
         let relative: Vec<f32> = drawable.root_widths.iter().map(|w| w / width).collect();
         let data = SceneData::stored(ctx, shading, width);
         let strands = GpuStrands::stored(

@@ -11,11 +11,11 @@
 //! head, and w is set by chord length so that uniform steps of w are
 //! (nearly) uniform steps along the hair.
 
-use super::{HairMesh, Layer, Tie, NO_CORNER};
-use crate::head::{head_radius, outside_distance};
 use super::evaluate::{
     catmull_rom_span, column_span, evaluate_point, face_corner_weights, HairMeshArrays,
 };
+use super::{HairMesh, Layer, Tie, NO_CORNER};
+use crate::head::{head_radius, outside_distance};
 use glam::{Vec2, Vec3};
 
 /// The names of the built-in hair meshes, in the order `hairmesh` lists them.

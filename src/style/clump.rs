@@ -31,9 +31,9 @@
 //! Mirrors `shaders/styling/clump.wgsl`.
 
 use super::pow_safe;
+use crate::hairmesh::evaluate::{blend_uv, face_corner_weights, HairMeshArrays};
 pub use crate::layout::ClumpTexel;
 use crate::noise::noise_gradient;
-use crate::hairmesh::evaluate::{blend_uv, face_corner_weights, HairMeshArrays};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 

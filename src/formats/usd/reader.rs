@@ -100,9 +100,15 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, String> {
             }
             b'<' | b'@' => {
                 let close = if c == b'<' { b'>' } else { b'@' };
-                let run = if c == b'@' && bytes[i..].starts_with(b"@@@") { 3 } else { 1 };
+                let run = if c == b'@' && bytes[i..].starts_with(b"@@@") {
+                    3
+                } else {
+                    1
+                };
                 i += run;
-                while i < bytes.len() && !(bytes[i] == close && (run == 1 || bytes[i..].starts_with(b"@@@"))) {
+                while i < bytes.len()
+                    && !(bytes[i] == close && (run == 1 || bytes[i..].starts_with(b"@@@")))
+                {
                     if bytes[i] == b'\n' {
                         return Err(format!("line {line}: a path or asset is not closed"));
                     }
@@ -134,7 +140,8 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, String> {
             _ if c.is_ascii_alphabetic() || c == b'_' || c == b'!' => {
                 let start = i;
                 while i < bytes.len()
-                    && (bytes[i].is_ascii_alphanumeric() || matches!(bytes[i], b'_' | b':' | b'.' | b'!'))
+                    && (bytes[i].is_ascii_alphanumeric()
+                        || matches!(bytes[i], b'_' | b':' | b'.' | b'!'))
                 {
                     i += 1;
                 }
@@ -171,7 +178,10 @@ enum Value {
     Text(String),
     Word(String),
     /// A list or tuple of numbers, or of tuples of `arity` numbers, flat.
-    Numbers { values: Vec<f64>, arity: usize },
+    Numbers {
+        values: Vec<f64>,
+        arity: usize,
+    },
     List(Vec<Value>),
     /// `{ key: value, ... }` (time samples) or a dictionary.
     Samples(Vec<(Value, Value)>),
@@ -218,7 +228,9 @@ impl Parser {
             .tokens
             .get(self.at)
             .map(|t| t.0.clone())
-            .ok_or_else(|| "the layer ends in the middle of a statement (truncated?)".to_string())?;
+            .ok_or_else(|| {
+                "the layer ends in the middle of a statement (truncated?)".to_string()
+            })?;
         self.at += 1;
         Ok(token)
     }
@@ -303,9 +315,13 @@ impl Parser {
                     numbers.push(*n);
                     arity = 1;
                 }
-                (Value::Numbers { values, arity: inner }, true)
-                    if (arity == 0 || arity == values.len()) && *inner == 1 =>
-                {
+                (
+                    Value::Numbers {
+                        values,
+                        arity: inner,
+                    },
+                    true,
+                ) if (arity == 0 || arity == values.len()) && *inner == 1 => {
                     numbers.extend_from_slice(values);
                     arity = values.len();
                 }
@@ -322,7 +338,9 @@ impl Parser {
             }
             if !self.eat(',') && self.peek() != Some(&Token::Punct(close)) {
                 let found = self.peek().map_or("the end".to_string(), describe);
-                return self.error(format!("expected ',' or {close:?} in a list, found {found}"));
+                return self.error(format!(
+                    "expected ',' or {close:?} in a list, found {found}"
+                ));
             }
         }
         Ok(if numeric && !numbers.is_empty() {
@@ -345,12 +363,13 @@ impl Parser {
                 Token::Word(w) => {
                     // `prepend references = ...`, `add apiSchemas = ...`
                     let key = match (w.as_str(), self.peek()) {
-                        ("prepend" | "append" | "add" | "delete" | "reorder", Some(Token::Word(_))) => {
-                            match self.next()? {
-                                Token::Word(k) => k,
-                                _ => unreachable!("peeked a word"),
-                            }
-                        }
+                        (
+                            "prepend" | "append" | "add" | "delete" | "reorder",
+                            Some(Token::Word(_)),
+                        ) => match self.next()? {
+                            Token::Word(k) => k,
+                            _ => unreachable!("peeked a word"),
+                        },
                         _ => w,
                     };
                     if self.eat('=') {
@@ -411,13 +430,10 @@ struct Prim {
 impl Prim {
     fn attribute(&self, name: &str) -> Option<&Attribute> {
         // An authored default wins over time samples of the same name.
-        self.attributes
-            .iter()
-            .find(|a| a.name == name)
-            .or_else(|| {
-                let sampled = format!("{name}.timeSamples");
-                self.attributes.iter().find(|a| a.name == sampled)
-            })
+        self.attributes.iter().find(|a| a.name == name).or_else(|| {
+            let sampled = format!("{name}.timeSamples");
+            self.attributes.iter().find(|a| a.name == sampled)
+        })
     }
 }
 
@@ -480,7 +496,16 @@ pub fn read_usda(text: &str) -> Result<Groom, String> {
         let seen = if reading.other_prims.is_empty() {
             "no prims".to_string()
         } else {
-            format!("prims: {}", reading.other_prims.iter().take(6).cloned().collect::<Vec<_>>().join(", "))
+            format!(
+                "prims: {}",
+                reading
+                    .other_prims
+                    .iter()
+                    .take(6)
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
         };
         return Err(format!("no BasisCurves prim in the layer ({seen})"));
     }
@@ -488,25 +513,38 @@ pub fn read_usda(text: &str) -> Result<Groom, String> {
         Some(reading.widths.into_iter().flatten().collect())
     } else {
         if reading.widths.iter().any(Option::is_some) {
-            reading.notes.push("some curves have no widths: all are drawn with the look's width".into());
+            reading
+                .notes
+                .push("some curves have no widths: all are drawn with the look's width".into());
         }
         None
     };
     let mut groom = Groom::new("USD", reading.groom_points, reading.counts, widths)?;
     groom.up_axis = Some(up_axis);
     groom.meters_per_unit = Some(meters_per_unit);
-    reading.notes.insert(0, format!("BasisCurves read: {}", reading.curves_prims.join(", ")));
+    reading.notes.insert(
+        0,
+        format!("BasisCurves read: {}", reading.curves_prims.join(", ")),
+    );
     groom.notes.extend(reading.notes);
     Ok(groom)
 }
 
 /// Parses one prim statement (and its children), collecting its curves.
-fn prim(parser: &mut Parser, parent: &str, parent_transform: DMat4, reading: &mut Reading) -> Result<(), String> {
+fn prim(
+    parser: &mut Parser,
+    parent: &str,
+    parent_transform: DMat4,
+    reading: &mut Reading,
+) -> Result<(), String> {
     let specifier = match parser.next()? {
         Token::Word(w) if matches!(w.as_str(), "def" | "over" | "class") => w,
         other => {
             parser.at -= 1;
-            return parser.error(format!("expected a prim (def, over or class), found {}", describe(&other)));
+            return parser.error(format!(
+                "expected a prim (def, over or class), found {}",
+                describe(&other)
+            ));
         }
     };
     let type_name = match parser.peek() {
@@ -520,7 +558,10 @@ fn prim(parser: &mut Parser, parent: &str, parent_transform: DMat4, reading: &mu
         Token::Text(name) => name,
         other => {
             parser.at -= 1;
-            return parser.error(format!("expected the prim's name in quotes, found {}", describe(&other)));
+            return parser.error(format!(
+                "expected the prim's name in quotes, found {}",
+                describe(&other)
+            ));
         }
     };
     let path = format!("{parent}/{name}");
@@ -529,9 +570,11 @@ fn prim(parser: &mut Parser, parent: &str, parent_transform: DMat4, reading: &mu
         for (key, value) in parser.metadata()? {
             match key.as_str() {
                 "active" if value == Value::Word("false".into()) => active = false,
-                "references" | "payload" | "inherits" | "specializes" | "variantSets" => reading
-                    .notes
-                    .push(format!("{path}: {key} are not followed (flatten the stage with usdcat --flatten)")),
+                "references" | "payload" | "inherits" | "specializes" | "variantSets" => {
+                    reading.notes.push(format!(
+                        "{path}: {key} are not followed (flatten the stage with usdcat --flatten)"
+                    ))
+                }
                 _ => {}
             }
         }
@@ -555,7 +598,9 @@ fn prim(parser: &mut Parser, parent: &str, parent_transform: DMat4, reading: &mu
                 skip_prim(parser)?;
             }
             Some(Token::Word(w)) if w == "variantSet" => {
-                reading.notes.push(format!("{path}: variant sets are not read"));
+                reading
+                    .notes
+                    .push(format!("{path}: variant sets are not read"));
                 parser.at += 1;
                 parser.next()?; // its name
                 parser.expect('=')?;
@@ -567,7 +612,9 @@ fn prim(parser: &mut Parser, parent: &str, parent_transform: DMat4, reading: &mu
     let end = parser.at;
     if specifier != "def" || !active {
         if specifier != "def" {
-            reading.notes.push(format!("{path}: an {specifier} is not composed; skipped"));
+            reading
+                .notes
+                .push(format!("{path}: an {specifier} is not composed; skipped"));
         }
         return Ok(());
     }
@@ -634,7 +681,10 @@ fn property(parser: &mut Parser, prim: &mut Prim) -> Result<(), String> {
         Some(name) if words.len() >= 2 => name.clone(),
         _ => {
             let found = parser.peek().map_or("the end".to_string(), describe);
-            return parser.error(format!("in prim {}: expected a property (type and name), found {found}", prim.path));
+            return parser.error(format!(
+                "in prim {}: expected a property (type and name), found {found}",
+                prim.path
+            ));
         }
     };
     let mut value = None;
@@ -669,9 +719,18 @@ fn authored<'a>(prim: &'a Prim, name: &str, notes: &mut Vec<String>) -> Option<&
         if attribute.name.ends_with(".timeSamples") {
             let earliest = samples
                 .iter()
-                .filter_map(|(k, _)| if let Value::Number(t) = k { Some(*t) } else { None })
+                .filter_map(|(k, _)| {
+                    if let Value::Number(t) = k {
+                        Some(*t)
+                    } else {
+                        None
+                    }
+                })
                 .fold(f64::INFINITY, f64::min);
-            notes.push(format!("{}: {name} has time samples; the one at time {earliest} is read", prim.path));
+            notes.push(format!(
+                "{}: {name} has time samples; the one at time {earliest} is read",
+                prim.path
+            ));
         }
     }
     Some(attribute)
@@ -682,7 +741,13 @@ fn sampled(attribute: &Attribute) -> &Value {
     match &attribute.value {
         Value::Samples(samples) if attribute.name.ends_with(".timeSamples") => samples
             .iter()
-            .filter_map(|(k, v)| if let Value::Number(t) = k { Some((*t, v)) } else { None })
+            .filter_map(|(k, v)| {
+                if let Value::Number(t) = k {
+                    Some((*t, v))
+                } else {
+                    None
+                }
+            })
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .map_or(&attribute.value, |(_, v)| v),
         value => value,
@@ -695,7 +760,10 @@ fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, String> {
         return Ok(parent);
     };
     let ops: Vec<String> = match &order.value {
-        Value::List(items) => items.iter().filter_map(|v| v.text().map(str::to_string)).collect(),
+        Value::List(items) => items
+            .iter()
+            .filter_map(|v| v.text().map(str::to_string))
+            .collect(),
         _ => Vec::new(),
     };
     let mut matrix = parent;
@@ -709,17 +777,34 @@ fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, String> {
             None => (false, op.as_str()),
         };
         let attribute = prim.attribute(name).ok_or_else(|| {
-            format!("{}: xformOpOrder names {name}, which is not authored", prim.path)
+            format!(
+                "{}: xformOpOrder names {name}, which is not authored",
+                prim.path
+            )
         })?;
-        let numbers = sampled(attribute).numbers().map(|(v, _)| v.to_vec()).or_else(|| match sampled(attribute) {
-            Value::Number(n) => Some(vec![*n]),
-            _ => None,
-        });
+        let numbers = sampled(attribute)
+            .numbers()
+            .map(|(v, _)| v.to_vec())
+            .or_else(|| match sampled(attribute) {
+                Value::Number(n) => Some(vec![*n]),
+                _ => None,
+            });
         let kind = name.strip_prefix("xformOp:").unwrap_or(name);
         let kind = kind.split(':').next().unwrap_or(kind);
-        let bad = || format!("line {}: {} of {} is not {kind}'s numbers", attribute.line, name, prim.path);
+        let bad = || {
+            format!(
+                "line {}: {} of {} is not {kind}'s numbers",
+                attribute.line, name, prim.path
+            )
+        };
         let v = numbers.ok_or_else(bad)?;
-        let vec3 = |v: &[f64]| if v.len() == 3 { Ok(DVec3::new(v[0], v[1], v[2])) } else { Err(bad()) };
+        let vec3 = |v: &[f64]| {
+            if v.len() == 3 {
+                Ok(DVec3::new(v[0], v[1], v[2]))
+            } else {
+                Err(bad())
+            }
+        };
         let op_matrix = match kind {
             "translate" => DMat4::from_translation(vec3(&v)?),
             "scale" => DMat4::from_scale(vec3(&v)?),
@@ -751,9 +836,18 @@ fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, String> {
             }
             // USD matrices are row-major with row vectors: the transpose of glam's.
             "transform" if v.len() == 16 => DMat4::from_cols_array(&v.try_into().expect("16")),
-            _ => return Err(format!("{}: transform op {name} is not supported", prim.path)),
+            _ => {
+                return Err(format!(
+                    "{}: transform op {name} is not supported",
+                    prim.path
+                ))
+            }
         };
-        let op_matrix = if inverted { op_matrix.inverse() } else { op_matrix };
+        let op_matrix = if inverted {
+            op_matrix.inverse()
+        } else {
+            op_matrix
+        };
         matrix *= op_matrix;
     }
     if !matrix.is_finite() {
@@ -783,6 +877,90 @@ fn cubic_weights(basis: &str, t: f64) -> [f64; 4] {
     }
 }
 
+/// How one curve's control points make its segments, as Hydra expands
+/// them: pinned B-splines repeat each end point twice, pinned Catmull-Rom
+/// curves once (so they start and end on their end points); periodic curves
+/// wrap around. Segment s uses `expanded[s * vstep ..][..4]` (cubic) or
+/// `[s..s + 2]` (linear).
+struct CurveLayout {
+    expanded: Vec<usize>,
+    step: usize,
+    width: usize,
+    segments: usize,
+    /// Varying values authored for the curve (USD's count: a pinned
+    /// curve's are a nonperiodic curve's).
+    varying_authored: usize,
+    /// Varying values the expansion adds before the first authored one.
+    pad: usize,
+    periodic: bool,
+}
+
+impl CurveLayout {
+    fn new(n: usize, cubic: bool, basis: &str, wrap: &str) -> Result<Self, &'static str> {
+        let periodic = wrap == "periodic";
+        let (step, width) = match (cubic, basis) {
+            (false, _) => (1, 2),
+            (true, "bezier") => (3, 4),
+            (true, _) => (1, 4),
+        };
+        let pad = match (cubic, basis, wrap) {
+            (true, "bspline", "pinned") => 2,
+            (true, "catmullRom", "pinned") => 1,
+            _ => 0,
+        };
+        if n < 2 || (cubic && periodic && n < 3) {
+            return Err("too few points");
+        }
+        let mut expanded: Vec<usize> = Vec::with_capacity(n + 4);
+        expanded.extend(std::iter::repeat_n(0, pad));
+        expanded.extend(0..n);
+        expanded.extend(std::iter::repeat_n(n - 1, pad));
+        if periodic {
+            if cubic && basis == "bezier" && n % 3 != 0 {
+                return Err("periodic bezier needs a multiple of 3");
+            }
+            expanded.extend((0..width - step).map(|i| i % n));
+        }
+        let len = expanded.len();
+        if len < width || (len - width) % step != 0 {
+            return Err(if basis == "bezier" && cubic {
+                "bezier needs 4 + 3k points"
+            } else {
+                "too few points"
+            });
+        }
+        let segments = (len - width) / step + 1;
+        let varying_authored = if periodic {
+            segments
+        } else {
+            segments + 1 - 2 * pad
+        };
+        Ok(CurveLayout {
+            expanded,
+            step,
+            width,
+            segments,
+            varying_authored,
+            pad,
+            periodic,
+        })
+    }
+
+    /// The curve's own indices of segment `segment`'s control points.
+    fn control_points(&self, segment: usize) -> &[usize] {
+        &self.expanded[segment * self.step..segment * self.step + self.width]
+    }
+
+    /// The authored varying value at the end `j` of the expanded segments.
+    fn varying_index(&self, j: usize) -> usize {
+        if self.periodic {
+            j % self.varying_authored
+        } else {
+            j.saturating_sub(self.pad).min(self.varying_authored - 1)
+        }
+    }
+}
+
 /// Evaluates one `BasisCurves` prim into `reading`.
 fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), String> {
     let path = &prim.path;
@@ -802,23 +980,46 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
     };
     let kind = token("type", "cubic", &["linear", "cubic"])?;
     let basis = token("basis", "bezier", &["bezier", "bspline", "catmullRom"])?;
-    let wrap = token("wrap", "nonperiodic", &["nonperiodic", "periodic", "pinned"])?;
+    let wrap = token(
+        "wrap",
+        "nonperiodic",
+        &["nonperiodic", "periodic", "pinned"],
+    )?;
     let counts_attribute = authored(prim, "curveVertexCounts", &mut reading.notes)
         .ok_or_else(|| format!("{path}: no curveVertexCounts"))?;
     let counts: Vec<usize> = match sampled(counts_attribute).numbers() {
         Some((values, 1)) => values
             .iter()
-            .map(|&c| if c >= 0.0 && c.fract() == 0.0 && c < u32::MAX as f64 { Ok(c as usize) } else { Err(c) })
+            .map(|&c| {
+                if c >= 0.0 && c.fract() == 0.0 && c < u32::MAX as f64 {
+                    Ok(c as usize)
+                } else {
+                    Err(c)
+                }
+            })
             .collect::<Result<_, _>>()
             .map_err(|c| format!("{path}: curveVertexCounts holds {c}, not a count"))?,
-        _ => return Err(format!("line {}: {path}: curveVertexCounts is not a list of integers", counts_attribute.line)),
+        _ => {
+            return Err(format!(
+                "line {}: {path}: curveVertexCounts is not a list of integers",
+                counts_attribute.line
+            ))
+        }
     };
-    let points_attribute = authored(prim, "points", &mut reading.notes)
-        .ok_or_else(|| format!("{path}: no points"))?;
+    let points_attribute =
+        authored(prim, "points", &mut reading.notes).ok_or_else(|| format!("{path}: no points"))?;
     let points: Vec<DVec3> = match sampled(points_attribute).numbers() {
-        Some((values, 3)) => values.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect(),
+        Some((values, 3)) => values
+            .chunks_exact(3)
+            .map(|c| DVec3::new(c[0], c[1], c[2]))
+            .collect(),
         Some((values, _)) if values.is_empty() => Vec::new(),
-        _ => return Err(format!("line {}: {path}: points is not a list of (x, y, z)", points_attribute.line)),
+        _ => {
+            return Err(format!(
+                "line {}: {path}: points is not a list of (x, y, z)",
+                points_attribute.line
+            ))
+        }
     };
     let total: usize = counts.iter().sum();
     if total != points.len() {
@@ -828,32 +1029,20 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
         ));
     }
     if let Some(k) = points.iter().position(|p| !p.is_finite()) {
-        return Err(format!("{path}: point {k} is {:?}: every point must be finite", points[k].to_array()));
+        return Err(format!(
+            "{path}: point {k} is {:?}: every point must be finite",
+            points[k].to_array()
+        ));
     }
-    // Segments per curve, and where each segment's control points start.
     let cubic = kind == "cubic";
-    let step = if cubic && basis == "bezier" { 3 } else { 1 };
-    let segments_of = |n: usize| -> Result<usize, String> {
-        let problem = |need: &str| format!("{path}: a {kind} {basis} {wrap} curve of {n} points: {need}");
-        if !cubic {
-            return match wrap.as_str() {
-                "periodic" if n >= 2 => Ok(n),
-                _ if n >= 2 => Ok(n - 1),
-                _ => Err(problem("it needs at least 2")),
-            };
-        }
-        match (basis.as_str(), wrap.as_str()) {
-            ("bezier", "periodic") if n >= 3 && n % 3 == 0 => Ok(n / 3),
-            ("bezier", "periodic") => Err(problem("periodic bezier needs a multiple of 3")),
-            ("bezier", _) if n >= 4 && (n - 4) % 3 == 0 => Ok((n - 4) / 3 + 1),
-            ("bezier", _) => Err(problem("bezier needs 4 + 3k points")),
-            (_, "periodic") if n >= 3 => Ok(n),
-            (_, "pinned") if n >= 2 => Ok(n - 1),
-            (_, "nonperiodic") if n >= 4 => Ok(n - 3),
-            _ => Err(problem("too few points")),
-        }
-    };
-    let segment_counts: Vec<usize> = counts.iter().map(|&n| segments_of(n)).collect::<Result<_, _>>()?;
+    let layouts: Vec<CurveLayout> = counts
+        .iter()
+        .map(|&n| {
+            CurveLayout::new(n, cubic, &basis, &wrap).map_err(|need| {
+                format!("{path}: a {kind} {basis} {wrap} curve of {n} points: {need}")
+            })
+        })
+        .collect::<Result<_, _>>()?;
     // Widths, checked against their interpolation.
     let widths_attribute = authored(prim, "widths", &mut reading.notes);
     let widths: Option<(Vec<f64>, String)> = match widths_attribute {
@@ -863,13 +1052,15 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
                 Value::Number(n) => vec![*n],
                 other => match other.numbers() {
                     Some((v, 1)) => v.to_vec(),
-                    _ => return Err(format!("line {}: {path}: widths is not a list of numbers", a.line)),
+                    _ => {
+                        return Err(format!(
+                            "line {}: {path}: widths is not a list of numbers",
+                            a.line
+                        ))
+                    }
                 },
             };
-            let varying: usize = segment_counts
-                .iter()
-                .map(|&s| if wrap == "periodic" { s } else { s + 1 })
-                .sum();
+            let varying: usize = layouts.iter().map(|l| l.varying_authored).sum();
             let expected = |interpolation: &str| match interpolation {
                 "constant" => Some(1),
                 "uniform" => Some(counts.len()),
@@ -898,7 +1089,10 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
                 _ => {}
             }
             if let Some(w) = values.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
-                return Err(format!("line {}: {path}: a width is {w}: widths must be finite and not negative", a.line));
+                return Err(format!(
+                    "line {}: {path}: a width is {w}: widths must be finite and not negative",
+                    a.line
+                ));
             }
             Some((values, interpolation))
         }
@@ -906,93 +1100,70 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
     // A uniform scale of the transform scales widths too.
     let width_scale = transform.transform_vector3(DVec3::X).length();
     let (mut first, mut first_varying) = (0usize, 0usize);
-    for (curve, (&n, &segments)) in counts.iter().zip(&segment_counts).enumerate() {
+    for (curve, (&n, layout)) in counts.iter().zip(&layouts).enumerate() {
         let cvs = &points[first..first + n];
-        let width_at = |index: usize, segment: usize, t: f64, cv_weights: Option<(&[usize; 4], [f64; 4])>| -> Option<f32> {
-            let (values, interpolation) = widths.as_ref()?;
-            let w = match interpolation.as_str() {
-                "constant" => values[0],
-                "uniform" => values[curve],
-                "vertex" => match cv_weights {
-                    Some((indices, weights)) => indices
+        // The width at parameter t of segment `segment`, whose control
+        // points are `indices` (into the curve's own points) with `weights`.
+        let width_at =
+            |segment: usize, t: f64, indices: &[usize], weights: &[f64]| -> Option<f32> {
+                let (values, interpolation) = widths.as_ref()?;
+                let w = match interpolation.as_str() {
+                    "constant" => values[0],
+                    "uniform" => values[curve],
+                    "vertex" => indices
                         .iter()
                         .zip(weights)
                         .map(|(&i, k)| values[first + i] * k)
                         .sum::<f64>()
                         .max(0.0),
-                    None => values[first + index],
-                },
-                _ => {
-                    let ends = if wrap == "periodic" { segments } else { segments + 1 };
-                    let a = values[first_varying + segment];
-                    let b = values[first_varying + (segment + 1) % ends];
-                    a + (b - a) * t
-                }
+                    _ => {
+                        let end = |j: usize| values[first_varying + layout.varying_index(j)];
+                        end(segment) + (end(segment + 1) - end(segment)) * t
+                    }
+                };
+                Some((w * width_scale) as f32)
             };
-            Some((w * width_scale) as f32)
-        };
         let mut out_points = Vec::new();
         let mut out_widths = Vec::new();
-        if !cubic {
-            let closed = wrap == "periodic";
-            for k in 0..n + closed as usize {
-                let index = k % n;
-                out_points.push(cvs[index]);
-                let segment = k.min(segments.saturating_sub(1));
-                let t = if k == segments { 1.0 } else { 0.0 };
-                out_widths.push(width_at(index, segment, t, None));
-            }
-        } else {
-            // Control point i of the curve, with pinned phantoms and periodic wrap.
-            let cv = |i: isize| -> (usize, DVec3) {
-                let n = n as isize;
-                if wrap == "periodic" {
-                    let j = i.rem_euclid(n) as usize;
-                    (j, cvs[j])
-                } else if i < 0 {
-                    (0, cvs[0] * 2.0 - cvs[1])
-                } else if i >= n {
-                    (n as usize - 1, cvs[n as usize - 1] * 2.0 - cvs[n as usize - 2])
+        for segment in 0..layout.segments {
+            let last = segment + 1 == layout.segments;
+            let samples = if !cubic { 1 } else { SAMPLES_PER_SEGMENT };
+            for s in 0..samples + last as usize {
+                let t = s as f64 / samples as f64;
+                let indices = layout.control_points(segment);
+                let cubic_weights_at;
+                let weights: &[f64] = if cubic {
+                    cubic_weights_at = cubic_weights(&basis, t);
+                    &cubic_weights_at
                 } else {
-                    (i as usize, cvs[i as usize])
-                }
-            };
-            let offset: isize = if wrap == "pinned" && basis != "bezier" { -1 } else { 0 };
-            for segment in 0..segments {
-                let base = (segment * step) as isize + offset;
-                let samples = if segment + 1 == segments && wrap != "periodic" {
-                    SAMPLES_PER_SEGMENT + 1
-                } else {
-                    SAMPLES_PER_SEGMENT
+                    cubic_weights_at = [1.0 - t, t, 0.0, 0.0];
+                    &cubic_weights_at[..2]
                 };
-                for s in 0..samples {
-                    let t = s as f64 / SAMPLES_PER_SEGMENT as f64;
-                    let weights = cubic_weights(&basis, t);
-                    let mut p = DVec3::ZERO;
-                    let mut indices = [0usize; 4];
-                    for (k, weight) in weights.iter().enumerate() {
-                        let (index, point) = cv(base + k as isize);
-                        indices[k] = index;
-                        p += point * *weight;
-                    }
-                    out_points.push(p);
-                    out_widths.push(width_at(0, segment, t, Some((&indices, weights))));
-                }
-            }
-            if wrap == "periodic" {
-                out_points.push(out_points[0]);
-                out_widths.push(out_widths[0]);
+                let p: DVec3 = indices.iter().zip(weights).map(|(&i, k)| cvs[i] * *k).sum();
+                out_points.push(p);
+                out_widths.push(width_at(segment, t, indices, weights));
             }
         }
         reading.counts.push(out_points.len() as u32);
-        reading
-            .groom_points
-            .extend(out_points.iter().map(|p| transform.transform_point3(*p).as_vec3()));
+        reading.groom_points.extend(
+            out_points
+                .iter()
+                .map(|p| transform.transform_point3(*p).as_vec3()),
+        );
         reading.widths.extend(out_widths);
         first += n;
-        first_varying += if wrap == "periodic" { segments } else { segments + 1 };
+        first_varying += layout.varying_authored;
     }
-    reading.curves_prims.push(format!("{path} ({} {}{})", counts.len(), kind, if cubic { format!(" {basis}") } else { String::new() }));
+    reading.curves_prims.push(format!(
+        "{path} ({} {}{})",
+        counts.len(),
+        kind,
+        if cubic {
+            format!(" {basis}")
+        } else {
+            String::new()
+        }
+    ));
     Ok(())
 }
 
@@ -1021,7 +1192,10 @@ mod tests {
         let groom = read_usda(&layer(LINEAR)).unwrap();
         assert_eq!(groom.counts, vec![3, 2]);
         assert_eq!(groom.points[4], Vec3::new(1.0, -1.0, 0.0));
-        assert_eq!(groom.widths.as_ref().unwrap(), &vec![0.5, 0.5, 0.5, 0.25, 0.25]);
+        assert_eq!(
+            groom.widths.as_ref().unwrap(),
+            &vec![0.5, 0.5, 0.5, 0.25, 0.25]
+        );
         assert_eq!(groom.up_axis, Some(UpAxis::Z));
         assert_eq!(groom.meters_per_unit, Some(1.0));
     }
@@ -1041,12 +1215,22 @@ mod tests {
                 "def BasisCurves \"c\" {{\n uniform token basis = \"{basis}\"\n uniform token wrap = \"{wrap}\"\n int[] curveVertexCounts = [4]\n point3f[] points = [(0,0,0),(0,-1,0),(0,-2,0),(0,-3,0)]\n float[] widths = [1, 1, 1, 1] (interpolation = \"vertex\")\n}}"
             );
             let groom = read_usda(&layer(&body)).unwrap();
-            assert!(groom.points.iter().all(|p| p.x == 0.0 && p.z == 0.0), "{basis}: on the line");
+            assert!(
+                groom.points.iter().all(|p| p.x == 0.0 && p.z == 0.0),
+                "{basis}: on the line"
+            );
             let (first, last) = ends;
             let end = groom.points.last().unwrap().y;
-            assert!((groom.points[0].y - first).abs() < 1e-6, "{basis} {wrap} starts at {}", groom.points[0].y);
+            assert!(
+                (groom.points[0].y - first).abs() < 1e-6,
+                "{basis} {wrap} starts at {}",
+                groom.points[0].y
+            );
             assert!((end - last).abs() < 1e-6, "{basis} {wrap} ends at {end}");
-            assert!(groom.widths.unwrap().iter().all(|w| (w - 1.0).abs() < 1e-6), "{basis}");
+            assert!(
+                groom.widths.unwrap().iter().all(|w| (w - 1.0).abs() < 1e-6),
+                "{basis}"
+            );
         }
     }
 
@@ -1063,12 +1247,30 @@ mod tests {
         let good = layer(LINEAR);
         let cases = [
             (good[..good.len() / 2].to_string(), "truncated"),
-            (good.replace("[3, 2]", "[3, 3]"), "add up to 6, but there are 5 points"),
-            (good.replace("(0, -2, 0)", "(0, nan, 0)"), "point 2 is [0.0, NaN, 0.0]"),
-            (good.replace("BasisCurves", "NurbsCurves"), "only BasisCurves are read"),
-            (good.replace("\"linear\"", "\"quadratic\""), "type is \"quadratic\""),
-            (good.replace("[0.5, 0.25]", "[0.5, 0.25, 1]"), "widths has 3 values"),
-            (good.replace("def BasisCurves \"a\"", "def Mesh \"a\""), "no BasisCurves prim in the layer (prims: Xform /groom, Mesh /groom/a)"),
+            (
+                good.replace("[3, 2]", "[3, 3]"),
+                "add up to 6, but there are 5 points",
+            ),
+            (
+                good.replace("(0, -2, 0)", "(0, nan, 0)"),
+                "point 2 is [0.0, NaN, 0.0]",
+            ),
+            (
+                good.replace("BasisCurves", "NurbsCurves"),
+                "only BasisCurves are read",
+            ),
+            (
+                good.replace("\"linear\"", "\"quadratic\""),
+                "type is \"quadratic\"",
+            ),
+            (
+                good.replace("[0.5, 0.25]", "[0.5, 0.25, 1]"),
+                "widths has 3 values",
+            ),
+            (
+                good.replace("def BasisCurves \"a\"", "def Mesh \"a\""),
+                "no BasisCurves prim in the layer (prims: Xform /groom, Mesh /groom/a)",
+            ),
             ("PLY\n".to_string(), "not a text USD layer"),
             (good.replace("upAxis = \"Z\"", "upAxis = \"X\""), "upAxis"),
         ];

@@ -159,7 +159,11 @@ impl HeadDraw {
     /// The ties of those hair meshes are drawn too, each on the heads of
     /// its channel.
     pub fn set_scalps(&mut self, ctx: &GpuContext, meshes: &[&HairMesh]) {
-        let roots: Vec<Vec<Vec3>> = meshes.iter().take(4).map(|mesh| root_samples(mesh)).collect();
+        let roots: Vec<Vec<Vec3>> = meshes
+            .iter()
+            .take(4)
+            .map(|mesh| root_samples(mesh))
+            .collect();
         self.set_scalp_roots(ctx, &roots, meshes);
     }
 
@@ -292,7 +296,9 @@ fn root_samples(mesh: &HairMesh) -> Vec<Vec3> {
             for j in 0..=4 {
                 let local = Vec2::new(i as f32, j as f32) / 4.0;
                 let weights = crate::hairmesh::evaluate::face_corner_weights(face, local);
-                roots.push(crate::hairmesh::evaluate::evaluate_point(&arrays, face, weights, 0.0).position);
+                roots.push(
+                    crate::hairmesh::evaluate::evaluate_point(&arrays, face, weights, 0.0).position,
+                );
             }
         }
     }

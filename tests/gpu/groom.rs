@@ -1,0 +1,116 @@
+//! Grooms drawn from files (`render --groom`): the `.hair` and the `.usda`
+//! of one look draw the same picture, and a look exported and drawn back as
+//! a groom covers the pixels the look covers.
+
+use super::{render_with_cli, scratch_dir};
+use hairmesh::cli::{parse_camera, GroomRender, Headless};
+use hairmesh::formats::groom::Groom;
+use hairmesh::formats::{cyhair, StrandExport};
+use hairmesh::preset::{builtin_preset, Preset};
+use hairmesh::scene::Scene;
+use hairmesh::strands::{generate, GeneratorInputs};
+use libtest_mimic::Failed;
+
+fn look() -> Preset {
+    let mut preset = builtin_preset("wavy").unwrap();
+    preset.strands.count = 8000;
+    preset.hair_mesh = "bob".into();
+    preset
+}
+
+pub fn hair_and_usda_of_one_look_draw_the_same_picture() -> Result<(), Failed> {
+    let dir = scratch_dir("groom-formats");
+    let bin = env!("CARGO_BIN_EXE_hairmesh");
+    let mut pictures = Vec::new();
+    for extension in ["hair", "usda"] {
+        let file = dir.join(format!("look.{extension}"));
+        let status = std::process::Command::new(bin)
+            .args([
+                "export",
+                "--preset",
+                "wavy",
+                "--set",
+                "strands.count=3000",
+                "--out",
+            ])
+            .arg(&file)
+            .status()?;
+        if !status.success() {
+            return Err(format!("export to .{extension} failed").into());
+        }
+        let path = file.to_string_lossy().into_owned();
+        pictures.push(render_with_cli(
+            &["--groom", &path, "--size", "96x96"],
+            (96, 96),
+        )?);
+    }
+    let differing = pictures[0]
+        .pixels()
+        .zip(pictures[1].pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    if differing > 0 {
+        return Err(
+            format!("{differing} pixels differ between the .hair and the .usda groom").into(),
+        );
+    }
+    // And the picture holds hair, drawn with the head.
+    let hair = pictures[0]
+        .pixels()
+        .filter(|p| p.0[0] as i32 - p.0[2] as i32 > 20)
+        .count();
+    if hair < 400 {
+        return Err(format!("only {hair} hair-coloured pixels").into());
+    }
+    Ok(())
+}
+
+pub fn an_exported_look_drawn_as_a_groom_covers_the_looks_pixels() -> Result<(), Failed> {
+    let preset = look();
+    let mesh = preset.load_hair_mesh()?;
+    let inputs = GeneratorInputs::new(&mesh, &preset);
+    let vertices = generate(&inputs);
+    let mut bytes = Vec::new();
+    cyhair::write_hair(&mut bytes, &StrandExport::new(&preset, &inputs, &vertices))?;
+    let mut groom = Groom::from_bytes("hair", &bytes)?;
+    groom.place(None, None)?;
+
+    let size = (200, 200);
+    let camera = parse_camera("three-quarter")?;
+    let mut headless = Headless::new()?;
+    let drawn_look = headless.render(&preset, size, camera, &Default::default())?;
+    let options = GroomRender {
+        head: true,
+        light: Default::default(),
+        ribbon_pixels: hairmesh::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH,
+        // The look's framing, so that both pictures share one camera.
+        framing: Some(Scene::single(&preset)?.bounds()),
+    };
+    let drawn_groom = headless.render_groom(&groom, &preset, size, camera, &options)?;
+    // The head alone (a look of one strand, hidden under a bald head's
+    // worth of skin): pixels that differ from it are hair.
+    let mut bald = preset.clone();
+    bald.strands.count = 1;
+    let head_only = headless.render(&bald, size, camera, &Default::default())?;
+    let is_hair = |image: &image::RgbaImage, i: usize| {
+        let (a, b) = (image.as_raw(), head_only.as_raw());
+        (0..3).any(|c| (a[4 * i + c] as i32 - b[4 * i + c] as i32).abs() > 12)
+    };
+    let pixels = (size.0 * size.1) as usize;
+    let (mut both, mut either, mut look_pixels) = (0, 0, 0);
+    for i in 0..pixels {
+        let (l, g) = (is_hair(&drawn_look, i), is_hair(&drawn_groom, i));
+        both += (l && g) as u32;
+        either += (l || g) as u32;
+        look_pixels += l as u32;
+    }
+    let overlap = both as f64 / either.max(1) as f64;
+    println!("hair pixels: look {look_pixels}, intersection over union {overlap:.3}");
+    if look_pixels < 2000 {
+        return Err(format!("the look covers only {look_pixels} pixels").into());
+    }
+    if overlap < 0.9 {
+        return Err(format!("the groom covers the look's hair pixels with an intersection over union of {overlap:.3} (< 0.9)").into());
+    }
+    Ok(())
+}
