@@ -1,5 +1,5 @@
-//! Fuzzing the three parsers a user feeds by hand: presets, hair mesh files
-//! and viewer URLs.
+//! Fuzzing the parsers a user feeds by hand: presets, hair mesh files (JSON
+//! and OBJ), viewer URLs, and grooms (text USD and cyHair `.hair`).
 //!
 //! A mutation fuzzer, deterministic and bounded so that it runs in
 //! `cargo test`: each target starts from every built-in document (every
@@ -13,7 +13,12 @@
 //! * an accepted preset validates, round-trips through its JSON, and
 //!   generates finite strands of bounded size;
 //! * an accepted hair mesh generates finite strands of bounded size;
-//! * a decoded URL gives a valid preset that survives encode and decode.
+//! * a decoded URL gives a valid preset that survives encode and decode;
+//! * an accepted groom has counts that add up and finite points, and places
+//!   and resamples for drawing into finite vertices.
+//!
+//! The `.hair` target mutates bytes (a binary format: header fields,
+//! array values, cuts); the others mutate text.
 //!
 //! A failing input is written to `target/fuzz-failures/` and named in the
 //! failure message; keep it under `tests/data/fuzz/<target>/`, where
@@ -25,6 +30,8 @@
 //! `HAIRMESH_FUZZ_SEED` the seed, for a longer hunt.
 
 use hairmesh::app::url::{decode, encode};
+use hairmesh::formats::groom::Groom;
+use hairmesh::formats::{cyhair, obj, usd, StrandExport};
 use hairmesh::hairmesh::{builtin, file, HairMesh, MAX_COORDINATE};
 use hairmesh::preset::{builtin_preset, builtin_presets, Preset};
 use hairmesh::strands::{generate, GeneratorInputs};
@@ -205,6 +212,47 @@ fn hair_mesh_target(text: &str) -> Result<bool, String> {
     Ok(true)
 }
 
+fn obj_target(text: &str) -> Result<bool, String> {
+    let Ok(mesh) = obj::from_obj(text, "fuzzed") else {
+        return Ok(false);
+    };
+    mesh.validate()
+        .map_err(|e| format!("accepted but invalid: {e}"))?;
+    check_strands(&mesh, &builtin_preset("wavy").expect("built-in"))?;
+    Ok(true)
+}
+
+/// An accepted groom keeps its promises: counts add up, points are finite,
+/// and it places and resamples into finite vertices.
+fn check_groom(parsed: Result<Groom, String>) -> Result<bool, String> {
+    let Ok(mut groom) = parsed else {
+        return Ok(false);
+    };
+    let total: u64 = groom.counts.iter().map(|&c| c as u64).sum();
+    if total != groom.points.len() as u64 || groom.counts.iter().any(|&c| c < 2) {
+        return Err("accepted with counts that do not add up".into());
+    }
+    if groom.points.iter().any(|p| !p.is_finite()) {
+        return Err("accepted a point that is not finite".into());
+    }
+    if groom.place(None, None).is_ok() {
+        let drawable = groom.drawable(0.01, 1 << 16);
+        if drawable.vertices.iter().any(|v| {
+            !glam::Vec3::from(v.position).is_finite() || !v.w.is_finite() || !glam::Vec3::from(v.tangent).is_finite()
+        }) {
+            return Err("resampled into a vertex that is not finite".into());
+        }
+        if drawable.root_widths.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+            return Err("a drawn width is not finite".into());
+        }
+    }
+    Ok(true)
+}
+
+fn usda_target(text: &str) -> Result<bool, String> {
+    check_groom(usd::read_usda(text))
+}
+
 fn url_target(text: &str) -> Result<bool, String> {
     let look = decode(text);
     look.preset
@@ -238,6 +286,28 @@ fn seeds(target: &str) -> Vec<String> {
             .iter()
             .map(|name| file::to_json(&builtin::builtin(name).expect("built-in")))
             .collect(),
+        "obj" => ["bob", "bangs"]
+            .iter()
+            .map(|name| obj::to_obj(&builtin::builtin(name).expect("built-in")))
+            .collect(),
+        "usda" => {
+            let mut layers = vec![std::fs::read_to_string(
+                Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/usda/cubic-transformed.usda"),
+            )
+            .expect("the cubic seed layer")];
+            for (name, segments) in [("wavy", 4), ("curly", 6)] {
+                let mut preset = builtin_preset(name).expect("built-in");
+                preset.strands.count = 12;
+                preset.strands.segments = segments;
+                let mesh = preset.load_hair_mesh().expect("built-in mesh");
+                let inputs = GeneratorInputs::new(&mesh, &preset);
+                let vertices = generate(&inputs);
+                let mut text = Vec::new();
+                usd::write_usda(&mut text, &[StrandExport::new(&preset, &inputs, &vertices)]).expect("in memory");
+                layers.push(String::from_utf8(text).expect("UTF-8"));
+            }
+            layers
+        }
         _ => builtin_presets()
             .map(|(name, _)| {
                 let mut preset = builtin_preset(name).expect("built-in");
@@ -253,6 +323,8 @@ fn target_of(name: &str) -> Target {
     match name {
         "preset" => preset_target,
         "hair_mesh" => hair_mesh_target,
+        "obj" => obj_target,
+        "usda" => usda_target,
         _ => url_target,
     }
 }
@@ -268,10 +340,11 @@ fn fuzz(target_name: &str, seed_offset: u64) {
     let cases = env_number("HAIRMESH_FUZZ_CASES", 1500);
     let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ seed_offset);
     let seeds = seeds(target_name);
-    let pieces = if target_name == "url" {
-        URL_PIECES
-    } else {
-        EXTREMES
+    let pieces = match target_name {
+        "url" => URL_PIECES,
+        // OBJ and USD text hold numbers where JSON holds values of any kind.
+        "obj" | "usda" => &EXTREMES[..12],
+        _ => EXTREMES,
     };
     let target = target_of(target_name);
     let mut accepted = 0;
@@ -316,6 +389,87 @@ fn mutated_urls_decode_to_valid_presets() {
     fuzz("url", 0x33);
 }
 
+#[test]
+fn mutated_obj_hair_meshes_are_refused_or_hold_up() {
+    fuzz("obj", 0x44);
+}
+
+#[test]
+fn mutated_usda_grooms_are_refused_or_hold_up() {
+    fuzz("usda", 0x55);
+}
+
+/// A small `.hair` file: 12 strands of the wavy look, thickness and colour.
+fn hair_seed() -> Vec<u8> {
+    let mut preset = builtin_preset("wavy").expect("built-in");
+    preset.strands.count = 12;
+    preset.strands.segments = 5;
+    let mesh = preset.load_hair_mesh().expect("built-in mesh");
+    let inputs = GeneratorInputs::new(&mesh, &preset);
+    let vertices = generate(&inputs);
+    let mut bytes = Vec::new();
+    cyhair::write_hair(&mut bytes, &StrandExport::new(&preset, &inputs, &vertices)).expect("in memory");
+    bytes
+}
+
+/// Byte mutations of a binary file: a header word set to an edge value, a
+/// float set to NaN, infinity or a huge value, a flag flipped, a cut.
+fn mutate_bytes(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
+    let mut bytes = seed.to_vec();
+    for _ in 0..1 + rng.below(2) {
+        let at = rng.below(bytes.len().saturating_sub(3)) & !3;
+        let word: u32 = match rng.below(6) {
+            0 => [0, 1, 2, u32::MAX, u16::MAX as u32, 0x8000_0000][rng.below(6)],
+            1 => [f32::NAN, f32::INFINITY, -1.0, 1e30, 0.0, -0.0][rng.below(6)].to_bits(),
+            2 => u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) ^ (1 << rng.below(32)),
+            3 => {
+                // A header field: counts, flags, defaults.
+                let field = 4 + 4 * rng.below(6);
+                let value = [0u32, 1, 3, 31, u32::MAX, 0x7fff_ffff][rng.below(6)];
+                bytes[field..field + 4].copy_from_slice(&value.to_le_bytes());
+                continue;
+            }
+            4 => {
+                bytes.truncate(rng.below(bytes.len() + 1));
+                if bytes.len() < 4 {
+                    return bytes;
+                }
+                continue;
+            }
+            _ => rng.next() as u32,
+        };
+        if at + 4 <= bytes.len() {
+            bytes[at..at + 4].copy_from_slice(&word.to_le_bytes());
+        }
+    }
+    bytes
+}
+
+#[test]
+fn mutated_hair_files_are_refused_or_hold_up() {
+    let cases = env_number("HAIRMESH_FUZZ_CASES", 1500);
+    let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ 0x66);
+    let seed = hair_seed();
+    let mut accepted = 0;
+    for case in 0..cases {
+        let input = mutate_bytes(&seed, &mut rng);
+        let outcome = catch_unwind(AssertUnwindSafe(|| check_groom(cyhair::read_hair(&input))))
+            .unwrap_or_else(|_| Err("panicked".into()));
+        match outcome {
+            Ok(true) => accepted += 1,
+            Ok(false) => {}
+            Err(problem) => {
+                let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
+                std::fs::create_dir_all(&dir).expect("failure directory");
+                let kept = dir.join(format!("hair-{case}.hair"));
+                std::fs::write(&kept, &input).expect("keep the failing input");
+                panic!("hair case {case}: {problem}\ninput kept in {}", kept.display());
+            }
+        }
+    }
+    assert!(accepted * 10 >= cases, "hair: only {accepted} of {cases} mutated files were accepted");
+}
+
 fn regression_files(target: &str) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/fuzz")
@@ -331,7 +485,7 @@ fn regression_files(target: &str) -> Vec<PathBuf> {
 #[test]
 fn regression_cases_stay_fixed() {
     let mut checked = 0;
-    for target_name in ["preset", "hair_mesh", "url"] {
+    for target_name in ["preset", "hair_mesh", "url", "obj", "usda"] {
         for path in regression_files(target_name) {
             let input = std::fs::read_to_string(&path).expect("regression case");
             let name = path.file_name().unwrap().to_string_lossy().into_owned();

@@ -134,6 +134,13 @@ pub fn read_hair(bytes: &[u8]) -> Result<Groom, String> {
             .chunks_exact(4)
             .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
     };
+    if offsets[0].is_none() && n * (default_segments as u64 + 1) != p {
+        return Err(format!(
+            "the strands' point counts add up to {} ({strands} strands of {} points), but there are {points} points",
+            n * (default_segments as u64 + 1),
+            default_segments as u64 + 1
+        ));
+    }
     let counts: Vec<u32> = match offsets[0] {
         Some(offset) => bytes[offset..offset + 2 * strands as usize]
             .chunks_exact(2)
