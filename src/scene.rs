@@ -122,18 +122,33 @@ const CROWD_PRESETS: [&str; 7] = [
 impl Scene {
     /// One character at the origin wearing `preset`.
     pub fn single(preset: &Preset) -> Result<Scene, PresetError> {
-        Ok(Scene {
+        Ok(Self::single_with(preset, preset.load_hair_mesh()?))
+    }
+
+    /// One character at the origin wearing `preset` on `mesh` (a hair mesh
+    /// the viewer loaded from a file rather than one `preset` can name).
+    pub fn single_with(preset: &Preset, mesh: HairMesh) -> Scene {
+        Scene {
             characters: vec![Character {
-                mesh: preset.load_hair_mesh()?,
+                mesh,
                 preset: preset.clone(),
                 placement: Placement::ORIGIN,
                 phase: 0.0,
             }],
-        })
+        }
     }
 
     /// `count` characters on a grid (see the module docs); the first wears `base`.
     pub fn crowd(count: u32, base: &Preset) -> Result<Scene, String> {
+        Self::crowd_with(
+            count,
+            base,
+            base.load_hair_mesh().map_err(|e| e.to_string())?,
+        )
+    }
+
+    /// [`Scene::crowd`], the first character wearing `base` on `base_mesh`.
+    pub fn crowd_with(count: u32, base: &Preset, base_mesh: HairMesh) -> Result<Scene, String> {
         if count == 0 || count > MAX_CHARACTERS {
             return Err(format!(
                 "a crowd has 1..={MAX_CHARACTERS} characters, not {count}"
@@ -159,10 +174,7 @@ impl Scene {
                 scale: 0.94 + 0.12 * random(5),
             };
             let (preset, mesh) = if i == 0 {
-                (
-                    base.clone(),
-                    base.load_hair_mesh().map_err(|e| e.to_string())?,
-                )
+                (base.clone(), base_mesh.clone())
             } else {
                 let name = CROWD_PRESETS[(i as usize - 1) % CROWD_PRESETS.len()];
                 let mut preset = builtin_preset(name).expect("crowd presets are built in");

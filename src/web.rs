@@ -9,7 +9,10 @@ use wasm_bindgen::prelude::*;
 thread_local! {
     static PRESET_JSON: RefCell<String> = const { RefCell::new(String::new()) };
     static STATS_JSON: RefCell<String> = const { RefCell::new(String::new()) };
-    static LOADED_FILES: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+    /// Files dropped or picked (name, bytes), for the viewer's next frame.
+    static LOADED_FILES: RefCell<Vec<(String, Vec<u8>)>> = const { RefCell::new(Vec::new()) };
+    /// Downloads asked for by the page's script (`window.hairmesh.download`).
+    static REQUESTED_DOWNLOADS: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
     static CANVAS: RefCell<Option<web_sys::HtmlCanvasElement>> = const { RefCell::new(None) };
     static EGUI: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
     /// The running viewer, so that a lost device can tear it down.
@@ -147,10 +150,33 @@ pub(crate) fn set_stats_json(json: String) {
     STATS_JSON.with(|p| *p.borrow_mut() = json);
 }
 
-/// Hands the text of a dropped or picked file to the viewer.
+/// Hands the text of a preset to the viewer (`window.hairmesh.load`).
 #[wasm_bindgen]
 pub fn load_preset_text(text: String) {
-    LOADED_FILES.with(|f| f.borrow_mut().push(text));
+    load_file("preset.json".into(), text.into_bytes());
+}
+
+/// Hands a dropped or picked file to the viewer: a preset or hair mesh
+/// (`.json`), a hair mesh (`.obj`) or a groom (`.hair`, `.usda`), by name.
+#[wasm_bindgen]
+pub fn load_file(name: String, bytes: Vec<u8>) {
+    LOADED_FILES.with(|f| f.borrow_mut().push((name, bytes)));
+    request_repaint();
+}
+
+/// Asks for a download, as its button does: `usda`, `hair`, `obj` or
+/// `mesh-json` (see [`crate::app::downloads::DownloadKind::ALL`]).
+#[wasm_bindgen]
+pub fn request_download(kind: String) {
+    REQUESTED_DOWNLOADS.with(|d| d.borrow_mut().push(kind));
+    request_repaint();
+}
+
+pub(crate) fn take_requested_downloads() -> Vec<String> {
+    REQUESTED_DOWNLOADS.with(|d| std::mem::take(&mut *d.borrow_mut()))
+}
+
+fn request_repaint() {
     EGUI.with(|e| {
         if let Some(ctx) = e.borrow().as_ref() {
             ctx.request_repaint();
@@ -162,7 +188,7 @@ pub(crate) fn set_preset_json(json: &str) {
     PRESET_JSON.with(|p| *p.borrow_mut() = json.to_string());
 }
 
-pub(crate) fn take_loaded_files() -> Vec<String> {
+pub(crate) fn take_loaded_files() -> Vec<(String, Vec<u8>)> {
     LOADED_FILES.with(|f| std::mem::take(&mut *f.borrow_mut()))
 }
 
@@ -220,10 +246,15 @@ pub(crate) fn store_look(base: &str, json: &str) {
 
 /// Offers `text` as a file download.
 pub(crate) fn download(name: &str, text: &str) {
-    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    download_bytes(name, text.as_bytes(), "application/json");
+}
+
+/// Offers `bytes` as a file download of type `mime`.
+pub(crate) fn download_bytes(name: &str, bytes: &[u8], mime: &str) {
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
     let options = web_sys::BlobPropertyBag::new();
-    options.set_type("application/json");
-    let Ok(blob) = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options) else {
+    options.set_type(mime);
+    let Ok(blob) = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options) else {
         return;
     };
     let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else {
@@ -238,7 +269,10 @@ pub(crate) fn download(name: &str, text: &str) {
         anchor.set_download(name);
         anchor.click();
     }
-    let _ = web_sys::Url::revoke_object_url(&url);
+    // Revoked later, not now: the browser reads the blob after the click.
+    let revoke =
+        js_sys::Function::new_with_args("url", "setTimeout(() => URL.revokeObjectURL(url), 60000)");
+    let _ = revoke.call1(&JsValue::NULL, &JsValue::from_str(&url));
 }
 
 /// Opens the page's file picker (defined in index.html).

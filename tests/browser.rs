@@ -68,6 +68,39 @@ fn viewer_end_to_end() -> Result<(), Failed> {
         "preset=frizzy&shading.color=0.5,0.3,0.2&strands.count=12000":
             cli_preset(&["--preset", "frizzy", "--set", "shading.color=[0.5,0.3,0.2]", "--set", "strands.count=12000"])?,
     });
+    // Files the page drops on itself: a hair mesh, grooms, a broken groom.
+    let files = root().join("target/site/test-files");
+    std::fs::create_dir_all(&files)?;
+    let hairmesh = |args: &[&str]| -> Result<(), Failed> {
+        let out = Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+            .args(args)
+            .output()?;
+        if !out.status.success() {
+            return Err(format!(
+                "hairmesh {args:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            )
+            .into());
+        }
+        Ok(())
+    };
+    let file = |name: &str| files.join(name).to_string_lossy().into_owned();
+    hairmesh(&["mesh", "bob", "--out", &file("bob.obj")])?;
+    for name in ["look.hair", "look.usda"] {
+        hairmesh(&[
+            "export",
+            "--preset",
+            "wavy",
+            "--set",
+            "strands.count=3000",
+            "--set",
+            "strands.segments=16",
+            "--out",
+            &file(name),
+        ])?;
+    }
+    let hair = std::fs::read(files.join("look.hair"))?;
+    std::fs::write(files.join("broken.hair"), &hair[..hair.len() / 3])?;
     let dir = root().join("target/browser-test");
     std::fs::create_dir_all(&dir)?;
     let expectations_path = dir.join("expectations.json");

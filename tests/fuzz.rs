@@ -238,11 +238,17 @@ fn check_groom(parsed: Result<Groom, String>) -> Result<bool, String> {
     if groom.place(None, None).is_ok() {
         let drawable = groom.drawable(0.01, 1 << 16);
         if drawable.vertices.iter().any(|v| {
-            !glam::Vec3::from(v.position).is_finite() || !v.w.is_finite() || !glam::Vec3::from(v.tangent).is_finite()
+            !glam::Vec3::from(v.position).is_finite()
+                || !v.w.is_finite()
+                || !glam::Vec3::from(v.tangent).is_finite()
         }) {
             return Err("resampled into a vertex that is not finite".into());
         }
-        if drawable.root_widths.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+        if drawable
+            .root_widths
+            .iter()
+            .any(|w| !(w.is_finite() && *w >= 0.0))
+        {
             return Err("a drawn width is not finite".into());
         }
     }
@@ -292,7 +298,8 @@ fn seeds(target: &str) -> Vec<String> {
             .collect(),
         "usda" => {
             let mut layers = vec![std::fs::read_to_string(
-                Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/usda/cubic-transformed.usda"),
+                Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("tests/data/fuzz/usda/cubic-transformed.usda"),
             )
             .expect("the cubic seed layer")];
             for (name, segments) in [("wavy", 4), ("curly", 6)] {
@@ -303,7 +310,8 @@ fn seeds(target: &str) -> Vec<String> {
                 let inputs = GeneratorInputs::new(&mesh, &preset);
                 let vertices = generate(&inputs);
                 let mut text = Vec::new();
-                usd::write_usda(&mut text, &[StrandExport::new(&preset, &inputs, &vertices)]).expect("in memory");
+                usd::write_usda(&mut text, &[StrandExport::new(&preset, &inputs, &vertices)])
+                    .expect("in memory");
                 layers.push(String::from_utf8(text).expect("UTF-8"));
             }
             layers
@@ -408,7 +416,8 @@ fn hair_seed() -> Vec<u8> {
     let inputs = GeneratorInputs::new(&mesh, &preset);
     let vertices = generate(&inputs);
     let mut bytes = Vec::new();
-    cyhair::write_hair(&mut bytes, &StrandExport::new(&preset, &inputs, &vertices)).expect("in memory");
+    cyhair::write_hair(&mut bytes, &StrandExport::new(&preset, &inputs, &vertices))
+        .expect("in memory");
     bytes
 }
 
@@ -417,7 +426,10 @@ fn hair_seed() -> Vec<u8> {
 fn mutate_bytes(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
     let mut bytes = seed.to_vec();
     for _ in 0..1 + rng.below(2) {
-        let at = rng.below(bytes.len().saturating_sub(3)) & !3;
+        if bytes.len() < 4 {
+            return bytes;
+        }
+        let at = rng.below(bytes.len() - 3) & !3;
         let word: u32 = match rng.below(6) {
             0 => [0, 1, 2, u32::MAX, u16::MAX as u32, 0x8000_0000][rng.below(6)],
             1 => [f32::NAN, f32::INFINITY, -1.0, 1e30, 0.0, -0.0][rng.below(6)].to_bits(),
@@ -426,14 +438,13 @@ fn mutate_bytes(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
                 // A header field: counts, flags, defaults.
                 let field = 4 + 4 * rng.below(6);
                 let value = [0u32, 1, 3, 31, u32::MAX, 0x7fff_ffff][rng.below(6)];
-                bytes[field..field + 4].copy_from_slice(&value.to_le_bytes());
+                if field + 4 <= bytes.len() {
+                    bytes[field..field + 4].copy_from_slice(&value.to_le_bytes());
+                }
                 continue;
             }
             4 => {
                 bytes.truncate(rng.below(bytes.len() + 1));
-                if bytes.len() < 4 {
-                    return bytes;
-                }
                 continue;
             }
             _ => rng.next() as u32,
@@ -463,11 +474,17 @@ fn mutated_hair_files_are_refused_or_hold_up() {
                 std::fs::create_dir_all(&dir).expect("failure directory");
                 let kept = dir.join(format!("hair-{case}.hair"));
                 std::fs::write(&kept, &input).expect("keep the failing input");
-                panic!("hair case {case}: {problem}\ninput kept in {}", kept.display());
+                panic!(
+                    "hair case {case}: {problem}\ninput kept in {}",
+                    kept.display()
+                );
             }
         }
     }
-    assert!(accepted * 10 >= cases, "hair: only {accepted} of {cases} mutated files were accepted");
+    assert!(
+        accepted * 10 >= cases,
+        "hair: only {accepted} of {cases} mutated files were accepted"
+    );
 }
 
 fn regression_files(target: &str) -> Vec<PathBuf> {

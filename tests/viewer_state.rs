@@ -213,6 +213,7 @@ fn the_overlay_draws_without_a_gpu_and_reports_no_change_when_untouched() {
                 characters: 1,
                 draws: 1,
                 adapter: "test".into(),
+                download_progress: None,
             },
         ));
     });
@@ -295,4 +296,110 @@ fn page_options_alone_keep_the_stored_look() {
     assert_eq!(state.scene.crowd, Some(100));
     assert!(state.scene.animate);
     assert!(state.hash().contains("scene=crowd"));
+}
+
+#[test]
+fn dropped_files_load_by_kind_and_a_broken_one_changes_nothing() {
+    use hairmesh::app::state::Loaded;
+    use hairmesh::formats::{cyhair, obj, StrandExport};
+    let mut state = ViewerState::default();
+    // A hair mesh as OBJ: chosen under its file name, generating from it.
+    let bob = hairmesh::hairmesh::builtin::builtin("bob").unwrap();
+    assert_eq!(
+        state.load_file("scalp.obj", obj::to_obj(&bob).as_bytes()),
+        Ok(Loaded::HairMesh)
+    );
+    assert_eq!(state.preset.hair_mesh, "scalp.obj");
+    assert_eq!(state.hair_mesh().unwrap().faces, bob.faces);
+    // A hair mesh as JSON is told from a preset by its format.
+    let json = hairmesh::hairmesh::file::to_json(&bob);
+    assert_eq!(
+        state.load_file("m.json", json.as_bytes()),
+        Ok(Loaded::HairMesh)
+    );
+    // A preset keeps working on the loaded mesh only when it names it.
+    let curly = hairmesh::preset::builtin_preset("curly").unwrap();
+    assert_eq!(
+        state.load_file("curly.json", curly.to_json_pretty().as_bytes()),
+        Ok(Loaded::Preset)
+    );
+    assert_eq!(state.preset, curly);
+    // A groom: shown, with its report; styling stays as it was.
+    let mut preset = curly.clone();
+    preset.strands.count = 50;
+    let mesh = preset.load_hair_mesh().unwrap();
+    let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
+    let vertices = hairmesh::strands::generate(&inputs);
+    let mut hair = Vec::new();
+    cyhair::write_hair(&mut hair, &StrandExport::new(&preset, &inputs, &vertices)).unwrap();
+    assert_eq!(state.load_file("look.hair", &hair), Ok(Loaded::Groom));
+    let shown = state.groom.as_ref().unwrap();
+    assert_eq!(shown.groom.strand_count(), 50);
+    assert!(
+        shown.report.contains("cyHair groom: 50 strands"),
+        "{}",
+        shown.report
+    );
+    // Broken files: one line naming the file, and nothing else changes.
+    let before = state.clone();
+    for (name, bytes) in [
+        ("cut.hair", &hair[..100]),
+        ("bad.obj", b"o a\nv 1 2\n".as_slice()),
+        ("bad.json", b"{\"format\": \"hairmesh/preset\", ".as_slice()),
+        ("notes.txt", b"hello".as_slice()),
+        ("bad.usda", b"#usda 1.0\ndef BasisCurves \"c\" {".as_slice()),
+    ] {
+        let error = state.load_file(name, bytes).unwrap_err();
+        assert!(error.contains(name) && !error.contains('\n'), "{error}");
+        assert_eq!(state.notice.as_deref(), Some(error.as_str()));
+        let mut without_notice = state.clone();
+        without_notice.notice = before.notice.clone();
+        assert_eq!(without_notice, before, "{name} changed the state");
+    }
+    state.close_groom();
+    assert!(state.groom.is_none());
+}
+
+#[test]
+fn the_overlay_draws_a_groom_with_styling_greyed_out() {
+    let ctx = egui::Context::default();
+    let mut state = ViewerState::default();
+    let mut preset = state.preset.clone();
+    preset.strands.count = 20;
+    let mesh = preset.load_hair_mesh().unwrap();
+    let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
+    let vertices = hairmesh::strands::generate(&inputs);
+    let mut usda = Vec::new();
+    hairmesh::formats::usd::write_usda(
+        &mut usda,
+        &[hairmesh::formats::StrandExport::new(
+            &preset, &inputs, &vertices,
+        )],
+    )
+    .unwrap();
+    state.load_file("look.usda", &usda).unwrap();
+    let before = state.clone();
+    // The first pass sizes the window; the second paints it.
+    let mut text = String::new();
+    for _ in 0..2 {
+        let mut output = ctx.run_pass(egui::RawInput::default(), |ctx| {
+            let actions = overlay(
+                ctx,
+                &mut state,
+                &Stats {
+                    download_progress: Some(0.5),
+                    ..Default::default()
+                },
+            );
+            assert_eq!(actions, Default::default());
+        });
+        output.textures_delta.clear();
+        text = format!("{:?}", output.shapes);
+    }
+    assert_eq!(state, before);
+    // The note that explains the greyed-out styling is on the page.
+    assert!(
+        text.contains("Styling does not apply"),
+        "the styling note is shown"
+    );
 }

@@ -162,6 +162,65 @@ try {
     }
   }
 
+  // 5a. Files dropped on the page: a hair mesh (OBJ) becomes the look's
+  // hair mesh; a groom (.hair, .usda) is drawn as it is; a broken file
+  // changes nothing and says so. Then the downloads, from the look.
+  const drop = (name) => page.evaluate(async (name) => {
+    const bytes = await (await fetch(`test-files/${name}`)).arrayBuffer();
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([bytes], name));
+    document.dispatchEvent(new DragEvent("drop", { dataTransfer: transfer, bubbles: true, cancelable: true }));
+  }, name);
+  const notice = () => page.getAttribute("canvas", "data-notice");
+  const waitFor = (fn, arg) => page.waitForFunction(fn, arg, { timeout: READY_TIMEOUT }).then(() => true, () => false);
+  await page.goto(`${base}/index.html#preset=wavy&strands.count=4000`);
+  await page.reload();
+  if (await waitReady(page, "the viewer before drops")) {
+    await drop("bob.obj");
+    const meshLoaded = await waitFor(() => window.hairmesh.preset().hair_mesh === "bob.obj");
+    check(meshLoaded && /hair mesh bob.obj loaded/.test(await notice()), `a dropped OBJ is the hair mesh: ${await notice()}`);
+    await page.waitForTimeout(1500);
+    const meshFraction = hairPixelFraction(await screenshot(page, "the dropped hair mesh"));
+    check(meshFraction > 0.02, `hair grows from the dropped hair mesh (${(meshFraction * 100).toFixed(1)}% of the page)`);
+    for (const [name, kind] of [["look.hair", "cyHair"], ["look.usda", "USD"]]) {
+      await drop(name);
+      const shown = await waitFor((name) => window.hairmesh.stats().groom === name, name);
+      const text = await notice();
+      check(shown && text.includes(`${kind} groom: 3000 strands`), `a dropped ${name} is drawn as a groom: ${text}`);
+    }
+    await page.waitForTimeout(1500);
+    const groomShot = await screenshot(page, "the dropped groom");
+    const groomFraction = hairPixelFraction(groomShot);
+    check(groomFraction > 0.02, `the groom is on the canvas (${(groomFraction * 100).toFixed(1)}% of the page)`);
+    if (screenshotPath && groomShot) writeFileSync(screenshotPath.replace(/\.png$/, "-groom.png"), groomShot);
+    await drop("broken.hair");
+    const refused = await waitFor(() => /broken\.hair not loaded/.test(document.querySelector("canvas").dataset.notice ?? ""));
+    const still = await page.evaluate(() => window.hairmesh.stats().groom);
+    check(refused && still === "look.usda", `a broken groom is refused and the groom stays (${still}): ${await notice()}`);
+
+    // Back to the look (a preset), then every download.
+    await page.evaluate(() => window.hairmesh.load(JSON.stringify(window.hairmesh.preset())));
+    await waitFor(() => !window.hairmesh.stats().groom);
+    const download = async (kind) => {
+      const [file] = await Promise.all([
+        page.waitForEvent("download", { timeout: READY_TIMEOUT }),
+        page.evaluate((kind) => window.hairmesh.download(kind), kind),
+      ]);
+      return { name: file.suggestedFilename(), bytes: readFileSync(await file.path()) };
+    };
+    const usda = await download("usda");
+    const counts = /curveVertexCounts = \[([^\]]*)\]/.exec(usda.bytes.toString("utf8"))?.[1].split(",").length;
+    check(usda.name.endsWith(".usda") && usda.bytes.toString("utf8").startsWith("#usda 1.0") && counts === 4000,
+      `Download strands .usda: ${usda.name}, ${counts} curves`);
+    const hair = await download("hair");
+    check(hair.bytes.subarray(0, 4).toString() === "HAIR" && hair.bytes.readUInt32LE(4) === 4000,
+      `Download strands .hair: ${hair.name}, ${hair.bytes.length} bytes, ${hair.bytes.readUInt32LE(4)} strands`);
+    const obj = await download("obj");
+    check(obj.name === "bob.obj" && obj.bytes.toString("utf8").includes("o layer_00"), `Download hair mesh .obj: ${obj.name}`);
+    const meshJson = JSON.parse((await download("mesh-json")).bytes.toString("utf8"));
+    check(meshJson.format === "hairmesh/hair-mesh" && meshJson.layers.length >= 3, `Download hair mesh .json: ${meshJson.layers.length} layers`);
+  }
+
   // 5. A crowd from the URL: one dispatch and a few draws for every
   // character, LOD on, and the animation playing (frames keep coming and
   // its clock advances).

@@ -9,6 +9,7 @@
 //!                                    GpuGenerator (strands)    Renderer (texture in the panel)
 //! ```
 
+pub mod downloads;
 pub mod params;
 pub mod state;
 pub mod ui;

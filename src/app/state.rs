@@ -3,7 +3,8 @@
 //! applies whole or leaves the state as it was with a one-line notice.
 
 use super::url;
-use crate::hairmesh::builtin;
+use crate::formats::groom::Groom;
+use crate::hairmesh::{builtin, HairMesh};
 use crate::preset::{builtin_preset, Preset, DEFAULT_PRESET};
 
 /// The camera as the user steers it: orbit angles, zoom and pan (in units of
@@ -62,6 +63,32 @@ pub struct ViewerState {
     pub scene: url::SceneControls,
     /// The latest one-line notice (a bad file, URL pairs that were skipped).
     pub notice: Option<String>,
+    /// A hair mesh loaded from a file (dropped or picked): `preset.hair_mesh`
+    /// names it by its file name while it is chosen.
+    pub custom_mesh: Option<(String, HairMesh)>,
+    /// A groom read from a file, shown instead of the generated look (its
+    /// strands are given: only the shading applies).
+    pub groom: Option<LoadedGroom>,
+    /// Counts loaded files, so that a new file of an old name still rebuilds.
+    pub loads: u32,
+}
+
+/// A groom file shown in the viewer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedGroom {
+    pub name: String,
+    /// Placed in Y-up centimetres.
+    pub groom: Groom,
+    /// What was read and how it was placed (one line).
+    pub report: String,
+}
+
+/// What a loaded file turned out to be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Loaded {
+    Preset,
+    HairMesh,
+    Groom,
 }
 
 impl Default for ViewerState {
@@ -73,14 +100,18 @@ impl Default for ViewerState {
             embed: false,
             scene: url::SceneControls::default(),
             notice: None,
+            custom_mesh: None,
+            groom: None,
+            loads: 0,
         }
     }
 }
 
-/// A look the browser can show: its hair mesh must be built in (a browser
-/// page cannot read a path on the user's disk).
-fn check_web_look(preset: &Preset) -> Result<(), String> {
-    if builtin::builtin(&preset.hair_mesh).is_none() {
+/// A look the browser can show: its hair mesh must be built in, or the one
+/// loaded from a file (`custom`; a browser page cannot read a path on the
+/// user's disk).
+fn check_web_look(preset: &Preset, custom: Option<&str>) -> Result<(), String> {
+    if builtin::builtin(&preset.hair_mesh).is_none() && custom != Some(preset.hair_mesh.as_str()) {
         return Err(format!(
             "hair_mesh {:?} is not a built-in hair mesh ({})",
             preset.hair_mesh,
@@ -119,7 +150,7 @@ impl ViewerState {
         self.embed = look.embed;
         self.scene = look.scene;
         if has_look {
-            match check_web_look(&look.preset) {
+            match check_web_look(&look.preset, None) {
                 Ok(()) => {
                     self.preset = look.preset;
                     self.base = look.base;
@@ -151,7 +182,7 @@ impl ViewerState {
     pub fn load_json(&mut self, text: &str) -> Result<(), String> {
         let result = Preset::from_json(text)
             .map_err(|e| e.to_string())
-            .and_then(|preset| check_web_look(&preset).map(|()| preset));
+            .and_then(|preset| check_web_look(&preset, self.custom_name()).map(|()| preset));
         match result {
             Ok(preset) => {
                 self.preset = preset;
@@ -166,11 +197,90 @@ impl ViewerState {
         }
     }
 
-    /// Chooses a built-in hair mesh.
+    /// Chooses a built-in hair mesh, or the one loaded from a file.
     pub fn choose_hair_mesh(&mut self, name: &str) {
-        if builtin::builtin(name).is_some() {
+        if builtin::builtin(name).is_some() || self.custom_name() == Some(name) {
             self.preset.hair_mesh = name.into();
         }
+    }
+
+    /// The file name of the hair mesh loaded from a file, if any.
+    pub fn custom_name(&self) -> Option<&str> {
+        self.custom_mesh.as_ref().map(|(name, _)| name.as_str())
+    }
+
+    /// The look's hair mesh: the loaded one when chosen, else the built-in.
+    pub fn hair_mesh(&self) -> Result<HairMesh, String> {
+        match &self.custom_mesh {
+            Some((name, mesh)) if *name == self.preset.hair_mesh => Ok(mesh.clone()),
+            _ => self.preset.load_hair_mesh().map_err(|e| e.to_string()),
+        }
+    }
+
+    /// Loads a dropped or picked file, by its name: a preset (`.json`), a
+    /// hair mesh (`.json` of the hair mesh format, or `.obj`) or a groom
+    /// (`.hair`, `.usda`). On any error the state stays as it was and the
+    /// notice says why, naming the file.
+    pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, String> {
+        let result = self.read_file(name, bytes);
+        match &result {
+            Ok(_) => self.loads += 1,
+            Err(e) => self.notice = Some(e.clone()),
+        }
+        result
+    }
+
+    fn read_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, String> {
+        let extension = name
+            .rsplit_once('.')
+            .map(|(_, e)| e.to_ascii_lowercase())
+            .unwrap_or_default();
+        let text =
+            || std::str::from_utf8(bytes).map_err(|_| format!("{name} not loaded: not UTF-8 text"));
+        match extension.as_str() {
+            "json" if !text()?.contains(crate::hairmesh::file::FORMAT) => {
+                self.load_json(text()?).map_err(|e| format!("{name}: {e}"))?;
+                self.groom = None;
+                Ok(Loaded::Preset)
+            }
+            "json" | "obj" => {
+                let mesh = if extension == "obj" {
+                    let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
+                    crate::formats::obj::from_obj(text()?, stem)
+                } else {
+                    crate::hairmesh::file::from_json(text()?)
+                }
+                .map_err(|e| format!("{name} not loaded: {e}"))?;
+                self.custom_mesh = Some((name.to_string(), mesh));
+                self.preset.hair_mesh = name.to_string();
+                self.groom = None;
+                self.notice = Some(format!(
+                    "hair mesh {name} loaded (a link cannot carry it: it names the file)"
+                ));
+                Ok(Loaded::HairMesh)
+            }
+            "hair" | "usda" | "usd" | "usdc" | "usdz" => {
+                let mut groom = Groom::from_bytes(&extension, bytes).map_err(|e| format!("{name} not loaded: {e}"))?;
+                let placement = groom.place(None, None).map_err(|e| format!("{name} not loaded: {e}"))?;
+                let report = groom.describe(&placement);
+                self.notice = Some(format!("{name}: {report}"));
+                self.groom = Some(LoadedGroom {
+                    name: name.to_string(),
+                    groom,
+                    report,
+                });
+                Ok(Loaded::Groom)
+            }
+            _ => Err(format!(
+                "{name} not loaded: drop a preset (.json), a hair mesh (.json, .obj) or a groom (.hair, .usda)"
+            )),
+        }
+    }
+
+    /// Leaves a shown groom for the generated look.
+    pub fn close_groom(&mut self) {
+        self.groom = None;
+        self.notice = None;
     }
 
     /// Restores one section from the base preset.

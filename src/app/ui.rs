@@ -5,6 +5,7 @@
 //! explained in its tooltip, and every section can be reset to its preset's
 //! values.
 
+use super::downloads::DownloadKind;
 use super::params::{field_mut, FieldMut, Kind, ParamSpec, SECTIONS};
 use super::state::ViewerState;
 use super::url::{DEFAULT_CROWD, MAX_CROWD};
@@ -21,6 +22,8 @@ pub struct Stats {
     /// Hair draws per pass (one per level of detail).
     pub draws: u32,
     pub adapter: String,
+    /// A strand download being generated: its progress, 0..1.
+    pub download_progress: Option<f32>,
 }
 
 /// What the user asked for this frame, beyond edits of the state itself.
@@ -35,7 +38,15 @@ pub struct Actions {
     pub save: bool,
     pub load: bool,
     pub copy_link: bool,
+    /// Download the look's strands or its hair mesh.
+    pub download: Option<DownloadKind>,
+    /// Leave the groom shown for the generated look.
+    pub close_groom: bool,
 }
+
+/// Why styling controls are greyed out while a groom is shown.
+pub const GROOM_STYLING_NOTE: &str =
+    "Styling does not apply to a stored groom: its strands are drawn as the file has them. Shading applies.";
 
 fn param_control(ui: &mut egui::Ui, state: &mut ViewerState, spec: &ParamSpec) -> bool {
     let label = if spec.symbol.is_empty() {
@@ -92,9 +103,22 @@ fn srgb_bytes(color: [f32; 3]) -> [u8; 3] {
     color.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
 }
 
-/// One character or a crowd, LOD, play/pause and the explicit baseline.
+/// One character or a crowd, LOD, play/pause and the explicit baseline
+/// (greyed out while a groom is shown: it is one stored groom), and the light.
 fn scene_controls(ui: &mut egui::Ui, state: &mut ViewerState, actions: &mut Actions) {
+    let generated = state.groom.is_none();
     let scene = &mut state.scene;
+    ui.add_enabled_ui(generated, |ui| generated_scene_controls(ui, scene, actions))
+        .response
+        .on_disabled_hover_text("A groom is drawn alone, at rest, from its stored strands.");
+    light_controls(ui, scene, actions);
+}
+
+fn generated_scene_controls(
+    ui: &mut egui::Ui,
+    scene: &mut super::url::SceneControls,
+    actions: &mut Actions,
+) {
     ui.horizontal(|ui| {
         ui.label("Scene")
             .on_hover_text("One character wearing the look, or a crowd around it.");
@@ -156,6 +180,9 @@ fn scene_controls(ui: &mut egui::Ui, state: &mut ViewerState, actions: &mut Acti
         .checkbox(&mut scene.explicit, "Stored strands (explicit baseline)")
         .on_hover_text("Generate every strand once and only draw them each frame, as engines that store grooms do (no animation).")
         .changed();
+}
+
+fn light_controls(ui: &mut egui::Ui, scene: &mut super::url::SceneControls, actions: &mut Actions) {
     ui.horizontal(|ui| {
         ui.label("Light").on_hover_text(
             "Where the key light comes from, in degrees: yaw 0, pitch 0 is from the front of the face; \
@@ -217,32 +244,49 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                             .on_hover_text("Copy a link that opens this exact look.")
                             .clicked();
                     });
+                    download_controls(ui, state, stats, &mut actions);
                     ui.separator();
                     scene_controls(ui, state, &mut actions);
                     if let Some(notice) = &state.notice {
                         ui.colored_label(egui::Color32::from_rgb(255, 140, 110), notice);
                     }
                     ui.separator();
-                    ui.horizontal(|ui| {
-                        ui.label("Hair mesh")
-                            .on_hover_text("The hair mesh the strands grow in.");
-                        let current = state.preset.hair_mesh.clone();
-                        egui::ComboBox::from_id_salt("hair_mesh")
-                            .selected_text(&current)
-                            .show_ui(ui, |ui| {
-                                for name in builtin::NAMES {
-                                    let label = ui
-                                        .selectable_label(current == name, name)
-                                        .on_hover_text(builtin::describe(name).unwrap_or(""));
-                                    if label.clicked() && current != name {
-                                        state.choose_hair_mesh(name);
-                                        actions.look_changed = true;
+                    if let Some(groom) = &state.groom {
+                        ui.label(format!("Groom {}", groom.name)).on_hover_text(&groom.report);
+                        ui.label(egui::RichText::new(GROOM_STYLING_NOTE).small());
+                        actions.close_groom |= ui
+                            .button("Back to the look")
+                            .on_hover_text("Draw the generated look again.")
+                            .clicked();
+                    }
+                    let styling = state.groom.is_none();
+                    ui.add_enabled_ui(styling, |ui| {
+                        ui.horizontal(|ui| {
+                            ui.label("Hair mesh")
+                                .on_hover_text("The hair mesh the strands grow in (or drop an .obj or hair mesh .json on the page).");
+                            let current = state.preset.hair_mesh.clone();
+                            let custom = state.custom_name().map(str::to_string);
+                            egui::ComboBox::from_id_salt("hair_mesh")
+                                .selected_text(&current)
+                                .show_ui(ui, |ui| {
+                                    let names = builtin::NAMES.iter().map(|n| n.to_string()).chain(custom);
+                                    for name in names {
+                                        let label = ui
+                                            .selectable_label(current == name, &name)
+                                            .on_hover_text(builtin::describe(&name).unwrap_or("loaded from a file"));
+                                        if label.clicked() && current != name {
+                                            state.choose_hair_mesh(&name);
+                                            actions.look_changed = true;
+                                        }
                                     }
-                                }
-                            });
-                    });
+                                });
+                        });
+                    })
+                    .response
+                    .on_disabled_hover_text(GROOM_STYLING_NOTE);
                     for section in SECTIONS {
-                        egui::CollapsingHeader::new(section.title)
+                        let enabled = styling || section.name == "shading";
+                        let header = ui.add_enabled_ui(enabled, |ui| egui::CollapsingHeader::new(section.title)
                             .default_open(matches!(section.name, "curl" | "clump"))
                             .show(ui, |ui| {
                                 egui::Grid::new(section.name)
@@ -268,7 +312,8 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                                     state.reset_section(section.name);
                                     actions.look_changed = true;
                                 }
-                            });
+                            }));
+                        header.response.on_disabled_hover_text(GROOM_STYLING_NOTE);
                     }
                 });
         });
@@ -291,6 +336,57 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
             );
         });
     actions
+}
+
+/// "Download strands (.usda / .hair)" and "Download hair mesh (.obj /
+/// .json)", with the progress of a strand download being generated.
+fn download_controls(ui: &mut egui::Ui, state: &ViewerState, stats: &Stats, actions: &mut Actions) {
+    let busy = stats.download_progress.is_some();
+    let look = state.groom.is_none();
+    ui.horizontal(|ui| {
+        ui.label("Download strands").on_hover_text(
+            "The look's strands, generated on the CPU as `hairmesh export` writes them.",
+        );
+        for (label, kind) in [
+            (".usda", DownloadKind::StrandsUsda),
+            (".hair", DownloadKind::StrandsHair),
+        ] {
+            let button = ui
+                .add_enabled(look && !busy, egui::Button::new(label))
+                .on_hover_text("USD BasisCurves, or cyHair; points, tapering widths and colours.")
+                .on_disabled_hover_text(
+                    "A groom's strands are the file's own; a download is being made.",
+                );
+            if button.clicked() {
+                actions.download = Some(kind);
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("Download hair mesh")
+            .on_hover_text("The look's hair mesh, as `hairmesh mesh` writes it.");
+        for (label, kind) in [
+            (".obj", DownloadKind::MeshObj),
+            (".json", DownloadKind::MeshJson),
+        ] {
+            if ui
+                .add_enabled(look, egui::Button::new(label))
+                .on_hover_text(
+                    "OBJ: one object per layer, root to tip; JSON: hairmesh's own format.",
+                )
+                .clicked()
+            {
+                actions.download = Some(kind);
+            }
+        }
+    });
+    if let Some(progress) = stats.download_progress {
+        ui.add(
+            egui::ProgressBar::new(progress)
+                .show_percentage()
+                .text("generating strands"),
+        );
+    }
 }
 
 /// The shading controls that are not sliders: the model, the dye and the

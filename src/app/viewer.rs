@@ -5,13 +5,15 @@
 //! whenever the camera, the size or the look changes, and every frame while
 //! the animation plays.
 
-use super::state::ViewerState;
+use super::downloads::{hair_mesh_file, DownloadKind, StrandJob};
+use super::state::{Loaded, ViewerState};
 use super::ui::{overlay, Stats};
 use crate::camera::OrbitCamera;
 use crate::gpu::frame::scene_camera;
 use crate::gpu::renderer::FrameTargets;
 use crate::gpu::{
-    FrameOptions, GpuContext, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
+    FrameOptions, GpuContext, GpuGenerator, GroomRenderer, RenderSettings, Renderer, SceneRenderer,
+    StrandMode,
 };
 use crate::lod::LodSettings;
 use crate::scene::{Motion, Scene};
@@ -30,7 +32,13 @@ struct SceneKey {
     look: crate::preset::Preset,
     crowd: Option<u32>,
     explicit: bool,
+    /// The load that brought a hair mesh from a file (0: built in).
+    mesh_load: u32,
 }
+
+/// Strands generated per frame for a download: about a frame's worth of
+/// the CPU reference in wasm, so that the page stays responsive.
+const DOWNLOAD_STRANDS_PER_FRAME: u32 = 4000;
 
 pub struct Viewer {
     state: ViewerState,
@@ -40,6 +48,9 @@ pub struct Viewer {
     renderer: Renderer,
     frame: Option<SceneRenderer>,
     scene_key: Option<SceneKey>,
+    /// The groom shown instead of the look, with the load that brought it.
+    groom: Option<(u32, GroomRenderer)>,
+    download: Option<StrandJob>,
     targets: Option<FrameTargets>,
     texture: Option<egui::TextureId>,
     /// Set when the scene must be rebuilt / the frame redrawn.
@@ -87,6 +98,8 @@ impl Viewer {
             renderer,
             frame: None,
             scene_key: None,
+            groom: None,
+            download: None,
             targets: None,
             texture: None,
             dirty_scene: true,
@@ -104,18 +117,20 @@ impl Viewer {
     /// Rebuilds the scene when what it is made of changed; on failure the
     /// previous scene stays and the notice says why.
     fn rebuild_scene(&mut self) {
+        let custom = self.state.custom_name() == Some(self.state.preset.hair_mesh.as_str());
         let key = SceneKey {
             look: self.state.preset.clone(),
             crowd: self.state.scene.crowd,
             explicit: self.state.scene.explicit,
+            mesh_load: if custom { self.state.loads } else { 0 },
         };
         if self.scene_key.as_ref() == Some(&key) && self.frame.is_some() {
             return;
         }
-        let scene = match key.crowd {
-            None => Scene::single(&key.look).map_err(|e| e.to_string()),
-            Some(n) => Scene::crowd(n, &key.look),
-        };
+        let scene = self.state.hair_mesh().and_then(|mesh| match key.crowd {
+            None => Ok(Scene::single_with(&key.look, mesh)),
+            Some(n) => Scene::crowd_with(n, &key.look, mesh),
+        });
         let mode = if key.explicit {
             StrandMode::Explicit
         } else {
@@ -133,6 +148,144 @@ impl Viewer {
             }
             Err(e) => self.state.notice = Some(e),
         }
+    }
+
+    /// Builds the renderer of the groom the state shows, once per load; on
+    /// failure the groom is dropped and the notice says why.
+    fn rebuild_groom(&mut self) {
+        let Some(loaded) = &self.state.groom else {
+            self.groom = None;
+            return;
+        };
+        if self
+            .groom
+            .as_ref()
+            .is_some_and(|(load, _)| *load == self.state.loads)
+        {
+            return;
+        }
+        match GroomRenderer::new(
+            &self.gpu,
+            &self.generator,
+            &mut self.renderer,
+            &loaded.groom,
+            &self.state.preset.shading,
+            self.state.preset.strands.width,
+            true,
+        ) {
+            Ok(drawn) => {
+                self.groom = Some((self.state.loads, drawn));
+                self.dirty_frame = true;
+            }
+            Err(e) => {
+                self.state.notice = Some(format!("{} not shown: {e}", loaded.name));
+                self.state.groom = None;
+                self.groom = None;
+            }
+        }
+    }
+
+    /// Leaves the groom: the look's scene is rebuilt (the groom replaced
+    /// the heads and scalps it had set).
+    fn close_groom(&mut self) {
+        self.state.close_groom();
+        self.groom = None;
+        self.frame = None;
+        self.dirty_scene = true;
+    }
+
+    /// Starts, or moves on, the download the user asked for.
+    fn download(&mut self, kind: DownloadKind) {
+        let mesh = match self.state.hair_mesh() {
+            Ok(mesh) => mesh,
+            Err(e) => {
+                self.state.notice = Some(format!("no download: {e}"));
+                return;
+            }
+        };
+        match kind {
+            DownloadKind::MeshObj | DownloadKind::MeshJson => {
+                let mime = if kind == DownloadKind::MeshObj {
+                    "model/obj"
+                } else {
+                    "application/json"
+                };
+                web::download_bytes(
+                    &kind.file_name(&self.state.preset),
+                    &hair_mesh_file(&mesh, kind),
+                    mime,
+                );
+            }
+            _ if self.download.is_none() => {
+                self.download = Some(StrandJob::new(&self.state.preset, &mesh, kind));
+            }
+            _ => {}
+        }
+    }
+
+    /// Generates the next slice of a strand download; offers the file when done.
+    fn step_download(&mut self, ctx: &egui::Context) {
+        let Some(job) = self.download.as_mut() else {
+            return;
+        };
+        ctx.request_repaint();
+        if let Some(done) = job.step(DOWNLOAD_STRANDS_PER_FRAME) {
+            match done {
+                Ok(bytes) => {
+                    web::download_bytes(&job.file_name, &bytes, "application/octet-stream")
+                }
+                Err(e) => self.state.notice = Some(e),
+            }
+            self.download = None;
+        }
+    }
+
+    /// Draws the groom the state shows into the panel's texture.
+    fn draw_groom(&mut self, width: u32, height: u32) {
+        let Some((_, groom)) = self.groom.as_ref() else {
+            return;
+        };
+        let view = &self.state.view;
+        let mut camera = groom.camera(view.yaw, view.pitch, view.zoom);
+        camera.pan(view.pan, groom.scene_bounds());
+        let settings = RenderSettings {
+            light: self.state.scene.light,
+            ..RenderSettings::new(width, height, camera, groom.scene_bounds())
+        };
+        if self.last_settings == Some(settings) && !self.dirty_frame {
+            return;
+        }
+        let Some(targets) = self.targets.as_ref() else {
+            return;
+        };
+        let start = web::now_ms();
+        let uniforms = self.renderer.frame_uniforms(&settings, true);
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        groom.encode(
+            &self.gpu,
+            &self.renderer,
+            &mut encoder,
+            &uniforms,
+            targets,
+            true,
+        );
+        self.gpu.queue.submit([encoder.finish()]);
+        let gpu_ms = self.gpu_ms.clone();
+        self.gpu.queue.on_submitted_work_done(move || {
+            gpu_ms.store((web::now_ms() - start).to_bits(), Ordering::Relaxed);
+        });
+        self.dirty_frame = false;
+        self.last_settings = Some(settings);
+        web::set_stats_json(
+            serde_json::json!({
+                "characters": 1,
+                "strands": groom.strands.strand_count,
+                "vertices": groom.strands.vertex_count,
+                "groom": self.state.groom.as_ref().map(|g| g.name.clone()),
+                "time": self.time,
+            })
+            .to_string(),
+        );
     }
 
     fn camera(&self, scene: &Scene) -> OrbitCamera {
@@ -186,6 +339,11 @@ impl Viewer {
             }
             self.targets = Some(targets);
             self.dirty_frame = true;
+        }
+        if self.groom.is_some() {
+            self.draw_groom(width, height);
+            self.paint(ui, rect);
+            return;
         }
         let Some(scene) = self.frame.as_ref().map(|f| &f.scene) else {
             return;
@@ -269,6 +427,11 @@ impl Viewer {
                 .to_string(),
             );
         }
+        self.paint(ui, rect);
+    }
+
+    /// Shows the drawn texture in `rect`.
+    fn paint(&self, ui: &mut egui::Ui, rect: egui::Rect) {
         if let Some(texture) = self.texture {
             ui.painter().image(
                 texture,
@@ -302,22 +465,47 @@ impl Viewer {
 impl eframe::App for Viewer {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        for text in web::take_loaded_files() {
-            if self.state.load_json(&text).is_ok() {
-                self.dirty_scene = true;
+        for (name, bytes) in web::take_loaded_files() {
+            match self.state.load_file(&name, &bytes) {
+                Ok(Loaded::Groom) => self.rebuild_groom(),
+                Ok(Loaded::Preset | Loaded::HairMesh) => {
+                    self.groom = None;
+                    self.frame = None;
+                    self.dirty_scene = true;
+                }
+                Err(_) => {}
             }
         }
-        let drawn = self.frame.as_ref().map(|f| f.stats).unwrap_or_default();
+        for name in web::take_requested_downloads() {
+            match DownloadKind::from_name(&name) {
+                Some(kind) if self.state.groom.is_none() => self.download(kind),
+                Some(_) => {
+                    self.state.notice =
+                        Some("no download while a groom is shown: go back to the look".into())
+                }
+                None => self.state.notice = Some(format!("unknown download {name:?}")),
+            }
+        }
+        self.step_download(&ctx);
+        let mut drawn = self.frame.as_ref().map(|f| f.stats).unwrap_or_default();
+        let mut characters = self
+            .frame
+            .as_ref()
+            .map_or(0, |f| f.scene.characters.len() as u32);
+        if let Some((_, groom)) = &self.groom {
+            drawn.strands = groom.strands.strand_count;
+            drawn.vertices = groom.strands.vertex_count;
+            drawn.hair_draws_per_pass = 1;
+            characters = 1;
+        }
         let stats = Stats {
             frame_ms: f64::from_bits(self.gpu_ms.load(Ordering::Relaxed)) as f32,
             strands: drawn.strands,
             vertices: drawn.vertices,
-            characters: self
-                .frame
-                .as_ref()
-                .map_or(0, |f| f.scene.characters.len() as u32),
+            characters,
             draws: drawn.hair_draws_per_pass,
             adapter: self.gpu.adapter_info.name.clone(),
+            download_progress: self.download.as_ref().map(StrandJob::progress),
         };
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
@@ -350,8 +538,18 @@ impl eframe::App for Viewer {
             });
         if !self.state.embed {
             let actions = overlay(&ctx, &mut self.state, &stats);
-            if actions.look_changed || actions.scene_changed {
+            if let Some((_, groom)) = self.groom.as_ref().filter(|_| actions.look_changed) {
+                // A groom takes the look's shading, live; its strands stay.
+                groom.set_shading(&self.gpu, &mut self.renderer, &self.state.preset.shading);
+                self.dirty_frame = true;
+            } else if actions.look_changed || actions.scene_changed {
                 self.dirty_scene = true;
+            }
+            if actions.close_groom {
+                self.close_groom();
+            }
+            if let Some(kind) = actions.download {
+                self.download(kind);
             }
             if actions.view_changed {
                 self.dirty_frame = true;

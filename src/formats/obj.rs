@@ -102,6 +102,10 @@ pub fn to_obj(mesh: &HairMesh) -> String {
     out
 }
 
+/// A face as read: its line, and per corner the file's vertex index and
+/// texture coordinate index (0-based, global).
+type ObjFace = (usize, Vec<(usize, Option<usize>)>);
+
 /// One `o` block as read.
 struct ObjectBlock {
     name: String,
@@ -110,7 +114,7 @@ struct ObjectBlock {
     positions: Vec<Vec3>,
     w: Option<Vec<f32>>,
     /// Faces as file vertex indices (0-based, global) and uv indices.
-    faces: Vec<(usize, Vec<(usize, Option<usize>)>)>,
+    faces: Vec<ObjFace>,
 }
 
 /// Reads a hair mesh from OBJ text (the convention in the module docs);
@@ -283,13 +287,15 @@ fn assemble(
     }
     let uv: Vec<Vec2> = match uv.iter().position(Option::is_none) {
         None => uv.into_iter().flatten().collect(),
-        Some(vertex) if !faces.is_empty() => return Err(object_error(
-            root,
-            format!(
+        Some(vertex) if !faces.is_empty() => {
+            return Err(object_error(
+                root,
+                format!(
                 "vertex {} of the root layer has no uv: give its faces texture coordinates (v/vt)",
                 vertex + 1
             ),
-        )),
+            ))
+        }
         Some(_) => Vec::new(),
     };
     let last = objects.len().saturating_sub(1).max(1) as f32;
@@ -327,13 +333,15 @@ fn assemble(
             None => vec![index as f32 / last; per_layer],
             Some(values) if values.len() == 1 => vec![values[0]; per_layer],
             Some(values) if values.len() == per_layer => values.clone(),
-            Some(values) => return Err(object_error(
-                object,
-                format!(
+            Some(values) => {
+                return Err(object_error(
+                    object,
+                    format!(
                     "\"# w\" has {} values: give one for the layer or one per vertex ({per_layer})",
                     values.len()
                 ),
-            )),
+                ))
+            }
         };
         layers.push(Layer {
             positions: object.positions.clone(),

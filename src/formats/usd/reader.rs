@@ -916,13 +916,13 @@ impl CurveLayout {
         expanded.extend(0..n);
         expanded.extend(std::iter::repeat_n(n - 1, pad));
         if periodic {
-            if cubic && basis == "bezier" && n % 3 != 0 {
+            if cubic && basis == "bezier" && !n.is_multiple_of(3) {
                 return Err("periodic bezier needs a multiple of 3");
             }
             expanded.extend((0..width - step).map(|i| i % n));
         }
         let len = expanded.len();
-        if len < width || (len - width) % step != 0 {
+        if len < width || !(len - width).is_multiple_of(step) {
             return Err(if basis == "bezier" && cubic {
                 "bezier needs 4 + 3k points"
             } else {
@@ -1013,7 +1013,7 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
             .chunks_exact(3)
             .map(|c| DVec3::new(c[0], c[1], c[2]))
             .collect(),
-        Some((values, _)) if values.is_empty() => Vec::new(),
+        Some(([], _)) => Vec::new(),
         _ => {
             return Err(format!(
                 "line {}: {path}: points is not a list of (x, y, z)",
