@@ -80,6 +80,36 @@ enum Command {
         #[arg(long, value_parser = parse_scale)]
         scale: Option<f32>,
     },
+    /// Fit a hair mesh and a preset to a groom (.hair or .usda): the preset,
+    /// generated, gives back hair like the groom's; prints how close.
+    Fit {
+        /// A cyHair .hair or text USD .usda file.
+        groom: PathBuf,
+        /// The preset to write (.json); it names the hair mesh file.
+        #[arg(long)]
+        out: PathBuf,
+        /// The hair mesh to write (.json or .obj); default: beside --out, NAME.hair-mesh.json.
+        #[arg(long)]
+        mesh_out: Option<PathBuf>,
+        /// Layers after the root layer.
+        #[arg(long, default_value_t = crate::fit::FitOptions::default().layers)]
+        layers: u32,
+        /// Root layer faces to aim for.
+        #[arg(long, default_value_t = crate::fit::FitOptions::default().faces)]
+        faces: u32,
+        /// The groom's up axis (default: what the file records).
+        #[arg(long, value_enum)]
+        up: Option<crate::formats::groom::UpAxis>,
+        /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
+        #[arg(long, value_parser = parse_scale)]
+        scale: Option<f32>,
+        /// Keep the layers outside the built-in head: on or off.
+        #[arg(long, value_enum, default_value_t = Switch::On)]
+        head: Switch,
+        /// Print the figures as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Convert a hair mesh (a built-in name, or a .json or .obj file) to
     /// hair mesh JSON or OBJ, by the output's extension.
     Mesh {
@@ -501,6 +531,91 @@ fn run(command: Command) -> Result<String, String> {
             );
             for note in &groom.notes {
                 let _ = writeln!(out, "note: {note}");
+            }
+        }
+        Command::Fit {
+            groom: groom_path,
+            out: preset_path,
+            mesh_out,
+            layers,
+            faces,
+            up,
+            scale,
+            head,
+            json,
+        } => {
+            let mesh_path = mesh_out.unwrap_or_else(|| {
+                let stem = preset_path
+                    .file_stem()
+                    .map_or_else(|| "fit".into(), |s| s.to_string_lossy().into_owned());
+                preset_path.with_file_name(format!("{stem}.hair-mesh.json"))
+            });
+            files::check_output(&preset_path, &["json"], std::slice::from_ref(&groom_path))?;
+            files::check_output(
+                &mesh_path,
+                &["json", "obj"],
+                std::slice::from_ref(&groom_path),
+            )
+            .map_err(|e| e.replacen("--out", "--mesh-out", 1))?;
+            if files::same_file(&preset_path, &mesh_path) {
+                return Err(format!(
+                    "--mesh-out {}: is --out; give the hair mesh its own file",
+                    mesh_path.display()
+                ));
+            }
+            let mut groom = Groom::read(&groom_path)?;
+            let placement = groom
+                .place(up, scale)
+                .map_err(|e| format!("groom {}: {e}", groom_path.display()))?;
+            eprintln!("{}", groom.describe(&placement));
+            let options = crate::fit::FitOptions {
+                layers,
+                faces,
+                head: head == Switch::On,
+            };
+            let mesh_name = mesh_path.to_string_lossy().into_owned();
+            let groom_bytes = std::fs::metadata(&groom_path).map_or(0, |m| m.len());
+            let fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
+            let mesh_text = if formats::has_extension(&mesh_path, "obj") {
+                formats::obj::to_obj(&fitted.mesh)
+            } else {
+                crate::hairmesh::file::to_json(&fitted.mesh)
+            };
+            files::write_atomically(&mesh_path, |w| {
+                std::io::Write::write_all(w, mesh_text.as_bytes())
+            })?;
+            files::write_atomically(&preset_path, |w| {
+                std::io::Write::write_all(w, fitted.preset.to_json_pretty().as_bytes())
+            })?;
+            let r = &fitted.report;
+            if json {
+                let _ = writeln!(
+                    out,
+                    "{}",
+                    serde_json::to_string_pretty(r).expect("plain numbers")
+                );
+            } else {
+                let _ = writeln!(
+                    out,
+                    "hair mesh      {} ({} faces, {} layers)",
+                    mesh_path.display(),
+                    r.faces,
+                    r.layers
+                );
+                let _ = writeln!(
+                    out,
+                    "preset         {} ({} strands)",
+                    preset_path.display(),
+                    r.strands
+                );
+                let _ = writeln!(out, "error          {:.2}% of the {:.1} cm diagonal (symmetric mean closest-point distance)", r.error * 100.0, r.diagonal_cm);
+                let _ = writeln!(out, "root error     {:.2}%", r.root_error * 100.0);
+                let _ = writeln!(out, "size           {:.0}x smaller ({} bytes of groom file; {} of preset and hair mesh data)", r.size_ratio, r.groom_bytes, r.fitted_bytes);
+                let _ = writeln!(
+                    out,
+                    "turning        {:.3} rad/cm in the groom, {:.3} in the fit",
+                    r.groom_turning_per_cm, r.fitted_turning_per_cm
+                );
             }
         }
         Command::Mesh { mesh, out: path } => {

@@ -57,6 +57,12 @@ fn resolved(path: &Path) -> Option<PathBuf> {
     Some(parent.canonicalize().ok()?.join(name))
 }
 
+/// Whether `a` and `b` are, or would be, the same file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let (a, b) = (resolved(a), resolved(b));
+    a.is_some() && a == b
+}
+
 /// Checks, before any work, that `out` can be written as one of
 /// `extensions` (lower case, without the dot) and is none of `inputs`.
 pub fn check_output(out: &Path, extensions: &[&str], inputs: &[PathBuf]) -> Result<(), String> {

@@ -32,6 +32,7 @@
 pub mod app;
 pub mod camera;
 pub mod files;
+pub mod fit;
 pub mod formats;
 pub mod hairmesh;
 pub mod hash;

@@ -118,6 +118,42 @@ fn viewer_end_to_end() -> Result<(), Failed> {
     if !status.success() {
         return Err("the browser checks failed (see above)".into());
     }
+    check_downloaded_usda(&dir.join("downloaded.usda"))
+}
+
+/// The viewer's "Download strands (.usda)" opens in Pixar's usd-core (the
+/// venv `.ci/run` makes) with the look's 4000 curves.
+fn check_downloaded_usda(path: &Path) -> Result<(), Failed> {
+    let python = root().join("target/usd-venv/bin/python");
+    if !python.exists() {
+        if std::env::var_os("CI").is_some() {
+            return Err("under CI the usd-core venv must exist (target/usd-venv)".into());
+        }
+        println!("usd-core check of the download skipped: no target/usd-venv (cargo test --test cli makes it)");
+        return Ok(());
+    }
+    let out = Command::new(python)
+        .arg(root().join("tests/read_usda.py"))
+        .arg(path)
+        .output()?;
+    if !out.status.success() {
+        return Err(format!(
+            "usd-core cannot read the download: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+        .into());
+    }
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout)?;
+    let curves = &report["curves"][0];
+    let counts = curves["counts"].as_array().map_or(0, Vec::len);
+    let points = curves["points"].as_array().map_or(0, Vec::len);
+    if counts != 4000 || points != 4000 * 33 || report["up_axis"] != "Y" {
+        return Err(format!(
+            "usd-core reads {counts} curves and {points} points (expected 4000 and 132000)"
+        )
+        .into());
+    }
+    println!("usd-core reads the downloaded .usda: {counts} curves, {points} points");
     Ok(())
 }
 

@@ -212,6 +212,8 @@ try {
     const counts = /curveVertexCounts = \[([^\]]*)\]/.exec(usda.bytes.toString("utf8"))?.[1].split(",").length;
     check(usda.name.endsWith(".usda") && usda.bytes.toString("utf8").startsWith("#usda 1.0") && counts === 4000,
       `Download strands .usda: ${usda.name}, ${counts} curves`);
+    // tests/browser.rs reads it with Pixar's usd-core.
+    if (screenshotPath) writeFileSync(screenshotPath.replace(/[^/]*$/, "downloaded.usda"), usda.bytes);
     const hair = await download("hair");
     check(hair.bytes.subarray(0, 4).toString() === "HAIR" && hair.bytes.readUInt32LE(4) === 4000,
       `Download strands .hair: ${hair.name}, ${hair.bytes.length} bytes, ${hair.bytes.readUInt32LE(4)} strands`);

@@ -444,24 +444,45 @@ fn build_with_w(
     mesh
 }
 
+/// Pushes the layers of `mesh` outside the built-in head wherever a strand
+/// of a bundle would pass too close to it (what the built-in meshes get;
+/// `hairmesh fit` uses it for fitted meshes).
+/// Samples each bundle at `local_samples`² points by `w_samples` steps of w,
+/// for at most `passes` passes.
+pub fn push_outside_head(
+    mesh: &mut HairMesh,
+    local_samples: usize,
+    w_samples: usize,
+    passes: usize,
+) {
+    push_bundles_outside_head(mesh, local_samples, w_samples, passes);
+}
+
 /// Second fitting pass, over whole bundles: the blend of four corner curves
 /// can dip inside the head between columns that are each outside (the head
 /// is convex, the bundle's faces are flat), roots included. Samples every
 /// bundle at the generator's own points and pushes the layer vertices around
 /// any sample that is too close outward, until none is.
 fn fit_bundles_outside_head(mesh: &mut HairMesh) {
-    const LOCAL_SAMPLES: usize = 10;
-    const W_SAMPLES: usize = 48;
-    for _ in 0..40 {
+    push_bundles_outside_head(mesh, 10, 48, 40);
+}
+
+fn push_bundles_outside_head(
+    mesh: &mut HairMesh,
+    local_samples: usize,
+    w_samples: usize,
+    passes: usize,
+) {
+    for _ in 0..passes {
         let arrays = HairMeshArrays::new(mesh);
         let mut push = vec![0.0f32; mesh.vertex_count()];
         for face in &arrays.faces {
-            for i in 0..=LOCAL_SAMPLES {
-                for j in 0..=LOCAL_SAMPLES {
-                    let local = Vec2::new(i as f32, j as f32) / LOCAL_SAMPLES as f32;
+            for i in 0..=local_samples {
+                for j in 0..=local_samples {
+                    let local = Vec2::new(i as f32, j as f32) / local_samples as f32;
                     let weights = face_corner_weights(face, local);
-                    for k in 0..=W_SAMPLES {
-                        let w = k as f32 / W_SAMPLES as f32;
+                    for k in 0..=w_samples {
+                        let w = k as f32 / w_samples as f32;
                         let point = evaluate_point(&arrays, face, weights, w);
                         let deficit = CLEARANCE * 0.5 - outside_distance(point.position);
                         if deficit <= 0.0 {

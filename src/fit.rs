@@ -1,0 +1,685 @@
+//! Fitting a hair mesh (and a preset) to an existing groom: `hairmesh fit`.
+//!
+//! ```text
+//!  Groom (placed, cm) ─roots─> sphere fit ─> azimuthal map ─> uv over [0, 1]²
+//!                     ─cells of a uv grid that hold roots─> root layer faces (~--faces)
+//!  each layer vertex l/L: the weighted mean, over the strands rooted near it,
+//!                         of their points at arc length fraction l/L (the flow)
+//!  residual of each strand around its own mean path ─> curl (radius, turns, exponent)
+//!  regenerate (CPU reference) ─> report: closest-point error, roots, size, turning/cm
+//! ```
+//!
+//! **Roots and uv.** A scalp is close to a dome: a least-squares sphere
+//! through the roots, its axis through their centroid, and the azimuthal
+//! equidistant map around that axis (angle from the axis as radius, azimuth
+//! as angle) flatten it with little distortion; the map's square of the
+//! larger extent is the uv square. A flat patch (a sphere too large to
+//! trust) uses its best-fit plane instead.
+//!
+//! **Faces and density.** The uv square is cut into a G x G grid, G chosen
+//! so that the cells holding roots number about `--faces`; those cells are
+//! the root layer's quads, so bald patches and partings stay bare. Strands
+//! are allocated by area (as always): a groom whose roots are not uniform
+//! over its covered area is regenerated uniform, and the root error of the
+//! report measures what that costs.
+//!
+//! **Layers.** Each layer vertex is a Gaussian-weighted mean (in uv, a cell
+//! wide) of the groom's strands near its column, sampled at the same arc
+//! length fraction l/L, with w = l/L: the hair mesh's unstyled strands
+//! follow the groom's flow and its lengths. With `head`, the layers are
+//! pushed outside the built-in head as the built-in meshes are.
+//!
+//! **Styling.** What is left of each strand around the mean path of its own
+//! neighbourhood is read in a frame transported along that path: its
+//! radius (median over strands, fitted as a w^b law) and its turns (the
+//! unwrapped angle) give curl's amplitude, exponent and rotations. Strands
+//! whose residual does not turn are left uncurled. The turning that is
+//! still missing (kinks, flyaways) is matched with kink's amplitude, by
+//! regenerating. Frizz, fuzz and clumping are not estimated (see the README).
+
+use crate::formats::groom::Groom;
+use crate::hairmesh::{HairMesh, Layer};
+use crate::preset::Preset;
+use crate::strands::{generate, GeneratorInputs};
+use glam::{DMat4, DVec4, Vec2, Vec3};
+
+/// What `hairmesh fit` is asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitOptions {
+    /// Layers after the root layer.
+    pub layers: u32,
+    /// Root layer faces to aim for.
+    pub faces: u32,
+    /// Keep the layers outside the built-in head.
+    pub head: bool,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            layers: 6,
+            faces: 300,
+            head: true,
+        }
+    }
+}
+
+/// The figures `hairmesh fit` prints.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FitReport {
+    pub strands: usize,
+    pub faces: usize,
+    pub layers: usize,
+    /// Symmetric mean closest-point distance between the groom's points and
+    /// the regenerated points, over the groom's bounding box diagonal.
+    pub error: f64,
+    /// The same for the roots alone.
+    pub root_error: f64,
+    /// The groom's file size over the look's: its preset JSON plus its hair
+    /// mesh's data (16 bytes a layer vertex, 8 a uv, 16 a face: what
+    /// `hairmesh info` counts and the GPU holds).
+    pub size_ratio: f64,
+    pub groom_bytes: u64,
+    pub fitted_bytes: u64,
+    /// Mean turning angle per cm (radians), of the groom and of the fit.
+    pub groom_turning_per_cm: f64,
+    pub fitted_turning_per_cm: f64,
+    pub diagonal_cm: f64,
+}
+
+/// A fitted hair mesh, the preset that uses it, and the report.
+pub struct Fit {
+    pub mesh: HairMesh,
+    pub preset: Preset,
+    pub report: FitReport,
+}
+
+/// Arc length samples per strand the fit works with.
+const SAMPLES: usize = 33;
+
+/// Fits `groom` (placed in Y-up centimetres); `mesh_name` is what the
+/// preset's `hair_mesh` will say (the mesh file's path).
+/// `groom_bytes` is the groom file's size (for the report's size ratio).
+pub fn fit(
+    groom: &Groom,
+    options: &FitOptions,
+    mesh_name: &str,
+    groom_bytes: u64,
+) -> Result<Fit, String> {
+    if !(2..=32).contains(&options.layers) {
+        return Err(format!(
+            "--layers {}: a hair mesh has 2..=32 layers after the root",
+            options.layers
+        ));
+    }
+    if !(4..=20_000).contains(&options.faces) {
+        return Err(format!(
+            "--faces {}: aim for 4..=20000 faces",
+            options.faces
+        ));
+    }
+    let strands = resample_strands(groom);
+    if strands.len() < 16 {
+        return Err(format!(
+            "a groom of {} strands is too few to fit (16 at least)",
+            strands.len()
+        ));
+    }
+    let roots: Vec<Vec3> = strands.iter().map(|s| s[0]).collect();
+    let uv = root_uv(&roots)?;
+    let grid = choose_grid(&uv, options.faces);
+    let buckets = Buckets::new(&uv, grid);
+    let cell = 1.0 / grid as f32;
+
+    // Root layer faces: the occupied cells; vertices: their corners.
+    let mut vertex_of = vec![u32::MAX; ((grid + 1) * (grid + 1)) as usize];
+    let mut vertex_uv = Vec::new();
+    let mut faces = Vec::new();
+    for row in 0..grid {
+        for column in 0..grid {
+            if buckets.cell(column, row).is_empty() {
+                continue;
+            }
+            let mut corner = |c: u32, r: u32| {
+                let index = (r * (grid + 1) + c) as usize;
+                if vertex_of[index] == u32::MAX {
+                    vertex_of[index] = vertex_uv.len() as u32;
+                    vertex_uv.push(Vec2::new(c as f32, r as f32) * cell);
+                }
+                vertex_of[index]
+            };
+            let face = [
+                corner(column, row),
+                corner(column + 1, row),
+                corner(column + 1, row + 1),
+                corner(column, row + 1),
+            ];
+            faces.push(face);
+        }
+    }
+    // Faces wound counter-clockwise seen from outside (the generator does
+    // not care, the head's scalp tint and the validation of areas do not
+    // either): keep the uv orientation.
+    let layer_count = options.layers as usize + 1;
+    let mut layers: Vec<Layer> = (0..layer_count)
+        .map(|l| Layer {
+            positions: Vec::with_capacity(vertex_uv.len()),
+            w: vec![l as f32 / options.layers as f32; vertex_uv.len()],
+        })
+        .collect();
+    for &at in &vertex_uv {
+        let path = mean_path(&strands, &uv, &buckets, at, cell);
+        for (l, layer) in layers.iter_mut().enumerate() {
+            let t = l as f32 / options.layers as f32;
+            layer.positions.push(sample(&path, t));
+        }
+    }
+    let mut mesh = HairMesh::new(mesh_name.to_string(), faces, vertex_uv, layers).map_err(|e| {
+        format!("the fitted hair mesh is not valid ({e}); try fewer --faces or --layers")
+    })?;
+    if options.head {
+        // Coarser than the built-in meshes' fit (those are made once): a
+        // fitted mesh follows hair that was outside the head already.
+        crate::hairmesh::builtin::push_outside_head(&mut mesh, 3, 12, 6);
+    }
+
+    // The look: the groom's strand count and width, then curl from the residuals.
+    let mut preset = Preset {
+        hair_mesh: mesh_name.to_string(),
+        ..Preset::default()
+    };
+    preset.strands.count = strands.len() as u32;
+    preset.strands.segments = 32;
+    preset.strands.width = median(groom_root_widths(groom))
+        .unwrap_or(preset.strands.width)
+        .clamp(1e-4, 1.0);
+    estimate_curl(&strands, &uv, &buckets, cell, &mut preset);
+    match_turning(groom, &mesh, &mut preset);
+    preset
+        .validate()
+        .map_err(|e| format!("the fitted preset is not valid: {e}"))?;
+
+    let report = measure(groom, &strands, &mesh, &preset, groom_bytes);
+    Ok(Fit {
+        mesh,
+        preset,
+        report,
+    })
+}
+
+/// Every strand at [`SAMPLES`] points evenly along its length.
+fn resample_strands(groom: &Groom) -> Vec<Vec<Vec3>> {
+    let mut out = Vec::with_capacity(groom.strand_count());
+    let mut first = 0usize;
+    for &count in &groom.counts {
+        let points = &groom.points[first..first + count as usize];
+        first += count as usize;
+        out.push(resample(points, SAMPLES));
+    }
+    out
+}
+
+/// `n` points evenly along the polyline `points` (at least 2 points).
+fn resample(points: &[Vec3], n: usize) -> Vec<Vec3> {
+    let mut arc = vec![0.0f32; points.len()];
+    for k in 1..points.len() {
+        arc[k] = arc[k - 1] + points[k].distance(points[k - 1]);
+    }
+    let length = arc[points.len() - 1];
+    let mut segment = 0usize;
+    (0..n)
+        .map(|k| {
+            let target = length * k as f32 / (n - 1) as f32;
+            while segment + 2 < points.len() && arc[segment + 1] < target {
+                segment += 1;
+            }
+            let span = arc[segment + 1] - arc[segment];
+            let t = if span > 0.0 {
+                ((target - arc[segment]) / span).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            points[segment].lerp(points[segment + 1], t)
+        })
+        .collect()
+}
+
+/// A point of an evenly sampled path at fraction `t` of its length.
+fn sample(path: &[Vec3], t: f32) -> Vec3 {
+    let x = t.clamp(0.0, 1.0) * (path.len() - 1) as f32;
+    let i = (x.floor() as usize).min(path.len() - 2);
+    path[i].lerp(path[i + 1], x - i as f32)
+}
+
+fn median(mut values: Vec<f32>) -> Option<f32> {
+    values.retain(|v| v.is_finite());
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f32::total_cmp);
+    Some(values[values.len() / 2])
+}
+
+fn groom_root_widths(groom: &Groom) -> Vec<f32> {
+    let Some(widths) = &groom.widths else {
+        return Vec::new();
+    };
+    let mut first = 0usize;
+    groom
+        .counts
+        .iter()
+        .map(|&c| {
+            let w = widths[first];
+            first += c as usize;
+            w
+        })
+        .collect()
+}
+
+/// The roots' uv (see the module docs).
+fn root_uv(roots: &[Vec3]) -> Result<Vec<Vec2>, String> {
+    let n = roots.len() as f64;
+    let centroid = roots
+        .iter()
+        .fold(glam::DVec3::ZERO, |a, p| a + p.as_dvec3())
+        / n;
+    let spread = (roots
+        .iter()
+        .map(|p| (p.as_dvec3() - centroid).length_squared())
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    // Sphere |p - c|² = r²: linear in (c, r² - |c|²).
+    let mut normal = DMat4::ZERO;
+    let mut rhs = DVec4::ZERO;
+    for p in roots {
+        let q = (p.as_dvec3() - centroid) / spread;
+        let row = DVec4::new(2.0 * q.x, 2.0 * q.y, 2.0 * q.z, 1.0);
+        let target = q.length_squared();
+        normal += DMat4::from_cols(row * row.x, row * row.y, row * row.z, row * row.w);
+        rhs += row * target;
+    }
+    let solution = (normal.determinant().abs() > 1e-9).then(|| normal.inverse() * rhs);
+    let projected: Vec<Vec2> = match solution {
+        Some(s) if s.truncate().length() < 20.0 => {
+            let centre = centroid + s.truncate() * spread;
+            let axis = (centroid - centre).normalize_or(glam::DVec3::Y);
+            let e1 = axis.any_orthonormal_vector();
+            let e2 = axis.cross(e1);
+            roots
+                .iter()
+                .map(|p| {
+                    let d = (p.as_dvec3() - centre).normalize_or(axis);
+                    let theta = d.dot(axis).clamp(-1.0, 1.0).acos();
+                    let phi = d.dot(e2).atan2(d.dot(e1));
+                    Vec2::new((theta * phi.cos()) as f32, (theta * phi.sin()) as f32)
+                })
+                .collect()
+        }
+        _ => {
+            // A flat patch: its plane, from the two largest principal directions.
+            let mut covariance = glam::DMat3::ZERO;
+            for p in roots {
+                let q = p.as_dvec3() - centroid;
+                covariance += glam::DMat3::from_cols(q * q.x, q * q.y, q * q.z);
+            }
+            let e1 = power_iteration(covariance, glam::DVec3::X);
+            let deflated = covariance
+                - glam::DMat3::from_cols(e1 * e1.x, e1 * e1.y, e1 * e1.z)
+                    * (covariance * e1).dot(e1);
+            let e2 = power_iteration(deflated, e1.any_orthonormal_vector());
+            roots
+                .iter()
+                .map(|p| {
+                    let q = p.as_dvec3() - centroid;
+                    Vec2::new(q.dot(e1) as f32, q.dot(e2) as f32)
+                })
+                .collect()
+        }
+    };
+    let (min, max) = projected.iter().fold(
+        (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let extent = (max - min).max_element();
+    if !(extent.is_finite() && extent > 0.0) {
+        return Err("the groom's roots are all at one point: there is no scalp to fit".into());
+    }
+    // A margin so that no root sits on the square's edge.
+    let scale = 0.98 / extent;
+    let offset = (Vec2::ONE - (max - min) * scale) * 0.5;
+    Ok(projected
+        .iter()
+        .map(|p| (*p - min) * scale + offset)
+        .collect())
+}
+
+fn power_iteration(m: glam::DMat3, start: glam::DVec3) -> glam::DVec3 {
+    let mut v = start.normalize_or(glam::DVec3::X);
+    for _ in 0..64 {
+        v = (m * v).normalize_or(v);
+    }
+    v
+}
+
+/// The grid size whose occupied cells number closest to `faces`.
+fn choose_grid(uv: &[Vec2], faces: u32) -> u32 {
+    let mut best = (u32::MAX, 4u32);
+    for grid in 2..=160u32 {
+        let mut occupied = vec![false; (grid * grid) as usize];
+        for p in uv {
+            let c = ((p.x * grid as f32) as u32).min(grid - 1);
+            let r = ((p.y * grid as f32) as u32).min(grid - 1);
+            occupied[(r * grid + c) as usize] = true;
+        }
+        let count = occupied.iter().filter(|&&o| o).count() as u32;
+        let distance = count.abs_diff(faces);
+        if distance < best.0 {
+            best = (distance, grid);
+        }
+        if count > faces * 2 {
+            break;
+        }
+    }
+    best.1
+}
+
+/// Strand indices by uv grid cell.
+struct Buckets {
+    grid: u32,
+    cells: Vec<Vec<u32>>,
+}
+
+impl Buckets {
+    fn new(uv: &[Vec2], grid: u32) -> Self {
+        let mut cells = vec![Vec::new(); (grid * grid) as usize];
+        for (i, p) in uv.iter().enumerate() {
+            let c = ((p.x * grid as f32) as u32).min(grid - 1);
+            let r = ((p.y * grid as f32) as u32).min(grid - 1);
+            cells[(r * grid + c) as usize].push(i as u32);
+        }
+        Buckets { grid, cells }
+    }
+
+    fn cell(&self, column: u32, row: u32) -> &[u32] {
+        &self.cells[(row * self.grid + column) as usize]
+    }
+
+    /// Strands rooted within `radius` cells of `at` (in uv).
+    fn near(&self, at: Vec2, radius: i32) -> impl Iterator<Item = u32> + '_ {
+        let g = self.grid as i32;
+        let c0 = (at.x * g as f32).floor() as i32;
+        let r0 = (at.y * g as f32).floor() as i32;
+        (r0 - radius..=r0 + radius)
+            .flat_map(move |r| (c0 - radius..=c0 + radius).map(move |c| (c, r)))
+            .filter(move |&(c, r)| c >= 0 && r >= 0 && c < g && r < g)
+            .flat_map(move |(c, r)| self.cell(c as u32, r as u32).iter().copied())
+    }
+}
+
+/// The Gaussian-weighted mean of the strands rooted near `at` (in uv, a
+/// kernel `cell` wide), sample by sample.
+fn mean_path(
+    strands: &[Vec<Vec3>],
+    uv: &[Vec2],
+    buckets: &Buckets,
+    at: Vec2,
+    cell: f32,
+) -> Vec<Vec3> {
+    for (radius, width) in [(1, 1.0f32), (2, 2.0), (4, 4.0), (buckets.grid as i32, 1e3)] {
+        let h = cell * width;
+        let mut sum = vec![Vec3::ZERO; SAMPLES];
+        let mut total = 0.0f32;
+        for i in buckets.near(at, radius) {
+            let d = uv[i as usize].distance(at) / h;
+            let weight = (-d * d).exp();
+            if weight < 1e-6 {
+                continue;
+            }
+            for (s, p) in sum.iter_mut().zip(&strands[i as usize]) {
+                *s += *p * weight;
+            }
+            total += weight;
+        }
+        if total > 1e-3 {
+            return sum.into_iter().map(|s| s / total).collect();
+        }
+    }
+    strands[0].clone()
+}
+
+/// Curl from the strands' spiral around their own neighbourhood's mean path.
+fn estimate_curl(
+    strands: &[Vec<Vec3>],
+    uv: &[Vec2],
+    buckets: &Buckets,
+    cell: f32,
+    preset: &mut Preset,
+) {
+    let step = (strands.len() / 1500).max(1);
+    let mut turns = Vec::new();
+    let mut radius_at = vec![Vec::new(); SAMPLES];
+    for i in (0..strands.len()).step_by(step) {
+        let flow = mean_path(strands, uv, buckets, uv[i], cell * 0.75);
+        // A frame transported along the flow.
+        let mut tangent = (flow[1] - flow[0]).normalize_or(Vec3::NEG_Y);
+        let mut normal = tangent.any_orthonormal_vector();
+        let mut angle = 0.0f32;
+        let mut previous: Option<f32> = None;
+        for k in 1..SAMPLES {
+            let next_tangent = (flow[k.min(SAMPLES - 1)] - flow[k - 1]).normalize_or(tangent);
+            let rotation = glam::Quat::from_rotation_arc(tangent, next_tangent);
+            normal = (rotation * normal).normalize_or(normal);
+            tangent = next_tangent;
+            let binormal = tangent.cross(normal);
+            let offset = strands[i][k] - flow[k];
+            let across = offset - tangent * offset.dot(tangent);
+            radius_at[k].push(across.length());
+            let a = across.dot(binormal).atan2(across.dot(normal));
+            if let Some(p) = previous {
+                let mut d = a - p;
+                d -= std::f32::consts::TAU * (d / std::f32::consts::TAU).round();
+                angle += d;
+            }
+            previous = Some(a);
+        }
+        turns.push(angle.abs() / std::f32::consts::TAU);
+    }
+    let rotations = median(turns).unwrap_or(0.0);
+    let radius: Vec<f32> = radius_at
+        .into_iter()
+        .map(|r| median(r).unwrap_or(0.0))
+        .collect();
+    let tip = radius[SAMPLES - 1];
+    // Turning less than once over the strand, or a radius under a strand's
+    // width or two, is not a spiral.
+    if rotations < 0.75 || tip < 0.05 {
+        return;
+    }
+    // radius(w) = a w^b: the slope of log radius over log w, past the root.
+    let (mut sx, mut sy, mut sxx, mut sxy, mut n) = (0.0f32, 0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    for (k, &r) in radius.iter().enumerate().skip(SAMPLES / 5) {
+        if r > 0.0 {
+            let x = (k as f32 / (SAMPLES - 1) as f32).ln();
+            let y = r.ln();
+            (sx, sy, sxx, sxy, n) = (sx + x, sy + y, sxx + x * x, sxy + x * y, n + 1.0);
+        }
+    }
+    let exponent = if n > 2.0 {
+        (n * sxy - sx * sy) / (n * sxx - sx * sx)
+    } else {
+        1.0
+    };
+    preset.curl.amplitude = tip.min(10.0);
+    preset.curl.amplitude_exponent = exponent.clamp(0.0, 4.0);
+    preset.curl.rotations = rotations.min(100.0);
+    preset.curl.distribution_exponent = 1.0;
+}
+
+/// Turning the flow and curl leave out (tighter curls than the residual
+/// shows, kinks, flyaways) is given back by regenerating (2 000 strands)
+/// and bisecting one knob until the strands turn as much per cm as the
+/// groom's: curl's rotations (up to 3x the estimate) for curled hair, else
+/// kink's amplitude (up to 2 cm).
+fn match_turning(groom: &Groom, mesh: &HairMesh, preset: &mut Preset) {
+    let target = turning_per_cm(&mut groom_polylines(groom));
+    let curled = preset.curl.amplitude > 0.0;
+    let base = preset.clone();
+    let with = |knob: f32| {
+        let mut trial = base.clone();
+        if curled {
+            trial.curl.rotations = knob;
+        } else {
+            trial.kink.amplitude = knob;
+        }
+        trial
+    };
+    let turning_with = |knob: f32| {
+        let mut trial = with(knob);
+        trial.strands.count = trial.strands.count.min(2000);
+        let inputs = GeneratorInputs::new(mesh, &trial);
+        let points: Vec<Vec3> = generate(&inputs)
+            .iter()
+            .map(|v| Vec3::from(v.position))
+            .collect();
+        turning_per_cm(&mut points.chunks(inputs.vertices_per_strand()))
+    };
+    let (mut low, mut high) = if curled {
+        (preset.curl.rotations, preset.curl.rotations * 3.0)
+    } else {
+        (0.0, 2.0)
+    };
+    if turning_with(low) >= target * 0.95 {
+        return;
+    }
+    if turning_with(high) < target {
+        *preset = with(high);
+        return;
+    }
+    for _ in 0..10 {
+        let middle = 0.5 * (low + high);
+        if turning_with(middle) < target {
+            low = middle;
+        } else {
+            high = middle;
+        }
+    }
+    *preset = with(0.5 * (low + high));
+}
+
+/// Mean turning angle per cm (radians) of a set of polylines.
+fn turning_per_cm(polylines: &mut dyn Iterator<Item = &[Vec3]>) -> f64 {
+    let (mut angle, mut length) = (0.0f64, 0.0f64);
+    for line in polylines {
+        for k in 1..line.len() {
+            length += line[k].distance(line[k - 1]) as f64;
+            if k + 1 < line.len() {
+                let (a, b) = (line[k] - line[k - 1], line[k + 1] - line[k]);
+                if a.length() > 0.0 && b.length() > 0.0 {
+                    angle += a.angle_between(b) as f64;
+                }
+            }
+        }
+    }
+    angle / length.max(1e-9)
+}
+
+/// The report's figures: regenerates the fit on the CPU and compares.
+fn measure(
+    groom: &Groom,
+    strands: &[Vec<Vec3>],
+    mesh: &HairMesh,
+    preset: &Preset,
+    groom_bytes: u64,
+) -> FitReport {
+    let inputs = GeneratorInputs::new(mesh, preset);
+    let vertices = generate(&inputs);
+    let per_strand = inputs.vertices_per_strand();
+    let fitted: Vec<Vec3> = vertices.iter().map(|v| Vec3::from(v.position)).collect();
+    let fitted_roots: Vec<Vec3> = fitted.iter().step_by(per_strand).copied().collect();
+    let groom_roots: Vec<Vec3> = strands.iter().map(|s| s[0]).collect();
+    let (min, max) = groom.bounds();
+    let diagonal = (max - min).length().max(1e-6) as f64;
+    let error = symmetric_distance(&groom.points, &fitted) / diagonal;
+    let root_error = symmetric_distance(&groom_roots, &fitted_roots) / diagonal;
+    let fitted_bytes =
+        (mesh.byte_size() + serde_json::to_string(preset).map_or(0, |j| j.len())) as u64;
+    let mut groom_lines = groom_polylines(groom);
+    let mut fitted_lines = fitted.chunks(per_strand);
+    FitReport {
+        strands: strands.len(),
+        faces: mesh.faces.len(),
+        layers: mesh.layer_count(),
+        error,
+        root_error,
+        size_ratio: groom_bytes as f64 / fitted_bytes as f64,
+        groom_bytes,
+        fitted_bytes,
+        groom_turning_per_cm: turning_per_cm(&mut groom_lines),
+        fitted_turning_per_cm: turning_per_cm(&mut fitted_lines),
+        diagonal_cm: diagonal,
+    }
+}
+
+fn groom_polylines(groom: &Groom) -> impl Iterator<Item = &[Vec3]> {
+    let mut first = 0usize;
+    groom.counts.iter().map(move |&c| {
+        let line = &groom.points[first..first + c as usize];
+        first += c as usize;
+        line
+    })
+}
+
+/// Symmetric mean closest-point distance between two point sets (each
+/// subsampled to at most 60 000 points), through a uniform grid.
+fn symmetric_distance(a: &[Vec3], b: &[Vec3]) -> f64 {
+    let thin = |points: &[Vec3]| -> Vec<Vec3> {
+        let step = points.len().div_ceil(60_000).max(1);
+        points.iter().step_by(step).copied().collect()
+    };
+    let (a, b) = (thin(a), thin(b));
+    (mean_closest(&a, &b) + mean_closest(&b, &a)) * 0.5
+}
+
+fn mean_closest(from: &[Vec3], to: &[Vec3]) -> f64 {
+    let (min, max) = to.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let size = ((max - min).max_element() / 64.0).max(1e-4);
+    let key = |p: Vec3| ((p - min) / size).floor().as_ivec3();
+    let mut cells: std::collections::HashMap<glam::IVec3, Vec<Vec3>> =
+        std::collections::HashMap::new();
+    for p in to {
+        cells.entry(key(*p)).or_default().push(*p);
+    }
+    let mut total = 0.0f64;
+    for p in from {
+        let centre = key(*p);
+        let mut best = f32::INFINITY;
+        let mut ring = 0i32;
+        // Grow the searched shell until the nearest found is surely nearest.
+        loop {
+            for dz in -ring..=ring {
+                for dy in -ring..=ring {
+                    for dx in -ring..=ring {
+                        if dx.abs().max(dy.abs()).max(dz.abs()) != ring {
+                            continue;
+                        }
+                        if let Some(points) = cells.get(&(centre + glam::IVec3::new(dx, dy, dz))) {
+                            for q in points {
+                                best = best.min(p.distance_squared(*q));
+                            }
+                        }
+                    }
+                }
+            }
+            if best.sqrt() <= ring as f32 * size || ring > 130 {
+                break;
+            }
+            ring += 1;
+        }
+        total += best.sqrt() as f64;
+    }
+    total / from.len().max(1) as f64
+}
