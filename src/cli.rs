@@ -103,8 +103,9 @@ enum Command {
         /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
         #[arg(long, value_parser = parse_scale)]
         scale: Option<f32>,
-        /// Keep the layers outside the built-in head: on or off.
-        #[arg(long, value_enum, default_value_t = Switch::On)]
+        /// Push the hair mesh's columns outside the built-in head (for grooms
+        /// made on it): on or off.
+        #[arg(long, value_enum, default_value_t = Switch::Off)]
         head: Switch,
         /// Print the figures as JSON.
         #[arg(long)]
@@ -563,16 +564,17 @@ fn run(command: Command) -> Result<String, String> {
                     mesh_path.display()
                 ));
             }
-            let mut groom = Groom::read(&groom_path)?;
-            let placement = groom
-                .place(up, scale)
-                .map_err(|e| format!("groom {}: {e}", groom_path.display()))?;
-            eprintln!("{}", groom.describe(&placement));
             let options = crate::fit::FitOptions {
                 layers,
                 faces,
                 head: head == Switch::On,
             };
+            options.validate()?;
+            let mut groom = Groom::read(&groom_path)?;
+            let placement = groom
+                .place(up, scale)
+                .map_err(|e| format!("groom {}: {e}", groom_path.display()))?;
+            eprintln!("{}", groom.describe(&placement));
             let mesh_name = mesh_path.to_string_lossy().into_owned();
             let groom_bytes = std::fs::metadata(&groom_path).map_or(0, |m| m.len());
             let fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;

@@ -26,8 +26,8 @@
 //! **Layers.** Each layer vertex is a Gaussian-weighted mean (in uv, a cell
 //! wide) of the groom's strands near its column, sampled at the same arc
 //! length fraction l/L, with w = l/L: the hair mesh's unstyled strands
-//! follow the groom's flow and its lengths. With `head`, the layers are
-//! pushed outside the built-in head as the built-in meshes are.
+//! follow the groom's flow and its lengths. With `head`, each column is
+//! pushed outside the built-in head as the built-in meshes' columns are.
 //!
 //! **Styling.** What is left of each strand around the mean path of its own
 //! neighbourhood is read in a frame transported along that path: its
@@ -50,7 +50,7 @@ pub struct FitOptions {
     pub layers: u32,
     /// Root layer faces to aim for.
     pub faces: u32,
-    /// Keep the layers outside the built-in head.
+    /// Push each column outside the built-in head (for grooms made on it).
     pub head: bool,
 }
 
@@ -59,8 +59,25 @@ impl Default for FitOptions {
         FitOptions {
             layers: 6,
             faces: 300,
-            head: true,
+            // A groom from elsewhere was not made on the built-in head.
+            head: false,
         }
+    }
+}
+
+impl FitOptions {
+    /// Refuses counts no hair mesh can have, naming the option.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(2..=32).contains(&self.layers) {
+            return Err(format!(
+                "--layers {}: a hair mesh has 2..=32 layers after the root",
+                self.layers
+            ));
+        }
+        if !(4..=20_000).contains(&self.faces) {
+            return Err(format!("--faces {}: aim for 4..=20000 faces", self.faces));
+        }
+        Ok(())
     }
 }
 
@@ -178,9 +195,7 @@ pub fn fit(
         format!("the fitted hair mesh is not valid ({e}); try fewer --faces or --layers")
     })?;
     if options.head {
-        // Coarser than the built-in meshes' fit (those are made once): a
-        // fitted mesh follows hair that was outside the head already.
-        crate::hairmesh::builtin::push_outside_head(&mut mesh, 3, 12, 6);
+        crate::hairmesh::builtin::push_columns_outside_head(&mut mesh);
     }
 
     // The look: the groom's strand count and width, then curl from the residuals.

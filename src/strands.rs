@@ -336,6 +336,13 @@ pub fn generate(inputs: &GeneratorInputs) -> Vec<StrandVertex> {
     let count = inputs.params.strand_count as usize;
     let mut out = vec![StrandVertex::default(); count * per_strand];
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if threads <= 1 {
+        // One core, or none to spawn on (wasm: spawning a thread panics there).
+        for (strand, out) in out.chunks_mut(per_strand).enumerate() {
+            generate_strand(inputs, strand as u32, out);
+        }
+        return out;
+    }
     let strands_per_chunk = count.div_ceil(threads).max(1);
     std::thread::scope(|scope| {
         for (chunk_index, chunk) in out.chunks_mut(strands_per_chunk * per_strand).enumerate() {

@@ -13,6 +13,8 @@ thread_local! {
     static LOADED_FILES: RefCell<Vec<(String, Vec<u8>)>> = const { RefCell::new(Vec::new()) };
     /// Downloads asked for by the page's script (`window.hairmesh.download`).
     static REQUESTED_DOWNLOADS: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+    /// "Fit hair mesh" asked for by the page's script (`window.hairmesh.fit`).
+    static FIT_REQUESTED: Cell<bool> = const { Cell::new(false) };
     static CANVAS: RefCell<Option<web_sys::HtmlCanvasElement>> = const { RefCell::new(None) };
     static EGUI: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
     /// The running viewer, so that a lost device can tear it down.
@@ -170,6 +172,17 @@ pub fn load_file(name: String, bytes: Vec<u8>) {
 pub fn request_download(kind: String) {
     REQUESTED_DOWNLOADS.with(|d| d.borrow_mut().push(kind));
     request_repaint();
+}
+
+/// Fits a hair mesh to the groom shown, as its button does.
+#[wasm_bindgen]
+pub fn request_fit() {
+    FIT_REQUESTED.with(|f| f.set(true));
+    request_repaint();
+}
+
+pub(crate) fn take_fit_request() -> bool {
+    FIT_REQUESTED.with(|f| f.replace(false))
 }
 
 pub(crate) fn take_requested_downloads() -> Vec<String> {

@@ -1031,3 +1031,131 @@ fn the_usda_reader_reads_what_usd_core_writes() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stdout(&out).contains("USD groom: 3 strands, 50 points; up axis Z (from the file); 0.1 cm per unit (the file)"), "{}", stdout(&out));
 }
+
+/// `hairmesh fit` on grooms exported from the built-in looks (20 000
+/// strands, the known answers): the fitted preset, generated,
+/// gives back hair close to the groom, with its roots, its turning and a
+/// fraction of its size; and what it writes is a valid hair mesh and preset.
+#[test]
+fn fit_gives_back_the_known_looks() {
+    let dir = scratch("fit");
+    // (look, hair mesh, error bound): 1% for straight looks, 1.5% styled.
+    let cases = [
+        ("straight", "bob", 0.01),
+        ("wavy", "long", 0.015),
+        ("curly", "bob", 0.015),
+        ("clumped", "long", 0.015),
+    ];
+    for (look, mesh, bound) in cases {
+        let groom = dir.join(format!("{look}.hair"));
+        let out = hairmesh(&[
+            "export",
+            "--preset",
+            look,
+            "--set",
+            &format!("hair_mesh={mesh}"),
+            "--set",
+            "strands.count=20000",
+            "--out",
+            groom.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let preset = dir.join(format!("{look}-fit.json"));
+        let out = hairmesh(&[
+            "fit",
+            groom.to_str().unwrap(),
+            "--out",
+            preset.to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(out.status.success(), "{look}: {}", stderr(&out));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON report");
+        let figure = |key: &str| report[key].as_f64().unwrap_or(f64::NAN);
+        println!("{look} on {mesh}: {report}");
+        assert!(
+            figure("error") < bound,
+            "{look}: error {} of the diagonal (bound {bound})",
+            figure("error")
+        );
+        assert!(
+            figure("root_error") < 0.02,
+            "{look}: root error {}",
+            figure("root_error")
+        );
+        let (groom_turning, fitted_turning) = (
+            figure("groom_turning_per_cm"),
+            figure("fitted_turning_per_cm"),
+        );
+        assert!(
+            (fitted_turning / groom_turning - 1.0).abs() < 0.25,
+            "{look}: turning {fitted_turning} rad/cm against the groom's {groom_turning}"
+        );
+        assert!(
+            figure("size_ratio") >= 300.0,
+            "{look}: only {}x smaller",
+            figure("size_ratio")
+        );
+        // What it wrote: a preset that names a valid hair mesh, and resolves.
+        let mesh_file = dir.join(format!("{look}-fit.hair-mesh.json"));
+        assert!(
+            mesh_file.exists(),
+            "the hair mesh is written beside the preset"
+        );
+        let info = hairmesh(&["info", "--preset", preset.to_str().unwrap()]);
+        assert!(
+            info.status.success(),
+            "{look}: the fitted preset does not load: {}",
+            stderr(&info)
+        );
+        assert!(
+            stdout(&info).contains("strands          20000"),
+            "{}",
+            stdout(&info)
+        );
+    }
+    // The curled looks get curl, the straight one none.
+    let curl = |look: &str| -> f64 {
+        let text = std::fs::read_to_string(dir.join(format!("{look}-fit.json"))).unwrap();
+        let preset: serde_json::Value = serde_json::from_str(&text).unwrap();
+        preset["curl"]["amplitude"].as_f64().unwrap()
+    };
+    assert_eq!(curl("straight"), 0.0);
+    assert!(
+        curl("curly") > 0.2 && curl("wavy") > 0.2,
+        "curly {} wavy {}",
+        curl("curly"),
+        curl("wavy")
+    );
+}
+
+#[test]
+fn fit_refuses_bad_arguments_and_files_with_one_line() {
+    let dir = scratch("fit-bad");
+    let groom = dir.join("look.hair");
+    let out = hairmesh(&[
+        "export",
+        "--set",
+        "strands.count=200",
+        "--out",
+        groom.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let g = groom.to_str().unwrap();
+    let look = dir.join("look.json");
+    let l = look.to_str().unwrap();
+    for (args, expected) in [
+        (vec!["fit", g, "--out", l, "--layers", "1"], "--layers 1"),
+        (vec!["fit", g, "--out", l, "--faces", "2"], "--faces 2"),
+        (vec!["fit", g, "--out", g], "unsupported extension .hair"),
+        (vec!["fit", g, "--out", l, "--mesh-out", g], "--mesh-out"),
+        (vec!["fit", g, "--out", l, "--mesh-out", l], "is --out"),
+        (
+            vec!["fit", "/nonexistent/groom.hair", "--out", l],
+            "cannot read groom",
+        ),
+    ] {
+        let out = hairmesh(&args);
+        assert_one_line_error(&out, expected, &args.join(" "));
+    }
+    assert!(!look.exists(), "nothing written on failure");
+}

@@ -198,8 +198,37 @@ try {
     const still = await page.evaluate(() => window.hairmesh.stats().groom);
     check(refused && still === "look.usda", `a broken groom is refused and the groom stays (${still}): ${await notice()}`);
 
+    // "Fit hair mesh" on the groom shown: the fitted look is generated, its
+    // sliders live, its link short.
+    await page.evaluate(() => window.hairmesh.fit());
+    const fitted = await waitFor(() => window.hairmesh.preset().hair_mesh === "look-fit.obj");
+    const fitNotice = await notice();
+    const fitError = Number(/error ([0-9.]+)% of the diagonal/.exec(fitNotice ?? "")?.[1]);
+    check(fitted && fitError < 3, `the groom is fitted (${fitError}% of the diagonal): ${fitNotice}`);
+    if (fitted) {
+      const edited = await page.evaluate(() => {
+        const preset = window.hairmesh.preset();
+        preset.curl.rotations += 1;
+        window.hairmesh.load(JSON.stringify(preset));
+        return preset.curl.rotations;
+      });
+      const live = await waitFor((r) => window.hairmesh.preset().curl.rotations === r && !window.hairmesh.stats().groom, edited);
+      const hash = await page.evaluate(() => location.hash);
+      check(live && hash.includes("hair_mesh=look-fit.obj") && hash.length < 400, `the fitted look takes edits, its link is short (${hash.length} characters)`);
+      await page.waitForTimeout(1500);
+      const fitShot = await screenshot(page, "the fitted look");
+      const fitFraction = hairPixelFraction(fitShot);
+      check(fitFraction > 0.02, `the fitted look is on the canvas (${(fitFraction * 100).toFixed(1)}% of the page)`);
+      if (screenshotPath && fitShot) writeFileSync(screenshotPath.replace(/\.png$/, "-fit.png"), fitShot);
+    }
+
     // Back to the look (a preset), then every download.
-    await page.evaluate(() => window.hairmesh.load(JSON.stringify(window.hairmesh.preset())));
+    await page.evaluate(() => {
+      const preset = window.hairmesh.preset();
+      preset.strands.count = 4000;
+      preset.strands.segments = 32;
+      window.hairmesh.load(JSON.stringify(preset));
+    });
     await waitFor(() => !window.hairmesh.stats().groom);
     const download = async (kind) => {
       const [file] = await Promise.all([
@@ -218,7 +247,7 @@ try {
     check(hair.bytes.subarray(0, 4).toString() === "HAIR" && hair.bytes.readUInt32LE(4) === 4000,
       `Download strands .hair: ${hair.name}, ${hair.bytes.length} bytes, ${hair.bytes.readUInt32LE(4)} strands`);
     const obj = await download("obj");
-    check(obj.name === "bob.obj" && obj.bytes.toString("utf8").includes("o layer_00"), `Download hair mesh .obj: ${obj.name}`);
+    check(obj.name.endsWith(".obj") && obj.bytes.toString("utf8").includes("o layer_00"), `Download hair mesh .obj: ${obj.name}`);
     const meshJson = JSON.parse((await download("mesh-json")).bytes.toString("utf8"));
     check(meshJson.format === "hairmesh/hair-mesh" && meshJson.layers.length >= 3, `Download hair mesh .json: ${meshJson.layers.length} layers`);
   }

@@ -277,6 +277,43 @@ impl ViewerState {
         }
     }
 
+    /// Fits a hair mesh and a preset to the groom shown ("Fit hair mesh"):
+    /// the fitted look replaces it, its styling live. Returns the report line.
+    pub fn fit_groom(&mut self) -> Result<String, String> {
+        let Some(loaded) = &self.groom else {
+            return Err("no groom to fit: drop a .hair or .usda file first".into());
+        };
+        let stem = loaded
+            .name
+            .rsplit_once('.')
+            .map_or(loaded.name.as_str(), |(stem, _)| stem);
+        let mesh_name = format!("{stem}-fit.obj");
+        let fitted = crate::fit::fit(
+            &loaded.groom,
+            &crate::fit::FitOptions::default(),
+            &mesh_name,
+            0,
+        )
+        .map_err(|e| format!("{} not fitted: {e}", loaded.name))?;
+        let r = &fitted.report;
+        let report = format!(
+            "{} fitted: {} faces, {} layers; error {:.2}% of the diagonal, roots {:.2}%, turning {:.3} rad/cm (groom {:.3})",
+            loaded.name,
+            r.faces,
+            r.layers,
+            r.error * 100.0,
+            r.root_error * 100.0,
+            r.fitted_turning_per_cm,
+            r.groom_turning_per_cm
+        );
+        self.custom_mesh = Some((mesh_name, fitted.mesh));
+        self.preset = fitted.preset;
+        self.groom = None;
+        self.loads += 1;
+        self.notice = Some(report.clone());
+        Ok(report)
+    }
+
     /// Leaves a shown groom for the generated look.
     pub fn close_groom(&mut self) {
         self.groom = None;

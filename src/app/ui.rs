@@ -42,6 +42,8 @@ pub struct Actions {
     pub download: Option<DownloadKind>,
     /// Leave the groom shown for the generated look.
     pub close_groom: bool,
+    /// Fit a hair mesh and a preset to the groom shown.
+    pub fit_groom: bool,
 }
 
 /// Why styling controls are greyed out while a groom is shown.
@@ -254,10 +256,16 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                     if let Some(groom) = &state.groom {
                         ui.label(format!("Groom {}", groom.name)).on_hover_text(&groom.report);
                         ui.label(egui::RichText::new(GROOM_STYLING_NOTE).small());
-                        actions.close_groom |= ui
-                            .button("Back to the look")
-                            .on_hover_text("Draw the generated look again.")
-                            .clicked();
+                        ui.horizontal(|ui| {
+                            actions.fit_groom |= ui
+                                .button("Fit hair mesh")
+                                .on_hover_text("Fit a hair mesh and a look to this groom (as `hairmesh fit`): its strands are then generated, and every slider works on them.")
+                                .clicked();
+                            actions.close_groom |= ui
+                                .button("Back to the look")
+                                .on_hover_text("Draw the generated look again.")
+                                .clicked();
+                        });
                     }
                     let styling = state.groom.is_none();
                     ui.add_enabled_ui(styling, |ui| {

@@ -194,6 +194,16 @@ impl Viewer {
         self.dirty_scene = true;
     }
 
+    /// Fits the groom shown and draws the fitted look (see
+    /// [`ViewerState::fit_groom`]); on failure the groom stays.
+    fn fit_groom(&mut self) {
+        if self.state.fit_groom().is_ok() {
+            self.groom = None;
+            self.frame = None;
+            self.dirty_scene = true;
+        }
+    }
+
     /// Starts, or moves on, the download the user asked for.
     fn download(&mut self, kind: DownloadKind) {
         let mesh = match self.state.hair_mesh() {
@@ -476,6 +486,9 @@ impl eframe::App for Viewer {
                 Err(_) => {}
             }
         }
+        if web::take_fit_request() {
+            self.fit_groom();
+        }
         for name in web::take_requested_downloads() {
             match DownloadKind::from_name(&name) {
                 Some(kind) if self.state.groom.is_none() => self.download(kind),
@@ -547,6 +560,9 @@ impl eframe::App for Viewer {
             }
             if actions.close_groom {
                 self.close_groom();
+            }
+            if actions.fit_groom {
+                self.fit_groom();
             }
             if let Some(kind) = actions.download {
                 self.download(kind);

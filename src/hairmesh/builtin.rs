@@ -444,18 +444,22 @@ fn build_with_w(
     mesh
 }
 
-/// Pushes the layers of `mesh` outside the built-in head wherever a strand
-/// of a bundle would pass too close to it (what the built-in meshes get;
-/// `hairmesh fit` uses it for fitted meshes).
-/// Samples each bundle at `local_samples`² points by `w_samples` steps of w,
-/// for at most `passes` passes.
-pub fn push_outside_head(
-    mesh: &mut HairMesh,
-    local_samples: usize,
-    w_samples: usize,
-    passes: usize,
-) {
-    push_bundles_outside_head(mesh, local_samples, w_samples, passes);
+/// Pushes each column of `mesh` (a root vertex and its copies, with their
+/// own w) out from the head's centre until the curve through it keeps
+/// clear of the built-in head: the per-column pass of the built-in meshes,
+/// for `hairmesh fit`. Bundles are not re-checked as a whole: a fitted
+/// mesh's corners can fall to different sides of the head (a parting),
+/// and pushing their blend out would throw the layers far from the hair.
+pub fn push_columns_outside_head(mesh: &mut HairMesh) {
+    let per_layer = mesh.vertices_per_layer();
+    for vertex in 0..per_layer {
+        let mut points: Vec<Vec3> = mesh.layers.iter().map(|l| l.positions[vertex]).collect();
+        let w: Vec<f32> = mesh.layers.iter().map(|l| l.w[vertex]).collect();
+        fit_outside_head_with(&mut points, &|_: &[Vec3]| w.clone());
+        for (layer, p) in mesh.layers.iter_mut().zip(points) {
+            layer.positions[vertex] = p;
+        }
+    }
 }
 
 /// Second fitting pass, over whole bundles: the blend of four corner curves
@@ -464,16 +468,8 @@ pub fn push_outside_head(
 /// bundle at the generator's own points and pushes the layer vertices around
 /// any sample that is too close outward, until none is.
 fn fit_bundles_outside_head(mesh: &mut HairMesh) {
-    push_bundles_outside_head(mesh, 10, 48, 40);
-}
-
-fn push_bundles_outside_head(
-    mesh: &mut HairMesh,
-    local_samples: usize,
-    w_samples: usize,
-    passes: usize,
-) {
-    for _ in 0..passes {
+    let (local_samples, w_samples) = (10, 48);
+    for _ in 0..40 {
         let arrays = HairMeshArrays::new(mesh);
         let mut push = vec![0.0f32; mesh.vertex_count()];
         for face in &arrays.faces {
@@ -558,6 +554,10 @@ const PONYTAIL_TIE_W: f32 = 0.45;
 /// the curve through them (the one the strand generator evaluates, with
 /// chord-length w) keeps [`CLEARANCE`] from the head everywhere.
 fn fit_outside_head(points: &mut [Vec3], w_of: WRule) {
+    fit_outside_head_with(points, &w_of);
+}
+
+fn fit_outside_head_with(points: &mut [Vec3], w_of: &dyn Fn(&[Vec3]) -> Vec<f32>) {
     const SAMPLES: usize = 160;
     for _ in 0..64 {
         let w = w_of(points);
