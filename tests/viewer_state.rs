@@ -364,19 +364,7 @@ fn dropped_files_load_by_kind_and_a_broken_one_changes_nothing() {
 fn the_overlay_draws_a_groom_with_styling_greyed_out() {
     let ctx = egui::Context::default();
     let mut state = ViewerState::default();
-    let mut preset = state.preset.clone();
-    preset.strands.count = 20;
-    let mesh = preset.load_hair_mesh().unwrap();
-    let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
-    let vertices = hairmesh::strands::generate(&inputs);
-    let mut usda = Vec::new();
-    hairmesh::formats::usd::write_usda(
-        &mut usda,
-        &[hairmesh::formats::StrandExport::new(
-            &preset, &inputs, &vertices,
-        )],
-    )
-    .unwrap();
+    let usda = exported(&state.base, 20, true);
     state.load_file("look.usda", &usda).unwrap();
     let before = state.clone();
     // The first pass sizes the window; the second paints it.
@@ -402,4 +390,38 @@ fn the_overlay_draws_a_groom_with_styling_greyed_out() {
         text.contains("Styling does not apply"),
         "the styling note is shown"
     );
+}
+
+#[test]
+fn fit_hair_mesh_replaces_a_groom_with_its_fitted_look() {
+    let mut state = ViewerState::default();
+    assert!(state.fit_groom().is_err(), "nothing to fit without a groom");
+    let hair = exported("wavy", 1500, false);
+    state.load_file("look.hair", &hair).unwrap();
+    let report = state.fit_groom().unwrap();
+    assert!(report.contains("look.hair fitted"), "{report}");
+    assert!(state.groom.is_none());
+    assert_eq!(state.preset.hair_mesh, "look-fit.obj");
+    assert_eq!(state.preset.strands.count, 1500);
+    let fitted = state.hair_mesh().unwrap();
+    assert!(fitted.validate().is_ok() && fitted.faces.len() > 50);
+    // Its link is short: the look's differences, not the mesh.
+    assert!(state.hash().len() < 400, "{}", state.hash());
+}
+
+/// `strands` strands of a built-in look, exported as `.hair` or `.usda` bytes.
+fn exported(look: &str, strands: u32, usda: bool) -> Vec<u8> {
+    let mut preset = hairmesh::preset::builtin_preset(look).unwrap();
+    preset.strands.count = strands;
+    let mesh = preset.load_hair_mesh().unwrap();
+    let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
+    let vertices = hairmesh::strands::generate(&inputs);
+    let export = hairmesh::formats::StrandExport::new(&preset, &inputs, &vertices);
+    let mut bytes = Vec::new();
+    if usda {
+        hairmesh::formats::usd::write_usda(&mut bytes, std::slice::from_ref(&export)).unwrap();
+    } else {
+        hairmesh::formats::cyhair::write_hair(&mut bytes, &export).unwrap();
+    }
+    bytes
 }
