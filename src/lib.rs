@@ -28,6 +28,8 @@
 //! * [`shading`]: fibre shading (R, TT, TRT, multiple scattering) and hair colour
 //!   from melanin, the CPU twin of `shaders/shading/fibre.wgsl`.
 //! * [`lod`]: which strands of which bundle a frame draws, with how many vertices.
+//! * [`formats`]: grooms out and in (cyHair `.hair`, USD `.usda`), hair meshes as OBJ.
+//! * [`fit`]: a hair mesh and a preset fitted to an existing groom.
 
 pub mod app;
 pub mod camera;
