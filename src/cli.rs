@@ -487,10 +487,7 @@ fn run(command: Command) -> Result<String, String> {
                                 .into(),
                         );
                     }
-                    let mut strands = Groom::read(path)?;
-                    let placement = strands
-                        .place(groom.up, groom.scale)
-                        .map_err(|e| format!("groom {}: {e}", path.display()))?;
+                    let (strands, placement) = Groom::read_placed(path, groom.up, groom.scale)?;
                     eprintln!("{}", strands.describe(&placement));
                     for note in &strands.notes {
                         eprintln!("note: {note}");
@@ -519,10 +516,7 @@ fn run(command: Command) -> Result<String, String> {
             eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
         }
         Command::Groom { file, up, scale } => {
-            let mut groom = Groom::read(&file)?;
-            let placement = groom
-                .place(up, scale)
-                .map_err(|e| format!("groom {}: {e}", file.display()))?;
+            let (groom, placement) = Groom::read_placed(&file, up, scale)?;
             let _ = writeln!(out, "{}", groom.describe(&placement));
             let (min, max) = groom.bounds();
             let _ = writeln!(
@@ -570,19 +564,12 @@ fn run(command: Command) -> Result<String, String> {
                 head: head == Switch::On,
             };
             options.validate()?;
-            let mut groom = Groom::read(&groom_path)?;
-            let placement = groom
-                .place(up, scale)
-                .map_err(|e| format!("groom {}: {e}", groom_path.display()))?;
+            let (groom, placement) = Groom::read_placed(&groom_path, up, scale)?;
             eprintln!("{}", groom.describe(&placement));
             let mesh_name = mesh_path.to_string_lossy().into_owned();
             let groom_bytes = std::fs::metadata(&groom_path).map_or(0, |m| m.len());
             let fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
-            let mesh_text = if formats::has_extension(&mesh_path, "obj") {
-                formats::obj::to_obj(&fitted.mesh)
-            } else {
-                crate::hairmesh::file::to_json(&fitted.mesh)
-            };
+            let mesh_text = formats::hair_mesh_text(&fitted.mesh, &mesh_path);
             files::write_atomically(&mesh_path, |w| {
                 std::io::Write::write_all(w, mesh_text.as_bytes())
             })?;
@@ -632,11 +619,7 @@ fn run(command: Command) -> Result<String, String> {
                 .collect();
             files::check_output(&path, &["json", "obj"], &inputs)?;
             let hair_mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
-            let text = if formats::has_extension(&path, "obj") {
-                formats::obj::to_obj(&hair_mesh)
-            } else {
-                crate::hairmesh::file::to_json(&hair_mesh)
-            };
+            let text = formats::hair_mesh_text(&hair_mesh, &path);
             files::write_atomically(&path, |writer| {
                 std::io::Write::write_all(writer, text.as_bytes())
             })?;

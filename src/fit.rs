@@ -37,7 +37,7 @@
 //! still missing (kinks, flyaways) is matched with kink's amplitude, by
 //! regenerating. Frizz, fuzz and clumping are not estimated (see the README).
 
-use crate::formats::groom::Groom;
+use crate::formats::groom::{arc_lengths, resample_evenly, Groom};
 use crate::hairmesh::{HairMesh, Layer};
 use crate::preset::Preset;
 use crate::strands::{generate, GeneratorInputs};
@@ -209,12 +209,13 @@ pub fn fit(
         .unwrap_or(preset.strands.width)
         .clamp(1e-4, 1.0);
     estimate_curl(&strands, &uv, &buckets, cell, &mut preset);
-    match_turning(groom, &mesh, &mut preset);
+    let groom_turning = turning_per_cm(&mut groom.strands());
+    match_turning(groom_turning, &mesh, &mut preset);
     preset
         .validate()
         .map_err(|e| format!("the fitted preset is not valid: {e}"))?;
 
-    let report = measure(groom, &strands, &mesh, &preset, groom_bytes);
+    let report = measure(groom, groom_turning, &strands, &mesh, &preset, groom_bytes);
     Ok(Fit {
         mesh,
         preset,
@@ -224,38 +225,9 @@ pub fn fit(
 
 /// Every strand at [`SAMPLES`] points evenly along its length.
 fn resample_strands(groom: &Groom) -> Vec<Vec<Vec3>> {
-    let mut out = Vec::with_capacity(groom.strand_count());
-    let mut first = 0usize;
-    for &count in &groom.counts {
-        let points = &groom.points[first..first + count as usize];
-        first += count as usize;
-        out.push(resample(points, SAMPLES));
-    }
-    out
-}
-
-/// `n` points evenly along the polyline `points` (at least 2 points).
-fn resample(points: &[Vec3], n: usize) -> Vec<Vec3> {
-    let mut arc = vec![0.0f32; points.len()];
-    for k in 1..points.len() {
-        arc[k] = arc[k - 1] + points[k].distance(points[k - 1]);
-    }
-    let length = arc[points.len() - 1];
-    let mut segment = 0usize;
-    (0..n)
-        .map(|k| {
-            let target = length * k as f32 / (n - 1) as f32;
-            while segment + 2 < points.len() && arc[segment + 1] < target {
-                segment += 1;
-            }
-            let span = arc[segment + 1] - arc[segment];
-            let t = if span > 0.0 {
-                ((target - arc[segment]) / span).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            points[segment].lerp(points[segment + 1], t)
-        })
+    groom
+        .strands()
+        .map(|points| resample_evenly(points, &arc_lengths(points), SAMPLES))
         .collect()
 }
 
@@ -279,15 +251,9 @@ fn groom_root_widths(groom: &Groom) -> Vec<f32> {
     let Some(widths) = &groom.widths else {
         return Vec::new();
     };
-    let mut first = 0usize;
     groom
-        .counts
-        .iter()
-        .map(|&c| {
-            let w = widths[first];
-            first += c as usize;
-            w
-        })
+        .strand_ranges()
+        .map(|range| widths[range.start])
         .collect()
 }
 
@@ -536,8 +502,7 @@ fn estimate_curl(
 /// and bisecting one knob until the strands turn as much per cm as the
 /// groom's: curl's rotations (up to 3x the estimate) for curled hair, else
 /// kink's amplitude (up to 2 cm).
-fn match_turning(groom: &Groom, mesh: &HairMesh, preset: &mut Preset) {
-    let target = turning_per_cm(&mut groom_polylines(groom));
+fn match_turning(target: f64, mesh: &HairMesh, preset: &mut Preset) {
     let curled = preset.curl.amplitude > 0.0;
     let base = preset.clone();
     let with = |knob: f32| {
@@ -602,6 +567,7 @@ fn turning_per_cm(polylines: &mut dyn Iterator<Item = &[Vec3]>) -> f64 {
 /// The report's figures: regenerates the fit on the CPU and compares.
 fn measure(
     groom: &Groom,
+    groom_turning: f64,
     strands: &[Vec<Vec3>],
     mesh: &HairMesh,
     preset: &Preset,
@@ -619,7 +585,6 @@ fn measure(
     let root_error = symmetric_distance(&groom_roots, &fitted_roots) / diagonal;
     let fitted_bytes =
         (mesh.byte_size() + serde_json::to_string(preset).map_or(0, |j| j.len())) as u64;
-    let mut groom_lines = groom_polylines(groom);
     let mut fitted_lines = fitted.chunks(per_strand);
     FitReport {
         strands: strands.len(),
@@ -630,19 +595,10 @@ fn measure(
         size_ratio: groom_bytes as f64 / fitted_bytes as f64,
         groom_bytes,
         fitted_bytes,
-        groom_turning_per_cm: turning_per_cm(&mut groom_lines),
+        groom_turning_per_cm: groom_turning,
         fitted_turning_per_cm: turning_per_cm(&mut fitted_lines),
         diagonal_cm: diagonal,
     }
-}
-
-fn groom_polylines(groom: &Groom) -> impl Iterator<Item = &[Vec3]> {
-    let mut first = 0usize;
-    groom.counts.iter().map(move |&c| {
-        let line = &groom.points[first..first + c as usize];
-        first += c as usize;
-        line
-    })
 }
 
 /// Symmetric mean closest-point distance between two point sets (each

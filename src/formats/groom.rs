@@ -110,6 +110,20 @@ impl Groom {
         Self::from_bytes(&extension, &bytes).map_err(|e| format!("groom {shown}: {e}"))
     }
 
+    /// [`Groom::read`], then [`Groom::place`]: the groom in Y-up
+    /// centimetres, and how it got there. Errors name the file.
+    pub fn read_placed(
+        path: &Path,
+        up: Option<UpAxis>,
+        scale: Option<f32>,
+    ) -> Result<(Groom, Placement), String> {
+        let mut groom = Self::read(path)?;
+        let placement = groom
+            .place(up, scale)
+            .map_err(|e| format!("groom {}: {e}", path.display()))?;
+        Ok((groom, placement))
+    }
+
     /// Parses a groom from `bytes`, in the format `extension` names.
     pub fn from_bytes(extension: &str, bytes: &[u8]) -> Result<Groom, String> {
         match extension {
@@ -151,9 +165,9 @@ impl Groom {
                 ));
             }
         }
-        let mut first = 0usize;
-        for (strand, &count) in counts.iter().enumerate() {
-            for k in 0..count as usize {
+        for (strand, range) in strand_ranges(&counts).enumerate() {
+            let first = range.start;
+            for k in 0..range.len() {
                 let p = points[first + k];
                 if !p.is_finite() {
                     return Err(format!(
@@ -169,7 +183,6 @@ impl Groom {
                     }
                 }
             }
-            first += count as usize;
         }
         let mut groom = Groom {
             format,
@@ -194,9 +207,7 @@ impl Groom {
     fn keep_strands(&mut self, keep: impl Fn(u32) -> bool) {
         let (mut points, mut counts) = (Vec::new(), Vec::new());
         let mut widths = self.widths.as_ref().map(|_| Vec::new());
-        let mut first = 0usize;
-        for &count in &self.counts {
-            let range = first..first + count as usize;
+        for (range, &count) in self.strand_ranges().zip(&self.counts) {
             if keep(count) {
                 counts.push(count);
                 points.extend_from_slice(&self.points[range.clone()]);
@@ -204,13 +215,22 @@ impl Groom {
                     out.extend_from_slice(&all[range]);
                 }
             }
-            first += count as usize;
         }
         (self.points, self.counts, self.widths) = (points, counts, widths);
     }
 
     pub fn strand_count(&self) -> usize {
         self.counts.len()
+    }
+
+    /// Where each strand's points (and widths) are, strand after strand.
+    pub fn strand_ranges(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        strand_ranges(&self.counts)
+    }
+
+    /// Each strand's points, root first.
+    pub fn strands(&self) -> impl Iterator<Item = &[Vec3]> {
+        self.strand_ranges().map(|range| &self.points[range])
     }
 
     /// Converts the groom to Y-up centimetres: `up` and `scale` (cm per
@@ -308,24 +328,19 @@ impl Groom {
         let per_strand = segments as usize + 1;
         let mut vertices = vec![StrandVertex::default(); self.strand_count() * per_strand];
         let mut root_widths = Vec::with_capacity(self.strand_count());
-        let mut first = 0usize;
-        for (strand, (&count, out)) in self
-            .counts
-            .iter()
+        for (strand, (range, out)) in self
+            .strand_ranges()
             .zip(vertices.chunks_mut(per_strand))
             .enumerate()
         {
-            let points = &self.points[first..first + count as usize];
-            root_widths.push(self.widths.as_ref().map_or(default_width, |w| w[first]));
-            first += count as usize;
-            let mut arc = Vec::with_capacity(points.len());
-            let mut length = 0.0f32;
-            for (k, p) in points.iter().enumerate() {
-                if k > 0 {
-                    length += p.distance(points[k - 1]);
-                }
-                arc.push(length);
-            }
+            root_widths.push(
+                self.widths
+                    .as_ref()
+                    .map_or(default_width, |w| w[range.start]),
+            );
+            let points = &self.points[range];
+            let arc = arc_lengths(points);
+            let length = arc[arc.len() - 1];
             let w_of = |a: f32| if length > 0.0 { a / length } else { 0.0 };
             let shade = unit_float(pcg_hash(strand as u32 ^ 0x9e37_79b9));
             if points.len() == per_strand {
@@ -335,20 +350,9 @@ impl Groom {
                     v.shade = shade;
                 }
             } else {
-                // Evenly along the length, walking the polyline once.
-                let mut segment = 0usize;
-                for (k, v) in out.iter_mut().enumerate() {
-                    let target = length * k as f32 / segments as f32;
-                    while segment + 2 < points.len() && arc[segment + 1] < target {
-                        segment += 1;
-                    }
-                    let span = arc[segment + 1] - arc[segment];
-                    let t = if span > 0.0 {
-                        ((target - arc[segment]) / span).clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    };
-                    v.position = points[segment].lerp(points[segment + 1], t).to_array();
+                let even = resample_evenly(points, &arc, per_strand);
+                for (k, (v, p)) in out.iter_mut().zip(even).enumerate() {
+                    v.position = p.to_array();
                     v.w = k as f32 / segments as f32;
                     v.shade = shade;
                 }
@@ -361,6 +365,52 @@ impl Groom {
             segments,
         }
     }
+}
+
+/// Where each strand's points are, for strands of `counts` points.
+fn strand_ranges(counts: &[u32]) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+    counts.iter().scan(0usize, |first, &count| {
+        let range = *first..*first + count as usize;
+        *first = range.end;
+        Some(range)
+    })
+}
+
+/// The length of a polyline from its first point to each of its points.
+pub fn arc_lengths(points: &[Vec3]) -> Vec<f32> {
+    let mut length = 0.0f32;
+    points
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            if k > 0 {
+                length += p.distance(points[k - 1]);
+            }
+            length
+        })
+        .collect()
+}
+
+/// `n` points (n >= 2) evenly spaced along a polyline of at least 2 points
+/// whose [`arc_lengths`] are `arc`, walking it once.
+pub fn resample_evenly(points: &[Vec3], arc: &[f32], n: usize) -> Vec<Vec3> {
+    let length = arc[arc.len() - 1];
+    let mut segment = 0usize;
+    (0..n)
+        .map(|k| {
+            let target = length * k as f32 / (n - 1) as f32;
+            while segment + 2 < points.len() && arc[segment + 1] < target {
+                segment += 1;
+            }
+            let span = arc[segment + 1] - arc[segment];
+            let t = if span > 0.0 {
+                ((target - arc[segment]) / span).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            points[segment].lerp(points[segment + 1], t)
+        })
+        .collect()
 }
 
 /// A groom as the renderer draws it.

@@ -125,6 +125,16 @@ pub fn load_hair_mesh(path: &Path) -> Result<HairMesh, FileError> {
     }
 }
 
+/// `mesh` as the text of a file named `path`: OBJ when the name ends in
+/// `.obj`, else the JSON format (the counterpart of [`load_hair_mesh`]).
+pub fn hair_mesh_text(mesh: &HairMesh, path: &Path) -> String {
+    if has_extension(path, "obj") {
+        obj::to_obj(mesh)
+    } else {
+        crate::hairmesh::file::to_json(mesh)
+    }
+}
+
 /// Whether `path`'s extension is `extension` (ASCII case ignored).
 pub fn has_extension(path: &Path, extension: &str) -> bool {
     path.extension()

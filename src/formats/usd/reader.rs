@@ -201,7 +201,6 @@ impl Value {
         match self {
             Value::Numbers { values, arity } => Some((values, *arity)),
             Value::List(items) if items.is_empty() => Some((&[], 1)),
-            Value::Number(_) => None,
             _ => None,
         }
     }
@@ -332,9 +331,6 @@ impl Parser {
                     }
                     items.push(item);
                 }
-            }
-            if !numeric {
-                // (keep collecting generic items)
             }
             if !self.eat(',') && self.peek() != Some(&Token::Punct(close)) {
                 let found = self.peek().map_or("the end".to_string(), describe);
@@ -715,43 +711,36 @@ fn property(parser: &mut Parser, prim: &mut Prim) -> Result<(), String> {
 /// is, samples at their earliest time.
 fn authored<'a>(prim: &'a Prim, name: &str, notes: &mut Vec<String>) -> Option<&'a Attribute> {
     let attribute = prim.attribute(name)?;
-    if let Value::Samples(samples) = &attribute.value {
-        if attribute.name.ends_with(".timeSamples") {
-            let earliest = samples
-                .iter()
-                .filter_map(|(k, _)| {
-                    if let Value::Number(t) = k {
-                        Some(*t)
-                    } else {
-                        None
-                    }
-                })
-                .fold(f64::INFINITY, f64::min);
-            notes.push(format!(
-                "{}: {name} has time samples; the one at time {earliest} is read",
-                prim.path
-            ));
-        }
+    if attribute.name.ends_with(".timeSamples") && matches!(attribute.value, Value::Samples(_)) {
+        let earliest = earliest_sample(attribute).map_or(f64::INFINITY, |(t, _)| t);
+        notes.push(format!(
+            "{}: {name} has time samples; the one at time {earliest} is read",
+            prim.path
+        ));
     }
     Some(attribute)
 }
 
 /// The value of an attribute, taking the earliest time sample.
 fn sampled(attribute: &Attribute) -> &Value {
-    match &attribute.value {
-        Value::Samples(samples) if attribute.name.ends_with(".timeSamples") => samples
-            .iter()
-            .filter_map(|(k, v)| {
-                if let Value::Number(t) = k {
-                    Some((*t, v))
-                } else {
-                    None
-                }
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map_or(&attribute.value, |(_, v)| v),
-        value => value,
+    earliest_sample(attribute).map_or(&attribute.value, |(_, v)| v)
+}
+
+/// The earliest time sample (time, value) of a time-sampled attribute.
+fn earliest_sample(attribute: &Attribute) -> Option<(f64, &Value)> {
+    let Value::Samples(samples) = &attribute.value else {
+        return None;
+    };
+    if !attribute.name.ends_with(".timeSamples") {
+        return None;
     }
+    samples
+        .iter()
+        .filter_map(|(k, v)| match k {
+            Value::Number(t) => Some((*t, v)),
+            _ => None,
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 /// `parent` times the prim's own `xformOpOrder`.
