@@ -605,6 +605,30 @@ fn run(command: Command) -> Result<String, String> {
                     "turning        {:.3} rad/cm in the groom, {:.3} in the fit",
                     r.groom_turning_per_cm, r.fitted_turning_per_cm
                 );
+                let _ = writeln!(
+                    out,
+                    "tips gathered  {:.1}% of nearby pairs in the groom, {:.1}% in the fit (clumping)",
+                    r.groom_tip_gathering * 100.0,
+                    r.fitted_tip_gathering * 100.0
+                );
+                let _ = writeln!(
+                    out,
+                    "tip spread     {:.2} in the groom, {:.2} in the fit (tip over root distance of nearby pairs; fuzz)",
+                    r.groom_tip_spread, r.fitted_tip_spread
+                );
+                let p = &fitted.preset;
+                let _ = writeln!(
+                    out,
+                    "styling        curl {:.2} cm x {:.1} turns, kink {:.2} cm, clump {:.0}% of {}x{} (tip {:.2} cm), fuzz {:.2} cm",
+                    p.curl.amplitude,
+                    p.curl.rotations,
+                    p.kink.amplitude,
+                    p.clump.percentage * 100.0,
+                    p.clump.grid,
+                    p.clump.grid,
+                    p.clump.thickness,
+                    p.fuzz.amplitude
+                );
             }
         }
         Command::Mesh { mesh, out: path } => {

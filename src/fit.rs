@@ -35,9 +35,22 @@
 //! unwrapped angle) give curl's amplitude, exponent and rotations. Strands
 //! whose residual does not turn are left uncurled. The turning that is
 //! still missing (kinks, flyaways) is matched with kink's amplitude, by
-//! regenerating. Frizz, fuzz and clumping are not estimated (see the README).
+//! regenerating (kink stands for frizz too: both are noise over the scalp).
+//!
+//! **Tips: clumping and fuzz.** Both show in how the tips of strands rooted
+//! close together sit ([`TipPairs`], over pairs of roots closer than a few
+//! root spacings). Clumping *gathers* them: a pair in one clump ends much
+//! closer than it starts. The fraction of gathered pairs falls with the
+//! roots' distance as the chance that both lie in one clump does, which
+//! gives the clump's width (and so the grid in the fitted uv); the ratio
+//! of tip to root distance within a clump gives its thickness; the
+//! percentage is matched by regenerating. Fuzz *scatters* them: with the
+//! clumping set, fuzz's amplitude is matched to the median ratio of tip to
+//! root distance, by regenerating. The report gives both figures for the
+//! groom and for the fit.
 
 use crate::formats::groom::{arc_lengths, resample_evenly, Groom};
+use crate::hairmesh::evaluate::{evaluate_point, face_corner_weights, HairMeshArrays};
 use crate::hairmesh::{HairMesh, Layer};
 use crate::preset::Preset;
 use crate::strands::{generate, GeneratorInputs};
@@ -101,6 +114,14 @@ pub struct FitReport {
     /// Mean turning angle per cm (radians), of the groom and of the fit.
     pub groom_turning_per_cm: f64,
     pub fitted_turning_per_cm: f64,
+    /// Fraction of pairs of nearby strands whose tips gather (clumping),
+    /// of the groom and of the fit (see [`TipPairs`]).
+    pub groom_tip_gathering: f64,
+    pub fitted_tip_gathering: f64,
+    /// Median ratio of tip to root distance of nearby strands (fuzz
+    /// scatters tips), of the groom and of the fit.
+    pub groom_tip_spread: f64,
+    pub fitted_tip_spread: f64,
     pub diagonal_cm: f64,
 }
 
@@ -123,18 +144,7 @@ pub fn fit(
     mesh_name: &str,
     groom_bytes: u64,
 ) -> Result<Fit, String> {
-    if !(2..=32).contains(&options.layers) {
-        return Err(format!(
-            "--layers {}: a hair mesh has 2..=32 layers after the root",
-            options.layers
-        ));
-    }
-    if !(4..=20_000).contains(&options.faces) {
-        return Err(format!(
-            "--faces {}: aim for 4..=20000 faces",
-            options.faces
-        ));
-    }
+    options.validate()?;
     let strands = resample_strands(groom);
     if strands.len() < 16 {
         return Err(format!(
@@ -150,6 +160,7 @@ pub fn fit(
 
     // Root layer faces: the occupied cells; vertices: their corners.
     let mut vertex_of = vec![u32::MAX; ((grid + 1) * (grid + 1)) as usize];
+    let mut face_of_cell = vec![u32::MAX; (grid * grid) as usize];
     let mut vertex_uv = Vec::new();
     let mut faces = Vec::new();
     for row in 0..grid {
@@ -171,6 +182,7 @@ pub fn fit(
                 corner(column + 1, row + 1),
                 corner(column, row + 1),
             ];
+            face_of_cell[(row * grid + column) as usize] = faces.len() as u32;
             faces.push(face);
         }
     }
@@ -211,11 +223,24 @@ pub fn fit(
     estimate_curl(&strands, &uv, &buckets, cell, &mut preset);
     let groom_turning = turning_per_cm(&mut groom.strands());
     match_turning(groom_turning, &mesh, &mut preset);
+    let pair_radius = pair_radius(&mesh, strands.len());
+    let flow_tips = flow_tips(&mesh, &uv, &face_of_cell, grid);
+    let groom_tips = TipPairs::of_strands(&strands, &flow_tips, pair_radius);
+    estimate_tips(&groom_tips, &mesh, cell, pair_radius, &mut preset);
     preset
         .validate()
         .map_err(|e| format!("the fitted preset is not valid: {e}"))?;
 
-    let report = measure(groom, groom_turning, &strands, &mesh, &preset, groom_bytes);
+    let report = measure(
+        groom,
+        groom_turning,
+        &groom_tips,
+        pair_radius,
+        &strands,
+        &mesh,
+        &preset,
+        groom_bytes,
+    );
     Ok(Fit {
         mesh,
         preset,
@@ -515,16 +540,10 @@ fn match_turning(target: f64, mesh: &HairMesh, preset: &mut Preset) {
         trial
     };
     let turning_with = |knob: f32| {
-        let mut trial = with(knob);
-        trial.strands.count = trial.strands.count.min(2000);
-        let inputs = GeneratorInputs::new(mesh, &trial);
-        let points: Vec<Vec3> = generate(&inputs)
-            .iter()
-            .map(|v| Vec3::from(v.position))
-            .collect();
-        turning_per_cm(&mut points.chunks(inputs.vertices_per_strand()))
+        let (points, per_strand) = regenerate(mesh, &with(knob), 2000);
+        turning_per_cm(&mut points.chunks(per_strand))
     };
-    let (mut low, mut high) = if curled {
+    let (low, high) = if curled {
         (preset.curl.rotations, preset.curl.rotations * 3.0)
     } else {
         (0.0, 2.0)
@@ -532,19 +551,265 @@ fn match_turning(target: f64, mesh: &HairMesh, preset: &mut Preset) {
     if turning_with(low) >= target * 0.95 {
         return;
     }
-    if turning_with(high) < target {
-        *preset = with(high);
-        return;
+    *preset = with(bisect(low, high, target, turning_with));
+}
+
+/// Strands regenerated for matching a knob: enough for the pair figures to
+/// settle, few enough to try a dozen values.
+const TRIAL_STRANDS: u32 = 4000;
+
+/// Regenerates `preset` on `mesh` with at most `count` strands: the points
+/// and the vertices per strand.
+fn regenerate(mesh: &HairMesh, preset: &Preset, count: u32) -> (Vec<Vec3>, usize) {
+    let mut trial = preset.clone();
+    trial.strands.count = trial.strands.count.min(count);
+    let inputs = GeneratorInputs::new(mesh, &trial);
+    let points = generate(&inputs)
+        .iter()
+        .map(|v| Vec3::from(v.position))
+        .collect();
+    (points, inputs.vertices_per_strand())
+}
+
+/// The value in `[low, high]` where `figure(knob)` reaches `target`, for a
+/// figure that grows with its knob (ten bisections); `low` or `high` where
+/// the target lies outside.
+fn bisect(mut low: f32, mut high: f32, target: f64, figure: impl Fn(f32) -> f64) -> f32 {
+    if figure(low) >= target {
+        return low;
+    }
+    if figure(high) <= target {
+        return high;
     }
     for _ in 0..10 {
         let middle = 0.5 * (low + high);
-        if turning_with(middle) < target {
+        if figure(middle) < target {
             low = middle;
         } else {
             high = middle;
         }
     }
-    *preset = with(0.5 * (low + high));
+    0.5 * (low + high)
+}
+
+/// How the tips of strands rooted close together sit (see the module
+/// docs). Pairs are those of up to 1 000 sampled strands with every strand
+/// rooted within [`TipPairs::BANDS`] radii, in bands of root distance; none
+/// of the figures depends on the strand density, so a regeneration with
+/// fewer strands measures the same.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TipPairs {
+    /// Per band, the fraction of pairs whose tips are under
+    /// [`TipPairs::GATHERED`] of the flow's distance apart.
+    pub gathered: [f64; BANDS],
+    /// Per band, the pairs' mean root distance (cm).
+    pub root_distance: [f64; BANDS],
+    /// The median ratio of tip distance to the flow's of the gathered pairs
+    /// of the first band (how tight a clump is, relative to its width).
+    pub gathered_ratio: f64,
+    /// The median ratio of tip distance to the flow's over the pairs rooted
+    /// within one radius (fuzz is strand by strand: the nearest show it).
+    pub spread: f64,
+}
+
+/// Bands of root distance, in pair radii: [0, 1/2), [1/2, 1), [1, 2), ...
+const BANDS: usize = 5;
+const BAND_EDGES: [f32; BANDS] = [0.5, 1.0, 2.0, 4.0, 8.0];
+
+impl TipPairs {
+    /// Tips under this fraction of the flow's distance apart are gathered.
+    const GATHERED: f32 = 0.25;
+
+    /// Of evenly resampled strands, with their tips on the unstyled hair of
+    /// the fitted hair mesh (`flow_tips`).
+    fn of_strands(strands: &[Vec<Vec3>], flow_tips: &[Vec3], radius: f32) -> Self {
+        let roots: Vec<Vec3> = strands.iter().map(|s| s[0]).collect();
+        let tips: Vec<Vec3> = strands.iter().map(|s| s[s.len() - 1]).collect();
+        TipPairs::of(&roots, &tips, flow_tips, radius)
+    }
+
+    /// Of generated strands (`per_strand` points each), beside the same
+    /// strands generated unstyled.
+    fn of_generated(points: &[Vec3], unstyled: &[Vec3], per_strand: usize, radius: f32) -> Self {
+        let every = |points: &[Vec3], first: usize| -> Vec<Vec3> {
+            points
+                .iter()
+                .skip(first)
+                .step_by(per_strand)
+                .copied()
+                .collect()
+        };
+        TipPairs::of(
+            &every(points, 0),
+            &every(points, per_strand - 1),
+            &every(unstyled, per_strand - 1),
+            radius,
+        )
+    }
+
+    /// Pairs compare their tips' distance with their tips' distance on the
+    /// unstyled hair (the flow): the flow alone gives a ratio of 1.
+    fn of(roots: &[Vec3], tips: &[Vec3], flow_tips: &[Vec3], radius: f32) -> Self {
+        let reach = radius * BAND_EDGES[BANDS - 1];
+        let key = |p: Vec3| (p / reach).floor().as_ivec3();
+        let mut cells: std::collections::HashMap<glam::IVec3, Vec<u32>> =
+            std::collections::HashMap::new();
+        for (i, root) in roots.iter().enumerate() {
+            cells.entry(key(*root)).or_default().push(i as u32);
+        }
+        let mut gathered = [0usize; BANDS];
+        let mut pairs = [0usize; BANDS];
+        let mut root_distance = [0.0f64; BANDS];
+        let mut gathered_ratios = Vec::new();
+        let mut ratios = Vec::new();
+        let step = roots.len().div_ceil(1000).max(1);
+        for i in (0..roots.len()).step_by(step) {
+            let centre = key(roots[i]);
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let Some(near) = cells.get(&(centre + glam::IVec3::new(dx, dy, dz))) else {
+                            continue;
+                        };
+                        for &j in near {
+                            let j = j as usize;
+                            let r = roots[i].distance(roots[j]);
+                            if j == i || r >= reach || r <= 0.0 {
+                                continue;
+                            }
+                            let band = BAND_EDGES.iter().position(|&e| r < e * radius).unwrap_or(0);
+                            let flow = flow_tips[i].distance(flow_tips[j]).max(1e-4);
+                            let ratio = tips[i].distance(tips[j]) / flow;
+                            pairs[band] += 1;
+                            root_distance[band] += r as f64;
+                            if ratio < Self::GATHERED {
+                                gathered[band] += 1;
+                                if band == 0 {
+                                    gathered_ratios.push(ratio);
+                                }
+                            }
+                            if band < 2 {
+                                ratios.push(ratio);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let fraction = |band: usize| gathered[band] as f64 / pairs[band].max(1) as f64;
+        TipPairs {
+            gathered: std::array::from_fn(fraction),
+            root_distance: std::array::from_fn(|b| root_distance[b] / pairs[b].max(1) as f64),
+            gathered_ratio: median(gathered_ratios).unwrap_or(0.0) as f64,
+            spread: median(ratios).unwrap_or(0.0) as f64,
+        }
+    }
+}
+
+/// Where each groom strand's tip would be on the fitted hair mesh's
+/// unstyled hair: its root's uv names the root face (a grid cell) and the
+/// point in it.
+fn flow_tips(mesh: &HairMesh, uv: &[Vec2], face_of_cell: &[u32], grid: u32) -> Vec<Vec3> {
+    let arrays = HairMeshArrays::new(mesh);
+    uv.iter()
+        .map(|p| {
+            let cell = (*p * grid as f32)
+                .floor()
+                .clamp(Vec2::ZERO, Vec2::splat(grid as f32 - 1.0));
+            let face = face_of_cell[(cell.y as u32 * grid + cell.x as u32) as usize];
+            let face = &mesh.faces[face as usize];
+            let local = (*p * grid as f32 - cell).clamp(Vec2::ZERO, Vec2::ONE);
+            evaluate_point(&arrays, face, face_corner_weights(face, local), 1.0).position
+        })
+        .collect()
+}
+
+/// `preset` with every styling operation off: the hair mesh's own strands,
+/// rooted where `preset`'s are.
+fn unstyled(preset: &Preset) -> Preset {
+    Preset {
+        hair_mesh: preset.hair_mesh.clone(),
+        strands: preset.strands,
+        ..Preset::default()
+    }
+}
+
+/// The radius of the pairs [`TipPairs`] looks at: four root spacings of
+/// `strands` over the root layer's area.
+fn pair_radius(mesh: &HairMesh, strands: usize) -> f32 {
+    let area: f32 = (0..mesh.faces.len()).map(|f| mesh.face_area(f, 0)).sum();
+    4.0 * (area / strands.max(1) as f32).sqrt().max(1e-4)
+}
+
+/// Clumping and fuzz from the groom's tips (see the module docs): the
+/// clump's width and thickness directly, its percentage and fuzz's
+/// amplitude by regenerating.
+fn estimate_tips(groom: &TipPairs, mesh: &HairMesh, cell: f32, radius: f32, preset: &mut Preset) {
+    let (flow, _) = regenerate(mesh, &unstyled(preset), TRIAL_STRANDS);
+    let tips_of = |preset: &Preset| {
+        let (points, per_strand) = regenerate(mesh, preset, TRIAL_STRANDS);
+        TipPairs::of_generated(&points, &flow, per_strand, radius)
+    };
+    preset.clump.percentage = 0.0;
+    let background = tips_of(preset);
+    // Gathering beyond what the flow itself gives, per band.
+    let excess = |band: usize| {
+        ((groom.gathered[band] - background.gathered[band]) / (1.0 - background.gathered[band]))
+            .max(0.0)
+    };
+    let near = excess(0);
+    // A fitted flow is not the groom's: where the groom's converges more,
+    // a few per cent of its pairs gather without any clumping (4% for a
+    // plain groom of the built-in meshes), so less than 6% is not clumping.
+    if near > 0.06 {
+        // Two roots r apart share a square clump of width L with a chance
+        // of about 1 - 4x/pi + x²/pi (x = r / L), a half at x = 0.441:
+        // where the excess gathering falls to half of the nearest band's.
+        let half = (1..BANDS).find(|&b| excess(b) < near * 0.5).map_or(
+            groom.root_distance[BANDS - 1],
+            |b| {
+                let (e0, e1) = (excess(b - 1), excess(b));
+                let (r0, r1) = (groom.root_distance[b - 1], groom.root_distance[b]);
+                r0 + (r1 - r0) * ((e0 - near * 0.5) / (e0 - e1).max(1e-9)).clamp(0.0, 1.0)
+            },
+        );
+        let width = (half / 0.441).clamp(radius as f64, 50.0 * radius as f64);
+        // The uv square's width in cm: the root layer's area over its cells'.
+        let area: f32 = (0..mesh.faces.len()).map(|f| mesh.face_area(f, 0)).sum();
+        let cm_per_uv = (area / (mesh.faces.len() as f32 * cell * cell)).sqrt() as f64;
+        preset.clump.grid = ((cm_per_uv / width).round() as u32).clamp(2, 128);
+        // A clumped tip ends h a from the clump's centre, h its root's
+        // distance from the centre over half the width: tips r apart in one
+        // clump end about 2 a r / L apart.
+        preset.clump.thickness = (groom.gathered_ratio * width * 0.5).clamp(0.0, width) as f32;
+        preset.clump.exponent = 1.0;
+        preset.clump.noise_amount = 0.0;
+        preset.clump.variation = 0.0;
+        let match_percentage = |preset: &mut Preset| {
+            let base = preset.clone();
+            preset.clump.percentage = bisect(0.0, 1.0, groom.gathered[0], |p| {
+                let mut trial = base.clone();
+                trial.clump.percentage = p;
+                tips_of(&trial).gathered[0]
+            });
+        };
+        match_percentage(preset);
+        match_fuzz(groom, preset, &tips_of);
+        // Fuzz scatters clumps a little: match the percentage again.
+        match_percentage(preset);
+    } else {
+        match_fuzz(groom, preset, &tips_of);
+    }
+}
+
+/// Fuzz's amplitude (up to 2 cm) matched to the groom's spread of tips.
+fn match_fuzz(groom: &TipPairs, preset: &mut Preset, tips_of: &dyn Fn(&Preset) -> TipPairs) {
+    let base = preset.clone();
+    preset.fuzz.amplitude = bisect(0.0, 2.0, groom.spread, |amplitude| {
+        let mut trial = base.clone();
+        trial.fuzz.amplitude = amplitude;
+        tips_of(&trial).spread
+    });
 }
 
 /// Mean turning angle per cm (radians) of a set of polylines.
@@ -565,9 +830,12 @@ fn turning_per_cm(polylines: &mut dyn Iterator<Item = &[Vec3]>) -> f64 {
 }
 
 /// The report's figures: regenerates the fit on the CPU and compares.
+#[allow(clippy::too_many_arguments)]
 fn measure(
     groom: &Groom,
     groom_turning: f64,
+    groom_tips: &TipPairs,
+    pair_radius: f32,
     strands: &[Vec<Vec3>],
     mesh: &HairMesh,
     preset: &Preset,
@@ -585,6 +853,8 @@ fn measure(
     let root_error = symmetric_distance(&groom_roots, &fitted_roots) / diagonal;
     let fitted_bytes =
         (mesh.byte_size() + serde_json::to_string(preset).map_or(0, |j| j.len())) as u64;
+    let (flow, _) = regenerate(mesh, &unstyled(preset), preset.strands.count);
+    let fitted_tips = TipPairs::of_generated(&fitted, &flow, per_strand, pair_radius);
     let mut fitted_lines = fitted.chunks(per_strand);
     FitReport {
         strands: strands.len(),
@@ -597,6 +867,10 @@ fn measure(
         fitted_bytes,
         groom_turning_per_cm: groom_turning,
         fitted_turning_per_cm: turning_per_cm(&mut fitted_lines),
+        groom_tip_gathering: groom_tips.gathered[0],
+        fitted_tip_gathering: fitted_tips.gathered[0],
+        groom_tip_spread: groom_tips.spread,
+        fitted_tip_spread: fitted_tips.spread,
         diagonal_cm: diagonal,
     }
 }

@@ -1090,6 +1090,23 @@ fn fit_gives_back_the_known_looks() {
             (fitted_turning / groom_turning - 1.0).abs() < 0.25,
             "{look}: turning {fitted_turning} rad/cm against the groom's {groom_turning}"
         );
+        // Clumping from the convergence of nearby tips: the fit gathers
+        // tips as much as the groom does (within 30%), or neither gathers.
+        let (groom_gathering, fitted_gathering) = (
+            figure("groom_tip_gathering"),
+            figure("fitted_tip_gathering"),
+        );
+        if look == "clumped" || look == "curly" {
+            assert!(
+                (fitted_gathering / groom_gathering - 1.0).abs() < 0.3,
+                "{look}: tips gathered {fitted_gathering} against the groom's {groom_gathering}"
+            );
+        } else {
+            assert!(
+                groom_gathering < 0.06 && fitted_gathering < 0.06,
+                "{look}: tips gathered {fitted_gathering}, the groom's {groom_gathering}"
+            );
+        }
         assert!(
             figure("size_ratio") >= 300.0,
             "{look}: only {}x smaller",
@@ -1120,6 +1137,21 @@ fn fit_gives_back_the_known_looks() {
         preset["curl"]["amplitude"].as_f64().unwrap()
     };
     assert_eq!(curl("straight"), 0.0);
+    let clumping = |look: &str| -> f64 {
+        let text = std::fs::read_to_string(dir.join(format!("{look}-fit.json"))).unwrap();
+        let preset: serde_json::Value = serde_json::from_str(&text).unwrap();
+        preset["clump"]["percentage"].as_f64().unwrap()
+    };
+    assert_eq!(
+        clumping("straight"),
+        0.0,
+        "a straight groom gets no clumping"
+    );
+    assert!(
+        clumping("clumped") > 0.2,
+        "clumped: {}",
+        clumping("clumped")
+    );
     assert!(
         curl("curly") > 0.2 && curl("wavy") > 0.2,
         "curly {} wavy {}",
