@@ -50,11 +50,20 @@ fn cli_preset(args: &[&str]) -> Result<serde_json::Value, Failed> {
 }
 
 fn viewer_end_to_end() -> Result<(), Failed> {
-    let build = Command::new(root().join("web/build.sh"))
-        .env("WASM_OPT", "-O1")
-        .status()?;
+    // The development build (no wasm-opt): what `web/serve.sh` serves.
+    let build = Command::new(root().join("web/build.sh")).status()?;
     if !build.success() {
         return Err("web/build.sh failed".into());
+    }
+    // The page driver (playwright-core, pngjs) from npm, once.
+    if !root().join("web/node_modules/playwright-core").exists() {
+        let install = Command::new("npm")
+            .args(["install", "--no-audit", "--no-fund", "--loglevel=error"])
+            .current_dir(root().join("web"))
+            .status()?;
+        if !install.success() {
+            return Err("npm install in web/ failed".into());
+        }
     }
     // Each hash and the look the CLI resolves for the same keys. The last
     // one is what the reload must restore. Strand counts are kept low: the
@@ -65,6 +74,9 @@ fn viewer_end_to_end() -> Result<(), Failed> {
             cli_preset(&["--preset", "curly", "--set", "curl.rotations=7", "--set", "strands.count=20000"])?,
         "preset=coily&garbled&curl.rotations=abc&strands.count=-4&no.such.key=1&%ZZ=1&clump.grid=12&strands.count=15000":
             cli_preset(&["--preset", "coily", "--set", "clump.grid=12", "--set", "strands.count=15000"])?,
+        // Also what embed.html's curly <hairmesh-viewer> must show.
+        "preset=curly&curl.rotations=5&strands.count=10000":
+            cli_preset(&["--preset", "curly", "--set", "curl.rotations=5", "--set", "strands.count=10000"])?,
         "preset=frizzy&shading.color=0.5,0.3,0.2&strands.count=12000":
             cli_preset(&["--preset", "frizzy", "--set", "shading.color=[0.5,0.3,0.2]", "--set", "strands.count=12000"])?,
     });

@@ -15,7 +15,8 @@ const [site, expectationsPath, screenshotPath] = process.argv.slice(2);
 const expectations = JSON.parse(readFileSync(expectationsPath, "utf8"));
 const READY_TIMEOUT = 600_000; // software WebGPU (SwiftShader) on 2 cores is slow
 const port = 20000 + Math.floor(Math.random() * 20000);
-const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", site], { stdio: "ignore" });
+// The server web/serve.sh runs (it sends .gz copies where a release build made them).
+const server = spawn("python3", [new URL("serve.py", import.meta.url).pathname, String(port), site], { stdio: "ignore" });
 const base = `http://127.0.0.1:${port}`;
 let failures = 0;
 let passes = 0;
@@ -67,16 +68,23 @@ async function saveArtifact(page, label, path) {
   if (shot) writeFileSync(path, shot);
 }
 
-function hairPixelFraction(png) {
+// The fraction of a screenshot's pixels (or of those in the box [x, y, w, h])
+// that are hair.
+function hairPixelFraction(png, box) {
   if (!png) return 0;
   const image = PNG.sync.read(png);
-  let hair = 0;
-  for (let i = 0; i < image.data.length; i += 4) {
-    const [r, g, b] = [image.data[i], image.data[i + 1], image.data[i + 2]];
-    // Brown hair: clearly redder than blue, unlike the grey backdrop.
-    if (r > b + 18 && r > 35) hair++;
+  const [x0, y0, w, h] = box ?? [0, 0, image.width, image.height];
+  let hair = 0, all = 0;
+  for (let y = Math.max(0, Math.floor(y0)); y < Math.min(image.height, y0 + h); y++) {
+    for (let x = Math.max(0, Math.floor(x0)); x < Math.min(image.width, x0 + w); x++) {
+      const i = (y * image.width + x) * 4;
+      const [r, g, b] = [image.data[i], image.data[i + 1], image.data[i + 2]];
+      all++;
+      // Brown hair: clearly redder than blue, unlike the grey backdrop.
+      if (r > b + 18 && r > 35) hair++;
+    }
   }
-  return hair / (image.width * image.height);
+  return hair / Math.max(all, 1);
 }
 
 // Order-independent deep equality of two JSON values.
@@ -270,16 +278,55 @@ try {
     await saveArtifact(page, "the crowd", screenshotPath?.replace(/\.png$/, "-crowd.png"));
   }
 
-  // 6. The embedding example shows two viewers.
+  // 6. The embedding example: three <hairmesh-viewer> elements on one
+  // module and one device, events and methods, and an iframe.
   await page.goto(`${base}/embed.html`);
-  const ids = await page.$$eval("iframe", (frames) => frames.map((f) => f.id));
-  check(ids.length === 2, `embed.html holds two viewers (${ids.join(", ")})`);
-  for (const id of ids) {
+  const elements = await page.$$eval("hairmesh-viewer", (list) => list.map((e) => e.id));
+  check(elements.length === 3, `embed.html holds three elements (${elements.join(", ")})`);
+  const readyEvents = await page.evaluate(() => {
+    window.__ready = [];
+    window.__changes = [];
+    for (const viewer of document.querySelectorAll("hairmesh-viewer")) {
+      if (viewer.dataset.state === "ready") window.__ready.push(viewer.id);
+      viewer.addEventListener("ready", () => window.__ready.push(viewer.id));
+      viewer.addEventListener("change", (event) => window.__changes.push([viewer.id, event.detail.preset.curl.rotations]));
+    }
+  });
+  for (const id of elements) {
     const start = Date.now();
-    const canvas = page.frameLocator(`#${id}`).locator("canvas[data-state=ready]");
+    const ready = await page.waitForSelector(`hairmesh-viewer#${id}[data-state=ready]`, { timeout: READY_TIMEOUT }).then(() => true, () => false);
+    check(ready, `element #${id} reaches ready (${((Date.now() - start) / 1000).toFixed(1)} s)`);
+  }
+  const shared = await page.evaluate(async () => {
+    const wasmFetches = performance.getEntriesByType("resource").filter((r) => r.name.endsWith("hairmesh_bg.wasm")).length;
+    const { devicesCreated } = await import("./hairmesh-embed.js");
+    return { wasmFetches, devices: await devicesCreated(), ready: window.__ready.length };
+  });
+  // The iframe (loading="lazy", below the fold) has not fetched its own yet.
+  check(shared.wasmFetches === 1 && shared.devices === 1,
+    `the elements share one wasm module (${shared.wasmFetches} fetched) and one device (${shared.devices} created)`);
+  const elementPresets = await page.evaluate(() => [...document.querySelectorAll("hairmesh-viewer")].map((e) => e.preset()));
+  check(sameJson(elementPresets[1], expectations["preset=curly&curl.rotations=5&strands.count=10000"]) && elementPresets[0].hair_mesh === "long" && elementPresets[2].curl.rotations === 14,
+    "each element shows the look of its attributes (curly's is the CLI's for the same keys)");
+  // load() with a changed preset: the element takes it and says so.
+  await page.evaluate(() => document.getElementById("more-turns").click());
+  const changed = await page.waitForFunction(() => window.__changes.some(([id, r]) => id === "coily" && r === 16), null, { timeout: READY_TIMEOUT }).then(() => true, () => false);
+  const coily = await page.evaluate(() => document.getElementById("coily").preset().curl.rotations);
+  check(changed && coily === 16, `load() changes one element and fires change (curl.rotations ${coily})`);
+  const shots = await screenshot(page, "embed.html elements");
+  if (shots) {
+    // Every element's box holds hair.
+    const boxes = await page.$$eval("hairmesh-viewer", (list) => list.map((e) => { const r = e.getBoundingClientRect(); return [r.x, r.y, r.width, r.height]; }));
+    const fractions = boxes.map((box) => hairPixelFraction(shots, box));
+    check(fractions.every((f) => f > 0.02), `every element draws hair (${fractions.map((f) => (100 * f).toFixed(1) + "%").join(", ")} of its box)`);
+  }
+  await page.locator("#curly-frame").scrollIntoViewIfNeeded();
+  {
+    const start = Date.now();
+    const canvas = page.frameLocator("#curly-frame").locator("canvas[data-state=ready]");
     await canvas.waitFor({ timeout: READY_TIMEOUT }).catch(() => {});
     const ready = (await canvas.count()) === 1;
-    check(ready, `embedded viewer #${id} reaches ready (${((Date.now() - start) / 1000).toFixed(1)} s)`);
+    check(ready, `the iframe viewer reaches ready (${((Date.now() - start) / 1000).toFixed(1)} s)`);
   }
   await saveArtifact(page, "embed.html", screenshotPath?.replace(/\.png$/, "-embed.png"));
 } finally {

@@ -41,6 +41,8 @@ struct SceneKey {
 const DOWNLOAD_STRANDS_PER_FRAME: u32 = 4000;
 
 pub struct Viewer {
+    /// Where this viewer is on the page (its canvas, its look's home).
+    page: std::rc::Rc<web::Page>,
     state: ViewerState,
     render_state: eframe::egui_wgpu::RenderState,
     gpu: GpuContext,
@@ -65,16 +67,21 @@ pub struct Viewer {
     /// Milliseconds from submitting the last frame to the GPU finishing it (f64 bits).
     gpu_ms: Arc<AtomicU64>,
     ready: bool,
+    /// Set when the GPU has finished the first frame: the next frame says
+    /// `ready` to the page (the GPU's callback may run on no thread of ours).
+    first_frame_done: Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl Viewer {
-    pub fn new(cc: &eframe::CreationContext<'_>) -> Result<Self, String> {
+    pub(crate) fn new(
+        cc: &eframe::CreationContext<'_>,
+        page: std::rc::Rc<web::Page>,
+    ) -> Result<Self, String> {
         let render_state = cc
             .wgpu_render_state
             .clone()
             .ok_or("this browser gave no WebGPU device")?;
-        web::set_egui_context(&cc.egui_ctx);
-        web::watch_device(&render_state.device);
+        page.set_egui_context(&cc.egui_ctx);
         let gpu = GpuContext {
             device: render_state.device.clone(),
             queue: render_state.queue.clone(),
@@ -85,12 +92,13 @@ impl Viewer {
         };
         let generator = GpuGenerator::new(&gpu);
         let renderer = Renderer::new(&gpu, WEB_COLOR_FORMAT);
-        let mut state = ViewerState::startup(&web::location_hash(), web::stored_look());
-        if let Some(notice) = web::take_recovery_notice() {
+        let mut state = ViewerState::startup(&page.startup_hash(), page.stored_look());
+        if let Some(notice) = page.take_recovery_notice() {
             state.notice = Some(notice);
         }
-        web::set_preset_json(&state.preset_json());
+        page.look_changed(&state.hash(), &state.base, &state.preset_json(), true);
         Ok(Viewer {
+            page,
             state,
             render_state,
             gpu,
@@ -111,6 +119,7 @@ impl Viewer {
             last_settings: None,
             gpu_ms: Arc::new(AtomicU64::new(0)),
             ready: false,
+            first_frame_done: Arc::default(),
         })
     }
 
@@ -286,7 +295,7 @@ impl Viewer {
         });
         self.dirty_frame = false;
         self.last_settings = Some(settings);
-        web::set_stats_json(
+        self.page.set_stats_json(
             serde_json::json!({
                 "characters": 1,
                 "strands": groom.strands.strand_count,
@@ -412,10 +421,11 @@ impl Viewer {
             let gpu_ms = self.gpu_ms.clone();
             let ctx = ui.ctx().clone();
             let first_frame = !self.ready;
+            let first_frame_done = self.first_frame_done.clone();
             self.gpu.queue.on_submitted_work_done(move || {
                 gpu_ms.store((web::now_ms() - start).to_bits(), Ordering::Relaxed);
                 if first_frame {
-                    web::set_state("ready", "");
+                    first_frame_done.store(true, Ordering::Relaxed);
                 }
                 ctx.request_repaint();
             });
@@ -423,7 +433,7 @@ impl Viewer {
             self.dirty_frame = false;
             self.last_settings = Some(settings);
             let stats = frame.stats;
-            web::set_stats_json(
+            self.page.set_stats_json(
                 serde_json::json!({
                     "characters": frame.scene.characters.len(),
                     "strands": stats.strands,
@@ -475,7 +485,10 @@ impl Viewer {
 impl eframe::App for Viewer {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        for (name, bytes) in web::take_loaded_files() {
+        if self.first_frame_done.swap(false, Ordering::Relaxed) {
+            self.page.set_state("ready", "");
+        }
+        for (name, bytes) in self.page.take_loaded_files() {
             match self.state.load_file(&name, &bytes) {
                 Ok(Loaded::Groom) => self.rebuild_groom(),
                 Ok(Loaded::Preset | Loaded::HairMesh) => {
@@ -486,10 +499,10 @@ impl eframe::App for Viewer {
                 Err(_) => {}
             }
         }
-        if web::take_fit_request() {
+        if self.page.take_fit_request() {
             self.fit_groom();
         }
-        for name in web::take_requested_downloads() {
+        for name in self.page.take_requested_downloads() {
             match DownloadKind::from_name(&name) {
                 Some(kind) if self.state.groom.is_none() => self.download(kind),
                 Some(_) => {
@@ -533,7 +546,8 @@ impl eframe::App for Viewer {
                 self.draw_hair(ui, rect);
                 if self.state.embed {
                     let link = format!(
-                        "index.html#{}",
+                        "{}#{}",
+                        self.page.viewer_url(),
                         super::url::encode_page(
                             &self.state.preset,
                             &self.state.base,
@@ -577,19 +591,19 @@ impl eframe::App for Viewer {
                 web::pick_file();
             }
             if actions.copy_link {
-                web::copy_link(&self.state.hash());
+                self.page.copy_link(&self.state.hash());
             }
         }
         if self.state.notice != self.last_notice {
-            web::set_notice(self.state.notice.as_deref());
+            self.page.set_notice(self.state.notice.as_deref());
             self.last_notice = self.state.notice.clone();
         }
         let hash = self.state.hash();
         if hash != self.last_hash {
             let json = self.state.preset_json();
-            web::replace_hash(&hash);
-            web::store_look(&self.state.base, &json);
-            web::set_preset_json(&json);
+            let first = self.last_hash.is_empty();
+            self.page
+                .look_changed(&hash, &self.state.base, &json, first);
             self.last_hash = hash;
         }
     }
