@@ -116,9 +116,17 @@ enum Command {
     Mesh {
         /// A built-in hair mesh name (see `hairmesh meshes`) or a file.
         mesh: String,
-        /// Output file: .json (hairmesh's format) or .obj (one object per layer).
+        /// Output file: .json (hairmesh's format), .obj (one object per
+        /// layer) or .png (a picture of the mesh: its columns and every
+        /// layer's edges, on the head).
         #[arg(long)]
         out: PathBuf,
+        /// For .png: image size in pixels, WIDTHxHEIGHT.
+        #[arg(long, default_value = "960x960", value_parser = parse_size)]
+        size: (u32, u32),
+        /// For .png: the view, as for `render`.
+        #[arg(long, default_value = "three-quarter", value_parser = parse_camera, allow_hyphen_values = true)]
+        camera: CameraArg,
     },
     /// Time generation and drawing of 1, 10 and 100 characters, with and
     /// without LOD, on the fly and from stored (explicit) strands.
@@ -631,7 +639,12 @@ fn run(command: Command) -> Result<String, String> {
                 );
             }
         }
-        Command::Mesh { mesh, out: path } => {
+        Command::Mesh {
+            mesh,
+            out: path,
+            size,
+            camera,
+        } => {
             let preset = Preset {
                 hair_mesh: mesh.clone(),
                 ..Preset::default()
@@ -641,12 +654,32 @@ fn run(command: Command) -> Result<String, String> {
                 .then(|| PathBuf::from(&mesh))
                 .into_iter()
                 .collect();
-            files::check_output(&path, &["json", "obj"], &inputs)?;
+            files::check_output(&path, &["json", "obj", "png"], &inputs)?;
             let hair_mesh = preset.load_hair_mesh().map_err(|e| e.to_string())?;
-            let text = formats::hair_mesh_text(&hair_mesh, &path);
-            files::write_atomically(&path, |writer| {
-                std::io::Write::write_all(writer, text.as_bytes())
-            })?;
+            if formats::has_extension(&path, "png") {
+                let wireframe = formats::groom::hair_mesh_wireframe(&hair_mesh, MESH_LINE_CM)?;
+                // Pale lines, so that the mesh reads against the backdrop.
+                let mut look = preset.clone();
+                look.shading.melanin = 0.15;
+                let options = GroomRender {
+                    head: true,
+                    light: LightDirection::default(),
+                    ribbon_pixels: 1.0,
+                    framing: None,
+                };
+                let image =
+                    Headless::new()?.render_groom(&wireframe, &look, size, camera, &options)?;
+                files::write_atomically(&path, |writer| {
+                    image
+                        .write_to(writer, image::ImageFormat::Png)
+                        .map_err(std::io::Error::other)
+                })?;
+            } else {
+                let text = formats::hair_mesh_text(&hair_mesh, &path);
+                files::write_atomically(&path, |writer| {
+                    std::io::Write::write_all(writer, text.as_bytes())
+                })?;
+            }
             eprintln!(
                 "wrote hair mesh {} ({} layers, {} faces) to {}",
                 hair_mesh.name,
@@ -757,6 +790,9 @@ impl Default for RenderOptions {
         }
     }
 }
+
+/// Width of the lines of a hair mesh's picture, cm.
+const MESH_LINE_CM: f32 = 0.08;
 
 /// How `render --groom` draws a groom.
 #[derive(Clone, Copy, Debug, PartialEq)]

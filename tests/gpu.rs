@@ -460,6 +460,10 @@ fn main() {
         "groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels",
         groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels,
     ));
+    trials.push(Trial::test(
+        "groom::a_hair_mesh_picture_shows_its_columns_and_layers",
+        groom::a_hair_mesh_picture_shows_its_columns_and_layers,
+    ));
     for (name, _) in builtin_presets() {
         trials.push(Trial::test(
             format!("look::antialiasing::{name}"),

@@ -114,3 +114,49 @@ pub fn an_exported_look_drawn_as_a_groom_covers_the_looks_pixels() -> Result<(),
     }
     Ok(())
 }
+
+/// `hairmesh mesh NAME --out F.png` draws the hair mesh itself: its
+/// columns start at the root layer's vertices and end at the last layer's,
+/// and the picture holds its pale lines over the head.
+pub fn a_hair_mesh_picture_shows_its_columns_and_layers() -> Result<(), Failed> {
+    let mesh = hairmesh::hairmesh::builtin::builtin("bob").ok_or("no bob")?;
+    let wireframe = hairmesh::formats::groom::hair_mesh_wireframe(&mesh, 0.08)?;
+    let columns: Vec<&[glam::Vec3]> = wireframe
+        .strands()
+        .take(mesh.vertices_per_layer())
+        .collect();
+    let last = mesh.layers.last().ok_or("no layers")?;
+    for (v, column) in columns.iter().enumerate() {
+        let (root, tip) = (column[0], column[column.len() - 1]);
+        if root.distance(mesh.layers[0].positions[v]) > 1e-4
+            || tip.distance(last.positions[v]) > 1e-4
+        {
+            return Err(format!("column {v} runs {root} to {tip}, not along its vertex").into());
+        }
+    }
+    let dir = scratch_dir("mesh-picture");
+    let file = dir.join("bob.png");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .args(["mesh", "bob", "--size", "128x128", "--out"])
+        .arg(&file)
+        .output()?;
+    if !out.status.success() {
+        return Err(format!(
+            "mesh --out .png failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+        .into());
+    }
+    let image = image::open(&file)?.to_rgba8();
+    // The lines are pale blond: clearly yellower than the grey backdrop and
+    // brighter than the skin's shadowed sides.
+    let lines = image
+        .pixels()
+        .filter(|p| p.0[0] as i32 - p.0[2] as i32 > 30 && p.0[1] as i32 - p.0[2] as i32 > 15)
+        .count() as f64
+        / (128.0 * 128.0);
+    if !(0.02..0.6).contains(&lines) {
+        return Err(format!("{:.1}% of the picture is the mesh's lines", lines * 100.0).into());
+    }
+    Ok(())
+}
