@@ -422,6 +422,46 @@ pub struct DrawableGroom {
     pub segments: u32,
 }
 
+/// A hair mesh drawn as a groom of lines, for pictures of the mesh itself
+/// (`hairmesh mesh NAME --out mesh.png`): each root vertex's column as the
+/// hair mesh interpolates it (16 points from root to tip), and every edge
+/// of every layer once, all `width` cm wide.
+pub fn hair_mesh_wireframe(mesh: &crate::hairmesh::HairMesh, width: f32) -> Result<Groom, String> {
+    use crate::hairmesh::evaluate::{evaluate_point, HairMeshArrays};
+    const COLUMN_POINTS: usize = 16;
+    let arrays = HairMeshArrays::new(mesh);
+    let (mut points, mut counts) = (Vec::new(), Vec::new());
+    for vertex in 0..mesh.vertices_per_layer() as u32 {
+        let face = [
+            vertex,
+            crate::hairmesh::NO_CORNER,
+            crate::hairmesh::NO_CORNER,
+            crate::hairmesh::NO_CORNER,
+        ];
+        for k in 0..COLUMN_POINTS {
+            let w = k as f32 / (COLUMN_POINTS - 1) as f32;
+            points.push(evaluate_point(&arrays, &face, [1.0, 0.0, 0.0, 0.0], w).position);
+        }
+        counts.push(COLUMN_POINTS as u32);
+    }
+    let mut edges = std::collections::BTreeSet::new();
+    for face in &mesh.faces {
+        let corners = crate::hairmesh::face_corners(face);
+        for (i, &a) in corners.iter().enumerate() {
+            let b = corners[(i + 1) % corners.len()];
+            edges.insert((a.min(b), a.max(b)));
+        }
+    }
+    for layer in &mesh.layers {
+        for &(a, b) in &edges {
+            points.extend([layer.positions[a as usize], layer.positions[b as usize]]);
+            counts.push(2);
+        }
+    }
+    let widths = Some(vec![width; points.len()]);
+    Groom::new("hair mesh", points, counts, widths)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -476,44 +516,4 @@ mod tests {
         // A budget of 4 vertices for 2 strands leaves one segment each.
         assert_eq!(two_strands().drawable(0.01, 4).segments, 1);
     }
-}
-
-/// A hair mesh drawn as a groom of lines, for pictures of the mesh itself
-/// (`hairmesh mesh NAME --out mesh.png`): each root vertex's column as the
-/// hair mesh interpolates it (16 points from root to tip), and every edge
-/// of every layer once, all `width` cm wide.
-pub fn hair_mesh_wireframe(mesh: &crate::hairmesh::HairMesh, width: f32) -> Result<Groom, String> {
-    use crate::hairmesh::evaluate::{evaluate_point, HairMeshArrays};
-    const COLUMN_POINTS: usize = 16;
-    let arrays = HairMeshArrays::new(mesh);
-    let (mut points, mut counts) = (Vec::new(), Vec::new());
-    for vertex in 0..mesh.vertices_per_layer() as u32 {
-        let face = [
-            vertex,
-            crate::hairmesh::NO_CORNER,
-            crate::hairmesh::NO_CORNER,
-            crate::hairmesh::NO_CORNER,
-        ];
-        for k in 0..COLUMN_POINTS {
-            let w = k as f32 / (COLUMN_POINTS - 1) as f32;
-            points.push(evaluate_point(&arrays, &face, [1.0, 0.0, 0.0, 0.0], w).position);
-        }
-        counts.push(COLUMN_POINTS as u32);
-    }
-    let mut edges = std::collections::BTreeSet::new();
-    for face in &mesh.faces {
-        let corners = crate::hairmesh::face_corners(face);
-        for (i, &a) in corners.iter().enumerate() {
-            let b = corners[(i + 1) % corners.len()];
-            edges.insert((a.min(b), a.max(b)));
-        }
-    }
-    for layer in &mesh.layers {
-        for &(a, b) in &edges {
-            points.extend([layer.positions[a as usize], layer.positions[b as usize]]);
-            counts.push(2);
-        }
-    }
-    let widths = Some(vec![width; points.len()]);
-    Groom::new("hair mesh", points, counts, widths)
 }
