@@ -75,6 +75,19 @@ const TIE_ALBEDO: vec3<f32> = vec3<f32>(0.018, 0.016, 0.016);
 @fragment
 fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
+    return shade_head(in, light_transmittance(in.world + n * 0.12, 0.002));
+}
+
+// The head without shadow maps (the WebGL2 fallback draws none): lit
+// wherever it faces the light.
+@fragment
+fn fs_head_unshadowed(in: HeadVarying) -> @location(0) vec4<f32> {
+    return shade_head(in, 1.0);
+}
+
+// The head's colour, `shadow` the key light's transmittance to the point.
+fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
+    let n = normalize(in.normal);
     let v = normalize(frame.eye - in.world);
     let l = frame.light_dir;
     let n_dot_l = dot(n, l);
@@ -84,7 +97,6 @@ fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     // subsurface scattering.
     let wrap = max((n_dot_l + 0.3) / 1.3, 0.0);
     let scatter = vec3<f32>(1.0, 0.55, 0.4) * max(wrap - max(n_dot_l, 0.0), 0.0) * 0.5 * skin;
-    let shadow = light_transmittance(in.world + n * 0.12, 0.002);
     let h = normalize(l + v);
     // A broad sheen: skin is rough, and a tight highlight on the face's
     // small features would flicker under a moving camera.

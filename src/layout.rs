@@ -255,3 +255,51 @@ pub struct HeadVertex {
     /// drawn only on heads whose scalp channel is its hair mesh's.
     pub tie: f32,
 }
+
+/// The look of one character's strands in the WebGL2 fallback (a uniform
+/// per draw). Mirrors `FallbackStrands` in shaders/fallback.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct FallbackStrands {
+    /// The fibre's absorption (linear RGB).
+    pub sigma_a: [f32; 3],
+    /// Strand width at the root, cm.
+    pub root_width: f32,
+    pub specular: f32,
+    pub variation: f32,
+    pub roughness: f32,
+    /// Radians.
+    pub cuticle_tilt: f32,
+    /// 0 physical, 1 Kajiya-Kay.
+    pub shading_model: u32,
+    pub _pad: [u32; 3],
+}
+
+/// One strand point of the WebGL2 fallback's vertex buffer (20 bytes):
+/// position and w, and the tangent and shade as snorm8. Read by
+/// `vs_fallback_hair` in shaders/fallback.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct FallbackPoint {
+    pub position: [f32; 3],
+    pub w: f32,
+    /// Tangent xyz and shade (mapped to [-1, 1]), snorm8.
+    pub tangent_shade: [i8; 4],
+}
+
+impl FallbackPoint {
+    pub fn new(vertex: &StrandVertex) -> Self {
+        let snorm = |x: f32| (x.clamp(-1.0, 1.0) * 127.0).round() as i8;
+        let [x, y, z] = vertex.tangent;
+        FallbackPoint {
+            position: vertex.position,
+            w: vertex.w,
+            tangent_shade: [
+                snorm(x),
+                snorm(y),
+                snorm(z),
+                snorm(vertex.shade * 2.0 - 1.0),
+            ],
+        }
+    }
+}

@@ -210,17 +210,41 @@ pub fn simulate_device_loss() {
     });
 }
 
+/// Whether the browser offers WebGPU at all (`navigator.gpu`).
+fn has_webgpu() -> bool {
+    js_sys::Reflect::has(&window().navigator(), &"gpu".into()).unwrap_or(false)
+}
+
+/// A device of wgpu's WebGL2 backend for one canvas (a WebGL2 context
+/// belongs to its canvas, so the fallback's viewers share nothing).
+fn webgl2_setup() -> eframe::egui_wgpu::WgpuSetup {
+    let mut setup = eframe::egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.instance_descriptor.backends = wgpu::Backends::GL;
+    setup.device_descriptor =
+        std::sync::Arc::new(|adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
+            label: Some("hairmesh (WebGL2)"),
+            required_limits: wgpu::Limits {
+                max_texture_dimension_2d: adapter.limits().max_texture_dimension_2d.min(8192),
+                ..wgpu::Limits::downlevel_webgl2_defaults()
+            },
+            ..Default::default()
+        });
+    eframe::egui_wgpu::WgpuSetup::CreateNew(setup)
+}
+
 async fn launch(page: Rc<Page>) -> Result<(), JsValue> {
     page.set_state("loading", "");
-    let setup = match shared_gpu().await {
-        Ok(setup) => setup,
-        Err(message) => {
-            page.set_state("error", &message);
-            return Err(message.into());
-        }
+    // WebGPU where the browser has it and gives an adapter; else WebGL2.
+    let (setup, backend) = match has_webgpu() {
+        true => match shared_gpu().await {
+            Ok(setup) => (eframe::egui_wgpu::WgpuSetup::Existing(setup), "webgpu"),
+            Err(_) => (webgl2_setup(), "webgl2"),
+        },
+        false => (webgl2_setup(), "webgl2"),
     };
+    let _ = page.canvas.set_attribute("data-backend", backend);
     let mut options = eframe::WebOptions::default();
-    options.wgpu_options.wgpu_setup = eframe::egui_wgpu::WgpuSetup::Existing(setup);
+    options.wgpu_options.wgpu_setup = setup;
     let runner = eframe::WebRunner::new();
     let for_viewer = page.clone();
     let result = runner

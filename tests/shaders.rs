@@ -6,8 +6,9 @@
 use hairmesh::gpu::bindings;
 use hairmesh::gpu::shaders::{resolve, ENTRY_POINTS, SOURCES};
 use hairmesh::layout::{
-    CharacterGpu, ClumpTexel, DrawUniform, DrawnBundle, FrameUniforms, GenerateParams,
-    GenerateUniforms, HeadInstance, HeadVertex, MeshVertex, StrandRecord, StrandVertex,
+    CharacterGpu, ClumpTexel, DrawUniform, DrawnBundle, FallbackStrands, FrameUniforms,
+    GenerateParams, GenerateUniforms, HeadInstance, HeadVertex, MeshVertex, StrandRecord,
+    StrandVertex,
 };
 use std::mem::{offset_of, size_of};
 
@@ -260,8 +261,22 @@ fn wgsl_structs_match_their_rust_mirrors() {
             vertex_step
         }),
     );
-    // Both render shaders import shared/camera.wgsl; check the struct as each sees it.
-    for shader in ["strands.wgsl", "head.wgsl"] {
+    check(
+        "fallback.wgsl",
+        "FallbackStrands",
+        size_of::<FallbackStrands>(),
+        members!(FallbackStrands {
+            sigma_a,
+            root_width,
+            specular,
+            variation,
+            roughness,
+            cuticle_tilt,
+            shading_model,
+        }),
+    );
+    // The render shaders import shared/camera.wgsl; check the struct as each sees it.
+    for shader in ["strands.wgsl", "head.wgsl", "fallback.wgsl"] {
         check(
             shader,
             "FrameUniforms",
@@ -374,4 +389,80 @@ fn imports_resolve_once_and_leave_no_directives() {
     let text = resolve("generate.wgsl");
     assert!(!text.contains("#import"));
     assert_eq!(text.matches("struct GenerateParams").count(), 1);
+}
+
+/// The WebGL2 fallback's pipelines translate to GLSL ES 3.00 (WebGL2's
+/// language), as wgpu's GL backend translates them, with the capabilities
+/// WebGL2 has: no storage buffers, no compute.
+#[test]
+fn the_fallback_translates_to_webgl2_glsl() {
+    use naga::back::glsl;
+    let module = parse("fallback.wgsl");
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .expect("fallback.wgsl validates without extra capabilities");
+    let entries = [
+        (naga::ShaderStage::Vertex, "vs_fallback_hair"),
+        (naga::ShaderStage::Fragment, "fs_fallback_hair"),
+        (naga::ShaderStage::Vertex, "vs_fallback_composite"),
+        (naga::ShaderStage::Fragment, "fs_fallback_composite"),
+    ];
+    let options = glsl::Options {
+        version: glsl::Version::new_gles(300),
+        ..Default::default()
+    };
+    for (stage, name) in entries {
+        let mut out = String::new();
+        let pipeline = glsl::PipelineOptions {
+            shader_stage: stage,
+            entry_point: name.into(),
+            multiview: None,
+        };
+        glsl::Writer::new(
+            &mut out,
+            &module,
+            &info,
+            &options,
+            &pipeline,
+            naga::proc::BoundsCheckPolicies::default(),
+        )
+        .and_then(|mut writer| writer.write())
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(out.starts_with("#version 300 es"), "{name}");
+        assert!(!out.contains("buffer "), "{name} uses a storage buffer");
+    }
+    // The head's unshadowed pipeline (the fallback's heads) translates too.
+    let module = parse("head.wgsl");
+    let info = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .unwrap();
+    for (stage, name) in [
+        (naga::ShaderStage::Vertex, "vs_head"),
+        (naga::ShaderStage::Fragment, "fs_head_unshadowed"),
+        (naga::ShaderStage::Vertex, "vs_background"),
+        (naga::ShaderStage::Fragment, "fs_background"),
+    ] {
+        let mut out = String::new();
+        let pipeline = glsl::PipelineOptions {
+            shader_stage: stage,
+            entry_point: name.into(),
+            multiview: None,
+        };
+        glsl::Writer::new(
+            &mut out,
+            &module,
+            &info,
+            &options,
+            &pipeline,
+            naga::proc::BoundsCheckPolicies::default(),
+        )
+        .and_then(|mut writer| writer.write())
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
 }

@@ -214,6 +214,7 @@ fn the_overlay_draws_without_a_gpu_and_reports_no_change_when_untouched() {
                 draws: 1,
                 adapter: "test".into(),
                 download_progress: None,
+                fallback: false,
             },
         ));
     });
@@ -376,6 +377,7 @@ fn the_overlay_draws_a_groom_with_styling_greyed_out() {
                 &mut state,
                 &Stats {
                     download_progress: Some(0.5),
+                    fallback: false,
                     ..Default::default()
                 },
             );

@@ -16,6 +16,7 @@
 // Every element of a page runs in one instance of the wasm module (fetched
 // once, next to this file) and draws with one WebGPU device: the viewers
 // start one after another, and the first creates the device the others share.
+// Without WebGPU each draws with its own WebGL2 context (the fallback).
 
 const base = new URL(".", import.meta.url);
 const viewerUrl = new URL("index.html", base).href;
@@ -89,10 +90,6 @@ class HairmeshViewer extends HTMLElement {
         this.#module.load_file(this.#id, file.name, new Uint8Array(await file.arrayBuffer()));
       }
     });
-    if (!("gpu" in navigator)) {
-      this.#fail("This browser has no WebGPU, which hairmesh needs to draw hair.");
-      return;
-    }
     starting = starting.then(() => this.#start(canvas)).catch((error) =>
       this.#fail(`hairmesh failed to start: ${error?.message ?? error}`));
   }

@@ -24,6 +24,8 @@ pub struct Stats {
     pub adapter: String,
     /// A strand download being generated: its progress, 0..1.
     pub download_progress: Option<f32>,
+    /// Drawn by the WebGL2 fallback (no WebGPU in this browser).
+    pub fallback: bool,
 }
 
 /// What the user asked for this frame, beyond edits of the state itself.
@@ -342,9 +344,19 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                 .monospace()
                 .color(egui::Color32::from_gray(220)),
             );
+            if stats.fallback {
+                ui.label(
+                    egui::RichText::new(FALLBACK_NOTE)
+                        .monospace()
+                        .color(egui::Color32::from_rgb(255, 200, 120)),
+                );
+            }
         });
     actions
 }
+
+/// What the stats say in the WebGL2 fallback.
+pub const FALLBACK_NOTE: &str = "WebGL2 fallback (no WebGPU here):\nstrands from the CPU, at most 30 000,\nno shadows, LOD or motion";
 
 /// "Download strands (.usda / .hair)" and "Download hair mesh (.obj /
 /// .json)", with the progress of a strand download being generated.

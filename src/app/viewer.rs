@@ -10,6 +10,8 @@ use super::state::{Loaded, ViewerState};
 use super::ui::{overlay, Stats};
 use crate::camera::OrbitCamera;
 use crate::gpu::frame::scene_camera;
+use crate::gpu::groom::{groom_camera, groom_scene_bounds};
+use crate::gpu::renderer::fallback::{FallbackRenderer, FallbackTargets, FALLBACK_STRAND_BUDGET};
 use crate::gpu::renderer::FrameTargets;
 use crate::gpu::{
     FrameOptions, GpuContext, GpuGenerator, GroomRenderer, RenderSettings, Renderer, SceneRenderer,
@@ -18,6 +20,7 @@ use crate::gpu::{
 use crate::lod::LodSettings;
 use crate::scene::{Motion, Scene};
 use crate::web;
+use glam::Vec3;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
@@ -40,20 +43,42 @@ struct SceneKey {
 /// the CPU reference in wasm, so that the page stays responsive.
 const DOWNLOAD_STRANDS_PER_FRAME: u32 = 4000;
 
+/// How a viewer draws: with the WebGPU renderer (generation on the GPU,
+/// shadows, LOD, motion), or, where the browser has no WebGPU, with the
+/// WebGL2 fallback (strands from the CPU reference, drawn from vertex
+/// buffers: [`crate::gpu::renderer::fallback`]).
+enum Backend {
+    WebGpu(Box<WebGpuBackend>),
+    Fallback(Box<FallbackBackend>),
+}
+
+struct WebGpuBackend {
+    generator: GpuGenerator,
+    renderer: Renderer,
+    frame: Option<SceneRenderer>,
+    /// The groom shown instead of the look, with the load that brought it.
+    groom: Option<(u32, GroomRenderer)>,
+    targets: Option<FrameTargets>,
+}
+
+struct FallbackBackend {
+    renderer: FallbackRenderer,
+    targets: Option<FallbackTargets>,
+    /// The scene drawn (for its camera and bounds).
+    scene: Option<Scene>,
+    /// The groom shown instead of the look: its load and its bounds.
+    groom: Option<(u32, (Vec3, Vec3))>,
+}
+
 pub struct Viewer {
     /// Where this viewer is on the page (its canvas, its look's home).
     page: std::rc::Rc<web::Page>,
     state: ViewerState,
     render_state: eframe::egui_wgpu::RenderState,
     gpu: GpuContext,
-    generator: GpuGenerator,
-    renderer: Renderer,
-    frame: Option<SceneRenderer>,
+    backend: Backend,
     scene_key: Option<SceneKey>,
-    /// The groom shown instead of the look, with the load that brought it.
-    groom: Option<(u32, GroomRenderer)>,
     download: Option<StrandJob>,
-    targets: Option<FrameTargets>,
     texture: Option<egui::TextureId>,
     /// Set when the scene must be rebuilt / the frame redrawn.
     dirty_scene: bool,
@@ -82,16 +107,33 @@ impl Viewer {
             .clone()
             .ok_or("this browser gave no WebGPU device")?;
         page.set_egui_context(&cc.egui_ctx);
+        let adapter_info = render_state.adapter.get_info();
+        let fallback = adapter_info.backend == wgpu::Backend::Gl;
         let gpu = GpuContext {
             device: render_state.device.clone(),
             queue: render_state.queue.clone(),
-            adapter_info: render_state.adapter.get_info(),
+            adapter_info,
             limits: render_state.device.limits(),
-            // WebGPU guarantees 4x MSAA for rgba8unorm-srgb and depth32float.
-            msaa_samples: 4,
+            // WebGPU guarantees 4x MSAA for rgba8unorm-srgb and depth32float;
+            // the fallback draws without.
+            msaa_samples: if fallback { 1 } else { 4 },
         };
-        let generator = GpuGenerator::new(&gpu);
-        let renderer = Renderer::new(&gpu, WEB_COLOR_FORMAT);
+        let backend = if fallback {
+            Backend::Fallback(Box::new(FallbackBackend {
+                renderer: FallbackRenderer::new(&gpu, WEB_COLOR_FORMAT),
+                targets: None,
+                scene: None,
+                groom: None,
+            }))
+        } else {
+            Backend::WebGpu(Box::new(WebGpuBackend {
+                generator: GpuGenerator::new(&gpu),
+                renderer: Renderer::new(&gpu, WEB_COLOR_FORMAT),
+                frame: None,
+                groom: None,
+                targets: None,
+            }))
+        };
         let mut state = ViewerState::startup(&page.startup_hash(), page.stored_look());
         if let Some(notice) = page.take_recovery_notice() {
             state.notice = Some(notice);
@@ -102,13 +144,9 @@ impl Viewer {
             state,
             render_state,
             gpu,
-            generator,
-            renderer,
-            frame: None,
+            backend,
             scene_key: None,
-            groom: None,
             download: None,
-            targets: None,
             texture: None,
             dirty_scene: true,
             dirty_frame: true,
@@ -133,7 +171,7 @@ impl Viewer {
             explicit: self.state.scene.explicit,
             mesh_load: if custom { self.state.loads } else { 0 },
         };
-        if self.scene_key.as_ref() == Some(&key) && self.frame.is_some() {
+        if self.scene_key.as_ref() == Some(&key) && self.has_scene() {
             return;
         }
         let scene = self.state.hair_mesh().and_then(|mesh| match key.crowd {
@@ -145,13 +183,20 @@ impl Viewer {
         } else {
             StrandMode::OnTheFly
         };
-        let built = scene.and_then(|scene| {
-            SceneRenderer::new(&self.gpu, &self.generator, &mut self.renderer, scene, mode)
-                .map_err(|e| e.to_string())
+        let built = scene.and_then(|scene| match &mut self.backend {
+            Backend::WebGpu(web) => {
+                SceneRenderer::new(&self.gpu, &web.generator, &mut web.renderer, scene, mode)
+                    .map(|frame| web.frame = Some(frame))
+                    .map_err(|e| e.to_string())
+            }
+            Backend::Fallback(fallback) => {
+                fallback.renderer.set_scene(&self.gpu, &scene);
+                fallback.scene = Some(scene);
+                Ok(())
+            }
         });
         match built {
-            Ok(frame) => {
-                self.frame = Some(frame);
+            Ok(()) => {
                 self.scene_key = Some(key);
                 self.dirty_frame = true;
             }
@@ -163,53 +208,100 @@ impl Viewer {
     /// failure the groom is dropped and the notice says why.
     fn rebuild_groom(&mut self) {
         let Some(loaded) = &self.state.groom else {
-            self.groom = None;
+            self.drop_groom();
             return;
         };
-        if self
-            .groom
-            .as_ref()
-            .is_some_and(|(load, _)| *load == self.state.loads)
-        {
-            return;
-        }
-        match GroomRenderer::new(
-            &self.gpu,
-            &self.generator,
-            &mut self.renderer,
-            &loaded.groom,
-            &self.state.preset.shading,
-            self.state.preset.strands.width,
-            true,
-        ) {
-            Ok(drawn) => {
-                self.groom = Some((self.state.loads, drawn));
-                self.dirty_frame = true;
+        let load = self.state.loads;
+        let shading = &self.state.preset.shading;
+        let width = self.state.preset.strands.width;
+        let built = match &mut self.backend {
+            Backend::WebGpu(web) => {
+                if web.groom.as_ref().is_some_and(|(l, _)| *l == load) {
+                    return;
+                }
+                GroomRenderer::new(
+                    &self.gpu,
+                    &web.generator,
+                    &mut web.renderer,
+                    &loaded.groom,
+                    shading,
+                    width,
+                    true,
+                )
+                .map(|drawn| web.groom = Some((load, drawn)))
+                .map_err(|e| e.to_string())
             }
+            Backend::Fallback(fallback) => {
+                if fallback.groom.as_ref().is_some_and(|(l, _)| *l == load) {
+                    return;
+                }
+                // The fallback's budget of strand points.
+                let budget = FALLBACK_STRAND_BUDGET as u64 * 33;
+                let drawable = loaded.groom.drawable(width, budget);
+                let roots: Vec<Vec3> = loaded.groom.strands().map(|s| s[0]).collect();
+                fallback
+                    .renderer
+                    .set_groom(&self.gpu, &drawable, &roots, shading, true);
+                fallback.groom = Some((load, loaded.groom.bounds()));
+                Ok(())
+            }
+        };
+        match built {
+            Ok(()) => self.dirty_frame = true,
             Err(e) => {
                 self.state.notice = Some(format!("{} not shown: {e}", loaded.name));
                 self.state.groom = None;
-                self.groom = None;
+                self.drop_groom();
             }
         }
+    }
+
+    /// Whether a scene of the look is built.
+    fn has_scene(&self) -> bool {
+        match &self.backend {
+            Backend::WebGpu(web) => web.frame.is_some(),
+            Backend::Fallback(fallback) => fallback.scene.is_some(),
+        }
+    }
+
+    /// Whether a groom is drawn instead of the look.
+    fn groom_drawn(&self) -> bool {
+        match &self.backend {
+            Backend::WebGpu(web) => web.groom.is_some(),
+            Backend::Fallback(fallback) => fallback.groom.is_some(),
+        }
+    }
+
+    fn drop_groom(&mut self) {
+        match &mut self.backend {
+            Backend::WebGpu(web) => web.groom = None,
+            Backend::Fallback(fallback) => fallback.groom = None,
+        }
+    }
+
+    /// Forgets the groom and the scene: the look's scene is built again
+    /// (a groom replaced the heads and scalps it had set).
+    fn drop_drawn(&mut self) {
+        self.drop_groom();
+        match &mut self.backend {
+            Backend::WebGpu(web) => web.frame = None,
+            Backend::Fallback(fallback) => fallback.scene = None,
+        }
+        self.dirty_scene = true;
     }
 
     /// Leaves the groom: the look's scene is rebuilt (the groom replaced
     /// the heads and scalps it had set).
     fn close_groom(&mut self) {
         self.state.close_groom();
-        self.groom = None;
-        self.frame = None;
-        self.dirty_scene = true;
+        self.drop_drawn();
     }
 
     /// Fits the groom shown and draws the fitted look (see
     /// [`ViewerState::fit_groom`]); on failure the groom stays.
     fn fit_groom(&mut self) {
         if self.state.fit_groom().is_ok() {
-            self.groom = None;
-            self.frame = None;
-            self.dirty_scene = true;
+            self.drop_drawn();
         }
     }
 
@@ -259,49 +351,92 @@ impl Viewer {
         }
     }
 
+    /// Whether this viewer draws with the WebGL2 fallback.
+    fn is_fallback(&self) -> bool {
+        matches!(self.backend, Backend::Fallback(_))
+    }
+
+    /// Submits a recorded frame and, once the GPU has done it, stores its
+    /// time and (for the first frame) says `ready` on the next frame.
+    fn submit(&mut self, ctx: &egui::Context, encoder: wgpu::CommandEncoder, start: f64) {
+        self.gpu.queue.submit([encoder.finish()]);
+        let gpu_ms = self.gpu_ms.clone();
+        let ctx = ctx.clone();
+        let first_frame = !self.ready;
+        let first_frame_done = self.first_frame_done.clone();
+        self.gpu.queue.on_submitted_work_done(move || {
+            gpu_ms.store((web::now_ms() - start).to_bits(), Ordering::Relaxed);
+            if first_frame {
+                first_frame_done.store(true, Ordering::Relaxed);
+            }
+            ctx.request_repaint();
+        });
+        self.ready = true;
+        self.dirty_frame = false;
+    }
+
     /// Draws the groom the state shows into the panel's texture.
-    fn draw_groom(&mut self, width: u32, height: u32) {
-        let Some((_, groom)) = self.groom.as_ref() else {
-            return;
+    fn draw_groom(&mut self, ctx: &egui::Context, width: u32, height: u32) {
+        let (bounds, head) = match &self.backend {
+            Backend::WebGpu(web) => match &web.groom {
+                Some((_, groom)) => (groom.bounds, groom.head),
+                None => return,
+            },
+            Backend::Fallback(fallback) => match fallback.groom {
+                Some((_, bounds)) => (bounds, true),
+                None => return,
+            },
         };
         let view = &self.state.view;
-        let mut camera = groom.camera(view.yaw, view.pitch, view.zoom);
-        camera.pan(view.pan, groom.scene_bounds());
+        let scene_bounds = groom_scene_bounds(bounds, head);
+        let mut camera = groom_camera(bounds, head, view.yaw, view.pitch, view.zoom);
+        camera.pan(view.pan, scene_bounds);
         let settings = RenderSettings {
             light: self.state.scene.light,
-            ..RenderSettings::new(width, height, camera, groom.scene_bounds())
+            ..RenderSettings::new(width, height, camera, scene_bounds)
         };
         if self.last_settings == Some(settings) && !self.dirty_frame {
             return;
         }
-        let Some(targets) = self.targets.as_ref() else {
-            return;
-        };
         let start = web::now_ms();
-        let uniforms = self.renderer.frame_uniforms(&settings, true);
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        groom.encode(
-            &self.gpu,
-            &self.renderer,
-            &mut encoder,
-            &uniforms,
-            targets,
-            true,
-        );
-        self.gpu.queue.submit([encoder.finish()]);
-        let gpu_ms = self.gpu_ms.clone();
-        self.gpu.queue.on_submitted_work_done(move || {
-            gpu_ms.store((web::now_ms() - start).to_bits(), Ordering::Relaxed);
-        });
-        self.dirty_frame = false;
+        let (strands, vertices) = match &self.backend {
+            Backend::WebGpu(web) => {
+                let (Some((_, groom)), Some(targets)) = (&web.groom, &web.targets) else {
+                    return;
+                };
+                let uniforms = web.renderer.frame_uniforms(&settings, true);
+                groom.encode(
+                    &self.gpu,
+                    &web.renderer,
+                    &mut encoder,
+                    &uniforms,
+                    targets,
+                    true,
+                );
+                (groom.strands.strand_count, groom.strands.vertex_count)
+            }
+            Backend::Fallback(fallback) => {
+                let Some(targets) = &fallback.targets else {
+                    return;
+                };
+                fallback
+                    .renderer
+                    .encode(&self.gpu, &mut encoder, &settings, targets);
+                let stats = fallback.renderer.stats;
+                (stats.strands, stats.vertices as u64)
+            }
+        };
+        self.submit(ctx, encoder, start);
         self.last_settings = Some(settings);
         self.page.set_stats_json(
             serde_json::json!({
                 "characters": 1,
-                "strands": groom.strands.strand_count,
-                "vertices": groom.strands.vertex_count,
+                "strands": strands,
+                "vertices": vertices,
                 "groom": self.state.groom.as_ref().map(|g| g.name.clone()),
                 "time": self.time,
+                "fallback": self.is_fallback(),
             })
             .to_string(),
         );
@@ -330,41 +465,67 @@ impl Viewer {
         }
     }
 
+    /// Makes the targets `width` x `height` and shows them in egui.
+    fn resize_targets(&mut self, width: u32, height: u32) {
+        let view = match &mut self.backend {
+            Backend::WebGpu(web) => {
+                if web
+                    .targets
+                    .as_ref()
+                    .is_some_and(|t| t.width == width && t.height == height)
+                {
+                    return;
+                }
+                let targets = FrameTargets::new(&self.gpu, &web.renderer, width, height);
+                &web.targets.insert(targets).resolved_view
+            }
+            Backend::Fallback(fallback) => {
+                if fallback
+                    .targets
+                    .as_ref()
+                    .is_some_and(|t| t.width == width && t.height == height)
+                {
+                    return;
+                }
+                let targets = fallback.renderer.targets(&self.gpu, width, height);
+                &fallback.targets.insert(targets).output_view
+            }
+        };
+        let mut egui_renderer = self.render_state.renderer.write();
+        match self.texture {
+            Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                &self.gpu.device,
+                view,
+                wgpu::FilterMode::Linear,
+                id,
+            ),
+            None => {
+                self.texture = Some(egui_renderer.register_native_texture(
+                    &self.gpu.device,
+                    view,
+                    wgpu::FilterMode::Linear,
+                ))
+            }
+        }
+        self.dirty_frame = true;
+    }
+
     fn draw_hair(&mut self, ui: &mut egui::Ui, rect: egui::Rect) {
         let pixels_per_point = ui.ctx().pixels_per_point();
         let width = ((rect.width() * pixels_per_point).round() as u32).clamp(16, 4096);
         let height = ((rect.height() * pixels_per_point).round() as u32).clamp(16, 4096);
-        if self
-            .targets
-            .as_ref()
-            .is_none_or(|t| t.width != width || t.height != height)
-        {
-            let targets = FrameTargets::new(&self.gpu, &self.renderer, width, height);
-            let mut egui_renderer = self.render_state.renderer.write();
-            match self.texture {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &self.gpu.device,
-                    &targets.resolved_view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                ),
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        &self.gpu.device,
-                        &targets.resolved_view,
-                        wgpu::FilterMode::Linear,
-                    ))
-                }
-            }
-            self.targets = Some(targets);
-            self.dirty_frame = true;
-        }
-        if self.groom.is_some() {
-            self.draw_groom(width, height);
+        self.resize_targets(width, height);
+        let ctx = ui.ctx().clone();
+        if self.groom_drawn() {
+            self.draw_groom(&ctx, width, height);
             self.paint(ui, rect);
             return;
         }
-        let Some(scene) = self.frame.as_ref().map(|f| &f.scene) else {
+        let scene = match &self.backend {
+            Backend::WebGpu(web) => web.frame.as_ref().map(|f| &f.scene),
+            Backend::Fallback(fallback) => fallback.scene.as_ref(),
+        };
+        let Some(scene) = scene else {
             return;
         };
         let settings = RenderSettings {
@@ -374,7 +535,8 @@ impl Viewer {
         if self.last_settings != Some(settings) {
             self.dirty_frame = true;
         }
-        if self.state.scene.animate {
+        // The fallback draws the scene at rest: it has no motion.
+        if self.state.scene.animate && !self.is_fallback() {
             let now = web::now_ms();
             let step = self
                 .last_ms
@@ -389,63 +551,72 @@ impl Viewer {
         }
         if self.dirty_frame {
             let options = self.frame_options();
-            let (Some(frame), Some(targets)) = (self.frame.as_mut(), self.targets.as_ref()) else {
-                return;
-            };
             let start = web::now_ms();
-            if let Err(e) = frame.prepare(
-                &self.gpu,
-                &self.generator,
-                &mut self.renderer,
-                &settings,
-                &options,
-            ) {
-                self.state.notice = Some(e.to_string());
-                self.state.scene.animate = false;
-                self.dirty_frame = false;
-                return;
-            }
-            let uniforms = self.renderer.frame_uniforms(&settings, true);
             let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-            frame.encode(
-                &self.gpu,
-                &self.generator,
-                &self.renderer,
-                &mut encoder,
-                &uniforms,
-                targets,
-                true,
-                None,
-            );
-            self.gpu.queue.submit([encoder.finish()]);
-            let gpu_ms = self.gpu_ms.clone();
-            let ctx = ui.ctx().clone();
-            let first_frame = !self.ready;
-            let first_frame_done = self.first_frame_done.clone();
-            self.gpu.queue.on_submitted_work_done(move || {
-                gpu_ms.store((web::now_ms() - start).to_bits(), Ordering::Relaxed);
-                if first_frame {
-                    first_frame_done.store(true, Ordering::Relaxed);
+            let stats = match &mut self.backend {
+                Backend::WebGpu(web) => {
+                    let (Some(frame), Some(targets)) = (web.frame.as_mut(), web.targets.as_ref())
+                    else {
+                        return;
+                    };
+                    if let Err(e) = frame.prepare(
+                        &self.gpu,
+                        &web.generator,
+                        &mut web.renderer,
+                        &settings,
+                        &options,
+                    ) {
+                        self.state.notice = Some(e.to_string());
+                        self.state.scene.animate = false;
+                        self.dirty_frame = false;
+                        return;
+                    }
+                    let uniforms = web.renderer.frame_uniforms(&settings, true);
+                    frame.encode(
+                        &self.gpu,
+                        &web.generator,
+                        &web.renderer,
+                        &mut encoder,
+                        &uniforms,
+                        targets,
+                        true,
+                        None,
+                    );
+                    let stats = frame.stats;
+                    serde_json::json!({
+                        "characters": frame.scene.characters.len(),
+                        "strands": stats.strands,
+                        "vertices": stats.vertices,
+                        "draws_per_pass": stats.hair_draws_per_pass,
+                        "hair_draws": stats.hair_draws,
+                        "head_draws": stats.head_draws,
+                        "dispatches": stats.dispatches,
+                        "time": self.time,
+                        "fallback": false,
+                    })
                 }
-                ctx.request_repaint();
-            });
-            self.ready = true;
-            self.dirty_frame = false;
+                Backend::Fallback(fallback) => {
+                    let (Some(scene), Some(targets)) = (&fallback.scene, &fallback.targets) else {
+                        return;
+                    };
+                    fallback
+                        .renderer
+                        .encode(&self.gpu, &mut encoder, &settings, targets);
+                    let stats = fallback.renderer.stats;
+                    serde_json::json!({
+                        "characters": scene.characters.len(),
+                        "strands": stats.strands,
+                        "vertices": stats.vertices,
+                        "strands_per_character": stats.strands_per_character,
+                        "draws_per_pass": 1,
+                        "time": 0.0,
+                        "fallback": true,
+                    })
+                }
+            };
+            self.submit(&ctx, encoder, start);
             self.last_settings = Some(settings);
-            let stats = frame.stats;
-            self.page.set_stats_json(
-                serde_json::json!({
-                    "characters": frame.scene.characters.len(),
-                    "strands": stats.strands,
-                    "vertices": stats.vertices,
-                    "draws_per_pass": stats.hair_draws_per_pass,
-                    "hair_draws": stats.hair_draws,
-                    "head_draws": stats.head_draws,
-                    "dispatches": stats.dispatches,
-                    "time": self.time,
-                })
-                .to_string(),
-            );
+            self.page.set_stats_json(stats.to_string());
         }
         self.paint(ui, rect);
     }
@@ -491,11 +662,7 @@ impl eframe::App for Viewer {
         for (name, bytes) in self.page.take_loaded_files() {
             match self.state.load_file(&name, &bytes) {
                 Ok(Loaded::Groom) => self.rebuild_groom(),
-                Ok(Loaded::Preset | Loaded::HairMesh) => {
-                    self.groom = None;
-                    self.frame = None;
-                    self.dirty_scene = true;
-                }
+                Ok(Loaded::Preset | Loaded::HairMesh) => self.drop_drawn(),
                 Err(_) => {}
             }
         }
@@ -513,25 +680,33 @@ impl eframe::App for Viewer {
             }
         }
         self.step_download(&ctx);
-        let mut drawn = self.frame.as_ref().map(|f| f.stats).unwrap_or_default();
-        let mut characters = self
-            .frame
-            .as_ref()
-            .map_or(0, |f| f.scene.characters.len() as u32);
-        if let Some((_, groom)) = &self.groom {
-            drawn.strands = groom.strands.strand_count;
-            drawn.vertices = groom.strands.vertex_count;
-            drawn.hair_draws_per_pass = 1;
-            characters = 1;
-        }
+        let (strands, vertices, characters, draws) = match &self.backend {
+            Backend::WebGpu(web) => match (&web.groom, &web.frame) {
+                (Some((_, groom)), _) => {
+                    (groom.strands.strand_count, groom.strands.vertex_count, 1, 1)
+                }
+                (None, Some(frame)) => (
+                    frame.stats.strands,
+                    frame.stats.vertices,
+                    frame.scene.characters.len() as u32,
+                    frame.stats.hair_draws_per_pass,
+                ),
+                (None, None) => (0, 0, 0, 0),
+            },
+            Backend::Fallback(fallback) => {
+                let stats = fallback.renderer.stats;
+                (stats.strands, stats.vertices as u64, stats.characters, 1)
+            }
+        };
         let stats = Stats {
             frame_ms: f64::from_bits(self.gpu_ms.load(Ordering::Relaxed)) as f32,
-            strands: drawn.strands,
-            vertices: drawn.vertices,
+            strands,
+            vertices,
             characters,
-            draws: drawn.hair_draws_per_pass,
+            draws,
             adapter: self.gpu.adapter_info.name.clone(),
             download_progress: self.download.as_ref().map(StrandJob::progress),
+            fallback: self.is_fallback(),
         };
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
@@ -565,9 +740,23 @@ impl eframe::App for Viewer {
             });
         if !self.state.embed {
             let actions = overlay(&ctx, &mut self.state, &stats);
-            if let Some((_, groom)) = self.groom.as_ref().filter(|_| actions.look_changed) {
+            if actions.look_changed && self.groom_drawn() {
                 // A groom takes the look's shading, live; its strands stay.
-                groom.set_shading(&self.gpu, &mut self.renderer, &self.state.preset.shading);
+                match &mut self.backend {
+                    Backend::WebGpu(web) => {
+                        if let Some((_, groom)) = &web.groom {
+                            groom.set_shading(
+                                &self.gpu,
+                                &mut web.renderer,
+                                &self.state.preset.shading,
+                            );
+                        }
+                    }
+                    Backend::Fallback(fallback) => {
+                        fallback.groom = None;
+                        self.rebuild_groom();
+                    }
+                }
                 self.dirty_frame = true;
             } else if actions.look_changed || actions.scene_changed {
                 self.dirty_scene = true;

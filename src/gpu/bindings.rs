@@ -89,10 +89,26 @@ pub mod composite {
     pub const ALL: &[Slot] = &[ACCUMULATION, REVEALAGE];
 }
 
+/// `shaders/fallback.wgsl` (the WebGL2 fallback): the frame as everywhere,
+/// the strands' look per draw, and the composite's two sums (group 3, past
+/// the groups camera.wgsl declares).
+pub mod fallback {
+    use super::{slot, Slot};
+    pub const FRAME_GROUP: u32 = 0;
+    pub const STRANDS_GROUP: u32 = 1;
+    pub const SUMS_GROUP: u32 = 3;
+    pub const FRAME: Slot = slot("frame", FRAME_GROUP, 0);
+    pub const STRANDS: Slot = slot("strands", STRANDS_GROUP, 0);
+    pub const ACCUMULATION: Slot = slot("accumulation", SUMS_GROUP, 0);
+    pub const OPTICAL_DEPTH: Slot = slot("optical_depth", SUMS_GROUP, 1);
+    pub const ALL: &[Slot] = &[FRAME, STRANDS, ACCUMULATION, OPTICAL_DEPTH];
+}
+
 /// Every shader with bindings and the table it binds by.
 pub const SHADERS: &[(&str, &[Slot])] = &[
     ("generate.wgsl", generate::ALL),
     ("strands.wgsl", render::ALL),
     ("head.wgsl", render::ALL),
     ("composite.wgsl", composite::ALL),
+    ("fallback.wgsl", fallback::ALL),
 ];

@@ -85,22 +85,7 @@ impl SceneRenderer {
             .collect();
         let data = SceneData::new(ctx, &inputs)?;
         let strands = GpuStrands::new(ctx, generator, &data, mode)?;
-        // One scalp channel per distinct hair mesh (at most four).
-        let mut names: Vec<&str> = Vec::new();
-        let mut meshes = Vec::new();
-        let scalp_channels = scene
-            .characters
-            .iter()
-            .map(|c| match names.iter().position(|n| *n == c.mesh.name) {
-                Some(i) => i as u32,
-                None if names.len() < 4 => {
-                    names.push(&c.mesh.name);
-                    meshes.push(&c.mesh);
-                    names.len() as u32 - 1
-                }
-                None => 0,
-            })
-            .collect();
+        let (scalp_channels, meshes) = scalp_channels(&scene);
         renderer.set_scalps(ctx, &meshes);
         let extents = (0..scene.characters.len())
             .map(|i| bundle_extents(&scene.posed_mesh(i, 0.0, Motion::STILL)))
@@ -325,3 +310,25 @@ pub fn scene_camera(scene: &Scene, yaw: f32, pitch: f32, zoom: f32) -> OrbitCame
 
 /// How much closer than its bounding sphere a crowd is framed.
 const CROWD_ZOOM: f32 = 1.45;
+
+/// Each character's scalp channel, and the hair mesh of each channel: one
+/// channel per distinct hair mesh (at most four; later ones share channel
+/// 0), whose roots tint the skin of the heads of that channel.
+pub fn scalp_channels(scene: &Scene) -> (Vec<u32>, Vec<&crate::hairmesh::HairMesh>) {
+    let mut names: Vec<&str> = Vec::new();
+    let mut meshes = Vec::new();
+    let channels = scene
+        .characters
+        .iter()
+        .map(|c| match names.iter().position(|n| *n == c.mesh.name) {
+            Some(i) => i as u32,
+            None if names.len() < 4 => {
+                names.push(&c.mesh.name);
+                meshes.push(&c.mesh);
+                names.len() as u32 - 1
+            }
+            None => 0,
+        })
+        .collect();
+    (channels, meshes)
+}

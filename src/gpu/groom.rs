@@ -115,23 +115,12 @@ impl GroomRenderer {
     /// The box the camera frames and the light's shadow map covers: the
     /// groom, and the head when it is drawn.
     pub fn scene_bounds(&self) -> (Vec3, Vec3) {
-        let (min, max) = self.bounds;
-        if self.head {
-            let (head_min, head_max) = crate::camera::HEAD_BOUNDS;
-            (min.min(head_min) - 1.0, max.max(head_max) + 1.0)
-        } else {
-            let margin = Vec3::splat((max - min).length() * 0.02);
-            (min - margin, max + margin)
-        }
+        groom_scene_bounds(self.bounds, self.head)
     }
 
     /// The camera that frames the groom (the look's close framing).
     pub fn camera(&self, yaw: f32, pitch: f32, zoom: f32) -> OrbitCamera {
-        if self.head {
-            OrbitCamera::focused(self.scene_bounds(), yaw, pitch, zoom)
-        } else {
-            OrbitCamera::framing(self.scene_bounds(), yaw, pitch, zoom)
-        }
+        groom_camera(self.bounds, self.head, yaw, pitch, zoom)
     }
 
     /// Records the light passes (when `update_shadows`) and the camera pass.
@@ -163,5 +152,33 @@ impl GroomRenderer {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         self.encode(ctx, renderer, &mut encoder, &uniforms, &targets, true);
         renderer.read_image(ctx, encoder, &targets)
+    }
+}
+
+/// The box a groom's frame covers: its `bounds` and, with the `head`, the head's.
+pub fn groom_scene_bounds(bounds: (Vec3, Vec3), head: bool) -> (Vec3, Vec3) {
+    let (min, max) = bounds;
+    if head {
+        let (head_min, head_max) = crate::camera::HEAD_BOUNDS;
+        (min.min(head_min) - 1.0, max.max(head_max) + 1.0)
+    } else {
+        let margin = Vec3::splat((max - min).length() * 0.02);
+        (min - margin, max + margin)
+    }
+}
+
+/// The camera that frames a groom of `bounds` (the look's close framing).
+pub fn groom_camera(
+    bounds: (Vec3, Vec3),
+    head: bool,
+    yaw: f32,
+    pitch: f32,
+    zoom: f32,
+) -> OrbitCamera {
+    let box_ = groom_scene_bounds(bounds, head);
+    if head {
+        OrbitCamera::focused(box_, yaw, pitch, zoom)
+    } else {
+        OrbitCamera::framing(box_, yaw, pitch, zoom)
     }
 }

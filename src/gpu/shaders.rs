@@ -62,6 +62,7 @@ pub const SOURCES: &[(&str, &str)] = &[
         "composite.wgsl",
         include_str!("../../shaders/composite.wgsl"),
     ),
+    ("fallback.wgsl", include_str!("../../shaders/fallback.wgsl")),
 ];
 
 /// The shaders that are compiled into pipelines (the rest are imported).
@@ -70,6 +71,7 @@ pub const ENTRY_POINTS: &[&str] = &[
     "strands.wgsl",
     "head.wgsl",
     "composite.wgsl",
+    "fallback.wgsl",
 ];
 
 fn source(path: &str) -> &'static str {

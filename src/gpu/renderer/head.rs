@@ -5,7 +5,7 @@
 //! four scalp channels (one per hair mesh) tints the skin under its roots.
 
 use super::passes::Phase;
-use super::pipeline::{self, build_pipeline, pipeline_layout, target, Layouts, PipelineSpec};
+use super::pipeline::{self, build_pipeline, pipeline_layout, target, PipelineSpec};
 use crate::gpu::bindings::render as slots;
 use crate::gpu::GpuContext;
 use crate::hairmesh::HairMesh;
@@ -40,9 +40,12 @@ pub(super) struct HeadDraw {
 }
 
 impl HeadDraw {
+    /// The pipelines over the frame's layout; `shadows` the shadow maps'
+    /// layout, or `None` for heads lit without shadows (the fallback).
     pub fn new(
         device: &wgpu::Device,
-        layouts: &Layouts,
+        frame: &wgpu::BindGroupLayout,
+        shadows: Option<&wgpu::BindGroupLayout>,
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Self {
@@ -51,14 +54,20 @@ impl HeadDraw {
             "head.wgsl",
             crate::gpu::shaders::resolve("head.wgsl"),
         );
-        let frame_only = pipeline_layout(device, &[(slots::FRAME_GROUP, &layouts.frame)]);
-        let shaded_layout = pipeline_layout(
-            device,
-            &[
-                (slots::FRAME_GROUP, &layouts.frame),
-                (slots::SHADOWS_GROUP, &layouts.shadows),
-            ],
-        );
+        let frame_only = pipeline_layout(device, &[(slots::FRAME_GROUP, frame)]);
+        let (shaded_layout, shaded_fragment) = match shadows {
+            Some(shadows) => (
+                pipeline_layout(
+                    device,
+                    &[(slots::FRAME_GROUP, frame), (slots::SHADOWS_GROUP, shadows)],
+                ),
+                "fs_head",
+            ),
+            None => (
+                pipeline_layout(device, &[(slots::FRAME_GROUP, frame)]),
+                "fs_head_unshadowed",
+            ),
+        };
         let buffers = [
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<HeadVertex>() as u64,
@@ -101,7 +110,7 @@ impl HeadDraw {
                 "head",
                 &shaded_layout,
                 "vs_head",
-                Some("fs_head"),
+                Some(shaded_fragment),
                 &colour,
                 sample_count,
             ),

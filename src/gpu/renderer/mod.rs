@@ -40,6 +40,7 @@
 //! buffers.
 
 mod composite;
+pub mod fallback;
 mod hair;
 mod head;
 mod passes;
@@ -149,7 +150,13 @@ impl Renderer {
         });
         Renderer {
             hair: hair::HairDraw::new(device, &layouts, sample_count),
-            head: head::HeadDraw::new(device, &layouts, color_format, sample_count),
+            head: head::HeadDraw::new(
+                device,
+                &layouts.frame,
+                Some(&layouts.shadows),
+                color_format,
+                sample_count,
+            ),
             shadows: shadows::ShadowMaps::new(device, &layouts),
             composite: composite::Composite::new(device, &layouts, color_format, sample_count),
             layouts,
@@ -185,30 +192,7 @@ impl Renderer {
 
     /// The uniforms of a frame.
     pub fn frame_uniforms(&self, settings: &RenderSettings, encode_srgb: bool) -> FrameUniforms {
-        let camera = &settings.camera;
-        let aspect = settings.width as f32 / settings.height as f32;
-        let (min, max) = settings.scene_bounds;
-        let radius = (max - min).length() * 0.5;
-        let light = shadows::LightView::new(settings);
-        FrameUniforms {
-            view_proj: camera.projection(aspect) * camera.view(),
-            light_view_proj: light.view_proj,
-            eye: camera.eye(),
-            encode_srgb: encode_srgb as u32,
-            light_dir: settings.light.to_vector(),
-            light_intensity: LIGHT_INTENSITY,
-            skin_color: Vec3::from_array(SKIN_SRGB.map(srgb_to_linear)),
-            nearest_hair_distance: (camera.eye().distance((min + max) * 0.5) - radius).max(0.0),
-            opacity_layers: light.opacity_layers,
-            pixel_size: camera.pixel_size_at_unit_distance(settings.height),
-            light_texel_size: light.texel_size,
-            tip_width_fraction: hair::TIP_WIDTH_FRACTION,
-            strand_opacity: hair::STRAND_OPACITY,
-            min_pixel_width: settings.min_pixel_width,
-            oit_depth_scale: OIT_DEPTH_SCALE_CM,
-            light_depth_range: light.depth_range,
-            _pad: 0.0,
-        }
+        frame_uniforms(settings, encode_srgb)
     }
 
     /// Records the light passes (when `update_shadows`) and the camera
@@ -310,5 +294,35 @@ impl Renderer {
             pixels.extend_from_slice(&row[..width as usize * 4]);
         }
         Ok(pixels)
+    }
+}
+
+/// The frame's uniforms for `settings` (the camera, the light's view,
+/// the constants of the look); `encode_srgb` where the target format does
+/// not encode sRGB itself (the web canvas).
+pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUniforms {
+    let camera = &settings.camera;
+    let aspect = settings.width as f32 / settings.height as f32;
+    let (min, max) = settings.scene_bounds;
+    let radius = (max - min).length() * 0.5;
+    let light = shadows::LightView::new(settings);
+    FrameUniforms {
+        view_proj: camera.projection(aspect) * camera.view(),
+        light_view_proj: light.view_proj,
+        eye: camera.eye(),
+        encode_srgb: encode_srgb as u32,
+        light_dir: settings.light.to_vector(),
+        light_intensity: LIGHT_INTENSITY,
+        skin_color: Vec3::from_array(SKIN_SRGB.map(srgb_to_linear)),
+        nearest_hair_distance: (camera.eye().distance((min + max) * 0.5) - radius).max(0.0),
+        opacity_layers: light.opacity_layers,
+        pixel_size: camera.pixel_size_at_unit_distance(settings.height),
+        light_texel_size: light.texel_size,
+        tip_width_fraction: hair::TIP_WIDTH_FRACTION,
+        strand_opacity: hair::STRAND_OPACITY,
+        min_pixel_width: settings.min_pixel_width,
+        oit_depth_scale: OIT_DEPTH_SCALE_CM,
+        light_depth_range: light.depth_range,
+        _pad: 0.0,
     }
 }

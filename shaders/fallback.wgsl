@@ -1,0 +1,170 @@
+// The WebGL2 fallback's hair (src/gpu/renderer/fallback.rs): WebGL2 has no
+// compute shaders and no storage buffers in vertex shaders, so strands are
+// generated on the CPU and drawn from vertex buffers. Each instance is one
+// segment: the point buffer is bound twice, the second binding one point
+// further on, so instance i reads points i and i + 1 and expands them into
+// a camera-facing quad (a triangle strip of 4 vertices). The instance that
+// spans two strands (w falls from the tip to the next root) is dropped.
+//
+// Shading is the physical fibre model of shading/fibre.wgsl with the key
+// and back lights and ambient, as strands.wgsl, but without shadow maps:
+// the hair's own shadow is approximated by an optical depth that grows
+// toward the roots. Transparency is weighted blended OIT with both sums
+// additive (WebGL2 cannot blend its two targets differently): the second
+// target sums -ln(1 - alpha), whose exponential is the product of
+// (1 - alpha) that the WebGPU path multiplies out.
+
+#import shared/math.wgsl
+#import shared/camera.wgsl
+#import shading/fibre.wgsl
+
+// Keep in sync with `FallbackStrands` in src/gpu/renderer/fallback.rs.
+struct FallbackStrands {
+    sigma_a: vec3<f32>,
+    root_width: f32,
+    specular: f32,
+    variation: f32,
+    roughness: f32,
+    cuticle_tilt: f32,
+    shading_model: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+@group(1) @binding(0) var<uniform> strands: FallbackStrands;
+
+struct SegmentIn {
+    @location(0) start: vec4<f32>,          // position, w
+    @location(1) start_tangent: vec4<f32>,  // tangent, shade (snorm8x4)
+    @location(2) end: vec4<f32>,
+    @location(3) end_tangent: vec4<f32>,
+}
+
+struct FallbackVarying {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) tangent: vec3<f32>,
+    @location(2) w: f32,
+    @location(3) shade: f32,
+    @location(4) across: f32,
+    @location(5) coverage: f32,
+}
+
+@vertex
+fn vs_fallback_hair(@builtin(vertex_index) vertex_index: u32, segment: SegmentIn) -> FallbackVarying {
+    var out: FallbackVarying;
+    if (segment.end.w <= segment.start.w) {
+        // Between two strands: outside the clip volume, so nothing is drawn.
+        out.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
+        return out;
+    }
+    let at_end = (vertex_index & 2u) != 0u;
+    let side = f32(vertex_index & 1u) * 2.0 - 1.0;
+    let point = select(segment.start, segment.end, at_end);
+    let packed = select(segment.start_tangent, segment.end_tangent, at_end);
+    let tangent = normalize_or(packed.xyz, normalize_or(segment.end.xyz - segment.start.xyz, vec3<f32>(0.0, -1.0, 0.0)));
+    let offset = frame.eye - point.xyz;
+    let distance = length(offset);
+    let to_viewer = offset / max(distance, 1e-6);
+    var across = cross(tangent, to_viewer);
+    let across_length = length(across);
+    if (across_length < 1e-6) {
+        across = normalize(cross(to_viewer, vec3<f32>(0.0, 1.0, 0.0)) + vec3<f32>(1e-4, 0.0, 0.0));
+    } else {
+        across = across / across_length;
+    }
+    // As strands.wgsl: tapered, never under the minimum pixel width, the
+    // rest as partial coverage.
+    let width = strands.root_width * mix(1.0, frame.tip_width_fraction, point.w);
+    let pixel = frame.pixel_size * distance;
+    let drawn = max(width, pixel * frame.min_pixel_width * mix(1.0, 0.6, point.w));
+    let world = point.xyz + across * (0.5 * side * drawn);
+    out.clip = frame.view_proj * vec4<f32>(world, 1.0);
+    out.world = world;
+    out.tangent = tangent;
+    out.w = point.w;
+    out.shade = packed.w * 0.5 + 0.5;
+    out.across = side;
+    out.coverage = width / drawn;
+    return out;
+}
+
+struct FallbackFragment {
+    @location(0) accumulation: vec4<f32>,
+    @location(1) optical_depth: vec4<f32>,
+}
+
+// Optical depth of the hair in front of a point toward the light, without
+// a shadow map: hair near the roots lies under the rest of the head of hair.
+fn self_shadow(w: f32) -> f32 {
+    return mix(2.5, 0.4, smoothstep(0.0, 0.6, w));
+}
+
+fn lit(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, albedo: vec3<f32>) -> vec3<f32> {
+    let lobes = fibre_lobes(fibre, t, l, v);
+    let single = (lobes.r + lobes.trt) * strands.specular + lobes.tt;
+    let multiple = multiple_scattering_transmittance(fibre.sigma_a, depth)
+        * albedo * multiple_scattering_lobe(t, l, v);
+    return single * exp(-depth) + multiple;
+}
+
+@fragment
+fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
+    let t = normalize(in.tangent);
+    let v = normalize(frame.eye - in.world);
+    let l = frame.light_dir;
+    let facing = normalize(v - t * dot(v, t) + vec3<f32>(1e-6));
+    let bitangent = cross(t, facing);
+    let n = normalize(facing * sqrt(max(1.0 - in.across * in.across, 0.0)) + bitangent * in.across);
+    let variation = (in.shade - 0.5) * 2.0 * strands.variation;
+    let sigma_a = strands.sigma_a * (1.0 - 0.45 * variation) * mix(1.0, 0.8, in.w * in.w);
+    let albedo = colour_from_sigma_a(sigma_a);
+    let fibre = Fibre(sigma_a, strands.roughness, strands.cuticle_tilt);
+    let depth = self_shadow(in.w);
+    let ambient = ambient_light(n) * albedo * (0.3 + 0.5 * exp(-depth));
+    var colour: vec3<f32>;
+    if (strands.shading_model == 1u) {
+        // Kajiya-Kay: diffuse and one shifted highlight.
+        let t_dot_l = dot(t, l);
+        let diffuse = sqrt(max(1.0 - t_dot_l * t_dot_l, 0.0));
+        let h = normalize(l + v);
+        let t_dot_h = dot(t, h);
+        let highlight = pow(sqrt(max(1.0 - t_dot_h * t_dot_h, 0.0)), 60.0) * strands.specular * 0.2;
+        colour = frame.light_intensity * exp(-depth) * (albedo * diffuse + vec3<f32>(highlight)) + ambient;
+    } else {
+        let back = normalize(vec3<f32>(-l.x, 0.35, -l.z));
+        colour = 3.14159265 * frame.light_intensity * lit(fibre, t, v, l, depth, albedo)
+            + 0.5 * 3.14159265 * lit(fibre, t, v, back, 0.0, albedo)
+            + ambient;
+    }
+    let alpha = clamp(in.coverage, 0.0, 0.999);
+    let weight = alpha * clamp(exp(-(distance(frame.eye, in.world) - frame.nearest_hair_distance) / frame.oit_depth_scale), 1e-3, 1.0) * 256.0;
+    let mapped = finish_colour(colour).rgb;
+    var out: FallbackFragment;
+    out.accumulation = vec4<f32>(mapped * weight, weight);
+    out.optical_depth = vec4<f32>(-log(1.0 - alpha), 0.0, 0.0, 0.0);
+    return out;
+}
+
+// The composite: the hair's sums over the opaque image, which the output
+// already holds (blended with src alpha = 1 - the product of (1 - alpha)).
+@group(3) @binding(0) var accumulation: texture_2d<f32>;
+@group(3) @binding(1) var optical_depth: texture_2d<f32>;
+
+@vertex
+fn vs_fallback_composite(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn fs_fallback_composite(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let texel = vec2<i32>(position.xy);
+    let sum = textureLoad(accumulation, texel, 0);
+    let covered = 1.0 - exp(-textureLoad(optical_depth, texel, 0).r);
+    if (sum.a <= 1e-7 || covered <= 0.0) {
+        discard;
+    }
+    return vec4<f32>(sum.rgb / sum.a, clamp(covered, 0.0, 1.0));
+}
