@@ -2,7 +2,10 @@
 //! reaches `ready` with hair on the canvas, URL hashes reproduce the looks
 //! that `hairmesh preset` resolves for the same keys, a garbled hash still
 //! reaches `ready` with a notice, the look survives a reload, a bad preset
-//! file is refused, and `embed.html` shows two viewers.
+//! file is refused, `embed.html`'s three `<hairmesh-viewer>` elements share
+//! one module and one device and talk to the page, its iframe viewer is
+//! ready, and without WebGPU the WebGL2 fallback draws the default look and
+//! a crowd.
 //!
 //! It builds the wasm first (web/build.sh). Without Chromium or Node.js the
 //! test shows as ignored with the reason, except under `CI`, where

@@ -18,6 +18,8 @@ use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+#[path = "gpu/fallback.rs"]
+mod fallback;
 #[path = "gpu/groom.rs"]
 mod groom;
 #[path = "gpu/look.rs"]
@@ -459,6 +461,14 @@ fn main() {
     trials.push(Trial::test(
         "groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels",
         groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels,
+    ));
+    trials.push(Trial::test(
+        "fallback::one_look_covers_the_main_renderers_pixels",
+        || fallback::covers_what_the_main_renderer_covers(1),
+    ));
+    trials.push(Trial::test(
+        "fallback::a_crowd_covers_the_main_renderers_pixels",
+        || fallback::covers_what_the_main_renderer_covers(12),
     ));
     trials.push(Trial::test(
         "groom::a_hair_mesh_picture_shows_its_columns_and_layers",

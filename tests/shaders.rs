@@ -391,78 +391,66 @@ fn imports_resolve_once_and_leave_no_directives() {
     assert_eq!(text.matches("struct GenerateParams").count(), 1);
 }
 
-/// The WebGL2 fallback's pipelines translate to GLSL ES 3.00 (WebGL2's
-/// language), as wgpu's GL backend translates them, with the capabilities
-/// WebGL2 has: no storage buffers, no compute.
+/// The WebGL2 fallback's pipelines (its hair and composite, and the head's
+/// unshadowed pipeline and backdrop) translate to GLSL ES 3.00, WebGL2's
+/// language, as wgpu's GL backend translates them, validated with no extra
+/// capabilities; none uses a storage buffer.
 #[test]
 fn the_fallback_translates_to_webgl2_glsl() {
     use naga::back::glsl;
-    let module = parse("fallback.wgsl");
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .expect("fallback.wgsl validates without extra capabilities");
-    let entries = [
-        (naga::ShaderStage::Vertex, "vs_fallback_hair"),
-        (naga::ShaderStage::Fragment, "fs_fallback_hair"),
-        (naga::ShaderStage::Vertex, "vs_fallback_composite"),
-        (naga::ShaderStage::Fragment, "fs_fallback_composite"),
-    ];
+    use naga::ShaderStage::{Fragment, Vertex};
     let options = glsl::Options {
         version: glsl::Version::new_gles(300),
         ..Default::default()
     };
-    for (stage, name) in entries {
-        let mut out = String::new();
-        let pipeline = glsl::PipelineOptions {
-            shader_stage: stage,
-            entry_point: name.into(),
-            multiview: None,
-        };
-        glsl::Writer::new(
-            &mut out,
-            &module,
-            &info,
-            &options,
-            &pipeline,
-            naga::proc::BoundsCheckPolicies::default(),
+    let pipelines = [
+        (
+            "fallback.wgsl",
+            [(Vertex, "vs_fallback_hair"), (Fragment, "fs_fallback_hair")],
+        ),
+        (
+            "fallback.wgsl",
+            [
+                (Vertex, "vs_fallback_composite"),
+                (Fragment, "fs_fallback_composite"),
+            ],
+        ),
+        (
+            "head.wgsl",
+            [(Vertex, "vs_head"), (Fragment, "fs_head_unshadowed")],
+        ),
+        (
+            "head.wgsl",
+            [(Vertex, "vs_background"), (Fragment, "fs_background")],
+        ),
+    ];
+    for (path, stages) in pipelines {
+        let module = parse(path);
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
         )
-        .and_then(|mut writer| writer.write())
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(out.starts_with("#version 300 es"), "{name}");
-        assert!(!out.contains("buffer "), "{name} uses a storage buffer");
-    }
-    // The head's unshadowed pipeline (the fallback's heads) translates too.
-    let module = parse("head.wgsl");
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .unwrap();
-    for (stage, name) in [
-        (naga::ShaderStage::Vertex, "vs_head"),
-        (naga::ShaderStage::Fragment, "fs_head_unshadowed"),
-        (naga::ShaderStage::Vertex, "vs_background"),
-        (naga::ShaderStage::Fragment, "fs_background"),
-    ] {
-        let mut out = String::new();
-        let pipeline = glsl::PipelineOptions {
-            shader_stage: stage,
-            entry_point: name.into(),
-            multiview: None,
-        };
-        glsl::Writer::new(
-            &mut out,
-            &module,
-            &info,
-            &options,
-            &pipeline,
-            naga::proc::BoundsCheckPolicies::default(),
-        )
-        .and_then(|mut writer| writer.write())
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{path} without extra capabilities: {e}"));
+        for (stage, name) in stages {
+            let mut out = String::new();
+            let pipeline = glsl::PipelineOptions {
+                shader_stage: stage,
+                entry_point: name.into(),
+                multiview: None,
+            };
+            glsl::Writer::new(
+                &mut out,
+                &module,
+                &info,
+                &options,
+                &pipeline,
+                naga::proc::BoundsCheckPolicies::default(),
+            )
+            .and_then(|mut writer| writer.write())
+            .unwrap_or_else(|e| panic!("{path} {name}: {e}"));
+            assert!(out.starts_with("#version 300 es"), "{name}");
+            assert!(!out.contains(" buffer "), "{name} uses a storage buffer");
+        }
     }
 }

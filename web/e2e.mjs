@@ -333,19 +333,36 @@ try {
   await browser.close();
 }
 
-// 7. Without WebGPU the page explains itself instead of staying blank.
+// 7. Without WebGPU the viewer runs on the WebGL2 fallback: the default
+// look and a crowd reach ready with hair on the canvas, the same presets.
 const plain = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
   headless: false,
   args: ["--headless=new", "--no-sandbox", "--disable-features=WebGPU", "--no-first-run", "--disable-sync"],
 });
 try {
-  const page = await plain.newPage();
-  await page.goto(`${base}/index.html`);
-  await page.waitForSelector("canvas[data-state=error]", { timeout: 60_000 }).catch(() => {});
-  const state = await page.getAttribute("canvas", "data-state");
-  const text = await page.textContent("#status");
-  check(state === "error" && /WebGPU/.test(text) && /Chrome/.test(text), `without WebGPU the page says so: ${text}`);
+  for (const [hash, label] of [["", "the default look"], ["preset=wavy&strands.count=300&scene=crowd&characters=12", "a crowd"]]) {
+    // A page of its own each: a changed hash alone does not restart the viewer.
+    const page = await plain.newPage({ viewport: { width: 900, height: 640 } });
+    await page.goto(`${base}/index.html#${hash}`);
+    if (hash === "") check(!(await page.evaluate(() => "gpu" in navigator)), "this browser has no navigator.gpu");
+    const ready = await waitReady(page, `without WebGPU, ${label}`);
+    if (!ready) continue;
+    const backend = await page.getAttribute("canvas", "data-backend");
+    const { preset, stats } = await page.evaluate(() => ({ preset: window.hairmesh.preset(), stats: window.hairmesh.stats() }));
+    check(backend === "webgl2" && stats.fallback === true, `${label} runs on WebGL2 (${backend}, fallback ${stats.fallback})`);
+    if (hash === "") {
+      check(sameJson(preset, expectations[""]), "the fallback's preset JSON is the CLI's default preset");
+    } else {
+      check(preset.strands.count === 300 && stats.characters === 12 && stats.strands === 12 * 300,
+        `the fallback's crowd: 12 characters of 300 strands (${stats.characters}, ${stats.strands} strands)`);
+    }
+    const shot = await screenshot(page, `the fallback, ${label}`);
+    const fraction = hairPixelFraction(shot);
+    check(fraction > 0.02, `the fallback draws hair for ${label} (${(100 * fraction).toFixed(1)}% of the canvas)`);
+    if (shot && screenshotPath) writeFileSync(screenshotPath.replace(/\.png$/, hash ? "-fallback-crowd.png" : "-fallback.png"), shot);
+    await page.close();
+  }
 } finally {
   await plain.close();
   server.kill();

@@ -363,7 +363,11 @@ impl FallbackRenderer {
         };
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let sampled = attachment | wgpu::TextureUsages::TEXTURE_BINDING;
-        let output = texture("fallback output", self.color_format, sampled);
+        let output = texture(
+            "fallback output",
+            self.color_format,
+            sampled | wgpu::TextureUsages::COPY_SRC,
+        );
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let accumulation = view(&texture(
             "fallback accumulation",
@@ -474,5 +478,25 @@ impl FallbackRenderer {
             pass.set_bind_group(slots::SUMS_GROUP, &targets.sums, &[]);
             pass.draw(0..3, 0..1);
         }
+    }
+
+    /// Draws a frame of `settings` and reads it back (RGBA8; encoded sRGB
+    /// by the shaders when the colour format does not do it): the native
+    /// test of the fallback and of its agreement with the main renderer.
+    pub fn render_to_image(
+        &self,
+        ctx: &GpuContext,
+        settings: &RenderSettings,
+    ) -> Result<Vec<u8>, crate::gpu::GpuError> {
+        let targets = self.targets(ctx, settings.width, settings.height);
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        self.encode(ctx, &mut encoder, settings, &targets);
+        super::read_texture(
+            ctx,
+            encoder,
+            &targets.output,
+            settings.width,
+            settings.height,
+        )
     }
 }
