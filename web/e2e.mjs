@@ -345,7 +345,12 @@ try {
     // A page of its own each: a changed hash alone does not restart the viewer.
     const page = await plain.newPage({ viewport: { width: 900, height: 640 } });
     await page.goto(`${base}/index.html#${hash}`);
-    if (hash === "") check(!(await page.evaluate(() => "gpu" in navigator)), "this browser has no navigator.gpu");
+    if (hash === "") {
+      // With WebGPU disabled Chromium may still expose navigator.gpu, but it
+      // gives no adapter: the viewer's "no adapter" path to the fallback.
+      const adapter = await page.evaluate(async () => Boolean(navigator.gpu && await navigator.gpu.requestAdapter()));
+      check(!adapter, "this browser gives no WebGPU adapter");
+    }
     const ready = await waitReady(page, `without WebGPU, ${label}`);
     if (!ready) continue;
     const backend = await page.getAttribute("canvas", "data-backend");
