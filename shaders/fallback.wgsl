@@ -101,24 +101,13 @@ fn self_shadow(w: f32) -> f32 {
     return mix(2.5, 0.4, smoothstep(0.0, 0.6, w));
 }
 
-fn lit(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, albedo: vec3<f32>) -> vec3<f32> {
-    let lobes = fibre_lobes(fibre, t, l, v);
-    let single = (lobes.r + lobes.trt) * strands.specular + lobes.tt;
-    let multiple = multiple_scattering_transmittance(fibre.sigma_a, depth)
-        * albedo * multiple_scattering_lobe(t, l, v);
-    return single * exp(-depth) + multiple;
-}
-
 @fragment
 fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
     let t = normalize(in.tangent);
     let v = normalize(frame.eye - in.world);
     let l = frame.light_dir;
-    let facing = normalize(v - t * dot(v, t) + vec3<f32>(1e-6));
-    let bitangent = cross(t, facing);
-    let n = normalize(facing * sqrt(max(1.0 - in.across * in.across, 0.0)) + bitangent * in.across);
-    let variation = (in.shade - 0.5) * 2.0 * strands.variation;
-    let sigma_a = strands.sigma_a * (1.0 - 0.45 * variation) * mix(1.0, 0.8, in.w * in.w);
+    let n = ribbon_normal(t, v, in.across);
+    let sigma_a = strand_sigma_a(strands.sigma_a, in.shade, strands.variation, in.w);
     let albedo = colour_from_sigma_a(sigma_a);
     let fibre = Fibre(sigma_a, strands.roughness, strands.cuticle_tilt);
     let depth = self_shadow(in.w);
@@ -134,12 +123,12 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
         colour = frame.light_intensity * exp(-depth) * (albedo * diffuse + vec3<f32>(highlight)) + ambient;
     } else {
         let back = normalize(vec3<f32>(-l.x, 0.35, -l.z));
-        colour = 3.14159265 * frame.light_intensity * lit(fibre, t, v, l, depth, albedo)
-            + 0.5 * 3.14159265 * lit(fibre, t, v, back, 0.0, albedo)
+        colour = 3.14159265 * frame.light_intensity * physical(fibre, t, v, l, depth, strands.specular, albedo)
+            + 0.5 * 3.14159265 * physical(fibre, t, v, back, 0.0, strands.specular, albedo)
             + ambient;
     }
     let alpha = clamp(in.coverage, 0.0, 0.999);
-    let weight = alpha * clamp(exp(-(distance(frame.eye, in.world) - frame.nearest_hair_distance) / frame.oit_depth_scale), 1e-3, 1.0) * 256.0;
+    let weight = alpha * oit_weight(distance(frame.eye, in.world));
     let mapped = finish_colour(colour).rgb;
     var out: FallbackFragment;
     out.accumulation = vec4<f32>(mapped * weight, weight);

@@ -176,37 +176,12 @@ fn kajiya_kay(in: HairVarying, t: vec3<f32>, n: vec3<f32>, v: vec3<f32>, l: vec3
     return albedo * diffuse + in.specular * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
 }
 
-// Radiance from one directional light of unit irradiance: the three lobes
-// through the hair's own shadow, and multiple scattering through the
-// forward-scattering transmittance of the same optical depth.
-fn physical(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, specular: f32, albedo: vec3<f32>) -> vec3<f32> {
-    let lobes = fibre_lobes(fibre, t, l, v);
-    let single = (lobes.r + lobes.trt) * specular + lobes.tt;
-    let multiple = multiple_scattering_transmittance(fibre.sigma_a, depth)
-        * albedo * multiple_scattering_lobe(t, l, v);
-    return single * exp(-depth) + multiple;
-}
-
 // Per-fragment outputs of weighted blended order-independent transparency
 // (McGuire and Bavoil 2013): premultiplied colour and coverage weighted by
 // depth into one target, the product of (1 - coverage) into the other.
 struct HairFragment {
     @location(0) accumulation: vec4<f32>,
     @location(1) revealage: vec4<f32>,
-}
-
-// Weight of a fragment `distance` from the eye: falls by e every
-// `frame.oit_depth_scale` cm behind the nearest hair can be, so that the outer hair
-// dominates as it does in a sorted blend; hair more than ~7 depth scales
-// back shares the smallest weight. Scaled so that what a fragment adds to
-// the f16 sums stays a normal number: CPU drivers flush f16 subnormals to
-// zero, which drops the faint contributions of deep hair from the colour
-// sum more than from the weight sum and darkens the picture. The largest
-// sums (hundreds of opaque layers at full weight) stay far below f16's
-// 65504.
-const OIT_WEIGHT_SCALE: f32 = 256.0;
-fn oit_weight(distance: f32) -> f32 {
-    return clamp(exp(-(distance - frame.nearest_hair_distance) / frame.oit_depth_scale), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
 }
 
 // Lobe width added per radian of tangent change across a pixel, and the
@@ -219,14 +194,8 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     let t = normalize(in.tangent);
     let v = normalize(frame.eye - in.world);
     let l = frame.light_dir;
-    // A cylinder's normal across the ribbon, from its facing direction.
-    let facing = normalize(v - t * dot(v, t) + vec3<f32>(1e-6));
-    let bitangent = cross(t, facing);
-    let n = normalize(facing * sqrt(max(1.0 - in.across * in.across, 0.0)) + bitangent * in.across);
-
-    // Per-strand pigment variation, and tips a little lighter (weathered).
-    let variation = (in.shade - 0.5) * 2.0 * in.variation;
-    let sigma_a = in.sigma_a * (1.0 - 0.45 * variation) * mix(1.0, 0.8, in.w * in.w);
+    let n = ribbon_normal(t, v, in.across);
+    let sigma_a = strand_sigma_a(in.sigma_a, in.shade, in.variation, in.w);
     let albedo = colour_from_sigma_a(sigma_a);
     // Specular anti-aliasing: where the fibre turns within a pixel (curls
     // and coils far away), one shading sample per pixel would catch the

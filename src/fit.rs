@@ -223,10 +223,13 @@ pub fn fit(
     estimate_curl(&strands, &uv, &buckets, cell, &mut preset);
     let groom_turning = turning_per_cm(&mut groom.strands());
     match_turning(groom_turning, &mesh, &mut preset);
-    let pair_radius = pair_radius(&mesh, strands.len());
+    let root_area: f32 = (0..mesh.faces.len()).map(|f| mesh.face_area(f, 0)).sum();
+    let pair_radius = pair_radius(root_area, strands.len());
     let flow_tips = flow_tips(&mesh, &uv, &face_of_cell, grid);
     let groom_tips = TipPairs::of_strands(&strands, &flow_tips, pair_radius);
-    estimate_tips(&groom_tips, &mesh, cell, pair_radius, &mut preset);
+    // The uv square's width in cm: the root layer's area over its cells'.
+    let cm_per_uv = (root_area / (mesh.faces.len() as f32 * cell * cell)).sqrt() as f64;
+    estimate_tips(&groom_tips, &mesh, cm_per_uv, pair_radius, &mut preset);
     preset
         .validate()
         .map_err(|e| format!("the fitted preset is not valid: {e}"))?;
@@ -735,16 +738,21 @@ fn unstyled(preset: &Preset) -> Preset {
 }
 
 /// The radius of the pairs [`TipPairs`] looks at: four root spacings of
-/// `strands` over the root layer's area.
-fn pair_radius(mesh: &HairMesh, strands: usize) -> f32 {
-    let area: f32 = (0..mesh.faces.len()).map(|f| mesh.face_area(f, 0)).sum();
-    4.0 * (area / strands.max(1) as f32).sqrt().max(1e-4)
+/// `strands` over the root layer's area (cm²).
+fn pair_radius(root_area: f32, strands: usize) -> f32 {
+    4.0 * (root_area / strands.max(1) as f32).sqrt().max(1e-4)
 }
 
 /// Clumping and fuzz from the groom's tips (see the module docs): the
 /// clump's width and thickness directly, its percentage and fuzz's
 /// amplitude by regenerating.
-fn estimate_tips(groom: &TipPairs, mesh: &HairMesh, cell: f32, radius: f32, preset: &mut Preset) {
+fn estimate_tips(
+    groom: &TipPairs,
+    mesh: &HairMesh,
+    cm_per_uv: f64,
+    radius: f32,
+    preset: &mut Preset,
+) {
     let (flow, _) = regenerate(mesh, &unstyled(preset), TRIAL_STRANDS);
     let tips_of = |preset: &Preset| {
         let (points, per_strand) = regenerate(mesh, preset, TRIAL_STRANDS);
@@ -774,9 +782,6 @@ fn estimate_tips(groom: &TipPairs, mesh: &HairMesh, cell: f32, radius: f32, pres
             },
         );
         let width = (half / 0.441).clamp(radius as f64, 50.0 * radius as f64);
-        // The uv square's width in cm: the root layer's area over its cells'.
-        let area: f32 = (0..mesh.faces.len()).map(|f| mesh.face_area(f, 0)).sum();
-        let cm_per_uv = (area / (mesh.faces.len() as f32 * cell * cell)).sqrt() as f64;
         preset.clump.grid = ((cm_per_uv / width).round() as u32).clamp(2, 128);
         // A clumped tip ends h a from the clump's centre, h its root's
         // distance from the centre over half the width: tips r apart in one

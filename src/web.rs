@@ -368,23 +368,17 @@ impl Page {
     /// for an embedded one its element's `events`.
     pub(crate) fn set_state(&self, state: &str, message: &str) {
         let _ = self.canvas.set_attribute("data-state", state);
-        let callback = match &self.embedded {
-            Some(embedded) => Some(embedded.events.clone()),
+        let _ = match &self.embedded {
+            Some(embedded) => embedded.events.call3(
+                &JsValue::NULL,
+                &"state".into(),
+                &state.into(),
+                &message.into(),
+            ),
             None => js_sys::Reflect::get(&window(), &"hairmeshStatus".into())
-                .ok()
-                .and_then(|f| f.dyn_into::<js_sys::Function>().ok()),
+                .and_then(|f| f.dyn_into::<js_sys::Function>())
+                .and_then(|f| f.call2(&JsValue::NULL, &state.into(), &message.into())),
         };
-        if let Some(callback) = callback {
-            let _ = match &self.embedded {
-                Some(_) => callback.call3(
-                    &JsValue::NULL,
-                    &"state".into(),
-                    &state.into(),
-                    &message.into(),
-                ),
-                None => callback.call2(&JsValue::NULL, &state.into(), &message.into()),
-            };
-        }
     }
 
     /// Mirrors the viewer's notice into `data-notice` on the canvas (empty

@@ -97,3 +97,29 @@ fn multiple_scattering_lobe(tangent: vec3<f32>, to_light: vec3<f32>, to_viewer: 
     let wrapped = max((dot(facing, to_light) + wrap) / ((1.0 + wrap) * (1.0 + wrap)), 0.0);
     return wrapped * MULTIPLE_SCATTERING_NORM;
 }
+
+// A cylinder's normal across a ribbon (`across` in [-1, 1] from one edge to
+// the other), from the direction it faces.
+fn ribbon_normal(t: vec3<f32>, v: vec3<f32>, across: f32) -> vec3<f32> {
+    let facing = normalize(v - t * dot(v, t) + vec3<f32>(1e-6));
+    let bitangent = cross(t, facing);
+    return normalize(facing * sqrt(max(1.0 - across * across, 0.0)) + bitangent * across);
+}
+
+// A strand's absorption: per-strand pigment variation (`shade` its random
+// number in [0, 1)), and tips a little lighter (weathered).
+fn strand_sigma_a(sigma_a: vec3<f32>, shade: f32, variation: f32, w: f32) -> vec3<f32> {
+    let amount = (shade - 0.5) * 2.0 * variation;
+    return sigma_a * (1.0 - 0.45 * amount) * mix(1.0, 0.8, w * w);
+}
+
+// Radiance from one directional light of unit irradiance: the three lobes
+// through the hair's own shadow, and multiple scattering through the
+// forward-scattering transmittance of the same optical depth.
+fn physical(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, specular: f32, albedo: vec3<f32>) -> vec3<f32> {
+    let lobes = fibre_lobes(fibre, t, l, v);
+    let single = (lobes.r + lobes.trt) * specular + lobes.tt;
+    let multiple = multiple_scattering_transmittance(fibre.sigma_a, depth)
+        * albedo * multiple_scattering_lobe(t, l, v);
+    return single * exp(-depth) + multiple;
+}

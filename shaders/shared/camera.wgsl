@@ -139,6 +139,20 @@ fn opacity_layers_for(z: f32, texel: vec2<i32>, opacity: f32) -> vec4<f32> {
     return select(vec4<f32>(0.0), vec4<f32>(opacity), vec4<f32>(depth) < frame.opacity_layers);
 }
 
+// Weight of a fragment `distance` from the eye: falls by e every
+// `frame.oit_depth_scale` cm behind the nearest hair can be, so that the outer hair
+// dominates as it does in a sorted blend; hair more than ~7 depth scales
+// back shares the smallest weight. Scaled so that what a fragment adds to
+// the f16 sums stays a normal number: CPU drivers flush f16 subnormals to
+// zero, which drops the faint contributions of deep hair from the colour
+// sum more than from the weight sum and darkens the picture. The largest
+// sums (hundreds of opaque layers at full weight) stay far below f16's
+// 65504.
+const OIT_WEIGHT_SCALE: f32 = 256.0;
+fn oit_weight(distance: f32) -> f32 {
+    return clamp(exp(-(distance - frame.nearest_hair_distance) / frame.oit_depth_scale), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
+}
+
 // Soft studio environment: brighter above, warm bounce below.
 fn ambient_light(direction: vec3<f32>) -> vec3<f32> {
     let up = direction.y * 0.5 + 0.5;

@@ -233,9 +233,9 @@ impl FallbackRenderer {
         let count = scene.characters.len().max(1) as u32;
         let share = (FALLBACK_STRAND_BUDGET / count).max(1);
         self.hair.clear();
+        // `add_hair` counts the vertices.
         self.stats = FallbackStats {
             characters: count,
-            strands_per_character: 0,
             ..FallbackStats::default()
         };
         let mut heads = Vec::new();
@@ -271,18 +271,18 @@ impl FallbackRenderer {
         head: bool,
     ) {
         self.hair.clear();
-        let mut widths = groom.root_widths.clone();
-        widths.sort_by(f32::total_cmp);
-        let width = widths.get(widths.len() / 2).copied().unwrap_or(0.01);
-        self.add_hair(ctx, &groom.vertices, shading, width);
         let strands = groom.root_widths.len() as u32;
+        // `add_hair` counts the vertices.
         self.stats = FallbackStats {
             characters: 1,
             strands,
             vertices: 0,
             strands_per_character: strands,
         };
-        self.stats.vertices = groom.vertices.len() as u32;
+        let mut widths = groom.root_widths.clone();
+        widths.sort_by(f32::total_cmp);
+        let width = widths.get(widths.len() / 2).copied().unwrap_or(0.01);
+        self.add_hair(ctx, &groom.vertices, shading, width);
         self.head.set_scalp_roots(ctx, &[roots.to_vec()], &[]);
         let heads = if head {
             vec![HeadInstance::new(Mat4::IDENTITY, shading, 0)]
