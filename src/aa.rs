@@ -13,9 +13,22 @@
 //!   degrees of orbit apart, in the frame over the same in the reference.
 //!   1.0 flickers no more than the supersampled picture.
 
-use crate::cli::{CameraArg, Headless, RenderOptions};
+use crate::headless::{CameraArg, Headless, HeadlessError, RenderOptions};
 use crate::preset::Preset;
 use image::RgbaImage;
+
+/// Why anti-aliasing could not be measured.
+#[derive(Debug, thiserror::Error)]
+pub enum AaError {
+    #[error(transparent)]
+    Render(#[from] HeadlessError),
+    #[error(transparent)]
+    Preset(#[from] crate::preset::PresetError),
+    #[error("frames and references differ in size")]
+    SizeMismatch,
+    #[error("no hair pixels in view")]
+    NoHair,
+}
 
 /// Supersampling factor per side of the reference.
 pub const SUPERSAMPLING: u32 = 4;
@@ -66,7 +79,7 @@ pub fn compare(
     reference_a: &RgbaImage,
     reference_b: &RgbaImage,
     one_strand: &RgbaImage,
-) -> Result<AaReport, String> {
+) -> Result<AaReport, AaError> {
     let frame_a = box_filter(frame_a, 1);
     let frame_b = box_filter(frame_b, 1);
     let reference_a = box_filter(reference_a, SUPERSAMPLING);
@@ -76,7 +89,7 @@ pub fn compare(
         .iter()
         .any(|image| image.len() != frame_a.len())
     {
-        return Err("frames and references differ in size".into());
+        return Err(AaError::SizeMismatch);
     }
     let (mut error, mut lum_frame, mut lum_reference, mut change_frame, mut change_reference) =
         (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -96,7 +109,7 @@ pub fn compare(
         change_reference += (luminance(&reference_b[i]) - luminance(&reference_a[i])).abs() as f64;
     }
     if hair_pixels == 0 {
-        return Err("no hair pixels in view".into());
+        return Err(AaError::NoHair);
     }
     let n = hair_pixels as f64;
     Ok(AaReport {
@@ -114,7 +127,7 @@ pub fn measure(
     size: u32,
     camera: CameraArg,
     options: &RenderOptions,
-) -> Result<AaReport, String> {
+) -> Result<AaReport, AaError> {
     let stepped = CameraArg {
         yaw: camera.yaw + ORBIT_STEP_DEGREES,
         ..camera
@@ -132,9 +145,7 @@ pub fn measure(
     let frame_b = gpu.render(preset, (size, size), stepped, options)?;
     let reference_a = gpu.render(preset, big, camera, &reference_options)?;
     let reference_b = gpu.render(preset, big, stepped, &reference_options)?;
-    let bare = preset
-        .with_assignment("strands.count=1")
-        .map_err(|e| e.to_string())?;
+    let bare = preset.with_assignment("strands.count=1")?;
     let one_strand = gpu.render(&bare, big, camera, &reference_options)?;
     compare(&frame_a, &frame_b, &reference_a, &reference_b, &one_strand)
 }

@@ -28,6 +28,17 @@ use crate::strands::GeneratorInputs;
 use serde::Serialize;
 use std::time::Instant;
 
+/// Why the benchmark could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error(transparent)]
+    Preset(#[from] crate::preset::PresetError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+}
+
 #[derive(clap::Args, Clone, Debug)]
 pub struct BenchArgs {
     /// Print one JSON object instead of a table.
@@ -211,10 +222,10 @@ fn elapsed_ms(start: Instant) -> f64 {
 }
 
 /// Runs the benchmark and returns its report, as text or JSON.
-pub fn run(args: &BenchArgs) -> Result<String, String> {
-    let report = measure(args).map_err(|e| e.to_string())?;
+pub fn run(args: &BenchArgs) -> Result<String, BenchError> {
+    let report = measure(args)?;
     if args.json {
-        let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+        let json = serde_json::to_string_pretty(&report).expect("plain numbers and names");
         Ok(json + "\n")
     } else {
         Ok(table(&report))
@@ -222,8 +233,8 @@ pub fn run(args: &BenchArgs) -> Result<String, String> {
 }
 
 /// Measures every case of `args`.
-pub fn measure(args: &BenchArgs) -> Result<Report, String> {
-    let mut preset = Preset::resolve(&args.preset).map_err(|e| e.to_string())?;
+pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
+    let mut preset = crate::formats::resolve_preset(&args.preset)?;
     if let Some(strands) = args.strands.or(args.quick.then_some(QUICK_STRANDS)) {
         preset.strands.count = strands;
     }
@@ -235,14 +246,14 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
         size: if args.quick { (320, 180) } else { (1280, 720) },
         preset,
     };
-    let ctx = pollster::block_on(GpuContext::headless()).map_err(|e| e.to_string())?;
+    let ctx = pollster::block_on(GpuContext::headless())?;
     let timer = Timer::new(&ctx, args.timer);
     let generator = GpuGenerator::new(&ctx);
     let mut renderer = Renderer::new(&ctx, COLOR_FORMAT);
     let targets = FrameTargets::new(&ctx, &renderer, config.size.0, config.size.1);
 
     let one = {
-        let mesh = config.preset.load_hair_mesh().map_err(|e| e.to_string())?;
+        let mesh = crate::formats::preset_hair_mesh(&config.preset)?;
         SceneData::new(
             &ctx,
             &[CharacterInputs {
@@ -250,14 +261,13 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
                 shading: config.preset.shading,
                 width: config.preset.strands.width,
             }],
-        )
-        .map_err(|e| e.to_string())?
+        )?
     };
     let write_limit_ms =
         match measure_write_limit(&ctx, &generator, &one, timer.as_ref(), config.frames) {
             Ok(ms) => Some(ms),
             Err(GpuError::TooLarge { .. }) => None,
-            Err(e) => return Err(e.to_string()),
+            Err(e) => return Err(e.into()),
         };
 
     let mut cases = Vec::new();
@@ -279,15 +289,15 @@ pub fn measure(args: &BenchArgs) -> Result<Report, String> {
                 ) {
                     Ok(case) => cases.push(case),
                     // Too big for this adapter's buffers: say so, measure the rest.
-                    Err(e @ (GpuError::TooLarge { .. } | GpuError::Scene(_))) => {
-                        skipped.push(Skipped {
-                            characters,
-                            lod,
-                            mode: mode.name(),
-                            reason: e.to_string(),
-                        })
-                    }
-                    Err(e) => return Err(e.to_string()),
+                    Err(
+                        e @ (GpuError::TooLarge { .. } | GpuError::Scene(_) | GpuError::Plan(_)),
+                    ) => skipped.push(Skipped {
+                        characters,
+                        lod,
+                        mode: mode.name(),
+                        reason: e.to_string(),
+                    }),
+                    Err(e) => return Err(e.into()),
                 }
             }
         }

@@ -4,6 +4,12 @@
 use crate::hairmesh::HairMesh;
 use glam::{Mat4, Vec3};
 
+crate::message_error!(
+    /// A command line or URL value that does not parse: what was expected,
+    /// and what was given.
+    ArgumentError
+);
+
 /// The middle of the built-in head's face, where close-ups look.
 const FACE: Vec3 = Vec3::new(0.0, 1.0, 0.0);
 
@@ -136,7 +142,7 @@ impl LightDirection {
 
     /// Parses `YAW,PITCH` in degrees (negative numbers welcome); pitch
     /// within ±90.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, ArgumentError> {
         let numbers: Result<Vec<f32>, _> =
             text.split(',').map(|s| s.trim().parse::<f32>()).collect();
         match numbers.as_deref() {
@@ -146,9 +152,9 @@ impl LightDirection {
                     pitch_degrees: *pitch,
                 })
             }
-            _ => Err(format!(
-                "expected YAW,PITCH in degrees (pitch within ±90), got {text:?}"
-            )),
+            _ => Err(
+                format!("expected YAW,PITCH in degrees (pitch within ±90), got {text:?}").into(),
+            ),
         }
     }
 }

@@ -13,32 +13,75 @@
 
 use std::io::{BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why an input file could not be read.
+#[derive(Debug, Error)]
+pub enum ReadError {
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    #[error("larger than the {limit_mib} MiB limit for an input file")]
+    TooLarge { limit_mib: u64 },
+    #[error("not UTF-8 text ({0})")]
+    NotUtf8(#[from] std::string::FromUtf8Error),
+}
+
+/// Why an output cannot be, or was not, written. `option` is the command
+/// line option that named it (`--out`, `--mesh-out`).
+#[derive(Debug, Error)]
+pub enum OutputError {
+    #[error("{option} {shown}: unsupported extension {extension}; this command writes {accepted}")]
+    UnsupportedExtension {
+        option: &'static str,
+        shown: String,
+        extension: String,
+        accepted: String,
+    },
+    #[error("{option} {shown}: is a directory")]
+    IsDirectory { option: &'static str, shown: String },
+    #[error("{option} {shown}: the directory {directory} does not exist")]
+    NoDirectory {
+        option: &'static str,
+        shown: String,
+        directory: String,
+    },
+    #[error("{option} {shown}: is an input of this command ({input}); choose another output")]
+    IsInput {
+        option: &'static str,
+        shown: String,
+        input: String,
+    },
+    #[error("--out {0}: not a file name")]
+    NotAFileName(String),
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: String,
+        source: std::io::Error,
+    },
+}
 
 /// The largest preset or hair mesh file read, bytes (64 MiB: a hair mesh
 /// of a million vertices is about 50 MB of JSON).
 pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
 /// Reads `path` as UTF-8 text of at most [`MAX_INPUT_BYTES`].
-pub fn read_text(path: &Path) -> Result<String, String> {
+pub fn read_text(path: &Path) -> Result<String, ReadError> {
     let bytes = read_bytes(path, MAX_INPUT_BYTES)?;
-    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text ({e})"))
+    Ok(String::from_utf8(bytes)?)
 }
 
 /// Reads `path` whole if it holds at most `limit` bytes.
-pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
-    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    let file = std::fs::File::open(path)?;
     // Reading one byte more than the limit tells an oversized input from
     // one exactly at it, also for files whose size metadata cannot be
     // trusted (pipes, /dev/zero).
     let mut bytes = Vec::new();
-    file.take(limit + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| e.to_string())?;
+    file.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {
-        return Err(format!(
-            "larger than the {} MiB limit for an input file",
-            limit >> 20
-        ));
+        return Err(ReadError::TooLarge {
+            limit_mib: limit >> 20,
+        });
     }
     Ok(bytes)
 }
@@ -63,10 +106,16 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     a.is_some() && a == b
 }
 
-/// Checks, before any work, that `out` can be written as one of
-/// `extensions` (lower case, without the dot) and is none of `inputs`.
-pub fn check_output(out: &Path, extensions: &[&str], inputs: &[PathBuf]) -> Result<(), String> {
-    let shown = out.display();
+/// Checks, before any work, that `out` (named by command line option
+/// `option`) can be written as one of `extensions` (lower case, without the
+/// dot) and is none of `inputs`.
+pub fn check_output(
+    option: &'static str,
+    out: &Path,
+    extensions: &[&str],
+    inputs: &[PathBuf],
+) -> Result<(), OutputError> {
+    let shown = out.display().to_string();
     let extension = out
         .extension()
         .and_then(|e| e.to_str())
@@ -74,36 +123,39 @@ pub fn check_output(out: &Path, extensions: &[&str], inputs: &[PathBuf]) -> Resu
         .unwrap_or_default();
     if !extensions.contains(&extension.as_str()) {
         let accepted: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
-        return Err(format!(
-            "--out {shown}: unsupported extension {}; this command writes {}",
-            if extension.is_empty() {
+        return Err(OutputError::UnsupportedExtension {
+            option,
+            shown,
+            extension: if extension.is_empty() {
                 "(none)".to_string()
             } else {
                 format!(".{extension}")
             },
-            accepted.join(" or ")
-        ));
+            accepted: accepted.join(" or "),
+        });
     }
     if out.is_dir() {
-        return Err(format!("--out {shown}: is a directory"));
+        return Err(OutputError::IsDirectory { option, shown });
     }
     let directory = match out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
     if !directory.is_dir() {
-        return Err(format!(
-            "--out {shown}: the directory {} does not exist",
-            directory.display()
-        ));
+        return Err(OutputError::NoDirectory {
+            option,
+            shown,
+            directory: directory.display().to_string(),
+        });
     }
     let target = resolved(out);
     for input in inputs {
         if target.is_some() && resolved(input) == target {
-            return Err(format!(
-                "--out {shown}: is an input of this command ({}); choose another output",
-                input.display()
-            ));
+            return Err(OutputError::IsInput {
+                option,
+                shown,
+                input: input.display().to_string(),
+            });
         }
     }
     Ok(())
@@ -113,10 +165,10 @@ pub fn check_output(out: &Path, extensions: &[&str], inputs: &[PathBuf]) -> Resu
 pub fn write_atomically(
     out: &Path,
     write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
-) -> Result<(), String> {
+) -> Result<(), OutputError> {
     let name = out
         .file_name()
-        .ok_or_else(|| format!("--out {}: not a file name", out.display()))?;
+        .ok_or_else(|| OutputError::NotAFileName(out.display().to_string()))?;
     let mut temporary_name = std::ffi::OsString::from(".");
     temporary_name.push(name);
     temporary_name.push(format!(".{}.partial", std::process::id()));
@@ -133,8 +185,11 @@ pub fn write_atomically(
         file.sync_all()?;
         std::fs::rename(&temporary, out)
     })();
-    result.map_err(|e| {
+    result.map_err(|source| {
         let _ = std::fs::remove_file(&temporary);
-        format!("cannot write {}: {e}", out.display())
+        OutputError::Write {
+            path: out.display().to_string(),
+            source,
+        }
     })
 }

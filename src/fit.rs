@@ -56,6 +56,12 @@ use crate::preset::Preset;
 use crate::strands::{generate, GeneratorInputs};
 use glam::{DMat4, DVec4, Vec2, Vec3};
 
+crate::message_error!(
+    /// Why a groom cannot be fitted (or the options are not valid): what
+    /// about the groom or the option is wrong.
+    FitError
+);
+
 /// What `hairmesh fit` is asked for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FitOptions {
@@ -80,15 +86,16 @@ impl Default for FitOptions {
 
 impl FitOptions {
     /// Refuses counts no hair mesh can have, naming the option.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), FitError> {
         if !(2..=32).contains(&self.layers) {
             return Err(format!(
                 "--layers {}: a hair mesh has 2..=32 layers after the root",
                 self.layers
-            ));
+            )
+            .into());
         }
         if !(4..=20_000).contains(&self.faces) {
-            return Err(format!("--faces {}: aim for 4..=20000 faces", self.faces));
+            return Err(format!("--faces {}: aim for 4..=20000 faces", self.faces).into());
         }
         Ok(())
     }
@@ -143,14 +150,15 @@ pub fn fit(
     options: &FitOptions,
     mesh_name: &str,
     groom_bytes: u64,
-) -> Result<Fit, String> {
+) -> Result<Fit, FitError> {
     options.validate()?;
     let strands = resample_strands(groom);
     if strands.len() < 16 {
         return Err(format!(
             "a groom of {} strands is too few to fit (16 at least)",
             strands.len()
-        ));
+        )
+        .into());
     }
     let roots: Vec<Vec3> = strands.iter().map(|s| s[0]).collect();
     let uv = root_uv(&roots)?;
@@ -286,7 +294,7 @@ fn groom_root_widths(groom: &Groom) -> Vec<f32> {
 }
 
 /// The roots' uv (see the module docs).
-fn root_uv(roots: &[Vec3]) -> Result<Vec<Vec2>, String> {
+fn root_uv(roots: &[Vec3]) -> Result<Vec<Vec2>, FitError> {
     let n = roots.len() as f64;
     let centroid = roots
         .iter()

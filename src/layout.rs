@@ -26,6 +26,11 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
 
+/// A strand's width at the tip, as a fraction of its root width: the taper
+/// the renderer draws (`DrawUniform::tip_width_fraction`) and the exports
+/// write.
+pub const TIP_WIDTH_FRACTION: f32 = 0.35;
+
 /// One layer vertex as the kernel reads it. Mirrors `MeshVertex` in
 /// `shaders/shared/types.wgsl` (48 bytes). Packing the uv into the frames'
 /// spare lanes keeps the kernel within WebGPU's default of 8 storage

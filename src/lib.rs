@@ -33,6 +33,7 @@
 
 pub mod app;
 pub mod camera;
+pub mod error;
 pub mod files;
 pub mod fit;
 pub mod formats;
@@ -50,6 +51,8 @@ pub mod strands;
 pub mod style;
 
 pub mod gpu;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod headless;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod aa;

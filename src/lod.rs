@@ -37,6 +37,11 @@ use crate::hash::{hash2, unit_float};
 pub use crate::layout::DrawnBundle;
 use glam::{Mat4, Vec3, Vec4};
 
+crate::message_error!(
+    /// Why a frame cannot be planned: it does not fit its buffer.
+    PlanError
+);
+
 /// Fewest segments vertex LOD goes down to.
 pub const MIN_SEGMENTS: u32 = 4;
 /// Most vertex levels (32 segments: 32, 16, 8, 4).
@@ -248,7 +253,7 @@ impl FramePlan {
     /// the same strands as the whole plan, for a look that does not fit one
     /// buffer. A face whose strands straddle two plans appears in both, the
     /// second part starting at `first_in_face`.
-    pub fn split(&self, max_vertices: u64) -> Result<Vec<FramePlan>, String> {
+    pub fn split(&self, max_vertices: u64) -> Result<Vec<FramePlan>, PlanError> {
         let mut plans = Vec::new();
         let mut chunk = FramePlan::default();
         let finish = |chunk: &mut FramePlan, plans: &mut Vec<FramePlan>| {
@@ -272,7 +277,7 @@ impl FramePlan {
             if per_strand > max_vertices {
                 return Err(format!(
                     "one strand has {per_strand} vertices, more than one buffer holds ({max_vertices})"
-                ));
+                ).into());
             }
             let mut first = bundle.first_in_face;
             let end = bundle.first_in_face + (next.first_strand - bundle.first_strand);
@@ -310,7 +315,7 @@ pub fn plan_frame(
     view: &ViewInfo,
     lod: Option<LodSettings>,
     vertex_budget: u64,
-) -> Result<FramePlan, String> {
+) -> Result<FramePlan, PlanError> {
     let Some(mut settings) = lod else {
         let plan = plan_with(characters, segments, view, None);
         if plan.vertices > vertex_budget {
@@ -319,7 +324,7 @@ pub fn plan_frame(
                 plan.strands,
                 segments + 1,
                 vertex_budget
-            ));
+            ).into());
         }
         return Ok(plan);
     };
@@ -333,7 +338,7 @@ pub fn plan_frame(
     }
     Err(format!(
         "the frame does not fit its buffer ({vertex_budget} vertices) even at low detail: draw fewer characters or strands"
-    ))
+    ).into())
 }
 
 fn plan_with(

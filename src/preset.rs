@@ -10,16 +10,25 @@
 //! ```
 //!
 //! Keys are fixed and shared by preset files, `--set` on the CLI and the
-//! viewer's URL (`fuzz.amplitude`, `strands.count`, ...). Every field has a
-//! default (`#[serde(default)]`), so an older or partial file still loads;
-//! a key this version does not know is an error that names it, never
-//! silently dropped. Values are range-checked by [`Preset::validate`].
+//! viewer's URL and overlay; [`keys`] is their one table (name, field,
+//! valid range, slider, symbol, tooltip). Every field has a default
+//! (`#[serde(default)]`), so an older or partial file still loads; a key
+//! this version does not know is an error that names it, never silently
+//! dropped. Values are range-checked by [`Preset::validate`]
+//! (`preset/validate.rs`), and the built-in looks are JSON overlays on the
+//! default (`preset/builtins/*.json`). Nothing here reads files: callers
+//! pass text.
 
-use crate::hairmesh::{self, builtin, HairMesh};
+mod builtins;
+pub mod keys;
+mod validate;
+
+pub use builtins::{builtin_overlay, builtin_preset, builtin_presets, DEFAULT_PRESET};
+
+use crate::hairmesh::builtin;
 use crate::style::{Clump, Curl, Frizz, Fuzz, Kink};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
-use std::path::Path;
 use thiserror::Error;
 
 /// The preset format version this code writes and the newest it reads.
@@ -171,9 +180,6 @@ pub fn linear_to_srgb(c: f32) -> f32 {
     }
 }
 
-/// Keys that may be absent (and are set to `null` to remove them).
-pub const OPTIONAL_KEYS: [&str; 1] = ["shading.color"];
-
 /// A complete look: hair mesh, strands, the five styling operations and shading.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -239,272 +245,6 @@ pub enum PresetError {
     InvalidHairMesh { name: String, message: String },
 }
 
-/// A built-in preset: name, description, and how it differs from the default.
-struct BuiltinPreset {
-    name: &'static str,
-    description: &'static str,
-    make: fn() -> Preset,
-}
-
-// Each preset reads as the default plus what makes it different.
-#[allow(clippy::field_reassign_with_default)]
-const BUILTIN_PRESETS: &[BuiltinPreset] = &[
-    BuiltinPreset {
-        name: "straight",
-        description: "long straight dark-blond hair, no styling: the plain hair mesh interpolation",
-        make: || {
-            let mut p = Preset::default();
-            p.shading.melanin = 0.35;
-            p.shading.melanin_redness = 0.2;
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "wavy",
-        description: "long hair in soft, loose waves",
-        make: || {
-            let mut p = Preset::default();
-            p.curl = Curl {
-                amplitude: 0.9,
-                amplitude_exponent: 0.6,
-                distribution_exponent: 1.0,
-                frequency: 6.0,
-                rotations: 2.5,
-            };
-            p.kink.amplitude = 0.15;
-            p.fuzz.amplitude = 0.2;
-            p.clump = Clump {
-                percentage: 0.6,
-                thickness: 0.6,
-                grid: 20,
-                noise_amount: 0.02,
-                variation: 0.3,
-                ..Clump::default()
-            };
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "curly",
-        description: "bob of defined ringlets (type 3B: locks that curl together, ~1.6 cm loops)",
-        make: || {
-            let mut p = Preset::default();
-            p.hair_mesh = "bob".into();
-            // Curl follows the clump centre's uv (the supplement), so a
-            // clump of strands spirals as one lock: a ringlet.
-            p.curl = Curl {
-                amplitude: 0.8,
-                amplitude_exponent: 0.25,
-                distribution_exponent: 1.0,
-                frequency: 12.0,
-                rotations: 6.0,
-            };
-            p.clump = Clump {
-                percentage: 0.95,
-                thickness: 0.3,
-                exponent: 0.5,
-                grid: 20,
-                noise_amount: 0.01,
-                variation: 0.0,
-                ..Clump::default()
-            };
-            p.fuzz.amplitude = 0.05;
-            p.shading.melanin = 0.7;
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "coily",
-        description: "voluminous tight coils",
-        make: || {
-            let mut p = Preset::default();
-            p.hair_mesh = "volume".into();
-            p.curl = Curl {
-                amplitude: 0.35,
-                amplitude_exponent: 0.2,
-                distribution_exponent: 1.0,
-                frequency: 25.0,
-                rotations: 14.0,
-            };
-            p.kink = Kink {
-                amplitude: 0.4,
-                frequency_w: 6.0,
-                ..Kink::default()
-            };
-            p.frizz = Frizz {
-                amplitude: 0.5,
-                amplitude_exponent: 1.0,
-                frequency: 30.0,
-            };
-            p.clump = Clump {
-                percentage: 0.7,
-                thickness: 0.3,
-                grid: 48,
-                variation: 0.2,
-                ..Clump::default()
-            };
-            p.fuzz.amplitude = 0.3;
-            p.shading.melanin = 0.9;
-            p.shading.melanin_redness = 0.1;
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "bangs",
-        description: "a sleek black chin-length bob with full bangs cut straight above the brow",
-        make: || {
-            let mut p = Preset::default();
-            p.hair_mesh = "bangs".into();
-            // Straight and heavy: a little clumping so the cut edge reads
-            // in locks, barely any fuzz.
-            p.clump = Clump {
-                percentage: 0.3,
-                thickness: 0.7,
-                exponent: 3.0,
-                grid: 40,
-                ..Clump::default()
-            };
-            p.fuzz.amplitude = 0.03;
-            p.shading.melanin = 0.85;
-            p.shading.melanin_redness = 0.15;
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "afro",
-        description: "a round afro of tight type 4 coils, picked out into a soft halo",
-        make: || {
-            let mut p = Preset::default();
-            p.hair_mesh = "afro".into();
-            // Coils of 7 mm, 14 turns: the most the 32 segments resolve
-            // and still within the anti-aliasing bounds at 256 px (tighter
-            // coils, finer frizz: -3.5% darker than supersampled).
-            p.curl = Curl {
-                amplitude: 0.35,
-                amplitude_exponent: 0.2,
-                distribution_exponent: 1.0,
-                frequency: 25.0,
-                rotations: 14.0,
-            };
-            p.kink = Kink {
-                amplitude: 0.3,
-                frequency_w: 8.0,
-                ..Kink::default()
-            };
-            p.frizz = Frizz {
-                amplitude: 0.5,
-                amplitude_exponent: 0.5,
-                frequency: 30.0,
-            };
-            // Picked out: a few loose clumps only, the halo stays even.
-            p.clump = Clump {
-                percentage: 0.3,
-                thickness: 0.5,
-                grid: 64,
-                variation: 0.3,
-                ..Clump::default()
-            };
-            p.fuzz.amplitude = 0.4;
-            p.shading.melanin = 0.92;
-            p.shading.melanin_redness = 0.1;
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "clumped",
-        description: "long hair gathered into distinct locks",
-        make: || {
-            let mut p = Preset::default();
-            p.clump = Clump {
-                thickness: 0.15,
-                exponent: 1.5,
-                noise_amount: 0.03,
-                noise_frequency: 6.0,
-                grid: 24,
-                percentage: 0.95,
-                variation: 0.0,
-            };
-            p.kink.amplitude = 0.25;
-            p.kink.frequency_w = 3.0;
-            p.fuzz.amplitude = 0.1;
-            p.shading.melanin = 0.65;
-            p.shading.melanin_redness = 0.15;
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "frizzy",
-        description: "bob with dry, flyaway frizz",
-        make: || {
-            let mut p = Preset::default();
-            p.hair_mesh = "bob".into();
-            p.frizz = Frizz {
-                amplitude: 0.9,
-                amplitude_exponent: 1.5,
-                frequency: 45.0,
-            };
-            p.fuzz = Fuzz {
-                amplitude: 1.2,
-                amplitude_exponent: 2.0,
-                distribution_exponent: 3.0,
-            };
-            p.kink = Kink {
-                amplitude: 0.35,
-                amplitude_exponent: 1.0,
-                frequency_uv: 40.0,
-                frequency_w: 12.0,
-            };
-            p.shading.melanin = 0.25;
-            p.shading.melanin_redness = 0.35;
-            p.shading.roughness = 0.5;
-            p
-        },
-    },
-    BuiltinPreset {
-        name: "ponytail",
-        description: "auburn hair combed back into a round, gently waved ponytail held by a tie",
-        make: || {
-            let mut p = Preset::default();
-            p.hair_mesh = "ponytail".into();
-            p.curl = Curl {
-                amplitude: 0.5,
-                amplitude_exponent: 2.0,
-                distribution_exponent: 1.0,
-                frequency: 5.0,
-                rotations: 3.0,
-            };
-            p.clump = Clump {
-                percentage: 0.5,
-                thickness: 0.5,
-                exponent: 2.0,
-                grid: 28,
-                ..Clump::default()
-            };
-            p.fuzz.amplitude = 0.1;
-            // Auburn: light enough that the dark tie shows against it.
-            p.shading.melanin = 0.38;
-            p.shading.melanin_redness = 0.85;
-            p
-        },
-    },
-];
-
-/// The built-in presets as (name, description), in listing order.
-pub fn builtin_presets() -> impl Iterator<Item = (&'static str, &'static str)> {
-    BUILTIN_PRESETS.iter().map(|p| (p.name, p.description))
-}
-
-/// The built-in preset `name`.
-pub fn builtin_preset(name: &str) -> Option<Preset> {
-    BUILTIN_PRESETS
-        .iter()
-        .find(|p| p.name == name)
-        .map(|p| (p.make)())
-}
-
-/// The preset used when none is named.
-pub const DEFAULT_PRESET: &str = "wavy";
-
 /// Flattens a JSON object into `(dotted key, value)` leaves.
 pub fn flatten(value: &Value) -> Vec<(String, Value)> {
     fn walk(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
@@ -531,16 +271,20 @@ pub fn flatten(value: &Value) -> Vec<(String, Value)> {
 /// type of a key is checked against.
 pub fn key_template() -> Value {
     let mut template = Preset::default();
-    template.shading.color = Some([0.0; 3]);
+    for key in keys::keys() {
+        if let keys::Kind::OptionalRgb { field, .. } = &key.kind {
+            *(field.get_mut)(&mut template) = Some([0.0; 3]);
+        }
+    }
     template.to_value()
 }
 
-/// Every key a preset has, dotted, in document order.
+/// Every key a preset has, dotted, sorted by name: the order of a JSON
+/// object's keys here, and of a URL's pairs.
 pub fn preset_keys() -> Vec<String> {
-    flatten(&key_template())
-        .into_iter()
-        .map(|(k, _)| k)
-        .collect()
+    let mut names: Vec<String> = keys::keys().map(|key| key.name.to_string()).collect();
+    names.sort();
+    names
 }
 
 fn describe_type(value: &Value) -> &'static str {
@@ -639,11 +383,12 @@ impl Preset {
         let template = key_template();
         let mut unknown = Vec::new();
         for (key, leaf) in flatten(value) {
+            let spec = keys::key(&key);
             match get_path(&template, &key) {
                 None => unknown.push(key),
-                Some(_) if leaf.is_null() && OPTIONAL_KEYS.contains(&key.as_str()) => {}
+                Some(_) if leaf.is_null() && spec.is_some_and(keys::Key::is_optional) => {}
                 Some(_)
-                    if key == "shading.model"
+                    if spec.is_some_and(|k| matches!(k.kind, keys::Kind::Model(_)))
                         && !leaf
                             .as_str()
                             .is_some_and(|m| ShadingModel::NAMES.contains(&m)) =>
@@ -706,188 +451,5 @@ impl Preset {
         let mut overlay = Value::Object(Map::new());
         set_path(&mut overlay, key, value);
         Preset::from_value(self, &overlay)
-    }
-
-    /// Checks every value against its range, naming the first offender.
-    pub fn validate(&self) -> Result<(), PresetError> {
-        if !(MIN_PRESET_VERSION..=PRESET_VERSION).contains(&self.version) {
-            return Err(PresetError::Version(self.version));
-        }
-        let out_of_range = |key: &str, value: String, rule: String| PresetError::OutOfRange {
-            key: key.to_string(),
-            value,
-            rule,
-        };
-        let count_check = |key: &str, value: u32, min: u32, max: u32| {
-            if value < min || value > max {
-                Err(out_of_range(
-                    key,
-                    value.to_string(),
-                    format!("must be in {min}..={max}"),
-                ))
-            } else {
-                Ok(())
-            }
-        };
-        count_check("strands.count", self.strands.count, 1, MAX_STRANDS)?;
-        count_check("strands.segments", self.strands.segments, 1, MAX_SEGMENTS)?;
-        count_check("clump.grid", self.clump.grid, 1, MAX_CLUMP_GRID)?;
-        let total = self.strands.count as u64 * (self.strands.segments as u64 + 1);
-        if total > MAX_TOTAL_VERTICES {
-            return Err(out_of_range(
-                "strands.count",
-                self.strands.count.to_string(),
-                format!(
-                    "{} strands x {} vertices = {total} vertices exceeds the {MAX_TOTAL_VERTICES} a machine can hold",
-                    self.strands.count,
-                    self.strands.segments + 1
-                ),
-            ));
-        }
-        let sh = &self.shading;
-        let colour = sh.color.unwrap_or([0.0; 3]);
-        let real_checks: [(&str, f32, f32, f32); 34] = [
-            ("shading.melanin", sh.melanin, 0.0, 1.0),
-            ("shading.melanin_redness", sh.melanin_redness, 0.0, 1.0),
-            ("shading.tint[0]", sh.tint[0], 0.0, 1.0),
-            ("shading.tint[1]", sh.tint[1], 0.0, 1.0),
-            ("shading.tint[2]", sh.tint[2], 0.0, 1.0),
-            ("shading.roughness", sh.roughness, MIN_ROUGHNESS, 1.0),
-            (
-                "shading.cuticle_tilt",
-                sh.cuticle_tilt,
-                0.0,
-                MAX_CUTICLE_TILT,
-            ),
-            ("shading.color[0]", colour[0], 0.0, 1.0),
-            ("shading.color[1]", colour[1], 0.0, 1.0),
-            ("shading.color[2]", colour[2], 0.0, 1.0),
-            ("shading.specular", sh.specular, 0.0, 4.0),
-            ("shading.variation", sh.variation, 0.0, 1.0),
-            ("strands.width", self.strands.width, 0.0, MAX_LENGTH),
-            ("fuzz.amplitude", self.fuzz.amplitude, 0.0, MAX_LENGTH),
-            (
-                "fuzz.amplitude_exponent",
-                self.fuzz.amplitude_exponent,
-                0.0,
-                MAX_EXPONENT,
-            ),
-            (
-                "fuzz.distribution_exponent",
-                self.fuzz.distribution_exponent,
-                0.0,
-                MAX_EXPONENT,
-            ),
-            ("frizz.amplitude", self.frizz.amplitude, 0.0, MAX_LENGTH),
-            (
-                "frizz.amplitude_exponent",
-                self.frizz.amplitude_exponent,
-                0.0,
-                MAX_EXPONENT,
-            ),
-            ("frizz.frequency", self.frizz.frequency, 0.0, MAX_FREQUENCY),
-            ("kink.amplitude", self.kink.amplitude, 0.0, MAX_LENGTH),
-            (
-                "kink.amplitude_exponent",
-                self.kink.amplitude_exponent,
-                0.0,
-                MAX_EXPONENT,
-            ),
-            (
-                "kink.frequency_uv",
-                self.kink.frequency_uv,
-                0.0,
-                MAX_FREQUENCY,
-            ),
-            (
-                "kink.frequency_w",
-                self.kink.frequency_w,
-                0.0,
-                MAX_FREQUENCY,
-            ),
-            ("curl.amplitude", self.curl.amplitude, 0.0, MAX_LENGTH),
-            (
-                "curl.amplitude_exponent",
-                self.curl.amplitude_exponent,
-                0.0,
-                MAX_EXPONENT,
-            ),
-            (
-                "curl.distribution_exponent",
-                self.curl.distribution_exponent,
-                0.0,
-                MAX_EXPONENT,
-            ),
-            ("curl.frequency", self.curl.frequency, 0.0, MAX_FREQUENCY),
-            (
-                "curl.rotations",
-                self.curl.rotations,
-                -MAX_FREQUENCY,
-                MAX_FREQUENCY,
-            ),
-            ("clump.thickness", self.clump.thickness, 0.0, MAX_LENGTH),
-            ("clump.exponent", self.clump.exponent, 0.0, MAX_EXPONENT),
-            ("clump.noise_amount", self.clump.noise_amount, 0.0, 1.0),
-            (
-                "clump.noise_frequency",
-                self.clump.noise_frequency,
-                0.0,
-                MAX_FREQUENCY,
-            ),
-            ("clump.percentage", self.clump.percentage, 0.0, 1.0),
-            ("clump.variation", self.clump.variation, 0.0, 1.0),
-        ];
-        for (key, value, min, max) in real_checks {
-            if !(value.is_finite() && value >= min && value <= max) {
-                return Err(out_of_range(
-                    key,
-                    value.to_string(),
-                    format!("must be in [{min}, {max}]"),
-                ));
-            }
-        }
-        if self.hair_mesh.trim().is_empty() {
-            return Err(out_of_range(
-                "hair_mesh",
-                "\"\"".into(),
-                "must name a built-in hair mesh or a file".into(),
-            ));
-        }
-        Ok(())
-    }
-
-    /// Resolves `hair_mesh`: a built-in name, else a path to a hair mesh file.
-    pub fn load_hair_mesh(&self) -> Result<HairMesh, PresetError> {
-        if let Some(mesh) = builtin::builtin(&self.hair_mesh) {
-            return Ok(mesh);
-        }
-        let name = self.hair_mesh.clone();
-        crate::formats::load_hair_mesh(Path::new(&self.hair_mesh)).map_err(|e| match e {
-            // Not there or not readable: perhaps a misspelt built-in.
-            hairmesh::file::FileError::Io { message, .. } => {
-                PresetError::HairMesh { name, message }
-            }
-            // Read, but not a valid hair mesh: say what is wrong with it.
-            invalid => PresetError::InvalidHairMesh {
-                name,
-                message: invalid.to_string(),
-            },
-        })
-    }
-
-    /// Resolves `--preset NAME|FILE`: a built-in name, else a JSON file path.
-    pub fn resolve(name_or_path: &str) -> Result<Preset, PresetError> {
-        if let Some(preset) = builtin_preset(name_or_path) {
-            return Ok(preset);
-        }
-        let path = Path::new(name_or_path);
-        if !path.exists() && !name_or_path.ends_with(".json") {
-            return Err(PresetError::UnknownPreset(name_or_path.to_string()));
-        }
-        let text = crate::files::read_text(path).map_err(|message| PresetError::Io {
-            path: name_or_path.to_string(),
-            message,
-        })?;
-        Preset::from_json(&text)
     }
 }

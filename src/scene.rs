@@ -25,10 +25,20 @@
 //! characters share `base`'s strand count, segments and width: one kernel
 //! generates them together, and vertex LOD halves one common segment count.
 
+use crate::formats::preset_hair_mesh;
 use crate::hairmesh::{builtin, HairMesh};
 use crate::hash::{hash2, unit_float};
 use crate::preset::{builtin_preset, Preset, PresetError};
 use glam::{Affine3A, Quat, Vec3};
+
+/// Why a scene could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error(transparent)]
+    Preset(#[from] PresetError),
+    #[error("a crowd has 1..={MAX_CHARACTERS} characters, not {0}")]
+    CrowdSize(u32),
+}
 
 /// Where a character stands: position of its head's origin, turn about +y
 /// (radians) and uniform scale.
@@ -122,7 +132,7 @@ const CROWD_PRESETS: [&str; 7] = [
 impl Scene {
     /// One character at the origin wearing `preset`.
     pub fn single(preset: &Preset) -> Result<Scene, PresetError> {
-        Ok(Self::single_with(preset, preset.load_hair_mesh()?))
+        Ok(Self::single_with(preset, preset_hair_mesh(preset)?))
     }
 
     /// One character at the origin wearing `preset` on `mesh` (a hair mesh
@@ -139,20 +149,14 @@ impl Scene {
     }
 
     /// `count` characters on a grid (see the module docs); the first wears `base`.
-    pub fn crowd(count: u32, base: &Preset) -> Result<Scene, String> {
-        Self::crowd_with(
-            count,
-            base,
-            base.load_hair_mesh().map_err(|e| e.to_string())?,
-        )
+    pub fn crowd(count: u32, base: &Preset) -> Result<Scene, SceneError> {
+        Self::crowd_with(count, base, preset_hair_mesh(base)?)
     }
 
     /// [`Scene::crowd`], the first character wearing `base` on `base_mesh`.
-    pub fn crowd_with(count: u32, base: &Preset, base_mesh: HairMesh) -> Result<Scene, String> {
+    pub fn crowd_with(count: u32, base: &Preset, base_mesh: HairMesh) -> Result<Scene, SceneError> {
         if count == 0 || count > MAX_CHARACTERS {
-            return Err(format!(
-                "a crowd has 1..={MAX_CHARACTERS} characters, not {count}"
-            ));
+            return Err(SceneError::CrowdSize(count));
         }
         let columns = (count as f32).sqrt().ceil() as u32;
         let mut characters = Vec::with_capacity(count as usize);

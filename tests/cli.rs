@@ -761,7 +761,7 @@ fn an_atomic_write_that_fails_part_way_keeps_the_previous_file() {
         writer.write_all(&[0u8; 100_000])?;
         Err(std::io::Error::other("disk full"))
     });
-    let err = result.expect_err("the writer failed");
+    let err = result.expect_err("the writer failed").to_string();
     assert!(
         err.contains("cannot write") && err.contains("disk full"),
         "{err}"
@@ -998,7 +998,7 @@ fn the_usda_reader_reads_what_usd_core_writes() {
     assert!(written.status.success(), "{}", stderr(&written));
     let report: serde_json::Value = serde_json::from_slice(&written.stdout).expect("JSON");
     let roots: Vec<[f64; 3]> = serde_json::from_value(report["roots"].clone()).unwrap();
-    let mut groom = hairmesh::formats::groom::Groom::read(&file).unwrap();
+    let mut groom = hairmesh::formats::read_groom(&file).unwrap();
     assert_eq!(groom.counts.len(), 3);
     // Pinned B-splines of 5 and 4 points (each end repeated twice, as Hydra
     // expands them): 6 and 5 segments of 4 samples, plus the end; the

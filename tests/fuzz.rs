@@ -224,7 +224,9 @@ fn obj_target(text: &str) -> Result<bool, String> {
 
 /// An accepted groom keeps its promises: counts add up, points are finite,
 /// and it places and resamples into finite vertices.
-fn check_groom(parsed: Result<Groom, String>) -> Result<bool, String> {
+fn check_groom(
+    parsed: Result<Groom, hairmesh::formats::groom::GroomError>,
+) -> Result<bool, String> {
     let Ok(mut groom) = parsed else {
         return Ok(false);
     };
@@ -306,7 +308,7 @@ fn seeds(target: &str) -> Vec<String> {
                 let mut preset = builtin_preset(name).expect("built-in");
                 preset.strands.count = 12;
                 preset.strands.segments = segments;
-                let mesh = preset.load_hair_mesh().expect("built-in mesh");
+                let mesh = hairmesh::formats::preset_hair_mesh(&preset).expect("built-in mesh");
                 let inputs = GeneratorInputs::new(&mesh, &preset);
                 let vertices = generate(&inputs);
                 let mut text = Vec::new();
@@ -412,7 +414,7 @@ fn hair_seed() -> Vec<u8> {
     let mut preset = builtin_preset("wavy").expect("built-in");
     preset.strands.count = 12;
     preset.strands.segments = 5;
-    let mesh = preset.load_hair_mesh().expect("built-in mesh");
+    let mesh = hairmesh::formats::preset_hair_mesh(&preset).expect("built-in mesh");
     let inputs = GeneratorInputs::new(&mesh, &preset);
     let vertices = generate(&inputs);
     let mut bytes = Vec::new();

@@ -10,8 +10,8 @@
 //! the adapter must be a CPU one, so goldens stay comparable.
 
 use glam::Vec3;
-use hairmesh::cli::{parse_camera, render_preset};
 use hairmesh::gpu::{GpuContext, GpuGenerator};
+use hairmesh::headless::{parse_camera, render_preset};
 use hairmesh::preset::{builtin_preset, builtin_presets, Preset};
 use hairmesh::strands::{generate, GeneratorInputs, StrandVertex};
 use libtest_mimic::{Arguments, Failed, Trial};
@@ -46,7 +46,7 @@ fn gpu() -> &'static GpuContext {
 const COMPARE_STRANDS: u32 = 1500;
 
 fn compare(preset: Preset) -> Result<(), Failed> {
-    compare_on_mesh(&preset.load_hair_mesh()?, &preset)
+    compare_on_mesh(&hairmesh::formats::preset_hair_mesh(&preset)?, &preset)
 }
 
 /// Generates `preset` on `mesh` with both generators and compares them.
@@ -327,7 +327,7 @@ fn a_look_split_across_dispatches_is_the_same_strands() -> Result<(), Failed> {
     let ctx = gpu();
     let mut preset = builtin_preset("curly").unwrap();
     preset.strands.count = COMPARE_STRANDS;
-    let inputs = GeneratorInputs::new(&preset.load_hair_mesh()?, &preset);
+    let inputs = GeneratorInputs::new(&hairmesh::formats::preset_hair_mesh(&preset)?, &preset);
     let generator = GpuGenerator::new(ctx);
     let whole = generator.generate(ctx, &inputs)?.read_back(ctx)?;
     let total = whole.len() as u64;
@@ -357,7 +357,7 @@ fn hair_shadows_hair() -> Result<(), Failed> {
     let ctx = gpu();
     let mut preset = builtin_preset("straight").unwrap();
     preset.strands.count = 20_000;
-    let mesh = preset.load_hair_mesh()?;
+    let mesh = hairmesh::formats::preset_hair_mesh(&preset)?;
     let strands = GpuGenerator::new(ctx).generate(ctx, &GeneratorInputs::new(&mesh, &preset))?;
     let renderer = Renderer::new(ctx, COLOR_FORMAT);
     let bounds = hairmesh::camera::scene_bounds(&mesh);
@@ -399,7 +399,10 @@ fn main() {
     trials.push(Trial::test("gpu_equals_cpu::triangles", || {
         let mut preset = builtin_preset("coily").unwrap();
         preset.strands.count = COMPARE_STRANDS;
-        compare_on_mesh(&triangulated(&preset.load_hair_mesh()?), &preset)
+        compare_on_mesh(
+            &triangulated(&hairmesh::formats::preset_hair_mesh(&preset)?),
+            &preset,
+        )
     }));
     trials.push(Trial::test(
         "export_on_gpu_matches_cpu",

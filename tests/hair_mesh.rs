@@ -278,7 +278,7 @@ fn built_in_meshes_are_small_distinct_and_valid() {
 fn the_ponytail_passes_through_its_tie_and_the_bangs_stop_above_the_brow() {
     let mut preset = common::small("straight", 4000);
     preset.hair_mesh = "ponytail".into();
-    let tie: Tie = preset.load_hair_mesh().unwrap().ties[0];
+    let tie: Tie = hairmesh::formats::preset_hair_mesh(&preset).unwrap().ties[0];
     let (inputs, vertices) = common::strands_of(&preset);
     let points = inputs.params.segments as usize + 1;
     for (index, strand) in vertices.chunks(points).enumerate() {

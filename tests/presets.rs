@@ -261,7 +261,7 @@ fn generation_is_deterministic_bit_for_bit() {
         );
         // One strand at a time (as a GPU invocation would) gives the same bits
         // as the threaded generator.
-        let mesh = preset.load_hair_mesh().unwrap();
+        let mesh = hairmesh::formats::preset_hair_mesh(&preset).unwrap();
         let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
         let n = inputs.vertices_per_strand();
         let mut one = vec![hairmesh::strands::StrandVertex::default(); n];

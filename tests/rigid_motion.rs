@@ -14,7 +14,7 @@ fn rotating_and_translating_the_hair_mesh_moves_every_styled_strand_rigidly() {
     );
     for name in ["wavy", "curly", "coily", "clumped", "frizzy", "ponytail"] {
         let preset = common::small(name, 600);
-        let mesh = preset.load_hair_mesh().unwrap();
+        let mesh = hairmesh::formats::preset_hair_mesh(&preset).unwrap();
         let moved_mesh = mesh.transformed(motion);
         let original = generate(&GeneratorInputs::new(&mesh, &preset));
         let moved = generate(&GeneratorInputs::new(&moved_mesh, &preset));

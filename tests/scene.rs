@@ -58,7 +58,10 @@ fn a_crowd_has_its_own_looks_and_meshes() {
         }
     }
     assert!(Scene::crowd(0, &base).is_err());
-    assert!(Scene::crowd(100_000, &base).unwrap_err().contains("1..="));
+    assert!(Scene::crowd(100_000, &base)
+        .unwrap_err()
+        .to_string()
+        .contains("1..="));
 }
 
 #[test]

@@ -114,7 +114,7 @@ fn a_bad_preset_file_or_link_leaves_the_look_as_it_was() {
         let err = state.load_json(bad).unwrap_err();
         assert_eq!(state.preset, before, "{bad}");
         assert!(!err.contains('\n'));
-        assert_eq!(state.notice.as_deref(), Some(err.as_str()));
+        assert_eq!(state.notice.as_deref(), Some(&*err));
     }
     let link = ViewerState::startup("#preset=curly&hair_mesh=/etc/passwd", None);
     assert_eq!(link.preset, builtin_preset("curly").unwrap());
@@ -328,7 +328,7 @@ fn dropped_files_load_by_kind_and_a_broken_one_changes_nothing() {
     // A groom: shown, with its report; styling stays as it was.
     let mut preset = curly.clone();
     preset.strands.count = 50;
-    let mesh = preset.load_hair_mesh().unwrap();
+    let mesh = hairmesh::formats::preset_hair_mesh(&preset).unwrap();
     let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
     let vertices = hairmesh::strands::generate(&inputs);
     let mut hair = Vec::new();
@@ -352,7 +352,7 @@ fn dropped_files_load_by_kind_and_a_broken_one_changes_nothing() {
     ] {
         let error = state.load_file(name, bytes).unwrap_err();
         assert!(error.contains(name) && !error.contains('\n'), "{error}");
-        assert_eq!(state.notice.as_deref(), Some(error.as_str()));
+        assert_eq!(state.notice.as_deref(), Some(&*error));
         let mut without_notice = state.clone();
         without_notice.notice = before.notice.clone();
         assert_eq!(without_notice, before, "{name} changed the state");
@@ -415,7 +415,7 @@ fn fit_hair_mesh_replaces_a_groom_with_its_fitted_look() {
 fn exported(look: &str, strands: u32, usda: bool) -> Vec<u8> {
     let mut preset = hairmesh::preset::builtin_preset(look).unwrap();
     preset.strands.count = strands;
-    let mesh = preset.load_hair_mesh().unwrap();
+    let mesh = hairmesh::formats::preset_hair_mesh(&preset).unwrap();
     let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
     let vertices = hairmesh::strands::generate(&inputs);
     let export = hairmesh::formats::StrandExport::new(&preset, &inputs, &vertices);

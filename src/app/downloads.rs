@@ -130,7 +130,7 @@ mod tests {
     fn a_download_made_in_slices_is_the_export_of_the_whole_look() {
         let mut preset = builtin_preset("curly").unwrap();
         preset.strands.count = 300;
-        let mesh = preset.load_hair_mesh().unwrap();
+        let mesh = crate::formats::preset_hair_mesh(&preset).unwrap();
         let mut job = StrandJob::new(&preset, &mesh, DownloadKind::StrandsHair);
         let mut steps = 0;
         let bytes = loop {

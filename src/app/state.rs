@@ -4,8 +4,15 @@
 
 use super::url;
 use crate::formats::groom::Groom;
+use crate::formats::FileKind;
 use crate::hairmesh::{builtin, HairMesh};
 use crate::preset::{builtin_preset, Preset, DEFAULT_PRESET};
+
+crate::message_error!(
+    /// Why the viewer refused something (a file, a look, a fit): the
+    /// notice it shows, naming the file or key.
+    ViewerError
+);
 
 /// The camera as the user steers it: orbit angles, zoom and pan (in units of
 /// the framing radius).
@@ -110,13 +117,14 @@ impl Default for ViewerState {
 /// A look the browser can show: its hair mesh must be built in, or the one
 /// loaded from a file (`custom`; a browser page cannot read a path on the
 /// user's disk).
-fn check_web_look(preset: &Preset, custom: Option<&str>) -> Result<(), String> {
+fn check_web_look(preset: &Preset, custom: Option<&str>) -> Result<(), ViewerError> {
     if builtin::builtin(&preset.hair_mesh).is_none() && custom != Some(preset.hair_mesh.as_str()) {
         return Err(format!(
             "hair_mesh {:?} is not a built-in hair mesh ({})",
             preset.hair_mesh,
             builtin::NAMES.join(", ")
-        ));
+        )
+        .into());
     }
     Ok(())
 }
@@ -179,9 +187,9 @@ impl ViewerState {
 
     /// Loads a preset document (a dropped or picked file). On any error the
     /// look stays as it was and the notice says why.
-    pub fn load_json(&mut self, text: &str) -> Result<(), String> {
+    pub fn load_json(&mut self, text: &str) -> Result<(), ViewerError> {
         let result = Preset::from_json(text)
-            .map_err(|e| e.to_string())
+            .map_err(|e| ViewerError(e.to_string()))
             .and_then(|preset| check_web_look(&preset, self.custom_name()).map(|()| preset));
         match result {
             Ok(preset) => {
@@ -192,7 +200,7 @@ impl ViewerState {
             Err(e) => {
                 let message = format!("preset not loaded: {e}");
                 self.notice = Some(message.clone());
-                Err(message)
+                Err(message.into())
             }
         }
     }
@@ -210,10 +218,10 @@ impl ViewerState {
     }
 
     /// The look's hair mesh: the loaded one when chosen, else the built-in.
-    pub fn hair_mesh(&self) -> Result<HairMesh, String> {
+    pub fn hair_mesh(&self) -> Result<HairMesh, ViewerError> {
         match &self.custom_mesh {
             Some((name, mesh)) if *name == self.preset.hair_mesh => Ok(mesh.clone()),
-            _ => self.preset.load_hair_mesh().map_err(|e| e.to_string()),
+            _ => crate::formats::preset_hair_mesh(&self.preset).map_err(|e| e.to_string().into()),
         }
     }
 
@@ -221,36 +229,28 @@ impl ViewerState {
     /// hair mesh (`.json` of the hair mesh format, or `.obj`) or a groom
     /// (`.hair`, `.usda`). On any error the state stays as it was and the
     /// notice says why, naming the file.
-    pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, String> {
+    pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, ViewerError> {
         let result = self.read_file(name, bytes);
         match &result {
             Ok(_) => self.loads += 1,
-            Err(e) => self.notice = Some(e.clone()),
+            Err(e) => self.notice = Some(e.to_string()),
         }
         result
     }
 
-    fn read_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, String> {
-        let extension = name
-            .rsplit_once('.')
-            .map(|(_, e)| e.to_ascii_lowercase())
-            .unwrap_or_default();
+    fn read_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, ViewerError> {
         let text =
             || std::str::from_utf8(bytes).map_err(|_| format!("{name} not loaded: not UTF-8 text"));
-        match extension.as_str() {
-            "json" if !text()?.contains(crate::hairmesh::file::FORMAT) => {
-                self.load_json(text()?).map_err(|e| format!("{name}: {e}"))?;
+        match FileKind::of_name(name) {
+            Some(FileKind::Json) if !text()?.contains(crate::hairmesh::file::FORMAT) => {
+                self.load_json(text()?)
+                    .map_err(|e| format!("{name}: {e}"))?;
                 self.groom = None;
                 Ok(Loaded::Preset)
             }
-            "json" | "obj" => {
-                let mesh = if extension == "obj" {
-                    let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
-                    crate::formats::obj::from_obj(text()?, stem)
-                } else {
-                    crate::hairmesh::file::from_json(text()?)
-                }
-                .map_err(|e| format!("{name} not loaded: {e}"))?;
+            Some(FileKind::Json | FileKind::Obj) => {
+                let mesh = crate::formats::hair_mesh_from_text(name, text()?)
+                    .map_err(|e| format!("{name} not loaded: {e}"))?;
                 self.custom_mesh = Some((name.to_string(), mesh));
                 self.preset.hair_mesh = name.to_string();
                 self.groom = None;
@@ -259,9 +259,12 @@ impl ViewerState {
                 ));
                 Ok(Loaded::HairMesh)
             }
-            "hair" | "usda" | "usd" | "usdc" | "usdz" => {
-                let mut groom = Groom::from_bytes(&extension, bytes).map_err(|e| format!("{name} not loaded: {e}"))?;
-                let placement = groom.place(None, None).map_err(|e| format!("{name} not loaded: {e}"))?;
+            Some(kind) if kind.is_groom() => {
+                let mut groom = crate::formats::groom_from_bytes(kind, bytes)
+                    .map_err(|e| format!("{name} not loaded: {e}"))?;
+                let placement = groom
+                    .place(None, None)
+                    .map_err(|e| format!("{name} not loaded: {e}"))?;
                 let report = groom.describe(&placement);
                 self.notice = Some(format!("{name}: {report}"));
                 self.groom = Some(LoadedGroom {
@@ -273,13 +276,14 @@ impl ViewerState {
             }
             _ => Err(format!(
                 "{name} not loaded: drop a preset (.json), a hair mesh (.json, .obj) or a groom (.hair, .usda)"
-            )),
+            )
+            .into()),
         }
     }
 
     /// Fits a hair mesh and a preset to the groom shown ("Fit hair mesh"):
     /// the fitted look replaces it, its styling live. Returns the report line.
-    pub fn fit_groom(&mut self) -> Result<String, String> {
+    pub fn fit_groom(&mut self) -> Result<String, ViewerError> {
         let Some(loaded) = &self.groom else {
             return Err("no groom to fit: drop a .hair or .usda file first".into());
         };

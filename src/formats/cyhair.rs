@@ -15,8 +15,8 @@
 //! thickness, and skips (with a note) the transparency and colour arrays,
 //! since the look's shading colours a drawn groom.
 
-use super::groom::Groom;
-use super::StrandExport;
+use super::export::StrandExport;
+use super::groom::{Groom, GroomError};
 use glam::Vec3;
 use std::io::{self, Write};
 
@@ -81,12 +81,13 @@ fn write_floats(out: &mut impl Write, values: impl Iterator<Item = f32>) -> io::
 }
 
 /// Reads a `.hair` file (see the module docs).
-pub fn read_hair(bytes: &[u8]) -> Result<Groom, String> {
+pub fn read_hair(bytes: &[u8]) -> Result<Groom, GroomError> {
     if bytes.len() < HEADER_BYTES {
         return Err(format!(
             "truncated: {} bytes, shorter than the {HEADER_BYTES}-byte cyHair header",
             bytes.len()
-        ));
+        )
+        .into());
     }
     if &bytes[0..4] != b"HAIR" {
         return Err("not a cyHair file: it does not start with \"HAIR\"".into());
@@ -96,10 +97,7 @@ pub fn read_hair(bytes: &[u8]) -> Result<Groom, String> {
     let default_thickness = f32::from_bits(word(20));
     let known = FLAG_SEGMENTS | FLAG_POINTS | FLAG_THICKNESS | FLAG_TRANSPARENCY | FLAG_COLOR;
     if flags & !known != 0 {
-        return Err(format!(
-            "unknown array flags {:#x} in the header",
-            flags & !known
-        ));
+        return Err(format!("unknown array flags {:#x} in the header", flags & !known).into());
     }
     if flags & FLAG_POINTS == 0 {
         return Err("the file has no points array (flag 2 is not set)".into());
@@ -124,7 +122,7 @@ pub fn read_hair(bytes: &[u8]) -> Result<Groom, String> {
                 "truncated: the {name} array of {strands} strands and {points} points needs bytes {at}..{}, the file has {}",
                 at + size,
                 bytes.len()
-            ));
+            ).into());
         }
         offsets[slot] = Some(at as usize);
         at += size;
@@ -139,7 +137,7 @@ pub fn read_hair(bytes: &[u8]) -> Result<Groom, String> {
             "the strands' point counts add up to {} ({strands} strands of {} points), but there are {points} points",
             n * (default_segments as u64 + 1),
             default_segments as u64 + 1
-        ));
+        ).into());
     }
     let counts: Vec<u32> = match offsets[0] {
         Some(offset) => bytes[offset..offset + 2 * strands as usize]

@@ -2,7 +2,7 @@
 //! layer), to be drawn by the same renderer as generated hair.
 //!
 //! ```text
-//!  .hair ─cyhair::read_hair─┐
+//!  .hair ─cyhair::read_hair─┐   (formats::read_groom picks the reader)
 //!                           ├─> Groom (points, counts, widths; file units, file up axis)
 //!  .usda ─usd::read_usda────┘      ─place(up, scale)─> Y-up centimetres
 //!                                  ─drawable(budget)─> StrandVertex[strands x (S+1)], root widths
@@ -28,7 +28,12 @@
 use crate::hash::{pcg_hash, unit_float};
 use crate::layout::StrandVertex;
 use glam::Vec3;
-use std::path::Path;
+
+crate::message_error!(
+    /// Why a groom could not be read or placed: one line saying what in the
+    /// file is wrong (the readers' messages name the element and its value).
+    GroomError
+);
 
 /// The largest groom file read, bytes: a 100 000-strand groom is about
 /// 100 MB as `.hair` and 150 MB as `.usda`.
@@ -90,56 +95,6 @@ pub struct Placement {
 }
 
 impl Groom {
-    /// Reads a groom file, choosing the reader by extension.
-    pub fn read(path: &Path) -> Result<Groom, String> {
-        let shown = path.display();
-        let extension = path
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase())
-            .unwrap_or_default();
-        if !matches!(
-            extension.as_str(),
-            "hair" | "usda" | "usd" | "usdc" | "usdz"
-        ) {
-            return Err(format!(
-                "groom {shown}: unsupported extension; a groom is a cyHair .hair or a text USD .usda file"
-            ));
-        }
-        let bytes = crate::files::read_bytes(path, MAX_GROOM_BYTES)
-            .map_err(|e| format!("cannot read groom {shown}: {e}"))?;
-        Self::from_bytes(&extension, &bytes).map_err(|e| format!("groom {shown}: {e}"))
-    }
-
-    /// [`Groom::read`], then [`Groom::place`]: the groom in Y-up
-    /// centimetres, and how it got there. Errors name the file.
-    pub fn read_placed(
-        path: &Path,
-        up: Option<UpAxis>,
-        scale: Option<f32>,
-    ) -> Result<(Groom, Placement), String> {
-        let mut groom = Self::read(path)?;
-        let placement = groom
-            .place(up, scale)
-            .map_err(|e| format!("groom {}: {e}", path.display()))?;
-        Ok((groom, placement))
-    }
-
-    /// Parses a groom from `bytes`, in the format `extension` names.
-    pub fn from_bytes(extension: &str, bytes: &[u8]) -> Result<Groom, String> {
-        match extension {
-            "hair" => super::cyhair::read_hair(bytes),
-            _ if bytes.starts_with(b"PXR-USDC") || bytes.starts_with(b"PK\x03\x04") => Err(
-                "binary USD (usdc or usdz) is not read: convert it to text with `usdcat IN -o OUT.usda`"
-                    .into(),
-            ),
-            _ => {
-                let text = std::str::from_utf8(bytes)
-                    .map_err(|e| format!("not a text USD layer: not UTF-8 ({e})"))?;
-                super::usd::read_usda(text)
-            }
-        }
-    }
-
     /// A groom from parsed arrays: checks that the counts add up and every
     /// point is finite, and drops strands of a single point (nothing to
     /// draw) with a note.
@@ -148,21 +103,18 @@ impl Groom {
         points: Vec<Vec3>,
         counts: Vec<u32>,
         widths: Option<Vec<f32>>,
-    ) -> Result<Groom, String> {
+    ) -> Result<Groom, GroomError> {
         let total: u64 = counts.iter().map(|&c| c as u64).sum();
         if total != points.len() as u64 {
             return Err(format!(
                 "the strands' point counts add up to {total}, but there are {} points",
                 points.len()
-            ));
+            )
+            .into());
         }
         if let Some(widths) = &widths {
             if widths.len() != points.len() {
-                return Err(format!(
-                    "{} widths for {} points",
-                    widths.len(),
-                    points.len()
-                ));
+                return Err(format!("{} widths for {} points", widths.len(), points.len()).into());
             }
         }
         for (strand, range) in strand_ranges(&counts).enumerate() {
@@ -173,13 +125,14 @@ impl Groom {
                     return Err(format!(
                         "point {k} of strand {strand} is {:?}: every point must be finite",
                         p.to_array()
-                    ));
+                    )
+                    .into());
                 }
                 if let Some(w) = widths.as_ref().map(|w| w[first + k]) {
                     if !(w.is_finite() && w >= 0.0) {
                         return Err(format!(
                             "the width of point {k} of strand {strand} is {w}: widths must be finite and not negative"
-                        ));
+                        ).into());
                     }
                 }
             }
@@ -235,7 +188,11 @@ impl Groom {
 
     /// Converts the groom to Y-up centimetres: `up` and `scale` (cm per
     /// file unit) override what the file records.
-    pub fn place(&mut self, up: Option<UpAxis>, scale: Option<f32>) -> Result<Placement, String> {
+    pub fn place(
+        &mut self,
+        up: Option<UpAxis>,
+        scale: Option<f32>,
+    ) -> Result<Placement, GroomError> {
         let up_axis = up.or(self.up_axis).unwrap_or(UpAxis::Y);
         let (cm_per_unit, scale_source) = match (scale, self.meters_per_unit) {
             (Some(s), _) => (s, "--scale"),
@@ -245,7 +202,8 @@ impl Groom {
         if !(cm_per_unit.is_finite() && cm_per_unit > 0.0) {
             return Err(format!(
                 "the scale is {cm_per_unit} cm per unit: it must be a positive number"
-            ));
+            )
+            .into());
         }
         for p in &mut self.points {
             let q = match up_axis {
@@ -262,7 +220,7 @@ impl Groom {
         if largest > MAX_COORDINATE {
             return Err(format!(
                 "placed at {cm_per_unit} cm per unit, the groom reaches {largest:e} cm from the origin (more than {MAX_COORDINATE} cm): give its units with --scale"
-            ));
+            ).into());
         }
         Ok(Placement {
             up_axis,
@@ -426,7 +384,10 @@ pub struct DrawableGroom {
 /// (`hairmesh mesh NAME --out mesh.png`): each root vertex's column as the
 /// hair mesh interpolates it (16 points from root to tip), and every edge
 /// of every layer once, all `width` cm wide.
-pub fn hair_mesh_wireframe(mesh: &crate::hairmesh::HairMesh, width: f32) -> Result<Groom, String> {
+pub fn hair_mesh_wireframe(
+    mesh: &crate::hairmesh::HairMesh,
+    width: f32,
+) -> Result<Groom, GroomError> {
     use crate::hairmesh::evaluate::{evaluate_point, HairMeshArrays};
     const COLUMN_POINTS: usize = 16;
     let arrays = HairMeshArrays::new(mesh);

@@ -1,142 +1,190 @@
-//! File formats other than the project's own JSON:
+//! Files in and out, and the one table that tells them apart.
 //!
 //! * grooms (explicit strands) out and in: cyHair `.hair` ([`cyhair`]) and
-//!   a text USD layer of `BasisCurves` ([`usd`]); read into a [`groom::Groom`];
+//!   a text USD layer of `BasisCurves` ([`usd`]), written from a
+//!   [`StrandExport`] ([`export`]) and read into a [`groom::Groom`];
 //! * hair meshes in and out as Wavefront OBJ ([`obj`]), beside the JSON of
-//!   [`crate::hairmesh::file`]: [`load_hair_mesh`] picks by extension.
+//!   [`crate::hairmesh::file`];
+//! * presets from files ([`resolve_preset`]) and the hair mesh a preset
+//!   names ([`preset_hair_mesh`]): the preset module itself owns no I/O.
 //!
-//! The export:
-//! Both formats carry the same strands ([`StrandExport`]): the generated
-//! points (root first, at uniform steps of w, so linear curves through them
-//! are exact), a width per point that tapers from `strands.width` at the
-//! root to [`TIP_WIDTH_FRACTION`] of it at the tip (as the renderer draws
-//! it), a linear RGB colour per point from the look's pigment and each
-//! strand's variation (the shader's formula), and each strand's root uv.
-//! Lengths are centimetres, +Y is up.
+//! Every choice by file name goes through [`FileKind::of_name`] and its
+//! table [`EXTENSIONS`]: the CLI, the viewer's drops and its downloads.
+//! The formats' modules parse and write bytes; this one reads files.
 
 pub mod cyhair;
+pub mod export;
 pub mod groom;
 pub mod obj;
 pub mod usd;
 
+pub use export::StrandExport;
+
 use crate::hairmesh::file::FileError;
-use crate::hairmesh::HairMesh;
+use crate::hairmesh::{builtin, HairMesh};
+use crate::preset::{builtin_preset, Preset, PresetError};
+use groom::{Groom, GroomError, Placement, UpAxis, MAX_GROOM_BYTES};
 use std::path::Path;
 
-use crate::layout::StrandVertex;
-use crate::preset::Preset;
-use crate::strands::GeneratorInputs;
-use glam::Vec3;
-
-/// A strand's width at the tip, as a fraction of its root width (the
-/// renderer's taper).
-pub const TIP_WIDTH_FRACTION: f32 = crate::gpu::renderer::TIP_WIDTH_FRACTION;
-
-/// What the writers need of a generated look.
-pub struct StrandExport<'a> {
-    /// Every strand's `segments + 1` vertices, strand by strand.
-    pub vertices: &'a [StrandVertex],
-    pub strand_count: u32,
-    pub segments: u32,
-    /// Root width (diameter), cm.
-    pub root_width: f32,
-    /// The look's absorption and per-strand pigment variation.
-    sigma_a: Vec3,
-    variation: f32,
-    /// Each strand's root uv on the scalp.
-    pub root_uv: Vec<[f32; 2]>,
-    /// One line on what made these strands.
-    pub info: String,
+/// What a file holds, as its extension says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// JSON: a preset, or a hair mesh (its `format` says which).
+    Json,
+    /// A hair mesh as Wavefront OBJ.
+    Obj,
+    /// A groom as cyHair `.hair`.
+    CyHair,
+    /// A groom as USD (only text layers are read).
+    Usd,
+    /// A picture.
+    Png,
 }
 
-impl<'a> StrandExport<'a> {
-    /// The export of `vertices`, generated from `inputs` for `preset`.
-    pub fn new(preset: &Preset, inputs: &GeneratorInputs, vertices: &'a [StrandVertex]) -> Self {
-        StrandExport {
-            vertices,
-            strand_count: preset.strands.count,
-            segments: preset.strands.segments,
-            root_width: preset.strands.width,
-            sigma_a: preset.shading.sigma_a(),
-            variation: preset.shading.variation,
-            root_uv: (0..preset.strands.count)
-                .map(|strand| crate::strands::strand_root_uv(inputs, strand).to_array())
-                .collect(),
-            info: format!(
-                "hairmesh {} on {}",
-                env!("CARGO_PKG_VERSION"),
-                preset.hair_mesh
-            ),
-        }
+/// Every extension hairmesh knows (lower case, without the dot).
+pub const EXTENSIONS: &[(&str, FileKind)] = &[
+    ("json", FileKind::Json),
+    ("obj", FileKind::Obj),
+    ("hair", FileKind::CyHair),
+    ("usda", FileKind::Usd),
+    ("usd", FileKind::Usd),
+    ("usdc", FileKind::Usd),
+    ("usdz", FileKind::Usd),
+    ("png", FileKind::Png),
+];
+
+impl FileKind {
+    /// The kind of a file named `name` (a path or a bare file name).
+    pub fn of_name(name: &str) -> Option<FileKind> {
+        let (_, extension) = name.rsplit_once('.')?;
+        EXTENSIONS
+            .iter()
+            .find(|(e, _)| e.eq_ignore_ascii_case(extension))
+            .map(|&(_, kind)| kind)
     }
 
-    /// Points per strand.
-    pub fn points_per_strand(&self) -> usize {
-        self.segments as usize + 1
+    /// The kind of `path`, by its extension.
+    pub fn of(path: &Path) -> Option<FileKind> {
+        let extension = path.extension()?.to_string_lossy();
+        Self::of_name(&format!(".{extension}"))
     }
 
-    /// Width (diameter, cm) at `vertex`.
-    pub fn width(&self, vertex: &StrandVertex) -> f32 {
-        self.root_width * (1.0 + (TIP_WIDTH_FRACTION - 1.0) * vertex.w)
+    /// Whether this kind holds a groom.
+    pub fn is_groom(self) -> bool {
+        matches!(self, FileKind::CyHair | FileKind::Usd)
     }
+}
 
-    /// Linear RGB colour at `vertex`: the shader's pigment, varied per
-    /// strand and a little lighter toward the tip.
-    pub fn colour(&self, vertex: &StrandVertex) -> [f32; 3] {
-        use crate::shading::{colour_from_sigma_a, strand_sigma_a};
-        colour_from_sigma_a(strand_sigma_a(
-            self.sigma_a,
-            vertex.shade,
-            self.variation,
-            vertex.w,
-        ))
-        .to_array()
+/// Resolves `--preset NAME|FILE`: a built-in name, else a JSON file path.
+pub fn resolve_preset(name_or_path: &str) -> Result<Preset, PresetError> {
+    if let Some(preset) = builtin_preset(name_or_path) {
+        return Ok(preset);
     }
+    let path = Path::new(name_or_path);
+    if !path.exists() && !name_or_path.ends_with(".json") {
+        return Err(PresetError::UnknownPreset(name_or_path.to_string()));
+    }
+    let text = crate::files::read_text(path).map_err(|e| PresetError::Io {
+        path: name_or_path.to_string(),
+        message: e.to_string(),
+    })?;
+    Preset::from_json(&text)
+}
 
-    /// The strands' bounds, widened by half the widest width (the extent
-    /// USD computes for curves).
-    pub fn extent(&self) -> (Vec3, Vec3) {
-        let mut min = Vec3::splat(f32::INFINITY);
-        let mut max = Vec3::splat(f32::NEG_INFINITY);
-        for v in self.vertices {
-            let p = Vec3::from(v.position);
-            min = min.min(p);
-            max = max.max(p);
-        }
-        let half = Vec3::splat(self.root_width * 0.5);
-        (min - half, max + half)
+/// The hair mesh `preset` names: a built-in name, else a hair mesh file.
+pub fn preset_hair_mesh(preset: &Preset) -> Result<HairMesh, PresetError> {
+    if let Some(mesh) = builtin::builtin(&preset.hair_mesh) {
+        return Ok(mesh);
     }
+    let name = preset.hair_mesh.clone();
+    load_hair_mesh(Path::new(&preset.hair_mesh)).map_err(|e| match e {
+        // Not there or not readable: perhaps a misspelt built-in.
+        FileError::Io { message, .. } => PresetError::HairMesh { name, message },
+        // Read, but not a valid hair mesh: say what is wrong with it.
+        invalid => PresetError::InvalidHairMesh {
+            name,
+            message: invalid.to_string(),
+        },
+    })
 }
 
 /// Reads and validates a hair mesh file: OBJ when the name ends in `.obj`,
 /// else the JSON format.
 pub fn load_hair_mesh(path: &Path) -> Result<HairMesh, FileError> {
-    let text = crate::files::read_text(path).map_err(|message| FileError::Io {
+    let text = crate::files::read_text(path).map_err(|e| FileError::Io {
         path: path.display().to_string(),
-        message,
+        message: e.to_string(),
     })?;
-    if has_extension(path, "obj") {
-        let stem = path
-            .file_stem()
-            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-        obj::from_obj(&text, &stem)
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    hair_mesh_from_text(&name, &text)
+}
+
+/// Parses the text of a hair mesh file named `name`: OBJ when the name
+/// ends in `.obj` (its stem names the mesh unless the file does), else the
+/// JSON format.
+pub fn hair_mesh_from_text(name: &str, text: &str) -> Result<HairMesh, FileError> {
+    if FileKind::of_name(name) == Some(FileKind::Obj) {
+        let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
+        let stem = stem.rsplit(['/', '\\']).next().unwrap_or(stem);
+        obj::from_obj(text, stem)
     } else {
-        crate::hairmesh::file::from_json(&text)
+        crate::hairmesh::file::from_json(text)
     }
 }
 
 /// `mesh` as the text of a file named `path`: OBJ when the name ends in
 /// `.obj`, else the JSON format (the counterpart of [`load_hair_mesh`]).
 pub fn hair_mesh_text(mesh: &HairMesh, path: &Path) -> String {
-    if has_extension(path, "obj") {
+    if FileKind::of(path) == Some(FileKind::Obj) {
         obj::to_obj(mesh)
     } else {
         crate::hairmesh::file::to_json(mesh)
     }
 }
 
-/// Whether `path`'s extension is `extension` (ASCII case ignored).
-pub fn has_extension(path: &Path, extension: &str) -> bool {
-    path.extension()
-        .is_some_and(|e| e.to_string_lossy().eq_ignore_ascii_case(extension))
+/// Reads a groom file, choosing the reader by extension.
+pub fn read_groom(path: &Path) -> Result<Groom, GroomError> {
+    let shown = path.display();
+    let kind = FileKind::of(path).filter(|kind| kind.is_groom());
+    let Some(kind) = kind else {
+        return Err(format!(
+            "groom {shown}: unsupported extension; a groom is a cyHair .hair or a text USD .usda file"
+        )
+        .into());
+    };
+    let bytes = crate::files::read_bytes(path, MAX_GROOM_BYTES)
+        .map_err(|e| format!("cannot read groom {shown}: {e}"))?;
+    groom_from_bytes(kind, &bytes).map_err(|e| format!("groom {shown}: {e}").into())
+}
+
+/// [`read_groom`], then [`Groom::place`]: the groom in Y-up centimetres,
+/// and how it got there. Errors name the file.
+pub fn read_groom_placed(
+    path: &Path,
+    up: Option<UpAxis>,
+    scale: Option<f32>,
+) -> Result<(Groom, Placement), GroomError> {
+    let mut groom = read_groom(path)?;
+    let placement = groom
+        .place(up, scale)
+        .map_err(|e| format!("groom {}: {e}", path.display()))?;
+    Ok((groom, placement))
+}
+
+/// Parses a groom of `kind` from `bytes`.
+pub fn groom_from_bytes(kind: FileKind, bytes: &[u8]) -> Result<Groom, GroomError> {
+    match kind {
+        FileKind::CyHair => cyhair::read_hair(bytes),
+        _ if bytes.starts_with(b"PXR-USDC") || bytes.starts_with(b"PK\x03\x04") => Err(
+            "binary USD (usdc or usdz) is not read: convert it to text with `usdcat IN -o OUT.usda`"
+                .into(),
+        ),
+        _ => {
+            let text = std::str::from_utf8(bytes)
+                .map_err(|e| format!("not a text USD layer: not UTF-8 ({e})"))?;
+            usd::read_usda(text)
+        }
+    }
 }

@@ -136,14 +136,14 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
         let keyword = words.next().unwrap_or_default();
         let rest: Vec<&str> = words.collect();
         let numbers = |count: std::ops::RangeInclusive<usize>, what: &str| {
-            parse_numbers(&rest, count, what).map_err(|m| error(line_number, m))
+            parse_numbers(&rest, count, what).map_err(|m| error(line_number, m.0))
         };
         match keyword {
             "#" => match rest.first().copied() {
                 Some("name") => name = rest[1..].join(" "),
                 Some("tie") => {
                     let t = parse_numbers(&rest[1..], 7..=7, "a tie (centre, axis, radius)")
-                        .map_err(|m| error(line_number, m))?;
+                        .map_err(|m| error(line_number, m.0))?;
                     ties.push(Tie {
                         centre: Vec3::new(t[0], t[1], t[2]),
                         axis: Vec3::new(t[3], t[4], t[5]),
@@ -162,7 +162,7 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
                     }
                     object.w = Some(
                         parse_numbers(&rest[1..], 1..=usize::MAX, "w values")
-                            .map_err(|m| error(line_number, m))?,
+                            .map_err(|m| error(line_number, m.0))?,
                     );
                 }
                 _ => {}
@@ -208,11 +208,11 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
                 for corner in &rest {
                     let mut parts = corner.split('/');
                     let v = resolve_index(parts.next().unwrap_or(""), vertex_total, "vertex")
-                        .map_err(|m| error(line_number, m))?;
+                        .map_err(|m| error(line_number, m.0))?;
                     let t = match parts.next() {
                         Some(t) if !t.is_empty() => Some(
                             resolve_index(t, uvs.len(), "texture coordinate")
-                                .map_err(|m| error(line_number, m))?,
+                                .map_err(|m| error(line_number, m.0))?,
                         ),
                         _ => None,
                     };
@@ -351,27 +351,32 @@ fn assemble(
     Ok(HairMesh::new(name, faces, uv, layers)?.with_ties(ties)?)
 }
 
+crate::message_error!(
+    /// What is wrong with one line (the caller adds its number).
+    LineProblem
+);
+
 /// `count` finite numbers.
 fn parse_numbers(
     words: &[&str],
     count: std::ops::RangeInclusive<usize>,
     what: &str,
-) -> Result<Vec<f32>, String> {
+) -> Result<Vec<f32>, LineProblem> {
     if !count.contains(&words.len()) {
-        return Err(format!("expected {what}, got {:?}", words.join(" ")));
+        return Err(format!("expected {what}, got {:?}", words.join(" ")).into());
     }
     words
         .iter()
         .map(|word| match word.parse::<f32>() {
             Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(format!("{word:?} is not a finite number (in {what})")),
+            _ => Err(format!("{word:?} is not a finite number (in {what})").into()),
         })
         .collect()
 }
 
 /// An OBJ index (1-based, or negative: counted back from the last defined)
 /// as a 0-based index below `defined`.
-fn resolve_index(text: &str, defined: usize, what: &str) -> Result<usize, String> {
+fn resolve_index(text: &str, defined: usize, what: &str) -> Result<usize, LineProblem> {
     let value: i64 = text
         .parse()
         .map_err(|_| format!("{text:?} is not a {what} index"))?;
@@ -381,9 +386,9 @@ fn resolve_index(text: &str, defined: usize, what: &str) -> Result<usize, String
         _ => -1,
     };
     if index < 0 || index >= defined as i64 {
-        return Err(format!(
-            "{what} index {value} is out of range ({defined} defined so far)"
-        ));
+        return Err(
+            format!("{what} index {value} is out of range ({defined} defined so far)").into(),
+        );
     }
     Ok(index as usize)
 }

@@ -17,7 +17,7 @@
 //! * `primvars:st`, the root uv of each strand (`uniform`), and
 //!   `primvars:displayColor`, each strand's mean colour (`uniform`, linear).
 
-use super::StrandExport;
+use super::export::StrandExport;
 use std::io::{self, Write};
 
 mod reader;

@@ -37,8 +37,11 @@ pub enum GpuError {
         limit: u64,
         remedy: &'static str,
     },
+    /// The scene's characters cannot share one set of GPU buffers.
     #[error("{0}")]
     Scene(String),
+    #[error(transparent)]
+    Plan(#[from] crate::lod::PlanError),
     #[error("reading back from the GPU failed: {0}")]
     Readback(String),
 }

@@ -169,8 +169,7 @@ impl SceneRenderer {
             &view,
             options.lod,
             vertex_budget(ctx),
-        )
-        .map_err(GpuError::Scene)?;
+        )?;
         self.strands.prepare(ctx, generator, &self.data, &plan)?;
         self.group = Some(renderer.strands_bind_group(ctx, &self.strands));
         self.stats = FrameStats {

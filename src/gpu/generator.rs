@@ -267,9 +267,7 @@ impl GpuGenerator {
     ) -> Result<Vec<StrandVertex>, GpuError> {
         let (scene, mut strands) = self.one_character(ctx, inputs)?;
         let full = scene.full_plan();
-        let chunks = full
-            .split(max_vertices.min(vertex_budget(ctx)))
-            .map_err(GpuError::Scene)?;
+        let chunks = full.split(max_vertices.min(vertex_budget(ctx)))?;
         let mut vertices = Vec::with_capacity(full.vertices as usize);
         for chunk in &chunks {
             strands.prepare(ctx, self, &scene, chunk)?;

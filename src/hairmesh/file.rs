@@ -153,9 +153,9 @@ pub fn from_json(text: &str) -> Result<HairMesh, FileError> {
 
 /// Reads and validates a hair mesh file.
 pub fn load(path: &Path) -> Result<HairMesh, FileError> {
-    let text = crate::files::read_text(path).map_err(|message| FileError::Io {
+    let text = crate::files::read_text(path).map_err(|e| FileError::Io {
         path: path.display().to_string(),
-        message,
+        message: e.to_string(),
     })?;
     from_json(&text)
 }

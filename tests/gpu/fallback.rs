@@ -2,10 +2,10 @@
 //! covers the pixels the main renderer covers, for one look and a crowd
 //! (the browser test runs it on WebGL2 itself).
 
-use hairmesh::cli::{parse_camera, render_scene, RenderOptions};
 use hairmesh::gpu::frame::scene_camera;
 use hairmesh::gpu::renderer::fallback::FallbackRenderer;
 use hairmesh::gpu::RenderSettings;
+use hairmesh::headless::{parse_camera, render_scene, RenderOptions};
 use hairmesh::preset::builtin_preset;
 use hairmesh::scene::Scene;
 use libtest_mimic::Failed;

@@ -3,9 +3,8 @@
 //! a groom covers the pixels the look covers.
 
 use super::{render_with_cli, scratch_dir};
-use hairmesh::cli::{parse_camera, GroomRender, Headless};
-use hairmesh::formats::groom::Groom;
 use hairmesh::formats::{cyhair, StrandExport};
+use hairmesh::headless::{parse_camera, GroomRender, Headless};
 use hairmesh::preset::{builtin_preset, Preset};
 use hairmesh::scene::Scene;
 use hairmesh::strands::{generate, GeneratorInputs};
@@ -67,12 +66,13 @@ pub fn hair_and_usda_of_one_look_draw_the_same_picture() -> Result<(), Failed> {
 
 pub fn an_exported_look_drawn_as_a_groom_covers_the_looks_pixels() -> Result<(), Failed> {
     let preset = look();
-    let mesh = preset.load_hair_mesh()?;
+    let mesh = hairmesh::formats::preset_hair_mesh(&preset)?;
     let inputs = GeneratorInputs::new(&mesh, &preset);
     let vertices = generate(&inputs);
     let mut bytes = Vec::new();
     cyhair::write_hair(&mut bytes, &StrandExport::new(&preset, &inputs, &vertices))?;
-    let mut groom = Groom::from_bytes("hair", &bytes)?;
+    let mut groom =
+        hairmesh::formats::groom_from_bytes(hairmesh::formats::FileKind::CyHair, &bytes)?;
     groom.place(None, None)?;
 
     let size = (200, 200);

@@ -3,7 +3,7 @@
 //! the physical fibre model (melanin darkens, redness reddens, blond hair
 //! lit from behind glows at its silhouette).
 
-use hairmesh::cli::{parse_camera, CameraArg, Headless, RenderOptions};
+use hairmesh::headless::{parse_camera, CameraArg, Headless, RenderOptions};
 use hairmesh::preset::{builtin_preset, Preset};
 use libtest_mimic::Failed;
 

@@ -23,7 +23,7 @@
 //! and unknown tokens are errors naming the prim; composition arcs
 //! (references, payloads, variants) are not followed, and say so in a note.
 
-use super::super::groom::{Groom, UpAxis};
+use super::super::groom::{Groom, GroomError, UpAxis};
 use glam::{DMat4, DQuat, DVec3, Vec3};
 
 /// Points evaluated on each segment of a cubic curve.
@@ -40,7 +40,7 @@ enum Token {
 }
 
 /// Splits the layer into tokens; comments are dropped.
-fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, String> {
+fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, GroomError> {
     let bytes = text.as_bytes();
     let mut tokens = Vec::new();
     let (mut i, mut line) = (0usize, 1usize);
@@ -69,7 +69,7 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, String> {
                 let mut value = String::new();
                 loop {
                     if i >= bytes.len() {
-                        return Err(format!("line {start_line}: a string is not closed"));
+                        return Err(format!("line {start_line}: a string is not closed").into());
                     }
                     if bytes[i] == c && (!triple || bytes[i..].starts_with(&[c, c, c])) {
                         i += delimiter;
@@ -77,7 +77,7 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, String> {
                     }
                     if bytes[i] == b'\n' {
                         if !triple {
-                            return Err(format!("line {start_line}: a string is not closed"));
+                            return Err(format!("line {start_line}: a string is not closed").into());
                         }
                         line += 1;
                     }
@@ -110,12 +110,12 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, String> {
                     && !(bytes[i] == close && (run == 1 || bytes[i..].starts_with(b"@@@")))
                 {
                     if bytes[i] == b'\n' {
-                        return Err(format!("line {line}: a path or asset is not closed"));
+                        return Err(format!("line {line}: a path or asset is not closed").into());
                     }
                     i += 1;
                 }
                 if i >= bytes.len() {
-                    return Err(format!("line {line}: a path or asset is not closed"));
+                    return Err(format!("line {line}: a path or asset is not closed").into());
                 }
                 i += run;
                 tokens.push((Token::Reference, line));
@@ -155,7 +155,8 @@ fn tokenize(text: &str) -> Result<Vec<(Token, usize)>, String> {
                 return Err(format!(
                     "line {line}: unexpected character {:?}",
                     text[i..].chars().next().unwrap_or('?')
-                ))
+                )
+                .into())
             }
         }
     }
@@ -222,7 +223,7 @@ impl Parser {
             .map_or(0, |t| t.1)
     }
 
-    fn next(&mut self) -> Result<Token, String> {
+    fn next(&mut self) -> Result<Token, GroomError> {
         let token = self
             .tokens
             .get(self.at)
@@ -234,11 +235,11 @@ impl Parser {
         Ok(token)
     }
 
-    fn error<T>(&self, message: impl std::fmt::Display) -> Result<T, String> {
-        Err(format!("line {}: {message}", self.line()))
+    fn error<T>(&self, message: impl std::fmt::Display) -> Result<T, GroomError> {
+        Err(format!("line {}: {message}", self.line()).into())
     }
 
-    fn expect(&mut self, punct: char) -> Result<(), String> {
+    fn expect(&mut self, punct: char) -> Result<(), GroomError> {
         match self.next()? {
             Token::Punct(c) if c == punct => Ok(()),
             other => {
@@ -257,7 +258,7 @@ impl Parser {
         }
     }
 
-    fn value(&mut self) -> Result<Value, String> {
+    fn value(&mut self) -> Result<Value, GroomError> {
         match self.next()? {
             Token::Number(n) => Ok(Value::Number(n)),
             Token::Text(t) => Ok(Value::Text(t)),
@@ -299,7 +300,7 @@ impl Parser {
 
     /// The items of a list or tuple up to `close`; numbers (and tuples of
     /// numbers) are kept flat, since a groom has millions of them.
-    fn sequence(&mut self, close: char) -> Result<Value, String> {
+    fn sequence(&mut self, close: char) -> Result<Value, GroomError> {
         let mut numbers: Vec<f64> = Vec::new();
         let mut arity = 0usize;
         let mut items: Vec<Value> = Vec::new();
@@ -350,7 +351,7 @@ impl Parser {
     }
 
     /// Skips a `( ... )` metadata block, returning its `key = value` pairs.
-    fn metadata(&mut self) -> Result<Vec<(String, Value)>, String> {
+    fn metadata(&mut self) -> Result<Vec<(String, Value)>, GroomError> {
         let mut pairs = Vec::new();
         self.expect('(')?;
         while !self.eat(')') {
@@ -444,13 +445,14 @@ struct Reading {
 }
 
 /// Reads every `BasisCurves` prim of a `.usda` layer (see the module docs).
-pub fn read_usda(text: &str) -> Result<Groom, String> {
+pub fn read_usda(text: &str) -> Result<Groom, GroomError> {
     let first_line = text.lines().next().unwrap_or("");
     if !first_line.starts_with("#usda ") {
         return Err(format!(
             "not a text USD layer: the first line is {:?}, expected \"#usda 1.0\"",
             first_line.chars().take(40).collect::<String>()
-        ));
+        )
+        .into());
     }
     let mut parser = Parser {
         tokens: tokenize(text)?,
@@ -465,12 +467,12 @@ pub fn read_usda(text: &str) -> Result<Groom, String> {
                     up_axis = match value.text() {
                         Some("Y") => UpAxis::Y,
                         Some("Z") => UpAxis::Z,
-                        _ => return Err(format!("upAxis is {value:?}: USD's up axis is \"Y\" or \"Z\"")),
+                        _ => return Err(format!("upAxis is {value:?}: USD's up axis is \"Y\" or \"Z\"").into()),
                     }
                 }
                 "metersPerUnit" => match value {
                     Value::Number(m) if m.is_finite() && m > 0.0 => meters_per_unit = m,
-                    other => return Err(format!("metersPerUnit is {other:?}: it must be a positive number")),
+                    other => return Err(format!("metersPerUnit is {other:?}: it must be a positive number").into()),
                 },
                 "subLayers" => return Err("the layer has subLayers, which are not followed: flatten it first (`usdcat --flatten IN -o OUT.usda`)".into()),
                 _ => {}
@@ -503,7 +505,7 @@ pub fn read_usda(text: &str) -> Result<Groom, String> {
                     .join(", ")
             )
         };
-        return Err(format!("no BasisCurves prim in the layer ({seen})"));
+        return Err(format!("no BasisCurves prim in the layer ({seen})").into());
     }
     let widths = if reading.widths.iter().all(Option::is_some) {
         Some(reading.widths.into_iter().flatten().collect())
@@ -532,7 +534,7 @@ fn prim(
     parent: &str,
     parent_transform: DMat4,
     reading: &mut Reading,
-) -> Result<(), String> {
+) -> Result<(), GroomError> {
     let specifier = match parser.next()? {
         Token::Word(w) if matches!(w.as_str(), "def" | "over" | "class") => w,
         other => {
@@ -620,7 +622,7 @@ fn prim(
         "NurbsCurves" | "HermiteCurves" => {
             return Err(format!(
                 "{path} is a {type_name} prim: only BasisCurves are read (export the groom as basis curves)"
-            ))
+            ).into())
         }
         "" => reading.other_prims.push(path.clone()),
         other => reading.other_prims.push(format!("{other} {path}")),
@@ -634,7 +636,7 @@ fn prim(
 }
 
 /// Skips a prim statement without reading it (its children are read later).
-fn skip_prim(parser: &mut Parser) -> Result<(), String> {
+fn skip_prim(parser: &mut Parser) -> Result<(), GroomError> {
     while !matches!(parser.peek(), Some(Token::Punct('{'))) {
         if parser.peek() == Some(&Token::Punct('(')) {
             skip_balanced(parser)?;
@@ -646,7 +648,7 @@ fn skip_prim(parser: &mut Parser) -> Result<(), String> {
 }
 
 /// Skips one bracketed group (`(...)`, `[...]` or `{...}`), or one token.
-fn skip_balanced(parser: &mut Parser) -> Result<(), String> {
+fn skip_balanced(parser: &mut Parser) -> Result<(), GroomError> {
     let mut depth = 0usize;
     loop {
         match parser.next()? {
@@ -661,7 +663,7 @@ fn skip_balanced(parser: &mut Parser) -> Result<(), String> {
 }
 
 /// Parses one property statement into `prim`'s attributes.
-fn property(parser: &mut Parser, prim: &mut Prim) -> Result<(), String> {
+fn property(parser: &mut Parser, prim: &mut Prim) -> Result<(), GroomError> {
     let line = parser.line();
     let mut words = Vec::new();
     while let Some(Token::Word(_)) = parser.peek() {
@@ -744,7 +746,7 @@ fn earliest_sample(attribute: &Attribute) -> Option<(f64, &Value)> {
 }
 
 /// `parent` times the prim's own `xformOpOrder`.
-fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, String> {
+fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, GroomError> {
     let Some(order) = prim.attribute("xformOpOrder") else {
         return Ok(parent);
     };
@@ -814,7 +816,9 @@ fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, String> {
                         'X' => DMat4::from_rotation_x(angles.x.to_radians()),
                         'Y' => DMat4::from_rotation_y(angles.y.to_radians()),
                         'Z' => DMat4::from_rotation_z(angles.z.to_radians()),
-                        _ => return Err(format!("{}: unknown transform op {name}", prim.path)),
+                        _ => {
+                            return Err(format!("{}: unknown transform op {name}", prim.path).into())
+                        }
                     };
                     m = r * m;
                 }
@@ -825,12 +829,7 @@ fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, String> {
             }
             // USD matrices are row-major with row vectors: the transpose of glam's.
             "transform" if v.len() == 16 => DMat4::from_cols_array(&v.try_into().expect("16")),
-            _ => {
-                return Err(format!(
-                    "{}: transform op {name} is not supported",
-                    prim.path
-                ))
-            }
+            _ => return Err(format!("{}: transform op {name} is not supported", prim.path).into()),
         };
         let op_matrix = if inverted {
             op_matrix.inverse()
@@ -840,7 +839,7 @@ fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, String> {
         matrix *= op_matrix;
     }
     if !matrix.is_finite() {
-        return Err(format!("{}: its transform is not finite", prim.path));
+        return Err(format!("{}: its transform is not finite", prim.path).into());
     }
     Ok(matrix)
 }
@@ -951,9 +950,9 @@ impl CurveLayout {
 }
 
 /// Evaluates one `BasisCurves` prim into `reading`.
-fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), String> {
+fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), GroomError> {
     let path = &prim.path;
-    let token = |name: &str, default: &str, allowed: &[&str]| -> Result<String, String> {
+    let token = |name: &str, default: &str, allowed: &[&str]| -> Result<String, GroomError> {
         match prim.attribute(name) {
             None => Ok(default.to_string()),
             Some(a) => match a.value.text() {
@@ -963,7 +962,8 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
                     a.line,
                     a.value.text().unwrap_or("(not a token)"),
                     allowed.join(", ")
-                )),
+                )
+                .into()),
             },
         }
     };
@@ -992,7 +992,8 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
             return Err(format!(
                 "line {}: {path}: curveVertexCounts is not a list of integers",
                 counts_attribute.line
-            ))
+            )
+            .into())
         }
     };
     let points_attribute =
@@ -1007,7 +1008,8 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
             return Err(format!(
                 "line {}: {path}: points is not a list of (x, y, z)",
                 points_attribute.line
-            ))
+            )
+            .into())
         }
     };
     let total: usize = counts.iter().sum();
@@ -1015,13 +1017,15 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
         return Err(format!(
             "{path}: curveVertexCounts add up to {total}, but there are {} points",
             points.len()
-        ));
+        )
+        .into());
     }
     if let Some(k) = points.iter().position(|p| !p.is_finite()) {
         return Err(format!(
             "{path}: point {k} is {:?}: every point must be finite",
             points[k].to_array()
-        ));
+        )
+        .into());
     }
     let cubic = kind == "cubic";
     let layouts: Vec<CurveLayout> = counts
@@ -1045,7 +1049,8 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
                         return Err(format!(
                             "line {}: {path}: widths is not a list of numbers",
                             a.line
-                        ))
+                        )
+                        .into())
                     }
                 },
             };
@@ -1067,13 +1072,13 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
                     .to_string(),
             };
             match expected(&interpolation) {
-                None => return Err(format!("line {}: {path}: widths interpolation {interpolation:?} is unknown", a.line)),
+                None => return Err(format!("line {}: {path}: widths interpolation {interpolation:?} is unknown", a.line).into()),
                 Some(n) if n != values.len() => {
                     return Err(format!(
                         "line {}: {path}: widths has {} values, but {interpolation} interpolation over these curves needs {n}",
                         a.line,
                         values.len()
-                    ))
+                    ).into())
                 }
                 _ => {}
             }
@@ -1081,7 +1086,8 @@ fn curves(prim: &Prim, transform: DMat4, reading: &mut Reading) -> Result<(), St
                 return Err(format!(
                     "line {}: {path}: a width is {w}: widths must be finite and not negative",
                     a.line
-                ));
+                )
+                .into());
             }
             Some((values, interpolation))
         }

@@ -24,8 +24,6 @@ use std::sync::atomic::{AtomicU32, Ordering};
 
 /// Fraction of light a single strand absorbs where it covers a texel fully.
 pub(super) const STRAND_OPACITY: f32 = 0.5;
-/// A strand's width at the tip, as a fraction of its root width.
-pub const TIP_WIDTH_FRACTION: f32 = 0.35;
 
 /// Bytes between draw uniform slots (WebGPU's default uniform offset alignment).
 const DRAW_SLOT: u64 = 256;

@@ -48,7 +48,7 @@ mod pipeline;
 mod shadows;
 
 pub use self::composite::FrameTargets;
-pub use self::hair::{level_shadow_stride, shadow_stride, TIP_WIDTH_FRACTION};
+pub use self::hair::{level_shadow_stride, shadow_stride};
 pub use self::head::head_vertices;
 pub use self::pipeline::COLOR_FORMAT;
 pub use self::shadows::SHADOW_MAP_SIZE;
@@ -292,7 +292,7 @@ pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUnif
         opacity_layers: light.opacity_layers,
         pixel_size: camera.pixel_size_at_unit_distance(settings.height),
         light_texel_size: light.texel_size,
-        tip_width_fraction: hair::TIP_WIDTH_FRACTION,
+        tip_width_fraction: crate::layout::TIP_WIDTH_FRACTION,
         strand_opacity: hair::STRAND_OPACITY,
         min_pixel_width: settings.min_pixel_width,
         oit_depth_scale: OIT_DEPTH_SCALE_CM,

@@ -1,0 +1,54 @@
+//! `hairmesh export`: the generated strands as cyHair `.hair` or text USD.
+
+use super::args::{Device, LookArgs};
+use super::error::CliError;
+use crate::formats::{self, FileKind, StrandExport};
+use crate::gpu::{GpuContext, GpuGenerator};
+use crate::strands::{generate, GeneratorInputs};
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct ExportArgs {
+    #[command(flatten)]
+    look: LookArgs,
+    /// Output file: .hair (cyHair) or .usda (text USD).
+    #[arg(long)]
+    out: PathBuf,
+    /// Generate on the CPU (the reference) or the GPU (read back).
+    #[arg(long, value_enum, default_value_t = Device::Cpu)]
+    on: Device,
+}
+
+pub fn run(args: ExportArgs) -> Result<String, CliError> {
+    let ExportArgs { look, out, on } = args;
+    let preset = look.resolve()?;
+    crate::files::check_output("--out", &out, &["hair", "usda"], &look.input_files(&preset))?;
+    let mesh = formats::preset_hair_mesh(&preset)?;
+    let inputs = GeneratorInputs::new(&mesh, &preset);
+    let vertices = match on {
+        Device::Cpu => generate(&inputs),
+        Device::Gpu => {
+            let ctx = pollster::block_on(GpuContext::headless())?;
+            eprintln!("adapter: {}", ctx.describe());
+            let generator = GpuGenerator::new(&ctx);
+            generator.generate_and_read_back(&ctx, &inputs, u64::MAX)?
+        }
+    };
+    let strands = StrandExport::new(&preset, &inputs, &vertices);
+    let usd = FileKind::of(&out) == Some(FileKind::Usd);
+    crate::files::write_atomically(&out, |writer| {
+        if usd {
+            formats::usd::write_usda(writer, std::slice::from_ref(&strands))
+        } else {
+            formats::cyhair::write_hair(writer, &strands)
+        }
+    })?;
+    eprintln!(
+        "wrote {} strands x {} points to {}",
+        preset.strands.count,
+        preset.strands.segments + 1,
+        out.display()
+    );
+    Ok(String::new())
+}

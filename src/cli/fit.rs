@@ -1,0 +1,147 @@
+//! `hairmesh fit`: a hair mesh and a preset fitted to a groom, and the
+//! report of how close they come.
+
+use super::args::{parse_scale, Switch};
+use super::error::CliError;
+use crate::files;
+use crate::fit::{Fit, FitOptions, FitReport};
+use crate::formats::groom::UpAxis;
+use clap::Args;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub struct FitArgs {
+    /// A cyHair .hair or text USD .usda file.
+    groom: PathBuf,
+    /// The preset to write (.json); it names the hair mesh file.
+    #[arg(long)]
+    out: PathBuf,
+    /// The hair mesh to write (.json or .obj); default: beside --out, NAME.hair-mesh.json.
+    #[arg(long)]
+    mesh_out: Option<PathBuf>,
+    /// Layers after the root layer.
+    #[arg(long, default_value_t = FitOptions::default().layers)]
+    layers: u32,
+    /// Root layer faces to aim for.
+    #[arg(long, default_value_t = FitOptions::default().faces)]
+    faces: u32,
+    /// The groom's up axis (default: what the file records).
+    #[arg(long, value_enum)]
+    up: Option<UpAxis>,
+    /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
+    #[arg(long, value_parser = parse_scale)]
+    scale: Option<f32>,
+    /// Push the hair mesh's columns outside the built-in head (for grooms
+    /// made on it): on or off.
+    #[arg(long, value_enum, default_value_t = Switch::Off)]
+    head: Switch,
+    /// Print the figures as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Where the hair mesh goes without `--mesh-out`: beside the preset.
+fn default_mesh_path(preset_path: &Path) -> PathBuf {
+    let stem = preset_path
+        .file_stem()
+        .map_or_else(|| "fit".into(), |s| s.to_string_lossy().into_owned());
+    preset_path.with_file_name(format!("{stem}.hair-mesh.json"))
+}
+
+pub fn run(args: FitArgs) -> Result<String, CliError> {
+    let preset_path = &args.out;
+    let mesh_path = args
+        .mesh_out
+        .clone()
+        .unwrap_or_else(|| default_mesh_path(preset_path));
+    let groom_input = std::slice::from_ref(&args.groom);
+    files::check_output("--out", preset_path, &["json"], groom_input)?;
+    files::check_output("--mesh-out", &mesh_path, &["json", "obj"], groom_input)?;
+    if files::same_file(preset_path, &mesh_path) {
+        return Err(CliError::Usage(format!(
+            "--mesh-out {}: is --out; give the hair mesh its own file",
+            mesh_path.display()
+        )));
+    }
+    let options = FitOptions {
+        layers: args.layers,
+        faces: args.faces,
+        head: args.head == Switch::On,
+    };
+    options.validate()?;
+    let (groom, placement) = crate::formats::read_groom_placed(&args.groom, args.up, args.scale)?;
+    eprintln!("{}", groom.describe(&placement));
+    let mesh_name = mesh_path.to_string_lossy().into_owned();
+    let groom_bytes = std::fs::metadata(&args.groom).map_or(0, |m| m.len());
+    let fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
+    let mesh_text = crate::formats::hair_mesh_text(&fitted.mesh, &mesh_path);
+    super::output::write_text(&mesh_path, &mesh_text)?;
+    super::output::write_text(preset_path, &fitted.preset.to_json_pretty())?;
+    if args.json {
+        let json = serde_json::to_string_pretty(&fitted.report).expect("plain numbers");
+        return Ok(json + "\n");
+    }
+    Ok(report_text(&fitted, &mesh_path, preset_path))
+}
+
+/// The fit's report as the terminal shows it, a figure a line.
+fn report_text(fitted: &Fit, mesh_path: &Path, preset_path: &Path) -> String {
+    let mut out = String::new();
+    let r: &FitReport = &fitted.report;
+    let _ = writeln!(
+        out,
+        "hair mesh      {} ({} faces, {} layers)",
+        mesh_path.display(),
+        r.faces,
+        r.layers
+    );
+    let _ = writeln!(
+        out,
+        "preset         {} ({} strands)",
+        preset_path.display(),
+        r.strands
+    );
+    let _ = writeln!(
+        out,
+        "error          {:.2}% of the {:.1} cm diagonal (symmetric mean closest-point distance)",
+        r.error * 100.0,
+        r.diagonal_cm
+    );
+    let _ = writeln!(out, "root error     {:.2}%", r.root_error * 100.0);
+    let _ = writeln!(
+        out,
+        "size           {:.0}x smaller ({} bytes of groom file; {} of preset and hair mesh data)",
+        r.size_ratio, r.groom_bytes, r.fitted_bytes
+    );
+    let _ = writeln!(
+        out,
+        "turning        {:.3} rad/cm in the groom, {:.3} in the fit",
+        r.groom_turning_per_cm, r.fitted_turning_per_cm
+    );
+    let _ = writeln!(
+        out,
+        "tips gathered  {:.1}% of nearby pairs in the groom, {:.1}% in the fit (clumping)",
+        r.groom_tip_gathering * 100.0,
+        r.fitted_tip_gathering * 100.0
+    );
+    let _ = writeln!(
+        out,
+        "tip spread     {:.2} in the groom, {:.2} in the fit (tip over root distance of nearby pairs; fuzz)",
+        r.groom_tip_spread, r.fitted_tip_spread
+    );
+    let p = &fitted.preset;
+    let _ = writeln!(
+        out,
+        "styling        curl {:.2} cm x {:.1} turns, kink {:.2} cm, clump {:.0}% of {}x{} (tip {:.2} cm), fuzz {:.2} cm",
+        p.curl.amplitude,
+        p.curl.rotations,
+        p.kink.amplitude,
+        p.clump.percentage * 100.0,
+        p.clump.grid,
+        p.clump.grid,
+        p.clump.thickness,
+        p.fuzz.amplitude
+    );
+    out
+}

@@ -1,0 +1,74 @@
+//! `hairmesh render`: the look, a crowd or a groom file, drawn headless to
+//! a PNG.
+
+use super::args::{parse_size, GroomArgs, LookArgs, SceneArgs, SceneKind, Switch};
+use super::error::CliError;
+use crate::formats::read_groom_placed;
+use crate::headless::{parse_camera, render_scene, CameraArg, GroomRender, Headless};
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    look: LookArgs,
+    /// Image size in pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "960x960", value_parser = parse_size)]
+    size: (u32, u32),
+    /// A named view (front, three-quarter, side, back, top) or YAW,PITCH[,ZOOM]
+    /// in degrees (yaw turns from the face toward the character's left).
+    #[arg(long, default_value = "three-quarter", value_parser = parse_camera, allow_hyphen_values = true)]
+    camera: CameraArg,
+    /// Output file (.png).
+    #[arg(long)]
+    out: PathBuf,
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[command(flatten)]
+    groom: GroomArgs,
+}
+
+pub fn run(args: RenderArgs) -> Result<String, CliError> {
+    let RenderArgs {
+        look,
+        size,
+        camera,
+        out,
+        scene,
+        groom,
+    } = args;
+    let preset = look.resolve()?;
+    let mut inputs = look.input_files(&preset);
+    inputs.extend(groom.groom.clone());
+    crate::files::check_output("--out", &out, &["png"], &inputs)?;
+    let image = match &groom.groom {
+        Some(path) => {
+            if scene.scene == SceneKind::Crowd || scene.explicit {
+                return Err(CliError::Usage(
+                    "--groom draws one groom: --scene crowd and --explicit do not apply".into(),
+                ));
+            }
+            let (strands, placement) = read_groom_placed(path, groom.up, groom.scale)?;
+            eprintln!("{}", strands.describe(&placement));
+            for note in &strands.notes {
+                eprintln!("note: {note}");
+            }
+            let options = GroomRender {
+                head: groom.head == Switch::On,
+                light: scene.light,
+                ribbon_pixels: scene.ribbon_pixels,
+                framing: None,
+            };
+            Headless::new()?.render_groom(&strands, &preset, size, camera, &options)?
+        }
+        None if groom.head == Switch::Off => {
+            return Err(CliError::Usage(
+                "--head off applies to --groom; a generated look is drawn on its head".into(),
+            ))
+        }
+        None => render_scene(&preset, size, camera, &scene.options())?,
+    };
+    super::output::write_png(&out, &image)?;
+    eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
+    Ok(String::new())
+}

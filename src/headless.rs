@@ -1,0 +1,217 @@
+//! The off-screen renderer: a device, the generator and the renderer,
+//! drawing a look, a crowd or a groom into an image. The CLI's `render`,
+//! `mesh` and `aa`, the benchmark and the snapshot tests all draw through
+//! it, so that what a test checks is what a user gets.
+//!
+//! ```text
+//!  Preset ─Scene::single / crowd─> SceneRenderer ─┐
+//!  Groom (placed) ─────────────> GroomRenderer ───┴─ render_to_image ─> RgbaImage
+//! ```
+
+use crate::camera::{ArgumentError, LightDirection, OrbitCamera};
+use crate::formats::groom::Groom;
+use crate::gpu::frame::scene_camera;
+use crate::gpu::{
+    FrameOptions, GpuContext, GpuError, GpuGenerator, GroomRenderer, RenderSettings, Renderer,
+    SceneRenderer, StrandMode,
+};
+use crate::preset::Preset;
+use crate::scene::{Motion, Scene, SceneError};
+use image::RgbaImage;
+
+/// Why an off-screen render failed.
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error("renderer returned a short image")]
+    ShortImage,
+}
+
+impl From<crate::preset::PresetError> for HeadlessError {
+    fn from(error: crate::preset::PresetError) -> Self {
+        HeadlessError::Scene(error.into())
+    }
+}
+
+/// Where the camera looks from, relative to the framed hair and head.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraArg {
+    pub yaw: f32,
+    pub pitch: f32,
+    pub zoom: f32,
+}
+
+/// Parses `--camera`: a named view or `YAW,PITCH[,ZOOM]`.
+pub fn parse_camera(text: &str) -> Result<CameraArg, ArgumentError> {
+    let named = |yaw, pitch, zoom| Ok(CameraArg { yaw, pitch, zoom });
+    match text {
+        "front" => return named(0.0, 5.0, 1.0),
+        "three-quarter" => return named(35.0, 10.0, 1.0),
+        "side" => return named(90.0, 5.0, 1.0),
+        "back" => return named(180.0, 10.0, 1.0),
+        "top" => return named(20.0, 60.0, 1.0),
+        "close" => return named(35.0, 15.0, 2.2),
+        _ => {}
+    }
+    let numbers: Result<Vec<f32>, _> = text.split(',').map(|s| s.trim().parse::<f32>()).collect();
+    let pitch_ok = |pitch: &f32| (-89.0..=89.0).contains(pitch);
+    match numbers.as_deref() {
+        Ok([yaw, pitch]) if yaw.is_finite() && pitch_ok(pitch) => named(*yaw, *pitch, 1.0),
+        Ok([yaw, pitch, zoom])
+            if yaw.is_finite() && pitch_ok(pitch) && (0.1..=20.0).contains(zoom) =>
+        {
+            named(*yaw, *pitch, *zoom)
+        }
+        _ => Err(format!(
+            "expected front, three-quarter, side, back, top, close or YAW,PITCH[,ZOOM] (pitch within ±89, zoom 0.1..20), got {text:?}"
+        )
+        .into()),
+    }
+}
+
+/// What `render` draws besides the look and the camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Characters: 1 is the look alone, more a crowd (see [`Scene::crowd`]).
+    pub characters: u32,
+    pub frame: FrameOptions,
+    pub mode: StrandMode,
+    pub light: LightDirection,
+    /// Narrowest ribbon, pixels.
+    pub ribbon_pixels: f32,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            characters: 1,
+            frame: FrameOptions {
+                time: 0.0,
+                motion: Motion::STILL,
+                lod: None,
+            },
+            mode: StrandMode::OnTheFly,
+            light: LightDirection::default(),
+            ribbon_pixels: crate::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH,
+        }
+    }
+}
+
+/// How `render --groom` draws a groom.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroomRender {
+    /// Draw the built-in head.
+    pub head: bool,
+    pub light: LightDirection,
+    pub ribbon_pixels: f32,
+    /// The box the camera frames and the shadows cover; `None`: the groom's
+    /// (and the head's). The tests give a look's, to compare like with like.
+    pub framing: Option<(glam::Vec3, glam::Vec3)>,
+}
+
+/// Generates and renders `preset` headless at full detail, at rest; shared
+/// by `render` and the snapshot tests.
+pub fn render_preset(
+    preset: &Preset,
+    size: (u32, u32),
+    camera: CameraArg,
+) -> Result<RgbaImage, HeadlessError> {
+    render_scene(preset, size, camera, &RenderOptions::default())
+}
+
+/// Generates and renders a scene of `options.characters` wearing `preset`
+/// (a crowd when more than one) headless.
+pub fn render_scene(
+    preset: &Preset,
+    size: (u32, u32),
+    camera: CameraArg,
+    options: &RenderOptions,
+) -> Result<RgbaImage, HeadlessError> {
+    Headless::new()?.render(preset, size, camera, options)
+}
+
+/// A headless device with its generator and renderer, for several renders
+/// (the pipelines are built once).
+pub struct Headless {
+    ctx: GpuContext,
+    generator: GpuGenerator,
+    renderer: Renderer,
+}
+
+impl Headless {
+    pub fn new() -> Result<Self, HeadlessError> {
+        let ctx = pollster::block_on(GpuContext::headless())?;
+        let generator = GpuGenerator::new(&ctx);
+        let renderer = Renderer::new(&ctx, crate::gpu::renderer::COLOR_FORMAT);
+        Ok(Headless {
+            ctx,
+            generator,
+            renderer,
+        })
+    }
+
+    /// Generates and renders `options.characters` wearing `preset`.
+    pub fn render(
+        &mut self,
+        preset: &Preset,
+        size: (u32, u32),
+        camera: CameraArg,
+        options: &RenderOptions,
+    ) -> Result<RgbaImage, HeadlessError> {
+        let scene = if options.characters == 1 {
+            Scene::single(preset)?
+        } else {
+            Scene::crowd(options.characters, preset)?
+        };
+        let settings = RenderSettings {
+            light: options.light,
+            min_pixel_width: options.ribbon_pixels,
+            ..RenderSettings::new(
+                size.0,
+                size.1,
+                scene_camera(&scene, camera.yaw, camera.pitch, camera.zoom),
+                scene.bounds(),
+            )
+        };
+        let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
+        let mut frame = SceneRenderer::new(ctx, generator, renderer, scene, options.mode)?;
+        let pixels = frame.render_to_image(ctx, generator, renderer, &settings, &options.frame)?;
+        RgbaImage::from_raw(size.0, size.1, pixels).ok_or(HeadlessError::ShortImage)
+    }
+
+    /// Draws `groom` (placed) with `preset`'s shading and width.
+    pub fn render_groom(
+        &mut self,
+        groom: &Groom,
+        preset: &Preset,
+        size: (u32, u32),
+        camera: CameraArg,
+        options: &GroomRender,
+    ) -> Result<RgbaImage, HeadlessError> {
+        let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
+        let drawn = GroomRenderer::new(
+            ctx,
+            generator,
+            renderer,
+            groom,
+            &preset.shading,
+            preset.strands.width,
+            options.head,
+        )?;
+        let bounds = options.framing.unwrap_or_else(|| drawn.scene_bounds());
+        let view = match options.framing {
+            Some(framing) => OrbitCamera::focused(framing, camera.yaw, camera.pitch, camera.zoom),
+            None => drawn.camera(camera.yaw, camera.pitch, camera.zoom),
+        };
+        let settings = RenderSettings {
+            light: options.light,
+            min_pixel_width: options.ribbon_pixels,
+            ..RenderSettings::new(size.0, size.1, view, bounds)
+        };
+        let pixels = drawn.render_to_image(ctx, renderer, &settings)?;
+        RgbaImage::from_raw(size.0, size.1, pixels).ok_or(HeadlessError::ShortImage)
+    }
+}
