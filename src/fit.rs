@@ -166,34 +166,11 @@ pub fn fit(
     let buckets = Buckets::new(&uv, grid);
     let cell = 1.0 / grid as f32;
 
-    // Root layer faces: the occupied cells; vertices: their corners.
-    let mut vertex_of = vec![u32::MAX; ((grid + 1) * (grid + 1)) as usize];
-    let mut face_of_cell = vec![u32::MAX; (grid * grid) as usize];
-    let mut vertex_uv = Vec::new();
-    let mut faces = Vec::new();
-    for row in 0..grid {
-        for column in 0..grid {
-            if buckets.cell(column, row).is_empty() {
-                continue;
-            }
-            let mut corner = |c: u32, r: u32| {
-                let index = (r * (grid + 1) + c) as usize;
-                if vertex_of[index] == u32::MAX {
-                    vertex_of[index] = vertex_uv.len() as u32;
-                    vertex_uv.push(Vec2::new(c as f32, r as f32) * cell);
-                }
-                vertex_of[index]
-            };
-            let face = [
-                corner(column, row),
-                corner(column + 1, row),
-                corner(column + 1, row + 1),
-                corner(column, row + 1),
-            ];
-            face_of_cell[(row * grid + column) as usize] = faces.len() as u32;
-            faces.push(face);
-        }
-    }
+    let RootLayer {
+        faces,
+        vertex_uv,
+        face_of_cell,
+    } = root_layer(&buckets, grid);
     // Faces wound counter-clockwise seen from outside (the generator does
     // not care, the head's scalp tint and the validation of areas do not
     // either): keep the uv orientation.
@@ -257,6 +234,51 @@ pub fn fit(
         preset,
         report,
     })
+}
+
+/// The root layer in the groom's uv: a face for every occupied grid cell,
+/// a vertex for every corner of one.
+struct RootLayer {
+    faces: Vec<[u32; 4]>,
+    vertex_uv: Vec<Vec2>,
+    /// The face of each cell (row-major), `u32::MAX` where none.
+    face_of_cell: Vec<u32>,
+}
+
+fn root_layer(buckets: &Buckets, grid: u32) -> RootLayer {
+    let cell = 1.0 / grid as f32;
+    let mut vertex_of = vec![u32::MAX; ((grid + 1) * (grid + 1)) as usize];
+    let mut face_of_cell = vec![u32::MAX; (grid * grid) as usize];
+    let mut vertex_uv = Vec::new();
+    let mut faces = Vec::new();
+    for row in 0..grid {
+        for column in 0..grid {
+            if buckets.cell(column, row).is_empty() {
+                continue;
+            }
+            let mut corner = |c: u32, r: u32| {
+                let index = (r * (grid + 1) + c) as usize;
+                if vertex_of[index] == u32::MAX {
+                    vertex_of[index] = vertex_uv.len() as u32;
+                    vertex_uv.push(Vec2::new(c as f32, r as f32) * cell);
+                }
+                vertex_of[index]
+            };
+            let face = [
+                corner(column, row),
+                corner(column + 1, row),
+                corner(column + 1, row + 1),
+                corner(column, row + 1),
+            ];
+            face_of_cell[(row * grid + column) as usize] = faces.len() as u32;
+            faces.push(face);
+        }
+    }
+    RootLayer {
+        faces,
+        vertex_uv,
+        face_of_cell,
+    }
 }
 
 /// Every strand at [`SAMPLES`] points evenly along its length.

@@ -43,6 +43,7 @@ pub mod head;
 pub mod json;
 pub mod layout;
 pub mod lod;
+pub mod math;
 pub mod noise;
 pub mod preset;
 pub mod scene;

@@ -1,6 +1,6 @@
 // Small helpers with the exact conventions of their Rust twins.
 
-// Mirrors `pow_safe` in src/style/mod.rs: x^0 = 1 (also 0^0), 0^e = 0.
+// Mirrors `pow_safe` in src/math.rs: x^0 = 1 (also 0^0), 0^e = 0.
 // WGSL's pow is undefined for a base of 0, so the cases are spelled out.
 fn pow_safe(base: f32, exponent: f32) -> f32 {
     if (exponent == 0.0) {

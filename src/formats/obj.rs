@@ -139,34 +139,8 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
             parse_numbers(&rest, count, what).map_err(|m| error(line_number, m.0))
         };
         match keyword {
-            "#" => match rest.first().copied() {
-                Some("name") => name = rest[1..].join(" "),
-                Some("tie") => {
-                    let t = parse_numbers(&rest[1..], 7..=7, "a tie (centre, axis, radius)")
-                        .map_err(|m| error(line_number, m.0))?;
-                    ties.push(Tie {
-                        centre: Vec3::new(t[0], t[1], t[2]),
-                        axis: Vec3::new(t[3], t[4], t[5]),
-                        radius: t[6],
-                    });
-                }
-                Some("w") => {
-                    let object = objects.last_mut().ok_or_else(|| {
-                        error(line_number, "a \"# w\" line before the first \"o\"".into())
-                    })?;
-                    if object.w.is_some() {
-                        return Err(error(
-                            line_number,
-                            format!("a second \"# w\" line in object {:?}", object.name),
-                        ));
-                    }
-                    object.w = Some(
-                        parse_numbers(&rest[1..], 1..=usize::MAX, "w values")
-                            .map_err(|m| error(line_number, m.0))?,
-                    );
-                }
-                _ => {}
-            },
+            "#" => comment(&rest, &mut name, &mut ties, objects.last_mut())
+                .map_err(|m| error(line_number, m.0))?,
             _ if keyword.starts_with('#') => {}
             "o" => objects.push(ObjectBlock {
                 name: rest.join(" "),
@@ -195,29 +169,8 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
                 let object = objects
                     .last_mut()
                     .ok_or_else(|| error(line_number, "a face before the first \"o\"".into()))?;
-                if !(3..=4).contains(&rest.len()) {
-                    return Err(error(
-                        line_number,
-                        format!(
-                            "a face has {} corners; faces must be triangles or quads",
-                            rest.len()
-                        ),
-                    ));
-                }
-                let mut corners = Vec::with_capacity(4);
-                for corner in &rest {
-                    let mut parts = corner.split('/');
-                    let v = resolve_index(parts.next().unwrap_or(""), vertex_total, "vertex")
-                        .map_err(|m| error(line_number, m.0))?;
-                    let t = match parts.next() {
-                        Some(t) if !t.is_empty() => Some(
-                            resolve_index(t, uvs.len(), "texture coordinate")
-                                .map_err(|m| error(line_number, m.0))?,
-                        ),
-                        _ => None,
-                    };
-                    corners.push((v, t));
-                }
+                let corners = parse_face(&rest, vertex_total, uvs.len())
+                    .map_err(|m| error(line_number, m.0))?;
                 object.faces.push((line_number, corners));
             }
             "vn" | "s" | "g" | "usemtl" | "mtllib" => {}
@@ -232,6 +185,62 @@ pub fn from_obj(text: &str, fallback_name: &str) -> Result<HairMesh, FileError> 
     assemble(name, objects, &uvs, ties)
 }
 
+/// One face's corners: (vertex, texture coordinate) indices, 0-based.
+type Corners = Vec<(usize, Option<usize>)>;
+
+/// A `#` line: `# name`, `# tie` and `# w` carry the hair mesh's own data;
+/// other comments are skipped.
+fn comment(
+    rest: &[&str],
+    name: &mut String,
+    ties: &mut Vec<Tie>,
+    object: Option<&mut ObjectBlock>,
+) -> Result<(), LineProblem> {
+    match rest.first().copied() {
+        Some("name") => *name = rest[1..].join(" "),
+        Some("tie") => {
+            let t = parse_numbers(&rest[1..], 7..=7, "a tie (centre, axis, radius)")?;
+            ties.push(Tie {
+                centre: Vec3::new(t[0], t[1], t[2]),
+                axis: Vec3::new(t[3], t[4], t[5]),
+                radius: t[6],
+            });
+        }
+        Some("w") => {
+            let object = object.ok_or("a \"# w\" line before the first \"o\"")?;
+            if object.w.is_some() {
+                return Err(format!("a second \"# w\" line in object {:?}", object.name).into());
+            }
+            object.w = Some(parse_numbers(&rest[1..], 1..=usize::MAX, "w values")?);
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The corners of an `f` line (`v`, `v/vt`, `v/vt/vn`, `v//vn`), given the
+/// vertices and texture coordinates defined so far.
+fn parse_face(rest: &[&str], vertices: usize, uvs: usize) -> Result<Corners, LineProblem> {
+    if !(3..=4).contains(&rest.len()) {
+        return Err(format!(
+            "a face has {} corners; faces must be triangles or quads",
+            rest.len()
+        )
+        .into());
+    }
+    let mut corners = Vec::with_capacity(4);
+    for corner in rest {
+        let mut parts = corner.split('/');
+        let v = resolve_index(parts.next().unwrap_or(""), vertices, "vertex")?;
+        let t = match parts.next() {
+            Some(t) if !t.is_empty() => Some(resolve_index(t, uvs, "texture coordinate")?),
+            _ => None,
+        };
+        corners.push((v, t));
+    }
+    Ok(corners)
+}
+
 /// Joins the objects into layers, checking the convention.
 fn assemble(
     name: String,
@@ -244,11 +253,26 @@ fn assemble(
         message: "no objects: a hair mesh is one \"o\" per layer, root to tip".into(),
     })?;
     let per_layer = root.positions.len();
-    let object_error = |object: &ObjectBlock, message: String| FileError::Obj {
+    let (faces, uv) = root_faces(root, uvs)?;
+    let last = objects.len().saturating_sub(1).max(1) as f32;
+    let mut layers = Vec::with_capacity(objects.len());
+    for (index, object) in objects.iter().enumerate() {
+        layers.push(layer(index, object, &faces, per_layer, last)?);
+    }
+    Ok(HairMesh::new(name, faces, uv, layers)?.with_ties(ties)?)
+}
+
+/// The message of an error about `object`, at its first face's line.
+fn object_error(object: &ObjectBlock, message: String) -> FileError {
+    FileError::Obj {
         line: object.faces.first().map_or(0, |f| f.0),
         message: format!("object {:?}: {message}", object.name),
-    };
-    // The root layer's faces, as indices into one layer, and its uv.
+    }
+}
+
+/// The root layer's faces, as indices into one layer, and its uv.
+fn root_faces(root: &ObjectBlock, uvs: &[Vec2]) -> Result<(Vec<Face>, Vec<Vec2>), FileError> {
+    let per_layer = root.positions.len();
     let mut faces: Vec<Face> = Vec::with_capacity(root.faces.len());
     let mut uv: Vec<Option<Vec2>> = vec![None; per_layer];
     for (line, corners) in &root.faces {
@@ -298,57 +322,64 @@ fn assemble(
         }
         Some(_) => Vec::new(),
     };
-    let last = objects.len().saturating_sub(1).max(1) as f32;
-    let mut layers = Vec::with_capacity(objects.len());
-    for (index, object) in objects.iter().enumerate() {
-        if object.positions.len() != per_layer {
+    Ok((faces, uv))
+}
+
+/// Layer `index` of the hair mesh from its object: the root layer's vertex
+/// count and faces, and its w (given, or spread evenly over `last` steps).
+fn layer(
+    index: usize,
+    object: &ObjectBlock,
+    faces: &[Face],
+    per_layer: usize,
+    last: f32,
+) -> Result<Layer, FileError> {
+    if object.positions.len() != per_layer {
+        return Err(object_error(
+            object,
+            format!(
+                "layer {index} has {} vertices, but the root layer has {per_layer}",
+                object.positions.len()
+            ),
+        ));
+    }
+    if index > 0 && !object.faces.is_empty() {
+        let own: Vec<Face> = object
+            .faces
+            .iter()
+            .map(|(_, corners)| {
+                let mut face = [NO_CORNER; 4];
+                for (slot, &(v, _)) in corners.iter().enumerate() {
+                    face[slot] = v.wrapping_sub(object.first_vertex) as u32;
+                }
+                face
+            })
+            .collect();
+        if own != *faces {
+            return Err(object_error(
+                object,
+                format!("layer {index}'s faces differ from the root layer's: every layer has the same faces, in the same order"),
+            ));
+        }
+    }
+    let w = match &object.w {
+        None => vec![index as f32 / last; per_layer],
+        Some(values) if values.len() == 1 => vec![values[0]; per_layer],
+        Some(values) if values.len() == per_layer => values.clone(),
+        Some(values) => {
             return Err(object_error(
                 object,
                 format!(
-                    "layer {index} has {} vertices, but the root layer has {per_layer}",
-                    object.positions.len()
-                ),
-            ));
-        }
-        if index > 0 && !object.faces.is_empty() {
-            let own: Vec<Face> = object
-                .faces
-                .iter()
-                .map(|(_, corners)| {
-                    let mut face = [NO_CORNER; 4];
-                    for (slot, &(v, _)) in corners.iter().enumerate() {
-                        face[slot] = v.wrapping_sub(object.first_vertex) as u32;
-                    }
-                    face
-                })
-                .collect();
-            if own != faces {
-                return Err(object_error(
-                    object,
-                    format!("layer {index}'s faces differ from the root layer's: every layer has the same faces, in the same order"),
-                ));
-            }
-        }
-        let w = match &object.w {
-            None => vec![index as f32 / last; per_layer],
-            Some(values) if values.len() == 1 => vec![values[0]; per_layer],
-            Some(values) if values.len() == per_layer => values.clone(),
-            Some(values) => {
-                return Err(object_error(
-                    object,
-                    format!(
                     "\"# w\" has {} values: give one for the layer or one per vertex ({per_layer})",
                     values.len()
                 ),
-                ))
-            }
-        };
-        layers.push(Layer {
-            positions: object.positions.clone(),
-            w,
-        });
-    }
-    Ok(HairMesh::new(name, faces, uv, layers)?.with_ties(ties)?)
+            ))
+        }
+    };
+    Ok(Layer {
+        positions: object.positions.clone(),
+        w,
+    })
 }
 
 crate::message_error!(

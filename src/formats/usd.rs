@@ -20,7 +20,13 @@
 use super::export::StrandExport;
 use std::io::{self, Write};
 
+mod curves;
+mod parser;
 mod reader;
+mod stage;
+mod tokens;
+mod walk;
+pub use curves::SAMPLES_PER_SEGMENT;
 pub use reader::read_usda;
 
 /// Writes `characters` (one `BasisCurves` prim each) as a `.usda` layer.

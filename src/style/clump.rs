@@ -30,7 +30,7 @@
 //!
 //! Mirrors `shaders/styling/clump.wgsl`.
 
-use super::pow_safe;
+use crate::math::pow_safe;
 use crate::hairmesh::evaluate::{blend_uv, face_corner_weights, HairMeshArrays};
 pub use crate::layout::ClumpTexel;
 use crate::noise::noise_gradient;

@@ -6,7 +6,7 @@
 //! exactly `r` times (w^c runs from 0 to 1); `c` moves the turns toward the
 //! tip (c > 1) or the root (c < 1). Mirrors `shaders/styling/curl.wgsl`.
 
-use super::{fract, pow_safe};
+use crate::math::{fract, pow_safe};
 use crate::noise::noise;
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};

@@ -4,7 +4,7 @@
 //! `d = a (w)^b Psi([u f, v f, 0])`, with Psi the gradient of Improved Noise.
 //! Mirrors `shaders/styling/frizz.wgsl`.
 
-use super::pow_safe;
+use crate::math::pow_safe;
 use crate::noise::noise_gradient;
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};

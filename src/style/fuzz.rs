@@ -4,7 +4,7 @@
 //! `d = a (w)^b [cos phi, sin phi, 0] (xi_a)^c`, `phi = 2 pi xi_phi`.
 //! Mirrors `shaders/styling/fuzz.wgsl`.
 
-use super::pow_safe;
+use crate::math::pow_safe;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::f32::consts::TAU;

@@ -4,7 +4,7 @@
 //! `d = a (w)^b Psi([u f_uv, v f_uv, w f_w])`.
 //! Mirrors `shaders/styling/kink.wgsl`.
 
-use super::pow_safe;
+use crate::math::pow_safe;
 use crate::noise::noise_gradient;
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
