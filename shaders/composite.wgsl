@@ -8,15 +8,17 @@
 // revealage). It runs per MSAA sample, each sample's sums over the same
 // sample's opaque colour, before the resolve: hair edges against the head
 // then resolve as the head's own edges do. Without MSAA the renderer swaps
-// the multisampled textures for plain ones.
+// the multisampled textures for plain ones (src/gpu/renderer/composite.rs);
+// the WebGL2 fallback's composite is in fallback.wgsl.
+
+#import shared/fullscreen.wgsl
 
 @group(0) @binding(0) var accumulation: texture_multisampled_2d<f32>;
 @group(0) @binding(1) var revealage: texture_multisampled_2d<f32>;
 
 @vertex
 fn vs_composite(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
-    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
-    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    return fullscreen_clip(index, 0.0);
 }
 
 @fragment

@@ -6,17 +6,22 @@
 // a camera-facing quad (a triangle strip of 4 vertices). The instance that
 // spans two strands (w falls from the tip to the next root) is dropped.
 //
-// Shading is the physical fibre model of shading/fibre.wgsl with the key
-// and back lights and ambient, as strands.wgsl, but without shadow maps:
-// the hair's own shadow is approximated by an optical depth that grows
-// toward the roots. Transparency is weighted blended OIT with both sums
+// The ribbon is the main renderer's (shared/ribbon.wgsl), and so is the
+// shading: the physical fibre model of shading/fibre.wgsl with the key
+// and back lights and ambient, as strands.wgsl, or Kajiya-Kay
+// (shading/kajiya_kay.wgsl, the fallback's simpler look), but without
+// shadow maps: the hair's own shadow is approximated by an optical depth
+// that grows toward the roots. Transparency is weighted blended OIT with both sums
 // additive (WebGL2 cannot blend its two targets differently): the second
 // target sums -ln(1 - alpha), whose exponential is the product of
 // (1 - alpha) that the WebGPU path multiplies out.
 
 #import shared/math.wgsl
 #import shared/camera.wgsl
+#import shared/fullscreen.wgsl
+#import shared/ribbon.wgsl
 #import shading/fibre.wgsl
+#import shading/kajiya_kay.wgsl
 
 // Keep in sync with `FallbackStrands` in src/gpu/renderer/fallback.rs.
 struct FallbackStrands {
@@ -64,29 +69,15 @@ fn vs_fallback_hair(@builtin(vertex_index) vertex_index: u32, segment: SegmentIn
     let point = select(segment.start, segment.end, at_end);
     let packed = select(segment.start_tangent, segment.end_tangent, at_end);
     let tangent = normalize_or(packed.xyz, normalize_or(segment.end.xyz - segment.start.xyz, vec3<f32>(0.0, -1.0, 0.0)));
-    let offset = frame.eye - point.xyz;
-    let distance = length(offset);
-    let to_viewer = offset / max(distance, 1e-6);
-    var across = cross(tangent, to_viewer);
-    let across_length = length(across);
-    if (across_length < 1e-6) {
-        across = normalize(cross(to_viewer, vec3<f32>(0.0, 1.0, 0.0)) + vec3<f32>(1e-4, 0.0, 0.0));
-    } else {
-        across = across / across_length;
-    }
-    // As strands.wgsl: tapered, never under the minimum pixel width, the
-    // rest as partial coverage.
-    let width = strands.root_width * mix(1.0, frame.tip_width_fraction, point.w);
-    let pixel = frame.pixel_size * distance;
-    let drawn = max(width, pixel * frame.min_pixel_width * mix(1.0, 0.6, point.w));
-    let world = point.xyz + across * (0.5 * side * drawn);
-    out.clip = frame.view_proj * vec4<f32>(world, 1.0);
-    out.world = world;
+    let view = view_from_eye(point.xyz, frame.pixel_size);
+    let edge = ribbon_edge(point.xyz, tangent, point.w, side, view, strands.root_width, 1.0);
+    out.clip = frame.view_proj * vec4<f32>(edge.world, 1.0);
+    out.world = edge.world;
     out.tangent = tangent;
     out.w = point.w;
     out.shade = packed.w * 0.5 + 0.5;
     out.across = side;
-    out.coverage = width / drawn;
+    out.coverage = edge.coverage;
     return out;
 }
 
@@ -94,6 +85,9 @@ struct FallbackFragment {
     @location(0) accumulation: vec4<f32>,
     @location(1) optical_depth: vec4<f32>,
 }
+
+// The fallback's Kajiya-Kay: the diffuse alone, one unshifted highlight.
+const FALLBACK_KAJIYA_KAY: KajiyaKay = KajiyaKay(0.0, 0.0, 0.0, 60.0, 0.2, 0.0, 1.0, 0.0, false);
 
 // Optical depth of the hair in front of a point toward the light, without
 // a shadow map: hair near the roots lies under the rest of the head of hair.
@@ -114,13 +108,9 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
     let ambient = ambient_light(n) * albedo * (0.3 + 0.5 * exp(-depth));
     var colour: vec3<f32>;
     if (strands.shading_model == 1u) {
-        // Kajiya-Kay: diffuse and one shifted highlight.
-        let t_dot_l = dot(t, l);
-        let diffuse = sqrt(max(1.0 - t_dot_l * t_dot_l, 0.0));
-        let h = normalize(l + v);
-        let t_dot_h = dot(t, h);
-        let highlight = pow(sqrt(max(1.0 - t_dot_h * t_dot_h, 0.0)), 60.0) * strands.specular * 0.2;
-        colour = frame.light_intensity * exp(-depth) * (albedo * diffuse + vec3<f32>(highlight)) + ambient;
+        colour = frame.light_intensity * exp(-depth)
+                * kajiya_kay(FALLBACK_KAJIYA_KAY, t, n, v, l, albedo, strands.specular, in.shade)
+            + ambient;
     } else {
         let back = normalize(vec3<f32>(-l.x, 0.35, -l.z));
         colour = 3.14159265 * frame.light_intensity * physical(fibre, t, v, l, depth, strands.specular, albedo)
@@ -143,8 +133,7 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
 
 @vertex
 fn vs_fallback_composite(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
-    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
-    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+    return fullscreen_clip(index, 0.0);
 }
 
 @fragment

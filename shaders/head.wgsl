@@ -1,6 +1,9 @@
-// The head under the hair and the background behind it.
+// The head under the hair and the background behind it (driven by
+// src/gpu/renderer/head.rs, for the main renderer and, unshadowed, the
+// WebGL2 fallback).
 
 #import shared/camera.wgsl
+#import shared/fullscreen.wgsl
 
 // Keep in sync with `HeadVertex` in src/layout.rs.
 struct HeadVertex {
@@ -122,8 +125,7 @@ struct BackgroundVarying {
 
 @vertex
 fn vs_background(@builtin(vertex_index) index: u32) -> BackgroundVarying {
-    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
-    return BackgroundVarying(vec4<f32>(uv * 2.0 - 1.0, 1.0, 1.0), uv);
+    return BackgroundVarying(fullscreen_clip(index, 1.0), fullscreen_uv(index));
 }
 
 // A dark, slightly warm studio backdrop with a soft light behind the head.

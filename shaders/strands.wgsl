@@ -1,5 +1,6 @@
 // Hair ribbons pulled straight from the generated strand buffer (no vertex
-// buffer, no CPU copy): instance = drawn strand, two vertices per strand
+// buffer, no CPU copy; driven by src/gpu/renderer/strands.rs, its WebGL2
+// twin is fallback.wgsl): instance = drawn strand, two vertices per strand
 // point, drawn as a triangle strip facing the camera (or the light). One
 // draw per level of detail: `draw` says which strands, with how many
 // vertices; odd vertices morph toward their neighbours' midpoint as the
@@ -8,18 +9,21 @@
 // Shading: the physical fibre model of shading/fibre.wgsl (R, TT, TRT and
 // multiple scattering, colour from absorption), lit by the key light
 // through the deep opacity map and by a dim unshadowed back light, plus
-// ambient; or Kajiya-Kay for comparison.
+// ambient; or Kajiya-Kay for comparison (shading/kajiya_kay.wgsl).
 //
 // Coverage: a strand is far thinner than a pixel, so its ribbon is drawn
 // at least `frame.min_pixel_width` pixels wide and its fragments carry the real
-// fraction they cover (`coverage`) as alpha, blended without depending on
-// draw order (weighted blended OIT, resolved by composite.wgsl).
+// fraction they cover (`coverage`) as alpha (shared/ribbon.wgsl), blended
+// without depending on draw order (weighted blended OIT, resolved by
+// composite.wgsl).
 
 #import shared/types.wgsl
 #import shared/math.wgsl
 #import shared/hash.wgsl
 #import shared/camera.wgsl
+#import shared/ribbon.wgsl
 #import shading/fibre.wgsl
+#import shading/kajiya_kay.wgsl
 
 // Keep in sync with `DrawUniform` in src/layout.rs.
 struct DrawUniform {
@@ -96,35 +100,20 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     // Field by field, not the whole Character (its GenerateParams are 128 bytes).
     let c = record.character;
     let v = strand_point(record, k);
-    var to_viewer = light_dir;
-    var pixel = pixel_scale;
+    var view = RibbonView(light_dir, pixel_scale);
     if (perspective) {
-        let offset = frame.eye - v.position;
-        let distance = length(offset);
-        to_viewer = offset / max(distance, 1e-6);
-        pixel = pixel_scale * distance;
+        view = view_from_eye(v.position, pixel_scale);
     }
-    var across = cross(v.tangent, to_viewer);
-    let across_length = length(across);
-    if (across_length < 1e-6) {
-        across = normalize(cross(to_viewer, vec3<f32>(0.0, 1.0, 0.0)) + vec3<f32>(1e-4, 0.0, 0.0));
-    } else {
-        across = across / across_length;
-    }
-    // Taper toward the tip; never thinner than the minimum pixel width, and
-    // whatever is drawn wider than the strand counts as partial coverage.
-    let width = characters[c].root_width * record.width * mix(1.0, frame.tip_width_fraction, v.w);
     // A strand fading in under LOD (record.width < 1) fades its minimum width too.
-    let drawn = max(width, pixel * frame.min_pixel_width * mix(1.0, 0.6, v.w) * min(record.width, 1.0));
-    let world = v.position + across * (0.5 * side * drawn);
+    let edge = ribbon_edge(v.position, v.tangent, v.w, side, view, characters[c].root_width * record.width, min(record.width, 1.0));
     var out: HairVarying;
-    out.clip = view_proj * vec4<f32>(world, 1.0);
-    out.world = world;
+    out.clip = view_proj * vec4<f32>(edge.world, 1.0);
+    out.world = edge.world;
     out.tangent = v.tangent;
     out.w = v.w;
     out.shade = v.shade;
     out.across = side;
-    out.coverage = width / drawn;
+    out.coverage = edge.coverage;
     out.sigma_a = characters[c].sigma_a;
     out.specular = characters[c].specular;
     out.variation = characters[c].color_variation;
@@ -156,25 +145,10 @@ fn fs_hair_opacity(in: HairVarying) -> @location(0) vec4<f32> {
     return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), opacity);
 }
 
-fn strand_specular(tangent: vec3<f32>, half_vector: vec3<f32>, exponent: f32) -> f32 {
-    let t_dot_h = dot(tangent, half_vector);
-    let sin_th = sqrt(max(1.0 - t_dot_h * t_dot_h, 0.0));
-    return smoothstep(-1.0, 0.0, t_dot_h) * pow(sin_th, exponent);
-}
-
-// Today's model before the physical one, kept for comparison
-// (`shading.model = "kajiya_kay"`): Kajiya-Kay diffuse with Scheuermann's
-// two shifted highlights.
-fn kajiya_kay(in: HairVarying, t: vec3<f32>, n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {
-    let t_dot_l = dot(t, l);
-    let kajiya = sqrt(max(1.0 - t_dot_l * t_dot_l, 0.0));
-    let diffuse = mix(kajiya, max(dot(n, l) * 0.5 + 0.5, 0.0), 0.4);
-    let h = normalize(l + v);
-    let jitter = (in.shade - 0.5) * 0.1;
-    let primary = strand_specular(normalize(t + n * (-0.08 + jitter)), h, 90.0);
-    let secondary = strand_specular(normalize(t + n * (0.12 + jitter)), h, 18.0);
-    return albedo * diffuse + in.specular * (vec3<f32>(0.22) * primary + albedo * 1.2 * secondary);
-}
+// The model before the physical one, kept for comparison
+// (`shading.model = "kajiya_kay"`): diffuse leaning toward the ribbon's
+// normal, Scheuermann's two shifted highlights, each jittered per strand.
+const HAIR_KAJIYA_KAY: KajiyaKay = KajiyaKay(0.4, 0.1, -0.08, 90.0, 0.22, 0.12, 18.0, 1.2, true);
 
 // Per-fragment outputs of weighted blended order-independent transparency
 // (McGuire and Bavoil 2013): premultiplied colour and coverage weighted by
@@ -221,7 +195,8 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     if (in.shading_model == 1u) {
         let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
         let kk_albedo = albedo * root_shade * mix(1.0, 1.25, in.w * in.w);
-        colour = frame.light_intensity * visible.y * exp(-visible.x) * kajiya_kay(in, t, n, v, l, kk_albedo)
+        colour = frame.light_intensity * visible.y * exp(-visible.x)
+                * kajiya_kay(HAIR_KAJIYA_KAY, t, n, v, l, kk_albedo, in.specular, in.shade)
             + ambient * root_shade;
     } else {
         // A dim light from behind, unshadowed: what makes hair glow at the

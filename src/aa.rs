@@ -22,8 +22,6 @@ use image::RgbaImage;
 pub enum AaError {
     #[error(transparent)]
     Render(#[from] HeadlessError),
-    #[error(transparent)]
-    Preset(#[from] crate::preset::PresetError),
     #[error("frames and references differ in size")]
     SizeMismatch,
     #[error("no hair pixels in view")]
@@ -145,7 +143,9 @@ pub fn measure(
     let frame_b = gpu.render(preset, (size, size), stepped, options)?;
     let reference_a = gpu.render(preset, big, camera, &reference_options)?;
     let reference_b = gpu.render(preset, big, stepped, &reference_options)?;
-    let bare = preset.with_assignment("strands.count=1")?;
+    // The scene without its hair but one strand: what is not hair.
+    let mut bare = preset.clone();
+    bare.strands.count = 1;
     let one_strand = gpu.render(&bare, big, camera, &reference_options)?;
     compare(&frame_a, &frame_b, &reference_a, &reference_b, &one_strand)
 }

@@ -384,19 +384,19 @@ fn main() {
     let args = Arguments::from_args();
     let mut trials = Vec::new();
     for (name, _) in builtin_presets() {
-        trials.push(Trial::test(format!("gpu_equals_cpu::{name}"), move || {
+        trials.push(timed_test(format!("gpu_equals_cpu::{name}"), move || {
             let mut preset = builtin_preset(name).unwrap();
             preset.strands.count = COMPARE_STRANDS;
             compare(preset)
         }));
     }
     for (name, preset) in single_operations() {
-        trials.push(Trial::test(
+        trials.push(timed_test(
             format!("gpu_equals_cpu::only_{name}"),
             move || compare(preset),
         ));
     }
-    trials.push(Trial::test("gpu_equals_cpu::triangles", || {
+    trials.push(timed_test("gpu_equals_cpu::triangles", || {
         let mut preset = builtin_preset("coily").unwrap();
         preset.strands.count = COMPARE_STRANDS;
         compare_on_mesh(
@@ -404,87 +404,84 @@ fn main() {
             &preset,
         )
     }));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "export_on_gpu_matches_cpu",
         export_on_gpu_matches_cpu,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "a_look_split_across_dispatches_is_the_same_strands",
         a_look_split_across_dispatches_is_the_same_strands,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "render_cli_writes_a_png",
         render_cli_writes_a_png,
     ));
-    trials.push(Trial::test("hair_shadows_hair", hair_shadows_hair));
-    trials.push(Trial::test(
+    trials.push(timed_test("hair_shadows_hair", hair_shadows_hair));
+    trials.push(timed_test(
         "lod::keeps_covered_area",
         scene::lod_keeps_covered_area,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "lod::small_camera_step_changes_little",
         scene::lod_small_camera_step_changes_little,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "crowd::fixed_dispatches_and_draws",
         scene::crowd_renders_in_fixed_dispatches_and_draws,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "crowd::render_cli",
         scene::render_cli_draws_a_crowd,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "animation::regenerates_the_same_strands",
         scene::animation_regenerates_the_same_strands,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "explicit::draws_the_same_picture",
         scene::explicit_baseline_draws_the_same_picture,
     ));
-    trials.push(Trial::test(
-        "bench::reports_json",
-        scene::bench_reports_json,
-    ));
-    trials.push(Trial::test(
+    trials.push(timed_test("bench::reports_json", scene::bench_reports_json));
+    trials.push(timed_test(
         "look::melanin_darkens_hair",
         look::melanin_darkens_hair,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "look::redness_reddens_hair",
         look::redness_reddens_hair,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "look::backlit_blond_glows_at_the_silhouette",
         look::backlit_blond_glows_at_the_silhouette,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "groom::hair_and_usda_of_one_look_draw_the_same_picture",
         groom::hair_and_usda_of_one_look_draw_the_same_picture,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels",
         groom::an_exported_look_drawn_as_a_groom_covers_the_looks_pixels,
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "fallback::one_look_covers_the_main_renderers_pixels",
         || fallback::covers_what_the_main_renderer_covers(1),
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "fallback::a_crowd_covers_the_main_renderers_pixels",
         || fallback::covers_what_the_main_renderer_covers(12),
     ));
-    trials.push(Trial::test(
+    trials.push(timed_test(
         "groom::a_hair_mesh_picture_shows_its_columns_and_layers",
         groom::a_hair_mesh_picture_shows_its_columns_and_layers,
     ));
     for (name, _) in builtin_presets() {
-        trials.push(Trial::test(
+        trials.push(timed_test(
             format!("look::antialiasing::{name}"),
             move || look::antialiasing(name),
         ));
     }
     for (name, _) in builtin_presets() {
-        trials.push(Trial::test(format!("snapshot::{name}"), move || {
+        trials.push(timed_test(format!("snapshot::{name}"), move || {
             snapshot(name)
         }));
     }
@@ -498,6 +495,21 @@ fn main() {
         println!("GPU tests on {}", gpu().describe());
     }
     libtest_mimic::run(&args, trials).exit();
+}
+
+/// A trial that prints its wall time when it ends: the figures that size
+/// what CI runs (see the testing docs page).
+fn timed_test(
+    name: impl Into<String>,
+    runner: impl FnOnce() -> Result<(), Failed> + Send + 'static,
+) -> Trial {
+    let name = name.into();
+    Trial::test(name.clone(), move || {
+        let start = std::time::Instant::now();
+        let result = runner();
+        println!("time {name}: {:.1} s", start.elapsed().as_secs_f64());
+        result
+    })
 }
 
 /// The same hair mesh with every quad split into two triangles.

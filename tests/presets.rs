@@ -325,3 +325,106 @@ fn built_in_presets_look_clearly_different() {
         }
     }
 }
+
+#[test]
+fn built_in_presets_are_json_overlays_of_their_differences_from_the_default() {
+    use hairmesh::preset::{builtin_overlay, flatten};
+    let default = Preset::default();
+    let default_leaves = flatten(&default.to_value());
+    let keys = preset_keys();
+    for (name, _) in builtin_presets() {
+        let text = builtin_overlay(name).unwrap();
+        let overlay: serde_json::Value = serde_json::from_str(text).expect(name);
+        let overlay_keys: Vec<String> = flatten(&overlay).into_iter().map(|(k, _)| k).collect();
+        for key in &overlay_keys {
+            assert!(keys.contains(key), "{name}: {key} is not a preset key");
+        }
+        // Read as a user's file is: overlaid on the default.
+        let preset = builtin_preset(name).unwrap();
+        assert_eq!(
+            preset,
+            Preset::from_value(&default, &overlay).unwrap(),
+            "{name}"
+        );
+        assert_eq!(preset, Preset::from_json(text).unwrap(), "{name}");
+        // The overlay names exactly the keys where the look differs from
+        // the default: nothing missing, nothing restated.
+        let mut differing: Vec<String> = flatten(&preset.to_value())
+            .into_iter()
+            .filter(|leaf| !default_leaves.contains(leaf))
+            .map(|(k, _)| k)
+            .collect();
+        let mut named = overlay_keys.clone();
+        differing.sort();
+        named.sort();
+        assert_eq!(differing, named, "{name}");
+    }
+}
+
+#[test]
+fn the_key_table_names_every_field_once_and_reaches_it() {
+    use hairmesh::preset::keys::{key, key_of, keys, Kind, SECTIONS, TOP_LEVEL};
+    use hairmesh::preset::{flatten, key_template, ShadingModel};
+    // One entry per leaf of the JSON document, no more, no fewer.
+    let mut names: Vec<String> = keys().map(|k| k.name.to_string()).collect();
+    names.sort();
+    let mut leaves: Vec<String> = flatten(&key_template())
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect();
+    leaves.sort();
+    assert_eq!(names, leaves);
+    assert_eq!(names, preset_keys());
+    for top in TOP_LEVEL {
+        assert!(!top.name.contains('.'), "{}", top.name);
+    }
+    for section in SECTIONS {
+        assert!(!section.title.is_empty());
+        for k in section.keys {
+            assert!(
+                k.name.starts_with(&format!("{}.", section.name)),
+                "{}",
+                k.name
+            );
+        }
+    }
+    // Each accessor reaches the field its name says: writing through it
+    // changes that leaf of the document and no other.
+    let default = Preset::default();
+    let before = flatten(&default.to_value());
+    for spec in keys() {
+        assert!(
+            !spec.label.is_empty() && !spec.tooltip.is_empty(),
+            "{}",
+            spec.name
+        );
+        assert!(std::ptr::eq(key(spec.name).unwrap(), spec));
+        let mut p = default.clone();
+        match &spec.kind {
+            Kind::Version(f) => *(f.get_mut)(&mut p) += 7,
+            Kind::HairMesh(f) => *(f.get_mut)(&mut p) = "elsewhere".into(),
+            Kind::Real { field, .. } => *(field.get_mut)(&mut p) += 0.5,
+            Kind::Count { field, .. } => *(field.get_mut)(&mut p) += 7,
+            Kind::Rgb { field, .. } => *(field.get_mut)(&mut p) = [0.25, 0.5, 0.75],
+            Kind::OptionalRgb { field, .. } => *(field.get_mut)(&mut p) = Some([0.25, 0.5, 0.75]),
+            Kind::Model(f) => *(f.get_mut)(&mut p) = ShadingModel::KajiyaKay,
+        }
+        let changed: Vec<String> = flatten(&p.to_value())
+            .into_iter()
+            .filter(|leaf| !before.contains(leaf))
+            .map(|(k, _)| k)
+            .collect();
+        assert_eq!(changed, [spec.name], "{}", spec.name);
+        // And the field leads back to its key.
+        let found = match &spec.kind {
+            Kind::Version(f) => key_of(&p, (f.get)(&p)),
+            Kind::HairMesh(f) => key_of(&p, (f.get)(&p)),
+            Kind::Real { field, .. } => key_of(&p, (field.get)(&p)),
+            Kind::Count { field, .. } => key_of(&p, (field.get)(&p)),
+            Kind::Rgb { field, .. } => key_of(&p, (field.get)(&p)),
+            Kind::OptionalRgb { field, .. } => key_of(&p, (field.get)(&p)),
+            Kind::Model(f) => key_of(&p, (f.get)(&p)),
+        };
+        assert_eq!(found.name, spec.name);
+    }
+}

@@ -586,6 +586,42 @@ fn library_errors_are_types_not_strings() {
     );
 }
 
+/// Every preset key's dotted name (`"curl.rotations"`) is written once in
+/// `src/`: in the key table that validation, the overlay and the URL read.
+#[test]
+fn each_preset_key_is_named_once() {
+    let sources: Vec<(PathBuf, String)> = source_files(&src())
+        .into_values()
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap();
+            (p, text)
+        })
+        .collect();
+    let keys = hairmesh::preset::preset_keys();
+    assert!(keys.len() > 30, "{} keys", keys.len());
+    let mut problems = Vec::new();
+    for key in keys.iter().filter(|k| k.contains('.')) {
+        let quoted = format!("\"{key}\"");
+        let places: Vec<String> = sources
+            .iter()
+            .filter(|(_, text)| text.contains(&quoted))
+            .map(|(p, text)| format!("{} ({}x)", p.display(), text.matches(&quoted).count()))
+            .collect();
+        let count: usize = sources
+            .iter()
+            .map(|(_, t)| t.matches(&quoted).count())
+            .sum();
+        if count != 1 {
+            problems.push(format!("{key}: {count} times: {}", places.join(", ")));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "preset keys not named exactly once:\n{}",
+        problems.join("\n")
+    );
+}
+
 /// The checks above, on a tree written for them: a cycle through a child
 /// and its parent's definitions is found, one through a facade is not; a
 /// long function is found, a string that looks like code is not.

@@ -2,7 +2,7 @@
 //! then local storage, then default), bad files and links leaving the look
 //! as it was, per-section reset, and the overlay covering every parameter.
 
-use hairmesh::app::params::{field_mut, FieldMut, Kind, SECTIONS};
+use hairmesh::app::params::{field_mut, sections, FieldMut, Kind};
 use hairmesh::app::state::{ViewControls, ViewerState};
 use hairmesh::app::ui::{overlay, Stats};
 use hairmesh::app::url::{decode, encode};
@@ -141,7 +141,7 @@ fn reset_restores_one_section_from_the_base_preset() {
 fn every_numeric_preset_key_has_a_bounded_control_within_the_preset_ranges() {
     let mut preset = Preset::default();
     let mut covered = Vec::new();
-    for section in SECTIONS {
+    for section in sections() {
         for spec in section.params {
             assert!(
                 spec.key.starts_with(section.name),
@@ -188,7 +188,7 @@ fn every_numeric_preset_key_has_a_bounded_control_within_the_preset_ranges() {
         assert!(covered.contains(&key.as_str()), "no control for {key}");
     }
     // Every parameter of Table 1 carries its symbol.
-    let symbols: Vec<&str> = SECTIONS
+    let symbols: Vec<&str> = sections()
         .iter()
         .flat_map(|s| s.params.iter().map(|p| p.symbol))
         .filter(|s| !s.is_empty())

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the web viewer into target/site/ (index.html, embed.html,
-# hairmesh-embed.js, pkg/).
+# hairmesh-embed.js, pkg/) with the documentation pages beside it (docs/,
+# from web/docs/, and the pictures they show, images/, from web/images/).
 #
 #   web/build.sh            development: the wasm as rustc and wasm-bindgen
 #                           give it, no wasm-opt. A rerun with nothing changed
@@ -77,6 +78,10 @@ if [ "$release" = 1 ]; then
 fi
 
 cp index.html web/embed.html web/hairmesh-embed.js "$staging/"
+# The documentation, served at /docs/; its links are relative (../index.html,
+# ../hairmesh-embed.js, ../images/), so the site works wherever it is copied.
+cp -r web/docs "$staging/docs"
+cp -r web/images "$staging/images"
 # The files the browser test adds survive a rebuild.
 if [ -d "$site/test-files" ]; then
     mv "$site/test-files" "$staging/"

@@ -4,12 +4,14 @@
 //   node web/e2e.mjs <site dir> <expectations.json> [screenshot.png]
 //
 // The expectations file (written by tests/browser.rs) maps a URL hash to the
-// preset JSON that `hairmesh preset` resolves for the same look. Exits
-// non-zero on the first failed check, printing what failed.
+// preset JSON that `hairmesh preset` resolves for the same look. Besides the
+// viewer and embed.html it opens every documentation page under <site>/docs/.
+// Exits non-zero when a check failed, printing what failed.
 import { chromium } from "playwright-core";
 import { PNG } from "pngjs";
 import { spawn } from "node:child_process";
-import { readFileSync, writeFileSync } from "node:fs";
+import { existsSync, readdirSync, readFileSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
 
 const [site, expectationsPath, screenshotPath] = process.argv.slice(2);
 const expectations = JSON.parse(readFileSync(expectationsPath, "utf8"));
@@ -329,6 +331,77 @@ try {
     check(ready, `the iframe viewer reaches ready (${((Date.now() - start) / 1000).toFixed(1)} s)`);
   }
   await saveArtifact(page, "embed.html", screenshotPath?.replace(/\.png$/, "-embed.png"));
+
+  // 6b. The documentation pages (web/docs/, which web/build.sh copies to
+  // the site's docs/), one page at a time: each <hairmesh-viewer> on a page
+  // reaches ready with its look applied (no "link:" notice of a pair that
+  // was skipped), every relative href and src (and a viewer's preset file)
+  // answers 200 and every #fragment names an id of its page, the contents
+  // page links every page, and no page logs a console error.
+  await page.goto("about:blank"); // embed.html's viewers and device go
+  const docsDir = join(site, "docs");
+  const docsPages = existsSync(docsDir) ? readdirSync(docsDir).filter((n) => n.endsWith(".html")).sort() : [];
+  check(docsPages.includes("index.html"), `the site has documentation pages (${docsPages.length} under /docs/)`);
+  const docsStart = Date.now();
+  const fetched = new Map(); // URL without its fragment -> { status, text }
+  const fetchOnce = (url) => {
+    if (!fetched.has(url)) {
+      fetched.set(url, fetch(url).then(
+        async (r) => ({ status: r.status, text: /html/.test(r.headers.get("content-type") ?? "") ? await r.text() : "" }),
+        (error) => ({ status: error.message, text: "" })));
+    }
+    return fetched.get(url);
+  };
+  let contentsLinks = [];
+  for (const name of docsPages) {
+    const docs = await context.newPage();
+    const errors = [];
+    docs.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    docs.on("pageerror", (error) => errors.push(error.message));
+    const url = `${base}/docs/${name}`;
+    const start = Date.now();
+    const response = await docs.goto(url);
+    check(response?.status() === 200, `docs/${name} is served (${response?.status()})`);
+    // The viewers start one after another; wait for each in turn, in view.
+    const viewers = docs.locator("hairmesh-viewer");
+    const count = await viewers.count();
+    const problems = [];
+    for (let i = 0; i < count; i++) {
+      await viewers.nth(i).scrollIntoViewIfNeeded().catch(() => {});
+      await docs.waitForFunction((i) => /^(ready|error)$/.test(document.querySelectorAll("hairmesh-viewer")[i].dataset.state ?? ""),
+        i, { timeout: READY_TIMEOUT, polling: 250 }).catch(() => {});
+      const viewer = await viewers.nth(i).evaluate((v) => ({
+        state: v.dataset.state ?? "loading",
+        notice: v.querySelector("canvas")?.dataset.notice ?? "",
+        message: v.querySelector(".hairmesh-status")?.textContent ?? "",
+        attributes: ["preset", "scene", "look"].map((a) => v.hasAttribute(a) ? `${a}="${v.getAttribute(a)}"` : "").join(" ").trim(),
+      }));
+      if (viewer.state !== "ready") problems.push(`${viewer.attributes}: ${viewer.state} ${viewer.message}`);
+      else if (viewer.notice.startsWith("link")) problems.push(`${viewer.attributes}: ${viewer.notice}`);
+    }
+    const seconds = ((Date.now() - start) / 1000).toFixed(1);
+    check(problems.length === 0, `docs/${name}: ${count} viewer${count === 1 ? "" : "s"} ready, each with its look (${seconds} s)${problems.map((p) => "\n       " + p).join("")}`);
+    // Links, as written in the page (not as the browser resolved them).
+    const links = await docs.evaluate(() => [
+      ...[...document.querySelectorAll("[href]")].map((e) => e.getAttribute("href")),
+      ...[...document.querySelectorAll("[src]")].map((e) => e.getAttribute("src")),
+      ...[...document.querySelectorAll("hairmesh-viewer[preset$='.json']")].map((e) => e.getAttribute("preset")),
+    ]);
+    const relative = links.filter((link) => !/^[a-z][a-z0-9+.-]*:/i.test(link));
+    if (name === "index.html") contentsLinks = relative;
+    const broken = [];
+    for (const link of relative) {
+      const target = new URL(link, url);
+      const { status, text } = await fetchOnce(target.href.replace(/#.*$/, ""));
+      if (status !== 200) broken.push(`${link} (${status})`);
+      else if (target.hash && target.pathname.startsWith("/docs/") && !text.includes(`id="${decodeURIComponent(target.hash.slice(1))}"`)) broken.push(`${link} (no such id)`);
+    }
+    check(broken.length === 0, `docs/${name}: its ${relative.length} relative links answer 200${broken.length ? ": " + broken.join(", ") : ""}`);
+    check(errors.length === 0, `docs/${name}: no console error${errors.map((e) => "\n       " + e).join("")}`);
+    await docs.close();
+  }
+  const unlinked = docsPages.filter((n) => n !== "index.html" && !contentsLinks.some((l) => l.replace(/#.*$/, "") === n));
+  check(unlinked.length === 0, `docs/index.html links every page${unlinked.length ? ", not " + unlinked.join(", ") : ""} (docs checked in ${((Date.now() - docsStart) / 1000).toFixed(1)} s)`);
 } finally {
   await browser.close();
 }

@@ -13,6 +13,15 @@ use crate::layout::StrandVertex;
 use crate::preset::Preset;
 use crate::strands::{generate_strand, GeneratorInputs};
 
+/// A strand download that could not be written: the notice the viewer
+/// shows names the file.
+#[derive(Debug, thiserror::Error)]
+#[error("{file_name} not written: {source}")]
+pub struct DownloadError {
+    pub file_name: String,
+    pub source: std::io::Error,
+}
+
 /// What the user can download.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DownloadKind {
@@ -92,7 +101,7 @@ impl StrandJob {
 
     /// Generates up to `strands` more strands; once all are there, returns
     /// the file's bytes.
-    pub fn step(&mut self, strands: u32) -> Option<Result<Vec<u8>, String>> {
+    pub fn step(&mut self, strands: u32) -> Option<Result<Vec<u8>, DownloadError>> {
         let per_strand = self.inputs.vertices_per_strand();
         let end = (self.next_strand.saturating_add(strands)).min(self.preset.strands.count);
         for strand in self.next_strand..end {
@@ -113,11 +122,10 @@ impl StrandJob {
             DownloadKind::StrandsUsda => usd::write_usda(&mut bytes, std::slice::from_ref(&export)),
             _ => cyhair::write_hair(&mut bytes, &export),
         };
-        Some(
-            written
-                .map(|()| bytes)
-                .map_err(|e| format!("{} not written: {e}", self.file_name)),
-        )
+        Some(written.map(|()| bytes).map_err(|source| DownloadError {
+            file_name: self.file_name.clone(),
+            source,
+        }))
     }
 }
 

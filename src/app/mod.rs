@@ -1,6 +1,7 @@
-//! The viewer: its state and the egui overlay (compiled and tested
-//! natively), and on the web the eframe app that draws the hair with the
-//! same renderer as the CLI.
+//! The viewer: its state, the egui overlay, its URL form and its
+//! downloads, compiled and tested natively. On the web the eframe app that
+//! draws the hair with the same renderer as the CLI (`crate::web`, built
+//! for wasm only) sits on top of these.
 //!
 //! ```text
 //!  URL hash / local storage / dropped file ─> ViewerState ─> ui::overlay (egui)
@@ -14,6 +15,3 @@ pub mod params;
 pub mod state;
 pub mod ui;
 pub mod url;
-
-#[cfg(target_arch = "wasm32")]
-pub mod viewer;

@@ -3,14 +3,17 @@
 //! and the presets, and the scene (one character or a crowd, LOD,
 //! animation, stored strands); every control is labelled, bounded and
 //! explained in its tooltip, and every section can be reset to its preset's
-//! values.
+//! values. Sections, labels, symbols, slider ranges and tooltips are read
+//! from the preset key table ([`crate::preset::keys`], through
+//! [`super::params`]); nothing here spells a preset key.
 
 use super::downloads::DownloadKind;
-use super::params::{field_mut, FieldMut, Kind, ParamSpec, SECTIONS};
+use super::params::{field_mut, sections, FieldMut, Kind, ParamSpec, Section};
 use super::state::ViewerState;
 use super::url::{DEFAULT_CROWD, MAX_CROWD};
 use crate::hairmesh::builtin;
-use crate::preset::builtin_presets;
+use crate::preset::keys::{self, Key};
+use crate::preset::{builtin_presets, linear_to_srgb, Preset, ShadingModel};
 
 /// Figures shown in the corner of the viewer.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -219,114 +222,161 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
         .show(ctx, |ui| {
             egui::ScrollArea::vertical()
                 .max_height(ctx.content_rect().height() - 80.0)
-                .show(ui, |ui| {
-                    ui.label("Presets")
-                        .on_hover_text("Built-in looks; editing starts from the one chosen.");
-                    ui.horizontal_wrapped(|ui| {
-                        for (name, description) in builtin_presets() {
-                            if ui
-                                .selectable_label(state.base == name, name)
-                                .on_hover_text(description)
-                                .clicked()
-                            {
-                                state.choose_preset(name);
-                                actions.look_changed = true;
-                            }
+                .show(ui, |ui| overlay_contents(ui, state, stats, &mut actions));
+        });
+    stats_corner(ctx, stats);
+    actions
+}
+
+/// The window's contents, top to bottom.
+fn overlay_contents(
+    ui: &mut egui::Ui,
+    state: &mut ViewerState,
+    stats: &Stats,
+    actions: &mut Actions,
+) {
+    preset_controls(ui, state, actions);
+    download_controls(ui, state, stats, actions);
+    ui.separator();
+    scene_controls(ui, state, actions);
+    if let Some(notice) = &state.notice {
+        ui.colored_label(egui::Color32::from_rgb(255, 140, 110), notice);
+    }
+    ui.separator();
+    groom_controls(ui, state, actions);
+    let styling = state.groom.is_none();
+    hair_mesh_control(ui, state, styling, actions);
+    for section in sections() {
+        section_controls(ui, state, &section, styling, actions);
+    }
+}
+
+/// The built-in presets, and saving, loading and linking the look.
+fn preset_controls(ui: &mut egui::Ui, state: &mut ViewerState, actions: &mut Actions) {
+    ui.label("Presets")
+        .on_hover_text("Built-in looks; editing starts from the one chosen.");
+    ui.horizontal_wrapped(|ui| {
+        for (name, description) in builtin_presets() {
+            if ui
+                .selectable_label(state.base == name, name)
+                .on_hover_text(description)
+                .clicked()
+            {
+                state.choose_preset(name);
+                actions.look_changed = true;
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        actions.save |= ui
+            .button("Save .json")
+            .on_hover_text("Download the current look as a preset file.")
+            .clicked();
+        actions.load |= ui
+            .button("Load…")
+            .on_hover_text("Load a preset file (or drop one on the page).")
+            .clicked();
+        actions.copy_link |= ui
+            .button("Copy link")
+            .on_hover_text("Copy a link that opens this exact look.")
+            .clicked();
+    });
+}
+
+/// The groom shown instead of the look, if any: its report, fit and close.
+fn groom_controls(ui: &mut egui::Ui, state: &ViewerState, actions: &mut Actions) {
+    let Some(groom) = &state.groom else { return };
+    ui.label(format!("Groom {}", groom.name))
+        .on_hover_text(&groom.report);
+    ui.label(egui::RichText::new(GROOM_STYLING_NOTE).small());
+    ui.horizontal(|ui| {
+        actions.fit_groom |= ui
+            .button("Fit hair mesh")
+            .on_hover_text("Fit a hair mesh and a look to this groom (as `hairmesh fit`): its strands are then generated, and every slider works on them.")
+            .clicked();
+        actions.close_groom |= ui
+            .button("Back to the look")
+            .on_hover_text("Draw the generated look again.")
+            .clicked();
+    });
+}
+
+/// The hair mesh the look grows on: the built-ins and a loaded one.
+fn hair_mesh_control(
+    ui: &mut egui::Ui,
+    state: &mut ViewerState,
+    styling: bool,
+    actions: &mut Actions,
+) {
+    let key = keys::key_of(&state.preset, &state.preset.hair_mesh);
+    ui.add_enabled_ui(styling, |ui| {
+        ui.horizontal(|ui| {
+            ui.label(key.label).on_hover_text(key.tooltip);
+            let current = state.preset.hair_mesh.clone();
+            let custom = state.custom_name().map(str::to_string);
+            egui::ComboBox::from_id_salt(key.name)
+                .selected_text(&current)
+                .show_ui(ui, |ui| {
+                    let names = builtin::NAMES.iter().map(|n| n.to_string()).chain(custom);
+                    for name in names {
+                        let label = ui.selectable_label(current == name, &name).on_hover_text(
+                            builtin::describe(&name).unwrap_or("loaded from a file"),
+                        );
+                        if label.clicked() && current != name {
+                            state.choose_hair_mesh(&name);
+                            actions.look_changed = true;
                         }
-                    });
-                    ui.horizontal(|ui| {
-                        actions.save |= ui
-                            .button("Save .json")
-                            .on_hover_text("Download the current look as a preset file.")
-                            .clicked();
-                        actions.load |= ui
-                            .button("Load…")
-                            .on_hover_text("Load a preset file (or drop one on the page).")
-                            .clicked();
-                        actions.copy_link |= ui
-                            .button("Copy link")
-                            .on_hover_text("Copy a link that opens this exact look.")
-                            .clicked();
-                    });
-                    download_controls(ui, state, stats, &mut actions);
-                    ui.separator();
-                    scene_controls(ui, state, &mut actions);
-                    if let Some(notice) = &state.notice {
-                        ui.colored_label(egui::Color32::from_rgb(255, 140, 110), notice);
-                    }
-                    ui.separator();
-                    if let Some(groom) = &state.groom {
-                        ui.label(format!("Groom {}", groom.name)).on_hover_text(&groom.report);
-                        ui.label(egui::RichText::new(GROOM_STYLING_NOTE).small());
-                        ui.horizontal(|ui| {
-                            actions.fit_groom |= ui
-                                .button("Fit hair mesh")
-                                .on_hover_text("Fit a hair mesh and a look to this groom (as `hairmesh fit`): its strands are then generated, and every slider works on them.")
-                                .clicked();
-                            actions.close_groom |= ui
-                                .button("Back to the look")
-                                .on_hover_text("Draw the generated look again.")
-                                .clicked();
-                        });
-                    }
-                    let styling = state.groom.is_none();
-                    ui.add_enabled_ui(styling, |ui| {
-                        ui.horizontal(|ui| {
-                            ui.label("Hair mesh")
-                                .on_hover_text("The hair mesh the strands grow in (or drop an .obj or hair mesh .json on the page).");
-                            let current = state.preset.hair_mesh.clone();
-                            let custom = state.custom_name().map(str::to_string);
-                            egui::ComboBox::from_id_salt("hair_mesh")
-                                .selected_text(&current)
-                                .show_ui(ui, |ui| {
-                                    let names = builtin::NAMES.iter().map(|n| n.to_string()).chain(custom);
-                                    for name in names {
-                                        let label = ui
-                                            .selectable_label(current == name, &name)
-                                            .on_hover_text(builtin::describe(&name).unwrap_or("loaded from a file"));
-                                        if label.clicked() && current != name {
-                                            state.choose_hair_mesh(&name);
-                                            actions.look_changed = true;
-                                        }
-                                    }
-                                });
-                        });
-                    })
-                    .response
-                    .on_disabled_hover_text(GROOM_STYLING_NOTE);
-                    for section in SECTIONS {
-                        let enabled = styling || section.name == "shading";
-                        let header = ui.add_enabled_ui(enabled, |ui| egui::CollapsingHeader::new(section.title)
-                            .default_open(matches!(section.name, "curl" | "clump"))
-                            .show(ui, |ui| {
-                                egui::Grid::new(section.name)
-                                    .num_columns(2)
-                                    .striped(true)
-                                    .show(ui, |ui| {
-                                        for spec in section.params {
-                                            actions.look_changed |= param_control(ui, state, spec);
-                                        }
-                                        if section.name == "shading" {
-                                            actions.look_changed |=
-                                                shading_controls(ui, &mut state.preset.shading);
-                                        }
-                                    });
-                                if ui
-                                    .small_button("Reset")
-                                    .on_hover_text(format!(
-                                        "Restore {} from the preset {}.",
-                                        section.title, state.base
-                                    ))
-                                    .clicked()
-                                {
-                                    state.reset_section(section.name);
-                                    actions.look_changed = true;
-                                }
-                            }));
-                        header.response.on_disabled_hover_text(GROOM_STYLING_NOTE);
                     }
                 });
         });
+    })
+    .response
+    .on_disabled_hover_text(GROOM_STYLING_NOTE);
+}
+
+/// One section: a collapsing grid of its sliders and other controls, and
+/// its reset (greyed out while a groom is shown, unless it is shading).
+fn section_controls(
+    ui: &mut egui::Ui,
+    state: &mut ViewerState,
+    section: &Section,
+    styling: bool,
+    actions: &mut Actions,
+) {
+    let enabled = styling || section.rendering_only;
+    let header = ui.add_enabled_ui(enabled, |ui| {
+        egui::CollapsingHeader::new(section.title)
+            .default_open(section.open)
+            .show(ui, |ui| {
+                egui::Grid::new(section.name)
+                    .num_columns(2)
+                    .striped(true)
+                    .show(ui, |ui| {
+                        for spec in &section.params {
+                            actions.look_changed |= param_control(ui, state, spec);
+                        }
+                        for key in &section.other_keys {
+                            actions.look_changed |= other_control(ui, &mut state.preset, key);
+                        }
+                    });
+                if ui
+                    .small_button("Reset")
+                    .on_hover_text(format!(
+                        "Restore {} from the preset {}.",
+                        section.title, state.base
+                    ))
+                    .clicked()
+                {
+                    state.reset_section(section.name);
+                    actions.look_changed = true;
+                }
+            })
+    });
+    header.response.on_disabled_hover_text(GROOM_STYLING_NOTE);
+}
+
+/// Frame time, counts and the adapter, in the top right corner.
+fn stats_corner(ctx: &egui::Context, stats: &Stats) {
     egui::Area::new(egui::Id::unique("hairmesh-stats"))
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])
         .interactable(false)
@@ -352,7 +402,6 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                 );
             }
         });
-    actions
 }
 
 /// What the stats say in the WebGL2 fallback.
@@ -409,53 +458,64 @@ fn download_controls(ui: &mut egui::Ui, state: &ViewerState, stats: &Stats, acti
     }
 }
 
-/// The shading controls that are not sliders: the model, the dye and the
-/// optional direct colour of older presets. Returns whether the look changed.
-fn shading_controls(ui: &mut egui::Ui, shading: &mut crate::preset::Shading) -> bool {
-    use crate::preset::ShadingModel;
+/// A key that is not a slider (the model, the dye, the optional direct
+/// colour of older presets): its label and its control, one grid row.
+/// Returns whether the look changed.
+fn other_control(ui: &mut egui::Ui, preset: &mut Preset, key: &Key) -> bool {
+    ui.label(key.label).on_hover_text(key.tooltip);
+    let changed = match &key.kind {
+        keys::Kind::Model(field) => model_control(ui, (field.get_mut)(preset)),
+        keys::Kind::Rgb { field, .. } => colour_control(ui, (field.get_mut)(preset)),
+        keys::Kind::OptionalRgb { field, .. } => {
+            // Switched on, the direct colour starts as the colour shown.
+            let shown = preset.shading.albedo().to_array().map(linear_to_srgb);
+            optional_colour_control(ui, (field.get_mut)(preset), shown)
+        }
+        _ => false,
+    };
+    ui.end_row();
+    changed
+}
+
+fn model_control(ui: &mut egui::Ui, model: &mut ShadingModel) -> bool {
     let mut changed = false;
-    ui.label("Model").on_hover_text(
-        "Physical: R, TT and TRT lobes with multiple scattering (Marschner, Karis). \
-         Kajiya-Kay: the older empirical model, for comparison.",
-    );
     ui.horizontal(|ui| {
-        for (model, label) in [
+        for (choice, label) in [
             (ShadingModel::Physical, "physical"),
             (ShadingModel::KajiyaKay, "Kajiya-Kay"),
         ] {
-            changed |= ui.radio_value(&mut shading.model, model, label).changed();
+            changed |= ui.radio_value(model, choice, label).changed();
         }
     });
-    ui.end_row();
-    ui.label("Dye tint")
-        .on_hover_text("A dye colour on top of the melanin (white: none).");
-    let mut tint = srgb_bytes(shading.tint);
-    if ui.color_edit_button_srgb(&mut tint).changed() {
-        shading.tint = tint.map(|b| b as f32 / 255.0);
-        changed = true;
+    changed
+}
+
+fn colour_control(ui: &mut egui::Ui, colour: &mut [f32; 3]) -> bool {
+    let mut bytes = srgb_bytes(*colour);
+    let changed = ui.color_edit_button_srgb(&mut bytes).changed();
+    if changed {
+        *colour = bytes.map(|b| b as f32 / 255.0);
     }
-    ui.end_row();
-    ui.label("Direct colour").on_hover_text(
-        "Set a hair colour directly instead of melanin and dye (older presets do); \
-         it becomes the absorption that gives a head of hair this colour.",
-    );
+    changed
+}
+
+/// A checkbox that sets or removes the colour (starting from `shown`), and
+/// its picker while set.
+fn optional_colour_control(
+    ui: &mut egui::Ui,
+    colour: &mut Option<[f32; 3]>,
+    shown: [f32; 3],
+) -> bool {
+    let mut changed = false;
     ui.horizontal(|ui| {
-        let mut direct = shading.color.is_some();
-        if ui.checkbox(&mut direct, "").changed() {
-            shading.color = direct.then(|| {
-                let albedo = shading.albedo().to_array();
-                albedo.map(crate::preset::linear_to_srgb)
-            });
+        let mut set = colour.is_some();
+        if ui.checkbox(&mut set, "").changed() {
+            *colour = set.then_some(shown);
             changed = true;
         }
-        if let Some(colour) = shading.color.as_mut() {
-            let mut bytes = srgb_bytes(*colour);
-            if ui.color_edit_button_srgb(&mut bytes).changed() {
-                *colour = bytes.map(|b| b as f32 / 255.0);
-                changed = true;
-            }
+        if let Some(colour) = colour.as_mut() {
+            changed |= colour_control(ui, colour);
         }
     });
-    ui.end_row();
     changed
 }

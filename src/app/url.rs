@@ -13,8 +13,25 @@
 
 use crate::camera::LightDirection;
 use crate::hairmesh::builtin;
+use crate::preset::keys::{self, Kind};
 use crate::preset::{builtin_preset, flatten, Preset, DEFAULT_PRESET};
 use serde_json::Value;
+use thiserror::Error;
+
+/// Why a page option's pair was skipped (the notice shown).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PageOptionError {
+    #[error("ignored {key}={value}: expected 0 or 1")]
+    NotAFlag { key: String, value: String },
+    #[error("ignored scene={0}: expected single or crowd")]
+    Scene(String),
+    #[error("ignored characters={0}: expected 1..={MAX_CROWD}")]
+    Characters(String),
+    #[error("ignored lod_pixels={0}: expected 1..=1000")]
+    LodPixels(String),
+    #[error("ignored light={value}: {message}")]
+    Light { value: String, message: String },
+}
 
 /// What the viewer shows besides the look: one character or a crowd, level
 /// of detail, animation, and strands on the fly or stored (explicit).
@@ -90,38 +107,39 @@ impl SceneControls {
     }
 
     /// Applies one page pair; an error names what is wrong.
-    fn apply(&mut self, key: &str, value: &str) -> Result<(), String> {
+    fn apply(&mut self, key: &str, value: &str) -> Result<(), PageOptionError> {
         let flag = |value: &str| match value {
             "1" | "true" => Ok(true),
             "0" | "false" => Ok(false),
-            _ => Err(format!("ignored {key}={value}: expected 0 or 1")),
+            _ => Err(PageOptionError::NotAFlag {
+                key: key.to_string(),
+                value: value.to_string(),
+            }),
         };
         match key {
             "scene" => match value {
                 "crowd" => self.crowd = Some(self.crowd.unwrap_or(DEFAULT_CROWD)),
                 "single" => self.crowd = None,
-                _ => return Err(format!("ignored scene={value}: expected single or crowd")),
+                _ => return Err(PageOptionError::Scene(value.to_string())),
             },
             "characters" => match value.parse::<u32>() {
                 Ok(n) if (1..=MAX_CROWD).contains(&n) => {
                     self.crowd = Some(n);
                 }
-                _ => {
-                    return Err(format!(
-                        "ignored characters={value}: expected 1..={MAX_CROWD}"
-                    ))
-                }
+                _ => return Err(PageOptionError::Characters(value.to_string())),
             },
             "lod" => self.lod = flag(value)?,
             "lod_pixels" => match value.parse::<f32>() {
                 Ok(v) if (1.0..=1000.0).contains(&v) => self.lod_pixels = v,
-                _ => return Err(format!("ignored lod_pixels={value}: expected 1..=1000")),
+                _ => return Err(PageOptionError::LodPixels(value.to_string())),
             },
             "animate" => self.animate = flag(value)?,
             "explicit" => self.explicit = flag(value)?,
             "light" => {
-                self.light = LightDirection::parse(value)
-                    .map_err(|e| format!("ignored light={value}: {e}"))?
+                self.light = LightDirection::parse(value).map_err(|e| PageOptionError::Light {
+                    value: value.to_string(),
+                    message: e.to_string(),
+                })?
             }
             _ => {}
         }
@@ -256,7 +274,7 @@ pub fn decode(hash: &str) -> UrlLook {
     for (key, value) in &pairs {
         if PAGE_KEYS.contains(&key.as_str()) && key != "embed" {
             if let Err(notice) = scene.apply(key, value) {
-                notices.push(notice);
+                notices.push(notice.to_string());
             }
             continue;
         }
@@ -270,24 +288,23 @@ pub fn decode(hash: &str) -> UrlLook {
         }
     }
     let mut preset = builtin_preset(&base).expect("base is a built-in");
-    let template = crate::preset::key_template();
     for (key, value) in &pairs {
         if key == "preset" || PAGE_KEYS.contains(&key.as_str()) {
             continue;
         }
+        let spec = keys::key(key);
         // A page cannot read files: only built-in hair meshes.
-        if key == "hair_mesh" && builtin::builtin(value).is_none() {
+        let names_a_file = spec.is_some_and(|k| matches!(k.kind, Kind::HairMesh(_)))
+            && builtin::builtin(value).is_none();
+        if names_a_file {
             notices.push(format!(
-                "ignored hair_mesh={value}: not a built-in hair mesh ({})",
+                "ignored {key}={value}: not a built-in hair mesh ({})",
                 builtin::NAMES.join(", ")
             ));
             continue;
         }
         // Arrays travel as comma-separated numbers.
-        let is_array = key
-            .split('.')
-            .try_fold(&template, |node, part| node.get(part))
-            .is_some_and(Value::is_array);
+        let is_array = spec.is_some_and(keys::Key::is_array);
         let json = if is_array && value != "null" {
             format!("[{value}]")
         } else {

@@ -1,9 +1,12 @@
 //! The WGSL sources, embedded at build time, and a tiny `#import` resolver.
 //!
 //! A line `#import path.wgsl` is replaced by that file's text (itself
-//! resolved), once per module: shared code lives in `shaders/shared/`, the
-//! styling operations in `shaders/styling/`, and each entry shader names what
-//! it uses. Paths are relative to `shaders/`.
+//! resolved), once per module: shared code lives in `shaders/shared/` (the
+//! frame's uniforms, the ribbon's expansion, the full-screen triangle), the
+//! styling operations in `shaders/styling/`, the fibre's shading (physical
+//! and Kajiya-Kay) in `shaders/shading/`, and each entry shader names what
+//! it uses, the main and the WebGL2 fallback pipelines importing the same
+//! files. Paths are relative to `shaders/`.
 
 /// Every WGSL file, by its path under `shaders/`.
 pub const SOURCES: &[(&str, &str)] = &[
@@ -32,6 +35,14 @@ pub const SOURCES: &[(&str, &str)] = &[
         include_str!("../../shaders/shared/camera.wgsl"),
     ),
     (
+        "shared/ribbon.wgsl",
+        include_str!("../../shaders/shared/ribbon.wgsl"),
+    ),
+    (
+        "shared/fullscreen.wgsl",
+        include_str!("../../shaders/shared/fullscreen.wgsl"),
+    ),
+    (
         "styling/fuzz.wgsl",
         include_str!("../../shaders/styling/fuzz.wgsl"),
     ),
@@ -54,6 +65,10 @@ pub const SOURCES: &[(&str, &str)] = &[
     (
         "shading/fibre.wgsl",
         include_str!("../../shaders/shading/fibre.wgsl"),
+    ),
+    (
+        "shading/kajiya_kay.wgsl",
+        include_str!("../../shaders/shading/kajiya_kay.wgsl"),
     ),
     ("generate.wgsl", include_str!("../../shaders/generate.wgsl")),
     ("strands.wgsl", include_str!("../../shaders/strands.wgsl")),

@@ -4,7 +4,7 @@
 //! ([`Preset::from_json`]). `tests/presets.rs` checks that every overlay
 //! names valid keys, and only keys whose value differs from the default.
 
-use super::Preset;
+use super::look::Preset;
 
 /// The preset used when none is named.
 pub const DEFAULT_PRESET: &str = "wavy";

@@ -3,15 +3,18 @@
 //! the viewer shows it.
 //!
 //! ```text
-//!                         KEYS / SECTIONS (this file)
-//!   name  field  valid range  slider  Table 1 symbol  label  tooltip
-//!     │      │        │          │            │          │       │
-//!     │      │        └─ Preset::validate (src/preset/validate.rs): files,
-//!     │      │           `--set`, URLs and built-ins are all checked here
-//!     │      └─ typed get / get_mut: the overlay's sliders and colour
-//!     │         pickers (app/params.rs, app/ui.rs)
-//!     └─ the dotted key of preset files, `--set KEY=VALUE`, the URL hash
-//!        (app/url.rs) and the overlay's hover text
+//!  TOP_LEVEL + SECTIONS (this file): one Key per leaf of the JSON document
+//!
+//!  Key { name, kind: Field + valid range + slider, symbol, label, tooltip }
+//!         │           │       │             │       │       │      │
+//!         │           │       │             │       └───────┴──────┴─ the overlay's labels
+//!         │           │       │             │                           and hover text (app/ui.rs)
+//!         │           │       │             └─ the overlay's sliders (app/params.rs)
+//!         │           │       └─ Preset::validate (preset/validate.rs): every file,
+//!         │           │          `--set`, URL and built-in is checked here
+//!         │           └─ typed get / get_mut: validate, the overlay's controls
+//!         └─ the dotted key of preset files, `--set KEY=VALUE`, the
+//!            URL hash (app/url.rs) and the overlay's hover text
 //! ```
 //!
 //! A key's dotted name (`curl.rotations`) is written here and nowhere else
@@ -25,7 +28,7 @@
 //! extreme look is not); the slider's range is the narrower span worth
 //! exploring by hand, always inside the valid one.
 
-use super::{
+use super::look::{
     Preset, ShadingModel, MAX_CLUMP_GRID, MAX_CUTICLE_TILT, MAX_EXPONENT, MAX_FREQUENCY,
     MAX_LENGTH, MAX_SEGMENTS, MAX_STRANDS, MIN_ROUGHNESS,
 };

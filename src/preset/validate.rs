@@ -5,8 +5,9 @@
 //! count, the reals and colours (shading's first, then strands and styling
 //! in table order), and last the hair mesh name.
 
+use super::error::PresetError;
 use super::keys::{key_of, keys, Kind, Section, SECTIONS};
-use super::{Preset, PresetError, MAX_TOTAL_VERTICES, MIN_PRESET_VERSION, PRESET_VERSION};
+use super::look::{Preset, MAX_TOTAL_VERTICES, MIN_PRESET_VERSION, PRESET_VERSION};
 use std::ops::RangeInclusive;
 
 fn out_of_range(key: &str, value: String, rule: String) -> PresetError {

@@ -30,9 +30,9 @@
 //!
 //! Mirrors `shaders/styling/clump.wgsl`.
 
-use crate::math::pow_safe;
 use crate::hairmesh::evaluate::{blend_uv, face_corner_weights, HairMeshArrays};
 pub use crate::layout::ClumpTexel;
+use crate::math::pow_safe;
 use crate::noise::noise_gradient;
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};

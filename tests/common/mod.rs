@@ -13,7 +13,7 @@ pub fn small(preset: &str, count: u32) -> Preset {
 
 /// Generates the strands of `preset` on the CPU.
 pub fn strands_of(preset: &Preset) -> (GeneratorInputs, Vec<StrandVertex>) {
-    let mesh = hairmesh::formats::preset_hair_mesh(&preset).expect("hair mesh");
+    let mesh = hairmesh::formats::preset_hair_mesh(preset).expect("hair mesh");
     let inputs = GeneratorInputs::new(&mesh, preset);
     let vertices = generate(&inputs);
     (inputs, vertices)

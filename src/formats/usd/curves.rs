@@ -125,7 +125,12 @@ pub(super) fn curves(
 ) -> Result<(), GroomError> {
     let path = &prim.path;
     let kind = curve_token(prim, "type", "cubic", &["linear", "cubic"])?;
-    let basis = curve_token(prim, "basis", "bezier", &["bezier", "bspline", "catmullRom"])?;
+    let basis = curve_token(
+        prim,
+        "basis",
+        "bezier",
+        &["bezier", "bspline", "catmullRom"],
+    )?;
     let wrap = curve_token(
         prim,
         "wrap",
@@ -276,11 +281,9 @@ fn curve_widths(
         other => match other.numbers() {
             Some((v, 1)) => v.to_vec(),
             _ => {
-                return Err(format!(
-                    "line {}: {path}: widths is not a list of numbers",
-                    a.line
+                return Err(
+                    format!("line {}: {path}: widths is not a list of numbers", a.line).into(),
                 )
-                .into())
             }
         },
     };

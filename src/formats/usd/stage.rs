@@ -43,7 +43,11 @@ pub(super) struct Reading {
 
 /// The prim's value of a time-sampled or default attribute: a default as
 /// is, samples at their earliest time.
-pub(super) fn authored<'a>(prim: &'a Prim, name: &str, notes: &mut Vec<String>) -> Option<&'a Attribute> {
+pub(super) fn authored<'a>(
+    prim: &'a Prim,
+    name: &str,
+    notes: &mut Vec<String>,
+) -> Option<&'a Attribute> {
     let attribute = prim.attribute(name)?;
     if attribute.name.ends_with(".timeSamples") && matches!(attribute.value, Value::Samples(_)) {
         let earliest = earliest_sample(attribute).map_or(f64::INFINITY, |(t, _)| t);

@@ -5,7 +5,6 @@
 //! the final image.
 
 use super::pipeline::{self, build_pipeline, pipeline_layout, target, Layouts, PipelineSpec};
-use super::Renderer;
 use crate::gpu::bindings::composite as slots;
 use crate::gpu::GpuContext;
 
@@ -69,10 +68,18 @@ pub struct FrameTargets {
 }
 
 impl FrameTargets {
-    /// Attachments of `width` x `height` for `renderer`'s pipelines.
-    pub fn new(ctx: &GpuContext, renderer: &Renderer, width: u32, height: u32) -> Self {
+    /// Attachments of `width` x `height` for pipelines of `color_format`
+    /// and `sample_count` over `layouts` (`FrameTargets::new` passes a
+    /// renderer's).
+    pub(super) fn for_pipelines(
+        ctx: &GpuContext,
+        layouts: &Layouts,
+        color_format: wgpu::TextureFormat,
+        sample_count: u32,
+        width: u32,
+        height: u32,
+    ) -> Self {
         let device = &ctx.device;
-        let sample_count = renderer.sample_count;
         let size = wgpu::Extent3d {
             width,
             height,
@@ -96,7 +103,7 @@ impl FrameTargets {
         let msaa_color = (sample_count > 1).then(|| {
             view(texture(
                 "msaa colour",
-                renderer.color_format,
+                color_format,
                 sample_count,
                 attachment,
             ))
@@ -109,7 +116,7 @@ impl FrameTargets {
         ));
         let resolved = texture(
             "colour",
-            renderer.color_format,
+            color_format,
             1,
             readable | wgpu::TextureUsages::COPY_SRC,
         );
@@ -128,7 +135,7 @@ impl FrameTargets {
         ));
         let hair_layers = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("hair layers"),
-            layout: &renderer.layouts.hair_layers,
+            layout: &layouts.hair_layers,
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: slots::ACCUMULATION.binding,

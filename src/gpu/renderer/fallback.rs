@@ -17,14 +17,23 @@
 //! shadow is an optical depth that grows toward the roots), MSAA, LOD and
 //! motion (the scene is drawn at rest). Strands are capped at
 //! [`FALLBACK_STRAND_BUDGET`] over all characters, since the CPU generates
-//! them. See `shaders/fallback.wgsl` for the drawing itself.
+//! them.
+//!
+//! It draws with `shaders/fallback.wgsl`, the twin of `strands.wgsl` (and
+//! of `composite.wgsl` for its last pass): both import the same ribbon
+//! expansion (`shared/ribbon.wgsl`), fibre and Kajiya-Kay shading
+//! (`shading/`) and full-screen triangle (`shared/fullscreen.wgsl`), so
+//! only what WebGL2 forces differs. The heads are the main renderer's own
+//! [`HeadDraw`] (`head.wgsl`), lit without shadow maps.
 
 use super::head::HeadDraw;
 use super::pipeline::{
-    self, build_pipeline, pipeline_layout, target, PipelineSpec, ACCUMULATION_FORMAT, ADDITIVE,
-    DEPTH_FORMAT, REVEALAGE_FORMAT,
+    self, build_pipeline, pipeline_layout, target, Phase, PipelineSpec, ACCUMULATION_FORMAT,
+    ADDITIVE, DEPTH_FORMAT, REVEALAGE_FORMAT,
 };
-use super::{frame_uniforms, RenderSettings};
+use super::readback::read_texture;
+use super::settings::RenderSettings;
+use super::uniforms::frame_uniforms;
 use crate::formats::groom::DrawableGroom;
 use crate::gpu::bindings::fallback as slots;
 use crate::gpu::frame::scalp_channels;
@@ -83,43 +92,11 @@ pub struct FallbackRenderer {
 }
 
 impl FallbackRenderer {
+    /// The fallback's pipelines for `color_format` (the canvas's: the
+    /// shaders encode sRGB where it does not), no strands yet.
     pub fn new(ctx: &GpuContext, color_format: wgpu::TextureFormat) -> Self {
         let device = &ctx.device;
-        let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some(label),
-                entries,
-            })
-        };
-        let uniform = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let sum = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
-        let frame_layout = layout("fallback frame", &[uniform(slots::FRAME.binding)]);
-        let strands_layout = layout("fallback strands", &[uniform(slots::STRANDS.binding)]);
-        let sums_layout = layout(
-            "fallback sums",
-            &[
-                sum(slots::ACCUMULATION.binding),
-                sum(slots::OPTICAL_DEPTH.binding),
-            ],
-        );
+        let layouts = FallbackLayouts::new(device);
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("fallback frame uniforms"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -128,7 +105,7 @@ impl FallbackRenderer {
         });
         let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("fallback frame"),
-            layout: &frame_layout,
+            layout: &layouts.frame,
             entries: &[wgpu::BindGroupEntry {
                 binding: slots::FRAME.binding,
                 resource: frame_buffer.as_entire_binding(),
@@ -139,87 +116,14 @@ impl FallbackRenderer {
             "fallback.wgsl",
             crate::gpu::shaders::resolve("fallback.wgsl"),
         );
-        let point = |first: u32| -> [wgpu::VertexAttribute; 2] {
-            [
-                wgpu::VertexAttribute {
-                    format: wgpu::VertexFormat::Float32x4,
-                    offset: 0,
-                    shader_location: first,
-                },
-                wgpu::VertexAttribute {
-                    format: wgpu::VertexFormat::Snorm8x4,
-                    offset: 16,
-                    shader_location: first + 1,
-                },
-            ]
-        };
-        let (start, end) = (point(0), point(2));
-        let stride = std::mem::size_of::<FallbackPoint>() as u64;
-        let buffers = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: stride,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &start,
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: stride,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &end,
-            }),
-        ];
-        let hair_layout = pipeline_layout(
-            device,
-            &[
-                (slots::FRAME_GROUP, &frame_layout),
-                (slots::STRANDS_GROUP, &strands_layout),
-            ],
-        );
-        let hair_pipeline = build_pipeline(
-            device,
-            PipelineSpec {
-                label: "fallback hair",
-                layout: &hair_layout,
-                module: &module,
-                vertex: "vs_fallback_hair",
-                fragment: Some("fs_fallback_hair"),
-                buffers: &buffers,
-                primitive: pipeline::STRIP,
-                targets: &[
-                    target(ACCUMULATION_FORMAT, Some(ADDITIVE)),
-                    target(REVEALAGE_FORMAT, Some(ADDITIVE)),
-                ],
-                // Behind the heads hidden, but no hair hides other hair.
-                depth: Some(wgpu::DepthStencilState {
-                    depth_write_enabled: Some(false),
-                    ..pipeline::depth_state(true)
-                }),
-                samples: 1,
-            },
-        );
-        let composite_layout = pipeline_layout(device, &[(slots::SUMS_GROUP, &sums_layout)]);
-        let composite_pipeline = build_pipeline(
-            device,
-            PipelineSpec {
-                label: "fallback composite",
-                layout: &composite_layout,
-                module: &module,
-                vertex: "vs_fallback_composite",
-                fragment: Some("fs_fallback_composite"),
-                buffers: &[],
-                primitive: Default::default(),
-                targets: &[target(color_format, Some(wgpu::BlendState::ALPHA_BLENDING))],
-                depth: None,
-                samples: 1,
-            },
-        );
         FallbackRenderer {
             frame_buffer,
             frame_group,
-            strands_layout,
-            sums_layout,
-            head: HeadDraw::new(device, &frame_layout, None, color_format, 1),
-            hair_pipeline,
-            composite_pipeline,
+            head: HeadDraw::new(device, &layouts.frame, None, color_format, 1),
+            hair_pipeline: hair_pipeline(device, &module, &layouts),
+            composite_pipeline: composite_pipeline(device, &module, &layouts, color_format),
+            strands_layout: layouts.strands,
+            sums_layout: layouts.sums,
             hair: Vec::new(),
             stats: FallbackStats::default(),
             color_format,
@@ -445,7 +349,7 @@ impl FallbackRenderer {
             });
             pass.set_bind_group(slots::FRAME_GROUP, &self.frame_group, &[]);
             self.head.draw_backdrop(&mut pass);
-            self.head.draw(&mut pass, super::passes::Phase::Opaque);
+            self.head.draw(&mut pass, Phase::Opaque);
         }
         {
             let clear = wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT);
@@ -491,7 +395,7 @@ impl FallbackRenderer {
         let targets = self.targets(ctx, settings.width, settings.height);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         self.encode(ctx, &mut encoder, settings, &targets);
-        super::read_texture(
+        read_texture(
             ctx,
             encoder,
             &targets.output,
@@ -499,4 +403,149 @@ impl FallbackRenderer {
             settings.height,
         )
     }
+}
+
+/// The fallback's bind group layouts: uniforms only (WebGL2 has no storage
+/// buffers in vertex shaders) and the composite's two sums.
+struct FallbackLayouts {
+    /// The frame's uniforms.
+    frame: wgpu::BindGroupLayout,
+    /// One character's look ([`FallbackStrands`]).
+    strands: wgpu::BindGroupLayout,
+    /// The hair's colour and optical depth sums, as the composite reads them.
+    sums: wgpu::BindGroupLayout,
+}
+
+impl FallbackLayouts {
+    fn new(device: &wgpu::Device) -> Self {
+        let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries,
+            })
+        };
+        let uniform = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let sum = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        FallbackLayouts {
+            frame: layout("fallback frame", &[uniform(slots::FRAME.binding)]),
+            strands: layout("fallback strands", &[uniform(slots::STRANDS.binding)]),
+            sums: layout(
+                "fallback sums",
+                &[
+                    sum(slots::ACCUMULATION.binding),
+                    sum(slots::OPTICAL_DEPTH.binding),
+                ],
+            ),
+        }
+    }
+}
+
+/// The hair's pipeline: one instance a segment, its two points read from
+/// the same [`FallbackPoint`] buffer bound twice (the second one point on).
+fn hair_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layouts: &FallbackLayouts,
+) -> wgpu::RenderPipeline {
+    let point = |first: u32| -> [wgpu::VertexAttribute; 2] {
+        [
+            wgpu::VertexAttribute {
+                format: wgpu::VertexFormat::Float32x4,
+                offset: 0,
+                shader_location: first,
+            },
+            wgpu::VertexAttribute {
+                format: wgpu::VertexFormat::Snorm8x4,
+                offset: 16,
+                shader_location: first + 1,
+            },
+        ]
+    };
+    let (start, end) = (point(0), point(2));
+    let stride = std::mem::size_of::<FallbackPoint>() as u64;
+    let buffers = [
+        Some(wgpu::VertexBufferLayout {
+            array_stride: stride,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &start,
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: stride,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &end,
+        }),
+    ];
+    let layout = pipeline_layout(
+        device,
+        &[
+            (slots::FRAME_GROUP, &layouts.frame),
+            (slots::STRANDS_GROUP, &layouts.strands),
+        ],
+    );
+    build_pipeline(
+        device,
+        PipelineSpec {
+            label: "fallback hair",
+            layout: &layout,
+            module,
+            vertex: "vs_fallback_hair",
+            fragment: Some("fs_fallback_hair"),
+            buffers: &buffers,
+            primitive: pipeline::STRIP,
+            targets: &[
+                target(ACCUMULATION_FORMAT, Some(ADDITIVE)),
+                target(REVEALAGE_FORMAT, Some(ADDITIVE)),
+            ],
+            // Behind the heads hidden, but no hair hides other hair.
+            depth: Some(wgpu::DepthStencilState {
+                depth_write_enabled: Some(false),
+                ..pipeline::depth_state(true)
+            }),
+            samples: 1,
+        },
+    )
+}
+
+/// The composite's pipeline: the hair's sums over the output, one
+/// full-screen triangle.
+fn composite_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layouts: &FallbackLayouts,
+    color_format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    let layout = pipeline_layout(device, &[(slots::SUMS_GROUP, &layouts.sums)]);
+    build_pipeline(
+        device,
+        PipelineSpec {
+            label: "fallback composite",
+            layout: &layout,
+            module,
+            vertex: "vs_fallback_composite",
+            fragment: Some("fs_fallback_composite"),
+            buffers: &[],
+            primitive: Default::default(),
+            targets: &[target(color_format, Some(wgpu::BlendState::ALPHA_BLENDING))],
+            depth: None,
+            samples: 1,
+        },
+    )
 }

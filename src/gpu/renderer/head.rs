@@ -3,9 +3,9 @@
 //! camera's opaque pass. The head is [`crate::head::head_mesh`]; each
 //! instance carries its transform, its hair's colour and which of up to
 //! four scalp channels (one per hair mesh) tints the skin under its roots.
+//! The WebGL2 fallback draws the same heads, lit without shadow maps.
 
-use super::passes::Phase;
-use super::pipeline::{self, build_pipeline, pipeline_layout, target, PipelineSpec};
+use super::pipeline::{self, build_pipeline, pipeline_layout, target, Phase, PipelineSpec};
 use crate::gpu::bindings::render as slots;
 use crate::gpu::GpuContext;
 use crate::hairmesh::HairMesh;
@@ -27,9 +27,7 @@ impl HeadInstance {
 
 /// The backdrop's and the heads' pipelines and geometry.
 pub(super) struct HeadDraw {
-    light_depth: wgpu::RenderPipeline,
-    shaded: wgpu::RenderPipeline,
-    backdrop: wgpu::RenderPipeline,
+    pipelines: HeadPipelines,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
@@ -39,9 +37,21 @@ pub(super) struct HeadDraw {
     draws: AtomicU32,
 }
 
+/// The pipelines of `shaders/head.wgsl`.
+struct HeadPipelines {
+    /// The heads from the light, depth only.
+    light_depth: wgpu::RenderPipeline,
+    /// The heads from the camera, lit (with shadows or without).
+    shaded: wgpu::RenderPipeline,
+    /// The backdrop, a full-screen triangle at the far plane.
+    backdrop: wgpu::RenderPipeline,
+}
+
 impl HeadDraw {
     /// The pipelines over the frame's layout; `shadows` the shadow maps'
     /// layout, or `None` for heads lit without shadows (the fallback).
+    /// The geometry is one bare head until [`HeadDraw::set_scalps`] and
+    /// [`HeadDraw::set_heads`].
     pub fn new(
         device: &wgpu::Device,
         frame: &wgpu::BindGroupLayout,
@@ -49,94 +59,9 @@ impl HeadDraw {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Self {
-        let module = pipeline::shader_module(
-            device,
-            "head.wgsl",
-            crate::gpu::shaders::resolve("head.wgsl"),
-        );
-        let frame_only = pipeline_layout(device, &[(slots::FRAME_GROUP, frame)]);
-        let (shaded_layout, shaded_fragment) = match shadows {
-            Some(shadows) => (
-                pipeline_layout(
-                    device,
-                    &[(slots::FRAME_GROUP, frame), (slots::SHADOWS_GROUP, shadows)],
-                ),
-                "fs_head",
-            ),
-            None => (
-                pipeline_layout(device, &[(slots::FRAME_GROUP, frame)]),
-                "fs_head_unshadowed",
-            ),
-        };
-        let buffers = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<HeadVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 8 => Float32],
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<HeadInstance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4],
-            }),
-        ];
-        let colour = [target(color_format, None)];
-        let head = |label, layout, vertex, fragment, targets, samples| PipelineSpec {
-            label,
-            layout,
-            module: &module,
-            vertex,
-            fragment,
-            buffers: &buffers,
-            primitive: Default::default(),
-            targets,
-            depth: Some(pipeline::depth_state(true)),
-            samples,
-        };
-        let light_depth = build_pipeline(
-            device,
-            head(
-                "head light depth",
-                &frame_only,
-                "vs_head_light",
-                None,
-                &[],
-                1,
-            ),
-        );
-        let shaded = build_pipeline(
-            device,
-            head(
-                "head",
-                &shaded_layout,
-                "vs_head",
-                Some(shaded_fragment),
-                &colour,
-                sample_count,
-            ),
-        );
-        let backdrop = build_pipeline(
-            device,
-            PipelineSpec {
-                buffers: &[],
-                // At the far plane: never tested, never written.
-                depth: Some(pipeline::depth_state(false)),
-                ..head(
-                    "backdrop",
-                    &frame_only,
-                    "vs_background",
-                    Some("fs_background"),
-                    &colour,
-                    sample_count,
-                )
-            },
-        );
-
         let mesh = head_mesh();
         HeadDraw {
-            light_depth,
-            shaded,
-            backdrop,
+            pipelines: HeadPipelines::new(device, frame, shadows, color_format, sample_count),
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("head vertices"),
                 contents: bytemuck::cast_slice(&head_vertices(&mesh, &[])),
@@ -237,15 +162,15 @@ impl HeadDraw {
 
     /// The backdrop, a full-screen triangle (first in the opaque pass).
     pub fn draw_backdrop(&self, pass: &mut wgpu::RenderPass<'_>) {
-        pass.set_pipeline(&self.backdrop);
+        pass.set_pipeline(&self.pipelines.backdrop);
         pass.draw(0..3, 0..1);
     }
 
     /// Every head, one instanced draw with `phase`'s pipeline.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, phase: Phase) {
         let pipeline = match phase {
-            Phase::LightDepth => &self.light_depth,
-            Phase::Opaque => &self.shaded,
+            Phase::LightDepth => &self.pipelines.light_depth,
+            Phase::Opaque => &self.pipelines.shaded,
             Phase::DeepOpacity | Phase::Hair => return,
         };
         pass.set_pipeline(pipeline);
@@ -259,6 +184,103 @@ impl HeadDraw {
     /// Draw calls recorded since the last call.
     pub fn take_draws(&self) -> u32 {
         self.draws.swap(0, Ordering::Relaxed)
+    }
+}
+
+impl HeadPipelines {
+    /// As [`HeadDraw::new`]: the heads' vertex and instance buffers, the
+    /// shaded fragment with or without `shadows`.
+    fn new(
+        device: &wgpu::Device,
+        frame: &wgpu::BindGroupLayout,
+        shadows: Option<&wgpu::BindGroupLayout>,
+        color_format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> Self {
+        let module = pipeline::shader_module(
+            device,
+            "head.wgsl",
+            crate::gpu::shaders::resolve("head.wgsl"),
+        );
+        let frame_only = pipeline_layout(device, &[(slots::FRAME_GROUP, frame)]);
+        let (shaded_layout, shaded_fragment) = match shadows {
+            Some(shadows) => (
+                pipeline_layout(
+                    device,
+                    &[(slots::FRAME_GROUP, frame), (slots::SHADOWS_GROUP, shadows)],
+                ),
+                "fs_head",
+            ),
+            None => (
+                pipeline_layout(device, &[(slots::FRAME_GROUP, frame)]),
+                "fs_head_unshadowed",
+            ),
+        };
+        let buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<HeadVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 8 => Float32],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<HeadInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4],
+            }),
+        ];
+        let colour = [target(color_format, None)];
+        let head = |label, layout, vertex, fragment, targets, samples| PipelineSpec {
+            label,
+            layout,
+            module: &module,
+            vertex,
+            fragment,
+            buffers: &buffers,
+            primitive: Default::default(),
+            targets,
+            depth: Some(pipeline::depth_state(true)),
+            samples,
+        };
+        HeadPipelines {
+            light_depth: build_pipeline(
+                device,
+                head(
+                    "head light depth",
+                    &frame_only,
+                    "vs_head_light",
+                    None,
+                    &[],
+                    1,
+                ),
+            ),
+            shaded: build_pipeline(
+                device,
+                head(
+                    "head",
+                    &shaded_layout,
+                    "vs_head",
+                    Some(shaded_fragment),
+                    &colour,
+                    sample_count,
+                ),
+            ),
+            backdrop: build_pipeline(
+                device,
+                PipelineSpec {
+                    buffers: &[],
+                    // At the far plane: never tested, never written.
+                    depth: Some(pipeline::depth_state(false)),
+                    ..head(
+                        "backdrop",
+                        &frame_only,
+                        "vs_background",
+                        Some("fs_background"),
+                        &colour,
+                        sample_count,
+                    )
+                },
+            ),
+        }
     }
 }
 

@@ -1,8 +1,10 @@
-//! The six passes of a frame. A pass opens its attachments, binds what
+//! Recording a frame: the six passes, and the [`Renderer`]'s methods that
+//! record and read them back. A pass opens its attachments, binds what
 //! every draw in it reads (the frame's uniforms, the shadow maps), and asks
-//! each primitive ([`super::hair::HairDraw`], [`super::head::HeadDraw`]) to
-//! draw itself in its [`Phase`]; the primitive picks its pipeline for that
-//! phase, or draws nothing in a phase it has no part in.
+//! each primitive ([`HairDraw`](super::strands::HairDraw),
+//! [`HeadDraw`](super::head::HeadDraw)) to draw itself in its [`Phase`];
+//! the primitive picks its pipeline for that phase, or draws nothing in a
+//! phase it has no part in.
 //!
 //! ```text
 //!  light:   head shadow (LightDepth, heads) ─ hair depth (LightDepth, hair) ─ deep opacity (DeepOpacity, hair)
@@ -10,20 +12,77 @@
 //! ```
 
 use super::composite::FrameTargets;
-use super::{DrawnStrands, Renderer};
+use super::objects::Renderer;
+use super::pipeline::Phase;
+use super::readback::read_texture;
+use super::settings::{DrawnStrands, RenderSettings};
 use crate::gpu::bindings::{composite::HAIR_LAYERS_GROUP, render as slots};
+use crate::gpu::{GpuContext, GpuError, GpuStrands};
+use crate::layout::FrameUniforms;
 
-/// What a pass draws for: each primitive has a pipeline per phase it takes part in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Phase {
-    /// Depth from the light (the head's shadow map, the hair's first surface).
-    LightDepth,
-    /// The hair's opacity in layers behind its first surface, from the light.
-    DeepOpacity,
-    /// The camera's opaque surfaces, depth kept for the hair.
-    Opaque,
-    /// The camera's hair: weighted blend sums, depth-tested, not written.
-    Hair,
+impl Renderer {
+    /// Records the light passes (when `update_shadows`) and the camera
+    /// passes into `encoder`, drawing into `targets`. With `timestamps`,
+    /// writes query 2 at the start of the first pass and 3 at the end of the last.
+    #[allow(clippy::too_many_arguments)]
+    pub fn encode(
+        &self,
+        ctx: &GpuContext,
+        encoder: &mut wgpu::CommandEncoder,
+        hair: DrawnStrands<'_>,
+        uniforms: &FrameUniforms,
+        targets: &FrameTargets,
+        update_shadows: bool,
+        timestamps: Option<&wgpu::QuerySet>,
+    ) {
+        ctx.queue
+            .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
+        self.hair.write_draw_uniforms(&ctx.queue, hair.strands);
+        // The shadow maps depend on the strands and the light only, not on
+        // the camera: a viewer that only orbits keeps them.
+        if update_shadows {
+            encode_light_passes(self, encoder, hair, timestamps);
+        }
+        let start = (!update_shadows).then_some(timestamps).flatten();
+        encode_camera_passes(self, encoder, hair, targets, start, timestamps);
+    }
+
+    /// Renders one frame of already generated strands into an RGBA8 image
+    /// (rows top to bottom, sRGB).
+    pub fn render_to_image(
+        &self,
+        ctx: &GpuContext,
+        strands: &GpuStrands,
+        settings: &RenderSettings,
+    ) -> Result<Vec<u8>, GpuError> {
+        let targets = FrameTargets::new(ctx, self, settings.width, settings.height);
+        let group = self.strands_bind_group(ctx, strands);
+        let uniforms = self.frame_uniforms(settings, false);
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        let hair = DrawnStrands {
+            strands,
+            bind_group: &group,
+        };
+        self.encode(ctx, &mut encoder, hair, &uniforms, &targets, true, None);
+        self.read_image(ctx, encoder, &targets)
+    }
+
+    /// Finishes `encoder` with a copy of `targets`' image and reads it back
+    /// (RGBA8, rows top to bottom).
+    pub fn read_image(
+        &self,
+        ctx: &GpuContext,
+        encoder: wgpu::CommandEncoder,
+        targets: &FrameTargets,
+    ) -> Result<Vec<u8>, GpuError> {
+        read_texture(
+            ctx,
+            encoder,
+            &targets.resolved,
+            targets.width,
+            targets.height,
+        )
+    }
 }
 
 fn colour_attachment<'a>(
@@ -68,7 +127,7 @@ fn timestamp(
 }
 
 /// The light's three passes. With `timestamps`, query 2 at their start.
-pub(super) fn encode_light_passes(
+fn encode_light_passes(
     renderer: &Renderer,
     encoder: &mut wgpu::CommandEncoder,
     hair: DrawnStrands<'_>,
@@ -121,7 +180,7 @@ pub(super) fn encode_light_passes(
 
 /// The camera's three passes into `targets`. With a query set, query 2 at
 /// the start (`start`) and 3 at the end (`end`).
-pub(super) fn encode_camera_passes(
+fn encode_camera_passes(
     renderer: &Renderer,
     encoder: &mut wgpu::CommandEncoder,
     hair: DrawnStrands<'_>,

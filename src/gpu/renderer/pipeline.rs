@@ -1,8 +1,24 @@
-//! What every pass's pipelines share: the formats, the bind group layouts
-//! (their bindings from [`crate::gpu::bindings`]), and one pipeline builder
-//! that the hair, head and composite pipelines are variants of.
+//! What every pass's pipelines share: the [`Phase`]s a primitive draws in,
+//! the formats, the bind group layouts (their bindings from
+//! [`crate::gpu::bindings`]), and one pipeline builder that the ribbon,
+//! head and composite pipelines (and the fallback's) are variants of.
 
 use crate::gpu::bindings::{composite as composite_slots, render as slots, Slot};
+use crate::layout::DrawUniform;
+
+/// What a pass draws for: each primitive has a pipeline per phase it takes
+/// part in, and draws nothing in the others.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Phase {
+    /// Depth from the light (the head's shadow map, the hair's first surface).
+    LightDepth,
+    /// The hair's opacity in layers behind its first surface, from the light.
+    DeepOpacity,
+    /// The camera's opaque surfaces, depth kept for the hair.
+    Opaque,
+    /// The camera's hair: weighted blend sums, depth-tested, not written.
+    Hair,
+}
 
 /// Format the native renderer produces (sRGB-encoded by the hardware).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -156,10 +172,9 @@ impl Layouts {
                         wgpu::BindingType::Buffer {
                             ty: wgpu::BufferBindingType::Uniform,
                             has_dynamic_offset: true,
-                            min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<
-                                super::DrawUniform,
-                            >()
-                                as u64),
+                            min_binding_size: wgpu::BufferSize::new(
+                                std::mem::size_of::<DrawUniform>() as u64,
+                            ),
                         },
                     ),
                 ],

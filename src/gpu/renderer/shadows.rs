@@ -14,7 +14,7 @@
 //! (centimetres thick) cannot tell apart.
 
 use super::pipeline::{Layouts, DEPTH_FORMAT, OPACITY_FORMAT};
-use super::RenderSettings;
+use super::settings::RenderSettings;
 use crate::gpu::bindings::render as slots;
 use crate::gpu::generator::map_and_read;
 use crate::gpu::{GpuContext, GpuError};

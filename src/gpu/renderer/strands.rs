@@ -1,5 +1,6 @@
-//! The hair ribbons (`shaders/strands.wgsl`): one primitive drawn in three
-//! phases, the light's depth, the deep opacity layers and the camera's
+//! The hair ribbons, drawn by `shaders/strands.wgsl` (whose WebGL2 twin,
+//! `shaders/fallback.wgsl`, `fallback.rs` drives): one primitive drawn in
+//! three phases, the light's depth, the deep opacity layers and the camera's
 //! blended pass, each with its own pipeline, all pulling the generator's
 //! storage buffers by instance (drawn strand) and vertex index (point x
 //! side). One draw per level of detail, whatever the number of characters;
@@ -11,11 +12,10 @@
 //! cost, and each of those strands counts for `stride` (the shader scales
 //! its opacity).
 
-use super::passes::Phase;
 use super::pipeline::{
-    self, build_pipeline, pipeline_layout, target, Layouts, PipelineSpec, STRIP,
+    self, build_pipeline, pipeline_layout, target, Layouts, Phase, PipelineSpec, STRIP,
 };
-use super::DrawnStrands;
+use super::settings::DrawnStrands;
 use crate::gpu::bindings::render as slots;
 use crate::gpu::{GpuStrands, StrandMode};
 use crate::layout::DrawUniform;

@@ -1,0 +1,48 @@
+//! The frame's uniforms (`FrameUniforms`, `shaders/shared/camera.wgsl`'s
+//! `frame`), which both renderers upload once a frame: the camera, the
+//! light's view, and the constants of the look.
+
+use super::settings::RenderSettings;
+use super::shadows::LightView;
+use super::strands::STRAND_OPACITY;
+use crate::layout::{FrameUniforms, TIP_WIDTH_FRACTION};
+use crate::shading::srgb_to_linear;
+use glam::Vec3;
+
+/// Depth over which the hair's blend weights fall by e, cm: about the
+/// depth into a head of hair that a viewer sees.
+const OIT_DEPTH_SCALE_CM: f32 = 1.5;
+/// Radiance of a white Lambertian surface facing the key light.
+const LIGHT_INTENSITY: f32 = 2.2;
+/// The skin's albedo, sRGB.
+const SKIN_SRGB: [f32; 3] = [0.80, 0.60, 0.50];
+
+/// The frame's uniforms for `settings` (the camera, the light's view,
+/// the constants of the look); `encode_srgb` where the target format does
+/// not encode sRGB itself (the web canvas).
+pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUniforms {
+    let camera = &settings.camera;
+    let aspect = settings.width as f32 / settings.height as f32;
+    let (min, max) = settings.scene_bounds;
+    let radius = (max - min).length() * 0.5;
+    let light = LightView::new(settings);
+    FrameUniforms {
+        view_proj: camera.projection(aspect) * camera.view(),
+        light_view_proj: light.view_proj,
+        eye: camera.eye(),
+        encode_srgb: encode_srgb as u32,
+        light_dir: settings.light.to_vector(),
+        light_intensity: LIGHT_INTENSITY,
+        skin_color: Vec3::from_array(SKIN_SRGB.map(srgb_to_linear)),
+        nearest_hair_distance: (camera.eye().distance((min + max) * 0.5) - radius).max(0.0),
+        opacity_layers: light.opacity_layers,
+        pixel_size: camera.pixel_size_at_unit_distance(settings.height),
+        light_texel_size: light.texel_size,
+        tip_width_fraction: TIP_WIDTH_FRACTION,
+        strand_opacity: STRAND_OPACITY,
+        min_pixel_width: settings.min_pixel_width,
+        oit_depth_scale: OIT_DEPTH_SCALE_CM,
+        light_depth_range: light.depth_range,
+        _pad: 0.0,
+    }
+}

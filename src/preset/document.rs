@@ -1,0 +1,206 @@
+//! The preset as a JSON document: written pretty, read strictly (unknown
+//! keys, wrong types and duplicates are errors that name the key), merged
+//! over a base look (`from_value`: a partial file or a built-in overlay),
+//! and one `KEY=VALUE` at a time (`--set`, the URL).
+
+use super::error::PresetError;
+use super::keys;
+use super::look::{Preset, ShadingModel, LARGE_STRAND_BYTES};
+use serde_json::{Map, Value};
+
+/// Flattens a JSON object into `(dotted key, value)` leaves.
+pub fn flatten(value: &Value) -> Vec<(String, Value)> {
+    fn walk(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
+        match value {
+            Value::Object(map) => {
+                for (key, child) in map {
+                    let path = if prefix.is_empty() {
+                        key.clone()
+                    } else {
+                        format!("{prefix}.{key}")
+                    };
+                    walk(&path, child, out);
+                }
+            }
+            leaf => out.push((prefix.to_string(), leaf.clone())),
+        }
+    }
+    let mut out = Vec::new();
+    walk("", value, &mut out);
+    out
+}
+
+/// The default preset as JSON with every optional key present: what the
+/// type of a key is checked against.
+pub fn key_template() -> Value {
+    let mut template = Preset::default();
+    for key in keys::keys() {
+        if let keys::Kind::OptionalRgb { field, .. } = &key.kind {
+            *(field.get_mut)(&mut template) = Some([0.0; 3]);
+        }
+    }
+    template.to_value()
+}
+
+/// Every key a preset has, dotted, sorted by name: the order of a JSON
+/// object's keys here, and of a URL's pairs.
+pub fn preset_keys() -> Vec<String> {
+    let mut names: Vec<String> = keys::keys().map(|key| key.name.to_string()).collect();
+    names.sort();
+    names
+}
+
+fn describe_type(value: &Value) -> &'static str {
+    match value {
+        Value::String(_) => "a string",
+        Value::Bool(_) => "true or false",
+        Value::Number(n) if n.is_u64() => "a non-negative integer",
+        Value::Number(_) => "a number",
+        Value::Array(items) if items.len() == 3 => "an array of 3 numbers",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object of keys (set them one by one, e.g. section.key=value)",
+        _ => "a value",
+    }
+}
+
+/// Whether `value` may stand where the default has `template`.
+fn type_matches(template: &Value, value: &Value) -> bool {
+    match (template, value) {
+        (Value::Number(t), Value::Number(v)) if t.is_u64() => {
+            v.is_u64() && v.as_u64().unwrap() <= u32::MAX as u64
+        }
+        (Value::Number(_), Value::Number(_)) => true,
+        (Value::String(_), Value::String(_)) => true,
+        (Value::Bool(_), Value::Bool(_)) => true,
+        (Value::Array(t), Value::Array(v)) => {
+            t.len() == v.len() && t.iter().zip(v).all(|(t, v)| type_matches(t, v))
+        }
+        _ => false,
+    }
+}
+
+fn get_path<'a>(root: &'a Value, key: &str) -> Option<&'a Value> {
+    key.split('.').try_fold(root, |node, part| node.get(part))
+}
+
+fn set_path(root: &mut Value, key: &str, value: Value) {
+    let mut node = root;
+    let parts: Vec<&str> = key.split('.').collect();
+    for part in &parts[..parts.len() - 1] {
+        if !node.get(*part).is_some_and(Value::is_object) {
+            node[*part] = Value::Object(Map::new());
+        }
+        node = node.get_mut(*part).expect("just inserted");
+    }
+    node[parts[parts.len() - 1]] = value;
+}
+
+impl Preset {
+    /// A one-line note on the memory a look needs, when it is large enough
+    /// to matter (the documented maxima take gigabytes).
+    pub fn memory_note(&self) -> Option<String> {
+        let bytes = self.strand_bytes();
+        (bytes > LARGE_STRAND_BYTES).then(|| {
+            format!(
+                "note: {} strands x {} vertices take {:.1} GiB of memory once generated ({} bytes per vertex)",
+                self.strands.count,
+                self.strands.segments + 1,
+                bytes as f64 / (1u64 << 30) as f64,
+                std::mem::size_of::<crate::layout::StrandVertex>()
+            )
+        })
+    }
+    pub fn to_value(&self) -> Value {
+        serde_json::to_value(self).expect("presets always serialize")
+    }
+
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).expect("presets always serialize")
+    }
+
+    /// Parses a preset document: unknown keys and wrong types are reported by
+    /// their dotted key, missing keys take defaults, and the result is validated.
+    pub fn from_json(text: &str) -> Result<Preset, PresetError> {
+        let value =
+            crate::json::parse_strict(text).map_err(|e| PresetError::Json(e.to_string()))?;
+        if !value.is_object() {
+            return Err(PresetError::Json("the top level must be an object".into()));
+        }
+        Preset::from_value(&Preset::default(), &value)
+    }
+
+    /// Overlays the keys present in `value` on `base`.
+    pub fn from_value(base: &Preset, value: &Value) -> Result<Preset, PresetError> {
+        let template = key_template();
+        let mut unknown = Vec::new();
+        for (key, leaf) in flatten(value) {
+            let spec = keys::key(&key);
+            match get_path(&template, &key) {
+                None => unknown.push(key),
+                Some(_) if leaf.is_null() && spec.is_some_and(keys::Key::is_optional) => {}
+                Some(_)
+                    if spec.is_some_and(|k| matches!(k.kind, keys::Kind::Model(_)))
+                        && !leaf
+                            .as_str()
+                            .is_some_and(|m| ShadingModel::NAMES.contains(&m)) =>
+                {
+                    return Err(PresetError::OutOfRange {
+                        key,
+                        value: leaf.to_string(),
+                        rule: format!("must be one of {}", ShadingModel::NAMES.join(", ")),
+                    })
+                }
+                Some(expected) if !type_matches(expected, &leaf) => {
+                    return Err(PresetError::WrongType {
+                        key,
+                        expected: describe_type(expected),
+                        got: leaf.to_string(),
+                    })
+                }
+                Some(_) => {}
+            }
+        }
+        if !unknown.is_empty() {
+            return Err(PresetError::UnknownKeys(unknown));
+        }
+        let mut merged = base.to_value();
+        for (key, leaf) in flatten(value) {
+            set_path(&mut merged, &key, leaf);
+        }
+        let preset: Preset =
+            serde_json::from_value(merged).map_err(|e| PresetError::Json(e.to_string()))?;
+        preset.validate()?;
+        Ok(preset)
+    }
+
+    /// Applies one `KEY=VALUE` assignment. VALUE is JSON; for string keys a
+    /// bare word is accepted too (`hair_mesh=bob`).
+    pub fn with_assignment(&self, assignment: &str) -> Result<Preset, PresetError> {
+        let (key, raw) = assignment
+            .split_once('=')
+            .ok_or_else(|| PresetError::SetSyntax(assignment.to_string()))?;
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(PresetError::SetSyntax(assignment.to_string()));
+        }
+        let template = key_template();
+        let expected = match get_path(&template, key) {
+            None => return Err(PresetError::UnknownKeys(vec![key.to_string()])),
+            Some(expected) => expected,
+        };
+        let value = match crate::json::parse_strict(raw.trim()) {
+            Ok(value) => value,
+            Err(_) if expected.is_string() => Value::String(raw.to_string()),
+            Err(_) => {
+                return Err(PresetError::WrongType {
+                    key: key.to_string(),
+                    expected: describe_type(expected),
+                    got: raw.to_string(),
+                })
+            }
+        };
+        let mut overlay = Value::Object(Map::new());
+        set_path(&mut overlay, key, value);
+        Preset::from_value(self, &overlay)
+    }
+}

@@ -1,0 +1,589 @@
+//! The eframe app of the web viewer: the overlay, camera input, and the
+//! scene drawn by the CLI's renderer into a texture shown in the central
+//! panel. The scene (one character or a crowd) is rebuilt when the look or
+//! the scene's make-up changes; a frame is planned, generated and drawn
+//! whenever the camera, the size or the look changes, and every frame while
+//! the animation plays. How a frame is drawn (WebGPU or the WebGL2
+//! fallback) is the [`Backend`]'s business; where the viewer sits on the
+//! page is its [`Page`]'s.
+
+use super::backend::{self, Backend};
+use super::page::{self, Page};
+use crate::app::downloads::{hair_mesh_file, DownloadKind, StrandJob};
+use crate::app::state::{Loaded, ViewerState};
+use crate::app::ui::{overlay, Actions, Stats};
+use crate::app::url::encode_page;
+use crate::gpu::frame::scene_camera;
+use crate::gpu::groom::{groom_camera, groom_scene_bounds};
+use crate::gpu::{FrameOptions, GpuContext, RenderSettings, StrandMode};
+use crate::lod::LodSettings;
+use crate::scene::{Motion, Scene};
+use std::rc::Rc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+
+/// Why a viewer did not start (the page shows it as the error).
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum StartError {
+    #[error("this browser gave no WebGPU device")]
+    NoDevice,
+}
+
+/// What a scene was built from: a change rebuilds it.
+#[derive(Clone, Debug, PartialEq)]
+struct SceneKey {
+    look: crate::preset::Preset,
+    crowd: Option<u32>,
+    explicit: bool,
+    /// The load that brought a hair mesh from a file (0: built in).
+    mesh_load: u32,
+}
+
+/// Strands generated per frame for a download: about a frame's worth of
+/// the CPU reference in wasm, so that the page stays responsive.
+const DOWNLOAD_STRANDS_PER_FRAME: u32 = 4000;
+
+pub(crate) struct Viewer {
+    /// Where this viewer is on the page (its canvas, its look's home).
+    page: Rc<Page>,
+    state: ViewerState,
+    render_state: eframe::egui_wgpu::RenderState,
+    gpu: GpuContext,
+    backend: Box<dyn Backend>,
+    scene_key: Option<SceneKey>,
+    download: Option<StrandJob>,
+    texture: Option<egui::TextureId>,
+    /// Set when the scene must be rebuilt / the frame redrawn.
+    dirty_scene: bool,
+    dirty_frame: bool,
+    /// Seconds of animation played, and the clock of the last frame.
+    time: f32,
+    last_ms: Option<f64>,
+    last_hash: String,
+    last_notice: Option<String>,
+    last_settings: Option<RenderSettings>,
+    /// Milliseconds from submitting the last frame to the GPU finishing it (f64 bits).
+    gpu_ms: Arc<AtomicU64>,
+    ready: bool,
+    /// Set when the GPU has finished the first frame: the next frame says
+    /// `ready` to the page (the GPU's callback may run on no thread of ours).
+    first_frame_done: Arc<AtomicBool>,
+}
+
+impl Viewer {
+    pub(crate) fn new(
+        cc: &eframe::CreationContext<'_>,
+        page: Rc<Page>,
+    ) -> Result<Self, StartError> {
+        let render_state = cc.wgpu_render_state.clone().ok_or(StartError::NoDevice)?;
+        page.set_egui_context(&cc.egui_ctx);
+        let adapter_info = render_state.adapter.get_info();
+        let fallback = adapter_info.backend == wgpu::Backend::Gl;
+        let gpu = GpuContext {
+            device: render_state.device.clone(),
+            queue: render_state.queue.clone(),
+            adapter_info,
+            limits: render_state.device.limits(),
+            // WebGPU guarantees 4x MSAA for rgba8unorm-srgb and depth32float;
+            // the fallback draws without.
+            msaa_samples: if fallback { 1 } else { 4 },
+        };
+        let backend = backend::for_context(&gpu, fallback);
+        let mut state = ViewerState::startup(&page.startup_hash(), page.stored_look());
+        if let Some(notice) = page.take_recovery_notice() {
+            state.notice = Some(notice);
+        }
+        page.look_changed(&state.hash(), &state.base, &state.preset_json(), true);
+        Ok(Viewer {
+            page,
+            state,
+            render_state,
+            gpu,
+            backend,
+            scene_key: None,
+            download: None,
+            texture: None,
+            dirty_scene: true,
+            dirty_frame: true,
+            time: 0.0,
+            last_ms: None,
+            last_hash: String::new(),
+            last_notice: Some(String::new()),
+            last_settings: None,
+            gpu_ms: Arc::new(AtomicU64::new(0)),
+            ready: false,
+            first_frame_done: Arc::default(),
+        })
+    }
+
+    /// Rebuilds the scene when what it is made of changed; on failure the
+    /// previous scene stays and the notice says why.
+    fn rebuild_scene(&mut self) {
+        let custom = self.state.custom_name() == Some(self.state.preset.hair_mesh.as_str());
+        let key = SceneKey {
+            look: self.state.preset.clone(),
+            crowd: self.state.scene.crowd,
+            explicit: self.state.scene.explicit,
+            mesh_load: if custom { self.state.loads } else { 0 },
+        };
+        if self.scene_key.as_ref() == Some(&key) && self.backend.scene().is_some() {
+            return;
+        }
+        let scene = self
+            .state
+            .hair_mesh()
+            .map_err(|e| e.to_string())
+            .and_then(|mesh| match key.crowd {
+                None => Ok(Scene::single_with(&key.look, mesh)),
+                Some(n) => Scene::crowd_with(n, &key.look, mesh).map_err(|e| e.to_string()),
+            });
+        let mode = if key.explicit {
+            StrandMode::Explicit
+        } else {
+            StrandMode::OnTheFly
+        };
+        let built = scene.and_then(|scene| {
+            self.backend
+                .set_scene(&self.gpu, scene, mode)
+                .map_err(|e| e.to_string())
+        });
+        match built {
+            Ok(()) => {
+                self.scene_key = Some(key);
+                self.dirty_frame = true;
+            }
+            Err(e) => self.state.notice = Some(e),
+        }
+    }
+
+    /// Builds the groom the state shows, once per load; on failure the
+    /// groom is dropped and the notice says why.
+    fn rebuild_groom(&mut self) {
+        let Some(loaded) = &self.state.groom else {
+            self.backend.drop_groom();
+            return;
+        };
+        let load = self.state.loads;
+        if self.backend.groom_load() == Some(load) {
+            return;
+        }
+        let preset = &self.state.preset;
+        let built = self.backend.set_groom(
+            &self.gpu,
+            load,
+            &loaded.groom,
+            &preset.shading,
+            preset.strands.width,
+        );
+        match built {
+            Ok(()) => self.dirty_frame = true,
+            Err(e) => {
+                self.state.notice = Some(format!("{} not shown: {e}", loaded.name));
+                self.state.groom = None;
+                self.backend.drop_groom();
+            }
+        }
+    }
+
+    /// The look changed while a groom is shown: the groom takes the look's
+    /// shading, live; its strands stay.
+    fn restyle_groom(&mut self) {
+        if let Some(loaded) = &self.state.groom {
+            let preset = &self.state.preset;
+            self.backend.restyle_groom(
+                &self.gpu,
+                &loaded.groom,
+                &preset.shading,
+                preset.strands.width,
+            );
+        } else {
+            self.backend.drop_groom();
+        }
+        self.dirty_frame = true;
+    }
+
+    /// Forgets the groom and the scene: the look's scene is built again
+    /// (a groom replaced the heads and scalps it had set).
+    fn drop_drawn(&mut self) {
+        self.backend.drop_groom();
+        self.backend.drop_scene();
+        self.dirty_scene = true;
+    }
+
+    /// Leaves the groom: the look's scene is rebuilt (the groom replaced
+    /// the heads and scalps it had set).
+    fn close_groom(&mut self) {
+        self.state.close_groom();
+        self.drop_drawn();
+    }
+
+    /// Fits the groom shown and draws the fitted look (see
+    /// [`ViewerState::fit_groom`]); on failure the groom stays.
+    fn fit_groom(&mut self) {
+        if self.state.fit_groom().is_ok() {
+            self.drop_drawn();
+        }
+    }
+
+    /// Starts, or moves on, the download the user asked for.
+    fn download(&mut self, kind: DownloadKind) {
+        let mesh = match self.state.hair_mesh() {
+            Ok(mesh) => mesh,
+            Err(e) => {
+                self.state.notice = Some(format!("no download: {e}"));
+                return;
+            }
+        };
+        match kind {
+            DownloadKind::MeshObj | DownloadKind::MeshJson => {
+                let mime = if kind == DownloadKind::MeshObj {
+                    "model/obj"
+                } else {
+                    "application/json"
+                };
+                page::download_bytes(
+                    &kind.file_name(&self.state.preset),
+                    &hair_mesh_file(&mesh, kind),
+                    mime,
+                );
+            }
+            _ if self.download.is_none() => {
+                self.download = Some(StrandJob::new(&self.state.preset, &mesh, kind));
+            }
+            _ => {}
+        }
+    }
+
+    /// Generates the next slice of a strand download; offers the file when done.
+    fn step_download(&mut self, ctx: &egui::Context) {
+        let Some(job) = self.download.as_mut() else {
+            return;
+        };
+        ctx.request_repaint();
+        if let Some(done) = job.step(DOWNLOAD_STRANDS_PER_FRAME) {
+            match done {
+                Ok(bytes) => {
+                    page::download_bytes(&job.file_name, &bytes, "application/octet-stream")
+                }
+                Err(e) => self.state.notice = Some(e.to_string()),
+            }
+            self.download = None;
+        }
+    }
+
+    /// Submits a recorded frame and, once the GPU has done it, stores its
+    /// time and (for the first frame) says `ready` on the next frame.
+    fn submit(&mut self, ctx: &egui::Context, encoder: wgpu::CommandEncoder, start: f64) {
+        self.gpu.queue.submit([encoder.finish()]);
+        let gpu_ms = self.gpu_ms.clone();
+        let ctx = ctx.clone();
+        let first_frame = !self.ready;
+        let first_frame_done = self.first_frame_done.clone();
+        self.gpu.queue.on_submitted_work_done(move || {
+            gpu_ms.store((page::now_ms() - start).to_bits(), Ordering::Relaxed);
+            if first_frame {
+                first_frame_done.store(true, Ordering::Relaxed);
+            }
+            ctx.request_repaint();
+        });
+        self.ready = true;
+        self.dirty_frame = false;
+    }
+
+    fn camera(&self, scene: &Scene) -> crate::camera::OrbitCamera {
+        let view = &self.state.view;
+        let mut camera = scene_camera(scene, view.yaw, view.pitch, view.zoom);
+        camera.pan(view.pan, scene.bounds());
+        camera
+    }
+
+    /// How the groom shown, else the scene, is seen at `width` x `height`;
+    /// `None` when nothing is built.
+    fn render_settings(&self, width: u32, height: u32) -> Option<RenderSettings> {
+        let (camera, bounds) = if let Some((bounds, head)) = self.backend.groom_bounds() {
+            let view = &self.state.view;
+            let scene_bounds = groom_scene_bounds(bounds, head);
+            let mut camera = groom_camera(bounds, head, view.yaw, view.pitch, view.zoom);
+            camera.pan(view.pan, scene_bounds);
+            (camera, scene_bounds)
+        } else {
+            let scene = self.backend.scene()?;
+            (self.camera(scene), scene.bounds())
+        };
+        Some(RenderSettings {
+            light: self.state.scene.light,
+            ..RenderSettings::new(width, height, camera, bounds)
+        })
+    }
+
+    fn frame_options(&self) -> FrameOptions {
+        let scene = &self.state.scene;
+        FrameOptions {
+            time: self.time,
+            // Paused mid-motion keeps the pose; never played is at rest.
+            motion: if scene.animate || self.time > 0.0 {
+                Motion::DEFAULT
+            } else {
+                Motion::STILL
+            },
+            lod: scene.lod.then_some(LodSettings {
+                pixels: scene.lod_pixels,
+            }),
+        }
+    }
+
+    /// Makes the targets `width` x `height` and shows them in egui.
+    fn resize_targets(&mut self, width: u32, height: u32) {
+        let Some(view) = self.backend.resize(&self.gpu, width, height) else {
+            return;
+        };
+        let mut egui_renderer = self.render_state.renderer.write();
+        match self.texture {
+            Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                &self.gpu.device,
+                view,
+                wgpu::FilterMode::Linear,
+                id,
+            ),
+            None => {
+                self.texture = Some(egui_renderer.register_native_texture(
+                    &self.gpu.device,
+                    view,
+                    wgpu::FilterMode::Linear,
+                ))
+            }
+        }
+        self.dirty_frame = true;
+    }
+
+    /// Plays the animation on by the time since the last frame (the scene
+    /// of the WebGPU backend only: a groom stands still, and the fallback
+    /// draws the scene at rest).
+    fn advance_time(&mut self, ctx: &egui::Context) {
+        if self.state.scene.animate && !self.backend.is_fallback() {
+            let now = page::now_ms();
+            let step = self
+                .last_ms
+                .map_or(0.0, |last| ((now - last) / 1000.0) as f32);
+            // A hidden tab or a slow frame does not jump the motion.
+            self.time += step.clamp(0.0, 0.1);
+            self.last_ms = Some(now);
+            self.dirty_frame = true;
+            ctx.request_repaint();
+        } else {
+            self.last_ms = None;
+        }
+    }
+
+    /// Draws the hair (the groom shown, else the scene) into the panel's
+    /// texture when something changed, and shows it in `rect`.
+    fn draw_hair(&mut self, ui: &mut egui::Ui, rect: egui::Rect) {
+        let pixels_per_point = ui.ctx().pixels_per_point();
+        let width = ((rect.width() * pixels_per_point).round() as u32).clamp(16, 4096);
+        let height = ((rect.height() * pixels_per_point).round() as u32).clamp(16, 4096);
+        self.resize_targets(width, height);
+        let ctx = ui.ctx().clone();
+        let groom_drawn = self.backend.groom_load().is_some();
+        let Some(settings) = self.render_settings(width, height) else {
+            return;
+        };
+        if self.last_settings != Some(settings) {
+            self.dirty_frame = true;
+        }
+        if !groom_drawn {
+            self.advance_time(&ctx);
+        }
+        if self.dirty_frame && !self.draw_frame(&ctx, settings) && !groom_drawn {
+            return;
+        }
+        self.paint(ui, rect);
+    }
+
+    /// Prepares, records and submits a frame, and tells the page what it
+    /// drew; false when it drew nothing (a failed frame stops the
+    /// animation and the notice says why).
+    fn draw_frame(&mut self, ctx: &egui::Context, settings: RenderSettings) -> bool {
+        let options = self.frame_options();
+        let start = page::now_ms();
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        if let Err(e) = self.backend.prepare(&self.gpu, &settings, &options) {
+            self.state.notice = Some(e.to_string());
+            self.state.scene.animate = false;
+            self.dirty_frame = false;
+            return false;
+        }
+        if !self.backend.draw(&self.gpu, &mut encoder, &settings) {
+            return false;
+        }
+        self.submit(ctx, encoder, start);
+        self.last_settings = Some(settings);
+        let groom = self.state.groom.as_ref().map(|g| g.name.as_str());
+        let stats = self.backend.stats_json(self.time, groom);
+        self.page.set_stats_json(stats.to_string());
+        true
+    }
+
+    /// Shows the drawn texture in `rect`.
+    fn paint(&self, ui: &mut egui::Ui, rect: egui::Rect) {
+        if let Some(texture) = self.texture {
+            ui.painter().image(
+                texture,
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                egui::Color32::WHITE,
+            );
+        }
+    }
+
+    fn handle_camera_input(&mut self, ui: &egui::Ui, response: &egui::Response) {
+        let view = &mut self.state.view;
+        let delta = response.drag_delta();
+        let panning = response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+            || ui.input(|i| i.modifiers.shift);
+        if response.dragged() && delta != egui::Vec2::ZERO {
+            if panning {
+                view.pan_by(delta.x, delta.y, response.rect.height());
+            } else {
+                view.orbit(delta.x, delta.y);
+            }
+        }
+        if response.hovered() || response.dragged() {
+            let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            view.zoom_by(pinch * (scroll * 0.002).exp());
+        }
+    }
+
+    /// What the page's script handed over since the last frame: files,
+    /// a fit, downloads.
+    fn take_page_requests(&mut self) {
+        for (name, bytes) in self.page.take_loaded_files() {
+            match self.state.load_file(&name, &bytes) {
+                Ok(Loaded::Groom) => self.rebuild_groom(),
+                Ok(Loaded::Preset | Loaded::HairMesh) => self.drop_drawn(),
+                Err(_) => {}
+            }
+        }
+        if self.page.take_fit_request() {
+            self.fit_groom();
+        }
+        for name in self.page.take_requested_downloads() {
+            match DownloadKind::from_name(&name) {
+                Some(kind) if self.state.groom.is_none() => self.download(kind),
+                Some(_) => {
+                    self.state.notice =
+                        Some("no download while a groom is shown: go back to the look".into())
+                }
+                None => self.state.notice = Some(format!("unknown download {name:?}")),
+            }
+        }
+    }
+
+    /// The figures the overlay shows.
+    fn overlay_stats(&self) -> Stats {
+        let counts = self.backend.stats();
+        Stats {
+            frame_ms: f64::from_bits(self.gpu_ms.load(Ordering::Relaxed)) as f32,
+            strands: counts.strands,
+            vertices: counts.vertices,
+            characters: counts.characters,
+            draws: counts.draws,
+            adapter: self.gpu.adapter_info.name.clone(),
+            download_progress: self.download.as_ref().map(StrandJob::progress),
+            fallback: self.backend.is_fallback(),
+        }
+    }
+
+    /// The central panel: camera input, the hair, and an embedded viewer's
+    /// "open in viewer" link.
+    fn central_panel(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.max_rect();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        self.handle_camera_input(ui, &response);
+        if self.dirty_scene {
+            self.dirty_scene = false;
+            self.rebuild_scene();
+        }
+        self.draw_hair(ui, rect);
+        if self.state.embed {
+            let state = &self.state;
+            let link = format!(
+                "{}#{}",
+                self.page.viewer_url(),
+                encode_page(&state.preset, &state.base, false, &state.scene)
+            );
+            egui::Area::new(egui::Id::unique("hairmesh-open"))
+                .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
+                .show(ui.ctx(), |ui| {
+                    ui.hyperlink_to("open in viewer ↗", link)
+                        .on_hover_text("Open this look in the full viewer.");
+                });
+        }
+    }
+
+    /// Does what the overlay's user asked for this frame.
+    fn apply(&mut self, actions: Actions) {
+        if actions.look_changed && self.backend.groom_load().is_some() {
+            self.restyle_groom();
+        } else if actions.look_changed || actions.scene_changed {
+            self.dirty_scene = true;
+        }
+        if actions.close_groom {
+            self.close_groom();
+        }
+        if actions.fit_groom {
+            self.fit_groom();
+        }
+        if let Some(kind) = actions.download {
+            self.download(kind);
+        }
+        if actions.view_changed {
+            self.dirty_frame = true;
+        }
+        if actions.save {
+            page::download("hairmesh-look.json", &self.state.preset_json());
+        }
+        if actions.load {
+            page::pick_file();
+        }
+        if actions.copy_link {
+            self.page.copy_link(&self.state.hash());
+        }
+    }
+
+    /// Tells the page of a new notice and a changed look.
+    fn report_to_page(&mut self) {
+        if self.state.notice != self.last_notice {
+            self.page.set_notice(self.state.notice.as_deref());
+            self.last_notice = self.state.notice.clone();
+        }
+        let hash = self.state.hash();
+        if hash != self.last_hash {
+            let json = self.state.preset_json();
+            let first = self.last_hash.is_empty();
+            self.page
+                .look_changed(&hash, &self.state.base, &json, first);
+            self.last_hash = hash;
+        }
+    }
+}
+
+impl eframe::App for Viewer {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        if self.first_frame_done.swap(false, Ordering::Relaxed) {
+            self.page.set_state("ready", "");
+        }
+        self.take_page_requests();
+        self.step_download(&ctx);
+        let stats = self.overlay_stats();
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| self.central_panel(ui));
+        if !self.state.embed {
+            let actions = overlay(&ctx, &mut self.state, &stats);
+            self.apply(actions);
+        }
+        self.report_to_page();
+    }
+}
