@@ -46,14 +46,14 @@ fi
 # A target directory of its own, so that this build never waits on (or
 # invalidates) the native one, also when the browser test runs it.
 export CARGO_TARGET_DIR=target/web
-cargo build --lib --release --target wasm32-unknown-unknown
+cargo build --lib --profile wasm --target wasm32-unknown-unknown
 
 site=target/site
 staging=target/web/site.partial
 rm -rf "$staging"
 mkdir -p "$staging/pkg"
 wasm-bindgen --target web --no-typescript --out-dir "$staging/pkg" \
-    target/web/wasm32-unknown-unknown/release/hairmesh.wasm
+    target/web/wasm32-unknown-unknown/wasm/hairmesh.wasm
 wasm="$staging/pkg/hairmesh_bg.wasm"
 
 if [ "$release" = 1 ]; then
