@@ -24,7 +24,7 @@ use crate::gpu::{
 use crate::lod::LodSettings;
 use crate::preset::{Preset, DEFAULT_PRESET};
 use crate::scene::{Motion, Scene};
-use crate::strands::GeneratorInputs;
+use crate::generate::GeneratorInputs;
 use serde::Serialize;
 use std::time::Instant;
 

@@ -5,7 +5,7 @@
 //! Most modules have an enum of what can go wrong ([`crate::files::ReadError`],
 //! [`crate::preset::PresetError`], [`crate::gpu::GpuError`]). Parsers of
 //! formats, whose failures are "this element of the file is wrong", carry
-//! the one line that says which: [`message_error!`] declares such a type.
+//! the one line that says which: [`crate::message_error!`] declares such a type.
 
 /// Declares `pub struct $name(pub String)`: an error that is one line for
 /// the user (the element of the input at fault and its value), with

@@ -53,7 +53,7 @@ use crate::formats::groom::{arc_lengths, resample_evenly, Groom};
 use crate::hairmesh::evaluate::{evaluate_point, face_corner_weights, HairMeshArrays};
 use crate::hairmesh::{HairMesh, Layer};
 use crate::preset::Preset;
-use crate::strands::{generate, GeneratorInputs};
+use crate::generate::{generate, GeneratorInputs};
 use glam::{DMat4, DVec4, Vec2, Vec3};
 
 crate::message_error!(

@@ -224,15 +224,16 @@ pub const TIE_WIDTH: f32 = 0.76;
 
 /// A hair tie as a triangle mesh: a ring of flattened cross-section (an
 /// elastic band, wider along the hair than it is thick) hugging the
-/// gathered hair's disc.
-pub fn tie_mesh(tie: &crate::hairmesh::Tie) -> TriangleMesh {
+/// gathered hair's disc of `radius` at `centre`, around `axis` (a hair
+/// mesh's `Tie`).
+pub fn tie_mesh(centre: Vec3, axis: Vec3, radius: f32) -> TriangleMesh {
     use std::f32::consts::TAU;
     const HALF_THICKNESS: f32 = TIE_THICKNESS / 2.0;
     const HALF_WIDTH: f32 = TIE_WIDTH / 2.0;
-    let axis = tie.axis.normalize();
+    let axis = axis.normalize();
     let side = axis.any_orthonormal_vector();
     let other = axis.cross(side);
-    let ring_radius = tie.radius + HALF_THICKNESS;
+    let ring_radius = radius + HALF_THICKNESS;
     let (around, across) = (48, 12);
     let mut mesh = TriangleMesh::default();
     // Rows go round the tube, columns round the ring; both angles advance
@@ -244,7 +245,7 @@ pub fn tie_mesh(tie: &crate::hairmesh::Tie) -> TriangleMesh {
         );
         let outward = side * ring.cos() + other * ring.sin();
         let (radial, along) = (tube.cos(), tube.sin());
-        let point = tie.centre
+        let point = centre
             + outward * (ring_radius + HALF_THICKNESS * radial)
             + axis * (HALF_WIDTH * along);
         // The normal of the elliptical tube.

@@ -1,35 +1,34 @@
 //! hairmesh: real-time strand hair generated from hair meshes.
 //!
-//! Data flow (each box a module):
+//! Modules are layered: each imports only modules in the rows below it
+//! (`tests/structure.rs` checks that no two files import each other, at any
+//! depth):
 //!
 //! ```text
-//!  hairmesh (HairMesh: root layer + L layers, uv, w)      preset (Preset JSON)
-//!        │                                                    │
-//!        └──────────────► strands::GeneratorInputs ◄──────────┘
-//!                         (flat arrays, tip texture, params)
-//!                                   │
-//!           strands::generate (CPU reference, mirrors the WGSL kernel)
-//!                                   │
-//!                          StrandVertex buffer ──► formats (.hair, .usda export)
-//!   formats (.hair, .usda grooms in; .obj hair meshes in and out)
+//!  cli                 a file per subcommand
+//!  aa                  anti-aliasing against a supersampled render
+//!  headless  bench  web   the off-screen renderer (cli, aa, bench, tests);
+//!                      the benchmark; the browser's page, viewer, entry points
+//!  gpu  app            wgpu: generation kernel, renderer, frames; the viewer's
+//!                      state, overlay, URL, downloads
+//!  scene  fit          characters and crowds, animation; a hair mesh fitted to a groom
+//!  formats             every file read or written, one extension table
+//!  generate            the CPU generator, twin of shaders/generate.wgsl
+//!  preset              the look as data and JSON (no file I/O), the one key table
+//!  camera  lod  style  views; level of detail; the five styling operations
+//!  hairmesh  head      the hair mesh model and its evaluation; the built-in head
+//!  error files hash json layout math noise shading   (import nothing of ours)
 //! ```
 //!
-//! * [`hairmesh`]: the hair mesh model, its validation, its JSON format, its
-//!   evaluation (corner curves through the layers, points inside a bundle) and
-//!   the built-in hair meshes fitted to the built-in [`head`]. It depends on
-//!   neither strands nor styling: data flows hairmesh -> strands -> style.
-//! * [`style`]: the five styling operations of the paper's supplement.
-//! * [`noise`] and [`hash`]: Improved Noise and integer hashing, bit-for-bit
-//!   the same as the WGSL in `shaders/shared/`.
-//! * [`strands`]: root sampling, interpolation through the layers, styling
-//!   frame, styling and tangents.
-//! * [`preset`]: the look as JSON, with the keys shared by the CLI and the URL.
-//! * [`scene`]: one character or a crowd, and the animation of hair meshes.
-//! * [`shading`]: fibre shading (R, TT, TRT, multiple scattering) and hair colour
-//!   from melanin, the CPU twin of `shaders/shading/fibre.wgsl`.
-//! * [`lod`]: which strands of which bundle a frame draws, with how many vertices.
-//! * [`formats`]: grooms out and in (cyHair `.hair`, USD `.usda`), hair meshes as OBJ.
-//! * [`fit`]: a hair mesh and a preset fitted to an existing groom.
+//! Data flows hairmesh -> generate -> style: a [`hairmesh::HairMesh`] and a
+//! [`preset::Preset`] make [`generate::GeneratorInputs`] (flat arrays, the
+//! tip texture, parameters), which [`generate::generate`] (the CPU
+//! reference) and `shaders/generate.wgsl` (the GPU, [`gpu::GpuGenerator`])
+//! turn into the same strand vertices, bit for bit up to float contraction.
+//! Those go to the renderer ([`gpu::Renderer`]) or to a file
+//! ([`formats::StrandExport`]).
+//!
+//! Errors are types, one per module ([`error`] says how).
 
 pub mod app;
 pub mod camera;
@@ -47,8 +46,8 @@ pub mod math;
 pub mod noise;
 pub mod preset;
 pub mod scene;
+pub mod generate;
 pub mod shading;
-pub mod strands;
 pub mod style;
 
 pub mod gpu;

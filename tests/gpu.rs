@@ -13,7 +13,7 @@ use glam::Vec3;
 use hairmesh::gpu::{GpuContext, GpuGenerator};
 use hairmesh::headless::{parse_camera, render_preset};
 use hairmesh::preset::{builtin_preset, builtin_presets, Preset};
-use hairmesh::strands::{generate, GeneratorInputs, StrandVertex};
+use hairmesh::generate::{generate, GeneratorInputs, StrandVertex};
 use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -381,7 +381,10 @@ fn hair_shadows_hair() -> Result<(), Failed> {
 }
 
 fn main() {
-    let args = Arguments::from_args();
+    let mut args = Arguments::from_args();
+    // lavapipe spreads each draw over every core already: trials one at a
+    // time take about as long and hold one scene's memory, not several.
+    args.test_threads.get_or_insert(1);
     let mut trials = Vec::new();
     for (name, _) in builtin_presets() {
         trials.push(timed_test(format!("gpu_equals_cpu::{name}"), move || {
@@ -474,11 +477,15 @@ fn main() {
         "groom::a_hair_mesh_picture_shows_its_columns_and_layers",
         groom::a_hair_mesh_picture_shows_its_columns_and_layers,
     ));
+    // Anti-aliasing renders a look five times, two of them 1024 px with
+    // 100 000 strands: CI measures the default look and the one closest to
+    // the limits; the others run with `-- --ignored`, and `hairmesh aa
+    // --all` prints the table for every look (the Renderer docs page).
     for (name, _) in builtin_presets() {
-        trials.push(timed_test(
-            format!("look::antialiasing::{name}"),
-            move || look::antialiasing(name),
-        ));
+        let trial = timed_test(format!("look::antialiasing::{name}"), move || {
+            look::antialiasing(name)
+        });
+        trials.push(trial.with_ignored_flag(!look::AA_LOOKS_CHECKED.contains(&name)));
     }
     for (name, _) in builtin_presets() {
         trials.push(timed_test(format!("snapshot::{name}"), move || {

@@ -8,7 +8,7 @@ use hairmesh::lod::{
     bundle_extents, bundle_lod, bundle_offset, level_count, plan_frame, CharacterView, LodSettings,
     ViewInfo, MAX_LEVELS,
 };
-use hairmesh::strands::allocate_strands;
+use hairmesh::generate::allocate_strands;
 
 /// Drawn width of a bundle, in strands' worth: every strand at the width
 /// scale, the last one faded.

@@ -262,11 +262,11 @@ fn generation_is_deterministic_bit_for_bit() {
         // One strand at a time (as a GPU invocation would) gives the same bits
         // as the threaded generator.
         let mesh = hairmesh::formats::preset_hair_mesh(&preset).unwrap();
-        let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
+        let inputs = hairmesh::generate::GeneratorInputs::new(&mesh, &preset);
         let n = inputs.vertices_per_strand();
-        let mut one = vec![hairmesh::strands::StrandVertex::default(); n];
+        let mut one = vec![hairmesh::generate::StrandVertex::default(); n];
         for strand in [0usize, 777, 1999] {
-            hairmesh::strands::generate_strand(&inputs, strand as u32, &mut one);
+            hairmesh::generate::generate_strand(&inputs, strand as u32, &mut one);
             assert_eq!(&one[..], &a[strand * n..(strand + 1) * n]);
         }
     }

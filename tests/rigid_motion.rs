@@ -4,7 +4,7 @@
 mod common;
 
 use glam::{Affine3A, Quat, Vec3};
-use hairmesh::strands::{generate, GeneratorInputs};
+use hairmesh::generate::{generate, GeneratorInputs};
 
 #[test]
 fn rotating_and_translating_the_hair_mesh_moves_every_styled_strand_rigidly() {

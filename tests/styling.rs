@@ -11,8 +11,8 @@ use hairmesh::style::{clump, curl, frizz, fuzz, kink, Clump, Curl, Frizz, Fuzz, 
 const WS: [f32; 5] = [0.1, 0.25, 0.5, 0.8, 1.0];
 
 /// The root uv of `strand`, as the generator computes it.
-fn root_uv(inputs: &hairmesh::strands::GeneratorInputs, seed: u32, strand: u32) -> Vec2 {
-    let root = hairmesh::strands::strand_root(&inputs.first_strand, seed, strand);
+fn root_uv(inputs: &hairmesh::generate::GeneratorInputs, seed: u32, strand: u32) -> Vec2 {
+    let root = hairmesh::generate::strand_root(&inputs.first_strand, seed, strand);
     let face = inputs.mesh.faces[root.face as usize];
     let weights = hairmesh::hairmesh::evaluate::face_corner_weights(&face, root.local);
     hairmesh::hairmesh::evaluate::blend_uv(&inputs.mesh, &face, weights)
@@ -214,7 +214,7 @@ fn curl_circles_the_hair_direction() {
     // (d position / d w of the hair mesh curves), so a curl is a spiral around
     // the hair, not a stretch along it.
     use hairmesh::hairmesh::evaluate::{evaluate_point, face_corner_weights};
-    use hairmesh::strands::strand_root;
+    use hairmesh::generate::strand_root;
     let mut preset = unstyled(&small("straight", 50));
     preset.curl.amplitude = 0.4;
     let (inputs, styled) = strands_of(&preset);

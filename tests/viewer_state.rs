@@ -329,8 +329,8 @@ fn dropped_files_load_by_kind_and_a_broken_one_changes_nothing() {
     let mut preset = curly.clone();
     preset.strands.count = 50;
     let mesh = hairmesh::formats::preset_hair_mesh(&preset).unwrap();
-    let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
-    let vertices = hairmesh::strands::generate(&inputs);
+    let inputs = hairmesh::generate::GeneratorInputs::new(&mesh, &preset);
+    let vertices = hairmesh::generate::generate(&inputs);
     let mut hair = Vec::new();
     cyhair::write_hair(&mut hair, &StrandExport::new(&preset, &inputs, &vertices)).unwrap();
     assert_eq!(state.load_file("look.hair", &hair), Ok(Loaded::Groom));
@@ -416,8 +416,8 @@ fn exported(look: &str, strands: u32, usda: bool) -> Vec<u8> {
     let mut preset = hairmesh::preset::builtin_preset(look).unwrap();
     preset.strands.count = strands;
     let mesh = hairmesh::formats::preset_hair_mesh(&preset).unwrap();
-    let inputs = hairmesh::strands::GeneratorInputs::new(&mesh, &preset);
-    let vertices = hairmesh::strands::generate(&inputs);
+    let inputs = hairmesh::generate::GeneratorInputs::new(&mesh, &preset);
+    let vertices = hairmesh::generate::generate(&inputs);
     let export = hairmesh::formats::StrandExport::new(&preset, &inputs, &vertices);
     let mut bytes = Vec::new();
     if usda {

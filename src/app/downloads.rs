@@ -11,7 +11,7 @@ use crate::formats::{cyhair, obj, usd, StrandExport};
 use crate::hairmesh::HairMesh;
 use crate::layout::StrandVertex;
 use crate::preset::Preset;
-use crate::strands::{generate_strand, GeneratorInputs};
+use crate::generate::{generate_strand, GeneratorInputs};
 
 /// A strand download that could not be written: the notice the viewer
 /// shows names the file.
@@ -150,7 +150,7 @@ mod tests {
         };
         assert_eq!(steps, 5, "300 strands in slices of 70");
         let inputs = GeneratorInputs::new(&mesh, &preset);
-        let whole = crate::strands::generate(&inputs);
+        let whole = crate::generate::generate(&inputs);
         let mut expected = Vec::new();
         cyhair::write_hair(&mut expected, &StrandExport::new(&preset, &inputs, &whole)).unwrap();
         assert!(

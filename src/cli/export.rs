@@ -4,7 +4,7 @@ use super::args::{Device, LookArgs};
 use super::error::CliError;
 use crate::formats::{self, FileKind, StrandExport};
 use crate::gpu::{GpuContext, GpuGenerator};
-use crate::strands::{generate, GeneratorInputs};
+use crate::generate::{generate, GeneratorInputs};
 use clap::Args;
 use std::path::PathBuf;
 

@@ -8,7 +8,7 @@
 
 use crate::layout::{StrandVertex, TIP_WIDTH_FRACTION};
 use crate::preset::Preset;
-use crate::strands::GeneratorInputs;
+use crate::generate::GeneratorInputs;
 use glam::Vec3;
 
 /// What the writers need of a generated look.
@@ -39,7 +39,7 @@ impl<'a> StrandExport<'a> {
             sigma_a: preset.shading.sigma_a(),
             variation: preset.shading.variation,
             root_uv: (0..preset.strands.count)
-                .map(|strand| crate::strands::strand_root_uv(inputs, strand).to_array())
+                .map(|strand| crate::generate::strand_root_uv(inputs, strand).to_array())
                 .collect(),
             info: format!(
                 "hairmesh {} on {}",

@@ -315,7 +315,7 @@ impl Groom {
                     v.shade = shade;
                 }
             }
-            crate::strands::write_tangents(out);
+            crate::generate::write_tangents(out);
         }
         DrawableGroom {
             vertices,

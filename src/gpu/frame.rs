@@ -19,7 +19,7 @@ use crate::lod::{
     bundle_extents, plan_frame, BundleExtent, CharacterView, FramePlan, LodSettings, ViewInfo,
 };
 use crate::scene::{Motion, Scene};
-use crate::strands::GeneratorInputs;
+use crate::generate::GeneratorInputs;
 
 /// How a frame is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]

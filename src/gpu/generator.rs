@@ -24,7 +24,7 @@ use crate::layout::{DrawnBundle, GenerateUniforms};
 use crate::lod::{self, FramePlan, LevelRange};
 use crate::noise::PERMUTATION;
 use crate::preset::{Shading, ShadingModel};
-use crate::strands::{GeneratorInputs, MeshVertex, StrandVertex};
+use crate::generate::{GeneratorInputs, MeshVertex, StrandVertex};
 use wgpu::util::DeviceExt;
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in generate.wgsl.

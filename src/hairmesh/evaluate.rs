@@ -4,7 +4,7 @@
 //! Catmull-Rom with w as the knots), and a point inside a bundle as the blend
 //! of its face's corner curves ([`evaluate_point`]).
 //!
-//! This is what strands are grown along (`crate::strands`), what the built-in
+//! This is what strands are grown along (`crate::generate`), what the built-in
 //! meshes are fitted with (`builtin`) and what clumping reads the root uv from
 //! (`crate::style::clump`): data flows hairmesh -> strands -> style, one way.
 

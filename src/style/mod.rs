@@ -6,7 +6,7 @@
 //! returns a perturbation. Fuzz, frizz, kink and curl return it in the
 //! styling frame (u-hat, v-hat, w-hat) of the point; clumping returns an
 //! object-space offset toward the clump's reference strand. The generator
-//! ([`crate::strands`]) calls them in the order clump, then the four
+//! ([`crate::generate`]) calls them in the order clump, then the four
 //! perturbations, and never for the root vertex.
 //!
 //! Mirrors `shaders/styling/*.wgsl` file for file and function for function.

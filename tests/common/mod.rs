@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use hairmesh::preset::Preset;
-use hairmesh::strands::{generate, GeneratorInputs, StrandVertex};
+use hairmesh::generate::{generate, GeneratorInputs, StrandVertex};
 
 /// A preset with a small strand count, for fast tests.
 pub fn small(preset: &str, count: u32) -> Preset {

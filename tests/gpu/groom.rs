@@ -7,7 +7,7 @@ use hairmesh::formats::{cyhair, StrandExport};
 use hairmesh::headless::{parse_camera, GroomRender, Headless};
 use hairmesh::preset::{builtin_preset, Preset};
 use hairmesh::scene::Scene;
-use hairmesh::strands::{generate, GeneratorInputs};
+use hairmesh::generate::{generate, GeneratorInputs};
 use libtest_mimic::Failed;
 
 fn look() -> Preset {

@@ -12,7 +12,7 @@ use hairmesh::gpu::{
 use hairmesh::lod::{level_count, LodSettings};
 use hairmesh::preset::{builtin_preset, Preset};
 use hairmesh::scene::{Motion, Scene};
-use hairmesh::strands::{generate, GeneratorInputs};
+use hairmesh::generate::{generate, GeneratorInputs};
 use libtest_mimic::Failed;
 
 struct Setup {

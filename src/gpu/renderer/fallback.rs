@@ -41,7 +41,7 @@ use crate::gpu::GpuContext;
 use crate::layout::{FallbackPoint, FallbackStrands, FrameUniforms, HeadInstance, StrandVertex};
 use crate::preset::{Shading, ShadingModel};
 use crate::scene::{Motion, Scene};
-use crate::strands::{generate, GeneratorInputs};
+use crate::generate::{generate, GeneratorInputs};
 use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 

@@ -109,7 +109,7 @@ impl HeadDraw {
         let mut indices = head.indices;
         for (channel, mesh) in meshes.iter().take(4).enumerate() {
             for tie in &mesh.ties {
-                let ring = tie_mesh(tie);
+                let ring = tie_mesh(tie.centre, tie.axis, tie.radius);
                 let base = vertices.len() as u32;
                 indices.extend(ring.indices.iter().map(|i| base + i));
                 let mut scalp = [0.0; 4];
