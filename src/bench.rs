@@ -14,6 +14,7 @@
 //! modes draw the same picture; on the fly still regenerates every strand
 //! every frame.
 
+use crate::generate::GeneratorInputs;
 use crate::gpu::frame::scene_camera;
 use crate::gpu::generator::{CharacterInputs, SceneData};
 use crate::gpu::renderer::{FrameTargets, COLOR_FORMAT};
@@ -24,7 +25,6 @@ use crate::gpu::{
 use crate::lod::LodSettings;
 use crate::preset::{Preset, DEFAULT_PRESET};
 use crate::scene::{Motion, Scene};
-use crate::generate::GeneratorInputs;
 use serde::Serialize;
 use std::time::Instant;
 

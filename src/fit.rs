@@ -50,10 +50,10 @@
 //! groom and for the fit.
 
 use crate::formats::groom::{arc_lengths, resample_evenly, Groom};
+use crate::generate::{generate, GeneratorInputs};
 use crate::hairmesh::evaluate::{evaluate_point, face_corner_weights, HairMeshArrays};
 use crate::hairmesh::{HairMesh, Layer};
 use crate::preset::Preset;
-use crate::generate::{generate, GeneratorInputs};
 use glam::{DMat4, DVec4, Vec2, Vec3};
 
 crate::message_error!(

@@ -36,6 +36,7 @@ pub mod error;
 pub mod files;
 pub mod fit;
 pub mod formats;
+pub mod generate;
 pub mod hairmesh;
 pub mod hash;
 pub mod head;
@@ -46,7 +47,6 @@ pub mod math;
 pub mod noise;
 pub mod preset;
 pub mod scene;
-pub mod generate;
 pub mod shading;
 pub mod style;
 

@@ -32,9 +32,9 @@
 use hairmesh::app::url::{decode, encode};
 use hairmesh::formats::groom::Groom;
 use hairmesh::formats::{cyhair, obj, usd, StrandExport};
+use hairmesh::generate::{generate, GeneratorInputs};
 use hairmesh::hairmesh::{builtin, file, HairMesh, MAX_COORDINATE};
 use hairmesh::preset::{builtin_preset, builtin_presets, Preset};
-use hairmesh::generate::{generate, GeneratorInputs};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 

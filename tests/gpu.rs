@@ -10,10 +10,10 @@
 //! the adapter must be a CPU one, so goldens stay comparable.
 
 use glam::Vec3;
+use hairmesh::generate::{generate, GeneratorInputs, StrandVertex};
 use hairmesh::gpu::{GpuContext, GpuGenerator};
 use hairmesh::headless::{parse_camera, render_preset};
 use hairmesh::preset::{builtin_preset, builtin_presets, Preset};
-use hairmesh::generate::{generate, GeneratorInputs, StrandVertex};
 use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -478,9 +478,9 @@ fn main() {
         groom::a_hair_mesh_picture_shows_its_columns_and_layers,
     ));
     // Anti-aliasing renders a look five times, two of them 1024 px with
-    // 100 000 strands: CI measures the default look and the one closest to
-    // the limits; the others run with `-- --ignored`, and `hairmesh aa
-    // --all` prints the table for every look (the Renderer docs page).
+    // 100 000 strands: every run measures the look closest to the limits;
+    // the others run with `-- --ignored`, and `hairmesh aa --all` prints
+    // the table for every look (the Renderer docs page).
     for (name, _) in builtin_presets() {
         let trial = timed_test(format!("look::antialiasing::{name}"), move || {
             look::antialiasing(name)

@@ -4,10 +4,10 @@
 mod common;
 
 use glam::{Vec2, Vec3};
+use hairmesh::generate::{allocate_strands, strand_root};
 use hairmesh::hairmesh::evaluate::HairMeshArrays;
 use hairmesh::hairmesh::{builtin, file, HairMesh, Layer, MeshError, Tie, NO_CORNER};
 use hairmesh::head;
-use hairmesh::generate::{allocate_strands, strand_root};
 
 /// A small valid mesh: one quad and one triangle, three layers.
 fn tiny() -> (Vec<[u32; 4]>, Vec<Vec2>, Vec<Layer>) {

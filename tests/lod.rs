@@ -3,12 +3,12 @@
 
 use glam::Vec3;
 use hairmesh::camera::OrbitCamera;
+use hairmesh::generate::allocate_strands;
 use hairmesh::hairmesh::builtin;
 use hairmesh::lod::{
     bundle_extents, bundle_lod, bundle_offset, level_count, plan_frame, CharacterView, LodSettings,
     ViewInfo, MAX_LEVELS,
 };
-use hairmesh::generate::allocate_strands;
 
 /// Drawn width of a bundle, in strands' worth: every strand at the width
 /// scale, the last one faded.

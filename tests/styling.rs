@@ -213,8 +213,8 @@ fn curl_circles_the_hair_direction() {
     // The curl offset is perpendicular to the unstyled strand's direction
     // (d position / d w of the hair mesh curves), so a curl is a spiral around
     // the hair, not a stretch along it.
-    use hairmesh::hairmesh::evaluate::{evaluate_point, face_corner_weights};
     use hairmesh::generate::strand_root;
+    use hairmesh::hairmesh::evaluate::{evaluate_point, face_corner_weights};
     let mut preset = unstyled(&small("straight", 50));
     preset.curl.amplitude = 0.4;
     let (inputs, styled) = strands_of(&preset);

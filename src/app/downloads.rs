@@ -8,10 +8,10 @@
 //! the file is written once every strand is there.
 
 use crate::formats::{cyhair, obj, usd, StrandExport};
+use crate::generate::{generate_strand, GeneratorInputs};
 use crate::hairmesh::HairMesh;
 use crate::layout::StrandVertex;
 use crate::preset::Preset;
-use crate::generate::{generate_strand, GeneratorInputs};
 
 /// A strand download that could not be written: the notice the viewer
 /// shows names the file.

@@ -3,8 +3,8 @@
 use super::args::{Device, LookArgs};
 use super::error::CliError;
 use crate::formats::{self, FileKind, StrandExport};
-use crate::gpu::{GpuContext, GpuGenerator};
 use crate::generate::{generate, GeneratorInputs};
+use crate::gpu::{GpuContext, GpuGenerator};
 use clap::Args;
 use std::path::PathBuf;
 

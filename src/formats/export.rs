@@ -6,9 +6,9 @@
 //! look's pigment and each strand's variation (the shader's formula), and
 //! each strand's root uv. Lengths are centimetres, +Y is up.
 
+use crate::generate::GeneratorInputs;
 use crate::layout::{StrandVertex, TIP_WIDTH_FRACTION};
 use crate::preset::Preset;
-use crate::generate::GeneratorInputs;
 use glam::Vec3;
 
 /// What the writers need of a generated look.

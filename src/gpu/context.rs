@@ -119,6 +119,18 @@ impl GpuContext {
         self.adapter_info.device_type == wgpu::DeviceType::Cpu
     }
 
+    /// Whether the adapter draws in software: a CPU adapter (lavapipe; a
+    /// browser's fallback adapter) or SwiftShader, which Chromium may not
+    /// mark as a fallback.
+    pub fn is_software(&self) -> bool {
+        self.is_cpu()
+            || self
+                .adapter_info
+                .name
+                .to_lowercase()
+                .contains("swiftshader")
+    }
+
     /// "name (backend, device type)".
     pub fn describe(&self) -> String {
         format!(

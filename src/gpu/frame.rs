@@ -14,12 +14,12 @@ use super::generator::{vertex_budget, CharacterInputs, SceneData, StrandMode};
 use super::renderer::{DrawnStrands, FrameTargets, FrameUniforms, HeadInstance};
 use super::{GpuContext, GpuError, GpuGenerator, GpuStrands, RenderSettings, Renderer};
 use crate::camera::OrbitCamera;
+use crate::generate::GeneratorInputs;
 use crate::hairmesh::evaluate::HairMeshArrays;
 use crate::lod::{
     bundle_extents, plan_frame, BundleExtent, CharacterView, FramePlan, LodSettings, ViewInfo,
 };
 use crate::scene::{Motion, Scene};
-use crate::generate::GeneratorInputs;
 
 /// How a frame is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,9 +59,19 @@ pub struct SceneRenderer {
     extents: Vec<Vec<BundleExtent>>,
     scalp_channels: Vec<u32>,
     pub stats: FrameStats,
+    /// Most vertices a frame with LOD draws (α is raised until it fits);
+    /// `u64::MAX` unless [`SceneRenderer::cap_vertices`] lowered it.
+    vertex_cap: u64,
 }
 
 impl SceneRenderer {
+    /// Caps the vertices a frame with LOD draws at `cap`: LOD's α rises
+    /// until the frame fits. The web viewer does this on a software adapter,
+    /// where a full-detail frame takes minutes.
+    pub fn cap_vertices(&mut self, cap: u64) {
+        self.vertex_cap = cap;
+    }
+
     /// Uploads `scene` (and, for the explicit baseline, bakes its strands at rest).
     pub fn new(
         ctx: &GpuContext,
@@ -99,6 +109,7 @@ impl SceneRenderer {
             scalp_channels,
             scene,
             stats: FrameStats::default(),
+            vertex_cap: u64::MAX,
         })
     }
 
@@ -163,13 +174,21 @@ impl SceneRenderer {
                 extents,
             })
             .collect();
-        let plan = plan_frame(
+        let budget = vertex_budget(ctx);
+        let plan = match plan_frame(
             &views,
             self.data.segments,
             &view,
             options.lod,
-            vertex_budget(ctx),
-        )?;
+            budget.min(self.vertex_cap),
+        ) {
+            // A cap is a preference: a frame that cannot meet it is drawn
+            // within the buffer instead.
+            Err(_) if self.vertex_cap < budget => {
+                plan_frame(&views, self.data.segments, &view, options.lod, budget)?
+            }
+            plan => plan?,
+        };
         self.strands.prepare(ctx, generator, &self.data, &plan)?;
         self.group = Some(renderer.strands_bind_group(ctx, &self.strands));
         self.stats = FrameStats {

@@ -19,12 +19,12 @@
 use super::bindings::generate as slots;
 use super::shaders;
 use super::{GpuContext, GpuError};
+use crate::generate::{GeneratorInputs, MeshVertex, StrandVertex};
 pub use crate::layout::{CharacterGpu, StrandRecord};
 use crate::layout::{DrawnBundle, GenerateUniforms};
 use crate::lod::{self, FramePlan, LevelRange};
 use crate::noise::PERMUTATION;
 use crate::preset::{Shading, ShadingModel};
-use crate::generate::{GeneratorInputs, MeshVertex, StrandVertex};
 use wgpu::util::DeviceExt;
 
 /// Invocations per workgroup; keep in sync with `@workgroup_size` in generate.wgsl.

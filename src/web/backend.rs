@@ -140,6 +140,12 @@ fn groom_json(
     })
 }
 
+/// Most vertices a frame draws on a software adapter (Chromium's
+/// SwiftShader): LOD's α rises until the frame fits, so the first frame
+/// comes in seconds instead of minutes (about 12 000 strands of 33 points;
+/// the full default look took 200 s there).
+pub(super) const SOFTWARE_VERTEX_CAP: u64 = 400_000;
+
 struct WebGpuBackend {
     generator: GpuGenerator,
     renderer: Renderer,
@@ -160,7 +166,10 @@ impl Backend for WebGpuBackend {
         scene: Scene,
         mode: StrandMode,
     ) -> Result<(), GpuError> {
-        let frame = SceneRenderer::new(gpu, &self.generator, &mut self.renderer, scene, mode)?;
+        let mut frame = SceneRenderer::new(gpu, &self.generator, &mut self.renderer, scene, mode)?;
+        if gpu.is_software() {
+            frame.cap_vertices(SOFTWARE_VERTEX_CAP);
+        }
         self.frame = Some(frame);
         Ok(())
     }

@@ -488,7 +488,15 @@ impl Viewer {
             vertices: counts.vertices,
             characters: counts.characters,
             draws: counts.draws,
-            adapter: self.gpu.adapter_info.name.clone(),
+            adapter: if self.gpu.is_software() {
+                format!(
+                    "{} (software: at most {} vertices a frame)",
+                    self.gpu.adapter_info.name,
+                    super::backend::SOFTWARE_VERTEX_CAP
+                )
+            } else {
+                self.gpu.adapter_info.name.clone()
+            },
             download_progress: self.download.as_ref().map(StrandJob::progress),
             fallback: self.backend.is_fallback(),
         }

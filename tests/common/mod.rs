@@ -1,8 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use hairmesh::preset::Preset;
 use hairmesh::generate::{generate, GeneratorInputs, StrandVertex};
+use hairmesh::preset::Preset;
 
 /// A preset with a small strand count, for fast tests.
 pub fn small(preset: &str, count: u32) -> Preset {

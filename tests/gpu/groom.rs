@@ -4,10 +4,10 @@
 
 use super::{render_with_cli, scratch_dir};
 use hairmesh::formats::{cyhair, StrandExport};
+use hairmesh::generate::{generate, GeneratorInputs};
 use hairmesh::headless::{parse_camera, GroomRender, Headless};
 use hairmesh::preset::{builtin_preset, Preset};
 use hairmesh::scene::Scene;
-use hairmesh::generate::{generate, GeneratorInputs};
 use libtest_mimic::Failed;
 
 fn look() -> Preset {

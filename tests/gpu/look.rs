@@ -11,10 +11,10 @@ use libtest_mimic::Failed;
 /// real-time frame as the viewer draws it (LOD on) against the 4x
 /// supersampled reference.
 pub const AA_SIZE: u32 = 256;
-/// The looks whose anti-aliasing every run checks: the default, and
-/// `afro`, the closest to the limits (its halo is mostly single strands
-/// against the backdrop).
-pub const AA_LOOKS_CHECKED: [&str; 2] = ["wavy", "afro"];
+/// The look whose anti-aliasing every run checks: `afro`, the closest to
+/// the limits (its halo is mostly single strands against the backdrop).
+/// Each look costs five renders, two of them 1024 px with 100 000 strands.
+pub const AA_LOOKS_CHECKED: [&str; 1] = ["afro"];
 const MAX_ERROR: f32 = 5.0;
 const MAX_BRIGHTNESS_OFF: f32 = 0.03;
 const MAX_SHIMMER: f32 = 1.4;

@@ -5,6 +5,7 @@
 use super::{compare_vertices, gpu, images_match};
 use glam::Vec3;
 use hairmesh::camera::OrbitCamera;
+use hairmesh::generate::{generate, GeneratorInputs};
 use hairmesh::gpu::renderer::COLOR_FORMAT;
 use hairmesh::gpu::{
     FrameOptions, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
@@ -12,7 +13,6 @@ use hairmesh::gpu::{
 use hairmesh::lod::{level_count, LodSettings};
 use hairmesh::preset::{builtin_preset, Preset};
 use hairmesh::scene::{Motion, Scene};
-use hairmesh::generate::{generate, GeneratorInputs};
 use libtest_mimic::Failed;
 
 struct Setup {

@@ -35,13 +35,13 @@ use super::readback::read_texture;
 use super::settings::RenderSettings;
 use super::uniforms::frame_uniforms;
 use crate::formats::groom::DrawableGroom;
+use crate::generate::{generate, GeneratorInputs};
 use crate::gpu::bindings::fallback as slots;
 use crate::gpu::frame::scalp_channels;
 use crate::gpu::GpuContext;
 use crate::layout::{FallbackPoint, FallbackStrands, FrameUniforms, HeadInstance, StrandVertex};
 use crate::preset::{Shading, ShadingModel};
 use crate::scene::{Motion, Scene};
-use crate::generate::{generate, GeneratorInputs};
 use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 
