@@ -20,7 +20,7 @@ use crate::gpu::generator::{CharacterInputs, SceneData};
 use crate::gpu::renderer::{FrameTargets, COLOR_FORMAT};
 use crate::gpu::{
     FrameOptions, GpuContext, GpuError, GpuGenerator, GpuStrands, RenderSettings, Renderer,
-    SceneRenderer, StrandMode,
+    SceneFrame, StrandMode,
 };
 use crate::lod::LodSettings;
 use crate::preset::{Preset, DEFAULT_PRESET};
@@ -346,7 +346,7 @@ fn measure_case(
         motion: Motion::STILL,
         lod: lod.then(LodSettings::default),
     };
-    let mut frame = SceneRenderer::new(ctx, generator, renderer, scene, mode)?;
+    let mut frame = SceneFrame::new(ctx, generator, renderer, scene, mode)?;
     let (mut generate, mut draw, mut whole) = (Vec::new(), Vec::new(), Vec::new());
     for index in 0..=config.frames {
         let start = Instant::now();

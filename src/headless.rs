@@ -4,16 +4,16 @@
 //! it, so that what a test checks is what a user gets.
 //!
 //! ```text
-//!  Preset ─Scene::single / crowd─> SceneRenderer ─┐
-//!  Groom (placed) ─────────────> GroomRenderer ───┴─ render_to_image ─> RgbaImage
+//!  Preset ─Scene::single / crowd─> SceneFrame ─┐
+//!  Groom (placed) ─────────────> GroomFrame ───┴─ render_to_image ─> RgbaImage
 //! ```
 
 use crate::camera::{ArgumentError, LightDirection, OrbitCamera};
 use crate::formats::groom::Groom;
 use crate::gpu::frame::scene_camera;
 use crate::gpu::{
-    FrameOptions, GpuContext, GpuError, GpuGenerator, GroomRenderer, RenderSettings, Renderer,
-    SceneRenderer, StrandMode,
+    FrameOptions, GpuContext, GpuError, GpuGenerator, GroomFrame, RenderSettings, Renderer,
+    SceneFrame, StrandMode,
 };
 use crate::preset::Preset;
 use crate::scene::{Motion, Scene, SceneError};
@@ -177,7 +177,7 @@ impl Headless {
             )
         };
         let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
-        let mut frame = SceneRenderer::new(ctx, generator, renderer, scene, options.mode)?;
+        let mut frame = SceneFrame::new(ctx, generator, renderer, scene, options.mode)?;
         let pixels = frame.render_to_image(ctx, generator, renderer, &settings, &options.frame)?;
         RgbaImage::from_raw(size.0, size.1, pixels).ok_or(HeadlessError::ShortImage)
     }
@@ -192,7 +192,7 @@ impl Headless {
         options: &GroomRender,
     ) -> Result<RgbaImage, HeadlessError> {
         let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
-        let drawn = GroomRenderer::new(
+        let drawn = GroomFrame::new(
             ctx,
             generator,
             renderer,

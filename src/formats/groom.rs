@@ -83,7 +83,7 @@ pub struct Groom {
 
 /// How a groom was placed in Y-up centimetres.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Placement {
+pub struct GroomPlacement {
     pub up_axis: UpAxis,
     /// Whether the up axis came from the file (else assumed or `--up`).
     pub up_from_file: bool,
@@ -192,7 +192,7 @@ impl Groom {
         &mut self,
         up: Option<UpAxis>,
         scale: Option<f32>,
-    ) -> Result<Placement, GroomError> {
+    ) -> Result<GroomPlacement, GroomError> {
         let up_axis = up.or(self.up_axis).unwrap_or(UpAxis::Y);
         let (cm_per_unit, scale_source) = match (scale, self.meters_per_unit) {
             (Some(s), _) => (s, "--scale"),
@@ -222,7 +222,7 @@ impl Groom {
                 "placed at {cm_per_unit} cm per unit, the groom reaches {largest:e} cm from the origin (more than {MAX_COORDINATE} cm): give its units with --scale"
             ).into());
         }
-        Ok(Placement {
+        Ok(GroomPlacement {
             up_axis,
             up_from_file: up.is_none() && self.up_axis.is_some(),
             up_given: up.is_some(),
@@ -240,7 +240,7 @@ impl Groom {
     }
 
     /// A report of the groom and its placement, for the CLI and the viewer.
-    pub fn describe(&self, placement: &Placement) -> String {
+    pub fn describe(&self, placement: &GroomPlacement) -> String {
         let (min, max) = self.bounds();
         let size = max - min;
         let up = if placement.up_from_file {

@@ -23,7 +23,7 @@ pub use export::StrandExport;
 use crate::hairmesh::file::FileError;
 use crate::hairmesh::{builtin, HairMesh};
 use crate::preset::{builtin_preset, Preset, PresetError};
-use groom::{Groom, GroomError, Placement, UpAxis, MAX_GROOM_BYTES};
+use groom::{Groom, GroomError, GroomPlacement, UpAxis, MAX_GROOM_BYTES};
 use std::path::Path;
 
 /// What a file holds, as its extension says.
@@ -165,7 +165,7 @@ pub fn read_groom_placed(
     path: &Path,
     up: Option<UpAxis>,
     scale: Option<f32>,
-) -> Result<(Groom, Placement), GroomError> {
+) -> Result<(Groom, GroomPlacement), GroomError> {
     let mut groom = read_groom(path)?;
     let placement = groom
         .place(up, scale)

@@ -49,7 +49,7 @@ pub struct FrameStats {
 }
 
 /// A scene on the GPU with its frame buffers.
-pub struct SceneRenderer {
+pub struct SceneFrame {
     pub scene: Scene,
     pub data: SceneData,
     pub strands: GpuStrands,
@@ -60,11 +60,11 @@ pub struct SceneRenderer {
     scalp_channels: Vec<u32>,
     pub stats: FrameStats,
     /// Most vertices a frame with LOD draws (α is raised until it fits);
-    /// `u64::MAX` unless [`SceneRenderer::cap_vertices`] lowered it.
+    /// `u64::MAX` unless [`SceneFrame::cap_vertices`] lowered it.
     vertex_cap: u64,
 }
 
-impl SceneRenderer {
+impl SceneFrame {
     /// Caps the vertices a frame with LOD draws at `cap`: LOD's α rises
     /// until the frame fits. The web viewer does this on a software adapter,
     /// where a full-detail frame takes minutes.
@@ -100,7 +100,7 @@ impl SceneRenderer {
         let extents = (0..scene.characters.len())
             .map(|i| bundle_extents(&scene.posed_mesh(i, 0.0, Motion::STILL)))
             .collect();
-        Ok(SceneRenderer {
+        Ok(SceneFrame {
             data,
             strands,
             group: None,

@@ -2,7 +2,7 @@
 //! renderer and shading as generated hair: its strands are stored once, as
 //! the explicit baseline stores its baked strands, and each frame only
 //! draws them (shadows and camera pass). The look's shading applies live
-//! ([`GroomRenderer::set_shading`]); styling does not (the strands are
+//! ([`GroomFrame::set_shading`]); styling does not (the strands are
 //! given, not generated).
 
 use super::generator::{vertex_budget, SceneData};
@@ -14,7 +14,7 @@ use crate::preset::Shading;
 use glam::{Mat4, Vec3};
 
 /// A groom on the GPU, with or without the built-in head.
-pub struct GroomRenderer {
+pub struct GroomFrame {
     data: SceneData,
     pub strands: GpuStrands,
     group: wgpu::BindGroup,
@@ -25,7 +25,7 @@ pub struct GroomRenderer {
     width: f32,
 }
 
-impl GroomRenderer {
+impl GroomFrame {
     /// Uploads `groom` (placed in Y-up centimetres), drawn with `shading`;
     /// strands without a width in the file get `default_width`.
     pub fn new(
@@ -94,7 +94,7 @@ impl GroomRenderer {
             Vec::new()
         };
         renderer.set_heads(ctx, &heads);
-        Ok(GroomRenderer {
+        Ok(GroomFrame {
             data,
             strands,
             group,

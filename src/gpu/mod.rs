@@ -22,7 +22,7 @@ pub mod renderer;
 pub mod shaders;
 
 pub use context::{GpuContext, GpuError};
-pub use frame::{FrameOptions, FrameStats, SceneRenderer};
+pub use frame::{FrameOptions, FrameStats, SceneFrame};
 pub use generator::{GpuGenerator, GpuStrands, StrandMode};
-pub use groom::GroomRenderer;
+pub use groom::GroomFrame;
 pub use renderer::{Camera, RenderSettings, Renderer};

@@ -11,8 +11,8 @@ use crate::formats::groom::Groom;
 use crate::gpu::renderer::fallback::{FallbackRenderer, FallbackTargets, FALLBACK_STRAND_BUDGET};
 use crate::gpu::renderer::FrameTargets;
 use crate::gpu::{
-    FrameOptions, GpuContext, GpuError, GpuGenerator, GroomRenderer, RenderSettings, Renderer,
-    SceneRenderer, StrandMode,
+    FrameOptions, GpuContext, GpuError, GpuGenerator, GroomFrame, RenderSettings, Renderer,
+    SceneFrame, StrandMode,
 };
 use crate::preset::Shading;
 use crate::scene::Scene;
@@ -149,9 +149,9 @@ pub(super) const SOFTWARE_VERTEX_CAP: u64 = 400_000;
 struct WebGpuBackend {
     generator: GpuGenerator,
     renderer: Renderer,
-    frame: Option<SceneRenderer>,
+    frame: Option<SceneFrame>,
     /// The groom shown instead of the look, with the load that brought it.
-    groom: Option<(u32, GroomRenderer)>,
+    groom: Option<(u32, GroomFrame)>,
     targets: Option<FrameTargets>,
 }
 
@@ -166,7 +166,7 @@ impl Backend for WebGpuBackend {
         scene: Scene,
         mode: StrandMode,
     ) -> Result<(), GpuError> {
-        let mut frame = SceneRenderer::new(gpu, &self.generator, &mut self.renderer, scene, mode)?;
+        let mut frame = SceneFrame::new(gpu, &self.generator, &mut self.renderer, scene, mode)?;
         if gpu.is_software() {
             frame.cap_vertices(SOFTWARE_VERTEX_CAP);
         }
@@ -190,7 +190,7 @@ impl Backend for WebGpuBackend {
         shading: &Shading,
         width: f32,
     ) -> Result<(), GpuError> {
-        let drawn = GroomRenderer::new(
+        let drawn = GroomFrame::new(
             gpu,
             &self.generator,
             &mut self.renderer,

@@ -7,9 +7,7 @@ use glam::Vec3;
 use hairmesh::camera::OrbitCamera;
 use hairmesh::generate::{generate, GeneratorInputs};
 use hairmesh::gpu::renderer::COLOR_FORMAT;
-use hairmesh::gpu::{
-    FrameOptions, GpuGenerator, RenderSettings, Renderer, SceneRenderer, StrandMode,
-};
+use hairmesh::gpu::{FrameOptions, GpuGenerator, RenderSettings, Renderer, SceneFrame, StrandMode};
 use hairmesh::lod::{level_count, LodSettings};
 use hairmesh::preset::{builtin_preset, Preset};
 use hairmesh::scene::{Motion, Scene};
@@ -18,14 +16,14 @@ use libtest_mimic::Failed;
 struct Setup {
     generator: GpuGenerator,
     renderer: Renderer,
-    frame: SceneRenderer,
+    frame: SceneFrame,
 }
 
 fn setup(scene: Scene, mode: StrandMode) -> Result<Setup, Failed> {
     let ctx = gpu();
     let generator = GpuGenerator::new(ctx);
     let mut renderer = Renderer::new(ctx, COLOR_FORMAT);
-    let frame = SceneRenderer::new(ctx, &generator, &mut renderer, scene, mode)?;
+    let frame = SceneFrame::new(ctx, &generator, &mut renderer, scene, mode)?;
     Ok(Setup {
         generator,
         renderer,
