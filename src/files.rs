@@ -24,6 +24,8 @@ pub enum ReadError {
     TooLarge { limit_mib: u64 },
     #[error("not UTF-8 text ({0})")]
     NotUtf8(#[from] std::string::FromUtf8Error),
+    #[error("UTF-16 text ({order}-endian byte order mark): save it as UTF-8")]
+    Utf16 { order: &'static str },
 }
 
 /// Why an output cannot be, or was not, written. `option` is the command
@@ -65,8 +67,17 @@ pub enum OutputError {
 pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
 /// Reads `path` as UTF-8 text of at most [`MAX_INPUT_BYTES`].
+/// A UTF-8 byte order mark (which some editors write) is dropped; UTF-16
+/// text is refused with its encoding named.
 pub fn read_text(path: &Path) -> Result<String, ReadError> {
-    let bytes = read_bytes(path, MAX_INPUT_BYTES)?;
+    let mut bytes = read_bytes(path, MAX_INPUT_BYTES)?;
+    if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
+        let order = if bytes[0] == 0xFF { "little" } else { "big" };
+        return Err(ReadError::Utf16 { order });
+    }
+    if bytes.starts_with(&[0xEF, 0xBB, 0xBF]) {
+        bytes.drain(..3);
+    }
     Ok(String::from_utf8(bytes)?)
 }
 
@@ -166,6 +177,44 @@ pub fn write_atomically(
     out: &Path,
     write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
 ) -> Result<(), OutputError> {
+    let staged = stage(out, write)?;
+    commit(out, &staged)
+}
+
+/// Writes every `(path, bytes)` of a command's outputs, or none: each is
+/// written and flushed to its temporary file first, and only when all are
+/// complete are they renamed into place. A failure before that removes the
+/// temporaries and leaves every target as it was.
+pub fn write_all_atomically(outputs: &[(&Path, &[u8])]) -> Result<(), OutputError> {
+    let mut staged: Vec<PathBuf> = Vec::with_capacity(outputs.len());
+    for (out, bytes) in outputs {
+        match stage(out, |writer| writer.write_all(bytes)) {
+            Ok(temporary) => staged.push(temporary),
+            Err(e) => {
+                for temporary in &staged {
+                    let _ = std::fs::remove_file(temporary);
+                }
+                return Err(e);
+            }
+        }
+    }
+    for (index, ((out, _), temporary)) in outputs.iter().zip(&staged).enumerate() {
+        if let Err(e) = commit(out, temporary) {
+            for later in &staged[index + 1..] {
+                let _ = std::fs::remove_file(later);
+            }
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
+/// Writes `out`'s content into a temporary file beside it, flushed to disk;
+/// returns the temporary's path (removed again on failure).
+fn stage(
+    out: &Path,
+    write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<PathBuf, OutputError> {
     let name = out
         .file_name()
         .ok_or_else(|| OutputError::NotAFileName(out.display().to_string()))?;
@@ -182,11 +231,24 @@ pub fn write_atomically(
         write(&mut writer)?;
         writer.flush()?;
         let file = writer.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, out)
+        file.sync_all()
     })();
-    result.map_err(|source| {
-        let _ = std::fs::remove_file(&temporary);
+    match result {
+        Ok(()) => Ok(temporary),
+        Err(source) => {
+            let _ = std::fs::remove_file(&temporary);
+            Err(OutputError::Write {
+                path: out.display().to_string(),
+                source,
+            })
+        }
+    }
+}
+
+/// Renames a staged temporary over `out`.
+fn commit(out: &Path, temporary: &Path) -> Result<(), OutputError> {
+    std::fs::rename(temporary, out).map_err(|source| {
+        let _ = std::fs::remove_file(temporary);
         OutputError::Write {
             path: out.display().to_string(),
             source,

@@ -1191,3 +1191,115 @@ fn fit_refuses_bad_arguments_and_files_with_one_line() {
     }
     assert!(!look.exists(), "nothing written on failure");
 }
+
+/// A negative number for any numeric option is refused naming the option
+/// (not clap's "unexpected argument '-1'").
+#[test]
+fn negative_values_are_refused_naming_their_option() {
+    let cases: [(&[&str], &str); 7] = [
+        (&["render", "--size", "-1x5", "--out", "a.png"], "--size"),
+        (
+            &["render", "--ribbon-pixels", "-1", "--out", "a.png"],
+            "--ribbon-pixels",
+        ),
+        (
+            &[
+                "render",
+                "--scene",
+                "crowd",
+                "--characters",
+                "-1",
+                "--out",
+                "a.png",
+            ],
+            "--characters",
+        ),
+        (&["aa", "--size", "-1"], "--size"),
+        (
+            &["fit", "x.hair", "--out", "a.json", "--layers", "-1"],
+            "--layers",
+        ),
+        (
+            &["fit", "x.hair", "--out", "a.json", "--faces", "-3"],
+            "--faces",
+        ),
+        (&["groom", "x.hair", "--scale", "-1"], "--scale"),
+    ];
+    for (args, option) in cases {
+        let out = hairmesh(args);
+        let what = args.join(" ");
+        let err = stderr(&out);
+        assert!(
+            !out.status.success() && out.status.code() != Some(101),
+            "{what}: {err}"
+        );
+        // clap's first line names the option and the value; a hint follows.
+        let first = err.lines().next().unwrap_or_default();
+        assert!(
+            first.contains(&format!("for '{option} <")),
+            "{what}: {err:?}"
+        );
+        assert!(!err.contains("unexpected argument"), "{what}: {err}");
+    }
+}
+
+/// Encodings: a UTF-8 byte order mark is read past, UTF-16 is named; an
+/// empty key is shown as `""`.
+#[test]
+fn preset_files_name_their_encoding_and_empty_keys() {
+    let dir = scratch("encodings");
+    let bom = dir.join("bom.json");
+    std::fs::write(
+        &bom,
+        b"\xef\xbb\xbf{\"version\": 1, \"curl\": {\"rotations\": 3}}",
+    )
+    .unwrap();
+    let out = hairmesh(&["preset", "--preset", bom.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("\"rotations\": 3.0"));
+    let utf16 = dir.join("utf16.json");
+    std::fs::write(&utf16, b"\xff\xfe{\x00}\x00").unwrap();
+    let out = hairmesh(&["preset", "--preset", utf16.to_str().unwrap()]);
+    assert_one_line_error(&out, "UTF-16 text (little-endian", "a UTF-16 preset");
+    let empty = dir.join("empty-key.json");
+    std::fs::write(&empty, "{\"\": 1}").unwrap();
+    let out = hairmesh(&["preset", "--preset", empty.to_str().unwrap()]);
+    assert_one_line_error(&out, "unknown preset key \"\"", "an empty key");
+}
+
+/// Outputs written together (fit's hair mesh and preset) are all written
+/// or none: when one cannot be, the other target keeps what it held and no
+/// temporary file stays behind.
+#[test]
+fn outputs_written_together_are_all_or_nothing() {
+    let dir = scratch("together");
+    let first = dir.join("mesh.json");
+    std::fs::write(&first, "the previous mesh").unwrap();
+    let missing = dir.join("no-such-directory").join("look.json");
+    let result = hairmesh::files::write_all_atomically(&[
+        (first.as_path(), b"the new mesh".as_slice()),
+        (missing.as_path(), b"the new look".as_slice()),
+    ]);
+    let err = result
+        .expect_err("the second output cannot be written")
+        .to_string();
+    assert!(
+        err.contains("cannot write") && err.contains("look.json"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&first).unwrap(),
+        "the previous mesh"
+    );
+    assert_eq!(listing(&dir), ["mesh.json"]);
+    // Both writable: both land.
+    let second = dir.join("look.json");
+    hairmesh::files::write_all_atomically(&[
+        (first.as_path(), b"the new mesh".as_slice()),
+        (second.as_path(), b"the new look".as_slice()),
+    ])
+    .unwrap();
+    assert_eq!(std::fs::read_to_string(&first).unwrap(), "the new mesh");
+    assert_eq!(std::fs::read_to_string(&second).unwrap(), "the new look");
+    assert_eq!(listing(&dir), ["look.json", "mesh.json"]);
+}

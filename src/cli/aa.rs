@@ -11,7 +11,7 @@ pub struct AaArgs {
     #[command(flatten)]
     look: LookArgs,
     /// Frame size in pixels (the reference is 4x that per side).
-    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(16..=2048))]
+    #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(16..=2048), allow_hyphen_values = true)]
     size: u32,
     /// The view, as for `render`.
     #[arg(long, default_value = "three-quarter", value_parser = parse_camera, allow_hyphen_values = true)]

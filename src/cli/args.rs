@@ -88,7 +88,7 @@ pub struct SceneArgs {
     #[arg(long, value_enum, default_value_t = SceneKind::Single)]
     pub scene: SceneKind,
     /// Characters in the crowd.
-    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=crate::scene::MAX_CHARACTERS as i64))]
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=crate::scene::MAX_CHARACTERS as i64), allow_hyphen_values = true)]
     pub characters: u32,
     /// Level of detail: `on` (the default) or `off` (every strand, every vertex).
     #[arg(long, value_enum, default_value_t = Switch::On)]
@@ -106,7 +106,7 @@ pub struct SceneArgs {
     pub light: LightDirection,
     /// Narrowest a strand's ribbon is drawn, in pixels; what it covers less
     /// than that is its alpha.
-    #[arg(long, default_value_t = crate::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH, value_parser = parse_ribbon_pixels)]
+    #[arg(long, default_value_t = crate::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH, value_parser = parse_ribbon_pixels, allow_hyphen_values = true)]
     pub ribbon_pixels: f32,
     /// Draw strands stored once (the explicit baseline) instead of generating them.
     #[arg(long)]
@@ -155,7 +155,7 @@ pub struct GroomArgs {
     #[arg(long, value_enum, requires = "groom")]
     pub up: Option<crate::formats::groom::UpAxis>,
     /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
-    #[arg(long, value_parser = parse_scale, requires = "groom")]
+    #[arg(long, value_parser = parse_scale, requires = "groom", allow_hyphen_values = true)]
     pub scale: Option<f32>,
     /// Draw the built-in head with the groom: on or off.
     #[arg(long, value_enum, default_value_t = Switch::On)]

@@ -21,16 +21,16 @@ pub struct FitArgs {
     #[arg(long)]
     mesh_out: Option<PathBuf>,
     /// Layers after the root layer.
-    #[arg(long, default_value_t = FitOptions::default().layers)]
+    #[arg(long, default_value_t = FitOptions::default().layers, allow_hyphen_values = true)]
     layers: u32,
     /// Root layer faces to aim for.
-    #[arg(long, default_value_t = FitOptions::default().faces)]
+    #[arg(long, default_value_t = FitOptions::default().faces, allow_hyphen_values = true)]
     faces: u32,
     /// The groom's up axis (default: what the file records).
     #[arg(long, value_enum)]
     up: Option<UpAxis>,
     /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
-    #[arg(long, value_parser = parse_scale)]
+    #[arg(long, value_parser = parse_scale, allow_hyphen_values = true)]
     scale: Option<f32>,
     /// Push the hair mesh's columns outside the built-in head (for grooms
     /// made on it): on or off.
@@ -75,9 +75,13 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
     let mesh_name = mesh_path.to_string_lossy().into_owned();
     let groom_bytes = std::fs::metadata(&args.groom).map_or(0, |m| m.len());
     let fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
+    // Both files or neither: the preset names the hair mesh.
     let mesh_text = crate::formats::hair_mesh_text(&fitted.mesh, &mesh_path);
-    super::output::write_text(&mesh_path, &mesh_text)?;
-    super::output::write_text(preset_path, &fitted.preset.to_json_pretty())?;
+    let preset_text = fitted.preset.to_json_pretty();
+    files::write_all_atomically(&[
+        (mesh_path.as_path(), mesh_text.as_bytes()),
+        (preset_path.as_path(), preset_text.as_bytes()),
+    ])?;
     if args.json {
         let json = serde_json::to_string_pretty(&fitted.report).expect("plain numbers");
         return Ok(json + "\n");

@@ -15,7 +15,7 @@ pub struct GroomReportArgs {
     #[arg(long, value_enum)]
     up: Option<UpAxis>,
     /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
-    #[arg(long, value_parser = parse_scale)]
+    #[arg(long, value_parser = parse_scale, allow_hyphen_values = true)]
     scale: Option<f32>,
 }
 

@@ -24,7 +24,7 @@ pub struct MeshArgs {
     #[arg(long)]
     out: PathBuf,
     /// For .png: image size in pixels, WIDTHxHEIGHT.
-    #[arg(long, default_value = "960x960", value_parser = parse_size)]
+    #[arg(long, default_value = "960x960", value_parser = parse_size, allow_hyphen_values = true)]
     size: (u32, u32),
     /// For .png: the view, as for `render`.
     #[arg(long, default_value = "three-quarter", value_parser = parse_camera, allow_hyphen_values = true)]

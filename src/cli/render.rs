@@ -13,7 +13,7 @@ pub struct RenderArgs {
     #[command(flatten)]
     look: LookArgs,
     /// Image size in pixels, WIDTHxHEIGHT.
-    #[arg(long, default_value = "960x960", value_parser = parse_size)]
+    #[arg(long, default_value = "960x960", value_parser = parse_size, allow_hyphen_values = true)]
     size: (u32, u32),
     /// A named view (front, three-quarter, side, back, top) or YAW,PITCH[,ZOOM]
     /// in degrees (yaw turns from the face toward the character's left).

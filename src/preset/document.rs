@@ -121,6 +121,8 @@ impl Preset {
     /// Parses a preset document: unknown keys and wrong types are reported by
     /// their dotted key, missing keys take defaults, and the result is validated.
     pub fn from_json(text: &str) -> Result<Preset, PresetError> {
+        // A UTF-8 byte order mark (a dropped file some editor saved) is not JSON.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let value =
             crate::json::parse_strict(text).map_err(|e| PresetError::Json(e.to_string()))?;
         if !value.is_object() {

@@ -10,7 +10,7 @@ use thiserror::Error;
 pub enum PresetError {
     #[error("preset JSON is malformed: {0}")]
     Json(String),
-    #[error("unknown preset key{} {}", if .0.len() > 1 { "s" } else { "" }, .0.join(", "))]
+    #[error("unknown preset key{} {}", if .0.len() > 1 { "s" } else { "" }, shown_keys(.0))]
     UnknownKeys(Vec<String>),
     #[error("{key} expects {expected}, got {got}")]
     WrongType {
@@ -36,4 +36,13 @@ pub enum PresetError {
     HairMesh { name: String, message: String },
     #[error("hair_mesh {name:?}: {message}")]
     InvalidHairMesh { name: String, message: String },
+}
+
+/// Keys as an error names them: an empty one as `""`, so that it shows.
+fn shown_keys(keys: &[String]) -> String {
+    let shown: Vec<&str> = keys
+        .iter()
+        .map(|k| if k.is_empty() { "\"\"" } else { k.as_str() })
+        .collect();
+    shown.join(", ")
 }
