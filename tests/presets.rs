@@ -428,3 +428,37 @@ fn the_key_table_names_every_field_once_and_reaches_it() {
         assert_eq!(found.name, spec.name);
     }
 }
+
+/// An object where a value belongs is an error naming the key, in a file
+/// and through `--set`; an empty section changes nothing; a dotted key in a
+/// file is refused, so no key can be given twice in two spellings.
+#[test]
+fn empty_objects_and_dotted_keys_are_named() {
+    let refused = [
+        (r#"{"strands":{"count":{}}}"#, "strands.count expects"),
+        (r#"{"shading":{"tint":{}}}"#, "shading.tint expects"),
+        (r#"{"version":{}}"#, "version expects"),
+        (r#"{"hair_mesh":{}}"#, "hair_mesh expects"),
+        (
+            r#"{"strands":{"count":5},"strands.count":6}"#,
+            "\"strands.count\": a dotted key",
+        ),
+        (
+            r#"{"curl":{"rotations.x":1}}"#,
+            "\"rotations.x\": a dotted key",
+        ),
+    ];
+    for (text, expected) in refused {
+        let err = Preset::from_json(text).expect_err(text).to_string();
+        assert!(err.contains(expected), "{text}: {err}");
+    }
+    assert_eq!(
+        Preset::from_json(r#"{"curl":{}}"#).unwrap(),
+        Preset::default()
+    );
+    let err = Preset::default()
+        .with_assignment("strands.count={}")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("strands.count expects"), "{err}");
+}

@@ -8,10 +8,15 @@ use super::keys;
 use super::look::{Preset, ShadingModel, LARGE_STRAND_BYTES};
 use serde_json::{Map, Value};
 
-/// Flattens a JSON object into `(dotted key, value)` leaves.
+/// Flattens a JSON object into `(dotted key, value)` leaves. An empty
+/// object below the top is a leaf of its own (`{"strands": {"count": {}}}`
+/// names `strands.count`), so that it is checked, never silently dropped.
 pub fn flatten(value: &Value) -> Vec<(String, Value)> {
     fn walk(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
         match value {
+            Value::Object(map) if map.is_empty() && !prefix.is_empty() => {
+                out.push((prefix.to_string(), value.clone()))
+            }
             Value::Object(map) => {
                 for (key, child) in map {
                     let path = if prefix.is_empty() {
@@ -48,6 +53,18 @@ pub fn preset_keys() -> Vec<String> {
     let mut names: Vec<String> = keys::keys().map(|key| key.name.to_string()).collect();
     names.sort();
     names
+}
+
+/// The first object key with a dot in it, at any depth, as written.
+fn dotted_key(value: &Value) -> Option<String> {
+    let map = value.as_object()?;
+    map.iter().find_map(|(key, child)| {
+        if key.contains('.') {
+            Some(key.clone())
+        } else {
+            dotted_key(child)
+        }
+    })
 }
 
 fn describe_type(value: &Value) -> &'static str {
@@ -131,14 +148,25 @@ impl Preset {
         Preset::from_value(&Preset::default(), &value)
     }
 
-    /// Overlays the keys present in `value` on `base`.
+    /// Overlays the keys present in `value` on `base`. Keys nest as the
+    /// sections do: a dotted key (`"strands.count"`) is the spelling of
+    /// `--set` and links, and in a document it is refused, so that no key
+    /// can be given twice in two spellings.
     pub fn from_value(base: &Preset, value: &Value) -> Result<Preset, PresetError> {
+        if let Some(key) = dotted_key(value) {
+            return Err(PresetError::DottedKey(key));
+        }
         let template = key_template();
         let mut unknown = Vec::new();
+        let is_empty_section = |expected: &Value, leaf: &Value| {
+            expected.is_object() && leaf == &Value::Object(Map::new())
+        };
         for (key, leaf) in flatten(value) {
             let spec = keys::key(&key);
             match get_path(&template, &key) {
                 None => unknown.push(key),
+                // `"curl": {}`: a section that changes nothing.
+                Some(expected) if is_empty_section(expected, &leaf) => {}
                 Some(_) if leaf.is_null() && spec.is_some_and(keys::Key::is_optional) => {}
                 Some(_)
                     if spec.is_some_and(|k| matches!(k.kind, keys::Kind::Model(_)))
@@ -167,6 +195,9 @@ impl Preset {
         }
         let mut merged = base.to_value();
         for (key, leaf) in flatten(value) {
+            if get_path(&template, &key).is_some_and(|expected| is_empty_section(expected, &leaf)) {
+                continue;
+            }
             set_path(&mut merged, &key, leaf);
         }
         let preset: Preset =

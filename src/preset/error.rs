@@ -28,6 +28,8 @@ pub enum PresetError {
     Version(u32),
     #[error("{0:?} is not KEY=VALUE (e.g. curl.rotations=5; `hairmesh preset` shows every key)")]
     SetSyntax(String),
+    #[error("{0:?}: a dotted key belongs to --set and links; in a preset file, nest it ({{\"strands\": {{\"count\": ...}}}})")]
+    DottedKey(String),
     #[error("unknown preset {0:?} (try `hairmesh presets`)")]
     UnknownPreset(String),
     #[error("cannot read preset file {path}: {message}")]
