@@ -29,7 +29,7 @@ mod validate;
 pub use crate::shading::{linear_to_srgb, srgb_to_linear};
 pub use builtins::{builtin_overlay, builtin_preset, builtin_presets, DEFAULT_PRESET};
 pub use document::{flatten, key_template, preset_keys};
-pub use error::PresetError;
+pub use error::{echoed, PresetError, MAX_ECHOED_CHARS};
 pub use look::{
     Preset, Shading, ShadingModel, Strands, LARGE_STRAND_BYTES, MAX_CLUMP_GRID, MAX_CUTICLE_TILT,
     MAX_EXPONENT, MAX_FREQUENCY, MAX_LENGTH, MAX_SEGMENTS, MAX_STRANDS, MAX_TOTAL_VERTICES,

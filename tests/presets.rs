@@ -462,3 +462,25 @@ fn empty_objects_and_dotted_keys_are_named() {
         .to_string();
     assert!(err.contains("strands.count expects"), "{err}");
 }
+
+/// An error repeats at most 200 characters of the input, then its size.
+#[test]
+fn errors_cut_what_they_echo() {
+    let keys: serde_json::Map<String, serde_json::Value> =
+        (0..5000).map(|i| (format!("k{i}"), 1.into())).collect();
+    let text = serde_json::Value::Object(keys).to_string();
+    let err = Preset::from_json(&text).unwrap_err().to_string();
+    assert!(err.starts_with("unknown preset keys k0, k1"), "{err}");
+    assert!(
+        err.len() < 300 && err.ends_with(" bytes)"),
+        "{} bytes: {err}",
+        err.len()
+    );
+    let long = format!("curl.rotations={}", "9".repeat(500));
+    let err = Preset::default()
+        .with_assignment(&long)
+        .unwrap_err()
+        .to_string();
+    assert!(err.len() < 300 && err.contains("(500 bytes)"), "{err}");
+    assert_eq!(hairmesh::preset::echoed("short"), "short");
+}

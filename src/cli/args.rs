@@ -181,7 +181,7 @@ impl LookArgs {
         let mut preset = crate::formats::resolve_preset(&self.preset).map_err(|e| match e {
             PresetError::UnknownPreset(_) | PresetError::Io { .. } => CliError::Preset(e),
             _ => CliError::Look {
-                argument: format!("--preset {}", self.preset),
+                argument: format!("--preset {}", crate::preset::echoed(&self.preset)),
                 source: e,
             },
         })?;
@@ -189,7 +189,7 @@ impl LookArgs {
             preset = preset
                 .with_assignment(assignment)
                 .map_err(|source| CliError::Look {
-                    argument: format!("--set {assignment}"),
+                    argument: format!("--set {}", crate::preset::echoed(assignment)),
                     source,
                 })?;
         }

@@ -12,13 +12,13 @@ pub enum PresetError {
     Json(String),
     #[error("unknown preset key{} {}", if .0.len() > 1 { "s" } else { "" }, shown_keys(.0))]
     UnknownKeys(Vec<String>),
-    #[error("{key} expects {expected}, got {got}")]
+    #[error("{key} expects {expected}, got {}", echoed(got))]
     WrongType {
         key: String,
         expected: &'static str,
         got: String,
     },
-    #[error("{key} = {value} is out of range: {rule}")]
+    #[error("{key} = {} is out of range: {rule}", echoed(value))]
     OutOfRange {
         key: String,
         value: String,
@@ -26,7 +26,7 @@ pub enum PresetError {
     },
     #[error("version = {0} is not supported: this hairmesh reads preset version {MIN_PRESET_VERSION}..={PRESET_VERSION}")]
     Version(u32),
-    #[error("{0:?} is not KEY=VALUE (e.g. curl.rotations=5; `hairmesh preset` shows every key)")]
+    #[error("{} is not KEY=VALUE (e.g. curl.rotations=5; `hairmesh preset` shows every key)", echoed(&format!("{:?}", .0)))]
     SetSyntax(String),
     #[error("{0:?}: a dotted key belongs to --set and links; in a preset file, nest it ({{\"strands\": {{\"count\": ...}}}})")]
     DottedKey(String),
@@ -40,11 +40,25 @@ pub enum PresetError {
     InvalidHairMesh { name: String, message: String },
 }
 
-/// Keys as an error names them: an empty one as `""`, so that it shows.
+/// The most characters of the user's input an error repeats.
+pub const MAX_ECHOED_CHARS: usize = 200;
+
+/// `text` as an error repeats it: whole when short, else its first
+/// [`MAX_ECHOED_CHARS`] characters and its size (a 60 MB preset of unknown
+/// keys gets one readable line, not a 44 MB one).
+pub fn echoed(text: &str) -> String {
+    match text.char_indices().nth(MAX_ECHOED_CHARS) {
+        None => text.to_string(),
+        Some((cut, _)) => format!("{}... ({} bytes)", &text[..cut], text.len()),
+    }
+}
+
+/// Keys as an error names them: an empty one as `""`, so that it shows;
+/// a long list cut as [`echoed`] cuts.
 fn shown_keys(keys: &[String]) -> String {
     let shown: Vec<&str> = keys
         .iter()
         .map(|k| if k.is_empty() { "\"\"" } else { k.as_str() })
         .collect();
-    shown.join(", ")
+    echoed(&shown.join(", "))
 }
