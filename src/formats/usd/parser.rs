@@ -22,6 +22,50 @@ pub(super) enum Value {
     Reference,
 }
 
+/// A value as a `.usda` file spells it (errors quote what the file says):
+/// long lists are cut after a few items, with their length.
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        const SHOWN: usize = 6;
+        match self {
+            Value::Number(n) => write!(f, "{n}"),
+            Value::Text(t) => write!(f, "{t:?}"),
+            Value::Word(w) => write!(f, "{w}"),
+            Value::Reference => write!(f, "<...>"),
+            Value::Numbers { values, arity } => {
+                let items: Vec<String> = values
+                    .chunks((*arity).max(1))
+                    .take(SHOWN)
+                    .map(|c| match c {
+                        [n] => n.to_string(),
+                        tuple => {
+                            let inner: Vec<String> = tuple.iter().map(f64::to_string).collect();
+                            format!("({})", inner.join(", "))
+                        }
+                    })
+                    .collect();
+                let count = values.len() / (*arity).max(1);
+                let more = if count > SHOWN {
+                    format!(", ... ({count} items)")
+                } else {
+                    String::new()
+                };
+                write!(f, "[{}{more}]", items.join(", "))
+            }
+            Value::List(items) => {
+                let shown: Vec<String> = items.iter().take(SHOWN).map(|v| v.to_string()).collect();
+                let more = if items.len() > SHOWN {
+                    format!(", ... ({} items)", items.len())
+                } else {
+                    String::new()
+                };
+                write!(f, "[{}{more}]", shown.join(", "))
+            }
+            Value::Samples(entries) => write!(f, "{{ {} entries }}", entries.len()),
+        }
+    }
+}
+
 impl Value {
     pub(super) fn text(&self) -> Option<&str> {
         match self {

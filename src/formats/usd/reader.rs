@@ -56,12 +56,12 @@ pub fn read_usda(text: &str) -> Result<Groom, GroomError> {
                     up_axis = match value.text() {
                         Some("Y") => UpAxis::Y,
                         Some("Z") => UpAxis::Z,
-                        _ => return Err(format!("upAxis is {value:?}: USD's up axis is \"Y\" or \"Z\"").into()),
+                        _ => return Err(format!("upAxis is {value}: USD's up axis is \"Y\" or \"Z\"").into()),
                     }
                 }
                 "metersPerUnit" => match value {
                     Value::Number(m) if m.is_finite() && m > 0.0 => meters_per_unit = m,
-                    other => return Err(format!("metersPerUnit is {other:?}: it must be a positive number").into()),
+                    other => return Err(format!("metersPerUnit is {other}: it must be a positive number").into()),
                 },
                 "subLayers" => return Err("the layer has subLayers, which are not followed: flatten it first (`usdcat --flatten IN -o OUT.usda`)".into()),
                 _ => {}
@@ -223,7 +223,15 @@ mod tests {
                 "no BasisCurves prim in the layer (prims: Xform /groom, Mesh /groom/a)",
             ),
             ("PLY\n".to_string(), "not a text USD layer"),
-            (good.replace("upAxis = \"Z\"", "upAxis = \"X\""), "upAxis"),
+            (
+                good.replace("upAxis = \"Z\"", "upAxis = \"X\""),
+                "upAxis is \"X\": USD's up axis",
+            ),
+            // Values are quoted as USD spells them, not as Rust debugs them.
+            (
+                good.replace("upAxis = \"Z\"", "upAxis = 5"),
+                "upAxis is 5: USD's up axis",
+            ),
         ];
         for (text, expected) in cases {
             let e = read_usda(&text).unwrap_err();
