@@ -318,6 +318,12 @@ fn dropped_files_load_by_kind_and_a_broken_one_changes_nothing() {
         state.load_file("m.json", json.as_bytes()),
         Ok(Loaded::HairMesh)
     );
+    // Saved with a UTF-8 byte order mark, by some editor: the same mesh.
+    let with_bom = format!("\u{feff}{json}");
+    assert_eq!(
+        state.load_file("bom.json", with_bom.as_bytes()),
+        Ok(Loaded::HairMesh)
+    );
     // A preset keeps working on the loaded mesh only when it names it.
     let curly = hairmesh::preset::builtin_preset("curly").unwrap();
     assert_eq!(

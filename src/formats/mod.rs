@@ -125,6 +125,8 @@ pub fn load_hair_mesh(path: &Path) -> Result<HairMesh, FileError> {
 /// ends in `.obj` (its stem names the mesh unless the file does), else the
 /// JSON format.
 pub fn hair_mesh_from_text(name: &str, text: &str) -> Result<HairMesh, FileError> {
+    // A UTF-8 byte order mark (a dropped file some editor saved) is not content.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if FileKind::of_name(name) == Some(FileKind::Obj) {
         let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
         let stem = stem.rsplit(['/', '\\']).next().unwrap_or(stem);
