@@ -149,7 +149,7 @@ impl Preset {
     }
 
     /// Overlays the keys present in `value` on `base`. Keys nest as the
-    /// sections do: a dotted key (`"strands.count"`) is the spelling of
+    /// sections do: a dotted key (`strands.count` as one name) is the spelling of
     /// `--set` and links, and in a document it is refused, so that no key
     /// can be given twice in two spellings.
     pub fn from_value(base: &Preset, value: &Value) -> Result<Preset, PresetError> {
