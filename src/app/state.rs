@@ -239,8 +239,13 @@ impl ViewerState {
     }
 
     fn read_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, ViewerError> {
-        let text =
-            || std::str::from_utf8(bytes).map_err(|_| format!("{name} not loaded: not UTF-8 text"));
+        // A UTF-8 byte order mark (some editors write one) is not content;
+        // files read from disk lose it in `files::read_text`.
+        let text_bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+        let text = || {
+            std::str::from_utf8(text_bytes)
+                .map_err(|_| format!("{name} not loaded: not UTF-8 text"))
+        };
         match FileKind::of_name(name) {
             Some(FileKind::Json) if !text()?.contains(crate::hairmesh::file::FORMAT) => {
                 self.load_json(text()?)

@@ -56,17 +56,20 @@ pub const EXTENSIONS: &[(&str, FileKind)] = &[
 impl FileKind {
     /// The kind of a file named `name` (a path or a bare file name).
     pub fn of_name(name: &str) -> Option<FileKind> {
-        let (_, extension) = name.rsplit_once('.')?;
-        EXTENSIONS
-            .iter()
-            .find(|(e, _)| e.eq_ignore_ascii_case(extension))
-            .map(|&(_, kind)| kind)
+        Self::of_extension(name.rsplit_once('.')?.1)
     }
 
     /// The kind of `path`, by its extension.
     pub fn of(path: &Path) -> Option<FileKind> {
-        let extension = path.extension()?.to_string_lossy();
-        Self::of_name(&format!(".{extension}"))
+        Self::of_extension(&path.extension()?.to_string_lossy())
+    }
+
+    /// The kind an extension (without the dot, any case) names.
+    fn of_extension(extension: &str) -> Option<FileKind> {
+        EXTENSIONS
+            .iter()
+            .find(|(e, _)| e.eq_ignore_ascii_case(extension))
+            .map(|&(_, kind)| kind)
     }
 
     /// Whether this kind holds a groom.
@@ -125,11 +128,8 @@ pub fn load_hair_mesh(path: &Path) -> Result<HairMesh, FileError> {
 /// ends in `.obj` (its stem names the mesh unless the file does), else the
 /// JSON format.
 pub fn hair_mesh_from_text(name: &str, text: &str) -> Result<HairMesh, FileError> {
-    // A UTF-8 byte order mark (a dropped file some editor saved) is not content.
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if FileKind::of_name(name) == Some(FileKind::Obj) {
         let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
-        let stem = stem.rsplit(['/', '\\']).next().unwrap_or(stem);
         obj::from_obj(text, stem)
     } else {
         crate::hairmesh::file::from_json(text)

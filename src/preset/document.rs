@@ -138,8 +138,6 @@ impl Preset {
     /// Parses a preset document: unknown keys and wrong types are reported by
     /// their dotted key, missing keys take defaults, and the result is validated.
     pub fn from_json(text: &str) -> Result<Preset, PresetError> {
-        // A UTF-8 byte order mark (a dropped file some editor saved) is not JSON.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let value =
             crate::json::parse_strict(text).map_err(|e| PresetError::Json(e.to_string()))?;
         if !value.is_object() {
@@ -161,12 +159,13 @@ impl Preset {
         let is_empty_section = |expected: &Value, leaf: &Value| {
             expected.is_object() && leaf == &Value::Object(Map::new())
         };
-        for (key, leaf) in flatten(value) {
-            let spec = keys::key(&key);
-            match get_path(&template, &key) {
-                None => unknown.push(key),
+        let leaves = flatten(value);
+        for (key, leaf) in &leaves {
+            let spec = keys::key(key);
+            match get_path(&template, key) {
+                None => unknown.push(key.clone()),
                 // `"curl": {}`: a section that changes nothing.
-                Some(expected) if is_empty_section(expected, &leaf) => {}
+                Some(expected) if is_empty_section(expected, leaf) => {}
                 Some(_) if leaf.is_null() && spec.is_some_and(keys::Key::is_optional) => {}
                 Some(_)
                     if spec.is_some_and(|k| matches!(k.kind, keys::Kind::Model(_)))
@@ -175,14 +174,14 @@ impl Preset {
                             .is_some_and(|m| ShadingModel::NAMES.contains(&m)) =>
                 {
                     return Err(PresetError::OutOfRange {
-                        key,
+                        key: key.clone(),
                         value: leaf.to_string(),
                         rule: format!("must be one of {}", ShadingModel::NAMES.join(", ")),
                     })
                 }
-                Some(expected) if !type_matches(expected, &leaf) => {
+                Some(expected) if !type_matches(expected, leaf) => {
                     return Err(PresetError::WrongType {
-                        key,
+                        key: key.clone(),
                         expected: describe_type(expected),
                         got: leaf.to_string(),
                     })
@@ -194,7 +193,7 @@ impl Preset {
             return Err(PresetError::UnknownKeys(unknown));
         }
         let mut merged = base.to_value();
-        for (key, leaf) in flatten(value) {
+        for (key, leaf) in leaves {
             if get_path(&template, &key).is_some_and(|expected| is_empty_section(expected, &leaf)) {
                 continue;
             }
