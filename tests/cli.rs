@@ -943,14 +943,18 @@ fn broken_hair_mesh_and_groom_files_get_one_clear_error_each() {
                 &usda_text[first_point..]
             )
             .into_bytes(),
-            "is not a list of (x, y, z)",
+            "nan.usda line 17 column 55: failed to parse USDA layer: tuple has too many elements (expected 3)",
         ),
         (
             "nurbs.usda",
             usda_text.replace("BasisCurves", "NurbsCurves").into_bytes(),
             "only BasisCurves are read",
         ),
-        ("binary.usdc", b"PXR-USDC\0\0\0\0".to_vec(), "binary USD"),
+        (
+            "binary.usdc",
+            b"PXR-USDC\0\0\0\0".to_vec(),
+            "failed to parse USDC layer",
+        ),
         (
             "hair.obj",
             hair_bytes[..200].to_vec(),
@@ -998,7 +1002,7 @@ fn the_usda_reader_reads_what_usd_core_writes() {
     assert!(written.status.success(), "{}", stderr(&written));
     let report: serde_json::Value = serde_json::from_slice(&written.stdout).expect("JSON");
     let roots: Vec<[f64; 3]> = serde_json::from_value(report["roots"].clone()).unwrap();
-    let mut groom = hairmesh::formats::read_groom(&file).unwrap();
+    let mut groom = hairmesh::formats::read_groom(&file, &Default::default()).unwrap();
     assert_eq!(groom.counts.len(), 3);
     // Pinned B-splines of 5 and 4 points (each end repeated twice, as Hydra
     // expands them): 6 and 5 segments of 4 samples, plus the end; the

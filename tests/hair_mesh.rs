@@ -93,6 +93,10 @@ fn each_invalid_mesh_is_rejected_with_the_culprit_named() {
             "w of vertex 2 steps by 1e-7 from layer 0 to layer 1: each step must be at least 0.001",
         ),
         (
+            build(|_, _, l| l[1].w[3] = 0.002),
+            "column 3 between layers 1 and 2 can stray",
+        ),
+        (
             build(|_, _, l| l[2].positions[4].y = 1e20),
             "position of vertex 4 in layer 2 is [2.0, 1e20, 0.5]: coordinates must lie within ±10000 cm",
         ),
@@ -119,6 +123,70 @@ fn each_invalid_mesh_is_rejected_with_the_culprit_named() {
         );
         assert!(!message.contains('\n'), "one line: {message:?}");
     }
+}
+
+/// The overshoot bound holds on the curve itself: over random columns
+/// (random positions, random w steps), every point of a column that
+/// passes the check lies within `MAX_COLUMN_OVERSHOOT` longest segments of
+/// its layers' bounding box, and the columns refused include ones that
+/// stray farther.
+#[test]
+fn a_column_that_passes_the_overshoot_check_stays_near_its_layers() {
+    use hairmesh::hairmesh::evaluate::{catmull_rom_span, column_span, span_overshoot};
+    use hairmesh::hairmesh::MAX_COLUMN_OVERSHOOT;
+    let mut state = 0x9e37_79b9u32;
+    let mut random = || {
+        state = hairmesh::hash::pcg_hash(state);
+        state as f32 / u32::MAX as f32
+    };
+    let (mut worst_kept, mut worst_refused, mut refused) = (0.0f32, 0.0f32, 0);
+    for _ in 0..3000 {
+        let layers = 3 + (random() * 4.0) as usize;
+        // Steps over three decades, so that some columns are refused.
+        let steps: Vec<f32> = (1..layers).map(|_| 10f32.powf(-3.0 * random())).collect();
+        let total: f32 = steps.iter().sum();
+        let mut w = vec![0.0f32];
+        for step in &steps {
+            w.push(w.last().unwrap() + step / total);
+        }
+        *w.last_mut().unwrap() = 1.0;
+        let points: Vec<Vec3> = (0..layers)
+            .map(|_| Vec3::new(random(), random(), random()) * 10.0)
+            .collect();
+        let point = |i: u32| (points[i as usize], w[i as usize]);
+        let longest = points
+            .windows(2)
+            .map(|p| p[0].distance(p[1]))
+            .fold(0.0, f32::max);
+        let kept = (1..layers).all(|k| {
+            let (_, span) = column_span(layers as u32, (w[k - 1] + w[k]) / 2.0, point);
+            span_overshoot(&span) <= MAX_COLUMN_OVERSHOOT * longest
+        });
+        let (lo, hi) = points.iter().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
+        });
+        let mut worst = 0.0f32;
+        for k in 0..=400 {
+            let t = k as f32 / 400.0;
+            let (_, span) = column_span(layers as u32, t, point);
+            let (p, _) = catmull_rom_span(&span, t);
+            worst = worst.max((lo - p).max(p - hi).max(Vec3::ZERO).length() / longest);
+        }
+        if kept {
+            worst_kept = worst_kept.max(worst);
+        } else {
+            refused += 1;
+            worst_refused = worst_refused.max(worst);
+        }
+    }
+    assert!(
+        worst_kept <= MAX_COLUMN_OVERSHOOT,
+        "a column that passed left its layers' box by {worst_kept} of its longest segment"
+    );
+    assert!(
+        refused > 100 && worst_refused > 2.0 * MAX_COLUMN_OVERSHOOT,
+        "{refused} refused, worst {worst_refused}"
+    );
 }
 
 #[test]

@@ -265,7 +265,7 @@ impl ViewerState {
                 Ok(Loaded::HairMesh)
             }
             Some(kind) if kind.is_groom() => {
-                let mut groom = crate::formats::groom_from_bytes(kind, bytes)
+                let mut groom = crate::formats::groom_from_bytes(kind, bytes.to_vec(), &Default::default())
                     .map_err(|e| format!("{name} not loaded: {e}"))?;
                 let placement = groom
                     .place(None, None)

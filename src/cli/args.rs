@@ -143,20 +143,54 @@ impl SceneArgs {
     }
 }
 
+/// How a groom file is read: `groom`, `fit` and `render --groom`.
+#[derive(Args, Clone)]
+pub struct GroomFileArgs {
+    /// The groom's up axis (default: what the file records; Y for .hair,
+    /// which records none).
+    #[arg(long, value_enum)]
+    pub up: Option<crate::formats::groom::UpAxis>,
+    /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
+    #[arg(long, value_parser = parse_scale, allow_hyphen_values = true)]
+    pub scale: Option<f32>,
+    /// The time code an animated USD groom is read at (default: each
+    /// attribute's default value, else its earliest time sample).
+    #[arg(long, value_parser = parse_time_code, allow_hyphen_values = true)]
+    pub time_code: Option<f64>,
+}
+
+impl GroomFileArgs {
+    pub fn reading(&self) -> crate::formats::GroomReading {
+        crate::formats::GroomReading {
+            up: self.up,
+            scale: self.scale,
+            time_code: self.time_code,
+        }
+    }
+
+    /// Whether any option was given (they only apply to a groom file).
+    pub fn any(&self) -> bool {
+        self.up.is_some() || self.scale.is_some() || self.time_code.is_some()
+    }
+}
+
+/// Parses `--time-code`: a finite number.
+fn parse_time_code(text: &str) -> Result<f64, ArgumentError> {
+    match text.parse::<f64>() {
+        Ok(t) if t.is_finite() => Ok(t),
+        _ => Err(format!("expected a time code (a finite number), got {text:?}").into()),
+    }
+}
+
 /// `render --groom`: strands read from a file instead of generated.
 #[derive(Args, Clone)]
 pub struct GroomArgs {
-    /// Draw the strands of a groom file (cyHair .hair or text USD .usda)
-    /// with the look's shading, instead of generating the look.
+    /// Draw the strands of a groom file (see `hairmesh groom`) with the
+    /// look's shading, instead of generating the look.
     #[arg(long)]
     pub groom: Option<PathBuf>,
-    /// The groom's up axis (default: what the file records; Y for .hair,
-    /// which records none).
-    #[arg(long, value_enum, requires = "groom")]
-    pub up: Option<crate::formats::groom::UpAxis>,
-    /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
-    #[arg(long, value_parser = parse_scale, requires = "groom", allow_hyphen_values = true)]
-    pub scale: Option<f32>,
+    #[command(flatten)]
+    pub file: GroomFileArgs,
     /// Draw the built-in head with the groom: on or off.
     #[arg(long, value_enum, default_value_t = Switch::On)]
     pub head: Switch,

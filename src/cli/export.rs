@@ -1,8 +1,9 @@
-//! `hairmesh export`: the generated strands as cyHair `.hair` or text USD.
+//! `hairmesh export`: the generated strands as cyHair `.hair` or USD
+//! (`.usda` text, `.usdc` binary, `.usdz` package).
 
 use super::args::{Device, LookArgs};
 use super::error::CliError;
-use crate::formats::{self, FileKind, StrandExport};
+use crate::formats::{self, StrandExport};
 use crate::generate::{generate, GeneratorInputs};
 use crate::gpu::{GpuContext, GpuGenerator};
 use clap::Args;
@@ -12,7 +13,7 @@ use std::path::PathBuf;
 pub struct ExportArgs {
     #[command(flatten)]
     look: LookArgs,
-    /// Output file: .hair (cyHair) or .usda (text USD).
+    /// Output file: .hair (cyHair), .usda (text USD), .usdc (binary USD) or .usdz (a USD package).
     #[arg(long)]
     out: PathBuf,
     /// Generate on the CPU (the reference) or the GPU (read back).
@@ -23,7 +24,12 @@ pub struct ExportArgs {
 pub fn run(args: ExportArgs) -> Result<String, CliError> {
     let ExportArgs { look, out, on } = args;
     let preset = look.resolve()?;
-    crate::files::check_output("--out", &out, &["hair", "usda"], &look.input_files(&preset))?;
+    crate::files::check_output(
+        "--out",
+        &out,
+        &["hair", "usda", "usdc", "usdz"],
+        &look.input_files(&preset),
+    )?;
     let mesh = formats::preset_hair_mesh(&preset)?;
     let inputs = GeneratorInputs::new(&mesh, &preset);
     let vertices = match on {
@@ -36,13 +42,12 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
         }
     };
     let strands = StrandExport::new(&preset, &inputs, &vertices);
-    let usd = FileKind::of(&out) == Some(FileKind::Usd);
-    crate::files::write_atomically(&out, |writer| {
-        if usd {
-            formats::usd::write_usda(writer, std::slice::from_ref(&strands))
-        } else {
-            formats::cyhair::write_hair(writer, &strands)
-        }
+    let usd = out
+        .extension()
+        .and_then(|e| formats::usd::UsdFormat::of_extension(&e.to_string_lossy()));
+    crate::files::write_atomically(&out, |writer| match usd {
+        Some(format) => formats::usd::write_usd(writer, std::slice::from_ref(&strands), format),
+        None => formats::cyhair::write_hair(writer, &strands),
     })?;
     eprintln!(
         "wrote {} strands x {} points to {}",

@@ -1,18 +1,17 @@
 //! `hairmesh fit`: a hair mesh and a preset fitted to a groom, and the
 //! report of how close they come.
 
-use super::args::{parse_scale, Switch};
+use super::args::{GroomFileArgs, Switch};
 use super::error::CliError;
 use crate::files;
 use crate::fit::{Fit, FitOptions, FitReport};
-use crate::formats::groom::UpAxis;
 use clap::Args;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(Args)]
 pub struct FitArgs {
-    /// A cyHair .hair or text USD .usda file.
+    /// A groom file (see `hairmesh groom`).
     groom: PathBuf,
     /// The preset to write (.json); it names the hair mesh file.
     #[arg(long)]
@@ -26,12 +25,8 @@ pub struct FitArgs {
     /// Root layer faces to aim for.
     #[arg(long, default_value_t = FitOptions::default().faces, allow_hyphen_values = true)]
     faces: u32,
-    /// The groom's up axis (default: what the file records).
-    #[arg(long, value_enum)]
-    up: Option<UpAxis>,
-    /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
-    #[arg(long, value_parser = parse_scale, allow_hyphen_values = true)]
-    scale: Option<f32>,
+    #[command(flatten)]
+    reading: GroomFileArgs,
     /// Push the hair mesh's columns outside the built-in head (for grooms
     /// made on it): on or off.
     #[arg(long, value_enum, default_value_t = Switch::Off)]
@@ -70,7 +65,8 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
         head: args.head == Switch::On,
     };
     options.validate()?;
-    let (groom, placement) = crate::formats::read_groom_placed(&args.groom, args.up, args.scale)?;
+    let (groom, placement) =
+        crate::formats::read_groom_placed(&args.groom, &args.reading.reading())?;
     eprintln!("{}", groom.describe(&placement));
     let mesh_name = mesh_path.to_string_lossy().into_owned();
     let groom_bytes = std::fs::metadata(&args.groom).map_or(0, |m| m.len());

@@ -1,27 +1,24 @@
 //! `hairmesh groom`: what a groom file holds, as `render --groom` places it.
 
-use super::args::parse_scale;
+use super::args::GroomFileArgs;
 use super::error::CliError;
-use crate::formats::groom::UpAxis;
 use clap::Args;
 use std::fmt::Write;
 use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct GroomReportArgs {
-    /// A cyHair .hair or text USD .usda file.
+    /// A groom: cyHair .hair, USD (.usda, .usdc, .usdz, .usd), TressFX
+    /// .tfx or USC-HairSalon .data.
     file: PathBuf,
-    /// The groom's up axis (default: what the file records).
-    #[arg(long, value_enum)]
-    up: Option<UpAxis>,
-    /// Centimetres per groom unit (default: the file's metersPerUnit; 1 for .hair).
-    #[arg(long, value_parser = parse_scale, allow_hyphen_values = true)]
-    scale: Option<f32>,
+    #[command(flatten)]
+    reading: GroomFileArgs,
 }
 
 pub fn run(args: GroomReportArgs) -> Result<String, CliError> {
     let mut out = String::new();
-    let (groom, placement) = crate::formats::read_groom_placed(&args.file, args.up, args.scale)?;
+    let (groom, placement) =
+        crate::formats::read_groom_placed(&args.file, &args.reading.reading())?;
     let _ = writeln!(out, "{}", groom.describe(&placement));
     let (min, max) = groom.bounds();
     let _ = writeln!(

@@ -41,6 +41,11 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
     let mut inputs = look.input_files(&preset);
     inputs.extend(groom.groom.clone());
     crate::files::check_output("--out", &out, &["png"], &inputs)?;
+    if groom.groom.is_none() && groom.file.any() {
+        return Err(CliError::Usage(
+            "--up, --scale and --time-code describe a groom file: give it with --groom".into(),
+        ));
+    }
     let image = match &groom.groom {
         Some(path) => {
             if scene.scene == SceneKind::Crowd || scene.explicit {
@@ -48,7 +53,7 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
                     "--groom draws one groom: --scene crowd and --explicit do not apply".into(),
                 ));
             }
-            let (strands, placement) = read_groom_placed(path, groom.up, groom.scale)?;
+            let (strands, placement) = read_groom_placed(path, &groom.file.reading())?;
             eprintln!("{}", strands.describe(&placement));
             for note in &strands.notes {
                 eprintln!("note: {note}");

@@ -2,9 +2,10 @@
 //! layer), to be drawn by the same renderer as generated hair.
 //!
 //! ```text
-//!  .hair ─cyhair::read_hair─┐   (formats::read_groom picks the reader)
-//!                           ├─> Groom (points, counts, widths; file units, file up axis)
-//!  .usda ─usd::read_usda────┘      ─place(up, scale)─> Y-up centimetres
+//!  .hair ───cyhair::read_hair────┐   (formats::read_groom picks the reader)
+//!  .usd[acz] ─usd::read_usd_*───┤
+//!  .tfx ────tfx::read_tfx───────├─> Groom (points, counts, widths; file units, file up axis)
+//!  .data ───hairsalon::read_data┘      ─place(up, scale)─> Y-up centimetres
 //!                                  ─drawable(budget)─> StrandVertex[strands x (S+1)], root widths
 //! ```
 //!
@@ -64,7 +65,7 @@ impl UpAxis {
 /// Strands as a file holds them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Groom {
-    /// "cyHair" or "USD".
+    /// "cyHair", "USD", "TressFX" or "USC-HairSalon".
     pub format: &'static str,
     /// Every strand's points, root first, strand after strand.
     pub points: Vec<Vec3>,
@@ -77,6 +78,9 @@ pub struct Groom {
     pub up_axis: Option<UpAxis>,
     /// Metres per file unit, where the file records it.
     pub meters_per_unit: Option<f64>,
+    /// Metres per unit assumed where the file records none (`None`:
+    /// centimetres; a dataset's files are in metres).
+    pub assumed_meters_per_unit: Option<f64>,
     /// What was read but not used, or worked around (one line each).
     pub notes: Vec<String>,
 }
@@ -197,7 +201,11 @@ impl Groom {
         let (cm_per_unit, scale_source) = match (scale, self.meters_per_unit) {
             (Some(s), _) => (s, "--scale"),
             (None, Some(m)) => ((m * 100.0) as f32, "the file"),
-            (None, None) => (1.0, "assumed"),
+            (None, None) => (
+                self.assumed_meters_per_unit
+                    .map_or(1.0, |m| (m * 100.0) as f32),
+                "assumed",
+            ),
         };
         if !(cm_per_unit.is_finite() && cm_per_unit > 0.0) {
             return Err(format!(
@@ -256,7 +264,12 @@ impl Groom {
         };
         let units = match placement.scale_source {
             "assumed" => format!(
-                "units assumed cm ({} records none; --scale gives cm per unit)",
+                "units assumed {} ({} records none; --scale gives cm per unit)",
+                if placement.cm_per_unit == 100.0 {
+                    "m"
+                } else {
+                    "cm"
+                },
                 self.format
             ),
             source => format!("{} cm per unit ({source})", placement.cm_per_unit),

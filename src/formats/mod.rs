@@ -1,8 +1,10 @@
 //! Files in and out, and the one table that tells them apart.
 //!
 //! * grooms (explicit strands) out and in: cyHair `.hair` ([`cyhair`]) and
-//!   a text USD layer of `BasisCurves` ([`usd`]), written from a
-//!   [`StrandExport`] ([`export`]) and read into a [`groom::Groom`];
+//!   USD `BasisCurves` ([`usd`]: `.usda`, `.usdc`, `.usdz`), written from a
+//!   [`StrandExport`] ([`export`]) and read into a [`groom::Groom`]; in
+//!   only: TressFX `.tfx` ([`tfx`]) and USC-HairSalon `.data`
+//!   ([`hairsalon`]);
 //! * hair meshes in and out as Wavefront OBJ ([`obj`]), beside the JSON of
 //!   [`crate::hairmesh::file`];
 //! * presets from files ([`resolve_preset`]) and the hair mesh a preset
@@ -15,7 +17,9 @@
 pub mod cyhair;
 pub mod export;
 pub mod groom;
+pub mod hairsalon;
 pub mod obj;
+pub mod tfx;
 pub mod usd;
 
 pub use export::StrandExport;
@@ -35,8 +39,12 @@ pub enum FileKind {
     Obj,
     /// A groom as cyHair `.hair`.
     CyHair,
-    /// A groom as USD (only text layers are read).
+    /// A groom as USD: text, binary or a package.
     Usd,
+    /// A groom as AMD TressFX `.tfx`.
+    TressFx,
+    /// A groom as a USC-HairSalon `.data` file.
+    HairSalon,
     /// A picture.
     Png,
 }
@@ -50,6 +58,8 @@ pub const EXTENSIONS: &[(&str, FileKind)] = &[
     ("usd", FileKind::Usd),
     ("usdc", FileKind::Usd),
     ("usdz", FileKind::Usd),
+    ("tfx", FileKind::TressFx),
+    ("data", FileKind::HairSalon),
     ("png", FileKind::Png),
 ];
 
@@ -74,7 +84,10 @@ impl FileKind {
 
     /// Whether this kind holds a groom.
     pub fn is_groom(self) -> bool {
-        matches!(self, FileKind::CyHair | FileKind::Usd)
+        matches!(
+            self,
+            FileKind::CyHair | FileKind::Usd | FileKind::TressFx | FileKind::HairSalon
+        )
     }
 }
 
@@ -146,47 +159,90 @@ pub fn hair_mesh_text(mesh: &HairMesh, path: &Path) -> String {
     }
 }
 
-/// Reads a groom file, choosing the reader by extension.
-pub fn read_groom(path: &Path) -> Result<Groom, GroomError> {
+/// How a groom file is read and placed: its up axis and scale (default:
+/// what the file records), and the time code of an animated USD groom.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GroomReading {
+    pub up: Option<UpAxis>,
+    pub scale: Option<f32>,
+    pub time_code: Option<f64>,
+}
+
+/// Reads a groom file, choosing the reader by extension. A USD stage's
+/// arcs to other files are followed from the file's folder.
+pub fn read_groom(path: &Path, reading: &GroomReading) -> Result<Groom, GroomError> {
     let shown = path.display();
     let kind = FileKind::of(path).filter(|kind| kind.is_groom());
     let Some(kind) = kind else {
         return Err(format!(
-            "groom {shown}: unsupported extension; a groom is a cyHair .hair or a text USD .usda file"
+            "groom {shown}: unsupported extension; a groom is {}",
+            groom_extensions()
         )
         .into());
     };
+    let options = usd::UsdOptions {
+        time_code: reading.time_code,
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    if kind == FileKind::Usd {
+        let unreadable = |e: std::io::Error| {
+            format!(
+                "cannot read groom {shown}: {}",
+                crate::files::ReadError::from(e)
+            )
+        };
+        let size = std::fs::File::open(path)
+            .and_then(|file| file.metadata())
+            .map_err(unreadable)?
+            .len();
+        if size > MAX_GROOM_BYTES {
+            return Err(format!(
+                "groom {shown}: {size} bytes, over the {MAX_GROOM_BYTES}-byte limit of a groom"
+            )
+            .into());
+        }
+        return usd::read_usd_file(path, &options)
+            .map_err(|e| format!("groom {shown}: {e}").into());
+    }
     let bytes = crate::files::read_bytes(path, MAX_GROOM_BYTES)
         .map_err(|e| format!("cannot read groom {shown}: {e}"))?;
-    groom_from_bytes(kind, &bytes).map_err(|e| format!("groom {shown}: {e}").into())
+    groom_from_bytes(kind, bytes, &options).map_err(|e| format!("groom {shown}: {e}").into())
+}
+
+/// The groom formats, for messages: "a cyHair .hair, ... file".
+fn groom_extensions() -> String {
+    let names: Vec<String> = EXTENSIONS
+        .iter()
+        .filter(|(_, kind)| kind.is_groom())
+        .map(|(extension, _)| format!(".{extension}"))
+        .collect();
+    format!("a {} file", names.join(", "))
 }
 
 /// [`read_groom`], then [`Groom::place`]: the groom in Y-up centimetres,
 /// and how it got there. Errors name the file.
 pub fn read_groom_placed(
     path: &Path,
-    up: Option<UpAxis>,
-    scale: Option<f32>,
+    reading: &GroomReading,
 ) -> Result<(Groom, GroomPlacement), GroomError> {
-    let mut groom = read_groom(path)?;
+    let mut groom = read_groom(path, reading)?;
     let placement = groom
-        .place(up, scale)
+        .place(reading.up, reading.scale)
         .map_err(|e| format!("groom {}: {e}", path.display()))?;
     Ok((groom, placement))
 }
 
-/// Parses a groom of `kind` from `bytes`.
-pub fn groom_from_bytes(kind: FileKind, bytes: &[u8]) -> Result<Groom, GroomError> {
+/// Parses a groom of `kind` from `bytes` (a USD file's arcs to other files
+/// cannot be followed: there are none to read).
+pub fn groom_from_bytes(
+    kind: FileKind,
+    bytes: Vec<u8>,
+    options: &usd::UsdOptions,
+) -> Result<Groom, GroomError> {
     match kind {
-        FileKind::CyHair => cyhair::read_hair(bytes),
-        _ if bytes.starts_with(b"PXR-USDC") || bytes.starts_with(b"PK\x03\x04") => Err(
-            "binary USD (usdc or usdz) is not read: convert it to text with `usdcat IN -o OUT.usda`"
-                .into(),
-        ),
-        _ => {
-            let text = std::str::from_utf8(bytes)
-                .map_err(|e| format!("not a text USD layer: not UTF-8 ({e})"))?;
-            usd::read_usda(text)
-        }
+        FileKind::CyHair => cyhair::read_hair(&bytes),
+        FileKind::TressFx => tfx::read_tfx(&bytes),
+        FileKind::HairSalon => hairsalon::read_data(&bytes),
+        _ => usd::read_usd_bytes(bytes, options),
     }
 }

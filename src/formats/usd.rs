@@ -1,5 +1,6 @@
-//! A text USD layer (`.usda`) of `BasisCurves`: writer, and reader
-//! ([`read_usda`], in `usd/reader.rs`).
+//! USD `BasisCurves`: the writer (text `.usda`, and binary `.usdc` or a
+//! `.usdz` package of it, converted by openusd from the text), and the
+//! reader ([`read_usd_file`], [`read_usd_bytes`], in `usd/reader.rs`).
 //!
 //! The layer is what a groom tool reads from USD: stage metadata
 //! `upAxis = "Y"` and `metersPerUnit = 0.01` (centimetres), a root `Xform`
@@ -18,16 +19,74 @@
 //!   `primvars:displayColor`, each strand's mean colour (`uniform`, linear).
 
 use super::export::StrandExport;
-use std::io::{self, Write};
+use std::io::{self, Cursor, Write};
 
 mod curves;
-mod parser;
 mod reader;
+mod resolver;
 mod stage;
-mod tokens;
-mod walk;
+mod value;
 pub use curves::SAMPLES_PER_SEGMENT;
-pub use reader::read_usda;
+#[cfg(not(target_arch = "wasm32"))]
+pub use reader::read_usd_file;
+pub use reader::{read_usd_bytes, read_usda, UsdOptions};
+pub use resolver::{MAX_LAYERS, MAX_NESTING};
+
+/// USD's file formats, as a file's extension picks them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UsdFormat {
+    /// `.usda`.
+    Text,
+    /// `.usdc`, or `.usd` (USD's default encoding for it).
+    Binary,
+    /// `.usdz`: a zip holding a binary layer.
+    Package,
+}
+
+impl UsdFormat {
+    /// The format an extension (without the dot, any case) names.
+    pub fn of_extension(extension: &str) -> Option<UsdFormat> {
+        match extension.to_ascii_lowercase().as_str() {
+            "usda" => Some(UsdFormat::Text),
+            "usdc" | "usd" => Some(UsdFormat::Binary),
+            "usdz" => Some(UsdFormat::Package),
+            _ => None,
+        }
+    }
+}
+
+/// Writes `characters` in `format`: the text layer of [`write_usda`], as
+/// is or converted by openusd to a binary crate (and zipped for a package).
+pub fn write_usd(
+    out: &mut impl Write,
+    characters: &[StrandExport],
+    format: UsdFormat,
+) -> io::Result<()> {
+    if format == UsdFormat::Text {
+        return write_usda(out, characters);
+    }
+    let mut text = Vec::new();
+    write_usda(&mut text, characters)?;
+    let text = String::from_utf8(text).map_err(io::Error::other)?;
+    let data = openusd::usda::parse(&text).map_err(failed)?;
+    drop(text);
+    let mut layer = Cursor::new(Vec::new());
+    openusd::usdc::CrateWriter::write(&data, &mut layer).map_err(failed)?;
+    if format == UsdFormat::Binary {
+        return out.write_all(layer.get_ref());
+    }
+    let mut package = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
+    package
+        .add_layer("hair.usdc", layer.get_ref())
+        .map_err(failed)?;
+    let zipped = package.finish().map_err(failed)?;
+    out.write_all(zipped.get_ref())
+}
+
+/// openusd's error chain as an I/O error.
+fn failed(error: impl std::fmt::Display) -> io::Error {
+    io::Error::other(format!("{error:#}"))
+}
 
 /// Writes `characters` (one `BasisCurves` prim each) as a `.usda` layer.
 pub fn write_usda(out: &mut impl Write, characters: &[StrandExport]) -> io::Result<()> {

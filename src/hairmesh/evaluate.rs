@@ -8,6 +8,7 @@
 //! meshes are fitted with (`builtin`) and what clumping reads the root uv from
 //! (`crate::style::clump`): data flows hairmesh -> strands -> style, one way.
 
+pub use super::column::{catmull_rom_span, column_span, span_overshoot, span_tangents, CurveSpan};
 use super::{face_corners, HairMesh, NO_CORNER};
 pub use crate::layout::MeshVertex;
 use glam::{Vec2, Vec3};
@@ -102,78 +103,6 @@ fn layer_frames(mesh: &HairMesh, positions: &[Vec3]) -> (Vec<Vec3>, Vec<Vec3>) {
         }
     }
     (frame_u, frame_v)
-}
-
-/// A span of a column's curve: its four control points and their knots
-/// (the column's w values), phantom ends included.
-#[derive(Clone, Copy, Debug)]
-pub struct CurveSpan {
-    pub points: [Vec3; 4],
-    pub knots: [f32; 4],
-}
-
-/// The span of a column of `layer_count` points that contains `w`, with
-/// mirrored phantom points (and knots) past the root and the tip.
-/// `point(layer)` returns a layer's position and w.
-#[inline]
-pub fn column_span(
-    layer_count: u32,
-    w: f32,
-    point: impl Fn(u32) -> (Vec3, f32),
-) -> (u32, CurveSpan) {
-    let last = layer_count - 1;
-    let mut span = 0;
-    for layer in 1..last {
-        if w >= point(layer).1 {
-            span = layer;
-        }
-    }
-    let (p1, w1) = point(span);
-    let (p2, w2) = point(span + 1);
-    let (p0, w0) = if span > 0 {
-        point(span - 1)
-    } else {
-        (p1 * 2.0 - p2, w1 * 2.0 - w2)
-    };
-    let (p3, w3) = if span + 2 <= last {
-        point(span + 2)
-    } else {
-        (p2 * 2.0 - p1, w2 * 2.0 - w1)
-    };
-    (
-        span,
-        CurveSpan {
-            points: [p0, p1, p2, p3],
-            knots: [w0, w1, w2, w3],
-        },
-    )
-}
-
-/// Non-uniform Catmull-Rom with the knots at the column's w values
-/// (chordal when w follows chord length, as in the built-in meshes): the
-/// curve passes through every layer at its w, and unlike the uniform spline
-/// it neither overshoots nor bunches vertices where layers are unevenly
-/// spaced. Evaluated in Hermite form; returns the position and d position / d w.
-#[inline]
-pub fn catmull_rom_span(span: &CurveSpan, w: f32) -> (Vec3, Vec3) {
-    let [p0, p1, p2, p3] = span.points;
-    let [t0, t1, t2, t3] = span.knots;
-    let length = t2 - t1;
-    // Finite-difference tangents weighted by the neighbouring intervals.
-    let m1 = (p2 - p1) * ((t1 - t0) / ((t2 - t1) * (t2 - t0)))
-        + (p1 - p0) * ((t2 - t1) / ((t1 - t0) * (t2 - t0)));
-    let m2 = (p3 - p2) * ((t2 - t1) / ((t3 - t2) * (t3 - t1)))
-        + (p2 - p1) * ((t3 - t2) / ((t2 - t1) * (t3 - t1)));
-    let u = ((w - t1) / length).clamp(0.0, 1.0);
-    let (u2, u3) = (u * u, u * u * u);
-    let position = p1 * (2.0 * u3 - 3.0 * u2 + 1.0)
-        + m1 * ((u3 - 2.0 * u2 + u) * length)
-        + p2 * (3.0 * u2 - 2.0 * u3)
-        + m2 * ((u3 - u2) * length);
-    let derivative = (p1 * (6.0 * u2 - 6.0 * u) + p2 * (6.0 * u - 6.0 * u2)) / length
-        + m1 * (3.0 * u2 - 4.0 * u + 1.0)
-        + m2 * (3.0 * u2 - 2.0 * u);
-    (position, derivative)
 }
 
 /// Corner weights of a face at face-local coordinates `local` in [0, 1]^2.

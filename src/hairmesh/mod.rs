@@ -24,6 +24,7 @@
 //! is in [`file`] and documented in the README.
 
 pub mod builtin;
+pub mod column;
 pub mod evaluate;
 pub mod file;
 
@@ -89,6 +90,13 @@ pub const MAX_UV: f32 = 1e3;
 /// next to one of 0.5 throws a vertex 10^6 times its layer's offset away,
 /// and steps below f32's resolution give NaN.
 pub const MIN_W_STEP: f32 = 1e-3;
+/// How far a column's curve may stray from the segment between two
+/// layers, in the column's longest layer-to-layer segments. The
+/// non-uniform Catmull-Rom tangent at a layer weighs its neighbours by the
+/// ratio of the w steps around it, so a tiny step beside a long one (0.001
+/// next to 1) sent strands 890 cm away. With this bound every strand point
+/// lies within one longest segment of the hair mesh's bounding box.
+pub const MAX_COLUMN_OVERSHOOT: f32 = 1.0;
 
 /// Everything that can be wrong with a hair mesh, each naming the culprit.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -142,6 +150,15 @@ pub enum MeshError {
         vertex: usize,
         layer: usize,
         step: f32,
+    },
+    #[error("column {vertex} between layers {} and {layer} can stray {overshoot:.3} cm from its layers, more than its longest segment ({longest:.3} cm): its w steps there differ too much (w {w_before} to {w_after})", layer - 1)]
+    ColumnOvershoot {
+        vertex: usize,
+        layer: usize,
+        overshoot: f32,
+        longest: f32,
+        w_before: f32,
+        w_after: f32,
     },
     #[error(
         "face {face} is degenerate in uv (zero uv area): the scalp parametrization must be 2D"
@@ -310,7 +327,39 @@ impl HairMesh {
             });
         }
         self.validate_w()?;
+        self.validate_overshoot()?;
         self.validate_faces(vertex_count)
+    }
+
+    /// Every column's curve within [`MAX_COLUMN_OVERSHOOT`] of its layers
+    /// (w already increasing, positions finite).
+    fn validate_overshoot(&self) -> Result<(), MeshError> {
+        let layers = self.layers.len();
+        for vertex in 0..self.vertices_per_layer() {
+            let point = |layer: u32| {
+                let l = &self.layers[layer as usize];
+                (l.positions[vertex], l.w[vertex])
+            };
+            let longest = (1..layers as u32)
+                .map(|k| point(k).0.distance(point(k - 1).0))
+                .fold(0.0f32, f32::max);
+            for layer in 1..layers as u32 {
+                let w = (point(layer - 1).1 + point(layer).1) / 2.0;
+                let (_, span) = column::column_span(layers as u32, w, point);
+                let overshoot = column::span_overshoot(&span);
+                if overshoot > MAX_COLUMN_OVERSHOOT * longest {
+                    return Err(MeshError::ColumnOvershoot {
+                        vertex,
+                        layer: layer as usize,
+                        overshoot,
+                        longest,
+                        w_before: point(layer - 1).1,
+                        w_after: point(layer).1,
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     fn validate_w(&self) -> Result<(), MeshError> {

@@ -71,8 +71,11 @@ pub fn an_exported_look_drawn_as_a_groom_covers_the_looks_pixels() -> Result<(),
     let vertices = generate(&inputs);
     let mut bytes = Vec::new();
     cyhair::write_hair(&mut bytes, &StrandExport::new(&preset, &inputs, &vertices))?;
-    let mut groom =
-        hairmesh::formats::groom_from_bytes(hairmesh::formats::FileKind::CyHair, &bytes)?;
+    let mut groom = hairmesh::formats::groom_from_bytes(
+        hairmesh::formats::FileKind::CyHair,
+        bytes.clone(),
+        &Default::default(),
+    )?;
     groom.place(None, None)?;
 
     let size = (200, 200);

@@ -5,8 +5,8 @@
 //! through its control points).
 
 use super::super::groom::GroomError;
-use super::parser::Value;
-use super::stage::{authored, sampled, Prim, Reading};
+use super::stage::{Prim, Reading};
+use super::value::Value;
 use glam::{DMat4, DVec3};
 
 /// Points evaluated on each segment of a cubic curve.
@@ -86,10 +86,12 @@ impl CurveLayout {
             });
         }
         let segments = (len - width) / step + 1;
+        // A pinned cubic curve of 2 or 3 points has fewer segments than its
+        // padding: no varying values (widths that need them are refused).
         let varying_authored = if periodic {
             segments
         } else {
-            segments + 1 - 2 * pad
+            (segments + 1).saturating_sub(2 * pad)
         };
         Ok(CurveLayout {
             expanded,
@@ -112,7 +114,8 @@ impl CurveLayout {
         if self.periodic {
             j % self.varying_authored
         } else {
-            j.saturating_sub(self.pad).min(self.varying_authored - 1)
+            j.saturating_sub(self.pad)
+                .min(self.varying_authored.saturating_sub(1))
         }
     }
 }
@@ -137,8 +140,8 @@ pub(super) fn curves(
         "nonperiodic",
         &["nonperiodic", "periodic", "pinned"],
     )?;
-    let counts = curve_counts(prim, &mut reading.notes)?;
-    let points = curve_points(prim, &mut reading.notes)?;
+    let counts = curve_counts(prim)?;
+    let points = curve_points(prim)?;
     let total: usize = counts.iter().sum();
     if total != points.len() {
         return Err(format!(
@@ -163,7 +166,7 @@ pub(super) fn curves(
             })
         })
         .collect::<Result<_, _>>()?;
-    let widths = curve_widths(prim, &mut reading.notes, &counts, &layouts)?;
+    let widths = curve_widths(prim, &counts, &layouts)?;
     let evaluation = Evaluation {
         cubic,
         basis: &basis,
@@ -210,8 +213,7 @@ fn curve_token(
         Some(a) => match a.value.text() {
             Some(t) if allowed.contains(&t) => Ok(t.to_string()),
             _ => Err(format!(
-                "line {}: {}: {name} is {:?}; expected one of {}",
-                a.line,
+                "{}: {name} is {:?}; expected one of {}",
                 prim.path,
                 a.value.text().unwrap_or("(not a token)"),
                 allowed.join(", ")
@@ -222,11 +224,12 @@ fn curve_token(
 }
 
 /// `curveVertexCounts`: a count of points per curve.
-fn curve_counts(prim: &Prim, notes: &mut Vec<String>) -> Result<Vec<usize>, GroomError> {
+fn curve_counts(prim: &Prim) -> Result<Vec<usize>, GroomError> {
     let path = &prim.path;
-    let counts_attribute = authored(prim, "curveVertexCounts", notes)
+    let counts_attribute = prim
+        .attribute("curveVertexCounts")
         .ok_or_else(|| format!("{path}: no curveVertexCounts"))?;
-    match sampled(counts_attribute).numbers() {
+    match counts_attribute.value.numbers() {
         Some((values, 1)) => Ok(values
             .iter()
             .map(|&c| {
@@ -239,27 +242,28 @@ fn curve_counts(prim: &Prim, notes: &mut Vec<String>) -> Result<Vec<usize>, Groo
             .collect::<Result<_, _>>()
             .map_err(|c| format!("{path}: curveVertexCounts holds {c}, not a count"))?),
         _ => Err(format!(
-            "line {}: {path}: curveVertexCounts is not a list of integers",
-            counts_attribute.line
+            "{path}: curveVertexCounts is {}, not a list of integers",
+            counts_attribute.value
         )
         .into()),
     }
 }
 
 /// `points`: every curve's control points.
-fn curve_points(prim: &Prim, notes: &mut Vec<String>) -> Result<Vec<DVec3>, GroomError> {
+fn curve_points(prim: &Prim) -> Result<Vec<DVec3>, GroomError> {
     let path = &prim.path;
-    let points_attribute =
-        authored(prim, "points", notes).ok_or_else(|| format!("{path}: no points"))?;
-    match sampled(points_attribute).numbers() {
+    let points_attribute = prim
+        .attribute("points")
+        .ok_or_else(|| format!("{path}: no points"))?;
+    match points_attribute.value.numbers() {
         Some((values, 3)) => Ok(values
             .chunks_exact(3)
             .map(|c| DVec3::new(c[0], c[1], c[2]))
             .collect()),
         Some(([], _)) => Ok(Vec::new()),
         _ => Err(format!(
-            "line {}: {path}: points is not a list of (x, y, z)",
-            points_attribute.line
+            "{path}: points is {}, not a list of (x, y, z)",
+            points_attribute.value
         )
         .into()),
     }
@@ -268,23 +272,18 @@ fn curve_points(prim: &Prim, notes: &mut Vec<String>) -> Result<Vec<DVec3>, Groo
 /// `widths` with their interpolation, checked against the curves' counts.
 fn curve_widths(
     prim: &Prim,
-    notes: &mut Vec<String>,
     counts: &[usize],
     layouts: &[CurveLayout],
 ) -> Result<Option<(Vec<f64>, String)>, GroomError> {
     let path = &prim.path;
-    let Some(a) = authored(prim, "widths", notes) else {
+    let Some(a) = prim.attribute("widths") else {
         return Ok(None);
     };
-    let values: Vec<f64> = match sampled(a) {
+    let values: Vec<f64> = match &a.value {
         Value::Number(n) => vec![*n],
         other => match other.numbers() {
             Some((v, 1)) => v.to_vec(),
-            _ => {
-                return Err(
-                    format!("line {}: {path}: widths is not a list of numbers", a.line).into(),
-                )
-            }
+            _ => return Err(format!("{path}: widths is {other}, not a list of numbers").into()),
         },
     };
     let total: usize = counts.iter().sum();
@@ -308,27 +307,32 @@ fn curve_widths(
     match expected(&interpolation) {
         None => {
             return Err(format!(
-                "line {}: {path}: widths interpolation {interpolation:?} is unknown",
-                a.line
+                "{path}: widths interpolation {interpolation:?} is unknown"
             )
             .into())
         }
         Some(n) if n != values.len() => {
             return Err(format!(
-                "line {}: {path}: widths has {} values, but {interpolation} interpolation over these curves needs {n}",
-                a.line,
+                "{path}: widths has {} values, but {interpolation} interpolation over these curves needs {n}",
                 values.len()
             )
             .into())
         }
         _ => {}
     }
+    if matches!(interpolation.as_str(), "varying" | "faceVarying") {
+        if let Some(k) = layouts.iter().position(|l| l.varying_authored == 0) {
+            return Err(format!(
+                "{path}: curve {k} ({} points, pinned) has no varying values: give its widths per vertex",
+                counts[k]
+            )
+            .into());
+        }
+    }
     if let Some(w) = values.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
-        return Err(format!(
-            "line {}: {path}: a width is {w}: widths must be finite and not negative",
-            a.line
-        )
-        .into());
+        return Err(
+            format!("{path}: a width is {w}: widths must be finite and not negative").into(),
+        );
     }
     Ok(Some((values, interpolation)))
 }

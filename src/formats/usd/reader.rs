@@ -1,84 +1,302 @@
-//! Reads the `BasisCurves` of a text USD layer into a [`Groom`]: the
-//! layer's metadata here; tokens in `tokens.rs`, values and the cursor in
-//! `parser.rs`, the prim walk in `walk.rs`, attributes and transforms in
-//! `stage.rs`, curve bases in `curves.rs`.
+//! Reads the `BasisCurves` of a USD stage into a [`Groom`], through
+//! openusd (text `.usda`, binary `.usdc`, packaged `.usdz`; sublayers,
+//! references, payloads, inherits and variants composed with USD's LIVRPS
+//! strength order). Layers come from [`super::resolver`], bounded there;
+//! attribute values become [`Value`]s (`value.rs`), curve bases are
+//! evaluated in `curves.rs`, transforms in `stage.rs`.
 //!
-//! A small parser of the `.usda` grammar: layer metadata, prims (`def`,
-//! with `over` and `class` skipped, since one layer alone does not compose
-//! them), their properties and metadata. What it reads:
+//! What it reads:
 //!
 //! * stage metadata `upAxis` and `metersPerUnit` (USD's defaults: Y, 0.01);
-//! * every `BasisCurves` prim, at any depth, with `curveVertexCounts`,
-//!   `points` (the earliest time sample when only samples are authored),
-//!   `type` (`linear` or `cubic`), `basis` (`bezier`, `bspline`,
-//!   `catmullRom`), `wrap` (`nonperiodic`, `periodic`, `pinned`) and
-//!   `widths` in any interpolation (`constant`, `uniform`, `varying`,
-//!   `vertex`, `faceVarying`);
+//! * every active `BasisCurves` prim, at any depth (instance proxies too),
+//!   with `curveVertexCounts`, `points`, `type` (`linear` or `cubic`),
+//!   `basis` (`bezier`, `bspline`, `catmullRom`), `wrap` (`nonperiodic`,
+//!   `periodic`, `pinned`) and `widths` in any interpolation (`constant`,
+//!   `uniform`, `varying`, `vertex`, `faceVarying`);
 //! * the transforms of their ancestors and their own (`xformOp:translate`,
 //!   `scale`, `rotateX/Y/Z`, the six `rotateXYZ` orders, `orient`,
 //!   `transform`, in `xformOpOrder`, with `!invert!` and
-//!   `!resetXformStack!`).
+//!   `!resetXformStack!`);
+//! * values at [`UsdOptions::time_code`] (USD's linear interpolation between
+//!   samples), or, without one, each attribute's default, else its earliest
+//!   time sample (said in a note).
 //!
-//! Cubic curves are evaluated: [`SAMPLES_PER_SEGMENT`] points per segment
-//! on the curve itself (a B-spline does not pass through its control
-//! points), widths through the same basis (vertex) or linearly along each
-//! segment (varying). Other curve prims (`NurbsCurves`, `HermiteCurves`)
-//! and unknown tokens are errors naming the prim; composition arcs
-//! (references, payloads, variants) are not followed, and say so in a note.
+//! Cubic curves are evaluated: [`super::SAMPLES_PER_SEGMENT`] points per
+//! segment on the curve itself (a B-spline does not pass through its
+//! control points). Other curve prims (`NurbsCurves`, `HermiteCurves`) are
+//! errors naming the prim.
 
 use super::super::groom::{Groom, GroomError, UpAxis};
-use super::parser::{Parser, Value};
-use super::stage::Reading;
-use super::tokens::{tokenize, Token};
-use super::walk::prim;
+use super::curves::curves;
+#[cfg(not(target_arch = "wasm32"))]
+use super::resolver::DiskLayers;
+use super::resolver::{parse_error_at, shown, Bounded, MemoryLayers, Seen};
+use super::stage::{local_transform, Attribute, Prim, Reading};
+use super::value::Value;
 use glam::DMat4;
+use openusd::{ar, sdf, usd};
+use std::collections::HashMap;
 
-/// Reads every `BasisCurves` prim of a `.usda` layer (see the module docs).
+/// How a USD groom is read.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct UsdOptions {
+    /// The time code animated attributes are read at; `None`: each
+    /// attribute's default, else its earliest sample.
+    pub time_code: Option<f64>,
+}
+
+/// The attributes of a curves prim that the groom needs.
+const CURVE_ATTRIBUTES: &[&str] = &[
+    "curveVertexCounts",
+    "points",
+    "type",
+    "basis",
+    "wrap",
+    "widths",
+];
+
+/// Reads a text layer (no arcs to other files can be followed).
 pub fn read_usda(text: &str) -> Result<Groom, GroomError> {
-    let first_line = text.lines().next().unwrap_or("");
-    if !first_line.starts_with("#usda ") {
+    read_usd_bytes(text.as_bytes().to_vec(), &UsdOptions::default())
+}
+
+/// Reads one USD file's bytes (text, binary or a package); arcs to other
+/// files are errors naming them.
+pub fn read_usd_bytes(bytes: Vec<u8>, options: &UsdOptions) -> Result<Groom, GroomError> {
+    if !(bytes.starts_with(b"#usda")
+        || bytes.starts_with(b"PXR-USDC")
+        || bytes.starts_with(b"PK\x03\x04"))
+    {
+        let first_line: String = String::from_utf8_lossy(&bytes[..bytes.len().min(40)])
+            .lines()
+            .next()
+            .unwrap_or("")
+            .to_string();
         return Err(format!(
-            "not a text USD layer: the first line is {:?}, expected \"#usda 1.0\"",
-            first_line.chars().take(40).collect::<String>()
+            "not a USD layer: it starts with {first_line:?}, not \"#usda 1.0\", a usdc header or a usdz package"
         )
         .into());
     }
-    let mut parser = Parser {
-        tokens: tokenize(text)?,
-        at: 0,
-    };
-    let mut up_axis = UpAxis::Y;
-    let mut meters_per_unit = 0.01;
-    if parser.peek() == Some(&Token::Punct('(')) {
-        for (key, value) in parser.metadata()? {
-            match key.as_str() {
-                "upAxis" => {
-                    up_axis = match value.text() {
-                        Some("Y") => UpAxis::Y,
-                        Some("Z") => UpAxis::Z,
-                        _ => return Err(format!("upAxis is {value}: USD's up axis is \"Y\" or \"Z\"").into()),
-                    }
-                }
-                "metersPerUnit" => match value {
-                    Value::Number(m) if m.is_finite() && m > 0.0 => meters_per_unit = m,
-                    other => return Err(format!("metersPerUnit is {other}: it must be a positive number").into()),
-                },
-                "subLayers" => return Err("the layer has subLayers, which are not followed: flatten it first (`usdcat --flatten IN -o OUT.usda`)".into()),
-                _ => {}
+    let layers = MemoryLayers::new(bytes)?;
+    let root = layers.root().to_string();
+    let files = layers.files();
+    let reread = move |layer: &ar::ResolvedPath| files.get(&layer.to_string()).map(|b| b.to_vec());
+    read_stage(layers, &root, options, &reread)
+}
+
+/// Reads a USD file from disk, following its arcs to other files (relative
+/// asset paths anchored at the layer that names them).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn read_usd_file(path: &std::path::Path, options: &UsdOptions) -> Result<Groom, GroomError> {
+    let absolute = std::path::absolute(path).map_err(|e| e.to_string())?;
+    let reread = |layer: &ar::ResolvedPath| std::fs::read(layer).ok();
+    read_stage(
+        DiskLayers::new(),
+        &absolute.to_string_lossy(),
+        options,
+        &reread,
+    )
+}
+
+/// Reads a layer again (to find where a parse error is).
+type Reread<'a> = &'a dyn Fn(&ar::ResolvedPath) -> Option<Vec<u8>>;
+
+/// Opens the stage at `root` through `resolver` and reads its curves.
+fn read_stage<R: ar::Resolver + 'static>(
+    resolver: R,
+    root: &str,
+    options: &UsdOptions,
+    reread: Reread,
+) -> Result<Groom, GroomError> {
+    let seen = std::rc::Rc::new(Seen::default());
+    let stage = usd::Stage::builder()
+        .resolver(Bounded::new(resolver, seen.clone()))
+        .open(root)
+        .map_err(|e| open_error(&e, &seen, reread))?;
+    let refusal = &seen.refusal;
+    if let Some(error) = stage.composition_errors().first() {
+        return Err(one_line(&format!("the stage does not compose: {error}")).into());
+    }
+    let (up_axis, meters_per_unit) = stage_units(&stage)?;
+    let mut reading = Reading::default();
+    let mut paths = Vec::new();
+    stage
+        .traverse(usd::PrimPredicate::DEFAULT_PROXIES, |path| {
+            paths.push(path.clone())
+        })
+        .map_err(|e| open_error(&e, &seen, reread))?;
+    walk(&stage, &paths, options, &mut reading).map_err(|e| match refusal.borrow().as_ref() {
+        Some(refused) => GroomError::from(refused.clone()),
+        None => e,
+    })?;
+    groom_of(reading, up_axis, meters_per_unit)
+}
+
+/// Every prim in traversal order (parents first): transforms composed,
+/// curves evaluated, the rest named.
+fn walk(
+    stage: &usd::Stage,
+    paths: &[sdf::Path],
+    options: &UsdOptions,
+    reading: &mut Reading,
+) -> Result<(), GroomError> {
+    let mut transforms: HashMap<String, DMat4> = HashMap::new();
+    for path in paths {
+        let text = path.to_string();
+        let parent = text
+            .rsplit_once('/')
+            .and_then(|(parent, _)| transforms.get(parent))
+            .copied()
+            .unwrap_or(DMat4::IDENTITY);
+        let prim = stage.prim(path.clone());
+        let type_name = prim
+            .type_name()
+            .map_err(|e| openusd_message(&e))?
+            .map(|t| t.to_string())
+            .unwrap_or_default();
+        let mut names: Vec<String> = vec!["xformOpOrder".into()];
+        let order = read_prim(&prim, &text, &names, options, &mut reading.notes)?;
+        names.extend(xform_ops(&order));
+        if type_name == "BasisCurves" {
+            names.extend(CURVE_ATTRIBUTES.iter().map(|n| n.to_string()));
+        }
+        let authored = read_prim(&prim, &text, &names, options, &mut reading.notes)?;
+        let transform = local_transform(&authored, parent)?;
+        transforms.insert(text.clone(), transform);
+        match type_name.as_str() {
+            "BasisCurves" => curves(&authored, transform, reading)?,
+            "NurbsCurves" | "HermiteCurves" => {
+                return Err(format!(
+                    "{text} is a {type_name} prim: only BasisCurves are read (export the groom as basis curves)"
+                )
+                .into())
             }
+            "" => reading.other_prims.push(text),
+            other => reading.other_prims.push(format!("{other} {text}")),
         }
     }
-    let mut reading = Reading {
-        groom_points: Vec::new(),
-        counts: Vec::new(),
-        widths: Vec::new(),
-        curves_prims: Vec::new(),
-        other_prims: Vec::new(),
-        notes: Vec::new(),
-    };
-    while parser.peek().is_some() {
-        prim(&mut parser, "", DMat4::IDENTITY, &mut reading)?;
+    Ok(())
+}
+
+/// The ops `xformOpOrder` names (without `!invert!`).
+fn xform_ops(prim: &Prim) -> Vec<String> {
+    match prim.attribute("xformOpOrder").map(|a| &a.value) {
+        Some(Value::List(items)) => items
+            .iter()
+            .filter_map(|v| v.text())
+            .map(|op| op.strip_prefix("!invert!").unwrap_or(op).to_string())
+            .filter(|op| op != "!resetXformStack!")
+            .collect(),
+        _ => Vec::new(),
     }
+}
+
+/// The named attributes of `prim` that are authored, at the time code read.
+fn read_prim(
+    prim: &usd::Prim,
+    path: &str,
+    names: &[String],
+    options: &UsdOptions,
+    notes: &mut Vec<String>,
+) -> Result<Prim, GroomError> {
+    let mut attributes = Vec::new();
+    for name in names {
+        let attribute = prim.attribute(name.as_str());
+        let Some(value) = value_at(&attribute, path, name, options, notes)? else {
+            continue;
+        };
+        let interpolation = attribute
+            .get_metadata::<sdf::Value>("interpolation")
+            .ok()
+            .flatten()
+            .and_then(|v| Value::from_sdf(&v))
+            .and_then(|v| v.text().map(str::to_string));
+        attributes.push(Attribute {
+            name: name.clone(),
+            value,
+            interpolation,
+        });
+    }
+    Ok(Prim {
+        path: path.to_string(),
+        attributes,
+    })
+}
+
+/// One attribute's value: at the time code, or its default, else its
+/// earliest sample (with a note). `None` when unauthored or blocked.
+fn value_at(
+    attribute: &usd::Attribute,
+    path: &str,
+    name: &str,
+    options: &UsdOptions,
+    notes: &mut Vec<String>,
+) -> Result<Option<Value>, GroomError> {
+    let read = |time: Option<f64>| {
+        attribute
+            .get_at::<sdf::Value>(time.map(usd::TimeCode::new))
+            .map_err(|e| format!("{path}.{name}: {}", openusd_message(&e)))
+    };
+    let raw = match options.time_code {
+        Some(time) => read(Some(time))?,
+        None => match read(None)? {
+            Some(value) => Some(value),
+            None => match attribute
+                .time_sample_times()
+                .ok()
+                .and_then(|t| t.first().copied())
+            {
+                Some(earliest) => {
+                    notes.push(format!(
+                        "{path}: {name} has time samples; the one at time {earliest} is read (--time-code picks another)"
+                    ));
+                    read(Some(earliest))?
+                }
+                None => None,
+            },
+        },
+    };
+    match raw {
+        None | Some(sdf::Value::ValueBlock) => Ok(None),
+        Some(value) => Value::from_sdf(&value).map(Some).ok_or_else(|| {
+            format!("{path}.{name} holds a value of a kind no groom attribute has").into()
+        }),
+    }
+}
+
+/// The stage's `upAxis` and `metersPerUnit` (USD's defaults: Y, 0.01).
+fn stage_units(stage: &usd::Stage) -> Result<(UpAxis, f64), GroomError> {
+    let metadata = |key: &str| {
+        stage
+            .stage_metadata(key)
+            .ok()
+            .flatten()
+            .and_then(|v| Value::from_sdf(&v))
+    };
+    let up_axis = match metadata("upAxis") {
+        None => UpAxis::Y,
+        Some(value) => match value.text() {
+            Some("Y") => UpAxis::Y,
+            Some("Z") => UpAxis::Z,
+            _ => return Err(format!("upAxis is {value}: USD's up axis is \"Y\" or \"Z\"").into()),
+        },
+    };
+    let meters_per_unit = match metadata("metersPerUnit") {
+        None => 0.01,
+        Some(Value::Number(m)) if m.is_finite() && m > 0.0 => m,
+        Some(other) => {
+            return Err(format!("metersPerUnit is {other}: it must be a positive number").into())
+        }
+    };
+    Ok((up_axis, meters_per_unit))
+}
+
+/// The groom the walk found, or an error naming what the stage holds.
+fn groom_of(
+    mut reading: Reading,
+    up_axis: UpAxis,
+    meters_per_unit: f64,
+) -> Result<Groom, GroomError> {
     if reading.curves_prims.is_empty() {
         let seen = if reading.other_prims.is_empty() {
             "no prims".to_string()
@@ -94,7 +312,7 @@ pub fn read_usda(text: &str) -> Result<Groom, GroomError> {
                     .join(", ")
             )
         };
-        return Err(format!("no BasisCurves prim in the layer ({seen})").into());
+        return Err(format!("no BasisCurves prim in the stage ({seen})").into());
     }
     let widths = if reading.widths.iter().all(Option::is_some) {
         Some(reading.widths.into_iter().flatten().collect())
@@ -115,6 +333,78 @@ pub fn read_usda(text: &str) -> Result<Groom, GroomError> {
     );
     groom.notes.extend(reading.notes);
     Ok(groom)
+}
+
+/// Why the stage did not open: what the bounds refused, or openusd's
+/// error chain on one line, with the layer and line of a parse error.
+fn open_error(error: &impl std::fmt::Display, seen: &Seen, reread: Reread) -> GroomError {
+    if let Some(refused) = seen.refusal.borrow().as_ref() {
+        return refused.clone().into();
+    }
+    let mut message = openusd_message(error);
+    if message.contains("USDA") {
+        if let Some(layer) = seen.last_text_layer.borrow().as_ref() {
+            if let Some(at) = reread(layer).and_then(|text| parse_error_at(&text)) {
+                message = format!("{} {at}: {message}", shown(layer));
+            }
+        }
+        if message.contains("end of tokens") {
+            message.push_str(" (truncated?)");
+        }
+    }
+    message.into()
+}
+
+/// An error chain as one line of at most 300 characters, openusd's
+/// tokens as the file spells them.
+fn openusd_message(error: &impl std::fmt::Display) -> String {
+    one_line(&as_spelled(&format!("{error:#}")))
+}
+
+/// openusd's parser names tokens as Rust debugs them (`Number("5")`,
+/// `String("Y")`, `Punctuation('(')`): written as a `.usda` file spells
+/// them (`5`, `"Y"`, `'('`).
+fn as_spelled(message: &str) -> String {
+    const KINDS: &[(&str, &str, &str)] = &[
+        ("NamespacedIdentifier(\"", "", ""),
+        ("Identifier(\"", "", ""),
+        ("Number(\"", "", ""),
+        ("String(\"", "\"", "\""),
+        ("PathRef(\"", "<", ">"),
+        ("AssetRef(\"", "@", "@"),
+    ];
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    'scan: while !rest.is_empty() {
+        for (kind, open, close) in KINDS {
+            if let Some(after) = rest.strip_prefix(kind) {
+                if let Some(end) = after.find("\")") {
+                    out.push_str(&format!("{open}{}{close}", &after[..end]));
+                    rest = &after[end + 2..];
+                    continue 'scan;
+                }
+            }
+        }
+        if let Some(after) = rest.strip_prefix("Punctuation(") {
+            if let Some(end) = after.find(')') {
+                out.push_str(&after[..end]);
+                rest = &after[end + 1..];
+                continue;
+            }
+        }
+        let c = rest.chars().next().expect("not empty");
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    out
+}
+
+fn one_line(text: &str) -> String {
+    let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    match flat.char_indices().nth(300) {
+        Some((cut, _)) => format!("{}...", &flat[..cut]),
+        None => flat,
+    }
 }
 
 #[cfg(test)]
@@ -197,7 +487,7 @@ mod tests {
     fn broken_layers_get_one_clear_error_each() {
         let good = layer(LINEAR);
         let cases = [
-            (good[..good.len() / 2].to_string(), "truncated"),
+            (good[..good.len() / 2].to_string(), "(truncated?)"),
             (
                 good.replace("[3, 2]", "[3, 3]"),
                 "add up to 6, but there are 5 points",
@@ -220,9 +510,9 @@ mod tests {
             ),
             (
                 good.replace("def BasisCurves \"a\"", "def Mesh \"a\""),
-                "no BasisCurves prim in the layer (prims: Xform /groom, Mesh /groom/a)",
+                "no BasisCurves prim in the stage (prims: Xform /groom, Mesh /groom/a)",
             ),
-            ("PLY\n".to_string(), "not a text USD layer"),
+            ("PLY\n".to_string(), "not a USD layer: it starts with \"PLY\""),
             (
                 good.replace("upAxis = \"Z\"", "upAxis = \"X\""),
                 "upAxis is \"X\": USD's up axis",
@@ -230,13 +520,17 @@ mod tests {
             // Values are quoted as USD spells them, not as Rust debugs them.
             (
                 good.replace("upAxis = \"Z\"", "upAxis = 5"),
-                "upAxis is 5: USD's up axis",
+                "root.usda line 3 column 14: failed to parse USDA layer: Unable to parse pseudo root: Unable to parse value for upAxis: Unexpected token 5 (want String)",
             ),
         ];
+        let mut failures = Vec::new();
         for (text, expected) in cases {
             let e = read_usda(&text).unwrap_err();
-            assert!(e.contains(expected), "{e:?} should say {expected:?}");
+            if !e.contains(expected) {
+                failures.push(format!("{e:?} should say {expected:?}"));
+            }
             assert!(!e.contains('\n'), "one line: {e:?}");
         }
+        assert!(failures.is_empty(), "{}", failures.join("\n"));
     }
 }

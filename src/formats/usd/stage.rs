@@ -1,17 +1,16 @@
-//! What the reader keeps of a prim (its path and authored attributes), what
-//! the walk over the layer collects, and how an attribute's value and a
-//! prim's transform are read from it.
+//! What the reader keeps of a prim (its path and the attributes a groom
+//! needs, resolved at the time code read), what the walk over the stage
+//! collects, and a prim's transform.
 
 use super::super::groom::GroomError;
-use super::parser::Value;
+use super::value::Value;
 use glam::{DMat4, DQuat, DVec3, Vec3};
 
-/// One attribute as authored.
+/// One attribute's value at the time code read.
 pub(super) struct Attribute {
     pub(super) name: String,
     pub(super) value: Value,
     pub(super) interpolation: Option<String>,
-    pub(super) line: usize,
 }
 
 /// A prim's path and attributes.
@@ -22,15 +21,11 @@ pub(super) struct Prim {
 
 impl Prim {
     pub(super) fn attribute(&self, name: &str) -> Option<&Attribute> {
-        // An authored default wins over time samples of the same name.
-        self.attributes.iter().find(|a| a.name == name).or_else(|| {
-            let sampled = format!("{name}.timeSamples");
-            self.attributes.iter().find(|a| a.name == sampled)
-        })
+        self.attributes.iter().find(|a| a.name == name)
     }
 }
 
-/// What the walk over the layer collects.
+/// What the walk over the stage collects.
 #[derive(Default)]
 pub(super) struct Reading {
     pub(super) groom_points: Vec<Vec3>,
@@ -39,46 +34,6 @@ pub(super) struct Reading {
     pub(super) curves_prims: Vec<String>,
     pub(super) other_prims: Vec<String>,
     pub(super) notes: Vec<String>,
-}
-
-/// The prim's value of a time-sampled or default attribute: a default as
-/// is, samples at their earliest time.
-pub(super) fn authored<'a>(
-    prim: &'a Prim,
-    name: &str,
-    notes: &mut Vec<String>,
-) -> Option<&'a Attribute> {
-    let attribute = prim.attribute(name)?;
-    if attribute.name.ends_with(".timeSamples") && matches!(attribute.value, Value::Samples(_)) {
-        let earliest = earliest_sample(attribute).map_or(f64::INFINITY, |(t, _)| t);
-        notes.push(format!(
-            "{}: {name} has time samples; the one at time {earliest} is read",
-            prim.path
-        ));
-    }
-    Some(attribute)
-}
-
-/// The value of an attribute, taking the earliest time sample.
-pub(super) fn sampled(attribute: &Attribute) -> &Value {
-    earliest_sample(attribute).map_or(&attribute.value, |(_, v)| v)
-}
-
-/// The earliest time sample (time, value) of a time-sampled attribute.
-pub(super) fn earliest_sample(attribute: &Attribute) -> Option<(f64, &Value)> {
-    let Value::Samples(samples) = &attribute.value else {
-        return None;
-    };
-    if !attribute.name.ends_with(".timeSamples") {
-        return None;
-    }
-    samples
-        .iter()
-        .filter_map(|(k, v)| match k {
-            Value::Number(t) => Some((*t, v)),
-            _ => None,
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 /// `parent` times the prim's own `xformOpOrder`.
@@ -109,19 +64,21 @@ pub(super) fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, Groom
                 prim.path
             )
         })?;
-        let numbers = sampled(attribute)
-            .numbers()
-            .map(|(v, _)| v.to_vec())
-            .or_else(|| match sampled(attribute) {
-                Value::Number(n) => Some(vec![*n]),
-                _ => None,
-            });
+        let numbers =
+            attribute
+                .value
+                .numbers()
+                .map(|(v, _)| v.to_vec())
+                .or_else(|| match &attribute.value {
+                    Value::Number(n) => Some(vec![*n]),
+                    _ => None,
+                });
         let kind = name.strip_prefix("xformOp:").unwrap_or(name);
         let kind = kind.split(':').next().unwrap_or(kind);
         let bad = || {
             format!(
-                "line {}: {} of {} is not {kind}'s numbers",
-                attribute.line, name, prim.path
+                "{}: {name} is {}, not {kind}'s numbers",
+                prim.path, attribute.value
             )
         };
         let v = numbers.ok_or_else(bad)?;
