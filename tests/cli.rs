@@ -3,22 +3,8 @@
 
 mod common;
 
+use common::{bash, hairmesh, scratch, stderr, stdout, usd_python};
 use std::process::{Command, Output};
-
-fn hairmesh(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hairmesh"))
-        .args(args)
-        .output()
-        .expect("run hairmesh")
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
 
 /// An independent reader of the cyHair format, written from its
 /// specification (not from our writer): returns (segments per strand, points).
@@ -357,25 +343,6 @@ fn bench_rejects_bad_arguments_before_touching_the_gpu() {
     assert!(stderr(&out).contains("no-such-look"), "{}", stderr(&out));
 }
 
-/// Runs `script` in bash with `$HAIRMESH` set to the binary (for pipes,
-/// redirections and `ulimit`).
-fn bash(script: &str) -> Output {
-    Command::new("bash")
-        .arg("-c")
-        .arg(script)
-        .env("HAIRMESH", env!("CARGO_BIN_EXE_hairmesh"))
-        .output()
-        .expect("run bash")
-}
-
-/// A fresh, empty directory for one test.
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("hairmesh-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 /// Files in `dir` (temporary files of an atomic write included).
 fn listing(dir: &std::path::Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
@@ -647,36 +614,6 @@ fn hair_thickness(bytes: &[u8]) -> Vec<f32> {
         .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
         .collect()
 }
-
-/// A Python with Pixar's `usd-core`: `.ci/run` makes it in
-/// `target/usd-venv`; made here the same way when missing.
-fn usd_python() -> std::path::PathBuf {
-    let venv = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/usd-venv");
-    let python = venv.join("bin/python");
-    let has_usd = |python: &std::path::Path| {
-        Command::new(python)
-            .args(["-c", "import pxr.Usd"])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    if !has_usd(&python) {
-        let made = bash(&format!(
-            "python3 -m venv {0} && {0}/bin/pip install -q usd-core=={1}",
-            venv.display(),
-            USD_CORE_VERSION
-        ));
-        assert!(
-            made.status.success() && has_usd(&python),
-            "cannot set up usd-core in {}: {}",
-            venv.display(),
-            stderr(&made)
-        );
-    }
-    python
-}
-
-/// The `usd-core` release the USD test reads with (`.ci/run` installs it).
-const USD_CORE_VERSION: &str = "26.11";
 
 #[test]
 fn usd_core_reads_the_usda_export_and_its_points_equal_the_hair_export() {

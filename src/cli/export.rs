@@ -1,5 +1,6 @@
 //! `hairmesh export`: the generated strands as cyHair `.hair` or USD
-//! (`.usda` text, `.usdc` binary, `.usdz` package).
+//! (`.usda` text, or a `.usdz` package of it; `.usdc` is refused, see
+//! [`crate::formats::usd::write_usd`]).
 
 use super::args::{Device, LookArgs};
 use super::error::CliError;
@@ -13,7 +14,7 @@ use std::path::PathBuf;
 pub struct ExportArgs {
     #[command(flatten)]
     look: LookArgs,
-    /// Output file: .hair (cyHair), .usda (text USD), .usdc (binary USD) or .usdz (a USD package).
+    /// Output file: .hair (cyHair), .usda (text USD) or .usdz (a USD package of the text layer).
     #[arg(long)]
     out: PathBuf,
     /// Generate on the CPU (the reference) or the GPU (read back).
@@ -23,11 +24,21 @@ pub struct ExportArgs {
 
 pub fn run(args: ExportArgs) -> Result<String, CliError> {
     let ExportArgs { look, out, on } = args;
+    if out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("usdc") || e.eq_ignore_ascii_case("usd"))
+    {
+        return Err(CliError::Usage(format!(
+            "--out {}: {}",
+            out.display(),
+            formats::usd::BINARY_USD_REFUSED
+        )));
+    }
     let preset = look.resolve()?;
     crate::files::check_output(
         "--out",
         &out,
-        &["hair", "usda", "usdc", "usdz"],
+        &["hair", "usda", "usdz"],
         &look.input_files(&preset),
     )?;
     let mesh = formats::preset_hair_mesh(&preset)?;

@@ -56,32 +56,36 @@ impl UsdFormat {
 }
 
 /// Writes `characters` in `format`: the text layer of [`write_usda`], as
-/// is or converted by openusd to a binary crate (and zipped for a package).
+/// is, or in a `.usdz` package (a zip holding the text layer, which the
+/// USDZ specification allows and Pixar's USD reads). Binary `.usdc` is
+/// not written: openusd 0.6's crate writer stores `primChildren` as a
+/// `token[]` where Pixar's USD requires a `TfTokenVector`, so the file
+/// opens in openusd and nowhere else (fixed in openusd 0.8, which needs a
+/// newer Rust than this project's); [`BINARY_USD_REFUSED`] says so.
 pub fn write_usd(
     out: &mut impl Write,
     characters: &[StrandExport],
     format: UsdFormat,
 ) -> io::Result<()> {
-    if format == UsdFormat::Text {
-        return write_usda(out, characters);
+    match format {
+        UsdFormat::Text => write_usda(out, characters),
+        UsdFormat::Binary => Err(io::Error::new(
+            io::ErrorKind::Unsupported,
+            BINARY_USD_REFUSED,
+        )),
+        UsdFormat::Package => {
+            let mut text = Vec::new();
+            write_usda(&mut text, characters)?;
+            let mut package = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
+            package.add_layer("hair.usda", &text).map_err(failed)?;
+            let zipped = package.finish().map_err(failed)?;
+            out.write_all(zipped.get_ref())
+        }
     }
-    let mut text = Vec::new();
-    write_usda(&mut text, characters)?;
-    let text = String::from_utf8(text).map_err(io::Error::other)?;
-    let data = openusd::usda::parse(&text).map_err(failed)?;
-    drop(text);
-    let mut layer = Cursor::new(Vec::new());
-    openusd::usdc::CrateWriter::write(&data, &mut layer).map_err(failed)?;
-    if format == UsdFormat::Binary {
-        return out.write_all(layer.get_ref());
-    }
-    let mut package = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
-    package
-        .add_layer("hair.usdc", layer.get_ref())
-        .map_err(failed)?;
-    let zipped = package.finish().map_err(failed)?;
-    out.write_all(zipped.get_ref())
 }
+
+/// Why `.usdc` is not written (see [`write_usd`]).
+pub const BINARY_USD_REFUSED: &str = "binary .usdc is not written (the USD library of this build writes crate files only it can read): write .usda, or .usdz (a package of the text layer), and convert with usdcat if a binary layer is needed";
 
 /// openusd's error chain as an I/O error.
 fn failed(error: impl std::fmt::Display) -> io::Error {

@@ -114,9 +114,6 @@ fn read_stage<R: ar::Resolver + 'static>(
         .open(root)
         .map_err(|e| open_error(&e, &seen, reread))?;
     let refusal = &seen.refusal;
-    if let Some(error) = stage.composition_errors().first() {
-        return Err(one_line(&format!("the stage does not compose: {error}")).into());
-    }
     let (up_axis, meters_per_unit) = stage_units(&stage)?;
     let mut reading = Reading::default();
     let mut paths = Vec::new();
@@ -129,6 +126,10 @@ fn read_stage<R: ar::Resolver + 'static>(
         Some(refused) => GroomError::from(refused.clone()),
         None => e,
     })?;
+    // Arcs are composed as prims are read: their errors are known now.
+    if let Some(error) = stage.composition_errors().first() {
+        return Err(one_line(&format!("the stage does not compose: {error}")).into());
+    }
     groom_of(reading, up_axis, meters_per_unit)
 }
 

@@ -47,6 +47,7 @@ pub struct Bounded<R> {
     inner: R,
     bytes_read: Cell<u64>,
     layers_read: Cell<usize>,
+    opened: RefCell<std::collections::HashSet<String>>,
     seen: Rc<Seen>,
 }
 
@@ -56,6 +57,7 @@ impl<R: Resolver> Bounded<R> {
             inner,
             bytes_read: Cell::new(0),
             layers_read: Cell::new(0),
+            opened: RefCell::default(),
             seen,
         }
     }
@@ -84,13 +86,19 @@ impl<R: Resolver> Resolver for Bounded<R> {
 
     fn open_asset(&self, resolved_path: &ResolvedPath) -> io::Result<Box<dyn Asset>> {
         let mut asset = self.inner.open_asset(resolved_path)?;
-        let layers = self.layers_read.get() + 1;
+        // openusd 0.6 opens the root layer twice (once for its expression
+        // variables): a layer read again is not counted again.
+        let first_read = self.opened.borrow_mut().insert(resolved_path.to_string());
+        let size = asset.size()?;
+        let layers = self.layers_read.get() + usize::from(first_read);
         self.layers_read.set(layers);
         if layers > MAX_LAYERS {
             return Err(self.refuse(format!("the stage composes more than {MAX_LAYERS} layers")));
         }
-        let size = asset.size()?;
-        let total = self.bytes_read.get().saturating_add(size);
+        let total = self
+            .bytes_read
+            .get()
+            .saturating_add(if first_read { size } else { 0 });
         if total > MAX_GROOM_BYTES {
             return Err(self.refuse(format!(
                 "its layers are {total} bytes together, over the {MAX_GROOM_BYTES}-byte limit of a groom"

@@ -1,0 +1,276 @@
+//! Grooms in every format hairmesh reads: USD text, binary and packaged
+//! (ours, and what Pixar's USD reads back), USD composition (a layer that
+//! references another, sublayers, payloads), time samples, TressFX `.tfx`
+//! and USC-HairSalon `.data`, each read as the same strands as the `.usda`
+//! of the same groom; and the bound on memory reading a large layer.
+
+mod common;
+
+use common::{hairmesh, scratch, stderr, stdout, usd_python};
+use glam::Vec3;
+use hairmesh::formats::{self, groom::Groom, GroomReading};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Exports `look` (`count` strands) to `out`.
+fn export(look: &str, count: u32, out: &Path) {
+    let out = hairmesh(&[
+        "export",
+        "--preset",
+        look,
+        "--set",
+        &format!("strands.count={count}"),
+        "--set",
+        "strands.segments=8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
+/// A groom file read and placed in Y-up centimetres as `hairmesh` does.
+fn placed(path: &Path, reading: &GroomReading) -> Groom {
+    let (groom, _) = formats::read_groom_placed(path, reading)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    groom
+}
+
+/// Asserts two grooms hold the same strands: counts equal, points within
+/// 1e-5 of the groom's size.
+fn assert_same_strands(a: &Groom, b: &Groom, what: &str) {
+    assert_eq!(a.counts, b.counts, "{what}: counts");
+    let (min, max) = a.bounds();
+    let tolerance = 1e-5 * (max - min).length();
+    let worst = a
+        .points
+        .iter()
+        .zip(&b.points)
+        .map(|(p, q)| p.distance(*q))
+        .fold(0.0f32, f32::max);
+    assert!(worst <= tolerance, "{what}: points differ by {worst} cm");
+}
+
+#[test]
+fn every_groom_format_reads_as_the_same_strands() {
+    let dir = scratch("grooms");
+    let usda = dir.join("look.usda");
+    export("wavy", 300, &usda);
+    let reading = GroomReading::default();
+    let reference = placed(&usda, &reading);
+    assert_eq!(reference.strand_count(), 300);
+    let mut files: Vec<(PathBuf, GroomReading)> = Vec::new();
+    let usdz = dir.join("look.usdz");
+    export("wavy", 300, &usdz);
+    files.push((usdz, reading));
+    // A layer that references the export, one that sublayers it, one
+    // that loads it as a payload: composition, followed from disk.
+    let layers = [
+        (
+            "referencing.usda",
+            "def \"hair\" (\n    references = @./look.usda@</hair>\n)\n{\n}\n",
+        ),
+        (
+            "payload.usda",
+            "def \"hair\" (\n    payload = @./look.usdz@</hair>\n)\n{\n}\n",
+        ),
+    ];
+    for (name, body) in layers {
+        let path = dir.join(name);
+        std::fs::write(
+            &path,
+            format!("#usda 1.0\n(\n    metersPerUnit = 0.01\n    upAxis = \"Y\"\n)\n\n{body}"),
+        )
+        .unwrap();
+        files.push((path, reading));
+    }
+    let sublayer = dir.join("sublayer.usda");
+    std::fs::write(
+        &sublayer,
+        "#usda 1.0\n(\n    subLayers = [@./look.usdz@]\n)\n",
+    )
+    .unwrap();
+    files.push((sublayer, reading));
+    // TressFX (no units: taken as cm) and USC-HairSalon (metres).
+    let strands = reference.counts[0];
+    let tfx = dir.join("look.tfx");
+    std::fs::write(&tfx, formats::tfx::write_tfx(&reference.points, strands)).unwrap();
+    files.push((tfx, reading));
+    let data = dir.join("look.data");
+    let metres: Vec<Vec3> = reference.points.iter().map(|p| *p / 100.0).collect();
+    std::fs::write(
+        &data,
+        formats::hairsalon::write_data(&metres, &reference.counts),
+    )
+    .unwrap();
+    files.push((data, reading));
+    for (path, reading) in &files {
+        let groom = placed(path, reading);
+        assert_same_strands(&reference, &groom, &path.display().to_string());
+        // And the command line reads it too.
+        let out = hairmesh(&["groom", path.to_str().unwrap()]);
+        assert!(out.status.success(), "{}: {}", path.display(), stderr(&out));
+        assert!(stdout(&out).contains("300 strands"), "{}", stdout(&out));
+    }
+    // An arc to a file that is not there names it.
+    let dangling = dir.join("dangling.usda");
+    std::fs::write(
+        &dangling,
+        "#usda 1.0\ndef \"hair\" (\n    references = @./missing.usda@</hair>\n)\n{\n}\n",
+    )
+    .unwrap();
+    let out = hairmesh(&["groom", dangling.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("missing.usda"), "{}", stderr(&out));
+    assert_eq!(
+        stderr(&out).trim_end().lines().count(),
+        1,
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn pixars_usd_reads_the_packaged_export_as_the_text_one() {
+    let dir = scratch("usd-binary");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/read_usda.py");
+    let report = |path: &Path| -> serde_json::Value {
+        let read = Command::new(usd_python())
+            .arg(&script)
+            .arg(path)
+            .output()
+            .expect("run usd-core");
+        assert!(
+            read.status.success(),
+            "{}: {}",
+            path.display(),
+            stderr(&read)
+        );
+        serde_json::from_slice(&read.stdout).expect("JSON report")
+    };
+    let text = dir.join("look.usda");
+    export("curly", 200, &text);
+    let expected = report(&text);
+    assert_eq!(
+        expected["curves"][0]["counts"].as_array().unwrap().len(),
+        200
+    );
+    let path = dir.join("look.usdz");
+    export("curly", 200, &path);
+    assert_eq!(
+        report(&path),
+        expected,
+        "usd-core reads the package as the text layer"
+    );
+    // Binary USD is refused before any work, with the reason.
+    let usdc = dir.join("look.usdc");
+    let out = hairmesh(&["export", "--out", usdc.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("binary .usdc is not written"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!usdc.exists());
+    // What Pixar's USD writes as binary reads as the same strands.
+    let convert = Command::new(usd_python())
+        .args([
+            "-c",
+            "import sys; from pxr import Sdf; Sdf.Layer.FindOrOpen(sys.argv[1]).Export(sys.argv[2])",
+        ])
+        .arg(&text)
+        .arg(&usdc)
+        .output()
+        .expect("run usd-core");
+    assert!(convert.status.success(), "{}", stderr(&convert));
+    assert!(std::fs::read(&usdc).unwrap().starts_with(b"PXR-USDC"));
+    let reading = GroomReading::default();
+    assert_same_strands(
+        &placed(&text, &reading),
+        &placed(&usdc, &reading),
+        "usd-core's .usdc",
+    );
+}
+
+#[test]
+fn animated_curves_are_read_at_the_time_code_asked() {
+    let dir = scratch("time-code");
+    let path = dir.join("animated.usda");
+    std::fs::write(
+        &path,
+        "#usda 1.0\n(\n    metersPerUnit = 0.01\n    upAxis = \"Y\"\n)\ndef BasisCurves \"hair\"\n{\n    uniform token type = \"linear\"\n    int[] curveVertexCounts = [2]\n    point3f[] points.timeSamples = {\n        0: [(0, 0, 0), (0, -10, 0)],\n        10: [(0, 0, 0), (10, 0, 0)],\n    }\n}\n",
+    )
+    .unwrap();
+    let tip = |time_code: Option<f64>| {
+        let groom = placed(
+            &path,
+            &GroomReading {
+                time_code,
+                ..Default::default()
+            },
+        );
+        (groom.points[1], groom.notes)
+    };
+    let (earliest, notes) = tip(None);
+    assert_eq!(earliest, Vec3::new(0.0, -10.0, 0.0));
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("points has time samples; the one at time 0 is read")),
+        "{notes:?}"
+    );
+    assert_eq!(tip(Some(10.0)).0, Vec3::new(10.0, 0.0, 0.0));
+    // USD interpolates linearly between samples.
+    assert_eq!(tip(Some(5.0)).0, Vec3::new(5.0, -5.0, 0.0));
+    let out = hairmesh(&["groom", path.to_str().unwrap(), "--time-code", "10"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("to (10.00, 0.00, 0.00) cm"),
+        "{}",
+        stdout(&out)
+    );
+    let out = hairmesh(&["groom", path.to_str().unwrap(), "--time-code", "soon"]);
+    assert!(
+        stderr(&out).contains("expected a time code (a finite number), got \"soon\""),
+        "{}",
+        stderr(&out)
+    );
+}
+
+/// Reading a text layer takes at most 2.5 times its size in memory (the
+/// figure the formats page states; 2.2x measured at 900 MB), plus the
+/// program's own 64 MB. Measured by the kernel for the child process.
+#[test]
+fn reading_a_large_layer_stays_within_its_memory_bound() {
+    let dir = scratch("usd-memory");
+    let path = dir.join("large.usda");
+    let out = hairmesh(&[
+        "export",
+        "--preset",
+        "straight",
+        "--set",
+        "strands.count=12000",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let size = std::fs::metadata(&path).unwrap().len();
+    assert!(size > 10_000_000, "{size} bytes");
+    let out = Command::new("/usr/bin/time")
+        .args(["-f", "peak %M KB"])
+        .arg(env!("CARGO_BIN_EXE_hairmesh"))
+        .arg("groom")
+        .arg(&path)
+        .output()
+        .expect("/usr/bin/time (Debian's `time`, which .ci/run installs)");
+    assert!(out.status.success(), "{}", stderr(&out));
+    let peak_kb: u64 = stderr(&out)
+        .lines()
+        .find_map(|l| l.strip_prefix("peak ")?.strip_suffix(" KB")?.parse().ok())
+        .expect("the peak");
+    let peak = peak_kb * 1024;
+    let bound = size * 5 / 2 + (64 << 20);
+    assert!(
+        peak <= bound,
+        "{peak} bytes read {size} bytes: over {bound}"
+    );
+}
