@@ -1,0 +1,132 @@
+//! Blender 5.0 (`bpy`, Blender as a Python module) on our USD and we on
+//! Blender's: our `.usda` and `.usdz` import into Blender as Curves with the
+//! same curve count, points and radii; what Blender exports (`.usdc`, its
+//! default, and `.usda`) reads back in `hairmesh groom` with the same
+//! counts and bounds.
+//!
+//! `bpy` is a 1 GB install, so the test does not install it: `.ci/run`
+//! makes `target/bpy-venv` (Python 3.11, `bpy==5.0.1`). Without it the test
+//! shows as ignored, with the reason.
+
+mod common;
+
+use common::{hairmesh, scratch, stderr, stdout};
+use hairmesh::formats::{self, GroomReading};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The Blender release the test reads and writes with (`.ci/run` installs it).
+const BPY_VERSION: &str = "5.0.1";
+
+fn blender_python() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bpy-venv/bin/python")
+}
+
+/// Why the test cannot run here, if it cannot.
+fn missing_bpy() -> Option<String> {
+    let python = blender_python();
+    let version = Command::new(&python)
+        .args(["-c", "import bpy; print(bpy.app.version_string)"])
+        .output();
+    match version {
+        Ok(out) if out.status.success() => {
+            let found = String::from_utf8_lossy(&out.stdout).trim().to_string();
+            (found != BPY_VERSION)
+                .then(|| format!("{} has bpy {found}, not {BPY_VERSION}", python.display()))
+        }
+        _ => Some(format!(
+            "no bpy at {} (.ci/run installs bpy=={BPY_VERSION} with Python 3.11)",
+            python.display()
+        )),
+    }
+}
+
+/// Runs tests/blender_usd.py in Blender.
+fn blender(args: &[&Path], mode: &str) -> Vec<u8> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/blender_usd.py");
+    let out = Command::new(blender_python())
+        .arg(script)
+        .arg(mode)
+        .args(args)
+        .output()
+        .expect("run Blender's Python");
+    assert!(out.status.success(), "Blender {mode}: {}", stderr(&out));
+    out.stdout
+}
+
+fn round_trip() -> Result<(), libtest_mimic::Failed> {
+    let dir = scratch("blender");
+    let usda = dir.join("look.usda");
+    let usdz = dir.join("look.usdz");
+    for out in [&usda, &usdz] {
+        let out = hairmesh(&[
+            "export",
+            "--preset",
+            "wavy",
+            "--set",
+            "strands.count=300",
+            "--set",
+            "strands.segments=8",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let (ours, _) = formats::read_groom_placed(&usda, &GroomReading::default())?;
+    let (min, max) = ours.bounds();
+    let tolerance = 1e-5 * (max - min).length();
+    let widths = ours.widths.clone().expect("the export has widths");
+    for file in [&usda, &usdz] {
+        let printed = String::from_utf8(blender(&[file], "import"))?;
+        let last = printed.lines().last().unwrap_or_default();
+        let report: serde_json::Value = serde_json::from_str(last)?;
+        let objects = report.as_array().expect("a list");
+        assert_eq!(objects.len(), 1, "{}: one Curves object", file.display());
+        let object = &objects[0];
+        assert_eq!(object["curves"], 300, "{}", file.display());
+        let points: Vec<[f32; 3]> = serde_json::from_value(object["points"].clone())?;
+        let radii: Vec<f32> = serde_json::from_value(object["radii"].clone())?;
+        assert_eq!(points.len(), ours.points.len());
+        // In the object's own space Blender keeps the file's points (Y-up
+        // centimetres, as we wrote them); its transform turns them.
+        for (p, q) in points.iter().zip(&ours.points) {
+            let d = glam::Vec3::from_array(*p).distance(*q);
+            assert!(d <= tolerance, "{}: a point moved {d} cm", file.display());
+        }
+        for (r, w) in radii.iter().zip(&widths) {
+            assert!(
+                (r - w / 2.0).abs() <= 1e-7,
+                "{}: radius {r} for width {w}",
+                file.display()
+            );
+        }
+    }
+    // Blender's exports, binary (its default) and text, read back.
+    let back_usdc = dir.join("blender.usdc");
+    let back_usda = dir.join("blender.usda");
+    blender(&[&usda, &back_usdc, &back_usda], "export");
+    for file in [&back_usdc, &back_usda] {
+        let (theirs, _) = formats::read_groom_placed(file, &GroomReading::default())?;
+        assert_eq!(theirs.counts, ours.counts, "{}", file.display());
+        let (their_min, their_max) = theirs.bounds();
+        assert!(
+            (their_min - min).length() <= tolerance && (their_max - max).length() <= tolerance,
+            "{}: bounds {their_min}..{their_max}, ours {min}..{max}",
+            file.display()
+        );
+        let out = hairmesh(&["groom", file.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        assert!(stdout(&out).contains("300 strands"), "{}", stdout(&out));
+    }
+    Ok(())
+}
+
+fn main() {
+    let args = libtest_mimic::Arguments::from_args();
+    let mut trial = libtest_mimic::Trial::test("blender::usd_round_trip", round_trip);
+    if let Some(reason) = missing_bpy() {
+        println!("Blender tests ignored: {reason}");
+        trial = trial.with_ignored_flag(true);
+    }
+    libtest_mimic::run(&args, vec![trial]).exit();
+}
