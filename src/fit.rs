@@ -142,6 +142,13 @@ pub struct Fit {
 /// Arc length samples per strand the fit works with.
 const SAMPLES: usize = 33;
 
+/// Steps per cm of the grid the fitted hair mesh's positions are rounded
+/// to (10 µm): a hundredth of a strand's width and far below the fit's
+/// error, and it halves the hair mesh file (five significant digits
+/// instead of nine). Dividing the rounded count by it gives the f32
+/// nearest the decimal, which JSON then writes as that decimal.
+pub const POSITION_STEPS_PER_CM: f32 = 1000.0;
+
 /// Fits `groom` (placed in Y-up centimetres); `mesh_name` is what the
 /// preset's `hair_mesh` will say (the mesh file's path).
 /// `groom_bytes` is the groom file's size (for the report's size ratio).
@@ -185,7 +192,10 @@ pub fn fit(
         let path = mean_path(&strands, &uv, &buckets, at, cell);
         for (l, layer) in layers.iter_mut().enumerate() {
             let t = l as f32 / options.layers as f32;
-            layer.positions.push(sample(&path, t));
+            let p = sample(&path, t);
+            layer
+                .positions
+                .push((p * POSITION_STEPS_PER_CM).round() / POSITION_STEPS_PER_CM);
         }
     }
     let mut mesh = HairMesh::new(mesh_name.to_string(), faces, vertex_uv, layers).map_err(|e| {
@@ -886,8 +896,9 @@ fn measure(
     let diagonal = (max - min).length().max(1e-6) as f64;
     let error = symmetric_distance(&groom.points, &fitted) / diagonal;
     let root_error = symmetric_distance(&groom_roots, &fitted_roots) / diagonal;
+    // The files as written (the CLI corrects it for an OBJ hair mesh).
     let fitted_bytes =
-        (mesh.byte_size() + serde_json::to_string(preset).map_or(0, |j| j.len())) as u64;
+        (crate::hairmesh::file::to_json(mesh).len() + preset.to_json_pretty().len()) as u64;
     let (flow, _) = regenerate(mesh, &unstyled(preset), preset.strands.count);
     let fitted_tips = TipPairs::of_generated(&fitted, &flow, per_strand, pair_radius);
     let mut fitted_lines = fitted.chunks(per_strand);

@@ -1048,13 +1048,18 @@ fn fit_gives_back_the_known_looks() {
                 "{look}: tips gathered {fitted_gathering}, the groom's {groom_gathering}"
             );
         }
+        // What it wrote: a preset that names a valid hair mesh, and resolves.
+        let mesh_file = dir.join(format!("{look}-fit.hair-mesh.json"));
+        // The size the report states is the files' bytes on disk.
+        let preset_file = dir.join(format!("{look}-fit.json"));
+        let on_disk = std::fs::metadata(&mesh_file).unwrap().len()
+            + std::fs::metadata(&preset_file).unwrap().len();
+        assert_eq!(figure("fitted_bytes"), on_disk as f64, "{look}");
         assert!(
-            figure("size_ratio") >= 300.0,
+            figure("size_ratio") >= 200.0,
             "{look}: only {}x smaller",
             figure("size_ratio")
         );
-        // What it wrote: a preset that names a valid hair mesh, and resolves.
-        let mesh_file = dir.join(format!("{look}-fit.hair-mesh.json"));
         assert!(
             mesh_file.exists(),
             "the hair mesh is written beside the preset"

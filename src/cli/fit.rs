@@ -70,10 +70,13 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
     eprintln!("{}", groom.describe(&placement));
     let mesh_name = mesh_path.to_string_lossy().into_owned();
     let groom_bytes = std::fs::metadata(&args.groom).map_or(0, |m| m.len());
-    let fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
+    let mut fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
     // Both files or neither: the preset names the hair mesh.
     let mesh_text = crate::formats::hair_mesh_text(&fitted.mesh, &mesh_path);
     let preset_text = fitted.preset.to_json_pretty();
+    // The report's size is the bytes on disk.
+    fitted.report.fitted_bytes = (mesh_text.len() + preset_text.len()) as u64;
+    fitted.report.size_ratio = groom_bytes as f64 / fitted.report.fitted_bytes.max(1) as f64;
     files::write_all_atomically(&[
         (mesh_path.as_path(), mesh_text.as_bytes()),
         (preset_path.as_path(), preset_text.as_bytes()),
@@ -111,7 +114,7 @@ fn report_text(fitted: &Fit, mesh_path: &Path, preset_path: &Path) -> String {
     let _ = writeln!(out, "root error     {:.2}%", r.root_error * 100.0);
     let _ = writeln!(
         out,
-        "size           {:.0}x smaller ({} bytes of groom file; {} of preset and hair mesh data)",
+        "size           {:.0}x smaller ({} bytes of groom file; {} of preset and hair mesh files)",
         r.size_ratio, r.groom_bytes, r.fitted_bytes
     );
     let _ = writeln!(

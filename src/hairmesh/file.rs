@@ -9,7 +9,7 @@
 //!   "faces": [[0, 1, 5, 4], [1, 2, 5]],
 //!   "uv": [[0.0, 0.0], [0.5, 0.0], ...],
 //!   "layers": [
-//!     { "positions": [[x, y, z], ...], "w": [0.0, 0.0, ...] },
+//!     { "w": [0.0, 0.0, ...], "positions": [[x, y, z], ...] },
 //!     ...
 //!   ]
 //! }
@@ -22,7 +22,7 @@
 //! layer's index divided by the last index (uniform steps). Unknown fields are
 //! rejected by name, and the loaded mesh is validated ([`super::HairMesh::validate`]).
 
-use super::{Face, HairMesh, Layer, MeshError, Tie, NO_CORNER};
+use super::{HairMesh, Layer, MeshError, Tie, NO_CORNER};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -160,36 +160,62 @@ pub fn load(path: &Path) -> Result<HairMesh, FileError> {
     from_json(&text)
 }
 
-/// Writes `mesh` in the version-1 format (w always written out).
+/// Writes `mesh` in the version-1 format, compactly: one face, uv or
+/// vertex a line, numbers in their shortest form that reads back to the
+/// same f32 (so the file loads bit for bit), and `w` left out of a layer
+/// whose steps are the uniform default it reads back as.
 pub fn to_json(mesh: &HairMesh) -> String {
-    let file = HairMeshFile {
-        format: FORMAT.into(),
-        version: VERSION,
-        name: mesh.name.clone(),
-        unit: default_unit(),
-        faces: mesh
-            .faces
-            .iter()
-            .map(|face: &Face| super::face_corners(face).to_vec())
-            .collect(),
-        uv: mesh.uv.iter().map(|uv| uv.to_array()).collect(),
-        layers: mesh
-            .layers
-            .iter()
-            .map(|layer| LayerFile {
-                positions: layer.positions.iter().map(|p| p.to_array()).collect(),
-                w: Some(layer.w.clone()),
-            })
-            .collect(),
-        ties: mesh
-            .ties
-            .iter()
-            .map(|tie| TieFile {
+    use std::fmt::Write;
+    fn json(value: impl Serialize) -> String {
+        serde_json::to_string(&value).expect("hair mesh serialization cannot fail")
+    }
+    /// `[`, one item a line (not indented: a hair mesh has thousands of
+    /// them), `]`.
+    fn rows(out: &mut String, items: impl Iterator<Item = String>) {
+        let items: Vec<String> = items.collect();
+        let _ = write!(out, "[\n{}\n]", items.join(",\n"));
+    }
+    let mut out = String::from("{\n");
+    let _ = writeln!(out, "  \"format\": {},", json(FORMAT));
+    let _ = writeln!(out, "  \"version\": {VERSION},");
+    let _ = writeln!(out, "  \"name\": {},", json(&mesh.name));
+    let _ = writeln!(out, "  \"unit\": {},", json(default_unit()));
+    out.push_str("  \"faces\": ");
+    rows(
+        &mut out,
+        mesh.faces.iter().map(|f| json(super::face_corners(f))),
+    );
+    out.push_str(",\n  \"uv\": ");
+    rows(&mut out, mesh.uv.iter().map(|uv| json(uv.to_array())));
+    out.push_str(",\n  \"layers\": [\n");
+    let last = (mesh.layers.len() - 1) as f32;
+    for (index, layer) in mesh.layers.iter().enumerate() {
+        let uniform = layer.w.iter().all(|&w| w == index as f32 / last);
+        out.push_str("    {");
+        if !uniform {
+            let _ = write!(out, "\"w\": {}, ", json(&layer.w));
+        }
+        out.push_str("\"positions\": ");
+        rows(&mut out, layer.positions.iter().map(|p| json(p.to_array())));
+        out.push('}');
+        out.push_str(if index + 1 < mesh.layers.len() {
+            ",\n"
+        } else {
+            "\n"
+        });
+    }
+    out.push_str("  ]");
+    if !mesh.ties.is_empty() {
+        let ties = mesh.ties.iter().map(|tie| {
+            json(TieFile {
                 centre: tie.centre.to_array(),
                 axis: tie.axis.to_array(),
                 radius: tie.radius,
             })
-            .collect(),
-    };
-    serde_json::to_string_pretty(&file).expect("hair mesh serialization cannot fail")
+        });
+        out.push_str(",\n  \"ties\": ");
+        rows(&mut out, ties);
+    }
+    out.push_str("\n}\n");
+    out
 }
