@@ -67,8 +67,9 @@ crate::message_error!(
 pub struct FitOptions {
     /// Layers after the root layer.
     pub layers: u32,
-    /// Root layer faces to aim for.
-    pub faces: u32,
+    /// Root layer faces to aim for; `None`: chosen from the groom
+    /// ([`AUTOMATIC_FACES`] at most, fewer for small or flat grooms).
+    pub faces: Option<u32>,
     /// Push each column outside the built-in head (for grooms made on it).
     pub head: bool,
 }
@@ -77,7 +78,7 @@ impl Default for FitOptions {
     fn default() -> Self {
         FitOptions {
             layers: 6,
-            faces: 300,
+            faces: None,
             // A groom from elsewhere was not made on the built-in head.
             head: false,
         }
@@ -94,8 +95,8 @@ impl FitOptions {
             )
             .into());
         }
-        if !(4..=20_000).contains(&self.faces) {
-            return Err(format!("--faces {}: aim for 4..=20000 faces", self.faces).into());
+        if let Some(faces) = self.faces.filter(|f| !(4..=20_000).contains(f)) {
+            return Err(format!("--faces {faces}: aim for 4..=20000 faces").into());
         }
         Ok(())
     }
@@ -139,6 +140,10 @@ pub struct Fit {
     pub report: FitReport,
 }
 
+/// The most root layer faces an automatic fit aims for (the paper's
+/// models have about 300).
+pub const AUTOMATIC_FACES: u32 = 300;
+
 /// Arc length samples per strand the fit works with.
 const SAMPLES: usize = 33;
 
@@ -159,48 +164,16 @@ pub fn fit(
     groom_bytes: u64,
 ) -> Result<Fit, FitError> {
     options.validate()?;
-    let strands = resample_strands(groom);
-    if strands.len() < 16 {
-        return Err(format!(
-            "a groom of {} strands is too few to fit (16 at least)",
-            strands.len()
-        )
-        .into());
-    }
+    let strands = fittable_strands(groom)?;
     let roots: Vec<Vec3> = strands.iter().map(|s| s[0]).collect();
     let uv = root_uv(&roots)?;
-    let grid = choose_grid(&uv, options.faces);
-    let buckets = Buckets::new(&uv, grid);
-    let cell = 1.0 / grid as f32;
-
-    let RootLayer {
-        faces,
-        vertex_uv,
+    let FittedMesh {
+        mut mesh,
+        buckets,
+        grid,
         face_of_cell,
-    } = root_layer(&buckets, grid);
-    // Faces wound counter-clockwise seen from outside (the generator does
-    // not care, the head's scalp tint and the validation of areas do not
-    // either): keep the uv orientation.
-    let layer_count = options.layers as usize + 1;
-    let mut layers: Vec<Layer> = (0..layer_count)
-        .map(|l| Layer {
-            positions: Vec::with_capacity(vertex_uv.len()),
-            w: vec![l as f32 / options.layers as f32; vertex_uv.len()],
-        })
-        .collect();
-    for &at in &vertex_uv {
-        let path = mean_path(&strands, &uv, &buckets, at, cell);
-        for (l, layer) in layers.iter_mut().enumerate() {
-            let t = l as f32 / options.layers as f32;
-            let p = sample(&path, t);
-            layer
-                .positions
-                .push((p * POSITION_STEPS_PER_CM).round() / POSITION_STEPS_PER_CM);
-        }
-    }
-    let mut mesh = HairMesh::new(mesh_name.to_string(), faces, vertex_uv, layers).map_err(|e| {
-        format!("the fitted hair mesh is not valid ({e}); try fewer --faces or --layers")
-    })?;
+    } = fitted_mesh(&strands, &uv, options, mesh_name)?;
+    let cell = 1.0 / grid as f32;
     if options.head {
         crate::hairmesh::builtin::push_columns_outside_head(&mut mesh);
     }
@@ -243,6 +216,122 @@ pub fn fit(
         mesh,
         preset,
         report,
+    })
+}
+
+/// The strands a fit can use: resampled evenly, those with no length
+/// left out; refused with the reason when too few are left.
+fn fittable_strands(groom: &Groom) -> Result<Vec<Vec<Vec3>>, FitError> {
+    let (min, max) = groom.bounds();
+    let size = (max - min).length();
+    if groom.strand_count() == 0 {
+        return Err("the groom has no strand of two points or more: nothing to fit".into());
+    }
+    if size.is_nan() || size <= 1e-4 {
+        return Err(format!(
+            "every point of the groom is at one position ({:?}): nothing to fit",
+            min.to_array()
+        )
+        .into());
+    }
+    let kept: Vec<&[Vec3]> = groom
+        .strands()
+        .filter(|points| points.windows(2).map(|p| p[0].distance(p[1])).sum::<f32>() > 1e-6 * size)
+        .collect();
+    if kept.is_empty() {
+        return Err(
+            "every strand of the groom has no length (its points at one position): nothing to fit"
+                .into(),
+        );
+    }
+    if kept.len() < 16 {
+        return Err(format!(
+            "a groom of {} strands with a length is too few to fit (16 at least)",
+            kept.len()
+        )
+        .into());
+    }
+    Ok(kept
+        .into_iter()
+        .map(|points| resample_evenly(points, &arc_lengths(points), SAMPLES))
+        .collect())
+}
+
+/// The fitted hair mesh and the grid its root layer was made on.
+struct FittedMesh {
+    mesh: HairMesh,
+    buckets: Buckets,
+    grid: u32,
+    /// The face of each grid cell (row-major), `u32::MAX` where none.
+    face_of_cell: Vec<u32>,
+}
+
+/// The hair mesh at the face count asked, or (automatic) at the most faces
+/// up to [`AUTOMATIC_FACES`] that give a valid mesh: a small or flat groom
+/// leaves cells too thin at 300 faces, so the count halves until the mesh
+/// holds (and is at most an eighth of the strands).
+fn fitted_mesh(
+    strands: &[Vec<Vec3>],
+    uv: &[Vec2],
+    options: &FitOptions,
+    mesh_name: &str,
+) -> Result<FittedMesh, FitError> {
+    let mut faces = options
+        .faces
+        .unwrap_or_else(|| AUTOMATIC_FACES.min(strands.len() as u32 / 8).max(4));
+    loop {
+        match mesh_at(strands, uv, faces, options.layers, mesh_name) {
+            Ok(fitted) => return Ok(fitted),
+            Err(_) if options.faces.is_none() && faces > 4 => faces = (faces / 2).max(4),
+            Err(e) if options.faces.is_some() => {
+                return Err(format!("the fitted hair mesh is not valid ({e}); try fewer --faces or --layers, or leave --faces out").into())
+            }
+            Err(e) => {
+                return Err(format!("no hair mesh of 4 faces or more fits this groom ({e})").into())
+            }
+        }
+    }
+}
+
+/// The hair mesh of about `faces` root faces and `layers` layers after the
+/// root, each column the mean path of the strands around its vertex.
+fn mesh_at(
+    strands: &[Vec<Vec3>],
+    uv: &[Vec2],
+    faces: u32,
+    layers: u32,
+    mesh_name: &str,
+) -> Result<FittedMesh, crate::hairmesh::MeshError> {
+    let grid = choose_grid(uv, faces);
+    let buckets = Buckets::new(uv, grid);
+    let cell = 1.0 / grid as f32;
+    let RootLayer {
+        faces,
+        vertex_uv,
+        face_of_cell,
+    } = root_layer(&buckets, grid);
+    let layer_count = layers as usize + 1;
+    let mut mesh_layers: Vec<Layer> = (0..layer_count)
+        .map(|l| Layer {
+            positions: Vec::with_capacity(vertex_uv.len()),
+            w: vec![l as f32 / layers as f32; vertex_uv.len()],
+        })
+        .collect();
+    for &at in &vertex_uv {
+        let path = mean_path(strands, uv, &buckets, at, cell);
+        for (l, layer) in mesh_layers.iter_mut().enumerate() {
+            let p = sample(&path, l as f32 / layers as f32);
+            layer
+                .positions
+                .push((p * POSITION_STEPS_PER_CM).round() / POSITION_STEPS_PER_CM);
+        }
+    }
+    let mesh = HairMesh::new(mesh_name.to_string(), faces, vertex_uv, mesh_layers)?;
+    Ok(FittedMesh {
+        mesh,
+        buckets,
+        grid,
+        face_of_cell,
     })
 }
 
@@ -289,14 +378,6 @@ fn root_layer(buckets: &Buckets, grid: u32) -> RootLayer {
         vertex_uv,
         face_of_cell,
     }
-}
-
-/// Every strand at [`SAMPLES`] points evenly along its length.
-fn resample_strands(groom: &Groom) -> Vec<Vec<Vec3>> {
-    groom
-        .strands()
-        .map(|points| resample_evenly(points, &arc_lengths(points), SAMPLES))
-        .collect()
 }
 
 /// A point of an evenly sampled path at fraction `t` of its length.
@@ -372,11 +453,22 @@ fn root_uv(roots: &[Vec3]) -> Result<Vec<Vec2>, FitError> {
                 let q = p.as_dvec3() - centroid;
                 covariance += glam::DMat3::from_cols(q * q.x, q * q.y, q * q.z);
             }
-            let e1 = power_iteration(covariance, glam::DVec3::X);
+            let e1 = power_iteration(covariance, largest_column(covariance));
             let deflated = covariance
                 - glam::DMat3::from_cols(e1 * e1.x, e1 * e1.y, e1 * e1.z)
                     * (covariance * e1).dot(e1);
-            let e2 = power_iteration(deflated, e1.any_orthonormal_vector());
+            // Started from the deflated matrix's own largest column: a start
+            // orthogonal to the second direction (as any fixed vector can be,
+            // for a square patch with two equal variances) would never reach it.
+            let start = largest_column(deflated);
+            let e2 = power_iteration(
+                deflated,
+                if start.length_squared() > 0.0 {
+                    start
+                } else {
+                    e1.any_orthonormal_vector()
+                },
+            );
             roots
                 .iter()
                 .map(|p| {
@@ -401,6 +493,15 @@ fn root_uv(roots: &[Vec3]) -> Result<Vec<Vec2>, FitError> {
         .iter()
         .map(|p| (*p - min) * scale + offset)
         .collect())
+}
+
+/// The column of `m` of largest length (a start for power iteration that
+/// is not orthogonal to `m`'s leading eigenvector).
+fn largest_column(m: glam::DMat3) -> glam::DVec3 {
+    [m.x_axis, m.y_axis, m.z_axis]
+        .into_iter()
+        .max_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
+        .unwrap_or(glam::DVec3::X)
 }
 
 fn power_iteration(m: glam::DMat3, start: glam::DVec3) -> glam::DVec3 {

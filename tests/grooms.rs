@@ -274,3 +274,93 @@ fn reading_a_large_layer_stays_within_its_memory_bound() {
         "{peak} bytes read {size} bytes: over {bound}"
     );
 }
+
+/// Strands hanging 10 cm down (-y) from roots on a grid in the xz plane,
+/// `n` x `n` of them, 1 cm apart, as a `.data` file (read with --scale 1).
+fn patch(n: usize, waves: bool) -> (Vec<Vec3>, Vec<u32>) {
+    let mut points = Vec::new();
+    for i in 0..n * n {
+        let root = Vec3::new((i % n) as f32, 0.0, (i / n) as f32);
+        for k in 0..12 {
+            let t = k as f32 / 11.0;
+            let wave = if waves { (t * 12.0).sin() * 0.3 } else { 0.0 };
+            points.push(root + Vec3::new(wave, -10.0 * t, 0.0));
+        }
+    }
+    (points, vec![12; n * n])
+}
+
+fn fit(dir: &Path, name: &str, points: &[Vec3], counts: &[u32]) -> std::process::Output {
+    let groom = dir.join(format!("{name}.data"));
+    std::fs::write(&groom, formats::hairsalon::write_data(points, counts)).unwrap();
+    let out = dir.join(format!("{name}.json"));
+    hairmesh(&[
+        "fit",
+        groom.to_str().unwrap(),
+        "--scale",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ])
+}
+
+/// Without `--faces` the fit chooses a face count that works: small grooms,
+/// flat patches and grooms with every strand twice fit (at 300 faces they
+/// failed on a degenerate face); a groom with nothing to fit is refused
+/// with the reason, and nothing is written.
+#[test]
+fn fit_works_on_small_and_flat_grooms_and_refuses_empty_ones() {
+    let dir = scratch("fit-small");
+    let (points, counts) = patch(10, false);
+    let (wavy, wavy_counts) = patch(10, true);
+    let twice: Vec<Vec3> = wavy.chunks(12).flat_map(|s| [s, s].concat()).collect();
+    for (name, points, counts) in [
+        ("patch", points.clone(), counts.clone()),
+        ("wavy", wavy.clone(), wavy_counts.clone()),
+        ("twice", twice, vec![12; 200]),
+    ] {
+        let out = fit(&dir, name, &points, &counts);
+        assert!(out.status.success(), "{name}: {}", stderr(&out));
+        let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let faces = report["faces"].as_u64().unwrap();
+        assert!((4..300).contains(&faces), "{name}: {faces} faces");
+        assert!(report["error"].as_f64().unwrap() < 0.05, "{name}: {report}");
+    }
+    let root = Vec3::new(1.0, 2.0, 3.0);
+    let refused = [
+        (
+            "no-length",
+            vec![root; 3 * 50],
+            vec![3; 50],
+            "every point of the groom is at one position",
+        ),
+        (
+            "some-length",
+            (0..150)
+                .map(|i| Vec3::new(i as f32 / 3.0, 0.0, 0.0).floor())
+                .collect(),
+            vec![3; 50],
+            "every strand of the groom has no length",
+        ),
+        (
+            "single-points",
+            points[..100].to_vec(),
+            vec![1; 100],
+            "no strand of two points or more",
+        ),
+    ];
+    for (name, points, counts, expected) in refused {
+        let out = fit(&dir, name, &points, &counts);
+        assert!(!out.status.success(), "{name} should be refused");
+        // The groom's description, then one line of error.
+        let err = stderr(&out);
+        let last = err.trim_end().lines().last().unwrap_or_default();
+        assert!(
+            last.starts_with("error: ") && last.contains(expected),
+            "{name}: {err}"
+        );
+        assert_eq!(err.matches("error").count(), 1, "{name}: {err}");
+        assert!(!dir.join(format!("{name}.json")).exists());
+    }
+}

@@ -22,9 +22,10 @@ pub struct FitArgs {
     /// Layers after the root layer.
     #[arg(long, default_value_t = FitOptions::default().layers, allow_hyphen_values = true)]
     layers: u32,
-    /// Root layer faces to aim for.
-    #[arg(long, default_value_t = FitOptions::default().faces, allow_hyphen_values = true)]
-    faces: u32,
+    /// Root layer faces to aim for (default: chosen from the groom, 300 at
+    /// most, fewer for small or flat grooms).
+    #[arg(long, allow_hyphen_values = true)]
+    faces: Option<u32>,
     #[command(flatten)]
     reading: GroomFileArgs,
     /// Push the hair mesh's columns outside the built-in head (for grooms

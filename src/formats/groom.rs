@@ -156,7 +156,12 @@ impl Groom {
             ));
         }
         if groom.counts.is_empty() {
-            return Err("no strands".into());
+            return Err(if single > 0 {
+                format!("no strand of two points or more ({single} of a single point): nothing to draw or fit")
+            } else {
+                "no strands".to_string()
+            }
+            .into());
         }
         Ok(groom)
     }
@@ -460,7 +465,10 @@ mod tests {
         let e = Groom::new("t", points, vec![2, 2], None).unwrap_err();
         assert!(e.contains("point 1 of strand 1"), "{e}");
         let e = Groom::new("t", vec![Vec3::ZERO; 1], vec![1], None).unwrap_err();
-        assert_eq!(e, "no strands");
+        assert!(
+            e.contains("no strand of two points or more (1 of a single point)"),
+            "{e}"
+        );
     }
 
     #[test]
