@@ -17,8 +17,13 @@
 //! * an accepted groom has counts that add up and finite points, and places
 //!   and resamples for drawing into finite vertices.
 //!
-//! The `.hair` target mutates bytes (a binary format: header fields,
-//! array values, cuts); the others mutate text.
+//! The binary targets (`.hair`, TressFX `.tfx`, USC-HairSalon `.data`,
+//! binary USD `.usdc` and packaged `.usdz`) mutate bytes: header fields,
+//! array values, cuts. The others mutate text, and USD text is also
+//! generated from its grammar ([`structured_usda`]): prims nested to random
+//! depths (past the reader's limit too), curves with random counts, bases,
+//! wraps and width interpolations, time samples, arcs to files that do not
+//! exist. Every refusal must be one line.
 //!
 //! A failing input is written to `target/fuzz-failures/` and named in the
 //! failure message; keep it under `tests/data/fuzz/<target>/`, where
@@ -31,7 +36,7 @@
 
 use hairmesh::app::url::{decode, encode};
 use hairmesh::formats::groom::Groom;
-use hairmesh::formats::{cyhair, obj, usd, StrandExport};
+use hairmesh::formats::{cyhair, hairsalon, obj, tfx, usd, StrandExport};
 use hairmesh::generate::{generate, GeneratorInputs};
 use hairmesh::hairmesh::{builtin, file, HairMesh, MAX_COORDINATE};
 use hairmesh::preset::{builtin_preset, builtin_presets, Preset};
@@ -227,8 +232,12 @@ fn obj_target(text: &str) -> Result<bool, String> {
 fn check_groom(
     parsed: Result<Groom, hairmesh::formats::groom::GroomError>,
 ) -> Result<bool, String> {
-    let Ok(mut groom) = parsed else {
-        return Ok(false);
+    let mut groom = match parsed {
+        Ok(groom) => groom,
+        Err(e) if e.contains('\n') => {
+            return Err(format!("a refusal of more than one line: {e:?}"))
+        }
+        Err(_) => return Ok(false),
     };
     let total: u64 = groom.counts.iter().map(|&c| c as u64).sum();
     if total != groom.points.len() as u64 || groom.counts.iter().any(|&c| c < 2) {
@@ -458,15 +467,21 @@ fn mutate_bytes(seed: &[u8], rng: &mut Rng) -> Vec<u8> {
     bytes
 }
 
-#[test]
-fn mutated_hair_files_are_refused_or_hold_up() {
+/// Mutates `seeds` `cases` times and reads each with `read`: a panic, an
+/// accepted groom that breaks its promises or a refusal of more than one
+/// line fails, with the input kept.
+fn fuzz_bytes(
+    name: &str,
+    seeds: &[Vec<u8>],
+    read: fn(&[u8]) -> Result<Groom, hairmesh::formats::groom::GroomError>,
+    seed_offset: u64,
+) {
     let cases = env_number("HAIRMESH_FUZZ_CASES", 1500);
-    let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ 0x66);
-    let seed = hair_seed();
+    let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ seed_offset);
     let mut accepted = 0;
     for case in 0..cases {
-        let input = mutate_bytes(&seed, &mut rng);
-        let outcome = catch_unwind(AssertUnwindSafe(|| check_groom(cyhair::read_hair(&input))))
+        let input = mutate_bytes(&seeds[rng.below(seeds.len())], &mut rng);
+        let outcome = catch_unwind(AssertUnwindSafe(|| check_groom(read(&input))))
             .unwrap_or_else(|_| Err("panicked".into()));
         match outcome {
             Ok(true) => accepted += 1,
@@ -474,19 +489,86 @@ fn mutated_hair_files_are_refused_or_hold_up() {
             Err(problem) => {
                 let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
                 std::fs::create_dir_all(&dir).expect("failure directory");
-                let kept = dir.join(format!("hair-{case}.hair"));
+                let kept = dir.join(format!("{name}-{case}.bin"));
                 std::fs::write(&kept, &input).expect("keep the failing input");
-                panic!(
-                    "hair case {case}: {problem}\ninput kept in {}",
-                    kept.display()
-                );
+                panic!("{name} case {case}: {problem}\ninput kept in {}; add it to tests/data/fuzz/{name}/", kept.display());
             }
         }
     }
     assert!(
         accepted * 10 >= cases,
-        "hair: only {accepted} of {cases} mutated files were accepted"
+        "{name}: only {accepted} of {cases} mutated files were accepted"
     );
+}
+
+/// Points and counts of a small look, for the binary seeds.
+fn seed_strands() -> (Vec<glam::Vec3>, u32) {
+    let mut preset = builtin_preset("wavy").expect("built-in");
+    preset.strands.count = 12;
+    preset.strands.segments = 5;
+    let mesh = hairmesh::formats::preset_hair_mesh(&preset).expect("built-in mesh");
+    let vertices = generate(&GeneratorInputs::new(&mesh, &preset));
+    (
+        vertices
+            .iter()
+            .map(|v| glam::Vec3::from(v.position))
+            .collect(),
+        6,
+    )
+}
+
+fn read_usd(bytes: &[u8]) -> Result<Groom, hairmesh::formats::groom::GroomError> {
+    usd::read_usd_bytes(bytes.to_vec(), &Default::default())
+}
+
+#[test]
+fn mutated_hair_files_are_refused_or_hold_up() {
+    fuzz_bytes("hair", &[hair_seed()], cyhair::read_hair, 0x66);
+}
+
+#[test]
+fn mutated_tressfx_files_are_refused_or_hold_up() {
+    let (points, per_strand) = seed_strands();
+    fuzz_bytes(
+        "tfx",
+        &[tfx::write_tfx(&points, per_strand)],
+        tfx::read_tfx,
+        0x77,
+    );
+}
+
+#[test]
+fn mutated_hairsalon_files_are_refused_or_hold_up() {
+    let (points, per_strand) = seed_strands();
+    let counts = vec![per_strand; points.len() / per_strand as usize];
+    fuzz_bytes(
+        "data",
+        &[hairsalon::write_data(&points, &counts)],
+        hairsalon::read_data,
+        0x88,
+    );
+}
+
+/// Binary USD as Pixar's USD writes it (`tests/data/fuzz/seeds/`), and a
+/// package of our text layer.
+#[test]
+fn mutated_binary_and_packaged_usd_is_refused_or_holds_up() {
+    let seeds_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/seeds");
+    let usdc = std::fs::read(seeds_dir.join("curly-8.usdc")).expect("the usdc seed");
+    let mut preset = builtin_preset("curly").expect("built-in");
+    preset.strands.count = 8;
+    preset.strands.segments = 4;
+    let mesh = hairmesh::formats::preset_hair_mesh(&preset).expect("built-in mesh");
+    let inputs = GeneratorInputs::new(&mesh, &preset);
+    let vertices = generate(&inputs);
+    let mut usdz = Vec::new();
+    usd::write_usd(
+        &mut usdz,
+        &[StrandExport::new(&preset, &inputs, &vertices)],
+        usd::UsdFormat::Package,
+    )
+    .expect("in memory");
+    fuzz_bytes("usd", &[usdc, usdz], read_usd, 0x99);
 }
 
 fn regression_files(target: &str) -> Vec<PathBuf> {
@@ -518,5 +600,202 @@ fn regression_cases_stay_fixed() {
             }
         }
     }
-    assert!(checked >= 8, "only {checked} regression cases found");
+    type Reader = fn(&[u8]) -> Result<Groom, hairmesh::formats::groom::GroomError>;
+    let binary: [(&str, Reader); 4] = [
+        ("hair", cyhair::read_hair),
+        ("tfx", tfx::read_tfx),
+        ("data", hairsalon::read_data),
+        ("usd", read_usd),
+    ];
+    for (target_name, read) in binary {
+        for path in regression_files(target_name) {
+            let input = std::fs::read(&path).expect("regression case");
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            let outcome = catch_unwind(AssertUnwindSafe(|| check_groom(read(&input))))
+                .unwrap_or_else(|_| Err("panicked".into()));
+            match outcome {
+                Err(problem) => panic!("{}: {problem}", path.display()),
+                Ok(true) if name.contains(".refused.") => {
+                    panic!("{}: accepted, but must be refused", path.display())
+                }
+                Ok(_) => checked += 1,
+            }
+        }
+    }
+    assert!(checked >= 20, "only {checked} regression cases found");
+}
+
+/// One of `items`.
+fn pick<'a>(rng: &mut Rng, items: &[&'a str]) -> &'a str {
+    items[rng.below(items.len())]
+}
+
+/// A `BasisCurves` prim from USD's grammar with random structure: curve
+/// counts, type, basis, wrap, widths in a random interpolation with a
+/// count that may or may not match, points as a default or time samples.
+fn structured_curves(rng: &mut Rng, name: &str) -> String {
+    let curves = rng.below(5);
+    let counts: Vec<usize> = (0..curves)
+        .map(|_| {
+            if rng.below(10) == 0 {
+                rng.below(2)
+            } else {
+                4 + 3 * rng.below(3)
+            }
+        })
+        .collect();
+    let total: usize = counts.iter().sum();
+    let point = |rng: &mut Rng| {
+        let c = |rng: &mut Rng| (rng.below(2001) as f64 - 1000.0) / 100.0;
+        format!("({}, {}, {})", c(rng), c(rng), c(rng))
+    };
+    let extra = usize::from(rng.below(10) == 0);
+    let points: Vec<String> = (0..total + extra).map(|_| point(rng)).collect();
+    let points = format!("[{}]", points.join(", "));
+    let mut body = String::new();
+    body.push_str(&format!(
+        "        uniform token type = \"{}\"\n",
+        pick(
+            rng,
+            &["linear", "linear", "cubic", "cubic", "cubic", "quadratic"]
+        )
+    ));
+    body.push_str(&format!(
+        "        uniform token basis = \"{}\"\n",
+        pick(
+            rng,
+            &[
+                "bezier",
+                "bspline",
+                "bspline",
+                "catmullRom",
+                "catmullRom",
+                "hermite"
+            ]
+        )
+    ));
+    body.push_str(&format!(
+        "        uniform token wrap = \"{}\"\n",
+        pick(
+            rng,
+            &["nonperiodic", "periodic", "pinned", "pinned", "closed"]
+        )
+    ));
+    let counts_text: Vec<String> = counts.iter().map(|c| c.to_string()).collect();
+    body.push_str(&format!(
+        "        int[] curveVertexCounts = [{}]\n",
+        counts_text.join(", ")
+    ));
+    if rng.below(4) == 0 {
+        body.push_str(&format!("        point3f[] points.timeSamples = {{\n            0: {points},\n            {}: {points},\n        }}\n", rng.below(20)));
+    } else {
+        body.push_str(&format!("        point3f[] points = {points}\n"));
+    }
+    if rng.below(3) > 0 {
+        let interpolation = pick(
+            rng,
+            &[
+                "constant",
+                "uniform",
+                "varying",
+                "vertex",
+                "faceVarying",
+                "bogus",
+            ],
+        );
+        let n = match interpolation {
+            "constant" => 1,
+            "uniform" => curves,
+            "vertex" => total,
+            _ => total.saturating_sub(curves),
+        } + usize::from(rng.below(10) == 0);
+        let widths: Vec<String> = (0..n)
+            .map(|i| format!("{}", (i % 5) as f32 * 0.01))
+            .collect();
+        body.push_str(&format!(
+            "        float[] widths = [{}] (interpolation = \"{interpolation}\")\n",
+            widths.join(", ")
+        ));
+    }
+    format!("    def BasisCurves \"{name}\"\n    {{\n{body}    }}\n")
+}
+
+/// A whole text layer from USD's grammar: stage metadata (some of it
+/// wrong), prims nested to a random depth (now and then past the reader's
+/// nesting limit), transforms, curves, and arcs to files that are not there.
+fn structured_usda(rng: &mut Rng) -> String {
+    let mut text = String::from("#usda 1.0\n(\n");
+    text.push_str(&format!(
+        "    upAxis = \"{}\"\n",
+        pick(rng, &["Y", "Z", "Y", "Z", "Y", "Z", "Y", "Z", "Y", "X"])
+    ));
+    text.push_str(&format!(
+        "    metersPerUnit = {}\n",
+        pick(
+            rng,
+            &["0.01", "1", "0.001", "0.01", "1", "0.001", "0.01", "0", "-1", "1e-30"]
+        )
+    ));
+    text.push_str(")\n");
+    let depth = if rng.below(50) == 0 {
+        300
+    } else {
+        rng.below(6)
+    };
+    for level in 0..depth {
+        let arc = if rng.below(20) == 0 {
+            " (\n    references = @./missing.usda@</a>\n)"
+        } else {
+            ""
+        };
+        text.push_str(&format!(
+            "def {} \"p{level}\"{arc}\n{{\n",
+            pick(rng, &["Xform", "Scope", ""])
+        ));
+        if rng.below(3) == 0 {
+            text.push_str(&format!(
+                "    double3 xformOp:translate = ({}, 0, 0)\n    float3 xformOp:scale = ({}, 1, 1)\n    uniform token[] xformOpOrder = [\"xformOp:translate\", \"{}\"]\n",
+                rng.below(10),
+                pick(rng, &["1", "1", "1", "2", "0", "-2", "1e30"]),
+                pick(rng, &["xformOp:scale", "!invert!xformOp:scale", "xformOp:rotateX"]),
+            ));
+        }
+    }
+    for k in 0..1 + rng.below(2) {
+        text.push_str(&structured_curves(rng, &format!("c{k}")));
+    }
+    for _ in 0..depth {
+        text.push_str("}\n");
+    }
+    text
+}
+
+/// USD text built from its grammar: every layer read holds up or is
+/// refused in one line, whatever its structure.
+#[test]
+fn usd_layers_built_from_the_grammar_are_refused_or_hold_up() {
+    let cases = env_number("HAIRMESH_FUZZ_CASES", 1500);
+    let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ 0xaa);
+    let mut accepted = 0;
+    for case in 0..cases {
+        let input = structured_usda(&mut rng);
+        match run_target(usda_target, &input) {
+            Ok(true) => accepted += 1,
+            Ok(false) => {}
+            Err(problem) => {
+                let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
+                std::fs::create_dir_all(&dir).expect("failure directory");
+                let kept = dir.join(format!("usda-structured-{case}.usda"));
+                std::fs::write(&kept, &input).expect("keep the failing input");
+                panic!(
+                    "structured usda case {case}: {problem}\ninput kept in {}",
+                    kept.display()
+                );
+            }
+        }
+    }
+    assert!(
+        accepted * 20 >= cases,
+        "only {accepted} of {cases} layers were accepted"
+    );
 }

@@ -21,6 +21,7 @@
 use super::export::StrandExport;
 use std::io::{self, Cursor, Write};
 
+mod crate_check;
 mod curves;
 mod reader;
 mod resolver;

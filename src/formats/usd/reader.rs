@@ -109,10 +109,22 @@ fn read_stage<R: ar::Resolver + 'static>(
     reread: Reread,
 ) -> Result<Groom, GroomError> {
     let seen = std::rc::Rc::new(Seen::default());
+    quietly(|| compose_and_read(resolver, root, options, reread, &seen))
+        .unwrap_or_else(|panic| Err(library_failed(&panic, &seen)))
+}
+
+/// [`read_stage`]'s work, where openusd may panic.
+fn compose_and_read<R: ar::Resolver + 'static>(
+    resolver: R,
+    root: &str,
+    options: &UsdOptions,
+    reread: Reread,
+    seen: &std::rc::Rc<Seen>,
+) -> Result<Groom, GroomError> {
     let stage = usd::Stage::builder()
         .resolver(Bounded::new(resolver, seen.clone()))
         .open(root)
-        .map_err(|e| open_error(&e, &seen, reread))?;
+        .map_err(|e| open_error(&e, seen, reread))?;
     let refusal = &seen.refusal;
     let (up_axis, meters_per_unit) = stage_units(&stage)?;
     let mut reading = Reading::default();
@@ -121,7 +133,7 @@ fn read_stage<R: ar::Resolver + 'static>(
         .traverse(usd::PrimPredicate::DEFAULT_PROXIES, |path| {
             paths.push(path.clone())
         })
-        .map_err(|e| open_error(&e, &seen, reread))?;
+        .map_err(|e| open_error(&e, seen, reread))?;
     walk(&stage, &paths, options, &mut reading).map_err(|e| match refusal.borrow().as_ref() {
         Some(refused) => GroomError::from(refused.clone()),
         None => e,
@@ -334,6 +346,50 @@ fn groom_of(
     );
     groom.notes.extend(reading.notes);
     Ok(groom)
+}
+
+thread_local! {
+    /// How deep this thread is in [`quietly`]: its panics are errors, not
+    /// messages on the terminal.
+    static QUIET_DEPTH: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
+/// Runs `f` (openusd's code, which can panic on a hostile file), with a
+/// panic caught and returned as its message instead of printed. Where
+/// panics abort (the browser's wasm) this is `f` itself: the bounds in
+/// [`super::resolver`] are what stand between a file and a panic there.
+pub(super) fn quietly<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if QUIET_DEPTH.with(std::cell::Cell::get) == 0 {
+                previous(info);
+            }
+        }));
+    });
+    QUIET_DEPTH.with(|depth| depth.set(depth.get() + 1));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    QUIET_DEPTH.with(|depth| depth.set(depth.get() - 1));
+    result.map_err(|panic| {
+        let message = panic
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_else(|| "a panic".into());
+        one_line(&message)
+    })
+}
+
+/// openusd panicked: what the bounds refused if they did, else the panic.
+fn library_failed(panic: &str, seen: &Seen) -> GroomError {
+    match seen.refusal.borrow().as_ref() {
+        Some(refused) => refused.clone().into(),
+        None => one_line(&format!(
+            "the USD library failed on this file ({panic}): it is damaged or not a layer it can read"
+        ))
+        .into(),
+    }
 }
 
 /// Why the stage did not open: what the bounds refused, or openusd's

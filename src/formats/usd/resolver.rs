@@ -15,7 +15,8 @@
 //! [`MAX_GROOM_BYTES`], when there are more than [`MAX_LAYERS`], or when a
 //! text layer nests brackets or prims deeper than [`MAX_NESTING`] (openusd's
 //! text parser recurses once per level, so a hostile file would overflow
-//! the stack: an abort, not an error).
+//! the stack: an abort, not an error), or when a binary layer's counts
+//! claim more than its bytes hold ([`super::crate_check`]).
 
 use super::super::groom::{GroomError, MAX_GROOM_BYTES};
 use openusd::ar::{self, Asset, ResolvedPath, Resolver};
@@ -107,6 +108,11 @@ impl<R: Resolver> Resolver for Bounded<R> {
         self.bytes_read.set(total);
         let mut bytes = Vec::with_capacity(size as usize);
         asset.read_to_end(&mut bytes)?;
+        if bytes.starts_with(b"PXR-USDC") {
+            if let Err(problem) = super::crate_check::check_crate(&bytes) {
+                return Err(self.refuse(format!("{}: {problem}", shown(resolved_path))));
+            }
+        }
         if bytes.starts_with(b"#usda") {
             *self.seen.last_text_layer.borrow_mut() = Some(resolved_path.clone());
             if let Some(line) = too_deep(&bytes, MAX_NESTING) {
