@@ -890,7 +890,7 @@ fn broken_hair_mesh_and_groom_files_get_one_clear_error_each() {
         (
             "binary.usdc",
             b"PXR-USDC\0\0\0\0".to_vec(),
-            "failed to parse USDC layer",
+            "12 bytes: shorter than a crate file's header",
         ),
         (
             "hair.obj",

@@ -364,3 +364,29 @@ fn fit_works_on_small_and_flat_grooms_and_refuses_empty_ones() {
         assert!(!dir.join(format!("{name}.json")).exists());
     }
 }
+
+/// A long read shows a spinner on a terminal (`script` gives the command
+/// one), none when piped, none with `--quiet`.
+#[test]
+fn progress_shows_on_a_terminal_only() {
+    let dir = scratch("progress");
+    let path = dir.join("look.usda");
+    export("wavy", 2000, &path);
+    let on_terminal = |quiet: &str| {
+        let command = format!(
+            "{} {quiet} groom {}",
+            env!("CARGO_BIN_EXE_hairmesh"),
+            path.display()
+        );
+        let out = Command::new("script")
+            .args(["-qec", &command, "/dev/null"])
+            .output()
+            .expect("script (util-linux) gives the command a terminal");
+        assert!(out.status.success(), "{}", stderr(&out));
+        stdout(&out)
+    };
+    assert!(on_terminal("").contains("reading the groom"));
+    assert!(!on_terminal("--quiet").contains("reading the groom"));
+    let piped = hairmesh(&["groom", path.to_str().unwrap()]);
+    assert!(!stderr(&piped).contains("reading the groom") && !stdout(&piped).contains('\x1b'));
+}

@@ -43,6 +43,8 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
     )?;
     let mesh = formats::preset_hair_mesh(&preset)?;
     let inputs = GeneratorInputs::new(&mesh, &preset);
+    let progress =
+        super::progress::Progress::start(&format!("generating {} strands", preset.strands.count));
     let vertices = match on {
         Device::Cpu => generate(&inputs),
         Device::Gpu => {
@@ -56,10 +58,12 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
     let usd = out
         .extension()
         .and_then(|e| formats::usd::UsdFormat::of_extension(&e.to_string_lossy()));
+    progress.stage(&format!("writing {}", out.display()));
     crate::files::write_atomically(&out, |writer| match usd {
         Some(format) => formats::usd::write_usd(writer, std::slice::from_ref(&strands), format),
         None => formats::cyhair::write_hair(writer, &strands),
     })?;
+    drop(progress);
     eprintln!(
         "wrote {} strands x {} points to {}",
         preset.strands.count,

@@ -66,9 +66,11 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
         head: args.head == Switch::On,
     };
     options.validate()?;
+    let progress = super::progress::Progress::start("reading the groom");
     let (groom, placement) =
         crate::formats::read_groom_placed(&args.groom, &args.reading.reading())?;
-    eprintln!("{}", groom.describe(&placement));
+    progress.println(&groom.describe(&placement));
+    progress.stage("fitting the hair mesh and its styling");
     let mesh_name = mesh_path.to_string_lossy().into_owned();
     let groom_bytes = std::fs::metadata(&args.groom).map_or(0, |m| m.len());
     let mut fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
@@ -78,6 +80,7 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
     // The report's size is the bytes on disk.
     fitted.report.fitted_bytes = (mesh_text.len() + preset_text.len()) as u64;
     fitted.report.size_ratio = groom_bytes as f64 / fitted.report.fitted_bytes.max(1) as f64;
+    progress.stage("writing");
     files::write_all_atomically(&[
         (mesh_path.as_path(), mesh_text.as_bytes()),
         (preset_path.as_path(), preset_text.as_bytes()),

@@ -17,8 +17,10 @@ pub struct GroomReportArgs {
 
 pub fn run(args: GroomReportArgs) -> Result<String, CliError> {
     let mut out = String::new();
+    let progress = super::progress::Progress::start("reading the groom");
     let (groom, placement) =
         crate::formats::read_groom_placed(&args.file, &args.reading.reading())?;
+    drop(progress);
     let _ = writeln!(out, "{}", groom.describe(&placement));
     let (min, max) = groom.bounds();
     let _ = writeln!(

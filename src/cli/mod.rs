@@ -4,7 +4,7 @@
 //!
 //! ```text
 //!  main ─ Cli::parse ─ run(Command) ─┬─ look.rs     presets, meshes, preset, info
-//!                                    ├─ export.rs   strands to .hair / .usda
+//!                                    ├─ export.rs   strands to .hair / .usda / .usdz
 //!                                    ├─ render.rs   look, crowd or groom to .png (headless)
 //!                                    ├─ groom.rs    what a groom file holds
 //!                                    ├─ fit.rs      hair mesh + preset fitted to a groom
@@ -14,7 +14,8 @@
 //! ```
 //!
 //! Shared options and value parsers are in `args.rs`, the error type in
-//! `error.rs`, atomic file output in `output.rs`.
+//! `error.rs`, atomic file output in `output.rs`, the terminal's progress
+//! spinner in `progress.rs`.
 
 mod aa;
 mod args;
@@ -25,6 +26,7 @@ mod groom;
 mod look;
 mod mesh;
 mod output;
+mod progress;
 mod render;
 
 pub use error::CliError;
@@ -40,6 +42,10 @@ use std::process::ExitCode;
     long_about = None
 )]
 struct Cli {
+    /// No progress on the terminal (it is never drawn when standard error
+    /// is not a terminal).
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -52,16 +58,17 @@ enum Command {
     Meshes,
     /// Print the resolved preset as JSON.
     Preset(args::LookArgs),
-    /// Write the generated strands as a cyHair .hair file or a USD layer
-    /// of BasisCurves (.usda), by the output's extension.
+    /// Write the generated strands as a cyHair .hair file or USD
+    /// BasisCurves (.usda, or a .usdz package), by the output's extension.
     Export(export::ExportArgs),
     /// Render the look to a PNG, headless (any Vulkan adapter, lavapipe included).
     Render(render::RenderArgs),
-    /// Read a groom file (.hair or .usda) and report what it holds: strands,
-    /// points, up axis, units and size as `render --groom` would place it.
+    /// Read a groom file (.hair, USD, TressFX .tfx, USC-HairSalon .data) and
+    /// report what it holds: strands, points, up axis, units and size as
+    /// `render --groom` would place it.
     Groom(groom::GroomReportArgs),
-    /// Fit a hair mesh and a preset to a groom (.hair or .usda): the preset,
-    /// generated, gives back hair like the groom's; prints how close.
+    /// Fit a hair mesh and a preset to a groom (any format `groom` reads):
+    /// the preset, generated, gives back hair like the groom's; prints how close.
     Fit(fit::FitArgs),
     /// Convert a hair mesh (a built-in name, or a .json or .obj file) to
     /// hair mesh JSON or OBJ, by the output's extension.
@@ -94,6 +101,7 @@ pub fn main() -> ExitCode {
         libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
     let cli = Cli::parse();
+    progress::set_quiet(cli.quiet);
     match run(cli.command).and_then(|text| print_stdout(&text)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {

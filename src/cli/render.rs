@@ -53,7 +53,9 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
                     "--groom draws one groom: --scene crowd and --explicit do not apply".into(),
                 ));
             }
+            let progress = super::progress::Progress::start("reading the groom");
             let (strands, placement) = read_groom_placed(path, &groom.file.reading())?;
+            drop(progress);
             eprintln!("{}", strands.describe(&placement));
             for note in &strands.notes {
                 eprintln!("note: {note}");
