@@ -49,6 +49,7 @@
 //! root distance, by regenerating. The report gives both figures for the
 //! groom and for the fit.
 
+pub mod waves;
 use crate::formats::groom::{arc_lengths, resample_evenly, Groom};
 use crate::generate::{generate, GeneratorInputs};
 use crate::hairmesh::evaluate::{evaluate_point, face_corner_weights, HairMeshArrays};
@@ -113,9 +114,8 @@ pub struct FitReport {
     pub error: f64,
     /// The same for the roots alone.
     pub root_error: f64,
-    /// The groom's file size over the look's: its preset JSON plus its hair
-    /// mesh's data (16 bytes a layer vertex, 8 a uv, 16 a face: what
-    /// `hairmesh info` counts and the GPU holds).
+    /// The groom's file size over the look's files (preset and hair mesh
+    /// JSON, bytes on disk).
     pub size_ratio: f64,
     pub groom_bytes: u64,
     pub fitted_bytes: u64,
@@ -130,6 +130,10 @@ pub struct FitReport {
     /// scatters tips), of the groom and of the fit.
     pub groom_tip_spread: f64,
     pub fitted_tip_spread: f64,
+    /// Waves and curls: each strand's deviation from its own smoothed path
+    /// ([`waves`]), of the groom and of the fit.
+    pub groom_waves: waves::Waves,
+    pub fitted_waves: waves::Waves,
     pub diagonal_cm: f64,
 }
 
@@ -189,8 +193,15 @@ pub fn fit(
         .unwrap_or(preset.strands.width)
         .clamp(1e-4, 1.0);
     estimate_curl(&strands, &uv, &buckets, cell, &mut preset);
+    let groom_lines: Vec<&[Vec3]> = groom.strands().collect();
+    let groom_waves = waves::measure(&groom_lines);
     let groom_turning = turning_per_cm(&mut groom.strands());
+    // The turning the flow and curl leave out; then curl's turns set by the
+    // strands' own waves where they have any (and its radius where the flow
+    // showed no curl: locks that wave together leave little around it).
     match_turning(groom_turning, &mesh, &mut preset);
+    curl_from_waves(&groom_waves, &strands, &mesh, &mut preset);
+    match_wave_coherence(&groom_waves, &mesh, &mut preset);
     let root_area: f32 = (0..mesh.faces.len()).map(|f| mesh.face_area(f, 0)).sum();
     let pair_radius = pair_radius(root_area, strands.len());
     let flow_tips = flow_tips(&mesh, &uv, &face_of_cell, grid);
@@ -704,6 +715,104 @@ const TRIAL_STRANDS: u32 = 4000;
 
 /// Regenerates `preset` on `mesh` with at most `count` strands: the points
 /// and the vertices per strand.
+/// Curl from the strands' own waves ([`waves`]), regenerating 2 000
+/// strands a trial: where the flow showed no curl, as many turns as
+/// wavelengths fit in a strand and the radius bisected until the strands
+/// deviate from their smoothed paths as much as the groom's; then the
+/// turns adjusted until the wavelength matches. False (nothing changed)
+/// for waves under a millimetre or longer than two thirds of a strand.
+fn curl_from_waves(
+    groom: &waves::Waves,
+    strands: &[Vec<Vec3>],
+    mesh: &HairMesh,
+    preset: &mut Preset,
+) -> bool {
+    let length = median(
+        strands
+            .iter()
+            .map(|s| s.windows(2).map(|p| p[0].distance(p[1])).sum())
+            .collect(),
+    )
+    .unwrap_or(0.0);
+    let wavelength = groom.wavelength_cm as f32;
+    if groom.amplitude_cm < 0.1 || !(wavelength > 0.0 && wavelength < length * 2.0 / 3.0) {
+        return false;
+    }
+    let mut curled = preset.clone();
+    if curled.curl.amplitude == 0.0 {
+        curled.curl.rotations = (length / wavelength).min(100.0);
+        curled.curl.amplitude_exponent = 0.3;
+        curled.curl.distribution_exponent = 1.0;
+    }
+    let target = groom.amplitude_cm;
+    let radius = |look: &Preset| {
+        bisect(0.0, 4.0 * target as f32, target, |amplitude| {
+            let mut trial = look.clone();
+            trial.curl.amplitude = amplitude;
+            waves_of(mesh, &trial).amplitude_cm
+        })
+    };
+    if curled.curl.amplitude == 0.0 {
+        curled.curl.amplitude = radius(&curled);
+    }
+    // The turns and the radius together: the wavelength is measured along
+    // the styled strand (as the groom's is), so a larger radius lengthens
+    // it and more turns shorten it. Rounds of fixed-point steps on the
+    // turns (a wavelength is about inversely the turns) and a bisection of
+    // the radius, keeping the look that misses both least.
+    let miss = |look: &Preset| {
+        let w = waves_of(mesh, look);
+        (w.wavelength_cm / groom.wavelength_cm).ln().abs() + (w.amplitude_cm / target).ln().abs()
+    };
+    let mut best = (miss(&curled), curled.clone());
+    let mut trial = curled.clone();
+    for _ in 0..3 {
+        for _ in 0..2 {
+            let fitted = waves_of(mesh, &trial).wavelength_cm;
+            if fitted <= 0.0 {
+                break;
+            }
+            trial.curl.rotations =
+                (trial.curl.rotations * (fitted / groom.wavelength_cm) as f32).clamp(0.5, 100.0);
+        }
+        trial.curl.amplitude = radius(&trial);
+        let off = miss(&trial);
+        if off < best.0 {
+            best = (off, trial.clone());
+        }
+    }
+    curled = best.1;
+    *preset = curled;
+    true
+}
+
+/// The waves of 2 000 strands regenerated with `preset`.
+fn waves_of(mesh: &HairMesh, preset: &Preset) -> waves::Waves {
+    let (points, per_strand) = regenerate(mesh, preset, 2000);
+    let lines: Vec<&[Vec3]> = points.chunks(per_strand).collect();
+    waves::measure(&lines)
+}
+
+/// Whether neighbours curl together is the phase noise's: its frequency
+/// over uv is bisected (regenerating 2 000 strands) until neighbouring
+/// strands' deviations correlate as the groom's do ([`waves`]); a low
+/// frequency keeps a lock's strands in phase.
+fn match_wave_coherence(groom: &waves::Waves, mesh: &HairMesh, preset: &mut Preset) {
+    if preset.curl.amplitude <= 0.0 {
+        return;
+    }
+    let base = preset.clone();
+    let with = |frequency: f32| {
+        let mut trial = base.clone();
+        trial.curl.frequency = frequency;
+        trial
+    };
+    // The correlation falls as the frequency grows: bisect its negative.
+    let decorrelation = |frequency: f32| -waves_of(mesh, &with(frequency)).neighbour_correlation;
+    let frequency = bisect(0.0, 40.0, -groom.neighbour_correlation, decorrelation);
+    *preset = with(frequency);
+}
+
 fn regenerate(mesh: &HairMesh, preset: &Preset, count: u32) -> (Vec<Vec3>, usize) {
     let mut trial = preset.clone();
     trial.strands.count = trial.strands.count.min(count);
@@ -1003,7 +1112,11 @@ fn measure(
     let (flow, _) = regenerate(mesh, &unstyled(preset), preset.strands.count);
     let fitted_tips = TipPairs::of_generated(&fitted, &flow, per_strand, pair_radius);
     let mut fitted_lines = fitted.chunks(per_strand);
+    let groom_lines: Vec<&[Vec3]> = groom.strands().collect();
+    let fitted_strands: Vec<&[Vec3]> = fitted.chunks(per_strand).collect();
     FitReport {
+        groom_waves: waves::measure(&groom_lines),
+        fitted_waves: waves::measure(&fitted_strands),
         strands: strands.len(),
         faces: mesh.faces.len(),
         layers: mesh.layer_count(),

@@ -137,6 +137,12 @@ fn report_text(fitted: &Fit, mesh_path: &Path, preset_path: &Path) -> String {
         "tip spread     {:.2} in the groom, {:.2} in the fit (tip over root distance of nearby pairs; fuzz)",
         r.groom_tip_spread, r.fitted_tip_spread
     );
+    let (g, f) = (&r.groom_waves, &r.fitted_waves);
+    let _ = writeln!(
+        out,
+        "waves          {:.2} / {:.2} cm rms, wavelength {:.1} / {:.1} cm, neighbours together {:.2} / {:.2} (groom / fit; deviation from each strand's 4 cm average)",
+        g.amplitude_cm, f.amplitude_cm, g.wavelength_cm, f.wavelength_cm, g.neighbour_correlation, f.neighbour_correlation
+    );
     let p = &fitted.preset;
     let _ = writeln!(
         out,
