@@ -183,30 +183,75 @@ pub fn write_atomically(
 
 /// Writes every `(path, bytes)` of a command's outputs, or none: each is
 /// written and flushed to its temporary file first, and only when all are
-/// complete are they renamed into place. A failure before that removes the
-/// temporaries and leaves every target as it was.
+/// complete are they renamed into place. The files they replace are moved
+/// aside first, so that a rename that fails half-way (a target that cannot
+/// be replaced) puts every earlier one back: every target is left as it
+/// was.
 pub fn write_all_atomically(outputs: &[(&Path, &[u8])]) -> Result<(), OutputError> {
     let mut staged: Vec<PathBuf> = Vec::with_capacity(outputs.len());
     for (out, bytes) in outputs {
         match stage(out, |writer| writer.write_all(bytes)) {
             Ok(temporary) => staged.push(temporary),
             Err(e) => {
-                for temporary in &staged {
-                    let _ = std::fs::remove_file(temporary);
-                }
+                remove_all(&staged);
                 return Err(e);
             }
         }
     }
+    // The previous files, moved aside (None where there was none).
+    let mut previous: Vec<Option<PathBuf>> = Vec::with_capacity(outputs.len());
+    for (out, _) in outputs {
+        if !out.exists() {
+            previous.push(None);
+            continue;
+        }
+        let aside = beside(out, "previous");
+        if let Err(source) = std::fs::rename(out, &aside) {
+            restore(outputs, &previous, 0);
+            remove_all(&staged);
+            return Err(OutputError::Write {
+                path: out.display().to_string(),
+                source,
+            });
+        }
+        previous.push(Some(aside));
+    }
     for (index, ((out, _), temporary)) in outputs.iter().zip(&staged).enumerate() {
         if let Err(e) = commit(out, temporary) {
-            for later in &staged[index + 1..] {
-                let _ = std::fs::remove_file(later);
-            }
+            remove_all(&staged[index + 1..]);
+            restore(outputs, &previous, index);
             return Err(e);
         }
     }
+    remove_all(&previous.into_iter().flatten().collect::<Vec<_>>());
     Ok(())
+}
+
+/// Undoes a half-done [`write_all_atomically`]: the first `committed`
+/// outputs removed, every previous file moved back.
+fn restore(outputs: &[(&Path, &[u8])], previous: &[Option<PathBuf>], committed: usize) {
+    for (out, _) in &outputs[..committed] {
+        let _ = std::fs::remove_file(out);
+    }
+    for ((out, _), aside) in outputs.iter().zip(previous) {
+        if let Some(aside) = aside {
+            let _ = std::fs::rename(aside, out);
+        }
+    }
+}
+
+fn remove_all(paths: &[PathBuf]) {
+    for path in paths {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
+/// A hidden name beside `out` for this process: `.NAME.PID.WHAT`.
+fn beside(out: &Path, what: &str) -> PathBuf {
+    let mut name = std::ffi::OsString::from(".");
+    name.push(out.file_name().unwrap_or_default());
+    name.push(format!(".{}.{what}", std::process::id()));
+    out.with_file_name(name)
 }
 
 /// Writes `out`'s content into a temporary file beside it, flushed to disk;
@@ -215,13 +260,9 @@ fn stage(
     out: &Path,
     write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
 ) -> Result<PathBuf, OutputError> {
-    let name = out
-        .file_name()
+    out.file_name()
         .ok_or_else(|| OutputError::NotAFileName(out.display().to_string()))?;
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(name);
-    temporary_name.push(format!(".{}.partial", std::process::id()));
-    let temporary = out.with_file_name(temporary_name);
+    let temporary = beside(out, "partial");
     let result = (|| {
         let file = std::fs::OpenOptions::new()
             .write(true)

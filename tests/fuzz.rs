@@ -246,7 +246,12 @@ fn check_groom(
     if groom.points.iter().any(|p| !p.is_finite()) {
         return Err("accepted a point that is not finite".into());
     }
-    if groom.place(None, None).is_ok() {
+    // A groom that reads but cannot be placed (absurd units or widths) is
+    // refused there, as every command that uses it places it first.
+    if groom.place(None, None).is_err() {
+        return Ok(false);
+    }
+    {
         let drawable = groom.drawable(0.01, 1 << 16);
         if drawable.vertices.iter().any(|v| {
             !glam::Vec3::from(v.position).is_finite()

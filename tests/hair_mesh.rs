@@ -259,7 +259,7 @@ fn broken_mesh_files_give_one_line_errors() {
             "duplicate field `version`",
         ),
         (
-            &good.replacen("[\n      1,\n      4,\n      2\n    ]", "[1, 4, 2, 4294967295]", 1),
+            &good.replacen("[1,4,2]", "[1,4,2,4294967295]", 1),
             "face 1 refers to vertex 4294967295, but layers have only 5 vertices",
         ),
         (

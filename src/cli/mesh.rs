@@ -67,7 +67,7 @@ pub fn run(args: MeshArgs) -> Result<String, CliError> {
         super::output::write_text(&path, &text)?;
     }
     eprintln!(
-        "wrote hair mesh {} ({} layers, {} faces) to {}",
+        "wrote hair mesh {:?} ({} layers, {} faces) to {}",
         hair_mesh.name,
         hair_mesh.layer_count(),
         hair_mesh.faces.len(),

@@ -100,7 +100,20 @@ pub fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
-    let cli = Cli::parse();
+    // clap's usage errors end in a blank line and a hint: one line, as
+    // every other error (help and --version print as clap prints them).
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            let text = e.to_string();
+            eprintln!(
+                "{}",
+                text.lines().next().unwrap_or("error: invalid arguments")
+            );
+            return ExitCode::from(2);
+        }
+    };
     progress::set_quiet(cli.quiet);
     match run(cli.command).and_then(|text| print_stdout(&text)) {
         Ok(()) => ExitCode::SUCCESS,

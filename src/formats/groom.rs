@@ -41,6 +41,9 @@ crate::message_error!(
 pub const MAX_GROOM_BYTES: u64 = 1 << 30;
 /// Most segments a drawn groom strand has.
 pub const MAX_DRAWN_SEGMENTS: u32 = 64;
+/// Widest strand of a placed groom, cm: hair is a tenth of a millimetre;
+/// a strand a metre wide is a wrong unit or a broken file.
+pub const MAX_WIDTH: f32 = 100.0;
 /// Largest coordinate magnitude of a placed groom, cm (100 m): past it a
 /// wrong unit is far more likely than a real groom.
 pub const MAX_COORDINATE: f32 = 1e4;
@@ -227,6 +230,17 @@ impl Groom {
         }
         if let Some(widths) = &mut self.widths {
             widths.iter_mut().for_each(|w| *w *= cm_per_unit);
+        }
+        if let Some(w) = self
+            .widths
+            .iter()
+            .flatten()
+            .find(|w| !(w.is_finite() && **w <= MAX_WIDTH))
+        {
+            return Err(format!(
+                "placed at {cm_per_unit} cm per unit, a strand is {w:e} cm wide (more than {MAX_WIDTH} cm): give its units with --scale"
+            )
+            .into());
         }
         let (min, max) = self.bounds();
         let largest = min.abs().max(max.abs()).max_element();

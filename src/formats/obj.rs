@@ -48,7 +48,14 @@ pub fn to_obj(mesh: &HairMesh) -> String {
         mesh.vertices_per_layer(),
         mesh.faces.len()
     );
-    let _ = writeln!(out, "# name {}", mesh.name);
+    // One line: a name with line breaks in it (JSON allows them) must not
+    // write lines of its own into the file.
+    let name: String = mesh
+        .name
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let _ = writeln!(out, "# name {name}");
     for tie in &mesh.ties {
         let _ = writeln!(
             out,

@@ -63,7 +63,11 @@ pub fn read_usda(text: &str) -> Result<Groom, GroomError> {
 /// Reads one USD file's bytes (text, binary or a package); arcs to other
 /// files are errors naming them.
 pub fn read_usd_bytes(bytes: Vec<u8>, options: &UsdOptions) -> Result<Groom, GroomError> {
-    if !(bytes.starts_with(b"#usda")
+    let text = bytes
+        .strip_prefix(b"\xef\xbb\xbf")
+        .unwrap_or(&bytes)
+        .trim_ascii_start();
+    if !(text.starts_with(b"#usda")
         || bytes.starts_with(b"PXR-USDC")
         || bytes.starts_with(b"PK\x03\x04"))
     {
@@ -218,12 +222,20 @@ fn read_prim(
         let Some(value) = value_at(&attribute, path, name, options, notes)? else {
             continue;
         };
-        let interpolation = attribute
+        let interpolation = match attribute
             .get_metadata::<sdf::Value>("interpolation")
             .ok()
             .flatten()
-            .and_then(|v| Value::from_sdf(&v))
-            .and_then(|v| v.text().map(str::to_string));
+        {
+            None => None,
+            Some(authored) => match Value::from_sdf(&authored) {
+                Some(Value::Text(token)) if !token.is_empty() => Some(token),
+                other => {
+                    let shown = other.map_or_else(|| "not a token".to_string(), |v| v.to_string());
+                    return Err(format!("{path}.{name}: its interpolation is {shown}, not a token such as \"vertex\"").into());
+                }
+            },
+        };
         attributes.push(Attribute {
             name: name.clone(),
             value,
@@ -422,6 +434,26 @@ fn openusd_message(error: &impl std::fmt::Display) -> String {
 /// `String("Y")`, `Punctuation('(')`): written as a `.usda` file spells
 /// them (`5`, `"Y"`, `'('`).
 fn as_spelled(message: &str) -> String {
+    let message = message
+        .replace(
+            "Logos error: ()",
+            "a token it cannot read (an unclosed string, path or asset?)",
+        )
+        .replace(": ParseIntError { kind: PosOverflow }", ": too large")
+        .replace(": ParseIntError { kind: NegOverflow }", ": too small")
+        .replace(": ParseIntError { kind: InvalidDigit }", ": not an integer")
+        .replace(": ParseFloatError { kind: Invalid }", ": not a number")
+        .replace("zip::spec::", "");
+    let message = match (message.find("Some(Ok("), message.rfind("))")) {
+        (Some(start), Some(end)) if end > start => format!(
+            "{}{}{}",
+            &message[..start],
+            &message[start + 8..end],
+            &message[end + 2..]
+        ),
+        _ => message,
+    };
+    let message = message.as_str();
     const KINDS: &[(&str, &str, &str)] = &[
         ("NamespacedIdentifier(\"", "", ""),
         ("Identifier(\"", "", ""),

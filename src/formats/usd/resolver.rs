@@ -113,8 +113,21 @@ impl<R: Resolver> Resolver for Bounded<R> {
                 return Err(self.refuse(format!("{}: {problem}", shown(resolved_path))));
             }
         }
-        if bytes.starts_with(b"#usda") {
+        // A UTF-8 byte order mark (some editors write one) is not content.
+        if bytes.starts_with(b"\xef\xbb\xbf") {
+            bytes.drain(..3);
+        }
+        // Anything that is not a crate file or a package may be parsed as
+        // text (openusd skips leading whitespace): all of it is checked.
+        let text = !bytes.starts_with(b"PXR-USDC") && !bytes.starts_with(b"PK\x03\x04");
+        if text {
             *self.seen.last_text_layer.borrow_mut() = Some(resolved_path.clone());
+            if let Some(line) = unnamed_prim(&bytes) {
+                return Err(self.refuse(format!(
+                    "{}: line {line} defines a prim with an empty name",
+                    shown(resolved_path)
+                )));
+            }
             if let Some(line) = too_deep(&bytes, MAX_NESTING) {
                 return Err(self.refuse(format!(
                     "{}: line {line} nests brackets or prims deeper than {MAX_NESTING} levels",
@@ -134,6 +147,19 @@ impl<R: Resolver> Resolver for Bounded<R> {
         // has no file system clock to ask).
         None
     }
+}
+
+/// The line of a `def`, `over` or `class` statement whose prim name is
+/// `""` (openusd loops forever on one at the root).
+pub fn unnamed_prim(text: &[u8]) -> Option<usize> {
+    let text = String::from_utf8_lossy(text);
+    text.lines()
+        .position(|line| {
+            let mut words = line.split_whitespace();
+            matches!(words.next(), Some("def" | "over" | "class"))
+                && words.take(2).any(|w| w == "\"\"" || w.starts_with("\"\"("))
+        })
+        .map(|index| index + 1)
 }
 
 /// Where in `text` openusd's text parser stops: "line L column C".
