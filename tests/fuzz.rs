@@ -308,7 +308,7 @@ fn seeds(target: &str) -> Vec<String> {
             .iter()
             .map(|name| file::to_json(&builtin::builtin(name).expect("built-in")))
             .collect(),
-        "obj" => ["bob", "bangs"]
+        "obj" => ["bob", "bangs", "long", "ponytail"]
             .iter()
             .map(|name| obj::to_obj(&builtin::builtin(name).expect("built-in")))
             .collect(),
@@ -738,7 +738,7 @@ fn structured_usda(rng: &mut Rng) -> String {
         "    metersPerUnit = {}\n",
         pick(
             rng,
-            &["0.01", "1", "0.001", "0.01", "1", "0.001", "0.01", "0", "-1", "1e-30"]
+            &["0.01", "1", "0.001", "0.01", "1", "0.001", "0.01", "1", "0.01", "0", "-1", "1e-30"]
         )
     ));
     text.push_str(")\n");

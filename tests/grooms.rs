@@ -363,6 +363,35 @@ fn fit_works_on_small_and_flat_grooms_and_refuses_empty_ones() {
         assert_eq!(err.matches("error").count(), 1, "{name}: {err}");
         assert!(!dir.join(format!("{name}.json")).exists());
     }
+    // The preset names its hair mesh beside it: it loads from anywhere.
+    let preset = dir.join("patch.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .args(["preset", "--preset", preset.to_str().unwrap()])
+        .current_dir("/")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
+/// A named pipe given as a layer (or referenced by one) is refused, not
+/// waited on.
+#[test]
+fn a_named_pipe_is_not_a_layer() {
+    let dir = scratch("fifo");
+    let pipe = dir.join("pipe.usda");
+    let made = Command::new("mkfifo").arg(&pipe).status().expect("mkfifo");
+    assert!(made.success());
+    let layer = dir.join("layer.usda");
+    std::fs::write(&layer, "#usda 1.0\n(\n    subLayers = [@./pipe.usda@]\n)\n").unwrap();
+    for file in [&layer] {
+        let out = hairmesh(&["groom", file.to_str().unwrap()]);
+        assert!(!out.status.success());
+        assert!(
+            stderr(&out).contains("pipe.usda: not a regular file"),
+            "{}",
+            stderr(&out)
+        );
+    }
 }
 
 /// A long read shows a spinner on a terminal (`script` gives the command

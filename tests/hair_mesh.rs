@@ -93,6 +93,10 @@ fn each_invalid_mesh_is_rejected_with_the_culprit_named() {
             "w of vertex 2 steps by 1e-7 from layer 0 to layer 1: each step must be at least 0.001",
         ),
         (
+            build(|f, _, _| f[0] = [0, 2, 1, 3]),
+            "face 0 crosses itself in uv",
+        ),
+        (
             build(|_, _, l| l[1].w[3] = 0.002),
             "column 3 between layers 1 and 2 can stray",
         ),

@@ -71,7 +71,22 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
         crate::formats::read_groom_placed(&args.groom, &args.reading.reading())?;
     progress.println(&groom.describe(&placement));
     progress.stage("fitting the hair mesh and its styling");
-    let mesh_name = mesh_path.to_string_lossy().into_owned();
+    // The preset names its hair mesh relative to itself when they share a
+    // folder (`--preset` finds it there from anywhere), else absolutely.
+    let mesh_name = if files::same_file(
+        mesh_path.parent().unwrap_or(Path::new(".")),
+        preset_path.parent().unwrap_or(Path::new(".")),
+    ) || mesh_path.parent() == preset_path.parent()
+    {
+        mesh_path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+    } else {
+        std::path::absolute(&mesh_path)
+            .unwrap_or_else(|_| mesh_path.clone())
+            .to_string_lossy()
+            .into_owned()
+    };
     let groom_bytes = std::fs::metadata(&args.groom).map_or(0, |m| m.len());
     let mut fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
     // Both files or neither: the preset names the hair mesh.

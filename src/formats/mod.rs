@@ -104,7 +104,18 @@ pub fn resolve_preset(name_or_path: &str) -> Result<Preset, PresetError> {
         path: name_or_path.to_string(),
         message: e.to_string(),
     })?;
-    Preset::from_json(&text)
+    let mut preset = Preset::from_json(&text)?;
+    // A hair mesh file named relative to the preset (as `fit` writes it)
+    // is found beside the preset, wherever the command runs.
+    let named = Path::new(&preset.hair_mesh);
+    if builtin::builtin(&preset.hair_mesh).is_none() && named.is_relative() {
+        if let Some(beside) = path.parent().map(|dir| dir.join(named)) {
+            if beside.is_file() {
+                preset.hair_mesh = beside.to_string_lossy().into_owned();
+            }
+        }
+    }
+    Ok(preset)
 }
 
 /// The hair mesh `preset` names: a built-in name, else a hair mesh file.

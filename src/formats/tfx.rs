@@ -39,7 +39,7 @@ pub fn read_tfx(bytes: &[u8]) -> Result<Groom, GroomError> {
     let word = |i: usize| u32::from_le_bytes(bytes[4 * i..4 * i + 4].try_into().expect("4 bytes"));
     let version = f32::from_bits(word(0));
     let (strands, per_strand, offset) = (word(1), word(2), word(3) as usize);
-    if !(version.is_finite() && version > 0.0 && version < 100.0) {
+    if !(version.is_finite() && (0.1..100.0).contains(&version)) {
         return Err(format!(
             "the version is {version}: not a TressFX file (the first 4 bytes are a small version number)"
         )

@@ -164,6 +164,8 @@ pub enum MeshError {
         "face {face} is degenerate in uv (zero uv area): the scalp parametrization must be 2D"
     )]
     DegenerateUv { face: usize },
+    #[error("face {face} crosses itself in uv (its corners are not in order around it)")]
+    TwistedFace { face: usize },
     #[error("{what} of vertex {vertex} in layer {layer} is not finite")]
     NonFinite {
         what: &'static str,
@@ -435,6 +437,15 @@ impl HairMesh {
             let uv_area = polygon_area(corners.iter().map(|&i| self.uv[i as usize].extend(0.0)));
             if uv_area.is_nan() || uv_area <= 1e-12 {
                 return Err(MeshError::DegenerateUv { face: face_index });
+            }
+            // A quad whose corners are out of order (a bow tie) crosses
+            // itself in uv: its two halves turn opposite ways.
+            if let &[a, b, c, d] = corners {
+                let [a, b, c, d] = [a, b, c, d].map(|i| self.uv[i as usize]);
+                let turn = |p: Vec2, q: Vec2, r: Vec2| (q - p).perp_dot(r - p);
+                if turn(a, b, c) * turn(a, c, d) < 0.0 {
+                    return Err(MeshError::TwistedFace { face: face_index });
+                }
             }
         }
         Ok(())

@@ -308,9 +308,11 @@ fn stage_units(stage: &usd::Stage) -> Result<(UpAxis, f64), GroomError> {
     };
     let meters_per_unit = match metadata("metersPerUnit") {
         None => 0.01,
-        Some(Value::Number(m)) if m.is_finite() && m > 0.0 => m,
+        Some(Value::Number(m)) if (1e-8..=1e6).contains(&m) => m,
         Some(other) => {
-            return Err(format!("metersPerUnit is {other}: it must be a positive number").into())
+            return Err(
+                format!("metersPerUnit is {other}: it must be a number within 1e-8..=1e6").into(),
+            )
         }
     };
     Ok((up_axis, meters_per_unit))

@@ -86,6 +86,14 @@ impl<R: Resolver> Resolver for Bounded<R> {
     }
 
     fn open_asset(&self, resolved_path: &ResolvedPath) -> io::Result<Box<dyn Asset>> {
+        // A named pipe or a device as a layer would block the open or never
+        // end: only regular files are layers (a path inside a package, or
+        // in memory, is not on disk and passes).
+        if let Ok(metadata) = std::fs::metadata(&**resolved_path) {
+            if !metadata.is_file() {
+                return Err(self.refuse(format!("{}: not a regular file", shown(resolved_path))));
+            }
+        }
         let mut asset = self.inner.open_asset(resolved_path)?;
         // openusd 0.6 opens the root layer twice (once for its expression
         // variables): a layer read again is not counted again.
@@ -108,6 +116,11 @@ impl<R: Resolver> Resolver for Bounded<R> {
         self.bytes_read.set(total);
         let mut bytes = Vec::with_capacity(size as usize);
         asset.read_to_end(&mut bytes)?;
+        if bytes.starts_with(b"PK\x03\x04") {
+            if let Err(problem) = check_package(&bytes) {
+                return Err(self.refuse(format!("{}: {problem}", shown(resolved_path))));
+            }
+        }
         if bytes.starts_with(b"PXR-USDC") {
             if let Err(problem) = super::crate_check::check_crate(&bytes) {
                 return Err(self.refuse(format!("{}: {problem}", shown(resolved_path))));
@@ -169,6 +182,26 @@ pub fn parse_error_at(text: &[u8]) -> Option<String> {
     parser.parse().err()?;
     let at = parser.last_error_highlight()?;
     Some(format!("line {} column {}", at.line, at.column))
+}
+
+/// A package's entries, as its directory declares them, within the limit of
+/// a groom before any is inflated (a small zip can declare gigabytes).
+fn check_package(bytes: &[u8]) -> Result<(), String> {
+    let mut archive = zip::ZipArchive::new(Cursor::new(bytes))
+        .map_err(|e| format!("not a readable USDZ package: {e}"))?;
+    let mut total = 0u64;
+    for index in 0..archive.len() {
+        let entry = archive
+            .by_index_raw(index)
+            .map_err(|e| format!("USDZ entry {index}: {e}"))?;
+        total = total.saturating_add(entry.size());
+    }
+    if total > MAX_GROOM_BYTES {
+        return Err(format!(
+            "its entries inflate to {total} bytes, over the {MAX_GROOM_BYTES}-byte limit of a groom"
+        ));
+    }
+    Ok(())
 }
 
 /// A layer's name as a message shows it: its file name.
