@@ -26,6 +26,23 @@ pub enum ReadError {
     NotUtf8(#[from] std::string::FromUtf8Error),
     #[error("UTF-16 text ({order}-endian byte order mark): save it as UTF-8")]
     Utf16 { order: &'static str },
+    #[error("a named pipe, not a file (it would wait for a writer)")]
+    Pipe,
+}
+
+/// Refuses a named pipe before opening it: opening one blocks until
+/// something writes to it. (Devices such as `/dev/zero` open, and are
+/// bounded by the size limits.)
+pub fn refuse_pipe(path: &Path) -> Result<(), ReadError> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if std::fs::metadata(path).is_ok_and(|m| m.file_type().is_fifo()) {
+            return Err(ReadError::Pipe);
+        }
+    }
+    let _ = path;
+    Ok(())
 }
 
 /// Why an output cannot be, or was not, written. `option` is the command
@@ -83,6 +100,7 @@ pub fn read_text(path: &Path) -> Result<String, ReadError> {
 
 /// Reads `path` whole if it holds at most `limit` bytes.
 pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    refuse_pipe(path)?;
     let file = std::fs::File::open(path)?;
     // Reading one byte more than the limit tells an oversized input from
     // one exactly at it, also for files whose size metadata cannot be

@@ -383,14 +383,13 @@ fn a_named_pipe_is_not_a_layer() {
     assert!(made.success());
     let layer = dir.join("layer.usda");
     std::fs::write(&layer, "#usda 1.0\n(\n    subLayers = [@./pipe.usda@]\n)\n").unwrap();
-    for file in [&layer] {
+    for (file, expected) in [
+        (&layer, "pipe.usda: not a regular file"),
+        (&pipe, "a named pipe"),
+    ] {
         let out = hairmesh(&["groom", file.to_str().unwrap()]);
         assert!(!out.status.success());
-        assert!(
-            stderr(&out).contains("pipe.usda: not a regular file"),
-            "{}",
-            stderr(&out)
-        );
+        assert!(stderr(&out).contains(expected), "{}", stderr(&out));
     }
 }
 

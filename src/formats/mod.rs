@@ -202,6 +202,7 @@ pub fn read_groom(path: &Path, reading: &GroomReading) -> Result<Groom, GroomErr
                 crate::files::ReadError::from(e)
             )
         };
+        crate::files::refuse_pipe(path).map_err(|e| format!("cannot read groom {shown}: {e}"))?;
         let size = std::fs::File::open(path)
             .and_then(|file| file.metadata())
             .map_err(unreadable)?

@@ -90,7 +90,7 @@ impl<R: Resolver> Resolver for Bounded<R> {
         // end: only regular files are layers (a path inside a package, or
         // in memory, is not on disk and passes).
         if let Ok(metadata) = std::fs::metadata(&**resolved_path) {
-            if !metadata.is_file() {
+            if !metadata.is_file() && !metadata.is_dir() {
                 return Err(self.refuse(format!("{}: not a regular file", shown(resolved_path))));
             }
         }
