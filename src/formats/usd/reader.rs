@@ -37,6 +37,14 @@ use glam::DMat4;
 use openusd::{ar, sdf, usd};
 use std::collections::HashMap;
 
+/// The most prims a stage may compose (a groom has a few: Blender writes
+/// one an object; a crowd export one a character).
+pub const MAX_PRIMS: usize = 10_000;
+
+/// What reading a stage of more than [`MAX_PRIMS`] prims says.
+const TOO_MANY_PRIMS: &str =
+    "the stage composes more than 10000 prims (nested references?): hairmesh reads at most 10000";
+
 /// How a USD groom is read.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct UsdOptions {
@@ -135,6 +143,13 @@ fn compose_and_read<R: ar::Resolver + 'static>(
     let mut paths = Vec::new();
     stage
         .traverse(usd::PrimPredicate::DEFAULT_PROXIES, |path| {
+            // openusd's traversal cannot be stopped but by unwinding: a
+            // stage that composes past the bound (internal references that
+            // nest, each bringing its target's subtree, grow exponentially
+            // from a few lines) stops here, caught by `quietly`.
+            if paths.len() >= MAX_PRIMS {
+                std::panic::panic_any(TOO_MANY_PRIMS.to_string());
+            }
             paths.push(path.clone())
         })
         .map_err(|e| open_error(&e, seen, reread))?;
@@ -354,10 +369,15 @@ fn groom_of(
     let mut groom = Groom::new("USD", reading.groom_points, reading.counts, widths)?;
     groom.up_axis = Some(up_axis);
     groom.meters_per_unit = Some(meters_per_unit);
-    reading.notes.insert(
-        0,
-        format!("BasisCurves read: {}", reading.curves_prims.join(", ")),
-    );
+    // A note is one line: a stage of many curves prims names six.
+    let shown: Vec<String> = reading.curves_prims.iter().take(6).cloned().collect();
+    let more = match reading.curves_prims.len() {
+        n if n > 6 => format!(", ... ({n} prims)"),
+        _ => String::new(),
+    };
+    reading
+        .notes
+        .insert(0, format!("BasisCurves read: {}{more}", shown.join(", ")));
     groom.notes.extend(reading.notes);
     Ok(groom)
 }
@@ -397,6 +417,9 @@ pub(super) fn quietly<T>(f: impl FnOnce() -> T) -> Result<T, String> {
 
 /// openusd panicked: what the bounds refused if they did, else the panic.
 fn library_failed(panic: &str, seen: &Seen) -> GroomError {
+    if panic == TOO_MANY_PRIMS {
+        return panic.to_string().into();
+    }
     match seen.refusal.borrow().as_ref() {
         Some(refused) => refused.clone().into(),
         None => one_line(&format!(
