@@ -23,6 +23,7 @@ use std::io::{self, Cursor, Write};
 
 mod crate_check;
 mod curves;
+mod quiet;
 mod reader;
 mod resolver;
 mod stage;

@@ -17,43 +17,53 @@
 //! [`MAX_EXPANSION`] bounds what a compressed count may claim, so that what
 //! openusd allocates stays within that multiple of the file's size.
 
+use super::quiet::quietly;
 use openusd::usdc::CrateFile;
 use std::io::Cursor;
+
+crate::message_error!(
+    /// What in a crate file openusd must not be given, on one line.
+    CrateProblem
+);
 
 /// How many elements a compressed byte may stand for: LZ4's largest ratio
 /// (255) times the integer coding's 4 integers a byte, rounded up.
 pub const MAX_EXPANSION: u64 = 1024;
 
 /// Why a crate file is refused, or `None` when openusd may read it.
-pub fn check_crate(bytes: &[u8]) -> Result<(), String> {
+pub fn check_crate(bytes: &[u8]) -> Result<(), CrateProblem> {
     let len = bytes.len() as u64;
-    let word = |at: u64| -> Result<u64, String> {
-        let at_usize = usize::try_from(at).map_err(|_| "an offset past the file".to_string())?;
+    let word = |at: u64| -> Result<u64, CrateProblem> {
+        let at_usize =
+            usize::try_from(at).map_err(|_| CrateProblem::from("an offset past the file"))?;
         bytes
             .get(at_usize..at_usize.saturating_add(8))
             .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")))
-            .ok_or_else(|| format!("an offset ({at}) past the file's {len} bytes"))
+            .ok_or_else(|| format!("an offset ({at}) past the file's {len} bytes").into())
     };
     if bytes.len() < 32 {
-        return Err(format!("{len} bytes: shorter than a crate file's header"));
+        return Err(format!("{len} bytes: shorter than a crate file's header").into());
     }
     let (major, minor) = (bytes[8], bytes[9]);
     if major != 0 || !(4..=12).contains(&minor) {
         return Err(format!(
             "crate version {major}.{minor}.{}: openusd reads 0.4 to 0.12",
             bytes[10]
-        ));
+        )
+        .into());
     }
     let toc = word(16)?;
     let sections = word(toc)?;
     if !(1..64).contains(&sections) {
-        return Err(format!("the table of contents lists {sections} sections"));
+        return Err(format!("the table of contents lists {sections} sections").into());
     }
     for index in 0..sections {
         let at = toc + 8 + index * 32;
         let name_bytes = bytes
             .get(at as usize..(at + 16) as usize)
-            .ok_or("the table of contents runs past the file")?;
+            .ok_or(CrateProblem::from(
+                "the table of contents runs past the file",
+            ))?;
         let name: String = name_bytes
             .iter()
             .take_while(|&&b| b != 0)
@@ -63,10 +73,11 @@ pub fn check_crate(bytes: &[u8]) -> Result<(), String> {
         if start.checked_add(size).is_none_or(|end| end > len) {
             return Err(format!(
                 "section {name} ({size} bytes at {start}) runs past the file's {len} bytes"
-            ));
+            )
+            .into());
         }
         check_section(&name, start, size, &word)
-            .map_err(|problem| format!("section {name}: {problem}"))?;
+            .map_err(|problem| CrateProblem(format!("section {name}: {problem}")))?;
     }
     check_arrays(bytes)
 }
@@ -76,18 +87,18 @@ fn check_section(
     name: &str,
     start: u64,
     size: u64,
-    word: &dyn Fn(u64) -> Result<u64, String>,
-) -> Result<(), String> {
+    word: &dyn Fn(u64) -> Result<u64, CrateProblem>,
+) -> Result<(), CrateProblem> {
     let end = start + size;
-    let count = |at: u64, what: &str| -> Result<u64, String> {
+    let count = |at: u64, what: &str| -> Result<u64, CrateProblem> {
         let n = word(at)?;
         if n > size.saturating_mul(MAX_EXPANSION) {
-            return Err(format!("{what} is {n}, more than {size} bytes can hold"));
+            return Err(format!("{what} is {n}, more than {size} bytes can hold").into());
         }
         Ok(n)
     };
     // A compressed block: its size, then that many bytes, inside the section.
-    let block = |at: u64| -> Result<u64, String> {
+    let block = |at: u64| -> Result<u64, CrateProblem> {
         let compressed = word(at)?;
         let next = (at + 8)
             .checked_add(compressed)
@@ -106,7 +117,7 @@ fn check_section(
         "STRINGS" => {
             let n = word(start)?;
             if n.saturating_mul(4) > size {
-                return Err(format!("{n} strings do not fit in {size} bytes"));
+                return Err(format!("{n} strings do not fit in {size} bytes").into());
             }
         }
         "FIELDS" => {
@@ -141,16 +152,17 @@ fn check_section(
 /// Every array value's element count against the bytes after it, and a
 /// compressed array's block (and a float array's lookup table) inside the
 /// file.
-fn check_arrays(bytes: &[u8]) -> Result<(), String> {
-    let file = super::reader::quietly(|| CrateFile::open(Cursor::new(bytes)))
-        .map_err(|panic| format!("openusd fails on its structure ({panic})"))?
-        .map_err(|e| format!("{e:#}"))?;
+fn check_arrays(bytes: &[u8]) -> Result<(), CrateProblem> {
+    let file = quietly(|| CrateFile::open(Cursor::new(bytes)))
+        .map_err(|panic| CrateProblem(format!("openusd fails on its structure ({panic})")))?
+        .map_err(|e| CrateProblem(format!("{e:#}")))?;
     let len = bytes.len() as u64;
-    let word = |at: u64, width: usize| -> Result<u64, String> {
-        let start = usize::try_from(at).map_err(|_| "an offset past the file".to_string())?;
+    let word = |at: u64, width: usize| -> Result<u64, CrateProblem> {
+        let start =
+            usize::try_from(at).map_err(|_| CrateProblem::from("an offset past the file"))?;
         let field = bytes
             .get(start..start.saturating_add(width))
-            .ok_or_else(|| format!("an array runs past the file's {len} bytes"))?;
+            .ok_or_else(|| CrateProblem(format!("an array runs past the file's {len} bytes")))?;
         let mut le = [0u8; 8];
         le[..width].copy_from_slice(field);
         Ok(u64::from_le_bytes(le))
@@ -178,14 +190,14 @@ fn check_arrays(bytes: &[u8]) -> Result<(), String> {
             if count > left {
                 return Err(format!(
                     "an array at byte {at} claims {count} elements, more than the {left} bytes after it hold"
-                ));
+                ).into());
             }
             continue;
         }
         if count > left.saturating_mul(MAX_EXPANSION) {
             return Err(format!(
                 "a compressed array at byte {at} claims {count} elements, more than {left} bytes can hold"
-            ));
+            ).into());
         }
         // Floats: a code byte, for 't' a lookup table; then the compressed
         // integers (their block size first), as for integer arrays.
@@ -210,7 +222,7 @@ fn check_arrays(bytes: &[u8]) -> Result<(), String> {
         if block.saturating_add(8).saturating_add(compressed) > len {
             return Err(format!(
                 "a compressed array at byte {at} has a block of {compressed} bytes, past the file's {len} bytes"
-            ));
+            ).into());
         }
     }
     Ok(())
@@ -223,8 +235,8 @@ fn check_counted(
     type_name: String,
     at: u64,
     len: u64,
-    word: &dyn Fn(u64, usize) -> Result<u64, String>,
-) -> Result<(), String> {
+    word: &dyn Fn(u64, usize) -> Result<u64, CrateProblem>,
+) -> Result<(), CrateProblem> {
     let count_at = match type_name.as_str() {
         "PathVector"
         | "TokenVector"
@@ -243,7 +255,7 @@ fn check_counted(
     if count.saturating_mul(4) > left {
         return Err(format!(
             "a {type_name} at byte {at} claims {count} items, more than the {left} bytes after it hold"
-        ));
+        ).into());
     }
     Ok(())
 }

@@ -28,6 +28,7 @@
 
 use super::super::groom::{Groom, GroomError, UpAxis};
 use super::curves::curves;
+use super::quiet::quietly;
 #[cfg(not(target_arch = "wasm32"))]
 use super::resolver::DiskLayers;
 use super::resolver::{parse_error_at, shown, Bounded, MemoryLayers, Seen};
@@ -382,41 +383,9 @@ fn groom_of(
     Ok(groom)
 }
 
-thread_local! {
-    /// How deep this thread is in [`quietly`]: its panics are errors, not
-    /// messages on the terminal.
-    static QUIET_DEPTH: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
-}
-
-/// Runs `f` (openusd's code, which can panic on a hostile file), with a
-/// panic caught and returned as its message instead of printed. Where
-/// panics abort (the browser's wasm) this is `f` itself: the bounds in
-/// [`super::resolver`] are what stand between a file and a panic there.
-pub(super) fn quietly<T>(f: impl FnOnce() -> T) -> Result<T, String> {
-    static HOOK: std::sync::Once = std::sync::Once::new();
-    HOOK.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if QUIET_DEPTH.with(std::cell::Cell::get) == 0 {
-                previous(info);
-            }
-        }));
-    });
-    QUIET_DEPTH.with(|depth| depth.set(depth.get() + 1));
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
-    QUIET_DEPTH.with(|depth| depth.set(depth.get() - 1));
-    result.map_err(|panic| {
-        let message = panic
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-            .unwrap_or_else(|| "a panic".into());
-        one_line(&message)
-    })
-}
-
 /// openusd panicked: what the bounds refused if they did, else the panic.
-fn library_failed(panic: &str, seen: &Seen) -> GroomError {
+fn library_failed(panic: &super::quiet::Panicked, seen: &Seen) -> GroomError {
+    let panic: &str = panic;
     if panic == TOO_MANY_PRIMS {
         return panic.to_string().into();
     }

@@ -186,7 +186,7 @@ pub fn parse_error_at(text: &[u8]) -> Option<String> {
 
 /// A package's entries, as its directory declares them, within the limit of
 /// a groom before any is inflated (a small zip can declare gigabytes).
-fn check_package(bytes: &[u8]) -> Result<(), String> {
+fn check_package(bytes: &[u8]) -> Result<(), GroomError> {
     let mut archive = zip::ZipArchive::new(Cursor::new(bytes))
         .map_err(|e| format!("not a readable USDZ package: {e}"))?;
     let mut total = 0u64;
@@ -199,7 +199,8 @@ fn check_package(bytes: &[u8]) -> Result<(), String> {
     if total > MAX_GROOM_BYTES {
         return Err(format!(
             "its entries inflate to {total} bytes, over the {MAX_GROOM_BYTES}-byte limit of a groom"
-        ));
+        )
+        .into());
     }
     Ok(())
 }
