@@ -28,6 +28,8 @@ pub enum ReadError {
     Utf16 { order: &'static str },
     #[error("a named pipe, not a file (it would wait for a writer)")]
     Pipe,
+    #[error("not a readable gzip file ({0})")]
+    Gzip(std::io::Error),
 }
 
 /// Refuses a named pipe before opening it: opening one blocks until
@@ -87,7 +89,14 @@ pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 /// A UTF-8 byte order mark (which some editors write) is dropped; UTF-16
 /// text is refused with its encoding named.
 pub fn read_text(path: &Path) -> Result<String, ReadError> {
-    let mut bytes = read_bytes(path, MAX_INPUT_BYTES)?;
+    text_of(inflated(
+        read_bytes(path, MAX_INPUT_BYTES)?,
+        MAX_INPUT_BYTES,
+    )?)
+}
+
+/// The text of a preset or hair mesh file's bytes (see [`read_text`]).
+pub fn text_of(mut bytes: Vec<u8>) -> Result<String, ReadError> {
     if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
         let order = if bytes[0] == 0xFF { "little" } else { "big" };
         return Err(ReadError::Utf16 { order });
@@ -96,6 +105,39 @@ pub fn read_text(path: &Path) -> Result<String, ReadError> {
         bytes.drain(..3);
     }
     Ok(String::from_utf8(bytes)?)
+}
+
+/// gzip's magic number, the first two bytes of every gzip file.
+const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
+
+/// `bytes` inflated when they are gzip (a hair mesh file named `.gz`, as
+/// `fit` writes them), refused past `limit` inflated bytes (a small file
+/// can inflate to gigabytes); other bytes as they are.
+pub fn inflated(bytes: Vec<u8>, limit: u64) -> Result<Vec<u8>, ReadError> {
+    if !bytes.starts_with(&GZIP_MAGIC) {
+        return Ok(bytes);
+    }
+    let mut out = Vec::new();
+    flate2::read::GzDecoder::new(bytes.as_slice())
+        .take(limit + 1)
+        .read_to_end(&mut out)
+        .map_err(ReadError::Gzip)?;
+    if out.len() as u64 > limit {
+        return Err(ReadError::TooLarge {
+            limit_mib: limit >> 20,
+        });
+    }
+    Ok(out)
+}
+
+/// `text` gzip'd, the same bytes every time (no time stamp or name in
+/// the header).
+pub fn gzipped(text: &[u8]) -> Vec<u8> {
+    let mut encoder = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    encoder
+        .write_all(text)
+        .and_then(|()| encoder.finish())
+        .expect("writing to memory cannot fail")
 }
 
 /// Reads `path` whole if it holds at most `limit` bytes.

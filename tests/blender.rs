@@ -1,5 +1,5 @@
 //! Blender 5.0 (`bpy`, Blender as a Python module) on our USD and we on
-//! Blender's: our `.usda` and `.usdz` import into Blender as Curves with the
+//! Blender's: our `.usda`, `.usdc` and `.usdz` import into Blender as Curves with the
 //! same curve count, points and radii; what Blender exports (`.usdc`, its
 //! default, and `.usda`) reads back in `hairmesh groom` with the same
 //! counts and bounds.
@@ -57,8 +57,9 @@ fn blender(args: &[&Path], mode: &str) -> Vec<u8> {
 fn round_trip() -> Result<(), libtest_mimic::Failed> {
     let dir = scratch("blender");
     let usda = dir.join("look.usda");
+    let usdc = dir.join("look.usdc");
     let usdz = dir.join("look.usdz");
-    for out in [&usda, &usdz] {
+    for out in [&usda, &usdc, &usdz] {
         let out = hairmesh(&[
             "export",
             "--preset",
@@ -76,7 +77,7 @@ fn round_trip() -> Result<(), libtest_mimic::Failed> {
     let (min, max) = ours.bounds();
     let tolerance = 1e-5 * (max - min).length();
     let widths = ours.widths.clone().expect("the export has widths");
-    for file in [&usda, &usdz] {
+    for file in [&usda, &usdc, &usdz] {
         let printed = String::from_utf8(blender(&[file], "import"))?;
         let last = printed.lines().last().unwrap_or_default();
         let report: serde_json::Value = serde_json::from_str(last)?;

@@ -748,6 +748,29 @@ fn a_builtin_hair_mesh_converted_to_obj_and_back_generates_the_same_strands() {
         std::fs::read(&json).unwrap(),
         std::fs::read(&direct).unwrap()
     );
+    // gzip'd: under half the size, the same JSON inside, read as it is.
+    let zipped = dir.join("bob.json.gz");
+    let out = hairmesh(&["mesh", "bob", "--out", zipped.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let gz = std::fs::read(&zipped).unwrap();
+    assert!(gz.starts_with(&[0x1f, 0x8b]), "gzip");
+    assert!(
+        gz.len() * 2 < std::fs::read(&direct).unwrap().len(),
+        "{} bytes",
+        gz.len()
+    );
+    let unzipped = dir.join("unzipped.json");
+    let out = hairmesh(&[
+        "mesh",
+        zipped.to_str().unwrap(),
+        "--out",
+        unzipped.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read(&unzipped).unwrap(),
+        std::fs::read(&direct).unwrap()
+    );
     // The strands of hair_mesh=F.obj are the strands of the built-in, bit for bit.
     let export = |mesh: &str, name: &str| {
         let file = dir.join(name);
@@ -1069,7 +1092,7 @@ fn fit_gives_back_the_known_looks() {
             );
         }
         // What it wrote: a preset that names a valid hair mesh, and resolves.
-        let mesh_file = dir.join(format!("{look}-fit.hair-mesh.json"));
+        let mesh_file = dir.join(format!("{look}-fit.hair-mesh.json.gz"));
         // The size the report states is the files' bytes on disk.
         let preset_file = dir.join(format!("{look}-fit.json"));
         let on_disk = std::fs::metadata(&mesh_file).unwrap().len()

@@ -130,7 +130,7 @@ fn every_groom_format_reads_as_the_same_strands() {
 }
 
 #[test]
-fn pixars_usd_reads_the_packaged_export_as_the_text_one() {
+fn pixars_usd_reads_the_binary_and_packaged_exports_as_the_text_one() {
     let dir = scratch("usd-binary");
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/read_usda.py");
     let report = |path: &Path| -> serde_json::Value {
@@ -161,16 +161,22 @@ fn pixars_usd_reads_the_packaged_export_as_the_text_one() {
         expected,
         "usd-core reads the package as the text layer"
     );
-    // Binary USD is refused before any work, with the reason.
-    let usdc = dir.join("look.usdc");
-    let out = hairmesh(&["export", "--out", usdc.to_str().unwrap()]);
-    assert!(!out.status.success());
-    assert!(
-        stderr(&out).contains("binary .usdc is not written"),
-        "{}",
-        stderr(&out)
+    // Our binary layer: Pixar's USD reads it as the text layer, and so do we.
+    let ours = dir.join("ours.usdc");
+    export("curly", 200, &ours);
+    assert!(std::fs::read(&ours).unwrap().starts_with(b"PXR-USDC"));
+    assert_eq!(
+        report(&ours),
+        expected,
+        "usd-core reads our .usdc as the .usda"
     );
-    assert!(!usdc.exists());
+    let reading = GroomReading::default();
+    assert_same_strands(
+        &placed(&text, &reading),
+        &placed(&ours, &reading),
+        "our .usdc",
+    );
+    let usdc = dir.join("look.usdc");
     // What Pixar's USD writes as binary reads as the same strands.
     let convert = Command::new(usd_python())
         .args([
@@ -183,7 +189,6 @@ fn pixars_usd_reads_the_packaged_export_as_the_text_one() {
         .expect("run usd-core");
     assert!(convert.status.success(), "{}", stderr(&convert));
     assert!(std::fs::read(&usdc).unwrap().starts_with(b"PXR-USDC"));
-    let reading = GroomReading::default();
     assert_same_strands(
         &placed(&text, &reading),
         &placed(&usdc, &reading),
@@ -371,6 +376,115 @@ fn fit_works_on_small_and_flat_grooms_and_refuses_empty_ones() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", stderr(&out));
+}
+
+/// A groom as a hairdresser leaves wavy hair: 8 000 strands of 24-32 cm
+/// from the back and top of a 9 cm head, falling down and back, grouped in
+/// `locks` locks; each lock waves in a plane of its own (1 cm amplitude, 7-9 cm
+/// wavelength, its own phase), its strands with it (a little phase and
+/// amplitude of their own). Deterministic (a fixed integer hash).
+fn locks_of_waves(locks: usize) -> (Vec<Vec3>, Vec<u32>) {
+    const STRANDS: usize = 8000;
+    const POINTS: usize = 48;
+    let unit = |seed: u32| -> f32 {
+        let mut x = seed.wrapping_mul(0x9E37_79B9) ^ 0x85EB_CA6B;
+        x ^= x >> 15;
+        x = x.wrapping_mul(0x2C1B_3C6D);
+        x ^= x >> 12;
+        (x & 0xFF_FFFF) as f32 / 16_777_216.0
+    };
+    // Roots on the cap of the head above and behind its equator.
+    let root_of = |seed: u32| -> Vec3 {
+        let azimuth = std::f32::consts::PI * (0.15 + 0.7 * unit(seed));
+        let elevation = 0.1 + 1.3 * unit(seed ^ 0x5555);
+        let (sa, ca) = azimuth.sin_cos();
+        let (se, ce) = elevation.sin_cos();
+        9.0 * Vec3::new(ca * ce, se, -sa * ce)
+    };
+    let lock_roots: Vec<Vec3> = (0..locks as u32).map(|l| root_of(l * 7 + 1)).collect();
+    let mut points = Vec::with_capacity(STRANDS * POINTS);
+    for s in 0..STRANDS as u32 {
+        let root = root_of(s * 13 + 100_003);
+        let lock = (0..locks)
+            .min_by(|&a, &b| {
+                root.distance_squared(lock_roots[a])
+                    .total_cmp(&root.distance_squared(lock_roots[b]))
+            })
+            .unwrap() as u32;
+        let length = 24.0 + 8.0 * unit(lock * 3 + 11);
+        let wavelength = 7.0 + 2.0 * unit(lock * 5 + 17);
+        let phase = std::f32::consts::TAU * unit(lock * 11 + 23) + 0.3 * unit(s * 3 + 5);
+        let amplitude = 1.0 * (0.9 + 0.2 * unit(s * 7 + 9));
+        let normal = root.normalize();
+        // The wave's plane: across the fall, turned per lock.
+        let side = normal.cross(Vec3::Y).normalize_or(Vec3::X);
+        let turn = std::f32::consts::PI * (unit(lock * 13 + 29) - 0.5);
+        for k in 0..POINTS {
+            let t = k as f32 / (POINTS - 1) as f32;
+            let along = length * t;
+            // Out along the normal for the first few cm, then down.
+            let fall =
+                normal * 3.0 * (1.0 - (-along / 3.0).exp()) - Vec3::Y * (along - 3.0).max(0.0);
+            let down = (Vec3::Y * -1.0 + normal * 0.2).normalize();
+            let across = (side * turn.cos() + down.cross(side) * turn.sin()).normalize();
+            let ramp = (along / 4.0).min(1.0);
+            let wave =
+                amplitude * ramp * (std::f32::consts::TAU * along / wavelength + phase).sin();
+            points.push(root + fall + across * wave);
+        }
+    }
+    (points, vec![POINTS as u32; STRANDS])
+}
+
+/// A fit of locks that wave together keeps their waves: amplitude and
+/// wavelength within 25% of the groom's, neighbours waving together as in
+/// the groom (within 0.05). Large locks (80, several faces of the fitted
+/// hair mesh wide: its columns carry the waves) and small ones (600, about
+/// a face: curl and its phase noise carry them).
+#[test]
+fn fit_keeps_the_waves_of_large_locks() {
+    fit_keeps_the_waves_of(80);
+}
+
+#[test]
+fn fit_keeps_the_waves_of_small_locks() {
+    fit_keeps_the_waves_of(600);
+}
+
+fn fit_keeps_the_waves_of(locks: usize) {
+    let dir = scratch(&format!("fit-locks-{locks}"));
+    let (points, counts) = locks_of_waves(locks);
+    let out = fit(&dir, "locks", &points, &counts);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    println!("{report}");
+    let wave = |who: &str, key: &str| report[format!("{who}_waves")][key].as_f64().unwrap();
+    for key in ["amplitude_cm", "wavelength_cm"] {
+        let (groom, fitted) = (wave("groom", key), wave("fitted", key));
+        assert!(
+            (fitted / groom - 1.0).abs() <= 0.25,
+            "{key} {fitted} against the groom's {groom}"
+        );
+    }
+    let (groom, fitted) = (
+        wave("groom", "neighbour_correlation"),
+        wave("fitted", "neighbour_correlation"),
+    );
+    assert!(
+        (fitted - groom).abs() <= 0.05,
+        "neighbours correlate {fitted}, in the groom {groom}"
+    );
+    assert!(report["error"].as_f64().unwrap() < 0.02, "{report}");
+    // The paper's hair mesh is about 13 KB: ours of about 300 faces at
+    // most 30 KB on disk (gzip'd compact JSON).
+    let mesh = std::fs::metadata(dir.join("locks.hair-mesh.json.gz"))
+        .unwrap()
+        .len();
+    let faces = report["faces"].as_u64().unwrap();
+    assert!(
+        (250..=350).contains(&faces) && mesh <= 30_000,
+        "{faces} faces in {mesh} bytes"
+    );
 }
 
 /// A named pipe given as a layer (or referenced by one) is refused, not

@@ -239,6 +239,16 @@ impl ViewerState {
     }
 
     fn read_file(&mut self, name: &str, bytes: &[u8]) -> Result<Loaded, ViewerError> {
+        // A gzip'd hair mesh or preset (`fit` writes NAME.hair-mesh.json.gz)
+        // is read as what it holds.
+        let inflated;
+        let bytes = if FileKind::is_gzipped(name) {
+            inflated = crate::files::inflated(bytes.to_vec(), crate::files::MAX_INPUT_BYTES)
+                .map_err(|e| format!("{name} not loaded: {e}"))?;
+            inflated.as_slice()
+        } else {
+            bytes
+        };
         // A UTF-8 byte order mark (some editors write one) is not content;
         // files read from disk lose it in `files::read_text`.
         let text_bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);

@@ -24,21 +24,11 @@ pub struct ExportArgs {
 
 pub fn run(args: ExportArgs) -> Result<String, CliError> {
     let ExportArgs { look, out, on } = args;
-    if out
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("usdc") || e.eq_ignore_ascii_case("usd"))
-    {
-        return Err(CliError::Usage(format!(
-            "--out {}: {}",
-            out.display(),
-            formats::usd::BINARY_USD_REFUSED
-        )));
-    }
     let preset = look.resolve()?;
     crate::files::check_output(
         "--out",
         &out,
-        &["hair", "usda", "usdz"],
+        &["hair", "usda", "usdc", "usd", "usdz"],
         &look.input_files(&preset),
     )?;
     let mesh = formats::preset_hair_mesh(&preset)?;

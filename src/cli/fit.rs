@@ -16,7 +16,8 @@ pub struct FitArgs {
     /// The preset to write (.json); it names the hair mesh file.
     #[arg(long)]
     out: PathBuf,
-    /// The hair mesh to write (.json or .obj); default: beside --out, NAME.hair-mesh.json.
+    /// The hair mesh to write (.json or .obj, gzip'd when it ends in .gz);
+    /// default: beside --out, NAME.hair-mesh.json.gz.
     #[arg(long)]
     mesh_out: Option<PathBuf>,
     /// Layers after the root layer.
@@ -42,7 +43,7 @@ fn default_mesh_path(preset_path: &Path) -> PathBuf {
     let stem = preset_path
         .file_stem()
         .map_or_else(|| "fit".into(), |s| s.to_string_lossy().into_owned());
-    preset_path.with_file_name(format!("{stem}.hair-mesh.json"))
+    preset_path.with_file_name(format!("{stem}.hair-mesh.json.gz"))
 }
 
 pub fn run(args: FitArgs) -> Result<String, CliError> {
@@ -53,7 +54,12 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
         .unwrap_or_else(|| default_mesh_path(preset_path));
     let groom_input = std::slice::from_ref(&args.groom);
     files::check_output("--out", preset_path, &["json"], groom_input)?;
-    files::check_output("--mesh-out", &mesh_path, &["json", "obj"], groom_input)?;
+    files::check_output(
+        "--mesh-out",
+        &mesh_path,
+        &["json", "obj", "gz"],
+        groom_input,
+    )?;
     if files::same_file(preset_path, &mesh_path) {
         return Err(CliError::Usage(format!(
             "--mesh-out {}: is --out; give the hair mesh its own file",
@@ -90,14 +96,14 @@ pub fn run(args: FitArgs) -> Result<String, CliError> {
     let groom_bytes = std::fs::metadata(&args.groom).map_or(0, |m| m.len());
     let mut fitted = crate::fit::fit(&groom, &options, &mesh_name, groom_bytes)?;
     // Both files or neither: the preset names the hair mesh.
-    let mesh_text = crate::formats::hair_mesh_text(&fitted.mesh, &mesh_path);
+    let mesh_bytes = crate::formats::hair_mesh_bytes(&fitted.mesh, &mesh_path);
     let preset_text = fitted.preset.to_json_pretty();
     // The report's size is the bytes on disk.
-    fitted.report.fitted_bytes = (mesh_text.len() + preset_text.len()) as u64;
+    fitted.report.fitted_bytes = (mesh_bytes.len() + preset_text.len()) as u64;
     fitted.report.size_ratio = groom_bytes as f64 / fitted.report.fitted_bytes.max(1) as f64;
     progress.stage("writing");
     files::write_all_atomically(&[
-        (mesh_path.as_path(), mesh_text.as_bytes()),
+        (mesh_path.as_path(), mesh_bytes.as_slice()),
         (preset_path.as_path(), preset_text.as_bytes()),
     ])?;
     if args.json {

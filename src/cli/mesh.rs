@@ -19,7 +19,7 @@ pub struct MeshArgs {
     /// A built-in hair mesh name (see `hairmesh meshes`) or a file.
     mesh: String,
     /// Output file: .json (hairmesh's format), .obj (one object per
-    /// layer) or .png (a picture of the mesh: its columns and every
+    /// layer), either gzip'd as .json.gz or .obj.gz, or .png (a picture of the mesh: its columns and every
     /// layer's edges, on the head).
     #[arg(long)]
     out: PathBuf,
@@ -47,7 +47,7 @@ pub fn run(args: MeshArgs) -> Result<String, CliError> {
         .then(|| PathBuf::from(&mesh))
         .into_iter()
         .collect();
-    crate::files::check_output("--out", &path, &["json", "obj", "png"], &inputs)?;
+    crate::files::check_output("--out", &path, &["json", "obj", "gz", "png"], &inputs)?;
     let hair_mesh = formats::preset_hair_mesh(&preset)?;
     if FileKind::of(&path) == Some(FileKind::Png) {
         let wireframe = formats::groom::hair_mesh_wireframe(&hair_mesh, MESH_LINE_CM)?;
@@ -63,8 +63,8 @@ pub fn run(args: MeshArgs) -> Result<String, CliError> {
         let image = Headless::new()?.render_groom(&wireframe, &look, size, camera, &options)?;
         super::output::write_png(&path, &image)?;
     } else {
-        let text = formats::hair_mesh_text(&hair_mesh, &path);
-        super::output::write_text(&path, &text)?;
+        let bytes = formats::hair_mesh_bytes(&hair_mesh, &path);
+        super::output::write_bytes(&path, &bytes)?;
     }
     eprintln!(
         "wrote hair mesh {:?} ({} layers, {} faces) to {}",

@@ -14,10 +14,8 @@ pub fn write_png(path: &Path, image: &image::RgbaImage) -> Result<(), CliError> 
     Ok(())
 }
 
-/// Writes `text` to `path`.
-pub fn write_text(path: &Path, text: &str) -> Result<(), CliError> {
-    files::write_atomically(path, |writer| {
-        std::io::Write::write_all(writer, text.as_bytes())
-    })?;
+/// Writes `bytes` to `path` atomically.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    files::write_atomically(path, |writer| std::io::Write::write_all(writer, bytes))?;
     Ok(())
 }

@@ -64,14 +64,25 @@ pub const EXTENSIONS: &[(&str, FileKind)] = &[
 ];
 
 impl FileKind {
-    /// The kind of a file named `name` (a path or a bare file name).
+    /// The kind of a file named `name` (a path or a bare file name). A
+    /// hair mesh or preset may be gzip'd: `NAME.json.gz` is JSON.
     pub fn of_name(name: &str) -> Option<FileKind> {
-        Self::of_extension(name.rsplit_once('.')?.1)
+        let (stem, extension) = name.rsplit_once('.')?;
+        if extension.eq_ignore_ascii_case("gz") {
+            return Self::of_name(stem).filter(|k| matches!(k, FileKind::Json | FileKind::Obj));
+        }
+        Self::of_extension(extension)
     }
 
-    /// The kind of `path`, by its extension.
+    /// The kind of `path`, by its extension (see [`FileKind::of_name`]).
     pub fn of(path: &Path) -> Option<FileKind> {
-        Self::of_extension(&path.extension()?.to_string_lossy())
+        Self::of_name(&path.file_name()?.to_string_lossy())
+    }
+
+    /// Whether a file named `name` is gzip'd, by its extension.
+    pub fn is_gzipped(name: &str) -> bool {
+        name.rsplit_once('.')
+            .is_some_and(|(_, e)| e.eq_ignore_ascii_case("gz"))
     }
 
     /// The kind an extension (without the dot, any case) names.
@@ -153,6 +164,7 @@ pub fn load_hair_mesh(path: &Path) -> Result<HairMesh, FileError> {
 /// JSON format.
 pub fn hair_mesh_from_text(name: &str, text: &str) -> Result<HairMesh, FileError> {
     if FileKind::of_name(name) == Some(FileKind::Obj) {
+        let name = name.strip_suffix(".gz").unwrap_or(name);
         let stem = name.rsplit_once('.').map_or(name, |(stem, _)| stem);
         obj::from_obj(text, stem)
     } else {
@@ -160,13 +172,19 @@ pub fn hair_mesh_from_text(name: &str, text: &str) -> Result<HairMesh, FileError
     }
 }
 
-/// `mesh` as the text of a file named `path`: OBJ when the name ends in
-/// `.obj`, else the JSON format (the counterpart of [`load_hair_mesh`]).
-pub fn hair_mesh_text(mesh: &HairMesh, path: &Path) -> String {
-    if FileKind::of(path) == Some(FileKind::Obj) {
+/// `mesh` as the bytes of a file named `path`: OBJ when the name ends in
+/// `.obj` (or `.obj.gz`), else the JSON format; gzip'd when it ends in
+/// `.gz` (the counterpart of [`load_hair_mesh`]).
+pub fn hair_mesh_bytes(mesh: &HairMesh, path: &Path) -> Vec<u8> {
+    let text = if FileKind::of(path) == Some(FileKind::Obj) {
         obj::to_obj(mesh)
     } else {
         crate::hairmesh::file::to_json(mesh)
+    };
+    if FileKind::is_gzipped(&path.to_string_lossy()) {
+        crate::files::gzipped(text.as_bytes())
+    } else {
+        text.into_bytes()
     }
 }
 

@@ -22,6 +22,7 @@ use super::export::StrandExport;
 use std::io::{self, Cursor, Write};
 
 mod crate_check;
+mod crate_children;
 mod curves;
 mod quiet;
 mod reader;
@@ -58,26 +59,27 @@ impl UsdFormat {
 }
 
 /// Writes `characters` in `format`: the text layer of [`write_usda`], as
-/// is, or in a `.usdz` package (a zip holding the text layer, which the
-/// USDZ specification allows and Pixar's USD reads). Binary `.usdc` is
-/// not written: openusd 0.6's crate writer stores `primChildren` as a
-/// `token[]` where Pixar's USD requires a `TfTokenVector`, so the file
-/// opens in openusd and nowhere else (fixed in openusd 0.8, which needs a
-/// newer Rust than this project's); [`BINARY_USD_REFUSED`] says so.
+/// is, converted by openusd into a binary crate file (its child lists
+/// mended for Pixar's USD, see `usd/crate_children.rs`), or in a `.usdz`
+/// package (a zip holding the text layer, which the USDZ specification
+/// allows and Pixar's USD reads).
 pub fn write_usd(
     out: &mut impl Write,
     characters: &[StrandExport],
     format: UsdFormat,
 ) -> io::Result<()> {
+    let mut text = Vec::new();
+    write_usda(&mut text, characters)?;
     match format {
-        UsdFormat::Text => write_usda(out, characters),
-        UsdFormat::Binary => Err(io::Error::new(
-            io::ErrorKind::Unsupported,
-            BINARY_USD_REFUSED,
-        )),
+        UsdFormat::Text => out.write_all(&text),
+        UsdFormat::Binary => {
+            let text = String::from_utf8(text).map_err(failed)?;
+            let layer = openusd::usda::parse(&text).map_err(failed)?;
+            let mut binary = Cursor::new(Vec::new());
+            openusd::usdc::CrateWriter::write(&layer, &mut binary).map_err(failed)?;
+            out.write_all(&crate_children::mend_child_lists(binary.into_inner())?)
+        }
         UsdFormat::Package => {
-            let mut text = Vec::new();
-            write_usda(&mut text, characters)?;
             let mut package = openusd::usdz::ArchiveWriter::new(Cursor::new(Vec::new()));
             package.add_layer("hair.usda", &text).map_err(failed)?;
             let zipped = package.finish().map_err(failed)?;
@@ -85,9 +87,6 @@ pub fn write_usd(
         }
     }
 }
-
-/// Why `.usdc` is not written (see [`write_usd`]).
-pub const BINARY_USD_REFUSED: &str = "binary .usdc is not written (the USD library of this build writes crate files only it can read): write .usda, or .usdz (a package of the text layer), and convert with usdcat if a binary layer is needed";
 
 /// openusd's error chain as an I/O error.
 fn failed(error: impl std::fmt::Display) -> io::Error {

@@ -230,7 +230,7 @@ pub fn load_preset_text(id: u32, text: String) {
 }
 
 /// Hands a dropped or picked file to viewer `id`: a preset or hair mesh
-/// (`.json`), a hair mesh (`.obj`) or a groom (`.hair`, USD, `.tfx`, `.data`), by name.
+/// (`.json`), a hair mesh (`.obj`; either gzip'd as `.gz`) or a groom (`.hair`, USD, `.tfx`, `.data`), by name.
 #[wasm_bindgen]
 pub fn load_file(id: u32, name: String, bytes: Vec<u8>) {
     if let Some(page) = page(id) {

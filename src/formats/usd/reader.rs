@@ -299,6 +299,13 @@ fn value_at(
     };
     match raw {
         None | Some(sdf::Value::ValueBlock) => Ok(None),
+        // Counts are int[] in the schema; a list of reals is a mistake
+        // (Pixar's USD then finds no counts), not counts to round.
+        Some(sdf::Value::FloatVec(_) | sdf::Value::DoubleVec(_) | sdf::Value::HalfVec(_))
+            if name == "curveVertexCounts" =>
+        {
+            Err(format!("{path}.{name} is a list of reals: curve vertex counts are int[]").into())
+        }
         Some(value) => Value::from_sdf(&value).map(Some).ok_or_else(|| {
             format!("{path}.{name} holds a value of a kind no groom attribute has").into()
         }),
