@@ -331,7 +331,7 @@ fn mesh_at(
     for &at in &vertex_uv {
         let path = mean_path(strands, uv, &buckets, at, cell);
         for (l, layer) in mesh_layers.iter_mut().enumerate() {
-            let p = sample(&path, l as f32 / layers as f32);
+            let p = layer_sample(&path, l as f32 / layers as f32, 1.0 / layers as f32);
             layer
                 .positions
                 .push((p * POSITION_STEPS_PER_CM).round() / POSITION_STEPS_PER_CM);
@@ -396,6 +396,28 @@ fn sample(path: &[Vec3], t: f32) -> Vec3 {
     let x = t.clamp(0.0, 1.0) * (path.len() - 1) as f32;
     let i = (x.floor() as usize).min(path.len() - 2);
     path[i].lerp(path[i + 1], x - i as f32)
+}
+
+/// A layer's point of `path` at `t`, `spacing` (in t) from its neighbours:
+/// the path under a tent filter as wide as the spacing on each side, so
+/// that waves the layers are too far apart to carry (shorter than two
+/// spacings) are left out of the hair mesh, to curl, instead of aliasing
+/// into longer ones. The window narrows to nothing at the root and tip,
+/// which stay exact.
+fn layer_sample(path: &[Vec3], t: f32, spacing: f32) -> Vec3 {
+    const TAPS: i32 = 8;
+    let half = spacing.min(t).min(1.0 - t);
+    if half <= 0.0 {
+        return sample(path, t);
+    }
+    let (mut sum, mut total) = (Vec3::ZERO, 0.0);
+    for k in -TAPS..=TAPS {
+        let u = k as f32 / TAPS as f32;
+        let weight = 1.0 - u.abs();
+        sum += sample(path, t + u * half) * weight;
+        total += weight;
+    }
+    sum / total
 }
 
 fn median(mut values: Vec<f32>) -> Option<f32> {
@@ -713,14 +735,11 @@ fn match_turning(target: f64, mesh: &HairMesh, preset: &mut Preset) {
 /// settle, few enough to try a dozen values.
 const TRIAL_STRANDS: u32 = 4000;
 
-/// Regenerates `preset` on `mesh` with at most `count` strands: the points
-/// and the vertices per strand.
 /// Curl from the strands' own waves ([`waves`]), regenerating 2 000
-/// strands a trial: where the flow showed no curl, as many turns as
-/// wavelengths fit in a strand and the radius bisected until the strands
-/// deviate from their smoothed paths as much as the groom's; then the
-/// turns adjusted until the wavelength matches. False (nothing changed)
-/// for waves under a millimetre or longer than two thirds of a strand.
+/// strands a trial: the turns and radius whose strands deviate from their
+/// smoothed paths with the groom's amplitude and wavelength. Two searches
+/// (below), the look that misses least kept. False (nothing changed) for
+/// waves under a millimetre or longer than two thirds of a strand.
 fn curl_from_waves(
     groom: &waves::Waves,
     strands: &[Vec<Vec3>],
@@ -743,29 +762,50 @@ fn curl_from_waves(
         curled.curl.rotations = (length / wavelength).min(100.0);
         curled.curl.amplitude_exponent = 0.3;
         curled.curl.distribution_exponent = 1.0;
+        curled.curl.amplitude = curl_radius(groom, mesh, &curled);
     }
+    let stepped = curl_by_steps(groom, mesh, curled.clone());
+    // Close enough (a tenth in ln of wavelength and amplitude together):
+    // the second search is not needed.
+    *preset = if stepped.0 < 0.1 {
+        stepped.1
+    } else {
+        let turns = helix_turns(groom.amplitude_cm as f32, wavelength, length);
+        let solved = curl_by_secant(groom, mesh, &curled, turns);
+        if solved.0 < stepped.0 {
+            solved.1
+        } else {
+            stepped.1
+        }
+    };
+    true
+}
+
+/// How far waves `w` are from the groom's: |ln| of the ratio of
+/// their wavelengths plus that of their amplitudes.
+fn wave_miss(groom: &waves::Waves, w: &waves::Waves) -> f64 {
+    (w.wavelength_cm / groom.wavelength_cm).ln().abs()
+        + (w.amplitude_cm / groom.amplitude_cm).ln().abs()
+}
+
+/// The curl radius at which `look`'s strands deviate as much as the groom's.
+fn curl_radius(groom: &waves::Waves, mesh: &HairMesh, look: &Preset) -> f32 {
     let target = groom.amplitude_cm;
-    let radius = |look: &Preset| {
-        bisect(0.0, 4.0 * target as f32, target, |amplitude| {
-            let mut trial = look.clone();
-            trial.curl.amplitude = amplitude;
-            waves_of(mesh, &trial).amplitude_cm
-        })
-    };
-    if curled.curl.amplitude == 0.0 {
-        curled.curl.amplitude = radius(&curled);
-    }
-    // The turns and the radius together: the wavelength is measured along
-    // the styled strand (as the groom's is), so a larger radius lengthens
-    // it and more turns shorten it. Rounds of fixed-point steps on the
-    // turns (a wavelength is about inversely the turns) and a bisection of
-    // the radius, keeping the look that misses both least.
-    let miss = |look: &Preset| {
-        let w = waves_of(mesh, look);
-        (w.wavelength_cm / groom.wavelength_cm).ln().abs() + (w.amplitude_cm / target).ln().abs()
-    };
-    let mut best = (miss(&curled), curled.clone());
-    let mut trial = curled.clone();
+    bisect(0.0, 4.0 * target as f32, target, |amplitude| {
+        let mut trial = look.clone();
+        trial.curl.amplitude = amplitude;
+        waves_of(mesh, &trial).amplitude_cm
+    })
+}
+
+/// The first search, from the curl the residuals showed: rounds of
+/// fixed-point steps on the turns (a wavelength is about inversely the
+/// turns) and a bisection of the radius. Good where the flow's estimate is
+/// near (curled hair); where it is not it can run away (longer waves need
+/// a wider helix, which makes them longer still). The miss and the look.
+fn curl_by_steps(groom: &waves::Waves, mesh: &HairMesh, start: Preset) -> (f64, Preset) {
+    let mut best = (wave_miss(groom, &waves_of(mesh, &start)), start.clone());
+    let mut trial = start;
     for _ in 0..3 {
         for _ in 0..2 {
             let fitted = waves_of(mesh, &trial).wavelength_cm;
@@ -775,15 +815,77 @@ fn curl_from_waves(
             trial.curl.rotations =
                 (trial.curl.rotations * (fitted / groom.wavelength_cm) as f32).clamp(0.5, 100.0);
         }
-        trial.curl.amplitude = radius(&trial);
-        let off = miss(&trial);
+        trial.curl.amplitude = curl_radius(groom, mesh, &trial);
+        let off = wave_miss(groom, &waves_of(mesh, &trial));
         if off < best.0 {
             best = (off, trial.clone());
         }
     }
-    curled = best.1;
-    *preset = curled;
-    true
+    best
+}
+
+/// The second search: the turns solved for with the radius matched at
+/// each, from `turns` (the helix that measures as the groom's,
+/// [`helix_turns`]), by secant steps of ln(wavelength) against ln(turns).
+/// The miss and the look.
+fn curl_by_secant(
+    groom: &waves::Waves,
+    mesh: &HairMesh,
+    start: &Preset,
+    turns: f32,
+) -> (f64, Preset) {
+    let at_turns = |rotations: f32| {
+        let mut look = start.clone();
+        look.curl.rotations = rotations;
+        look.curl.amplitude = curl_radius(groom, mesh, &look);
+        let waves = waves_of(mesh, &look);
+        (look, waves)
+    };
+    let miss = |w: &waves::Waves| wave_miss(groom, w);
+    let mut previous = at_turns(turns);
+    let mut best = (miss(&previous.1), previous.0.clone());
+    let mut rotations =
+        (turns * (previous.1.wavelength_cm / groom.wavelength_cm) as f32).clamp(0.5, 100.0);
+    for _ in 0..4 {
+        let current = at_turns(rotations);
+        if miss(&current.1) < best.0 {
+            best = (miss(&current.1), current.0.clone());
+        }
+        let (w0, w1) = (previous.1.wavelength_cm, current.1.wavelength_cm);
+        let (r0, r1) = (
+            f64::from(previous.0.curl.rotations),
+            f64::from(current.0.curl.rotations),
+        );
+        if w1 <= 0.0 || (w1 / groom.wavelength_cm).ln().abs() < 0.03 {
+            break;
+        }
+        let slope = (w1.ln() - w0.ln()) / (r1.ln() - r0.ln());
+        // A slope that is not the expected sign (noise, or a wavelength
+        // that did not move) falls back to a proportional step.
+        let step = if slope.is_finite() && slope < -0.2 {
+            (groom.wavelength_cm.ln() - w1.ln()) / slope
+        } else {
+            (w1 / groom.wavelength_cm).ln()
+        };
+        rotations = (r1 * step.clamp(-0.7, 0.7).exp()).clamp(0.5, 100.0) as f32;
+        previous = current;
+    }
+    best
+}
+
+/// The turns of a helix whose deviation from its moving average
+/// ([`waves::SMOOTHING_CM`]) has rms `amplitude` and repeats every
+/// `wavelength` cm along a strand of `length` cm: the average keeps
+/// 1 - sinc(window / wavelength) of a helix's radius r, and a turn of
+/// axial pitch p is sqrt(p² + (2πr)²) long along the strand.
+fn helix_turns(amplitude: f32, wavelength: f32, length: f32) -> f32 {
+    use std::f32::consts::{PI, TAU};
+    let x = PI * waves::SMOOTHING_CM / wavelength;
+    let kept = (1.0 - x.sin() / x).max(0.05);
+    // A turn no wider than most of its length (else it has no pitch).
+    let radius = (amplitude / kept).min(0.9 * wavelength / TAU);
+    let pitch = (wavelength * wavelength - (TAU * radius).powi(2)).sqrt();
+    (length / pitch).clamp(0.5, 100.0)
 }
 
 /// The waves of 2 000 strands regenerated with `preset`.
@@ -813,6 +915,8 @@ fn match_wave_coherence(groom: &waves::Waves, mesh: &HairMesh, preset: &mut Pres
     *preset = with(frequency);
 }
 
+/// Regenerates `preset` on `mesh` with at most `count` strands: the points
+/// and the vertices per strand.
 fn regenerate(mesh: &HairMesh, preset: &Preset, count: u32) -> (Vec<Vec3>, usize) {
     let mut trial = preset.clone();
     trial.strands.count = trial.strands.count.min(count);

@@ -380,10 +380,11 @@ fn fit_works_on_small_and_flat_grooms_and_refuses_empty_ones() {
 
 /// A groom as a hairdresser leaves wavy hair: 8 000 strands of 24-32 cm
 /// from the back and top of a 9 cm head, falling down and back, grouped in
-/// `locks` locks; each lock waves in a plane of its own (1 cm amplitude, 7-9 cm
-/// wavelength, its own phase), its strands with it (a little phase and
-/// amplitude of their own). Deterministic (a fixed integer hash).
-fn locks_of_waves(locks: usize) -> (Vec<Vec3>, Vec<u32>) {
+/// `locks` locks; each lock waves in a plane of its own (1 cm amplitude, a
+/// period along its axis of `period` cm plus up to `spread` cm, its own
+/// phase), its strands with it (a little phase and amplitude of their
+/// own). Deterministic (a fixed integer hash).
+fn locks_of_waves(locks: usize, period: f32, spread: f32) -> (Vec<Vec3>, Vec<u32>) {
     const STRANDS: usize = 8000;
     const POINTS: usize = 48;
     let unit = |seed: u32| -> f32 {
@@ -412,7 +413,7 @@ fn locks_of_waves(locks: usize) -> (Vec<Vec3>, Vec<u32>) {
             })
             .unwrap() as u32;
         let length = 24.0 + 8.0 * unit(lock * 3 + 11);
-        let wavelength = 7.0 + 2.0 * unit(lock * 5 + 17);
+        let wavelength = period + spread * unit(lock * 5 + 17);
         let phase = std::f32::consts::TAU * unit(lock * 11 + 23) + 0.3 * unit(s * 3 + 5);
         let amplitude = 1.0 * (0.9 + 0.2 * unit(s * 7 + 9));
         let normal = root.normalize();
@@ -439,21 +440,28 @@ fn locks_of_waves(locks: usize) -> (Vec<Vec3>, Vec<u32>) {
 /// A fit of locks that wave together keeps their waves: amplitude and
 /// wavelength within 25% of the groom's, neighbours waving together as in
 /// the groom (within 0.05). Large locks (80, several faces of the fitted
-/// hair mesh wide: its columns carry the waves) and small ones (600, about
-/// a face: curl and its phase noise carry them).
+/// hair mesh wide: its columns could carry the waves) and small ones (600,
+/// about a face: curl and its phase noise must), waves of 7-9 cm, and
+/// tight 5 cm waves, shorter than two of the hair mesh's layer spacings
+/// (they must not alias into its layers).
 #[test]
 fn fit_keeps_the_waves_of_large_locks() {
-    fit_keeps_the_waves_of(80);
+    fit_keeps_the_waves_of(80, 7.0, 2.0);
 }
 
 #[test]
 fn fit_keeps_the_waves_of_small_locks() {
-    fit_keeps_the_waves_of(600);
+    fit_keeps_the_waves_of(600, 7.0, 2.0);
 }
 
-fn fit_keeps_the_waves_of(locks: usize) {
-    let dir = scratch(&format!("fit-locks-{locks}"));
-    let (points, counts) = locks_of_waves(locks);
+#[test]
+fn fit_keeps_tight_waves() {
+    fit_keeps_the_waves_of(80, 5.0, 0.0);
+}
+
+fn fit_keeps_the_waves_of(locks: usize, period: f32, spread: f32) {
+    let dir = scratch(&format!("fit-locks-{locks}-{period}"));
+    let (points, counts) = locks_of_waves(locks, period, spread);
     let out = fit(&dir, "locks", &points, &counts);
     assert!(out.status.success(), "{}", stderr(&out));
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
