@@ -14,7 +14,8 @@ use std::path::PathBuf;
 pub struct ExportArgs {
     #[command(flatten)]
     look: LookArgs,
-    /// Output file: .hair (cyHair), .usda (text USD) or .usdz (a USD package of the text layer).
+    /// Output file: .hair (cyHair), .usda (text USD), .usdc or .usd (binary
+    /// USD) or .usdz (a USD package of the text layer).
     #[arg(long)]
     out: PathBuf,
     /// Generate on the CPU (the reference) or the GPU (read back).

@@ -59,7 +59,8 @@ enum Command {
     /// Print the resolved preset as JSON.
     Preset(args::LookArgs),
     /// Write the generated strands as a cyHair .hair file or USD
-    /// BasisCurves (.usda, or a .usdz package), by the output's extension.
+    /// BasisCurves (.usda, binary .usdc or .usd, or a .usdz package), by the
+    /// output's extension.
     Export(export::ExportArgs),
     /// Render the look to a PNG, headless (any Vulkan adapter, lavapipe included).
     Render(render::RenderArgs),
@@ -70,8 +71,8 @@ enum Command {
     /// Fit a hair mesh and a preset to a groom (any format `groom` reads):
     /// the preset, generated, gives back hair like the groom's; prints how close.
     Fit(fit::FitArgs),
-    /// Convert a hair mesh (a built-in name, or a .json or .obj file) to
-    /// hair mesh JSON or OBJ, by the output's extension.
+    /// Convert a hair mesh (a built-in name, or a .json or .obj file, either
+    /// gzip'd as .gz) to hair mesh JSON or OBJ, by the output's extension.
     Mesh(mesh::MeshArgs),
     /// Time generation and drawing of 1, 10 and 100 characters, with and
     /// without LOD, on the fly and from stored (explicit) strands.

@@ -243,6 +243,14 @@ fn parse_face(rest: &[&str], vertices: usize, uvs: usize) -> Result<Corners, Lin
             Some(t) if !t.is_empty() => Some(resolve_index(t, uvs, "texture coordinate")?),
             _ => None,
         };
+        if corners.iter().any(|&(seen, _)| seen == v) {
+            return Err(format!(
+                "a face names vertex {} twice ({}): a face's corners are distinct vertices",
+                v + 1,
+                rest.join(" ")
+            )
+            .into());
+        }
         corners.push((v, t));
     }
     Ok(corners)

@@ -122,8 +122,19 @@ fn read_stage<R: ar::Resolver + 'static>(
     reread: Reread,
 ) -> Result<Groom, GroomError> {
     let seen = std::rc::Rc::new(Seen::default());
-    quietly(|| compose_and_read(resolver, root, options, reread, &seen))
-        .unwrap_or_else(|panic| Err(library_failed(&panic, &seen)))
+    let read = quietly(|| compose_and_read(resolver, root, options, reread, &seen))
+        .unwrap_or_else(|panic| Err(library_failed(&panic, &seen)));
+    // Messages name the layer at fault; the root layer is the file the
+    // caller already names ("groom F: ..."), so it is not named again.
+    read.map_err(|e| {
+        let message = e.to_string();
+        let name = root.rsplit(['/', '\\']).next().unwrap_or(root);
+        match message.strip_prefix(name) {
+            Some(rest) if rest.starts_with(": ") => rest[2..].to_string().into(),
+            Some(rest) if rest.starts_with(" line ") => rest[1..].to_string().into(),
+            _ => e,
+        }
+    })
 }
 
 /// [`read_stage`]'s work, where openusd may panic.
@@ -140,6 +151,7 @@ fn compose_and_read<R: ar::Resolver + 'static>(
         .map_err(|e| open_error(&e, seen, reread))?;
     let refusal = &seen.refusal;
     let (up_axis, meters_per_unit) = stage_units(&stage)?;
+    check_layer_offsets(&stage)?;
     let mut reading = Reading::default();
     let mut paths = Vec::new();
     stage
@@ -176,6 +188,14 @@ fn walk(
     let mut transforms: HashMap<String, DMat4> = HashMap::new();
     for path in paths {
         let text = path.to_string();
+        let name = text.rsplit('/').next().unwrap_or_default();
+        if !is_identifier(name) {
+            return Err(format!(
+                "{}: a prim name is a letter or _ then letters, digits or _",
+                crate::preset::echoed(&format!("{text:?}"))
+            )
+            .into());
+        }
         let parent = text
             .rsplit_once('/')
             .and_then(|(parent, _)| transforms.get(parent))
@@ -187,13 +207,15 @@ fn walk(
             .map_err(|e| openusd_message(&e))?
             .map(|t| t.to_string())
             .unwrap_or_default();
-        let mut names: Vec<String> = vec!["xformOpOrder".into()];
-        let order = read_prim(&prim, &text, &names, options, &mut reading.notes)?;
-        names.extend(xform_ops(&order));
+        // The order first: it names the other transform attributes read.
+        let order = ["xformOpOrder".to_string()];
+        let mut authored = read_prim(&prim, &text, &order, options, &mut reading.notes)?;
+        let mut names = xform_ops(&authored);
         if type_name == "BasisCurves" {
             names.extend(CURVE_ATTRIBUTES.iter().map(|n| n.to_string()));
         }
-        let authored = read_prim(&prim, &text, &names, options, &mut reading.notes)?;
+        let rest = read_prim(&prim, &text, &names, options, &mut reading.notes)?;
+        authored.attributes.extend(rest.attributes);
         let transform = local_transform(&authored, parent)?;
         transforms.insert(text.clone(), transform);
         match type_name.as_str() {
@@ -209,6 +231,14 @@ fn walk(
         }
     }
     Ok(())
+}
+
+/// Whether `name` is a USD identifier (a prim name): a letter or `_`, then
+/// letters, digits or `_` (USD takes Unicode letters and digits too).
+fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
+        && chars.all(|c| c.is_alphanumeric() || c == '_')
 }
 
 /// The ops `xformOpOrder` names (without `!invert!`).
@@ -278,15 +308,21 @@ fn value_at(
             .get_at::<sdf::Value>(time.map(usd::TimeCode::new))
             .map_err(|e| format!("{path}.{name}: {}", openusd_message(&e)))
     };
+    let times = attribute.time_sample_times().unwrap_or_default();
+    if let Some(t) = times.iter().find(|t| !t.is_finite()) {
+        return Err(format!(
+            "{path}.{name}: a time sample is at time {t} (a layer offset or scale that is not finite?)"
+        )
+        .into());
+    }
+    if let Some(pair) = times.windows(2).find(|pair| pair[0] == pair[1]) {
+        return Err(format!("{path}.{name}: two time samples at time {}", pair[0]).into());
+    }
     let raw = match options.time_code {
         Some(time) => read(Some(time))?,
         None => match read(None)? {
             Some(value) => Some(value),
-            None => match attribute
-                .time_sample_times()
-                .ok()
-                .and_then(|t| t.first().copied())
-            {
+            None => match times.first().copied() {
                 Some(earliest) => {
                     notes.push(format!(
                         "{path}: {name} has time samples; the one at time {earliest} is read (--time-code picks another)"
@@ -310,6 +346,67 @@ fn value_at(
             format!("{path}.{name} holds a value of a kind no groom attribute has").into()
         }),
     }
+}
+
+/// Every layer offset of every layer the stage composed (on sublayers,
+/// references and payloads) has a finite offset and a finite, non-zero
+/// scale: openusd reads any other as no offset at all, which would move an
+/// animated groom's samples without a word.
+fn check_layer_offsets(stage: &usd::Stage) -> Result<(), GroomError> {
+    fn items<T: Default + Clone + PartialEq>(op: &sdf::ListOp<T>) -> impl Iterator<Item = &T> {
+        op.explicit_items
+            .iter()
+            .chain(&op.added_items)
+            .chain(&op.prepended_items)
+            .chain(&op.appended_items)
+            .chain(&op.ordered_items)
+    }
+    let root = stage.root_layer().identifier().to_owned();
+    for id in stage.layer_identifiers() {
+        let Some(layer) = stage.layer(&id) else {
+            continue;
+        };
+        let data = layer.data();
+        for path in data.spec_paths() {
+            for field in ["subLayerOffsets", "references", "payload"] {
+                let Ok(Some(value)) = data.try_field(&path, field) else {
+                    continue;
+                };
+                let offsets: Vec<sdf::LayerOffset> = match value.as_ref() {
+                    sdf::Value::LayerOffsetVec(v) => v.clone(),
+                    sdf::Value::ReferenceListOp(op) => items(op).map(|r| r.layer_offset).collect(),
+                    sdf::Value::PayloadListOp(op) => {
+                        items(op).filter_map(|p| p.layer_offset).collect()
+                    }
+                    sdf::Value::Payload(p) => p.layer_offset.into_iter().collect(),
+                    _ => Vec::new(),
+                };
+                if let Some(bad) = offsets
+                    .iter()
+                    .find(|o| !(o.offset.is_finite() && o.scale.is_finite() && o.scale != 0.0))
+                {
+                    // USD spells them nan and inf.
+                    let spelt = |x: f64| format!("{x}").to_lowercase();
+                    let layer = if id == root {
+                        String::new()
+                    } else {
+                        format!("{}: ", id.rsplit(['/', '\\']).next().unwrap_or(&id))
+                    };
+                    let arc = match field {
+                        "subLayerOffsets" => "a sublayer".to_string(),
+                        arc => format!("{path} {arc}"),
+                    };
+                    return Err(format!(
+                        "{layer}{arc} has a layer offset of offset = {}, scale = {}: both must be finite, the scale not 0",
+                        spelt(bad.offset),
+                        spelt(bad.scale)
+                    )
+                    .into());
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The stage's `upAxis` and `metersPerUnit` (USD's defaults: Y, 0.01).
