@@ -32,6 +32,7 @@
 
 pub mod app;
 pub mod camera;
+pub mod dynamics;
 pub mod error;
 pub mod files;
 pub mod fit;

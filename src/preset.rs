@@ -31,7 +31,7 @@ pub use builtins::{builtin_overlay, builtin_preset, builtin_presets, DEFAULT_PRE
 pub use document::{flatten, key_template, preset_keys};
 pub use error::{echoed, PresetError, MAX_ECHOED_CHARS};
 pub use look::{
-    Preset, Shading, ShadingModel, Strands, LARGE_STRAND_BYTES, MAX_CLUMP_GRID, MAX_CUTICLE_TILT,
-    MAX_EXPONENT, MAX_FREQUENCY, MAX_LENGTH, MAX_SEGMENTS, MAX_STRANDS, MAX_TOTAL_VERTICES,
-    MIN_PRESET_VERSION, MIN_ROUGHNESS, PRESET_VERSION,
+    Dynamics, Preset, Shading, ShadingModel, Strands, LARGE_STRAND_BYTES, MAX_CLUMP_GRID,
+    MAX_CUTICLE_TILT, MAX_EXPONENT, MAX_FREQUENCY, MAX_LENGTH, MAX_SEGMENTS, MAX_STRANDS,
+    MAX_SUBSTEPS, MAX_TOTAL_VERTICES, MIN_PRESET_VERSION, MIN_ROUGHNESS, PRESET_VERSION,
 };

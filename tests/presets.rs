@@ -408,6 +408,7 @@ fn the_key_table_names_every_field_once_and_reaches_it() {
             Kind::Rgb { field, .. } => *(field.get_mut)(&mut p) = [0.25, 0.5, 0.75],
             Kind::OptionalRgb { field, .. } => *(field.get_mut)(&mut p) = Some([0.25, 0.5, 0.75]),
             Kind::Model(f) => *(f.get_mut)(&mut p) = ShadingModel::KajiyaKay,
+            Kind::Switch(f) => *(f.get_mut)(&mut p) ^= true,
         }
         let changed: Vec<String> = flatten(&p.to_value())
             .into_iter()
@@ -424,6 +425,7 @@ fn the_key_table_names_every_field_once_and_reaches_it() {
             Kind::Rgb { field, .. } => key_of(&p, (field.get)(&p)),
             Kind::OptionalRgb { field, .. } => key_of(&p, (field.get)(&p)),
             Kind::Model(f) => key_of(&p, (f.get)(&p)),
+            Kind::Switch(f) => key_of(&p, (f.get)(&p)),
         };
         assert_eq!(found.name, spec.name);
     }

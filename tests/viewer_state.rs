@@ -172,14 +172,15 @@ fn every_numeric_preset_key_has_a_bounded_control_within_the_preset_ranges() {
             covered.push(spec.key);
         }
     }
-    // The hair mesh, the shading model and the two colour pickers have
-    // controls of their own (not sliders).
+    // The hair mesh, the shading model, the two colour pickers and the
+    // dynamics switch have controls of their own (not sliders).
     let editable_elsewhere = [
         "version",
         "hair_mesh",
         "shading.model",
         "shading.tint",
         "shading.color",
+        "dynamics.enabled",
     ];
     for key in preset_keys() {
         if editable_elsewhere.contains(&key.as_str()) {

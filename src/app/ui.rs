@@ -465,6 +465,7 @@ fn other_control(ui: &mut egui::Ui, preset: &mut Preset, key: &Key) -> bool {
     ui.label(key.label).on_hover_text(key.tooltip);
     let changed = match &key.kind {
         keys::Kind::Model(field) => model_control(ui, (field.get_mut)(preset)),
+        keys::Kind::Switch(field) => ui.checkbox((field.get_mut)(preset), "").changed(),
         keys::Kind::Rgb { field, .. } => colour_control(ui, (field.get_mut)(preset)),
         keys::Kind::OptionalRgb { field, .. } => {
             // Switched on, the direct colour starts as the colour shown.

@@ -21,10 +21,51 @@ pub struct ExportArgs {
     /// Generate on the CPU (the reference) or the GPU (read back).
     #[arg(long, value_enum, default_value_t = Device::Cpu)]
     on: Device,
+    /// The hair at this many seconds of --motion, simulated from rest (60
+    /// steps a second; `crate::dynamics`).
+    #[arg(long, allow_hyphen_values = true)]
+    time: Option<f32>,
+    /// still, turn, nod, walk or wind: the motion --time is a moment of.
+    #[arg(long)]
+    motion: Option<crate::dynamics::HeadMotion>,
+}
+
+/// The hair mesh at `time` of `motion` simulated from rest, world space.
+pub fn simulated_mesh(
+    mesh: &crate::hairmesh::HairMesh,
+    preset: &crate::preset::Preset,
+    time: Option<f32>,
+    motion: Option<crate::dynamics::HeadMotion>,
+) -> Result<crate::hairmesh::HairMesh, CliError> {
+    match (time, motion) {
+        (None, None) => Ok(mesh.clone()),
+        (Some(time), Some(motion)) => {
+            super::simulate::check_timing(time, 60.0)
+                .map_err(|_| CliError::Usage(format!("--time {time}: 0 to 600 seconds")))?;
+            let run = crate::dynamics::Simulation::run(
+                mesh,
+                preset.dynamics,
+                motion,
+                time,
+                60.0,
+                |_, _| {},
+            );
+            Ok(run.mesh())
+        }
+        _ => Err(CliError::Usage(
+            "--time and --motion go together: the moment of a motion".into(),
+        )),
+    }
 }
 
 pub fn run(args: ExportArgs) -> Result<String, CliError> {
-    let ExportArgs { look, out, on } = args;
+    let ExportArgs {
+        look,
+        out,
+        on,
+        time,
+        motion,
+    } = args;
     let preset = look.resolve()?;
     crate::files::check_output(
         "--out",
@@ -32,7 +73,7 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
         &["hair", "usda", "usdc", "usd", "usdz"],
         &look.input_files(&preset),
     )?;
-    let mesh = formats::preset_hair_mesh(&preset)?;
+    let mesh = simulated_mesh(&formats::preset_hair_mesh(&preset)?, &preset, time, motion)?;
     let inputs = GeneratorInputs::new(&mesh, &preset);
     let progress =
         super::progress::Progress::start(&format!("generating {} strands", preset.strands.count));

@@ -10,6 +10,7 @@
 //!                                    ├─ fit.rs      hair mesh + preset fitted to a groom
 //!                                    ├─ mesh.rs     hair mesh to .json / .obj / .png
 //!                                    ├─ aa.rs       anti-aliasing against supersampling
+//!                                    ├─ simulate.rs the hair mesh in motion; the colliders as OBJ
 //!                                    └─ bench       crate::bench
 //! ```
 //!
@@ -28,6 +29,7 @@ mod mesh;
 mod output;
 mod progress;
 mod render;
+mod simulate;
 
 pub use error::CliError;
 
@@ -74,6 +76,13 @@ enum Command {
     /// Convert a hair mesh (a built-in name, or a .json or .obj file, either
     /// gzip'd as .gz) to hair mesh JSON or OBJ, by the output's extension.
     Mesh(mesh::MeshArgs),
+    /// Simulate the look's hair mesh through a motion (still, turn, nod,
+    /// walk, wind) and report each frame: kinetic energy, the deepest point
+    /// inside the head, the largest column stretch, inverted prisms.
+    Simulate(simulate::SimulateArgs),
+    /// Write the built-in head and neck and the shoulders (the colliders
+    /// of the dynamics) as OBJ.
+    Head(simulate::HeadArgs),
     /// Time generation and drawing of 1, 10 and 100 characters, with and
     /// without LOD, on the fly and from stored (explicit) strands.
     Bench(crate::bench::BenchArgs),
@@ -153,6 +162,8 @@ fn run(command: Command) -> Result<String, CliError> {
         Command::Fit(args) => fit::run(args),
         Command::Mesh(args) => mesh::run(args),
         Command::Bench(args) => Ok(crate::bench::run(&args)?),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Head(args) => simulate::head(args),
         Command::Info(look) => look::info(&look),
         Command::Aa(args) => aa::run(args),
     }

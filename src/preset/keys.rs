@@ -30,7 +30,7 @@
 
 use super::look::{
     Preset, ShadingModel, MAX_CLUMP_GRID, MAX_CUTICLE_TILT, MAX_EXPONENT, MAX_FREQUENCY,
-    MAX_LENGTH, MAX_SEGMENTS, MAX_STRANDS, MIN_ROUGHNESS,
+    MAX_LENGTH, MAX_SEGMENTS, MAX_STRANDS, MAX_SUBSTEPS, MIN_ROUGHNESS,
 };
 use std::ops::RangeInclusive;
 
@@ -106,6 +106,8 @@ pub enum Kind {
     },
     /// The shading model, one of [`ShadingModel::NAMES`].
     Model(Field<ShadingModel>),
+    /// On or off (`true` or `false`).
+    Switch(Field<bool>),
 }
 
 const fn real(field: Field<f32>, valid: RangeInclusive<f32>, slider: Slider<f32>) -> Kind {
@@ -154,6 +156,7 @@ impl Kind {
             Kind::Rgb { field, .. } => at((field.get)(preset)),
             Kind::OptionalRgb { field, .. } => at((field.get)(preset)),
             Kind::Model(field) => at((field.get)(preset)),
+            Kind::Switch(field) => at((field.get)(preset)),
         }
     }
 }
@@ -270,6 +273,14 @@ pub static SECTIONS: &[Section] = &[
         open: false,
         copy: |to, from| to.shading = from.shading,
         keys: SHADING,
+    },
+    Section {
+        name: "dynamics",
+        title: "Dynamics",
+        rendering_only: false,
+        open: false,
+        copy: |to, from| to.dynamics = from.dynamics,
+        keys: DYNAMICS,
     },
 ];
 
@@ -586,6 +597,79 @@ static SHADING: &[Key] = &[
         symbol: "",
         label: "Colour variation",
         tooltip: "How much strands differ in colour from one another.",
+    },
+];
+
+static DYNAMICS: &[Key] = &[
+    Key {
+        name: "dynamics.enabled",
+        kind: Kind::Switch(field!(dynamics.enabled)),
+        symbol: "",
+        label: "Simulate",
+        tooltip: "Play simulates the hair mesh (off: the scripted sway).",
+    },
+    Key {
+        name: "dynamics.stiffness",
+        kind: real(field!(dynamics.stiffness), 0.0..=1.0, linear(0.05, 1.0)),
+        symbol: "",
+        label: "Stiffness",
+        tooltip: "Pull toward the styled pose carried by the head: 0 free, 1 rigid (0.35 swings back in about 1.2 s, 0.5 in 0.6 s).",
+    },
+    Key {
+        name: "dynamics.bending",
+        kind: real(field!(dynamics.bending), 0.0..=1.0, linear(0.0, 1.0)),
+        symbol: "",
+        label: "Bending",
+        tooltip: "How much the hair resists bending along its length.",
+    },
+    Key {
+        name: "dynamics.damping",
+        kind: real(field!(dynamics.damping), 0.0..=100.0, linear(0.0, 10.0)),
+        symbol: "",
+        label: "Damping (1/s)",
+        tooltip: "Velocity lost per second: higher settles sooner.",
+    },
+    Key {
+        name: "dynamics.gravity",
+        kind: real(field!(dynamics.gravity), 0.0..=10_000.0, linear(0.0, 2000.0)),
+        symbol: "",
+        label: "Gravity (cm/s²)",
+        tooltip: "981 on Earth. The styled pose is what gravity holds upright; a tilted head lets the hair fall.",
+    },
+    Key {
+        name: "dynamics.friction",
+        kind: real(field!(dynamics.friction), 0.0..=1.0, linear(0.0, 1.0)),
+        symbol: "",
+        label: "Friction",
+        tooltip: "Share of the sliding along the head and shoulders that contact stops.",
+    },
+    Key {
+        name: "dynamics.wind_direction",
+        kind: real(field!(dynamics.wind_direction), -360.0..=360.0, linear(-180.0, 180.0)),
+        symbol: "",
+        label: "Wind to (°)",
+        tooltip: "Where the wind blows to, degrees about the vertical from the camera's side (90: to the character's left).",
+    },
+    Key {
+        name: "dynamics.wind_strength",
+        kind: real(field!(dynamics.wind_strength), 0.0..=10_000.0, linear(0.0, 2000.0)),
+        symbol: "",
+        label: "Wind (cm/s²)",
+        tooltip: "The wind's push; the tips settle about (stiffness's spring) x push downwind.",
+    },
+    Key {
+        name: "dynamics.wind_turbulence",
+        kind: real(field!(dynamics.wind_turbulence), 0.0..=1.0, linear(0.0, 1.0)),
+        symbol: "",
+        label: "Turbulence",
+        tooltip: "How much the wind varies over space and time (Perlin noise).",
+    },
+    Key {
+        name: "dynamics.substeps",
+        kind: count(field!(dynamics.substeps), Some(1..=MAX_SUBSTEPS), linear(1, 32)),
+        symbol: "",
+        label: "Substeps",
+        tooltip: "Small steps a frame: more are stiffer and steadier, and cost more.",
     },
 ];
 

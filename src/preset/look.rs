@@ -137,6 +137,56 @@ impl Shading {
     }
 }
 
+/// How the hair mesh moves (`crate::dynamics`): the look's physical
+/// behaviour, used when a motion plays (the viewer's play, `simulate`,
+/// `render --motion`); it never changes the strands at rest.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Dynamics {
+    /// Whether the viewer's play simulates (else the scripted sway).
+    pub enabled: bool,
+    /// Pull toward the authored pose carried by the head, in [0, 1]: 0
+    /// free, 1 rigid (0.5: a 0.6 s spring; 0.35, the default, 1.2 s).
+    pub stiffness: f32,
+    /// Resistance of the columns to bending, in [0, 1].
+    pub bending: f32,
+    /// Loss of velocity per second (1/s).
+    pub damping: f32,
+    /// cm/s² (981 on Earth).
+    pub gravity: f32,
+    /// Share of the motion along the head and shoulders that contact
+    /// stops, in [0, 1].
+    pub friction: f32,
+    /// Where the wind blows to, degrees about +y from +z (toward the camera).
+    pub wind_direction: f32,
+    /// The wind's push, cm/s².
+    pub wind_strength: f32,
+    /// How much the wind varies over space and time, in [0, 1].
+    pub wind_turbulence: f32,
+    /// Substeps a frame (XPBD's small steps).
+    pub substeps: u32,
+}
+
+impl Default for Dynamics {
+    fn default() -> Self {
+        Dynamics {
+            enabled: true,
+            stiffness: 0.4,
+            bending: 0.5,
+            damping: 3.0,
+            gravity: 981.0,
+            friction: 0.1,
+            wind_direction: 90.0,
+            wind_strength: 0.0,
+            wind_turbulence: 0.3,
+            substeps: 16,
+        }
+    }
+}
+
+/// The most substeps a frame.
+pub const MAX_SUBSTEPS: u32 = 64;
+
 /// A complete look: hair mesh, strands, the five styling operations and shading.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -151,6 +201,7 @@ pub struct Preset {
     pub curl: Curl,
     pub clump: Clump,
     pub shading: Shading,
+    pub dynamics: Dynamics,
 }
 
 impl Default for Preset {
@@ -165,6 +216,7 @@ impl Default for Preset {
             curl: Curl::default(),
             clump: Clump::default(),
             shading: Shading::default(),
+            dynamics: Dynamics::default(),
         }
     }
 }

@@ -707,7 +707,7 @@ mod tests {
             // Values are quoted as USD spells them, not as Rust debugs them.
             (
                 good.replace("upAxis = \"Z\"", "upAxis = 5"),
-                "root.usda line 3 column 14: failed to parse USDA layer: Unable to parse pseudo root: Unable to parse value for upAxis: Unexpected token 5 (want String)",
+                "line 3 column 14: failed to parse USDA layer: Unable to parse pseudo root: Unable to parse value for upAxis: Unexpected token 5 (want String)",
             ),
         ];
         let mut failures = Vec::new();

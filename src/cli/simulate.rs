@@ -1,0 +1,208 @@
+//! `hairmesh simulate`: the look's hair mesh stepped through a scripted
+//! motion (`crate::dynamics`), a report a frame; `hairmesh head`: the
+//! built-in head and shoulders as OBJ, so that others can check collisions.
+
+use super::args::LookArgs;
+use super::error::CliError;
+use crate::dynamics::{FrameReport, HeadMotion, Simulation};
+use crate::formats::{self, StrandExport};
+use crate::generate::{generate, GeneratorInputs};
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    look: LookArgs,
+    /// still, turn (90 degrees in 0.5 s, then held), nod, walk or wind (a gust).
+    #[arg(long, default_value = "turn")]
+    motion: HeadMotion,
+    /// Seconds simulated.
+    #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
+    seconds: f32,
+    /// Steps (frames) a second.
+    #[arg(long, default_value_t = 60.0, allow_hyphen_values = true)]
+    fps: f32,
+    /// Write the generated strands (.hair) every --every seconds into this folder.
+    #[arg(long)]
+    strands: Option<PathBuf>,
+    /// Seconds between --strands snapshots.
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    every: f32,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The longest simulation `simulate` runs, seconds.
+const MAX_SECONDS: f32 = 600.0;
+
+/// Checks the numbers of a simulation before any work.
+pub fn check_timing(seconds: f32, fps: f32) -> Result<(), CliError> {
+    if !(seconds.is_finite() && (0.0..=MAX_SECONDS).contains(&seconds)) {
+        return Err(CliError::Usage(format!(
+            "--seconds {seconds}: simulate 0 to {MAX_SECONDS} seconds"
+        )));
+    }
+    if !(fps.is_finite() && (1.0..=1000.0).contains(&fps)) {
+        return Err(CliError::Usage(format!(
+            "--fps {fps}: 1 to 1000 steps a second"
+        )));
+    }
+    Ok(())
+}
+
+pub fn run(args: SimulateArgs) -> Result<String, CliError> {
+    check_timing(args.seconds, args.fps)?;
+    if !(args.every.is_finite() && args.every > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--every {}: a positive number of seconds",
+            args.every
+        )));
+    }
+    let preset = args.look.resolve()?;
+    if let Some(dir) = &args.strands {
+        if !dir.is_dir() {
+            return Err(CliError::Usage(format!(
+                "--strands {}: not a folder",
+                dir.display()
+            )));
+        }
+    }
+    let mesh = formats::preset_hair_mesh(&preset)?;
+    let every = (args.every * args.fps).round().max(1.0) as u64;
+    let mut reports: Vec<FrameReport> = Vec::new();
+    let mut failed = None;
+    Simulation::run(
+        &mesh,
+        preset.dynamics,
+        args.motion,
+        args.seconds,
+        args.fps,
+        |frame, simulation| {
+            reports.push(simulation.report());
+            if let (Some(dir), None) = (&args.strands, &failed) {
+                if frame % every == 0 {
+                    let path = dir.join(format!("frame-{frame:05}.hair"));
+                    if let Err(e) = write_strands(&path, &preset, &simulation.mesh()) {
+                        failed = Some(e);
+                    }
+                }
+            }
+        },
+    );
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    let summary = Summary::of(&reports);
+    if args.json {
+        let json = serde_json::json!({
+            "motion": args.motion.name(),
+            "fps": args.fps,
+            "summary": summary,
+            "frames": reports,
+        });
+        return Ok(serde_json::to_string_pretty(&json).expect("plain numbers") + "\n");
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} for {} s at {} steps a second, {} substeps each",
+        args.motion.name(),
+        args.seconds,
+        args.fps,
+        preset.dynamics.substeps
+    );
+    let _ = writeln!(
+        out,
+        "{:>7}  {:>14}  {:>11}  {:>9}  {:>8}",
+        "time s", "kinetic cm2/s2", "inside cm", "stretch", "inverted"
+    );
+    let shown = (args.fps / 4.0).round().max(1.0) as usize;
+    for r in reports.iter().step_by(shown) {
+        let _ = writeln!(
+            out,
+            "{:>7.2}  {:>14.1}  {:>11.3}  {:>8.2}%  {:>8}",
+            r.time,
+            r.kinetic_energy,
+            r.deepest_penetration_cm,
+            r.largest_stretch * 100.0,
+            r.inverted_prisms
+        );
+    }
+    let _ = writeln!(
+        out,
+        "peak kinetic energy {:.1} at {:.2} s; deepest inside {:.3} cm; largest stretch {:.2}%; inverted prisms at most {}",
+        summary.peak_kinetic_energy,
+        summary.peak_time,
+        summary.deepest_penetration_cm,
+        summary.largest_stretch * 100.0,
+        summary.most_inverted_prisms
+    );
+    Ok(out)
+}
+
+/// The worst of every frame.
+#[derive(serde::Serialize)]
+struct Summary {
+    peak_kinetic_energy: f64,
+    peak_time: f64,
+    final_kinetic_energy: f64,
+    deepest_penetration_cm: f32,
+    largest_stretch: f32,
+    most_inverted_prisms: u32,
+}
+
+impl Summary {
+    fn of(reports: &[FrameReport]) -> Summary {
+        let peak = reports
+            .iter()
+            .max_by(|a, b| a.kinetic_energy.total_cmp(&b.kinetic_energy))
+            .copied()
+            .unwrap_or_default();
+        Summary {
+            peak_kinetic_energy: peak.kinetic_energy,
+            peak_time: peak.time,
+            final_kinetic_energy: reports.last().map_or(0.0, |r| r.kinetic_energy),
+            deepest_penetration_cm: reports
+                .iter()
+                .map(|r| r.deepest_penetration_cm)
+                .fold(0.0, f32::max),
+            largest_stretch: reports
+                .iter()
+                .map(|r| r.largest_stretch)
+                .fold(0.0, f32::max),
+            most_inverted_prisms: reports.iter().map(|r| r.inverted_prisms).max().unwrap_or(0),
+        }
+    }
+}
+
+/// The strands `preset` generates from `mesh`, as cyHair `.hair`.
+fn write_strands(
+    path: &std::path::Path,
+    preset: &crate::preset::Preset,
+    mesh: &crate::hairmesh::HairMesh,
+) -> Result<(), CliError> {
+    let inputs = GeneratorInputs::new(mesh, preset);
+    let vertices = generate(&inputs);
+    let strands = StrandExport::new(preset, &inputs, &vertices);
+    crate::files::write_atomically(path, |writer| formats::cyhair::write_hair(writer, &strands))?;
+    Ok(())
+}
+
+#[derive(Args)]
+pub struct HeadArgs {
+    /// Output file (.obj): the head and neck, and the shoulders' capsule.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// `hairmesh head --out F.obj`.
+pub fn head(args: HeadArgs) -> Result<String, CliError> {
+    crate::files::check_output("--out", &args.out, &["obj"], &[])?;
+    let text = crate::dynamics::colliders_obj();
+    super::output::write_bytes(&args.out, text.as_bytes())?;
+    eprintln!("wrote the head and shoulders to {}", args.out.display());
+    Ok(String::new())
+}

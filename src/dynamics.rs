@@ -1,0 +1,788 @@
+//! Hair that moves: the hair mesh simulated, strands regenerated from it.
+//!
+//! The paper's promise is that a hair mesh is small enough to be simulated
+//! per frame. Here it is: the root layer follows the head rigidly and every
+//! other layer vertex is a particle (unit mass), stepped by XPBD (Macklin,
+//! Müller and Chentanez, "XPBD: Position-Based Simulation of Compliant
+//! Constrained Dynamics", MIG 2016) with many small substeps of one
+//! Gauss-Seidel iteration each (Macklin et al., "Small Steps in Physics
+//! Simulation", SCA 2019). A hair mesh has hundreds of particles where a
+//! groom has millions of strand points, so a crowd's dynamics cost about
+//! one strand's worth each.
+//!
+//! ```text
+//!  per frame: head (and body) transforms at t + dt ── substeps ──┐
+//!   per substep  v += h (gravity + wind); v *= damping; x += h v │
+//!                roots ← head · rest roots (interpolated)       │
+//!                constraints, in a fixed order (one iteration):  │
+//!                  column bending          layer edges (stiff)   │
+//!                  shape toward the pose                         │
+//!                  column stretch (hard; out and back in)       │
+//!                  prism volume ≥ 25% of rest (no inversion)     │
+//!                  head, neck and shoulders (outside, friction)  │
+//!                v = (x - x_prev) / h  ─────────────────────────-┘
+//! ```
+//!
+//! * **Shape.** Each particle is pulled toward where the authored pose,
+//!   carried by the head, puts it: a zero-length XPBD constraint of
+//!   compliance α; under a constant acceleration a it settles α·a away.
+//!   The styled pose is what gravity holds up, so gravity acts less the
+//!   part the pose holds, as the head carries it (g - R g, R the head's
+//!   rotation): at rest the look is exactly the authored one, a turn about
+//!   the vertical settles on the rigidly turned pose, and a tilted head
+//!   lets the hair fall toward the ground. α = 0.01 ((1 - s) / s)² s² at `stiffness` s,
+//!   a swing of period 2π√α: 0.6 s at 0.5, 1.2 s at the default 0.35.
+//! * **No inverted prisms.** Each face between two layers is a prism cut in
+//!   three tetrahedra; a prism whose volume falls under a quarter of its
+//!   rest volume is pushed back to that quarter (an inequality constraint),
+//!   so a bundle's layers keep their orientation (strands inside depend on
+//!   it).
+//! * **Colliders.** The built-in head and neck (`crate::head`'s exact
+//!   inside test, in the head's frame) and the shoulders (a capsule in the
+//!   body's frame); a particle is kept [`CLEARANCE_CM`] outside, and its
+//!   motion along the surface shrinks by `friction`.
+//! * **Wind.** An acceleration toward `wind_direction` (degrees about +y,
+//!   0 toward +z), of `wind_strength` cm/s², varied by Perlin's improved
+//!   noise over space and time by `wind_turbulence`. Without turbulence the
+//!   tips settle about α·strength downwind (the shape term holds them).
+//!
+//! **Deterministic**: a fixed step, serial loops in a fixed order, f32
+//! arithmetic and no clock; the same inputs give the same bits.
+//!
+//! **Cost, measured**: on the CPU (this 2-core machine, the test profile at
+//! opt-level 2), 16 substeps of the `long` hair mesh's 1 600 particles take
+//! about 3 ms a 60 Hz step (`hairmesh simulate --motion walk --seconds 10`:
+//! 1.8 s for 600 steps): a character or a few in real time, not a crowd of
+//! 100 (which would need 18 s a second). A compute-shader twin is the way
+//! to crowds; it is not written yet.
+
+use crate::hairmesh::{face_corners, HairMesh};
+use crate::preset::Dynamics;
+use glam::{Affine3A, Quat, Vec3};
+
+/// How far outside the head, neck and shoulders a particle is kept, cm.
+pub const CLEARANCE_CM: f32 = 0.3;
+/// The least volume a prism's tetrahedron keeps, as a fraction of its rest
+/// volume.
+const MIN_VOLUME_FRACTION: f32 = 0.25;
+/// Compliance of the layers' face edges (s²): stiff, not rigid.
+const EDGE_COMPLIANCE: f32 = 1e-6;
+/// The shoulders: a capsule across them in the body's frame (cm).
+const SHOULDER_LEFT: Vec3 = Vec3::new(-16.0, -34.0, -3.0);
+const SHOULDER_RIGHT: Vec3 = Vec3::new(16.0, -34.0, -3.0);
+const SHOULDER_RADIUS: f32 = 5.0;
+
+/// Compliance (s²) of a stiffness in [0, 1]: 0 is free, 1 rigid, 0.5 gives
+/// `at_half`; the square keeps the slider's middle where looks differ.
+fn compliance(stiffness: f32, at_half: f32) -> f32 {
+    let s = stiffness.clamp(0.0, 1.0);
+    if s <= 0.0 {
+        return f32::INFINITY;
+    }
+    at_half * ((1.0 - s) / s).powi(2)
+}
+
+/// A distance constraint between particles `a` and `b`.
+#[derive(Clone, Copy, Debug)]
+struct Distance {
+    a: u32,
+    b: u32,
+    rest: f32,
+}
+
+/// A tetrahedron of a prism between two layers, with its rest volume.
+#[derive(Clone, Copy, Debug)]
+struct Tetrahedron {
+    corners: [u32; 4],
+    rest: f32,
+}
+
+/// A triangular prism between two layers: three tetrahedra, the rest
+/// volume of the whole.
+#[derive(Clone, Copy, Debug)]
+struct Prism {
+    tetrahedra: [Tetrahedron; 3],
+    rest: f32,
+}
+
+impl Prism {
+    fn volume(&self, x: &[Vec3]) -> f32 {
+        self.tetrahedra
+            .iter()
+            .map(|t| signed_volume(t.corners.map(|i| x[i as usize])))
+            .sum()
+    }
+}
+
+/// What a frame's state says about the simulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct FrameReport {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Kinetic energy of the particles, ½ Σ |v|² (unit masses, cm²/s²).
+    pub kinetic_energy: f64,
+    /// The deepest a hair mesh vertex is inside the head, neck or
+    /// shoulders, cm (0 when none is).
+    pub deepest_penetration_cm: f32,
+    /// The largest relative change of a column segment's length.
+    pub largest_stretch: f32,
+    /// Prisms with a tetrahedron turned inside out.
+    pub inverted_prisms: u32,
+}
+
+/// The hair mesh of one character in motion.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    rest: HairMesh,
+    params: Dynamics,
+    per_layer: usize,
+    /// Positions (world, cm), layer-major: `layer * per_layer + vertex`.
+    x: Vec<Vec3>,
+    v: Vec<Vec3>,
+    columns: Vec<Distance>,
+    bends: Vec<Distance>,
+    edges: Vec<Distance>,
+    prisms: Vec<Prism>,
+    head: Affine3A,
+    body: Affine3A,
+    time: f64,
+    steps: u64,
+}
+
+impl Simulation {
+    /// A simulation at rest: the authored pose carried by `head` (the
+    /// head's world transform) on a body at `body`.
+    pub fn new(rest: &HairMesh, params: Dynamics, head: Affine3A, body: Affine3A) -> Simulation {
+        let per_layer = rest.vertices_per_layer();
+        let layers = rest.layer_count();
+        let index = |l: usize, v: usize| (l * per_layer + v) as u32;
+        let rest_at = |i: u32| {
+            let (l, v) = (i as usize / per_layer, i as usize % per_layer);
+            rest.layers[l].positions[v]
+        };
+        let distance = |a: u32, b: u32| Distance {
+            a,
+            b,
+            rest: rest_at(a).distance(rest_at(b)),
+        };
+        let mut columns = Vec::new();
+        let mut bends = Vec::new();
+        for v in 0..per_layer {
+            for l in 1..layers {
+                columns.push(distance(index(l - 1, v), index(l, v)));
+                if l + 1 < layers {
+                    bends.push(distance(index(l - 1, v), index(l + 1, v)));
+                }
+            }
+        }
+        // Each face edge once, in a fixed order.
+        let mut face_edges = std::collections::BTreeSet::new();
+        let mut triangles = Vec::new();
+        for face in &rest.faces {
+            let corners = face_corners(face);
+            for k in 0..corners.len() {
+                let (a, b) = (corners[k], corners[(k + 1) % corners.len()]);
+                face_edges.insert((a.min(b), a.max(b)));
+            }
+            triangles.push([corners[0], corners[1], corners[2]]);
+            if corners.len() == 4 {
+                triangles.push([corners[0], corners[2], corners[3]]);
+            }
+        }
+        let mut edges = Vec::new();
+        for l in 1..layers {
+            for &(a, b) in &face_edges {
+                edges.push(distance(index(l, a as usize), index(l, b as usize)));
+            }
+        }
+        let mut prisms = Vec::new();
+        for l in 1..layers {
+            for [a, b, c] in &triangles {
+                let low = |k: u32| index(l - 1, k as usize);
+                let high = |k: u32| index(l, k as usize);
+                let tetrahedra = [
+                    [low(*a), low(*b), low(*c), high(*a)],
+                    [low(*b), low(*c), high(*a), high(*b)],
+                    [low(*c), high(*a), high(*b), high(*c)],
+                ]
+                .map(|corners| Tetrahedron {
+                    corners,
+                    rest: signed_volume(corners.map(rest_at)),
+                });
+                let rest: f32 = tetrahedra.iter().map(|t| t.rest).sum();
+                // Prisms flat at rest (columns lying in the layers, hair
+                // combed flat) have no orientation to keep: one under a
+                // fiftieth of its base times its height is left out.
+                let [pa, pb, pc] = [*a, *b, *c].map(|k| rest_at(low(k)));
+                let base = 0.5 * (pb - pa).cross(pc - pa).length();
+                let height = [*a, *b, *c]
+                    .map(|k| rest_at(low(k)).distance(rest_at(high(k))))
+                    .iter()
+                    .sum::<f32>()
+                    / 3.0;
+                if rest.abs() > 0.02 * base * height && rest.abs() > 1e-6 {
+                    prisms.push(Prism { tetrahedra, rest });
+                }
+            }
+        }
+        let x = (0..layers * per_layer)
+            .map(|i| head.transform_point3(rest_at(i as u32)))
+            .collect();
+        Simulation {
+            rest: rest.clone(),
+            params,
+            per_layer,
+            x,
+            v: vec![Vec3::ZERO; layers * per_layer],
+            columns,
+            bends,
+            edges,
+            prisms,
+            head,
+            body,
+            time: 0.0,
+            steps: 0,
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// One step of `dt` seconds to the head and body transforms `head` and
+    /// `body`, in the preset's substeps (the roots follow the head along
+    /// the way, interpolated).
+    pub fn step(&mut self, dt: f32, head: Affine3A, body: Affine3A) {
+        let substeps = self.params.substeps.max(1);
+        let h = dt / substeps as f32;
+        let (from_head, from_body) = (self.head, self.body);
+        let mut before = Colliders::new(from_head, from_body);
+        for k in 1..=substeps {
+            let t = k as f32 / substeps as f32;
+            let now = Colliders::new(
+                interpolate(from_head, head, t),
+                interpolate(from_body, body, t),
+            );
+            let time = self.time + f64::from(dt * t);
+            self.substep(h, now, before, time as f32);
+            before = now;
+        }
+        self.head = head;
+        self.body = body;
+        self.steps += 1;
+        self.time = self.steps as f64 * f64::from(dt);
+    }
+
+    /// One substep of `h` seconds to the colliders `now` from `before`.
+    fn substep(&mut self, h: f32, now: Colliders, before: Colliders, time: f32) {
+        let Colliders { head, .. } = now;
+        let p = self.params;
+        let root_count = self.per_layer;
+        // Gravity less what the styled pose already holds up, as the head
+        // carries it: nothing while the head is upright (or turns about
+        // the vertical), a fall toward the ground as it tilts.
+        let gravity = Vec3::new(0.0, -p.gravity, 0.0);
+        let gravity = gravity - head.transform_vector3(gravity);
+        let keep = (-p.damping.max(0.0) * h).exp();
+        let previous = self.x.clone();
+        for i in root_count..self.x.len() {
+            let a = gravity + self.wind(self.x[i], time);
+            self.v[i] = (self.v[i] + a * h) * keep;
+            self.x[i] += self.v[i] * h;
+        }
+        for v in 0..root_count {
+            self.x[v] = head.transform_point3(self.rest.layers[0].positions[v]);
+        }
+        let h2 = h * h;
+        let bend = compliance(p.bending, 1e-4) / h2;
+        if bend.is_finite() {
+            for c in &self.bends {
+                solve_distance(&mut self.x, c, bend, root_count);
+            }
+        }
+        let edge = EDGE_COMPLIANCE / h2;
+        for c in &self.edges {
+            solve_distance(&mut self.x, c, edge, root_count);
+        }
+        let alpha = compliance(p.stiffness, 0.01);
+        if alpha.is_finite() {
+            // The pose moved by -α·g in the head's frame (see the module docs).
+            let weight = alpha / h2;
+            for i in root_count..self.x.len() {
+                let (l, v) = (i / root_count, i % root_count);
+                let target = head.transform_point3(self.rest.layers[l].positions[v]);
+                let d = self.x[i] - target;
+                self.x[i] -= d / (1.0 + weight);
+            }
+        }
+        // Columns last, in a sweep out from the root and one back in
+        // (symmetric Gauss-Seidel): near inextensible, as hair is.
+        for c in self.columns.iter().chain(self.columns.iter().rev()) {
+            solve_distance(&mut self.x, c, 0.0, root_count);
+        }
+        // Prisms after the columns, so that nothing undoes them but contact.
+        for prism in &self.prisms {
+            solve_volume(&mut self.x, prism, root_count);
+        }
+        let friction = p.friction.clamp(0.0, 1.0);
+        let moving = self.x.iter_mut().zip(self.v.iter_mut()).zip(&previous);
+        for ((x, v), &before_step) in moving.skip(root_count) {
+            *x = collide(*x, before_step, now, before, friction);
+            *v = (*x - before_step) / h;
+        }
+    }
+
+    /// The wind's acceleration at `x` and `time`.
+    fn wind(&self, x: Vec3, time: f32) -> Vec3 {
+        let p = self.params;
+        if p.wind_strength == 0.0 {
+            return Vec3::ZERO;
+        }
+        let (s, c) = p.wind_direction.to_radians().sin_cos();
+        let direction = Vec3::new(s, 0.0, c);
+        let gust = if p.wind_turbulence > 0.0 {
+            let q = x / 25.0 + direction * time * 0.7;
+            Vec3::new(
+                crate::noise::noise(q),
+                crate::noise::noise(q + Vec3::new(31.4, 7.1, 2.7)),
+                crate::noise::noise(q + Vec3::new(-5.3, 19.9, 11.3)),
+            ) * (2.0 * p.wind_turbulence)
+        } else {
+            Vec3::ZERO
+        };
+        (direction + gust) * p.wind_strength
+    }
+
+    /// The hair mesh as it is now (world space).
+    pub fn mesh(&self) -> HairMesh {
+        let mut mesh = self.rest.clone();
+        for (l, layer) in mesh.layers.iter_mut().enumerate() {
+            let start = l * self.per_layer;
+            layer
+                .positions
+                .copy_from_slice(&self.x[start..start + self.per_layer]);
+        }
+        mesh
+    }
+
+    /// Where the authored pose, rigidly carried by the head, puts the mesh.
+    pub fn rest_pose(&self) -> HairMesh {
+        self.rest.transformed(self.head)
+    }
+
+    /// The figures of the current state.
+    pub fn report(&self) -> FrameReport {
+        let kinetic_energy = self
+            .v
+            .iter()
+            .map(|v| 0.5 * f64::from(v.length_squared()))
+            .sum();
+        let colliders = Colliders::new(self.head, self.body);
+        let deepest = self
+            .x
+            .iter()
+            .skip(self.per_layer)
+            .map(|&x| -colliders.distance(x))
+            .fold(0.0f32, f32::max);
+        let largest_stretch = self
+            .columns
+            .iter()
+            .filter(|c| c.rest > 0.0)
+            .map(|c| (self.x[c.a as usize].distance(self.x[c.b as usize]) / c.rest - 1.0).abs())
+            .fold(0.0f32, f32::max);
+        let inverted_prisms = self
+            .prisms
+            .iter()
+            .filter(|p| p.volume(&self.x) * p.rest.signum() <= 0.0)
+            .count() as u32;
+        FrameReport {
+            time: self.time,
+            kinetic_energy,
+            deepest_penetration_cm: deepest,
+            largest_stretch,
+            inverted_prisms,
+        }
+    }
+}
+
+fn signed_volume([a, b, c, d]: [Vec3; 4]) -> f32 {
+    (b - a).cross(c - a).dot(d - a) / 6.0
+}
+
+/// Moves the particles of `c` (roots, below `fixed`, do not move) toward its
+/// rest length, with compliance `alpha` already divided by h².
+fn solve_distance(x: &mut [Vec3], c: &Distance, alpha: f32, fixed: usize) {
+    let (a, b) = (c.a as usize, c.b as usize);
+    let wa = if a < fixed { 0.0 } else { 1.0 };
+    let wb = if b < fixed { 0.0 } else { 1.0 };
+    let w = wa + wb;
+    if w == 0.0 {
+        return;
+    }
+    let d = x[b] - x[a];
+    let length = d.length();
+    if length <= 1e-9 {
+        return;
+    }
+    let n = d / length;
+    let lambda = (length - c.rest) / (w + alpha);
+    x[a] += n * (wa * lambda);
+    x[b] -= n * (wb * lambda);
+}
+
+/// Pushes a prism whose volume fell under [`MIN_VOLUME_FRACTION`] of its
+/// rest volume back to it (an inequality: larger volumes are left). The
+/// volume's gradient at each corner sums its tetrahedra's.
+fn solve_volume(x: &mut [Vec3], prism: &Prism, fixed: usize) {
+    let sign = prism.rest.signum();
+    let volume = prism.volume(x) * sign;
+    let least = MIN_VOLUME_FRACTION * prism.rest.abs();
+    if volume >= least {
+        return;
+    }
+    let mut corners: [(u32, Vec3); 6] = [(u32::MAX, Vec3::ZERO); 6];
+    for t in &prism.tetrahedra {
+        let [a, b, c, d] = t.corners.map(|i| x[i as usize]);
+        let gradients = [
+            (d - b).cross(c - b),
+            (c - a).cross(d - a),
+            (d - a).cross(b - a),
+            (b - a).cross(c - a),
+        ];
+        for (&i, g) in t.corners.iter().zip(gradients) {
+            let slot = corners
+                .iter()
+                .position(|(j, _)| *j == i || *j == u32::MAX)
+                .expect("a prism has six corners");
+            corners[slot] = (i, corners[slot].1 + g * (sign / 6.0));
+        }
+    }
+    let weight = |i: u32| if (i as usize) < fixed { 0.0 } else { 1.0 };
+    let denominator: f32 = corners
+        .iter()
+        .filter(|(i, _)| *i != u32::MAX)
+        .map(|(i, g)| weight(*i) * g.length_squared())
+        .sum();
+    if denominator <= 1e-12 {
+        return;
+    }
+    let lambda = (least - volume) / denominator;
+    for (i, g) in corners.iter().filter(|(i, _)| *i != u32::MAX) {
+        x[*i as usize] += *g * (weight(*i) * lambda);
+    }
+}
+
+/// How far `x` (world) is outside the head and neck (in the head's frame)
+/// and the shoulders (in the body's), cm; negative inside.
+pub fn outside_distance(x: Vec3, head: Affine3A, body: Affine3A) -> f32 {
+    Colliders::new(head, body).distance(x)
+}
+
+fn shoulder_distance(p: Vec3) -> f32 {
+    let axis = SHOULDER_RIGHT - SHOULDER_LEFT;
+    let t = ((p - SHOULDER_LEFT).dot(axis) / axis.length_squared()).clamp(0.0, 1.0);
+    p.distance(SHOULDER_LEFT + axis * t) - SHOULDER_RADIUS
+}
+
+/// Where the colliders are: the head (and neck) and the body (shoulders),
+/// with their inverses (a particle is tested in each one's frame).
+#[derive(Clone, Copy, Debug)]
+struct Colliders {
+    head: Affine3A,
+    body: Affine3A,
+    to_head: Affine3A,
+    to_body: Affine3A,
+}
+
+impl Colliders {
+    fn new(head: Affine3A, body: Affine3A) -> Colliders {
+        Colliders {
+            head,
+            body,
+            to_head: head.inverse(),
+            to_body: body.inverse(),
+        }
+    }
+
+    /// How far `x` (world) is outside them, cm; negative inside.
+    fn distance(&self, x: Vec3) -> f32 {
+        crate::head::outside_distance(self.to_head.transform_point3(x))
+            .min(shoulder_distance(self.to_body.transform_point3(x)))
+    }
+}
+
+/// `x` kept [`CLEARANCE_CM`] outside the colliders (at `now`), pushed out
+/// along the distance's gradient; its motion from `previous` along the
+/// surface, relative to the surface's own (from `before`), shrunk by
+/// `friction`.
+fn collide(x: Vec3, previous: Vec3, now: Colliders, before: Colliders, friction: f32) -> Vec3 {
+    let distance = |p: Vec3| now.distance(p);
+    let d = distance(x);
+    if d >= CLEARANCE_CM {
+        return x;
+    }
+    let e = 0.01;
+    let gradient = Vec3::new(
+        distance(x + Vec3::X * e) - distance(x - Vec3::X * e),
+        distance(x + Vec3::Y * e) - distance(x - Vec3::Y * e),
+        distance(x + Vec3::Z * e) - distance(x - Vec3::Z * e),
+    );
+    let normal = gradient.normalize_or(Vec3::Y);
+    let mut out = x + normal * (CLEARANCE_CM - d);
+    // A few steps more where the distance is not linear (ears, the jaw).
+    for _ in 0..3 {
+        let d = distance(out);
+        if d >= CLEARANCE_CM * 0.99 {
+            break;
+        }
+        out += normal * (CLEARANCE_CM - d);
+    }
+    // The surface point under `out` a substep ago: on whichever collider
+    // is nearer.
+    let on_head = crate::head::outside_distance(now.to_head.transform_point3(out))
+        <= shoulder_distance(now.to_body.transform_point3(out));
+    let (was, to_is) = if on_head {
+        (before.head, now.to_head)
+    } else {
+        (before.body, now.to_body)
+    };
+    let surface_moved = out - was.transform_point3(to_is.transform_point3(out));
+    let slid = out - previous - surface_moved;
+    let along = slid - normal * slid.dot(normal);
+    out - along * friction
+}
+
+/// The transform a fraction `t` of the way from `a` to `b` (rotation by
+/// slerp, translation linear).
+fn interpolate(a: Affine3A, b: Affine3A, t: f32) -> Affine3A {
+    if t >= 1.0 {
+        return b;
+    }
+    let (sa, ra, ta) = a.to_scale_rotation_translation();
+    let (sb, rb, tb) = b.to_scale_rotation_translation();
+    Affine3A::from_scale_rotation_translation(sa.lerp(sb, t), ra.slerp(rb, t), ta.lerp(tb, t))
+}
+
+/// The scripted motions `simulate`, `render --motion` and the viewer play.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HeadMotion {
+    /// The head holds still.
+    Still,
+    /// A turn of 90 degrees to the left in 0.5 s, then held.
+    Turn,
+    /// Nodding, 20 degrees down and up, a nod a second.
+    Nod,
+    /// Walking forward, up to 1.2 m/s over the first second, the head
+    /// bobbing 2 cm a step.
+    Walk,
+    /// The head still in a gust: the preset's wind (or 400 cm/s² where it
+    /// has none) rising and falling every 2 s.
+    Wind,
+}
+
+/// Walking speed, cm/s.
+const WALK_SPEED: f32 = 120.0;
+
+/// The top of the neck, which the head turns and nods about (head frame, cm).
+const NECK_PIVOT: Vec3 = Vec3::new(0.0, -9.0, -1.0);
+
+impl HeadMotion {
+    pub const ALL: [HeadMotion; 5] = [
+        HeadMotion::Still,
+        HeadMotion::Turn,
+        HeadMotion::Nod,
+        HeadMotion::Walk,
+        HeadMotion::Wind,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            HeadMotion::Still => "still",
+            HeadMotion::Turn => "turn",
+            HeadMotion::Nod => "nod",
+            HeadMotion::Walk => "walk",
+            HeadMotion::Wind => "wind",
+        }
+    }
+
+    /// The body's and the head's world transforms at `time` (s).
+    pub fn at(self, time: f32) -> (Affine3A, Affine3A) {
+        let about_neck = |rotation: Quat| {
+            Affine3A::from_translation(NECK_PIVOT)
+                * Affine3A::from_quat(rotation)
+                * Affine3A::from_translation(-NECK_PIVOT)
+        };
+        match self {
+            HeadMotion::Still | HeadMotion::Wind => (Affine3A::IDENTITY, Affine3A::IDENTITY),
+            HeadMotion::Turn => {
+                let s = (time / 0.5).clamp(0.0, 1.0);
+                let eased = s * s * (3.0 - 2.0 * s);
+                let yaw = std::f32::consts::FRAC_PI_2 * eased;
+                (Affine3A::IDENTITY, about_neck(Quat::from_rotation_y(yaw)))
+            }
+            HeadMotion::Nod => {
+                let pitch = 20f32.to_radians() * 0.5 * (1.0 - (std::f32::consts::TAU * time).cos());
+                (Affine3A::IDENTITY, about_neck(Quat::from_rotation_x(pitch)))
+            }
+            HeadMotion::Walk => {
+                // Setting off: up to speed over the first second.
+                let start = (time.min(1.0)).powi(2) * 0.5 + (time - 1.0).max(0.0);
+                // 1.8 steps a second, the head rising and falling once a
+                // step and turning a little with the hips every two.
+                let phase = std::f32::consts::TAU * 1.8 * time;
+                let pace = time.min(1.0);
+                let body = Affine3A::from_translation(Vec3::new(
+                    0.0,
+                    2.0 * pace * phase.sin(),
+                    WALK_SPEED * start,
+                )) * Affine3A::from_quat(Quat::from_rotation_y(
+                    0.05 * pace * (0.5 * phase).sin(),
+                ));
+                (body, body)
+            }
+        }
+    }
+
+    /// The dynamics this motion runs with: the wind gust raises the wind.
+    pub fn dynamics_at(self, base: Dynamics, time: f32) -> Dynamics {
+        if self != HeadMotion::Wind {
+            return base;
+        }
+        let strength = if base.wind_strength > 0.0 {
+            base.wind_strength
+        } else {
+            400.0
+        };
+        let gust = 0.5 * (1.0 - (std::f32::consts::PI * time).cos());
+        Dynamics {
+            wind_strength: strength * gust,
+            ..base
+        }
+    }
+}
+
+impl std::str::FromStr for HeadMotion {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        HeadMotion::ALL
+            .into_iter()
+            .find(|m| m.name() == text)
+            .ok_or_else(|| format!("unknown motion {text:?}: still, turn, nod, walk or wind"))
+    }
+}
+
+impl Simulation {
+    /// Sets the parameters (the wind of a gust changes over time).
+    pub fn set_params(&mut self, params: Dynamics) {
+        self.params = params;
+    }
+
+    /// `motion` simulated from 0 to `seconds` at `fps` steps a second,
+    /// `each` seeing every frame after its step (frame 0 is the rest pose).
+    pub fn run(
+        rest: &HairMesh,
+        params: Dynamics,
+        motion: HeadMotion,
+        seconds: f32,
+        fps: f32,
+        mut each: impl FnMut(u64, &Simulation),
+    ) -> Simulation {
+        let (body, head) = motion.at(0.0);
+        let mut simulation = Simulation::new(rest, motion.dynamics_at(params, 0.0), head, body);
+        each(0, &simulation);
+        let dt = 1.0 / fps;
+        let frames = (seconds * fps).round() as u64;
+        for frame in 1..=frames {
+            let t = frame as f32 * dt;
+            simulation.set_params(motion.dynamics_at(params, t));
+            let (body, head) = motion.at(t);
+            simulation.step(dt, head, body);
+            each(frame, &simulation);
+        }
+        simulation
+    }
+}
+
+/// The colliders as Wavefront OBJ (cm, +Y up, the head's frame at rest):
+/// the built-in head and neck as drawn, and the shoulders' capsule.
+pub fn colliders_obj() -> String {
+    use std::fmt::Write;
+    let mut out = String::from(
+        "# hairmesh colliders: the built-in head and neck, and the shoulders (cm, +Y up)\n",
+    );
+    let head = crate::head::head_mesh();
+    let _ = writeln!(out, "o head");
+    for p in &head.positions {
+        let _ = writeln!(out, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for t in head.indices.chunks_exact(3) {
+        let _ = writeln!(out, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    // The capsule: rings along its axis (x), hemispheres at the ends.
+    let offset = head.positions.len() as u32;
+    let (around, along) = (24u32, 16u32);
+    let length = SHOULDER_RIGHT.x - SHOULDER_LEFT.x;
+    let _ = writeln!(out, "o shoulders");
+    for i in 0..=along {
+        // -1..1: the first and last quarter are the hemispheres.
+        let s = i as f32 / along as f32 * 2.0 - 1.0;
+        let (x, radius) = if s.abs() <= 0.5 {
+            (SHOULDER_LEFT.x + length * (s + 0.5), SHOULDER_RADIUS)
+        } else {
+            let angle = (s.abs() - 0.5) * 2.0 * std::f32::consts::FRAC_PI_2;
+            let end = if s < 0.0 {
+                SHOULDER_LEFT.x
+            } else {
+                SHOULDER_RIGHT.x
+            };
+            (
+                end + s.signum() * SHOULDER_RADIUS * angle.sin(),
+                SHOULDER_RADIUS * angle.cos(),
+            )
+        };
+        for k in 0..around {
+            let a = k as f32 / around as f32 * std::f32::consts::TAU;
+            let _ = writeln!(
+                out,
+                "v {} {} {}",
+                x,
+                SHOULDER_LEFT.y + radius * a.cos(),
+                SHOULDER_LEFT.z + radius * a.sin()
+            );
+        }
+    }
+    for i in 0..along {
+        for k in 0..around {
+            let at = |i: u32, k: u32| offset + i * around + k % around + 1;
+            let _ = writeln!(
+                out,
+                "f {} {} {} {}",
+                at(i, k),
+                at(i + 1, k),
+                at(i + 1, k + 1),
+                at(i, k + 1)
+            );
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    /// The colliders leave every built-in hair mesh at rest outside by
+    /// the clearance, so that a look at rest stays as authored.
+    #[test]
+    fn built_in_hair_meshes_rest_clear_of_the_colliders() {
+        for name in crate::hairmesh::builtin::NAMES {
+            let mesh = crate::hairmesh::builtin::builtin(name).unwrap();
+            for layer in mesh.layers.iter().skip(1) {
+                for p in &layer.positions {
+                    let d = crate::head::outside_distance(*p).min(super::shoulder_distance(*p));
+                    assert!(d >= super::CLEARANCE_CM, "{name}: {p} is {d} cm outside");
+                }
+            }
+        }
+    }
+}
