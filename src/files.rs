@@ -30,6 +30,8 @@ pub enum ReadError {
     Pipe,
     #[error("not a readable gzip file ({0})")]
     Gzip(std::io::Error),
+    #[error("inflates to more than the {limit_mib} MiB limit for an input file")]
+    InflatesTooLarge { limit_mib: u64 },
 }
 
 /// Refuses a named pipe before opening it: opening one blocks until
@@ -117,13 +119,15 @@ pub fn inflated(bytes: Vec<u8>, limit: u64) -> Result<Vec<u8>, ReadError> {
     if !bytes.starts_with(&GZIP_MAGIC) {
         return Ok(bytes);
     }
+    // Every member, as `gzip -d` reads them (bytes after the last that
+    // are not a member are an error, not ignored).
     let mut out = Vec::new();
-    flate2::read::GzDecoder::new(bytes.as_slice())
+    flate2::read::MultiGzDecoder::new(bytes.as_slice())
         .take(limit + 1)
         .read_to_end(&mut out)
         .map_err(ReadError::Gzip)?;
     if out.len() as u64 > limit {
-        return Err(ReadError::TooLarge {
+        return Err(ReadError::InflatesTooLarge {
             limit_mib: limit >> 20,
         });
     }

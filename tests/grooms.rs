@@ -233,6 +233,16 @@ fn animated_curves_are_read_at_the_time_code_asked() {
         "{}",
         stdout(&out)
     );
+    // Samples written out of time order are read in time order, as USD
+    // reads them (openusd kept the file's order and misread them).
+    std::fs::write(
+        &path,
+        "#usda 1.0\ndef BasisCurves \"hair\"\n{\n    uniform token type = \"linear\"\n    int[] curveVertexCounts = [2]\n    point3f[] points.timeSamples = {\n        10: [(0, 0, 0), (10, 0, 0)],\n        0: [(0, 0, 0), (0, -10, 0)],\n    }\n}\n",
+    )
+    .unwrap();
+    assert_eq!(tip(None).0, Vec3::new(0.0, -10.0, 0.0));
+    assert_eq!(tip(Some(10.0)).0, Vec3::new(10.0, 0.0, 0.0));
+    assert_eq!(tip(Some(5.0)).0, Vec3::new(5.0, -5.0, 0.0));
     let out = hairmesh(&["groom", path.to_str().unwrap(), "--time-code", "soon"]);
     assert!(
         stderr(&out).contains("expected a time code (a finite number), got \"soon\""),

@@ -67,8 +67,8 @@ pub fn run(args: MeshArgs) -> Result<String, CliError> {
         super::output::write_bytes(&path, &bytes)?;
     }
     eprintln!(
-        "wrote hair mesh {:?} ({} layers, {} faces) to {}",
-        hair_mesh.name,
+        "wrote hair mesh {} ({} layers, {} faces) to {}",
+        crate::preset::echoed(&format!("{:?}", hair_mesh.name)),
         hair_mesh.layer_count(),
         hair_mesh.faces.len(),
         path.display()

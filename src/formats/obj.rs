@@ -216,7 +216,11 @@ fn comment(
         Some("w") => {
             let object = object.ok_or("a \"# w\" line before the first \"o\"")?;
             if object.w.is_some() {
-                return Err(format!("a second \"# w\" line in object {:?}", object.name).into());
+                return Err(format!(
+                    "a second \"# w\" line in object {}",
+                    crate::preset::echoed(&format!("{:?}", object.name))
+                )
+                .into());
             }
             object.w = Some(parse_numbers(&rest[1..], 1..=usize::MAX, "w values")?);
         }
@@ -281,7 +285,10 @@ fn assemble(
 fn object_error(object: &ObjectBlock, message: String) -> FileError {
     FileError::Obj {
         line: object.faces.first().map_or(0, |f| f.0),
-        message: format!("object {:?}: {message}", object.name),
+        message: format!(
+            "object {}: {message}",
+            crate::preset::echoed(&format!("{:?}", object.name))
+        ),
     }
 }
 
@@ -409,13 +416,21 @@ fn parse_numbers(
     what: &str,
 ) -> Result<Vec<f32>, LineProblem> {
     if !count.contains(&words.len()) {
-        return Err(format!("expected {what}, got {:?}", words.join(" ")).into());
+        return Err(format!(
+            "expected {what}, got {}",
+            crate::preset::echoed(&format!("{:?}", words.join(" ")))
+        )
+        .into());
     }
     words
         .iter()
         .map(|word| match word.parse::<f32>() {
             Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(format!("{word:?} is not a finite number (in {what})").into()),
+            _ => Err(format!(
+                "{} is not a finite number (in {what})",
+                crate::preset::echoed(&format!("{word:?}"))
+            )
+            .into()),
         })
         .collect()
 }
@@ -423,9 +438,12 @@ fn parse_numbers(
 /// An OBJ index (1-based, or negative: counted back from the last defined)
 /// as a 0-based index below `defined`.
 fn resolve_index(text: &str, defined: usize, what: &str) -> Result<usize, LineProblem> {
-    let value: i64 = text
-        .parse()
-        .map_err(|_| format!("{text:?} is not a {what} index"))?;
+    let value: i64 = text.parse().map_err(|_| {
+        format!(
+            "{} is not a {what} index",
+            crate::preset::echoed(&format!("{text:?}"))
+        )
+    })?;
     let index = match value {
         v if v > 0 => v - 1,
         v if v < 0 => defined as i64 + v,

@@ -30,13 +30,13 @@ pub enum PresetError {
     SetSyntax(String),
     #[error("{0:?}: a dotted key belongs to --set and links; in a preset file, nest it ({{\"strands\": {{\"count\": ...}}}})")]
     DottedKey(String),
-    #[error("unknown preset {0:?} (try `hairmesh presets`)")]
+    #[error("unknown preset {} (try `hairmesh presets`)", echoed(&format!("{:?}", .0)))]
     UnknownPreset(String),
     #[error("cannot read preset file {path}: {message}")]
     Io { path: String, message: String },
-    #[error("hair_mesh {name:?} is neither a built-in ({}) nor a readable file: {message}", builtin::NAMES.join(", "))]
+    #[error("hair_mesh {} is neither a built-in ({}) nor a readable file: {message}", echoed(&format!("{name:?}")), builtin::NAMES.join(", "))]
     HairMesh { name: String, message: String },
-    #[error("hair_mesh {name:?}: {message}")]
+    #[error("hair_mesh {}: {message}", echoed(&format!("{name:?}")))]
     InvalidHairMesh { name: String, message: String },
 }
 

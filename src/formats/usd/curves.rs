@@ -167,6 +167,14 @@ pub(super) fn curves(
         })
         .collect::<Result<_, _>>()?;
     let widths = curve_widths(prim, &counts, &layouts)?;
+    if let (Some((values, interpolation)), Some(attribute)) = (&widths, prim.attribute("widths")) {
+        if attribute.interpolation.is_none() && interpolation != "vertex" {
+            reading.notes.push(format!(
+                "{path}: widths has {} values and no interpolation: read as {interpolation} (USD's default, vertex, needs {total})",
+                values.len()
+            ));
+        }
+    }
     let evaluation = Evaluation {
         cubic,
         basis: &basis,

@@ -152,6 +152,7 @@ fn compose_and_read<R: ar::Resolver + 'static>(
     let refusal = &seen.refusal;
     let (up_axis, meters_per_unit) = stage_units(&stage)?;
     check_layer_offsets(&stage)?;
+    sort_time_samples(&stage);
     let mut reading = Reading::default();
     let mut paths = Vec::new();
     stage
@@ -188,6 +189,14 @@ fn walk(
     let mut transforms: HashMap<String, DMat4> = HashMap::new();
     for path in paths {
         let text = path.to_string();
+        if text.len() > MAX_PATH_BYTES {
+            return Err(format!(
+                "{}: a prim path of {} bytes, over the {MAX_PATH_BYTES} a groom's prims may have",
+                crate::preset::echoed(&text),
+                text.len()
+            )
+            .into());
+        }
         let name = text.rsplit('/').next().unwrap_or_default();
         if !is_identifier(name) {
             return Err(format!(
@@ -232,6 +241,10 @@ fn walk(
     }
     Ok(())
 }
+
+/// The longest prim path read, bytes: names of hundreds of kilobytes are a
+/// broken file, and every message names its prim.
+const MAX_PATH_BYTES: usize = 4096;
 
 /// Whether `name` is a USD identifier (a prim name): a letter or `_`, then
 /// letters, digits or `_` (USD takes Unicode letters and digits too).
@@ -409,8 +422,57 @@ fn check_layer_offsets(stage: &usd::Stage) -> Result<(), GroomError> {
     Ok(())
 }
 
-/// The stage's `upAxis` and `metersPerUnit` (USD's defaults: Y, 0.01).
-fn stage_units(stage: &usd::Stage) -> Result<(UpAxis, f64), GroomError> {
+/// Time samples in time order in every layer: USD orders them by time
+/// whatever order a text layer writes them in, while openusd keeps the
+/// file's order and looks a time up as if it were sorted (it then reads
+/// the wrong sample). Stable, so that two samples at one time stay in the
+/// file's order for [`value_at`] to refuse.
+fn sort_time_samples(stage: &usd::Stage) {
+    for id in stage.layer_identifiers() {
+        let unsorted: Vec<(sdf::Path, sdf::TimeSampleMap)> = {
+            let Some(layer) = stage.layer(&id) else {
+                continue;
+            };
+            let data = layer.data();
+            data.spec_paths()
+                .into_iter()
+                .filter_map(|path| match data.try_field(&path, "timeSamples") {
+                    Ok(Some(value)) => match value.as_ref() {
+                        sdf::Value::TimeSamples(samples)
+                            if samples.windows(2).any(|pair| pair[0].0 > pair[1].0) =>
+                        {
+                            let mut sorted = samples.clone();
+                            sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+                            Some((path, sorted))
+                        }
+                        _ => None,
+                    },
+                    _ => None,
+                })
+                .collect()
+        };
+        if unsorted.is_empty() {
+            continue;
+        }
+        if let Some(mut layer) = stage.layer_mut(&id) {
+            // Only fields of existing specs change: this edit cannot fail.
+            let _ = layer.edit(|edit| {
+                for (path, sorted) in unsorted {
+                    edit.data_mut().set_field(
+                        &path,
+                        "timeSamples",
+                        sdf::Value::TimeSamples(sorted),
+                    );
+                }
+                Ok(())
+            });
+        }
+    }
+}
+
+/// The stage's `upAxis` and `metersPerUnit`, `None` where not authored
+/// (the groom then says so, and USD's defaults, Y and 0.01, apply).
+fn stage_units(stage: &usd::Stage) -> Result<(Option<UpAxis>, Option<f64>), GroomError> {
     let metadata = |key: &str| {
         stage
             .stage_metadata(key)
@@ -419,16 +481,16 @@ fn stage_units(stage: &usd::Stage) -> Result<(UpAxis, f64), GroomError> {
             .and_then(|v| Value::from_sdf(&v))
     };
     let up_axis = match metadata("upAxis") {
-        None => UpAxis::Y,
+        None => None,
         Some(value) => match value.text() {
-            Some("Y") => UpAxis::Y,
-            Some("Z") => UpAxis::Z,
+            Some("Y") => Some(UpAxis::Y),
+            Some("Z") => Some(UpAxis::Z),
             _ => return Err(format!("upAxis is {value}: USD's up axis is \"Y\" or \"Z\"").into()),
         },
     };
     let meters_per_unit = match metadata("metersPerUnit") {
-        None => 0.01,
-        Some(Value::Number(m)) if (1e-8..=1e6).contains(&m) => m,
+        None => None,
+        Some(Value::Number(m)) if (1e-8..=1e6).contains(&m) => Some(m),
         Some(other) => {
             return Err(
                 format!("metersPerUnit is {other}: it must be a number within 1e-8..=1e6").into(),
@@ -441,8 +503,8 @@ fn stage_units(stage: &usd::Stage) -> Result<(UpAxis, f64), GroomError> {
 /// The groom the walk found, or an error naming what the stage holds.
 fn groom_of(
     mut reading: Reading,
-    up_axis: UpAxis,
-    meters_per_unit: f64,
+    up_axis: Option<UpAxis>,
+    meters_per_unit: Option<f64>,
 ) -> Result<Groom, GroomError> {
     if reading.curves_prims.is_empty() {
         let seen = if reading.other_prims.is_empty() {
@@ -472,8 +534,10 @@ fn groom_of(
         None
     };
     let mut groom = Groom::new("USD", reading.groom_points, reading.counts, widths)?;
-    groom.up_axis = Some(up_axis);
-    groom.meters_per_unit = Some(meters_per_unit);
+    groom.up_axis = up_axis;
+    groom.meters_per_unit = meters_per_unit;
+    // USD's own fallback: centimetres, where a layer records no unit.
+    groom.assumed_meters_per_unit = Some(0.01);
     // A note is one line: a stage of many curves prims names six.
     let shown: Vec<String> = reading.curves_prims.iter().take(6).cloned().collect();
     let more = match reading.curves_prims.len() {
