@@ -1074,22 +1074,7 @@ fn fit_gives_back_the_known_looks() {
         // Waves and curls kept: the strands' deviation from their own
         // smoothed paths, its wavelength, and neighbours waving together.
         if look == "wavy" || look == "curly" {
-            let wave = |who: &str, key: &str| report[format!("{who}_waves")][key].as_f64().unwrap();
-            for key in ["amplitude_cm", "wavelength_cm"] {
-                let (groom, fitted) = (wave("groom", key), wave("fitted", key));
-                assert!(
-                    (fitted / groom - 1.0).abs() <= 0.25,
-                    "{look}: {key} {fitted} against the groom's {groom}"
-                );
-            }
-            let (groom, fitted) = (
-                wave("groom", "neighbour_correlation"),
-                wave("fitted", "neighbour_correlation"),
-            );
-            assert!(
-                (fitted - groom).abs() <= 0.05,
-                "{look}: neighbours correlate {fitted}, in the groom {groom}"
-            );
+            common::assert_waves_kept(&report, look);
         }
         // What it wrote: a preset that names a valid hair mesh, and resolves.
         let mesh_file = dir.join(format!("{look}-fit.hair-mesh.json.gz"));

@@ -476,22 +476,7 @@ fn fit_keeps_the_waves_of(locks: usize, period: f32, spread: f32) {
     assert!(out.status.success(), "{}", stderr(&out));
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     println!("{report}");
-    let wave = |who: &str, key: &str| report[format!("{who}_waves")][key].as_f64().unwrap();
-    for key in ["amplitude_cm", "wavelength_cm"] {
-        let (groom, fitted) = (wave("groom", key), wave("fitted", key));
-        assert!(
-            (fitted / groom - 1.0).abs() <= 0.25,
-            "{key} {fitted} against the groom's {groom}"
-        );
-    }
-    let (groom, fitted) = (
-        wave("groom", "neighbour_correlation"),
-        wave("fitted", "neighbour_correlation"),
-    );
-    assert!(
-        (fitted - groom).abs() <= 0.05,
-        "neighbours correlate {fitted}, in the groom {groom}"
-    );
+    common::assert_waves_kept(&report, &format!("{locks} locks, {period} cm"));
     assert!(report["error"].as_f64().unwrap() < 0.02, "{report}");
     // The paper's hair mesh is about 13 KB: ours of about 300 faces at
     // most 30 KB on disk (gzip'd compact JSON).

@@ -241,6 +241,13 @@ fn parse_face(rest: &[&str], vertices: usize, uvs: usize) -> Result<Corners, Lin
     }
     let mut corners = Vec::with_capacity(4);
     for corner in rest {
+        if corner.split('/').count() > 3 {
+            return Err(format!(
+                "a face corner {} has more than v/vt/vn",
+                crate::preset::echoed(&format!("{corner:?}"))
+            )
+            .into());
+        }
         let mut parts = corner.split('/');
         let v = resolve_index(parts.next().unwrap_or(""), vertices, "vertex")?;
         let t = match parts.next() {

@@ -45,6 +45,11 @@ pub fn read_tfx(bytes: &[u8]) -> Result<Groom, GroomError> {
         )
         .into());
     }
+    if version >= 5.0 {
+        return Err(
+            format!("TressFX version {version}: this reads the layout of versions 1 to 4").into(),
+        );
+    }
     if !(2..=MAX_VERTICES_PER_STRAND).contains(&per_strand) {
         return Err(format!(
             "{per_strand} vertices per strand: TressFX strands have 2 to {MAX_VERTICES_PER_STRAND}"

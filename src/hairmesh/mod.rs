@@ -166,6 +166,8 @@ pub enum MeshError {
     DegenerateUv { face: usize },
     #[error("face {face} crosses itself in uv (its corners are not in order around it)")]
     TwistedFace { face: usize },
+    #[error("face {face} has the corners of face {first}: each face once")]
+    DuplicateFace { face: usize, first: usize },
     #[error("{what} of vertex {vertex} in layer {layer} is not finite")]
     NonFinite {
         what: &'static str,
@@ -447,6 +449,19 @@ impl HairMesh {
                     return Err(MeshError::TwistedFace { face: face_index });
                 }
             }
+        }
+        // The same corners twice (in any order) generate the same strands twice.
+        let mut seen = std::collections::HashMap::new();
+        for (face_index, face) in self.faces.iter().enumerate() {
+            let mut corners = face_corners(face).to_vec();
+            corners.sort_unstable();
+            if let Some(&first) = seen.get(&corners) {
+                return Err(MeshError::DuplicateFace {
+                    face: face_index,
+                    first,
+                });
+            }
+            seen.insert(corners, face_index);
         }
         Ok(())
     }

@@ -95,3 +95,25 @@ pub fn usd_python() -> std::path::PathBuf {
 
 /// The `usd-core` release the USD test reads with (`.ci/run` installs it).
 pub const USD_CORE_VERSION: &str = "26.11";
+
+/// A `fit --json` report keeps the groom's waves (the grooms issue's
+/// bounds): amplitude and wavelength within 25%, neighbours waving
+/// together within 0.05. `what` names the case in the failure.
+pub fn assert_waves_kept(report: &serde_json::Value, what: &str) {
+    let wave = |who: &str, key: &str| report[format!("{who}_waves")][key].as_f64().unwrap();
+    for key in ["amplitude_cm", "wavelength_cm"] {
+        let (groom, fitted) = (wave("groom", key), wave("fitted", key));
+        assert!(
+            (fitted / groom - 1.0).abs() <= 0.25,
+            "{what}: {key} {fitted} against the groom's {groom}"
+        );
+    }
+    let (groom, fitted) = (
+        wave("groom", "neighbour_correlation"),
+        wave("fitted", "neighbour_correlation"),
+    );
+    assert!(
+        (fitted - groom).abs() <= 0.05,
+        "{what}: neighbours correlate {fitted}, in the groom {groom}"
+    );
+}

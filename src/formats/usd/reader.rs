@@ -175,6 +175,21 @@ fn compose_and_read<R: ar::Resolver + 'static>(
     if let Some(error) = stage.composition_errors().first() {
         return Err(one_line(&format!("the stage does not compose: {error}")).into());
     }
+    let default_prim = stage
+        .stage_metadata("defaultPrim")
+        .ok()
+        .flatten()
+        .and_then(|v| Value::from_sdf(&v))
+        .and_then(|v| v.text().map(str::to_string));
+    if let Some(name) = default_prim {
+        let named = format!("/{name}");
+        if !paths.iter().any(|p| p.to_string() == named) {
+            reading.notes.push(format!(
+                "defaultPrim names {}, which the stage does not hold: every prim is read",
+                crate::preset::echoed(&format!("{name:?}"))
+            ));
+        }
+    }
     groom_of(reading, up_axis, meters_per_unit)
 }
 
@@ -187,6 +202,7 @@ fn walk(
     reading: &mut Reading,
 ) -> Result<(), GroomError> {
     let mut transforms: HashMap<String, DMat4> = HashMap::new();
+    let mut inherited = Inherited::default();
     for path in paths {
         let text = path.to_string();
         if text.len() > MAX_PATH_BYTES {
@@ -217,7 +233,11 @@ fn walk(
             .map(|t| t.to_string())
             .unwrap_or_default();
         // The order first: it names the other transform attributes read.
-        let order = ["xformOpOrder".to_string()];
+        let order = [
+            "xformOpOrder".to_string(),
+            "visibility".to_string(),
+            "purpose".to_string(),
+        ];
         let mut authored = read_prim(&prim, &text, &order, options, &mut reading.notes)?;
         let mut names = xform_ops(&authored);
         if type_name == "BasisCurves" {
@@ -227,6 +247,7 @@ fn walk(
         authored.attributes.extend(rest.attributes);
         let transform = local_transform(&authored, parent)?;
         transforms.insert(text.clone(), transform);
+        note_unrendered(&authored, &type_name, &mut inherited, &mut reading.notes);
         match type_name.as_str() {
             "BasisCurves" => curves(&authored, transform, reading)?,
             "NurbsCurves" | "HermiteCurves" => {
@@ -252,6 +273,50 @@ fn is_identifier(name: &str) -> bool {
     let mut chars = name.chars();
     chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
         && chars.all(|c| c.is_alphanumeric() || c == '_')
+}
+
+/// Visibility and purpose, which USD inherits: the prims made invisible,
+/// and the purposes other than default, set on a prim or an ancestor.
+#[derive(Default)]
+struct Inherited {
+    invisible: std::collections::HashSet<String>,
+    purposes: HashMap<String, String>,
+}
+
+/// Curves a renderer would not draw as hair (invisible, or of a purpose
+/// such as guide) are read all the same, and the groom says so.
+fn note_unrendered(
+    prim: &Prim,
+    type_name: &str,
+    inherited: &mut Inherited,
+    notes: &mut Vec<String>,
+) {
+    let text = &prim.path;
+    let parent = text.rsplit_once('/').map(|(parent, _)| parent);
+    let token = |name: &str| prim.attribute(name).and_then(|a| a.value.text());
+    let hidden = token("visibility") == Some("invisible")
+        || parent.is_some_and(|p| inherited.invisible.contains(p));
+    let curves = type_name == "BasisCurves";
+    if hidden {
+        inherited.invisible.insert(text.clone());
+        if curves {
+            notes.push(format!(
+                "{text} is invisible (visibility = \"invisible\", on it or above): read as hair"
+            ));
+        }
+    }
+    let purpose = token("purpose")
+        .filter(|p| *p != "default")
+        .map(str::to_string)
+        .or_else(|| inherited.purposes.get(parent?).cloned());
+    if let Some(purpose) = purpose {
+        if curves && purpose != "render" {
+            notes.push(format!(
+                "{text} has purpose {purpose:?} (not render hair; guide curves often are): read as hair"
+            ));
+        }
+        inherited.purposes.insert(text.clone(), purpose);
+    }
 }
 
 /// The ops `xformOpOrder` names (without `!invert!`).

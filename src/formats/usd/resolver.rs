@@ -190,11 +190,31 @@ fn check_package(bytes: &[u8]) -> Result<(), GroomError> {
     let mut archive = zip::ZipArchive::new(Cursor::new(bytes))
         .map_err(|e| format!("not a readable USDZ package: {e}"))?;
     let mut total = 0u64;
+    let mut names = std::collections::HashSet::new();
     for index in 0..archive.len() {
         let entry = archive
             .by_index_raw(index)
             .map_err(|e| format!("USDZ entry {index}: {e}"))?;
         total = total.saturating_add(entry.size());
+        let name = entry.name().to_string();
+        // The specification: the first entry is the root layer.
+        let is_layer = name.rsplit_once('.').is_some_and(|(_, e)| {
+            matches!(e.to_ascii_lowercase().as_str(), "usda" | "usdc" | "usd")
+        });
+        if index == 0 && !is_layer {
+            return Err(format!(
+                "its first entry, {}, is not a USD layer: a USDZ package's first entry is its root layer",
+                crate::preset::echoed(&format!("{name:?}"))
+            )
+            .into());
+        }
+        if !names.insert(name.clone()) {
+            return Err(format!(
+                "two entries are named {}",
+                crate::preset::echoed(&format!("{name:?}"))
+            )
+            .into());
+        }
     }
     if total > MAX_GROOM_BYTES {
         return Err(format!(

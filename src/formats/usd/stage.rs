@@ -36,6 +36,26 @@ pub(super) struct Reading {
     pub(super) notes: Vec<String>,
 }
 
+/// `xformOpOrder` as USD allows it: `!resetXformStack!` first if at
+/// all, no op twice (USD would apply it twice; it is a mistake).
+fn check_op_order(path: &str, ops: &[String]) -> Result<(), GroomError> {
+    if let Some(k) = ops.iter().skip(1).position(|op| op == "!resetXformStack!") {
+        return Err(format!(
+            "{path}: xformOpOrder has !resetXformStack! at position {}: it may only come first",
+            k + 1
+        )
+        .into());
+    }
+    if let Some(op) = ops
+        .iter()
+        .enumerate()
+        .find_map(|(k, op)| ops[..k].contains(op).then_some(op))
+    {
+        return Err(format!("{path}: xformOpOrder names {op} twice").into());
+    }
+    Ok(())
+}
+
 /// `parent` times the prim's own `xformOpOrder`.
 pub(super) fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, GroomError> {
     let Some(order) = prim.attribute("xformOpOrder") else {
@@ -48,6 +68,7 @@ pub(super) fn local_transform(prim: &Prim, parent: DMat4) -> Result<DMat4, Groom
             .collect(),
         _ => Vec::new(),
     };
+    check_op_order(&prim.path, &ops)?;
     let mut matrix = parent;
     for op in ops {
         if op == "!resetXformStack!" {
