@@ -139,6 +139,9 @@ pub struct Simulation {
     /// Positions (world, cm), layer-major: `layer * per_layer + vertex`.
     x: Vec<Vec3>,
     v: Vec<Vec3>,
+    /// The positions at the start of the substep (kept, not reallocated,
+    /// from one substep to the next).
+    previous: Vec<Vec3>,
     columns: Vec<Distance>,
     bends: Vec<Distance>,
     edges: Vec<Distance>,
@@ -234,6 +237,7 @@ impl Simulation {
             per_layer,
             x,
             v: vec![Vec3::ZERO; layers * per_layer],
+            previous: Vec::with_capacity(layers * per_layer),
             columns,
             bends,
             edges,
@@ -243,11 +247,6 @@ impl Simulation {
             time: 0.0,
             steps: 0,
         }
-    }
-
-    /// Simulated time, s.
-    pub fn time(&self) -> f64 {
-        self.time
     }
 
     /// One step of `dt` seconds to the head and body transforms `head` and
@@ -285,7 +284,7 @@ impl Simulation {
         let gravity = Vec3::new(0.0, -p.gravity, 0.0);
         let gravity = gravity - head.transform_vector3(gravity);
         let keep = (-p.damping.max(0.0) * h).exp();
-        let previous = self.x.clone();
+        self.previous.clone_from(&self.x);
         for i in root_count..self.x.len() {
             let a = gravity + self.wind(self.x[i], time);
             self.v[i] = (self.v[i] + a * h) * keep;
@@ -326,7 +325,7 @@ impl Simulation {
             solve_volume(&mut self.x, prism, root_count);
         }
         let friction = p.friction.clamp(0.0, 1.0);
-        let moving = self.x.iter_mut().zip(self.v.iter_mut()).zip(&previous);
+        let moving = self.x.iter_mut().zip(self.v.iter_mut()).zip(&self.previous);
         for ((x, v), &before_step) in moving.skip(root_count) {
             *x = collide(*x, before_step, now, before, friction);
             *v = (*x - before_step) / h;
@@ -471,12 +470,6 @@ fn solve_volume(x: &mut [Vec3], prism: &Prism, fixed: usize) {
     for (i, g) in corners.iter().filter(|(i, _)| *i != u32::MAX) {
         x[*i as usize] += *g * (weight(*i) * lambda);
     }
-}
-
-/// How far `x` (world) is outside the head and neck (in the head's frame)
-/// and the shoulders (in the body's), cm; negative inside.
-pub fn outside_distance(x: Vec3, head: Affine3A, body: Affine3A) -> f32 {
-    Colliders::new(head, body).distance(x)
 }
 
 fn shoulder_distance(p: Vec3) -> f32 {

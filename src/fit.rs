@@ -804,11 +804,18 @@ fn curl_radius(groom: &waves::Waves, mesh: &HairMesh, look: &Preset) -> f32 {
 /// near (curled hair); where it is not it can run away (longer waves need
 /// a wider helix, which makes them longer still). The miss and the look.
 fn curl_by_steps(groom: &waves::Waves, mesh: &HairMesh, start: Preset) -> (f64, Preset) {
-    let mut best = (wave_miss(groom, &waves_of(mesh, &start)), start.clone());
+    // The waves of `trial` as last measured: each round's first step reads
+    // those its look was judged by (a measurement regenerates 2 000 strands).
+    let mut measured = waves_of(mesh, &start);
+    let mut best = (wave_miss(groom, &measured), start.clone());
     let mut trial = start;
     for _ in 0..3 {
-        for _ in 0..2 {
-            let fitted = waves_of(mesh, &trial).wavelength_cm;
+        for step in 0..2 {
+            let fitted = if step == 0 {
+                measured.wavelength_cm
+            } else {
+                waves_of(mesh, &trial).wavelength_cm
+            };
             if fitted <= 0.0 {
                 break;
             }
@@ -816,7 +823,8 @@ fn curl_by_steps(groom: &waves::Waves, mesh: &HairMesh, start: Preset) -> (f64, 
                 (trial.curl.rotations * (fitted / groom.wavelength_cm) as f32).clamp(0.5, 100.0);
         }
         trial.curl.amplitude = curl_radius(groom, mesh, &trial);
-        let off = wave_miss(groom, &waves_of(mesh, &trial));
+        measured = waves_of(mesh, &trial);
+        let off = wave_miss(groom, &measured);
         if off < best.0 {
             best = (off, trial.clone());
         }

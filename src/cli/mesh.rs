@@ -19,8 +19,8 @@ pub struct MeshArgs {
     /// A built-in hair mesh name (see `hairmesh meshes`) or a file.
     mesh: String,
     /// Output file: .json (hairmesh's format), .obj (one object per
-    /// layer), either gzip'd as .json.gz or .obj.gz, or .png (a picture of the mesh: its columns and every
-    /// layer's edges, on the head).
+    /// layer), either gzip'd as .json.gz or .obj.gz, or .png (a picture of
+    /// the mesh: its columns and every layer's edges, on the head).
     #[arg(long)]
     out: PathBuf,
     /// For .png: image size in pixels, WIDTHxHEIGHT.

@@ -36,7 +36,7 @@ pub struct SimulateArgs {
 }
 
 /// The longest simulation `simulate` runs, seconds.
-const MAX_SECONDS: f32 = 600.0;
+pub const MAX_SECONDS: f32 = 600.0;
 
 /// Checks the numbers of a simulation before any work.
 pub fn check_timing(seconds: f32, fps: f32) -> Result<(), CliError> {

@@ -31,7 +31,7 @@ use super::curves::curves;
 use super::quiet::quietly;
 #[cfg(not(target_arch = "wasm32"))]
 use super::resolver::DiskLayers;
-use super::resolver::{parse_error_at, shown, Bounded, MemoryLayers, Seen};
+use super::resolver::{file_name, parse_error_at, shown, Bounded, MemoryLayers, Seen};
 use super::stage::{local_transform, Attribute, Prim, Reading};
 use super::value::Value;
 use glam::DMat4;
@@ -128,7 +128,7 @@ fn read_stage<R: ar::Resolver + 'static>(
     // caller already names ("groom F: ..."), so it is not named again.
     read.map_err(|e| {
         let message = e.to_string();
-        let name = root.rsplit(['/', '\\']).next().unwrap_or(root);
+        let name = file_name(root);
         match message.strip_prefix(name) {
             Some(rest) if rest.starts_with(": ") => rest[2..].to_string().into(),
             Some(rest) if rest.starts_with(" line ") => rest[1..].to_string().into(),
@@ -468,7 +468,7 @@ fn check_layer_offsets(stage: &usd::Stage) -> Result<(), GroomError> {
                     let layer = if id == root {
                         String::new()
                     } else {
-                        format!("{}: ", id.rsplit(['/', '\\']).next().unwrap_or(&id))
+                        format!("{}: ", file_name(&id))
                     };
                     let arc = match field {
                         "subLayerOffsets" => "a sublayer".to_string(),

@@ -190,13 +190,12 @@ fn check_package(bytes: &[u8]) -> Result<(), GroomError> {
     let mut archive = zip::ZipArchive::new(Cursor::new(bytes))
         .map_err(|e| format!("not a readable USDZ package: {e}"))?;
     let mut total = 0u64;
-    let mut names = std::collections::HashSet::new();
     for index in 0..archive.len() {
         let entry = archive
             .by_index_raw(index)
             .map_err(|e| format!("USDZ entry {index}: {e}"))?;
         total = total.saturating_add(entry.size());
-        let name = entry.name().to_string();
+        let name = entry.name();
         // The specification: the first entry is the root layer.
         let is_layer = name.rsplit_once('.').is_some_and(|(_, e)| {
             matches!(e.to_ascii_lowercase().as_str(), "usda" | "usdc" | "usd")
@@ -204,13 +203,6 @@ fn check_package(bytes: &[u8]) -> Result<(), GroomError> {
         if index == 0 && !is_layer {
             return Err(format!(
                 "its first entry, {}, is not a USD layer: a USDZ package's first entry is its root layer",
-                crate::preset::echoed(&format!("{name:?}"))
-            )
-            .into());
-        }
-        if !names.insert(name.clone()) {
-            return Err(format!(
-                "two entries are named {}",
                 crate::preset::echoed(&format!("{name:?}"))
             )
             .into());
@@ -227,8 +219,13 @@ fn check_package(bytes: &[u8]) -> Result<(), GroomError> {
 
 /// A layer's name as a message shows it: its file name.
 pub fn shown(path: &ResolvedPath) -> String {
-    let text = path.to_string();
-    text.rsplit(['/', '\\']).next().unwrap_or(&text).to_string()
+    file_name(&path.to_string()).to_string()
+}
+
+/// The file name of a layer identifier or path (the part after the last
+/// `/` or `\`).
+pub fn file_name(identifier: &str) -> &str {
+    identifier.rsplit(['/', '\\']).next().unwrap_or(identifier)
 }
 
 /// The line where a text layer first nests `(`, `[` or `{` deeper than
