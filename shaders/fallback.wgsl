@@ -21,6 +21,7 @@
 #import shared/fullscreen.wgsl
 #import shared/ribbon.wgsl
 #import shading/fibre.wgsl
+#import shading/rig.wgsl
 #import shading/kajiya_kay.wgsl
 
 // Keep in sync with `FallbackStrands` in src/gpu/renderer/fallback.rs.
@@ -105,17 +106,13 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
     let albedo = colour_from_sigma_a(sigma_a);
     let fibre = Fibre(sigma_a, strands.roughness, strands.cuticle_tilt);
     let depth = self_shadow(in.w);
-    let ambient = ambient_light(n) * albedo * (0.3 + 0.5 * exp(-depth));
     var colour: vec3<f32>;
     if (strands.shading_model == 1u) {
         colour = frame.light_intensity * exp(-depth)
                 * kajiya_kay(FALLBACK_KAJIYA_KAY, t, n, v, l, albedo, strands.specular, in.shade)
-            + ambient;
+            + environment_radiance(n) * albedo * (0.3 + 0.5 * exp(-depth));
     } else {
-        let back = normalize(vec3<f32>(-l.x, 0.35, -l.z));
-        colour = 3.14159265 * frame.light_intensity * physical(fibre, t, v, l, depth, strands.specular, albedo)
-            + 0.5 * 3.14159265 * physical(fibre, t, v, back, 0.0, strands.specular, albedo)
-            + ambient;
+        colour = rig_on_fibre(fibre, t, v, n, depth, 1.0, strands.specular);
     }
     let alpha = clamp(in.coverage, 0.0, 0.999);
     let weight = alpha * oit_weight(distance(frame.eye, in.world));

@@ -90,6 +90,9 @@ fn fs_head_unshadowed(in: HeadVarying) -> @location(0) vec4<f32> {
 
 // The head's colour, `shadow` the key light's transmittance to the point.
 fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
+    if (frame.lighting == LIGHTING_SUN_SKY) {
+        return finish_colour(sun_sky_head(in, shadow));
+    }
     let n = normalize(in.normal);
     let v = normalize(frame.eye - in.world);
     let l = frame.light_dir;
@@ -114,8 +117,18 @@ fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
     let fill = 0.22 * max((dot(n, fill_dir) + 0.5) / 1.5, 0.0);
     let colour = frame.light_intensity * (shadow * (albedo * (max(n_dot_l, 0.0) + scatter) + vec3<f32>(specular))
             + albedo * (bleed + fill))
-        + ambient_light(n) * albedo * 0.8;
+        + environment_radiance(n) * albedo * 0.8;
     return finish_colour(colour);
+}
+
+// Under the sun-sky rig the head is what a path tracer is given: a
+// Lambertian surface of the skin's (or the scalp's, or the tie's) albedo,
+// lit by the shadowed sun and the sky, the sky dimmed under the hair.
+fn sun_sky_head(in: HeadVarying, shadow: f32) -> vec3<f32> {
+    let n = normalize(in.normal);
+    let albedo = mix(mix(frame.skin_color, in.hair * 0.7, in.scalp), TIE_ALBEDO, in.tie);
+    let sky = environment_radiance(n) * mix(1.0, 0.3, in.scalp);
+    return albedo * (frame.light_intensity * shadow * max(dot(n, frame.light_dir), 0.0) + sky);
 }
 
 struct BackgroundVarying {
@@ -128,9 +141,13 @@ fn vs_background(@builtin(vertex_index) index: u32) -> BackgroundVarying {
     return BackgroundVarying(fullscreen_clip(index, 1.0), fullscreen_uv(index));
 }
 
-// A dark, slightly warm studio backdrop with a soft light behind the head.
+// A dark, slightly warm studio backdrop with a soft light behind the head;
+// under the sun-sky rig, the sky.
 @fragment
 fn fs_background(in: BackgroundVarying) -> @location(0) vec4<f32> {
+    if (frame.lighting == LIGHTING_SUN_SKY) {
+        return finish_colour(frame.sky_radiance);
+    }
     let centre = in.uv - vec2<f32>(0.5, 0.6);
     let glow = exp(-dot(centre, centre) * 4.0);
     let base = mix(vec3<f32>(0.020, 0.020, 0.024), vec3<f32>(0.060, 0.064, 0.075), in.uv.y);

@@ -23,6 +23,7 @@
 #import shared/camera.wgsl
 #import shared/ribbon.wgsl
 #import shading/fibre.wgsl
+#import shading/rig.wgsl
 #import shading/kajiya_kay.wgsl
 
 // Keep in sync with `DrawUniform` in src/layout.rs.
@@ -189,22 +190,16 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     let visible = light_visibility(in.world, 0.0015);
     // light_intensity is the radiance of a white Lambertian surface facing the
     // light (the head's convention), E/π; the fibre lobes take irradiance E.
-    let key = 3.14159265 * frame.light_intensity * visible.y;
-    let ambient = ambient_light(n) * albedo * (0.3 + 0.5 * exp(-visible.x));
     var colour: vec3<f32>;
     if (in.shading_model == 1u) {
+        let ambient = environment_radiance(n) * albedo * (0.3 + 0.5 * exp(-visible.x));
         let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
         let kk_albedo = albedo * root_shade * mix(1.0, 1.25, in.w * in.w);
         colour = frame.light_intensity * visible.y * exp(-visible.x)
                 * kajiya_kay(HAIR_KAJIYA_KAY, t, n, v, l, kk_albedo, in.specular, in.shade)
             + ambient * root_shade;
     } else {
-        // A dim light from behind, unshadowed: what makes hair glow at the
-        // silhouette against a studio backdrop.
-        let back = normalize(vec3<f32>(-l.x, 0.35, -l.z));
-        colour = key * physical(fibre, t, v, l, visible.x, in.specular, albedo)
-            + 0.5 * 3.14159265 * physical(fibre, t, v, back, 0.0, in.specular, albedo)
-            + ambient;
+        colour = rig_on_fibre(fibre, t, v, n, visible.x, visible.y, in.specular);
     }
     let alpha = clamp(in.coverage, 0.0, 1.0);
     let weight = alpha * oit_weight(distance(frame.eye, in.world));

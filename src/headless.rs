@@ -15,6 +15,7 @@ use crate::gpu::{
     FrameOptions, GpuContext, GpuError, GpuGenerator, GroomFrame, RenderSettings, Renderer,
     SceneFrame, StrandMode,
 };
+use crate::lighting::Lighting;
 use crate::preset::Preset;
 use crate::scene::{Motion, Scene, SceneError};
 use image::RgbaImage;
@@ -80,6 +81,8 @@ pub struct RenderOptions {
     pub frame: FrameOptions,
     pub mode: StrandMode,
     pub light: LightDirection,
+    /// Which lights, and the view transform.
+    pub lighting: Lighting,
     /// Narrowest ribbon, pixels.
     pub ribbon_pixels: f32,
 }
@@ -95,6 +98,7 @@ impl Default for RenderOptions {
             },
             mode: StrandMode::OnTheFly,
             light: LightDirection::default(),
+            lighting: Lighting::default(),
             ribbon_pixels: crate::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH,
         }
     }
@@ -106,6 +110,7 @@ pub struct GroomRender {
     /// Draw the built-in head.
     pub head: bool,
     pub light: LightDirection,
+    pub lighting: Lighting,
     pub ribbon_pixels: f32,
     /// The box the camera frames and the shadows cover; `None`: the groom's
     /// (and the head's). The tests give a look's, to compare like with like.
@@ -131,6 +136,109 @@ pub fn render_scene(
     options: &RenderOptions,
 ) -> Result<RgbaImage, HeadlessError> {
     Headless::new()?.render(preset, size, camera, options)
+}
+
+fn scene_for(preset: &Preset, options: &RenderOptions) -> Result<Scene, SceneError> {
+    if options.characters == 1 {
+        Ok(Scene::single(preset)?)
+    } else {
+        Scene::crowd(options.characters, preset)
+    }
+}
+
+/// How [`Headless::render`] sees `scene`: the framed camera, the lights.
+fn scene_settings(
+    scene: &Scene,
+    size: (u32, u32),
+    camera: CameraArg,
+    options: &RenderOptions,
+) -> RenderSettings {
+    RenderSettings {
+        light: options.light,
+        lighting: options.lighting,
+        min_pixel_width: options.ribbon_pixels,
+        ..RenderSettings::new(
+            size.0,
+            size.1,
+            scene_camera(scene, camera.yaw, camera.pitch, camera.zoom),
+            scene.bounds(),
+        )
+    }
+}
+
+/// The scene [`render_scene`] draws, in numbers a path tracer can rebuild
+/// it from (`render --describe`; `tests/cycles_reference.py` reads it):
+/// the camera, the lights in the units of [`crate::lighting`], the skin.
+/// Positions in the head's frame, cm, +Y up.
+pub fn describe_scene(
+    preset: &Preset,
+    size: (u32, u32),
+    camera: CameraArg,
+    options: &RenderOptions,
+) -> Result<serde_json::Value, HeadlessError> {
+    use crate::lighting::{
+        LightingRig, STUDIO_RIM_RADIANCE, STUDIO_SKY_DOWN, STUDIO_SKY_UP, SUN_SKY_SKY_RADIANCE,
+    };
+    let scene = scene_for(preset, options)?;
+    let settings = scene_settings(&scene, size, camera, options);
+    let view = settings.camera;
+    let rig = settings.lighting.rig;
+    let to_sun = settings.light.to_vector();
+    let pi = std::f32::consts::PI;
+    let (sky_up, sky_down) = match rig {
+        LightingRig::Studio => (STUDIO_SKY_UP, STUDIO_SKY_DOWN),
+        LightingRig::SunSky => (
+            glam::Vec3::splat(SUN_SKY_SKY_RADIANCE),
+            glam::Vec3::splat(SUN_SKY_SKY_RADIANCE),
+        ),
+    };
+    let rim = (rig == LightingRig::Studio).then(|| {
+        let direction = glam::Vec3::new(-to_sun.x, 0.35, -to_sun.z).normalize();
+        serde_json::json!({
+            "toward_light": direction.to_array(),
+            "irradiance": pi * STUDIO_RIM_RADIANCE,
+        })
+    });
+    Ok(serde_json::json!({
+        "units": "cm",
+        "up": [0.0, 1.0, 0.0],
+        "camera": {
+            "eye": view.eye().to_array(),
+            "target": view.target.to_array(),
+            "up": [0.0, 1.0, 0.0],
+            "fov_y_degrees": view.fov_y_degrees,
+            "width": size.0,
+            "height": size.1,
+        },
+        "lighting": rig.name(),
+        "view": settings.lighting.view.name(),
+        "sun": {
+            "toward_light": to_sun.to_array(),
+            "irradiance": pi * rig.sun_radiance(),
+        },
+        "sky": {
+            "radiance_up": sky_up.to_array(),
+            "radiance_down": sky_down.to_array(),
+            "between": "(1 + y) / 2 of the way from down to up",
+        },
+        "rim": rim,
+        "sun_angular_diameter_degrees": crate::lighting::SUN_ANGULAR_DIAMETER_DEGREES,
+        "skin_albedo": crate::gpu::renderer::skin_albedo().to_array(),
+        "hair": {
+            "sigma_a_per_radius": preset.shading.sigma_a().to_array(),
+            "longitudinal_width": preset.shading.roughness * preset.shading.roughness,
+            "azimuthal_roughness": crate::shading::AZIMUTHAL_ROUGHNESS,
+            "ior": crate::shading::ETA,
+            "cuticle_tilt_degrees": preset.shading.cuticle_tilt,
+            "variation": preset.shading.variation,
+            "specular": preset.shading.specular,
+            "model": format!("{:?}", preset.shading.model),
+            "melanin": preset.shading.melanin,
+            "melanin_redness": preset.shading.melanin_redness,
+            "tint_srgb": preset.shading.tint,
+            "color_srgb": preset.shading.color,
+        },
+    }))
 }
 
 /// A headless device with its generator and renderer, for several renders
@@ -161,21 +269,8 @@ impl Headless {
         camera: CameraArg,
         options: &RenderOptions,
     ) -> Result<RgbaImage, HeadlessError> {
-        let scene = if options.characters == 1 {
-            Scene::single(preset)?
-        } else {
-            Scene::crowd(options.characters, preset)?
-        };
-        let settings = RenderSettings {
-            light: options.light,
-            min_pixel_width: options.ribbon_pixels,
-            ..RenderSettings::new(
-                size.0,
-                size.1,
-                scene_camera(&scene, camera.yaw, camera.pitch, camera.zoom),
-                scene.bounds(),
-            )
-        };
+        let scene = scene_for(preset, options)?;
+        let settings = scene_settings(&scene, size, camera, options);
         let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
         let mut frame = SceneFrame::new(ctx, generator, renderer, scene, options.mode)?;
         let pixels = frame.render_to_image(ctx, generator, renderer, &settings, &options.frame)?;
@@ -208,6 +303,7 @@ impl Headless {
         };
         let settings = RenderSettings {
             light: options.light,
+            lighting: options.lighting,
             min_pixel_width: options.ribbon_pixels,
             ..RenderSettings::new(size.0, size.1, view, bounds)
         };

@@ -222,7 +222,12 @@ pub struct FrameUniforms {
     pub oit_depth_scale: f32,
     /// The light's depth range (far - near), cm: light depths to lengths.
     pub light_depth_range: f32,
-    pub _pad: f32,
+    /// `crate::lighting::ViewTransform::code`: 0 filmic, 1 standard.
+    pub view_transform: u32,
+    /// The environment's radiance straight up (sun-sky: uniform).
+    pub sky_radiance: Vec3,
+    /// `crate::lighting::LightingRig::code`: 0 studio, 1 sun-sky.
+    pub lighting: u32,
 }
 
 /// Per-draw uniforms, one 256-byte slot per level and pass (dynamic offset).

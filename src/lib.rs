@@ -14,7 +14,8 @@
 //!  scene  fit          characters and crowds, animation; a hair mesh fitted to a groom
 //!  formats             every file read or written, one extension table
 //!  generate            the CPU generator, twin of shaders/generate.wgsl
-//!  preset              the look as data and JSON (no file I/O), the one key table
+//!  preset  lighting    the look as data and JSON (no file I/O), the one key
+//!                      table; the lights and view transform of a frame
 //!  camera  lod  style  views; level of detail; the five styling operations
 //!  hairmesh  head      the hair mesh model and its evaluation; the built-in head
 //!  error files hash json layout math noise shading   (import nothing of ours)
@@ -43,6 +44,7 @@ pub mod hash;
 pub mod head;
 pub mod json;
 pub mod layout;
+pub mod lighting;
 pub mod lod;
 pub mod math;
 pub mod noise;

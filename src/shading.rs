@@ -107,6 +107,21 @@ pub fn strand_sigma_a(sigma_a: Vec3, shade: f32, variation: f32, w: f32) -> Vec3
     sigma_a * (1.0 - 0.45 * varied) * (1.0 + (0.8 - 1.0) * w * w)
 }
 
+/// The denominator of [`volume_albedo`], fitted to Cycles' Principled Hair
+/// (`tests/cycles_reference.py`): in uniform white light a head of hair of
+/// melanin 0.35 reflects about (0.27, 0.17, 0.08), `exp(-2.9 √σa)` in each
+/// channel, where Chiang's colour fit (denominator 5.89) gives 4-12x less.
+pub const VOLUME_ALBEDO_DENOMINATOR: f32 = 2.9;
+
+/// The albedo of a head of hair of absorption `sigma_a` as a path tracer
+/// renders it, every bounce inside the hair included: what the renderer's
+/// multiple scattering and environment light return (the CPU twin of
+/// `volume_albedo` in `shaders/shading/fibre.wgsl`).
+pub fn volume_albedo(sigma_a: Vec3) -> Vec3 {
+    let channel = |s: f32| (-s.max(0.0).sqrt() * VOLUME_ALBEDO_DENOMINATOR).exp();
+    Vec3::new(channel(sigma_a.x), channel(sigma_a.y), channel(sigma_a.z))
+}
+
 /// The colour of a hair volume of absorption `sigma_a`: the inverse of
 /// [`sigma_a_from_colour`].
 pub fn colour_from_sigma_a(sigma_a: Vec3) -> Vec3 {

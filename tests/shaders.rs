@@ -298,6 +298,9 @@ fn wgsl_structs_match_their_rust_mirrors() {
                 min_pixel_width,
                 oit_depth_scale,
                 light_depth_range,
+                view_transform,
+                sky_radiance,
+                lighting,
             }),
         );
     }

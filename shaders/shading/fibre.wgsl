@@ -40,6 +40,13 @@ fn fresnel(cos_theta: f32) -> f32 {
     return f0 + (1.0 - f0) * (m * m * m * m * m);
 }
 
+// The albedo of a head of hair of absorption sigma_a as a path tracer
+// renders it (src/shading.rs, `volume_albedo`).
+const VOLUME_ALBEDO_DENOMINATOR: f32 = 2.9;
+fn volume_albedo(sigma_a: vec3<f32>) -> vec3<f32> {
+    return exp(-sqrt(max(sigma_a, vec3<f32>(0.0))) * VOLUME_ALBEDO_DENOMINATOR);
+}
+
 fn colour_from_sigma_a(sigma_a: vec3<f32>) -> vec3<f32> {
     return exp(-sqrt(max(sigma_a, vec3<f32>(0.0))) * COLOUR_FIT_DENOMINATOR);
 }

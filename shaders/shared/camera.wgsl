@@ -19,7 +19,9 @@ struct FrameUniforms {
     min_pixel_width: f32,          // narrowest a ribbon is drawn, pixels
     oit_depth_scale: f32,          // cm over which the blend weights fall by e
     light_depth_range: f32,        // the light's far - near, cm
-    _pad0: f32,
+    view_transform: u32,           // 0 filmic (ACES), 1 standard (sRGB curve only)
+    sky_radiance: vec3<f32>,       // the environment's radiance straight up
+    lighting: u32,                 // 0 studio, 1 sun-sky (src/lighting.rs)
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -153,17 +155,30 @@ fn oit_weight(distance: f32) -> f32 {
     return clamp(exp(-(distance - frame.nearest_hair_distance) / frame.oit_depth_scale), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
 }
 
-// Soft studio environment: brighter above, warm bounce below.
-fn ambient_light(direction: vec3<f32>) -> vec3<f32> {
-    let up = direction.y * 0.5 + 0.5;
-    return mix(vec3<f32>(0.10, 0.09, 0.085), vec3<f32>(0.30, 0.33, 0.38), up);
+// The environment's radiance toward `direction` (src/lighting.rs): the
+// studio's sky gradient, cool above and warm below, or sun-sky's uniform
+// white sky.
+const STUDIO_SKY_DOWN: vec3<f32> = vec3<f32>(0.10, 0.09, 0.085);
+fn environment_radiance(direction: vec3<f32>) -> vec3<f32> {
+    if (frame.lighting == LIGHTING_SUN_SKY) {
+        return frame.sky_radiance;
+    }
+    return mix(STUDIO_SKY_DOWN, frame.sky_radiance, direction.y * 0.5 + 0.5);
 }
 
-// Narkowicz's fit of the ACES filmic curve, then sRGB encoding when the
-// target does not do it (the web canvas is Rgba8Unorm, native is sRGB).
+const LIGHTING_SUN_SKY: u32 = 1u;
+const VIEW_STANDARD: u32 = 1u;
+
+// The view transform (src/lighting.rs): filmic is Narkowicz's fit of the
+// ACES curve after an exposure of 1.1, standard the sRGB curve alone; then
+// sRGB encoding when the target does not do it (the web canvas is
+// Rgba8Unorm, native is sRGB).
 fn finish_colour(linear: vec3<f32>) -> vec4<f32> {
-    let x = linear * 1.1;
-    let mapped = clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+    var mapped = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
+    if (frame.view_transform != VIEW_STANDARD) {
+        let x = linear * 1.1;
+        mapped = clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), vec3<f32>(0.0), vec3<f32>(1.0));
+    }
     if (frame.encode_srgb == 1u) {
         let low = mapped * 12.92;
         let high = 1.055 * pow(mapped, vec3<f32>(1.0 / 2.4)) - 0.055;

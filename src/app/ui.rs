@@ -12,6 +12,7 @@ use super::params::{field_mut, sections, FieldMut, Kind, ParamSpec, Section};
 use super::state::ViewerState;
 use super::url::{DEFAULT_CROWD, MAX_CROWD};
 use crate::hairmesh::builtin;
+use crate::lighting::{LightingRig, ViewTransform};
 use crate::preset::keys::{self, Key};
 use crate::preset::{builtin_presets, linear_to_srgb, Preset, ShadingModel};
 
@@ -208,6 +209,34 @@ fn light_controls(ui: &mut egui::Ui, scene: &mut super::url::SceneControls, acti
                 )
                 .changed();
         }
+    });
+    ui.horizontal(|ui| {
+        let lighting = &mut scene.lighting;
+        egui::ComboBox::from_id_salt("lighting")
+            .selected_text(lighting.rig.name())
+            .show_ui(ui, |ui| {
+                for rig in [LightingRig::Studio, LightingRig::SunSky] {
+                    actions.view_changed |= ui
+                        .selectable_value(&mut lighting.rig, rig, rig.name())
+                        .changed();
+                }
+            })
+            .response
+            .on_hover_text(
+                "studio: a key light, a rim and a studio sky. sun-sky: one white sun of irradiance π \
+                 and a uniform white sky of radiance 0.3, both shadowed (what a path tracer is given).",
+            );
+        egui::ComboBox::from_id_salt("view transform")
+            .selected_text(lighting.view.name())
+            .show_ui(ui, |ui| {
+                for view in [ViewTransform::Filmic, ViewTransform::Standard] {
+                    actions.view_changed |= ui
+                        .selectable_value(&mut lighting.view, view, view.name())
+                        .changed();
+                }
+            })
+            .response
+            .on_hover_text("filmic: ACES tone mapping. standard: the sRGB curve alone, clipped at 1 (Blender's Standard view).");
     });
 }
 

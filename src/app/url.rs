@@ -8,11 +8,13 @@
 //! or malformed pairs are skipped with a notice and the rest still applies.
 //! Page options are not part of the look: `embed=1` (only the canvas),
 //! `scene=crowd` with `characters=N`, `lod=0`, `lod_pixels=α`,
-//! `animate=1`, `explicit=1` and `light=YAW,PITCH` (see [`SceneControls`]); only those that
+//! `animate=1`, `explicit=1`, `light=YAW,PITCH`, `lighting=sun-sky` and
+//! `view=standard` (see [`SceneControls`]); only those that
 //! differ from the defaults are written.
 
 use crate::camera::LightDirection;
 use crate::hairmesh::builtin;
+use crate::lighting::{Lighting, LightingRig, ViewTransform};
 use crate::preset::keys::{self, Kind};
 use crate::preset::{builtin_preset, flatten, Preset, DEFAULT_PRESET};
 use serde_json::Value;
@@ -31,6 +33,12 @@ pub enum PageOptionError {
     LodPixels(String),
     #[error("ignored light={value}: {message}")]
     Light { value: String, message: String },
+    #[error("ignored {key}={value}: {message}")]
+    Lighting {
+        key: &'static str,
+        value: String,
+        message: String,
+    },
 }
 
 /// What the viewer shows besides the look: one character or a crowd, level
@@ -47,6 +55,8 @@ pub struct SceneControls {
     pub explicit: bool,
     /// Where the key light comes from.
     pub light: LightDirection,
+    /// The lighting rig and view transform.
+    pub lighting: Lighting,
 }
 
 /// Characters a crowd gets when none is asked for, and the most a page asks for.
@@ -62,12 +72,13 @@ impl Default for SceneControls {
             animate: false,
             explicit: false,
             light: LightDirection::default(),
+            lighting: Lighting::default(),
         }
     }
 }
 
 /// Keys of page options (everything else in a hash is the look).
-pub const PAGE_KEYS: [&str; 8] = [
+pub const PAGE_KEYS: [&str; 10] = [
     "embed",
     "scene",
     "characters",
@@ -76,6 +87,8 @@ pub const PAGE_KEYS: [&str; 8] = [
     "animate",
     "explicit",
     "light",
+    "lighting",
+    "view",
 ];
 
 impl SceneControls {
@@ -102,6 +115,12 @@ impl SceneControls {
         }
         if self.light != default.light {
             pairs.push(format!("light={}", self.light));
+        }
+        if self.lighting.rig != default.lighting.rig {
+            pairs.push(format!("lighting={}", self.lighting.rig));
+        }
+        if self.lighting.view != default.lighting.view {
+            pairs.push(format!("view={}", self.lighting.view));
         }
         pairs
     }
@@ -140,6 +159,22 @@ impl SceneControls {
                     value: value.to_string(),
                     message: e.to_string(),
                 })?
+            }
+            "lighting" => {
+                self.lighting.rig =
+                    LightingRig::parse(value).map_err(|e| PageOptionError::Lighting {
+                        key: "lighting",
+                        value: crate::preset::echoed(value),
+                        message: e.to_string(),
+                    })?
+            }
+            "view" => {
+                self.lighting.view =
+                    ViewTransform::parse(value).map_err(|e| PageOptionError::Lighting {
+                        key: "view",
+                        value: crate::preset::echoed(value),
+                        message: e.to_string(),
+                    })?
             }
             _ => {}
         }

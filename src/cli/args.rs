@@ -7,6 +7,7 @@ use crate::camera::{ArgumentError, LightDirection};
 use crate::gpu::{FrameOptions, StrandMode};
 use crate::hairmesh::builtin;
 use crate::headless::RenderOptions;
+use crate::lighting::{Lighting, LightingRig, ViewTransform};
 use crate::lod::LodSettings;
 use crate::preset::{Preset, PresetError, DEFAULT_PRESET};
 use crate::scene::Motion;
@@ -104,6 +105,15 @@ pub struct SceneArgs {
     /// left, pitch raises it.
     #[arg(long, default_value_t = LightDirection::default(), value_parser = LightDirection::parse, allow_hyphen_values = true)]
     pub light: LightDirection,
+    /// The lights: `studio` (a key, a rim and a studio sky) or `sun-sky`
+    /// (one white sun of irradiance π from --light and a uniform white sky
+    /// of radiance 0.3, both shadowed: the scene a path tracer rebuilds).
+    #[arg(long, default_value_t = LightingRig::Studio, value_parser = LightingRig::parse)]
+    pub lighting: LightingRig,
+    /// How radiance becomes pixels: `filmic` (ACES) or `standard` (the sRGB
+    /// curve alone, clipped at 1: Blender's "Standard").
+    #[arg(long, default_value_t = ViewTransform::Filmic, value_parser = ViewTransform::parse)]
+    pub view: ViewTransform,
     /// Narrowest a strand's ribbon is drawn, in pixels; what it covers less
     /// than that is its alpha.
     #[arg(long, default_value_t = crate::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH, value_parser = parse_ribbon_pixels, allow_hyphen_values = true)]
@@ -114,6 +124,14 @@ pub struct SceneArgs {
 }
 
 impl SceneArgs {
+    /// `--lighting` and `--view`.
+    pub fn lighting(&self) -> Lighting {
+        Lighting {
+            rig: self.lighting,
+            view: self.view,
+        }
+    }
+
     /// The headless renderer's options for these arguments.
     pub fn options(&self) -> RenderOptions {
         RenderOptions {
@@ -138,6 +156,7 @@ impl SceneArgs {
                 StrandMode::OnTheFly
             },
             light: self.light,
+            lighting: self.lighting(),
             ribbon_pixels: self.ribbon_pixels,
         }
     }

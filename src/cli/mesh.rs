@@ -57,6 +57,7 @@ pub fn run(args: MeshArgs) -> Result<String, CliError> {
         let options = GroomRender {
             head: true,
             light: LightDirection::default(),
+            lighting: Default::default(),
             ribbon_pixels: 1.0,
             framing: None,
         };

@@ -4,7 +4,9 @@
 use super::args::{parse_size, GroomArgs, LookArgs, SceneArgs, SceneKind, Switch};
 use super::error::CliError;
 use crate::formats::read_groom_placed;
-use crate::headless::{parse_camera, render_scene, CameraArg, GroomRender, Headless};
+use crate::headless::{
+    describe_scene, parse_camera, render_scene, CameraArg, GroomRender, Headless,
+};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -22,6 +24,10 @@ pub struct RenderArgs {
     /// Output file (.png).
     #[arg(long)]
     out: PathBuf,
+    /// Also write the scene in numbers (camera, lights, skin) as JSON, for a
+    /// path tracer to rebuild it (tests/cycles_reference.py).
+    #[arg(long)]
+    describe: Option<PathBuf>,
     #[command(flatten)]
     scene: SceneArgs,
     #[command(flatten)]
@@ -34,6 +40,7 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
         size,
         camera,
         out,
+        describe,
         scene,
         groom,
     } = args;
@@ -41,6 +48,14 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
     let mut inputs = look.input_files(&preset);
     inputs.extend(groom.groom.clone());
     crate::files::check_output("--out", &out, &["png"], &inputs)?;
+    if let Some(path) = &describe {
+        crate::files::check_output("--describe", path, &["json"], &inputs)?;
+        if groom.groom.is_some() {
+            return Err(CliError::Usage(
+                "--describe describes a generated look's scene, not a --groom".into(),
+            ));
+        }
+    }
     if groom.groom.is_none() && groom.file.any() {
         return Err(CliError::Usage(
             "--up, --scale and --time-code describe a groom file: give it with --groom".into(),
@@ -63,6 +78,7 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
             let options = GroomRender {
                 head: groom.head == Switch::On,
                 light: scene.light,
+                lighting: scene.lighting(),
                 ribbon_pixels: scene.ribbon_pixels,
                 framing: None,
             };
@@ -76,6 +92,11 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
         None => render_scene(&preset, size, camera, &scene.options())?,
     };
     super::output::write_png(&out, &image)?;
+    if let Some(path) = &describe {
+        let description = describe_scene(&preset, size, camera, &scene.options())?;
+        let text = serde_json::to_string_pretty(&description).unwrap_or_default();
+        super::output::write_bytes(path, text.as_bytes())?;
+    }
     eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
     Ok(String::new())
 }

@@ -63,6 +63,10 @@ pub const SOURCES: &[(&str, &str)] = &[
         include_str!("../../shaders/styling/clump.wgsl"),
     ),
     (
+        "shading/rig.wgsl",
+        include_str!("../../shaders/shading/rig.wgsl"),
+    ),
+    (
         "shading/fibre.wgsl",
         include_str!("../../shaders/shading/fibre.wgsl"),
     ),

@@ -312,6 +312,7 @@ impl Viewer {
         };
         Some(RenderSettings {
             light: self.state.scene.light,
+            lighting: self.state.scene.lighting,
             ..RenderSettings::new(width, height, camera, bounds)
         })
     }

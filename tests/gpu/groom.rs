@@ -85,6 +85,7 @@ pub fn an_exported_look_drawn_as_a_groom_covers_the_looks_pixels() -> Result<(),
     let options = GroomRender {
         head: true,
         light: Default::default(),
+        lighting: Default::default(),
         ribbon_pixels: hairmesh::gpu::renderer::DEFAULT_MIN_PIXEL_WIDTH,
         // The look's framing, so that both pictures share one camera.
         framing: Some(Scene::single(&preset)?.bounds()),

@@ -74,7 +74,7 @@ pub use self::readback::read_texture;
 pub use self::settings::{Camera, DrawnStrands, RenderSettings, DEFAULT_MIN_PIXEL_WIDTH};
 pub use self::shadows::SHADOW_MAP_SIZE;
 pub use self::strands::{level_shadow_stride, shadow_stride};
-pub use self::uniforms::frame_uniforms;
+pub use self::uniforms::{frame_uniforms, skin_albedo};
 pub use crate::camera::LightDirection;
 pub use crate::layout::{DrawUniform, FrameUniforms, HeadInstance, HeadVertex};
 pub use crate::shading::srgb_to_linear;

@@ -5,6 +5,7 @@
 
 use crate::camera::{LightDirection, OrbitCamera};
 use crate::gpu::GpuStrands;
+use crate::lighting::Lighting;
 use glam::Vec3;
 
 /// The camera's view of one frame.
@@ -28,6 +29,8 @@ pub struct RenderSettings {
     pub scene_bounds: (Vec3, Vec3),
     /// Where the key light comes from.
     pub light: LightDirection,
+    /// Which lights, and how radiance becomes pixels.
+    pub lighting: Lighting,
 }
 
 impl RenderSettings {
@@ -41,6 +44,7 @@ impl RenderSettings {
             min_pixel_width: DEFAULT_MIN_PIXEL_WIDTH,
             scene_bounds,
             light: LightDirection::default(),
+            lighting: Lighting::default(),
         }
     }
 }

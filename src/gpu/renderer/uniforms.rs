@@ -6,16 +6,20 @@ use super::settings::RenderSettings;
 use super::shadows::LightView;
 use super::strands::STRAND_OPACITY;
 use crate::layout::{FrameUniforms, TIP_WIDTH_FRACTION};
+use crate::lighting::{LightingRig, STUDIO_SKY_UP, SUN_SKY_SKY_RADIANCE};
 use crate::shading::srgb_to_linear;
 use glam::Vec3;
 
 /// Depth over which the hair's blend weights fall by e, cm: about the
 /// depth into a head of hair that a viewer sees.
 const OIT_DEPTH_SCALE_CM: f32 = 1.5;
-/// Radiance of a white Lambertian surface facing the key light.
-const LIGHT_INTENSITY: f32 = 2.2;
 /// The skin's albedo, sRGB.
 const SKIN_SRGB: [f32; 3] = [0.80, 0.60, 0.50];
+
+/// The skin's linear albedo.
+pub fn skin_albedo() -> Vec3 {
+    Vec3::from_array(SKIN_SRGB.map(srgb_to_linear))
+}
 
 /// The frame's uniforms for `settings` (the camera, the light's view,
 /// the constants of the look); `encode_srgb` where the target format does
@@ -32,8 +36,8 @@ pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUnif
         eye: camera.eye(),
         encode_srgb: encode_srgb as u32,
         light_dir: settings.light.to_vector(),
-        light_intensity: LIGHT_INTENSITY,
-        skin_color: Vec3::from_array(SKIN_SRGB.map(srgb_to_linear)),
+        light_intensity: settings.lighting.rig.sun_radiance(),
+        skin_color: skin_albedo(),
         nearest_hair_distance: (camera.eye().distance((min + max) * 0.5) - radius).max(0.0),
         opacity_layers: light.opacity_layers,
         pixel_size: camera.pixel_size_at_unit_distance(settings.height),
@@ -43,6 +47,11 @@ pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUnif
         min_pixel_width: settings.min_pixel_width,
         oit_depth_scale: OIT_DEPTH_SCALE_CM,
         light_depth_range: light.depth_range,
-        _pad: 0.0,
+        view_transform: settings.lighting.view.code(),
+        sky_radiance: match settings.lighting.rig {
+            LightingRig::Studio => STUDIO_SKY_UP,
+            LightingRig::SunSky => Vec3::splat(SUN_SKY_SKY_RADIANCE),
+        },
+        lighting: settings.lighting.rig.code(),
     }
 }

@@ -1,0 +1,391 @@
+"""The look beside a path tracer: hairmesh's picture and Blender's Cycles on the same strands.
+
+  python cycles_reference.py --hairmesh BIN [--preset LOOK] [--camera C] [--light YAW,PITCH]
+      [--lighting sun-sky|studio] [--size N] [--strands N] [--samples S] [--supersample K]
+      [--set KEY=VALUE ...] --work DIR
+
+Run with a Python that has `bpy` (Blender 5.0.1 as a module), numpy and scikit-image. It
+
+  1. asks hairmesh for the picture (`render --view standard --lod off --describe`), the same
+     render with one strand (the head alone: where the two differ is hair), the strands
+     (`export --out hair.usda`) and the head (`head --out head.obj`);
+  2. rebuilds the scene in Blender from the numbers `--describe` wrote, never from pictures:
+     the camera, a sun of the given irradiance and angular size (and the studio's rim, as a
+     second sun), the environment, a Lambertian head of the skin's albedo, and Cycles'
+     Principled Hair BSDF (Chiang et al. 2016) with the fibre's absorption, roughness,
+     cuticle tilt and index; every light shadowed, as light is;
+  3. renders with Cycles twice, with two seeds and half the samples each, at K x K the size
+     (box filter), plus a cheap pass with the head held out for the hair's own alpha;
+  4. compares on pixels both cover (Cycles' hair alpha >= 0.9 and hairmesh's hair) and prints
+     one JSON object as its last line:
+
+     luminance_ratio    mean linear luminance (Rec. 709), hairmesh / Cycles
+     delta_e            CIEDE2000 between the mean colours
+     chroma_ratio       CIELAB chroma of the mean colours, hairmesh / Cycles
+     profile_corr       correlation of the mean luminance per image row (where highlights sit)
+     detail_ratio       standard deviation of a 1-3 px band-pass of luminance inside the hair,
+                        hairmesh / Cycles, Cycles' sample noise (from its two seeds) taken out
+     rim_ratio          mean luminance of the hair's outermost 3 px, hairmesh / Cycles
+     silhouette_iou     hair-and-head coverage of the two, which checks the camera
+
+and writes DIR/side_by_side.png (hairmesh | Cycles | 4x the difference). Both sides use the
+"Standard" view: linear radiance, clipped at 1, through the sRGB curve.
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+
+def run(command):
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        sys.exit(f"{' '.join(command)} failed:\n{result.stderr}")
+    return result
+
+
+def hairmesh_inputs(args):
+    """Our picture, the head alone, the strands, the head mesh and the scene in numbers."""
+    work = args.work
+    look = ["--preset", args.preset, "--set", f"strands.count={args.strands}"]
+    for pair in args.set:
+        look += ["--set", pair]
+    view = ["--size", f"{args.size}x{args.size}", "--camera", args.camera, "--light", args.light,
+            "--lighting", args.lighting, "--view", "standard", "--lod", "off"]
+    run([args.hairmesh, "render", *look, *view, "--out", f"{work}/ours.png",
+         "--describe", f"{work}/scene.json"])
+    # One strand: the head alone, under the same camera (the look's framing
+    # comes from its hair mesh, not from its strands).
+    head_only = [a if a != f"strands.count={args.strands}" else "strands.count=1" for a in look]
+    run([args.hairmesh, "render", *head_only, *view, "--out", f"{work}/ours_head.png"])
+    run([args.hairmesh, "export", *look, "--out", f"{work}/hair.usda"])
+    run([args.hairmesh, "head", "--out", f"{work}/head.obj"])
+    with open(f"{work}/scene.json") as f:
+        return json.load(f)
+
+
+def read_obj_object(path, name):
+    """Vertices and triangles of OBJ object `name` (hairmesh's own OBJ: v and f lines)."""
+    vertices, faces, current = [], [], None
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if not parts:
+                continue
+            if parts[0] == "o":
+                current = parts[1]
+            elif parts[0] == "v":
+                vertices.append(tuple(float(x) for x in parts[1:4]))
+            elif parts[0] == "f" and current == name:
+                faces.append(tuple(int(p.split("/")[0]) - 1 for p in parts[1:]))
+    used = sorted({i for face in faces for i in face})
+    index = {old: new for new, old in enumerate(used)}
+    return [vertices[i] for i in used], [tuple(index[i] for i in face) for face in faces]
+
+
+def chiang_roughness(longitudinal_width):
+    """Blender's Roughness β whose longitudinal standard deviation
+    0.726 β + 0.812 β² + 3.7 β²⁰ (Chiang 2016) is the renderer's Gaussian width."""
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if 0.726 * mid + 0.812 * mid ** 2 + 3.7 * mid ** 20 < longitudinal_width:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def srgb_to_linear(c):
+    c = np.asarray(c, dtype=np.float64)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def linear_to_srgb(c):
+    c = np.clip(c, 0.0, 1.0)
+    return np.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def build_blender_scene(scene, work, supersample):
+    import bpy
+    from mathutils import Matrix, Vector
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    if bpy.ops.wm.usd_import(filepath=f"{work}/hair.usda") != {"FINISHED"}:
+        sys.exit("Blender did not import the strands")
+    bpy.context.view_layer.update()
+    curves = [o for o in bpy.data.objects if o.type == "CURVES"]
+    if not curves:
+        sys.exit("the strands imported as no Curves object")
+    # Blender turns USD's +Y up to +Z up and cm to m in the object's
+    # transform: the same transform places everything else of ours.
+    to_blender = curves[0].matrix_world.copy()
+    rotation = to_blender.to_3x3().normalized()
+
+    def point(p):
+        return to_blender @ Vector(p)
+
+    def direction(d):
+        return (rotation @ Vector(d)).normalized()
+
+    hair = scene["hair"]
+    material = bpy.data.materials.new("hair")
+    material.use_nodes = True
+    nodes, links = material.node_tree.nodes, material.node_tree.links
+    nodes.clear()
+    bsdf = nodes.new("ShaderNodeBsdfHairPrincipled")
+    bsdf.model = "CHIANG"
+    tint_white = all(abs(t - 1.0) < 1e-6 for t in hair["tint_srgb"])
+    if hair["color_srgb"] is None and tint_white:
+        # Melanin, so that Cycles' per-strand pigment variation applies.
+        bsdf.parametrization = "MELANIN"
+        bsdf.inputs["Melanin"].default_value = hair["melanin"]
+        bsdf.inputs["Melanin Redness"].default_value = hair["melanin_redness"]
+        bsdf.inputs["Tint"].default_value = (1, 1, 1, 1)
+        bsdf.inputs["Random Color"].default_value = 0.45 * hair["variation"]
+    else:
+        bsdf.parametrization = "ABSORPTION"
+        bsdf.inputs["Absorption Coefficient"].default_value = hair["sigma_a_per_radius"]
+    bsdf.inputs["Roughness"].default_value = chiang_roughness(hair["longitudinal_width"])
+    bsdf.inputs["Radial Roughness"].default_value = hair["azimuthal_roughness"]
+    bsdf.inputs["Coat"].default_value = 0.0
+    bsdf.inputs["IOR"].default_value = hair["ior"]
+    bsdf.inputs["Offset"].default_value = math.radians(hair["cuticle_tilt_degrees"])
+    output = nodes.new("ShaderNodeOutputMaterial")
+    links.new(bsdf.outputs[0], output.inputs["Surface"])
+    for obj in curves:
+        obj.data.materials.clear()
+        obj.data.materials.append(material)
+
+    vertices, faces = read_obj_object(f"{work}/head.obj", "head")
+    mesh = bpy.data.meshes.new("head")
+    mesh.from_pydata(vertices, [], faces)
+    mesh.shade_smooth()
+    head = bpy.data.objects.new("head", mesh)
+    head.matrix_world = to_blender
+    bpy.context.scene.collection.objects.link(head)
+    skin = bpy.data.materials.new("skin")
+    skin.use_nodes = True
+    diffuse = skin.node_tree.nodes["Principled BSDF"]
+    skin.node_tree.nodes.remove(diffuse)
+    diffuse = skin.node_tree.nodes.new("ShaderNodeBsdfDiffuse")
+    diffuse.inputs["Color"].default_value = (*scene["skin_albedo"], 1.0)
+    skin.node_tree.links.new(diffuse.outputs[0], skin.node_tree.nodes["Material Output"].inputs["Surface"])
+    mesh.materials.append(skin)
+
+    camera = scene["camera"]
+    eye, target = point(camera["eye"]), point(camera["target"])
+    camera_data = bpy.data.cameras.new("camera")
+    camera_data.sensor_fit = "VERTICAL"
+    camera_data.angle_y = math.radians(camera["fov_y_degrees"])
+    camera_data.clip_start = 0.01
+    camera_object = bpy.data.objects.new("camera", camera_data)
+    camera_object.location = eye
+    camera_object.rotation_euler = (target - eye).to_track_quat("-Z", "Y").to_euler()
+    bpy.context.scene.collection.objects.link(camera_object)
+    bpy.context.scene.camera = camera_object
+
+    def sun(name, light):
+        data = bpy.data.lights.new(name, "SUN")
+        data.energy = light["irradiance"]
+        data.angle = math.radians(scene["sun_angular_diameter_degrees"])
+        obj = bpy.data.objects.new(name, data)
+        obj.rotation_euler = (-direction(light["toward_light"])).to_track_quat("-Z", "Y").to_euler()
+        bpy.context.scene.collection.objects.link(obj)
+
+    sun("sun", scene["sun"])
+    if scene["rim"] is not None:
+        sun("rim", scene["rim"])
+
+    world = bpy.data.worlds.new("environment")
+    world.use_nodes = True
+    wn, wl = world.node_tree.nodes, world.node_tree.links
+    background = wn["Background"]
+    coordinates = wn.new("ShaderNodeTexCoord")
+    separate = wn.new("ShaderNodeSeparateXYZ")
+    gradient = wn.new("ShaderNodeMapRange")
+    gradient.inputs["From Min"].default_value = -1.0
+    gradient.inputs["From Max"].default_value = 1.0
+    mix = wn.new("ShaderNodeMix")
+    mix.data_type = "RGBA"
+    mix.inputs[6].default_value = (*scene["sky"]["radiance_down"], 1.0)
+    mix.inputs[7].default_value = (*scene["sky"]["radiance_up"], 1.0)
+    wl.new(coordinates.outputs["Generated"], separate.inputs[0])
+    wl.new(separate.outputs["Z"], gradient.inputs["Value"])
+    wl.new(gradient.outputs["Result"], mix.inputs["Factor"])
+    wl.new(mix.outputs[2], background.inputs["Color"])
+    background.inputs["Strength"].default_value = 1.0
+    bpy.context.scene.world = world
+
+    render = bpy.context.scene.render
+    render.engine = "CYCLES"
+    render.resolution_x = camera["width"] * supersample
+    render.resolution_y = camera["height"] * supersample
+    render.resolution_percentage = 100
+    render.film_transparent = True
+    render.image_settings.file_format = "OPEN_EXR"
+    render.image_settings.color_depth = "32"
+    view = bpy.context.scene.view_settings
+    view.view_transform = "Standard"
+    view.look = "None"
+    view.exposure = 0.0
+    view.gamma = 1.0
+    cycles = bpy.context.scene.cycles
+    cycles.device = "CPU"
+    cycles.use_denoising = False
+    cycles.pixel_filter_type = "BOX"
+    cycles.filter_width = 1.0
+    # Light bounces many times inside hair: do not cut it short or clamp it.
+    cycles.max_bounces = 64
+    cycles.glossy_bounces = 64
+    cycles.transmission_bounces = 64
+    cycles.transparent_max_bounces = 64
+    cycles.diffuse_bounces = 8
+    cycles.sample_clamp_direct = 0.0
+    cycles.sample_clamp_indirect = 0.0
+    cycles.use_adaptive_sampling = False
+    return head, curves
+
+
+def cycles_render(path, samples, seed):
+    import bpy
+    bpy.context.scene.cycles.samples = samples
+    bpy.context.scene.cycles.seed = seed
+    bpy.context.scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    image = bpy.data.images.load(path)
+    width, height = image.size
+    pixels = np.array(image.pixels[:], dtype=np.float64).reshape(height, width, 4)[::-1]
+    bpy.data.images.remove(image)
+    return pixels
+
+
+def box_down(image, k):
+    h, w = image.shape[0] // k, image.shape[1] // k
+    return image[:h * k, :w * k].reshape(h, k, w, k, -1).mean(axis=(1, 3))
+
+
+def read_png(path):
+    from PIL import Image
+    return np.asarray(Image.open(path).convert("RGBA"), dtype=np.float64) / 255.0
+
+
+def luminance(rgb):
+    return rgb[..., 0] * 0.2126 + rgb[..., 1] * 0.7152 + rgb[..., 2] * 0.0722
+
+
+def band_pass(image):
+    from scipy.ndimage import gaussian_filter
+    return gaussian_filter(image, 1.0) - gaussian_filter(image, 3.0)
+
+
+def compare(ours_png, head_png, cycles_a, cycles_b, hair_alpha):
+    from scipy.ndimage import binary_erosion
+    from skimage.color import deltaE_ciede2000, rgb2lab
+
+    ours_srgb = read_png(ours_png)[..., :3]
+    ours = srgb_to_linear(ours_srgb)
+    head = srgb_to_linear(read_png(head_png)[..., :3])
+    ours_hair = np.abs(luminance(ours) - luminance(head)) > 0.01
+    # Cycles' film is transparent where it sees the environment: over the
+    # backdrop of ours (the head-only picture), then clipped at 1 as the
+    # Standard view and the PNG of ours are.
+    over = lambda c: np.clip(c[..., :3] + (1.0 - c[..., 3:4]) * head, 0, 1)
+    a, b = over(cycles_a), over(cycles_b)
+    cycles = 0.5 * (a + b)
+    both = ours_hair & (hair_alpha >= 0.9)
+    if both.sum() < 50:
+        sys.exit(f"only {both.sum()} pixels are hair in both pictures: check the camera")
+    mean_ours, mean_cycles = ours[both].mean(axis=0), cycles[both].mean(axis=0)
+    lab_ours = rgb2lab(linear_to_srgb(mean_ours)[None, None, :])[0, 0]
+    lab_cycles = rgb2lab(linear_to_srgb(mean_cycles)[None, None, :])[0, 0]
+    chroma = lambda lab: math.hypot(lab[1], lab[2])
+    rows = [r for r in range(both.shape[0]) if both[r].sum() >= 3]
+    profile_ours = [luminance(ours[r][both[r]]).mean() for r in rows]
+    profile_cycles = [luminance(cycles[r][both[r]]).mean() for r in rows]
+    inner = binary_erosion(both, iterations=3)
+    detail_ours = band_pass(luminance(ours))[inner].std()
+    detail_mean = band_pass(luminance(cycles))[inner].var()
+    # The mean of two seeds carries a quarter of their difference's variance.
+    noise = band_pass(luminance(a) - luminance(b))[inner].var() / 4.0
+    detail_cycles = math.sqrt(max(detail_mean - noise, 1e-12))
+    rim = both & ~binary_erosion(both, iterations=3)
+    covered_ours = np.abs(luminance(ours) - luminance(head)) > 0.01
+    head_drawn = np.any(np.abs(head - head[0, 0]) > 0.02, axis=-1)
+    covered_ours |= head_drawn
+    covered_cycles = np.maximum(cycles_a[..., 3], cycles_b[..., 3]) >= 0.5
+    union = (covered_ours | covered_cycles).sum()
+    return {
+        "pixels": int(both.sum()),
+        "luminance_ours": float(luminance(mean_ours)),
+        "luminance_cycles": float(luminance(mean_cycles)),
+        "luminance_ratio": float(luminance(mean_ours) / max(luminance(mean_cycles), 1e-9)),
+        "mean_ours": mean_ours.tolist(),
+        "mean_cycles": mean_cycles.tolist(),
+        "delta_e": float(deltaE_ciede2000(lab_ours, lab_cycles)),
+        "chroma_ratio": chroma(lab_ours) / max(chroma(lab_cycles), 1e-9),
+        "profile_corr": float(np.corrcoef(profile_ours, profile_cycles)[0, 1]),
+        "detail_ratio": float(detail_ours / detail_cycles),
+        "cycles_noise_share": float(math.sqrt(noise) / detail_cycles),
+        "rim_ratio": float(luminance(ours[rim]).mean() / max(luminance(cycles[rim]).mean(), 1e-9)),
+        "silhouette_iou": float((covered_ours & covered_cycles).sum() / max(union, 1)),
+    }, ours_srgb, linear_to_srgb(cycles)
+
+
+def save_side_by_side(path, ours_srgb, cycles_srgb):
+    from PIL import Image
+    difference = np.clip(np.abs(ours_srgb - cycles_srgb) * 4.0, 0, 1)
+    strip = np.concatenate([ours_srgb, cycles_srgb, difference], axis=1)
+    temporary = path + ".tmp.png"
+    Image.fromarray((strip * 255 + 0.5).astype(np.uint8)).save(temporary)
+    os.replace(temporary, path)
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--hairmesh", required=True)
+    parser.add_argument("--preset", default="wavy")
+    parser.add_argument("--camera", default="three-quarter")
+    parser.add_argument("--light", default="-35,35")
+    parser.add_argument("--lighting", default="sun-sky", choices=["sun-sky", "studio"])
+    parser.add_argument("--size", type=int, default=256)
+    parser.add_argument("--strands", type=int, default=20000)
+    parser.add_argument("--samples", type=int, default=512, help="per pixel, over both seeds")
+    parser.add_argument("--supersample", type=int, default=2)
+    parser.add_argument("--set", action="append", default=[])
+    parser.add_argument("--work", required=True)
+    args = parser.parse_args(argv)
+    os.makedirs(args.work, exist_ok=True)
+    scene = hairmesh_inputs(args)
+    head, curves = build_blender_scene(scene, args.work, args.supersample)
+    k = args.supersample
+    half = max(args.samples // 2, 1)
+    cycles_a = box_down(cycles_render(f"{args.work}/cycles_a.exr", half, 1), k)
+    cycles_b = box_down(cycles_render(f"{args.work}/cycles_b.exr", half, 2), k)
+    # The hair's own alpha: the head held out (it hides hair behind it but
+    # adds no alpha of its own).
+    import bpy
+    holdout = bpy.data.materials.new("holdout")
+    holdout.use_nodes = True
+    holdout.node_tree.nodes.clear()
+    holdout_node = holdout.node_tree.nodes.new("ShaderNodeHoldout")
+    out = holdout.node_tree.nodes.new("ShaderNodeOutputMaterial")
+    holdout.node_tree.links.new(holdout_node.outputs[0], out.inputs["Surface"])
+    head.data.materials[0] = holdout
+    hair_alpha = box_down(cycles_render(f"{args.work}/cycles_alpha.exr", 16, 3), k)[..., 3]
+    report, ours_srgb, cycles_srgb = compare(f"{args.work}/ours.png", f"{args.work}/ours_head.png",
+                                             cycles_a, cycles_b, hair_alpha)
+    save_side_by_side(f"{args.work}/side_by_side.png", ours_srgb, cycles_srgb)
+    report.update({"preset": args.preset, "camera": args.camera, "light": args.light,
+                   "lighting": args.lighting, "size": args.size, "strands": args.strands,
+                   "samples": args.samples, "supersample": k})
+    print()
+    print(json.dumps(report))
+
+
+main()
