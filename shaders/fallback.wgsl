@@ -112,7 +112,7 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
                 * kajiya_kay(FALLBACK_KAJIYA_KAY, t, n, v, l, albedo, strands.specular, in.shade)
             + environment_radiance(n) * albedo * (0.3 + 0.5 * exp(-depth));
     } else {
-        colour = rig_on_fibre(fibre, t, v, n, depth, 1.0, strands.specular);
+        colour = rig_on_fibre(fibre, t, v, n, depth, 1.0, strands.specular, in.world);
     }
     let alpha = clamp(in.coverage, 0.0, 0.999);
     let weight = alpha * oit_weight(distance(frame.eye, in.world));

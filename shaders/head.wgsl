@@ -90,7 +90,7 @@ fn fs_head_unshadowed(in: HeadVarying) -> @location(0) vec4<f32> {
 
 // The head's colour, `shadow` the key light's transmittance to the point.
 fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
-    if (frame.lighting == LIGHTING_SUN_SKY) {
+    if (frame.lighting != LIGHTING_STUDIO) {
         return finish_colour(sun_sky_head(in, shadow));
     }
     let n = normalize(in.normal);
@@ -145,7 +145,7 @@ fn vs_background(@builtin(vertex_index) index: u32) -> BackgroundVarying {
 // under the sun-sky rig, the sky.
 @fragment
 fn fs_background(in: BackgroundVarying) -> @location(0) vec4<f32> {
-    if (frame.lighting == LIGHTING_SUN_SKY) {
+    if (frame.lighting != LIGHTING_STUDIO) {
         return finish_colour(frame.sky_radiance);
     }
     let centre = in.uv - vec2<f32>(0.5, 0.6);

@@ -58,6 +58,7 @@ struct HairVarying {
     @location(9) @interpolate(flat) roughness: f32,
     @location(10) @interpolate(flat) cuticle_tilt: f32,
     @location(11) @interpolate(flat) shading_model: u32,
+    @location(12) @interpolate(flat) head: vec3<f32>,
 }
 
 fn stored_position(record: StrandRecord, k: u32) -> vec3<f32> {
@@ -121,6 +122,7 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.roughness = characters[c].roughness;
     out.cuticle_tilt = characters[c].cuticle_tilt;
     out.shading_model = characters[c].shading_model;
+    out.head = vec3<f32>(characters[c].head_x, characters[c].head_y, characters[c].head_z);
     return out;
 }
 
@@ -199,7 +201,7 @@ fn fs_hair(in: HairVarying) -> HairFragment {
                 * kajiya_kay(HAIR_KAJIYA_KAY, t, n, v, l, kk_albedo, in.specular, in.shade)
             + ambient * root_shade;
     } else {
-        colour = rig_on_fibre(fibre, t, v, n, visible.x, visible.y, in.specular);
+        colour = rig_on_fibre(fibre, t, v, n, visible.x, visible.y, in.specular, in.world - in.head);
     }
     let alpha = clamp(in.coverage, 0.0, 1.0);
     let weight = alpha * oit_weight(distance(frame.eye, in.world));

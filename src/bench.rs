@@ -260,6 +260,7 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
                 inputs: GeneratorInputs::new(&mesh, &config.preset),
                 shading: config.preset.shading,
                 width: config.preset.strands.width,
+                head_position: glam::Vec3::ZERO,
             }],
         )?
     };

@@ -176,22 +176,14 @@ pub fn describe_scene(
     camera: CameraArg,
     options: &RenderOptions,
 ) -> Result<serde_json::Value, HeadlessError> {
-    use crate::lighting::{
-        LightingRig, STUDIO_RIM_RADIANCE, STUDIO_SKY_DOWN, STUDIO_SKY_UP, SUN_SKY_SKY_RADIANCE,
-    };
+    use crate::lighting::{LightingRig, STUDIO_RIM_RADIANCE};
     let scene = scene_for(preset, options)?;
     let settings = scene_settings(&scene, size, camera, options);
     let view = settings.camera;
     let rig = settings.lighting.rig;
     let to_sun = settings.light.to_vector();
     let pi = std::f32::consts::PI;
-    let (sky_up, sky_down) = match rig {
-        LightingRig::Studio => (STUDIO_SKY_UP, STUDIO_SKY_DOWN),
-        LightingRig::SunSky => (
-            glam::Vec3::splat(SUN_SKY_SKY_RADIANCE),
-            glam::Vec3::splat(SUN_SKY_SKY_RADIANCE),
-        ),
-    };
+    let (sky_up, sky_down) = (rig.sky_up(), rig.sky_down());
     let rim = (rig == LightingRig::Studio).then(|| {
         let direction = glam::Vec3::new(-to_sun.x, 0.35, -to_sun.z).normalize();
         serde_json::json!({

@@ -150,7 +150,11 @@ pub struct CharacterGpu {
     pub tip_base: u32,
     /// Its first strand in the explicit baseline's buffer.
     pub strand_base: u32,
-    pub _pad0: [u32; 3],
+    /// Where its head's origin is, world cm: the environment's occlusion
+    /// by the head (`shaders/shading/rig.wgsl`).
+    pub head_x: f32,
+    pub head_y: f32,
+    pub head_z: f32,
     /// The fibre's absorption σa per unit radius (linear RGB).
     pub sigma_a: [f32; 3],
     /// Strength of the specular lobes.

@@ -16,6 +16,7 @@
 //!                                               behind and above the key              (both renderers alike)
 //!  sun-sky   irradiance π from --light          uniform white, radiance 0.3          sun and sky shadowed
 //!            (a white card facing it: 1.0)      (nothing else)
+//!  furnace   none                               uniform white, radiance 1            shadowed
 //! ```
 //!
 //! Views: `filmic` (the default) puts linear radiance through Narkowicz's
@@ -36,6 +37,10 @@ pub enum LightingRig {
     /// Exactly one white sun of irradiance π and a uniform white sky of
     /// radiance 0.3, both shadowed: the scene a path tracer rebuilds.
     SunSky,
+    /// A uniform white sky of radiance 1 and nothing else (the white
+    /// furnace: hair of no absorption returns nearly what it receives);
+    /// with sun-sky, it separates the sky's share of a picture from the sun's.
+    Furnace,
 }
 
 /// How linear radiance becomes a pixel.
@@ -72,22 +77,22 @@ pub const STUDIO_SKY_DOWN: Vec3 = Vec3::new(0.10, 0.09, 0.085);
 pub const STUDIO_RIM_RADIANCE: f32 = 0.5;
 
 impl LightingRig {
-    pub const NAMES: [&'static str; 2] = ["studio", "sun-sky"];
+    pub const ALL: [LightingRig; 3] = [LightingRig::Studio, LightingRig::SunSky, LightingRig::Furnace];
 
     pub fn name(self) -> &'static str {
         match self {
             LightingRig::Studio => "studio",
             LightingRig::SunSky => "sun-sky",
+            LightingRig::Furnace => "furnace",
         }
     }
 
-    /// `studio` or `sun-sky` (the CLI's `--lighting`, the URL's `lighting=`).
+    /// `studio`, `sun-sky` or `furnace` (the CLI's `--lighting`, the URL's `lighting=`).
     pub fn parse(text: &str) -> Result<Self, ArgumentError> {
-        match text.trim() {
-            "studio" => Ok(LightingRig::Studio),
-            "sun-sky" => Ok(LightingRig::SunSky),
-            _ => Err(format!("expected studio or sun-sky, got {:?}", echoed(text)).into()),
-        }
+        let name = text.trim();
+        Self::ALL.into_iter().find(|rig| rig.name() == name).ok_or_else(|| {
+            format!("expected studio, sun-sky or furnace, got {:?}", echoed(text)).into()
+        })
     }
 
     /// The sun's radiance on a white Lambertian surface facing it.
@@ -95,6 +100,24 @@ impl LightingRig {
         match self {
             LightingRig::Studio => STUDIO_SUN_RADIANCE,
             LightingRig::SunSky => SUN_SKY_SUN_RADIANCE,
+            LightingRig::Furnace => 0.0,
+        }
+    }
+
+    /// The sky's radiance straight up (sun-sky and furnace: everywhere).
+    pub fn sky_up(self) -> Vec3 {
+        match self {
+            LightingRig::Studio => STUDIO_SKY_UP,
+            LightingRig::SunSky => Vec3::splat(SUN_SKY_SKY_RADIANCE),
+            LightingRig::Furnace => Vec3::ONE,
+        }
+    }
+
+    /// The sky's radiance straight down.
+    pub fn sky_down(self) -> Vec3 {
+        match self {
+            LightingRig::Studio => STUDIO_SKY_DOWN,
+            _ => self.sky_up(),
         }
     }
 
@@ -105,7 +128,7 @@ impl LightingRig {
 }
 
 impl ViewTransform {
-    pub const NAMES: [&'static str; 2] = ["filmic", "standard"];
+    pub const ALL: [ViewTransform; 2] = [ViewTransform::Filmic, ViewTransform::Standard];
 
     pub fn name(self) -> &'static str {
         match self {

@@ -33,10 +33,16 @@
 //! `exp(-S (1 - a_f))`, per colour channel, where single scattering gets
 //! `exp(-S)`. That light is scattered by a soft lobe (Karis's wrapped
 //! diffuse, normalised here so that it returns what it receives) with the
-//! albedo of a hair volume, `exp(-√σa · D(βn))`, the
-//! colour Chiang et al. 2016 fit to path-traced hair; inverting it gives
-//! σa from an RGB colour, which is how `shading.color` presets keep their
-//! meaning.
+//! albedo of a hair volume as Cycles renders it ([`volume_albedo`]: the
+//! role Unreal's and Unity HDRP's pre-integrated dual-scattering tables
+//! play, here measured from the path tracer and fitted), kept at
+//! [`MULTIPLE_SCATTERING_SCALE`] under a directional light. Chiang et al.
+//! 2016's colour fit `exp(-√σa · D(βn))` maps an RGB colour to σa, which is
+//! how `shading.color` presets keep their meaning (Blender's "direct
+//! coloring" uses the same fit).
+//!
+//! The lights themselves (sun, rim, environment) and how each is shadowed
+//! are in `shaders/shading/rig.wgsl`; their numbers in `crate::lighting`.
 //!
 //! `tests/shading.rs` integrates every lobe over the sphere of outgoing
 //! directions (white furnace): none returns more than it receives.
@@ -107,18 +113,21 @@ pub fn strand_sigma_a(sigma_a: Vec3, shade: f32, variation: f32, w: f32) -> Vec3
     sigma_a * (1.0 - 0.45 * varied) * (1.0 + (0.8 - 1.0) * w * w)
 }
 
-/// The denominator of [`volume_albedo`], fitted to Cycles' Principled Hair
-/// (`tests/cycles_reference.py`): in uniform white light a head of hair of
-/// melanin 0.35 reflects about (0.27, 0.17, 0.08), `exp(-2.9 √σa)` in each
-/// channel, where Chiang's colour fit (denominator 5.89) gives 4-12x less.
-pub const VOLUME_ALBEDO_DENOMINATOR: f32 = 2.9;
+/// [`volume_albedo`]'s fit, `exp(-3.69 σa^0.665)`: the multiply scattered
+/// share of what a head of hair returns under a uniform white sky, as
+/// Cycles' Principled Hair renders it (`tests/cycles_reference.py`'s
+/// furnace: the wavy and curly looks, σa from 0 to 4 per unit radius,
+/// normalised by what hair of no absorption returns; within 8% of every
+/// measured value). Chiang's colour fit, `exp(-5.89 √σa)`, is 2-12x darker.
+pub const VOLUME_ALBEDO_SCALE: f32 = 3.69;
+pub const VOLUME_ALBEDO_POWER: f32 = 0.665;
 
-/// The albedo of a head of hair of absorption `sigma_a` as a path tracer
-/// renders it, every bounce inside the hair included: what the renderer's
-/// multiple scattering and environment light return (the CPU twin of
-/// `volume_albedo` in `shaders/shading/fibre.wgsl`).
+/// The albedo of a head of hair of absorption `sigma_a`, every bounce
+/// inside the hair included: what the renderer's multiple scattering and
+/// environment light return (the CPU twin of `volume_albedo` in
+/// `shaders/shading/fibre.wgsl`).
 pub fn volume_albedo(sigma_a: Vec3) -> Vec3 {
-    let channel = |s: f32| (-s.max(0.0).sqrt() * VOLUME_ALBEDO_DENOMINATOR).exp();
+    let channel = |s: f32| (-s.max(0.0).powf(VOLUME_ALBEDO_POWER) * VOLUME_ALBEDO_SCALE).exp();
     Vec3::new(channel(sigma_a.x), channel(sigma_a.y), channel(sigma_a.z))
 }
 
@@ -139,6 +148,16 @@ pub fn gaussian(beta: f32, x: f32) -> f32 {
 pub fn fresnel(cos_theta: f32) -> f32 {
     let f0 = ((1.0 - ETA) / (1.0 + ETA)).powi(2);
     f0 + (1.0 - f0) * (1.0 - cos_theta).clamp(0.0, 1.0).powi(5)
+}
+
+/// Fresnel reflectance of keratin averaged across the fibre's width: the
+/// cuticle meets light at `cos_theta` on the fibre's axis and ever more
+/// obliquely toward its edges (offset h: `cos_theta · √(1 - h²)`), where
+/// it reflects more. Chiang et al. 2016 (and Cycles) integrate the R lobe
+/// over h; Karis takes the centre alone, which is 1.6-2.4x less. A fit of
+/// the exact dielectric average over h (η = 1.55), within 14%.
+pub fn fresnel_across_fibre(cos_theta: f32) -> f32 {
+    0.0845 + 0.747 * (1.0 - cos_theta).clamp(0.0, 1.0).powf(3.08)
 }
 
 /// The single-scattering lobes of a fibre along `tangent` (root to tip)
@@ -164,10 +183,11 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let beta_r = (fibre.roughness * fibre.roughness).max(1e-3);
     let sum = sin_i + sin_o;
 
-    // R: Fresnel at the half angle between the two directions.
+    // R: Fresnel at the half angle between the two directions, averaged
+    // across the fibre.
     let m_r = gaussian(beta_r, sum + 2.0 * alpha);
     let n_r = 0.25 * cos_half_phi;
-    let a_r = fresnel((0.5 + 0.5 * to_light.dot(to_viewer)).clamp(0.0, 1.0).sqrt());
+    let a_r = fresnel_across_fibre((0.5 + 0.5 * to_light.dot(to_viewer)).clamp(0.0, 1.0).sqrt());
     let r = Vec3::splat(m_r * n_r * a_r);
 
     // TT: Karis's fit of the exit offset h for the azimuth, two
@@ -189,6 +209,17 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let trt = t_trt * (m_trt * n_trt * (1.0 - f_trt) * (1.0 - f_trt) * f_trt);
     Lobes { r, tt, trt }
 }
+
+/// What the renderer keeps of the multiple-scattering lobe's light under
+/// a directional light (`physical` in `shaders/shading/fibre.wgsl`): the
+/// lobe returns all it receives at every fibre, but a head of hair sends
+/// much of it out of its back and into the head. Fitted against Cycles'
+/// sun-only furnace (white and melanin-0.3 hair, camera on the lit side).
+pub const MULTIPLE_SCATTERING_SCALE: f32 = 0.32;
+/// The share of the multiply scattered light that reaches hair the head
+/// shadows from the light (it arrives through the hair around the shadow):
+/// Cycles' head-shadowed view returns 0.29 of its lit one.
+pub const MULTIPLE_SCATTERING_LEAK: f32 = 0.5;
 
 /// Fraction of intercepted light a fibre scatters forward (the TT
 /// lobe's attenuation at normal incidence straight through): what keeps

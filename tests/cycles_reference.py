@@ -26,7 +26,7 @@ Run with a Python that has `bpy` (Blender 5.0.1 as a module), numpy and scikit-i
      detail_ratio       standard deviation of a 1-3 px band-pass of luminance inside the hair,
                         hairmesh / Cycles, Cycles' sample noise (from its two seeds) taken out
      rim_ratio          mean luminance of the hair's outermost 3 px, hairmesh / Cycles
-     silhouette_iou     hair-and-head coverage of the two, which checks the camera
+     silhouette_iou     of the two pictures' hair, which checks the camera
 
 and writes DIR/side_by_side.png (hairmesh | Cycles | 4x the difference). Both sides use the
 "Standard" view: linear radiance, clipped at 1, through the sRGB curve.
@@ -314,11 +314,8 @@ def compare(ours_png, head_png, cycles_a, cycles_b, hair_alpha):
     noise = band_pass(luminance(a) - luminance(b))[inner].var() / 4.0
     detail_cycles = math.sqrt(max(detail_mean - noise, 1e-12))
     rim = both & ~binary_erosion(both, iterations=3)
-    covered_ours = np.abs(luminance(ours) - luminance(head)) > 0.01
-    head_drawn = np.any(np.abs(head - head[0, 0]) > 0.02, axis=-1)
-    covered_ours |= head_drawn
-    covered_cycles = np.maximum(cycles_a[..., 3], cycles_b[..., 3]) >= 0.5
-    union = (covered_ours | covered_cycles).sum()
+    hair_cycles = hair_alpha >= 0.5
+    union = (ours_hair | hair_cycles).sum()
     return {
         "pixels": int(both.sum()),
         "luminance_ours": float(luminance(mean_ours)),
@@ -332,7 +329,7 @@ def compare(ours_png, head_png, cycles_a, cycles_b, hair_alpha):
         "detail_ratio": float(detail_ours / detail_cycles),
         "cycles_noise_share": float(math.sqrt(noise) / detail_cycles),
         "rim_ratio": float(luminance(ours[rim]).mean() / max(luminance(cycles[rim]).mean(), 1e-9)),
-        "silhouette_iou": float((covered_ours & covered_cycles).sum() / max(union, 1)),
+        "silhouette_iou": float((ours_hair & hair_cycles).sum() / max(union, 1)),
     }, ours_srgb, linear_to_srgb(cycles)
 
 
@@ -388,4 +385,5 @@ def main():
     print(json.dumps(report))
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -3,15 +3,17 @@
 // are in that module's docs, and tests/shading.rs checks its energy bounds.
 //
 //   R    Marschner 2003 / Karis 2016: M = g(β, sin θi + sin θo + 2α),
-//        N = cos(φ/2) / 4, A = F(η, cos(½ angle(ωi, ωo)))
+//        N = cos(φ/2) / 4, A = F(η, cos(½ angle(ωi, ωo))) averaged across
+//        the fibre (Chiang 2016 integrates over the offset h)
 //   TT   Karis 2016: M = g(β/2, … - α), N = exp(-3.65 cos φ - 3.98),
 //        A = (1 - F)² exp(-σa 2 cos γt / cos θd)   (Beer, pbrt-v4 / Chiang 2016)
 //   TRT  Karis 2016: M = g(2β, … - 3α), N = exp(17 cos φ - 16.78),
 //        A = (1 - F)² F exp(-σa 3.2 / cos θd), F at h = √3/2
 //   multiple scattering: forward-scattered light goes on through the deep
 //        opacity map's optical depth (after dual scattering, Zinke 2008),
-//        scattered by Karis's wrapped diffuse (normalised) with Chiang
-//        2016's volume albedo exp(-√σa D(βn)).
+//        scattered by Karis's wrapped diffuse (normalised) with the volume
+//        albedo Cycles renders, exp(-3.69 σa^0.665) (a pre-integrated
+//        table's role, as in Unreal and HDRP, measured from the path tracer)
 
 const ETA: f32 = 1.55;
 // Keep in sync with src/shading.rs.
@@ -40,11 +42,17 @@ fn fresnel(cos_theta: f32) -> f32 {
     return f0 + (1.0 - f0) * (m * m * m * m * m);
 }
 
-// The albedo of a head of hair of absorption sigma_a as a path tracer
-// renders it (src/shading.rs, `volume_albedo`).
-const VOLUME_ALBEDO_DENOMINATOR: f32 = 2.9;
+// The albedo of a head of hair of absorption sigma_a as Cycles renders it
+// (src/shading.rs, `volume_albedo`).
+const VOLUME_ALBEDO_SCALE: f32 = 3.69;
+const VOLUME_ALBEDO_POWER: f32 = 0.665;
 fn volume_albedo(sigma_a: vec3<f32>) -> vec3<f32> {
-    return exp(-sqrt(max(sigma_a, vec3<f32>(0.0))) * VOLUME_ALBEDO_DENOMINATOR);
+    return exp(-pow(max(sigma_a, vec3<f32>(0.0)), vec3<f32>(VOLUME_ALBEDO_POWER)) * VOLUME_ALBEDO_SCALE);
+}
+
+// Fresnel reflectance averaged across the fibre's width (src/shading.rs).
+fn fresnel_across_fibre(cos_theta: f32) -> f32 {
+    return 0.0845 + 0.747 * pow(clamp(1.0 - cos_theta, 0.0, 1.0), 3.08);
 }
 
 fn colour_from_sigma_a(sigma_a: vec3<f32>) -> vec3<f32> {
@@ -69,7 +77,7 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
     var out: Lobes;
     let m_r = gaussian(beta_r, sum + 2.0 * alpha);
     let n_r = 0.25 * cos_half_phi;
-    let a_r = fresnel(sqrt(clamp(0.5 + 0.5 * dot(to_light, to_viewer), 0.0, 1.0)));
+    let a_r = fresnel_across_fibre(sqrt(clamp(0.5 + 0.5 * dot(to_light, to_viewer), 0.0, 1.0)));
     out.r = vec3<f32>(m_r * n_r * a_r);
 
     let m_tt = gaussian(0.5 * beta_r, sum - alpha);
@@ -121,12 +129,16 @@ fn strand_sigma_a(sigma_a: vec3<f32>, shade: f32, variation: f32, w: f32) -> vec
 }
 
 // Radiance from one directional light of unit irradiance: the three lobes
-// through the hair's own shadow, and multiple scattering through the
-// forward-scattering transmittance of the same optical depth.
-fn physical(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, specular: f32, albedo: vec3<f32>) -> vec3<f32> {
+// through the hair's own shadow and the head's visibility `visible`, and
+// multiple scattering through the forward-scattering transmittance of the
+// same optical depth (some of it reaching hair the head shadows).
+fn physical(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, visible: f32, specular: f32, albedo: vec3<f32>) -> vec3<f32> {
     let lobes = fibre_lobes(fibre, t, l, v);
     let single = (lobes.r + lobes.trt) * specular + lobes.tt;
     let multiple = multiple_scattering_transmittance(fibre.sigma_a, depth)
         * albedo * multiple_scattering_lobe(t, l, v);
-    return single * exp(-depth) + multiple;
+    return single * (exp(-depth) * visible) + multiple * (MULTIPLE_SCATTERING_SCALE * max(visible, MULTIPLE_SCATTERING_LEAK));
 }
+// Keep in sync with src/shading.rs, which says how they were fitted.
+const MULTIPLE_SCATTERING_SCALE: f32 = 0.32;
+const MULTIPLE_SCATTERING_LEAK: f32 = 0.5;

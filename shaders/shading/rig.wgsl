@@ -8,19 +8,56 @@
 // in sync with STUDIO_RIM_RADIANCE in src/lighting.rs.
 const STUDIO_RIM_RADIANCE: f32 = 0.5;
 
+// The share of the sky a point of hair sees: what is left open over the
+// hair's own depth toward the sun (Cycles' furnace: 0.72 of the sky for
+// the long looks, 0.56 for a curly bob), and the white reflection of the
+// cuticle under a uniform sky (0.028 of it, with roughness 0.35).
+const SKY_VISIBLE_OPEN: f32 = 0.6;
+const SKY_VISIBLE_DEPTH: f32 = 0.4;
+const ENVIRONMENT_SPECULAR: f32 = 0.028;
+
+// The share of the sky the head leaves open to a point `offset` from its
+// origin: the solid angle of a sphere seen from outside, in the space
+// where the skull's ellipsoid (its horizontal axes averaged, so that it
+// needs no turn) is the unit sphere; half the sky on the scalp.
+const HEAD_AXES: vec3<f32> = vec3<f32>(8.7, 11.4, 8.7);
+fn sky_past_head(offset: vec3<f32>) -> f32 {
+    let d2 = max(dot(offset / HEAD_AXES, offset / HEAD_AXES), 1.0);
+    return 0.5 + 0.5 * sqrt(1.0 - 1.0 / d2);
+}
+
+// 1 where a ray from `offset` toward `direction` passes clear of the
+// skull's ellipsoid, 0 where it goes through its middle, soft in between
+// (a light of some size).
+fn head_clear_toward(offset: vec3<f32>, direction: vec3<f32>) -> f32 {
+    let p = offset / HEAD_AXES;
+    let d = normalize(direction / HEAD_AXES);
+    let along = max(-dot(p, d), 0.0);
+    let closest = length(p + d * along);
+    return smoothstep(0.8, 1.05, closest);
+}
+
 // Radiance from a fibre at a point the sun reaches through the hair's
 // optical depth `sun_depth` and the head's visibility `sun_visible`;
-// `n` the ribbon's normal.
-fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_depth: f32, sun_visible: f32, specular: f32) -> vec3<f32> {
+// `n` the ribbon's normal, `offset` the point from its head's origin.
+fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_depth: f32, sun_visible: f32, specular: f32, offset: vec3<f32>) -> vec3<f32> {
     let l = frame.light_dir;
     let albedo = volume_albedo(fibre.sigma_a);
-    var colour = 3.14159265 * frame.light_intensity * sun_visible * physical(fibre, t, v, l, sun_depth, specular, albedo);
-    if (frame.lighting != LIGHTING_SUN_SKY) {
+    var colour = 3.14159265 * frame.light_intensity * physical(fibre, t, v, l, sun_depth, sun_visible, specular, albedo);
+    // What the hair leaves open of the sky, and of the rim (its own
+    // depth toward it unknown: taken as the sky's).
+    let hair_open = SKY_VISIBLE_OPEN + SKY_VISIBLE_DEPTH * exp(-sun_depth);
+    if (frame.lighting == LIGHTING_STUDIO) {
         // From behind and above the key: what makes hair glow at the
-        // silhouette against a studio backdrop.
+        // silhouette against a studio backdrop. Shadowed by the head
+        // (the skull's ellipsoid in its way) and by the hair.
         let rim = normalize(vec3<f32>(-l.x, 0.35, -l.z));
-        colour += 3.14159265 * STUDIO_RIM_RADIANCE * physical(fibre, t, v, rim, 0.0, specular, albedo);
+        let rim_visible = head_clear_toward(offset, rim) * hair_open;
+        colour += 3.14159265 * STUDIO_RIM_RADIANCE * physical(fibre, t, v, rim, 0.0, rim_visible, specular, albedo);
     }
-    let sky_visible = 0.3 + 0.5 * exp(-sun_depth);
-    return colour + environment_radiance(n) * albedo * sky_visible;
+    // The environment: the volume's multiply scattered light and the
+    // cuticle's white reflection, through the share of the sky the head
+    // and the hair leave open.
+    let sky_visible = sky_past_head(offset) * hair_open;
+    return colour + environment_radiance(n) * (albedo + vec3<f32>(ENVIRONMENT_SPECULAR * specular)) * sky_visible;
 }

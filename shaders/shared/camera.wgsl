@@ -160,13 +160,14 @@ fn oit_weight(distance: f32) -> f32 {
 // white sky.
 const STUDIO_SKY_DOWN: vec3<f32> = vec3<f32>(0.10, 0.09, 0.085);
 fn environment_radiance(direction: vec3<f32>) -> vec3<f32> {
-    if (frame.lighting == LIGHTING_SUN_SKY) {
+    if (frame.lighting != LIGHTING_STUDIO) {
         return frame.sky_radiance;
     }
     return mix(STUDIO_SKY_DOWN, frame.sky_radiance, direction.y * 0.5 + 0.5);
 }
 
-const LIGHTING_SUN_SKY: u32 = 1u;
+// 0 studio; sun-sky (1) and furnace (2) light only by a sun and a uniform sky.
+const LIGHTING_STUDIO: u32 = 0u;
 const VIEW_STANDARD: u32 = 1u;
 
 // The view transform (src/lighting.rs): filmic is Narkowicz's fit of the

@@ -49,9 +49,9 @@ struct Character {
     first_strand_base: u32, // first entry of its first_strand table
     tip_base: u32,          // first ClumpTexel
     strand_base: u32,       // its first strand in the explicit baseline's buffer
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
+    head_x: f32,            // its head's origin, world cm (the sky's occlusion)
+    head_y: f32,
+    head_z: f32,
     sigma_a: vec3<f32>,     // the fibre's absorption per unit radius (linear RGB)
     specular: f32,          // strength of the specular lobes
     root_width: f32,        // cm

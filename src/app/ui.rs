@@ -215,7 +215,7 @@ fn light_controls(ui: &mut egui::Ui, scene: &mut super::url::SceneControls, acti
         egui::ComboBox::from_id_salt("lighting")
             .selected_text(lighting.rig.name())
             .show_ui(ui, |ui| {
-                for rig in [LightingRig::Studio, LightingRig::SunSky] {
+                for rig in LightingRig::ALL {
                     actions.view_changed |= ui
                         .selectable_value(&mut lighting.rig, rig, rig.name())
                         .changed();
@@ -224,12 +224,13 @@ fn light_controls(ui: &mut egui::Ui, scene: &mut super::url::SceneControls, acti
             .response
             .on_hover_text(
                 "studio: a key light, a rim and a studio sky. sun-sky: one white sun of irradiance π \
-                 and a uniform white sky of radiance 0.3, both shadowed (what a path tracer is given).",
+                 and a uniform white sky of radiance 0.3, both shadowed (what a path tracer is given). \
+                 furnace: a uniform white sky of radiance 1 alone.",
             );
         egui::ComboBox::from_id_salt("view transform")
             .selected_text(lighting.view.name())
             .show_ui(ui, |ui| {
-                for view in [ViewTransform::Filmic, ViewTransform::Standard] {
+                for view in ViewTransform::ALL {
                     actions.view_changed |= ui
                         .selectable_value(&mut lighting.view, view, view.name())
                         .changed();

@@ -107,7 +107,8 @@ pub struct SceneArgs {
     pub light: LightDirection,
     /// The lights: `studio` (a key, a rim and a studio sky) or `sun-sky`
     /// (one white sun of irradiance π from --light and a uniform white sky
-    /// of radiance 0.3, both shadowed: the scene a path tracer rebuilds).
+    /// of radiance 0.3, both shadowed: the scene a path tracer rebuilds) or
+    /// `furnace` (a uniform white sky of radiance 1 alone).
     #[arg(long, default_value_t = LightingRig::Studio, value_parser = LightingRig::parse)]
     pub lighting: LightingRig,
     /// How radiance becomes pixels: `filmic` (ACES) or `standard` (the sRGB

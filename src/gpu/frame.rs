@@ -90,6 +90,7 @@ impl SceneFrame {
                     inputs: GeneratorInputs::posed(&c.mesh, &placed, &c.preset),
                     shading: c.preset.shading,
                     width: c.preset.strands.width,
+                    head_position: c.placement.position,
                 }
             })
             .collect();

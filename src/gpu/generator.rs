@@ -37,6 +37,8 @@ pub struct CharacterInputs {
     pub inputs: GeneratorInputs,
     pub shading: Shading,
     pub width: f32,
+    /// Where the character's head's origin is, world cm.
+    pub head_position: glam::Vec3,
 }
 
 /// How strands reach the screen.
@@ -240,6 +242,7 @@ impl GpuGenerator {
                 inputs: inputs.clone(),
                 shading: Shading::default(),
                 width: 0.008,
+                head_position: glam::Vec3::ZERO,
             }),
         )?;
         let strands = GpuStrands::new(ctx, self, &scene, StrandMode::OnTheFly)?;
@@ -348,7 +351,9 @@ impl CharacterGpu {
             first_strand_base: 0,
             tip_base: 0,
             strand_base: 0,
-            _pad0: [0; 3],
+            head_x: 0.0,
+            head_y: 0.0,
+            head_z: 0.0,
             sigma_a: shading.sigma_a().to_array(),
             specular: shading.specular,
             root_width: width,
@@ -422,6 +427,9 @@ impl SceneData {
                 first_strand_base: first.len() as u32,
                 tip_base: tips.len() as u32,
                 strand_base: strand_base as u32,
+                head_x: c.head_position.x,
+                head_y: c.head_position.y,
+                head_z: c.head_position.z,
                 ..CharacterGpu::look(inputs.params, &c.shading, c.width)
             });
             strand_base += inputs.params.strand_count as u64;

@@ -6,7 +6,6 @@ use super::settings::RenderSettings;
 use super::shadows::LightView;
 use super::strands::STRAND_OPACITY;
 use crate::layout::{FrameUniforms, TIP_WIDTH_FRACTION};
-use crate::lighting::{LightingRig, STUDIO_SKY_UP, SUN_SKY_SKY_RADIANCE};
 use crate::shading::srgb_to_linear;
 use glam::Vec3;
 
@@ -48,10 +47,7 @@ pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUnif
         oit_depth_scale: OIT_DEPTH_SCALE_CM,
         light_depth_range: light.depth_range,
         view_transform: settings.lighting.view.code(),
-        sky_radiance: match settings.lighting.rig {
-            LightingRig::Studio => STUDIO_SKY_UP,
-            LightingRig::SunSky => Vec3::splat(SUN_SKY_SKY_RADIANCE),
-        },
+        sky_radiance: settings.lighting.rig.sky_up(),
         lighting: settings.lighting.rig.code(),
     }
 }
