@@ -77,7 +77,11 @@ pub const STUDIO_SKY_DOWN: Vec3 = Vec3::new(0.10, 0.09, 0.085);
 pub const STUDIO_RIM_RADIANCE: f32 = 0.5;
 
 impl LightingRig {
-    pub const ALL: [LightingRig; 3] = [LightingRig::Studio, LightingRig::SunSky, LightingRig::Furnace];
+    pub const ALL: [LightingRig; 3] = [
+        LightingRig::Studio,
+        LightingRig::SunSky,
+        LightingRig::Furnace,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -90,9 +94,16 @@ impl LightingRig {
     /// `studio`, `sun-sky` or `furnace` (the CLI's `--lighting`, the URL's `lighting=`).
     pub fn parse(text: &str) -> Result<Self, ArgumentError> {
         let name = text.trim();
-        Self::ALL.into_iter().find(|rig| rig.name() == name).ok_or_else(|| {
-            format!("expected studio, sun-sky or furnace, got {:?}", echoed(text)).into()
-        })
+        Self::ALL
+            .into_iter()
+            .find(|rig| rig.name() == name)
+            .ok_or_else(|| {
+                format!(
+                    "expected studio, sun-sky or furnace, got {:?}",
+                    echoed(text)
+                )
+                .into()
+            })
     }
 
     /// The sun's radiance on a white Lambertian surface facing it.

@@ -4,9 +4,18 @@
 //! default, and `.usda`) reads back in `hairmesh groom` with the same
 //! counts and bounds.
 //!
+//!
+//! And the look beside a path tracer, small: `tests/cycles_reference.py`
+//! rebuilds a `sun-sky` scene from `render --describe` in Cycles, and the
+//! picture must agree with Cycles' within loose bounds (the goals, and the
+//! table for every look, are on the shading docs page and come from that
+//! script at 256 px; this case is 128 px and 32 samples, to catch a broken
+//! contract or a shading regression in CI's minutes).
+//!
 //! `bpy` is a 1 GB install, so the test does not install it: `.ci/run`
-//! makes `target/bpy-venv` (Python 3.11, `bpy==5.0.1`). Without it the test
-//! shows as ignored, with the reason.
+//! makes `target/bpy-venv` (Python 3.11, `bpy==5.0.1`, scikit-image).
+//! Without it the tests show as ignored, with the reason; the path tracer
+//! case also needs a Vulkan adapter for our side of the picture.
 
 mod common;
 
@@ -26,7 +35,7 @@ fn blender_python() -> PathBuf {
 fn missing_bpy() -> Option<String> {
     let python = blender_python();
     let version = Command::new(&python)
-        .args(["-c", "import bpy; print(bpy.app.version_string)"])
+        .args(["-c", "import bpy, skimage; print(bpy.app.version_string)"])
         .output();
     match version {
         Ok(out) if out.status.success() => {
@@ -35,7 +44,7 @@ fn missing_bpy() -> Option<String> {
                 .then(|| format!("{} has bpy {found}, not {BPY_VERSION}", python.display()))
         }
         _ => Some(format!(
-            "no bpy at {} (.ci/run installs bpy=={BPY_VERSION} with Python 3.11)",
+            "no bpy and scikit-image at {} (.ci/run installs bpy=={BPY_VERSION} with Python 3.11)",
             python.display()
         )),
     }
@@ -122,12 +131,74 @@ fn round_trip() -> Result<(), libtest_mimic::Failed> {
     Ok(())
 }
 
+/// The small case of `tests/cycles_reference.py`: the camera contract
+/// holds (the two pictures' hair overlaps) and the look is within loose
+/// bounds of Cycles' (at 256 px and 512 samples the goals are 15% and
+/// ΔE 4; 128 px and 32 samples carry more noise).
+fn beside_cycles() -> Result<(), libtest_mimic::Failed> {
+    let dir = scratch("cycles");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cycles_reference.py");
+    let out = Command::new(blender_python())
+        .arg(script)
+        .args([
+            "--hairmesh",
+            env!("CARGO_BIN_EXE_hairmesh"),
+            "--preset",
+            "wavy",
+        ])
+        .args(["--size", "128", "--strands", "20000", "--samples", "32"])
+        .arg("--work")
+        .arg(&dir)
+        .output()
+        .expect("run Blender's Python");
+    assert!(
+        out.status.success(),
+        "cycles_reference.py: {}",
+        stderr(&out)
+    );
+    let text = stdout(&out);
+    let last = text.lines().last().unwrap_or_default();
+    let report: serde_json::Value =
+        serde_json::from_str(last).map_err(|e| format!("no JSON report ({e}) in: {last}"))?;
+    let number = |key: &str| report[key].as_f64().unwrap_or(f64::NAN);
+    let (iou, luminance, delta_e) = (
+        number("silhouette_iou"),
+        number("luminance_ratio"),
+        number("delta_e"),
+    );
+    println!("beside Cycles: {last}");
+    if iou < 0.85 {
+        return Err(format!("hair silhouettes overlap {iou:.2} (IoU): the scenes differ").into());
+    }
+    if !(0.75..=1.33).contains(&luminance) || delta_e > 6.0 {
+        return Err(format!(
+            "hair luminance {luminance:.2}x Cycles', ΔE2000 {delta_e:.1}: outside 0.75-1.33x, 6"
+        )
+        .into());
+    }
+    Ok(())
+}
+
 fn main() {
     let args = libtest_mimic::Arguments::from_args();
-    let mut trial = libtest_mimic::Trial::test("blender::usd_round_trip", round_trip);
+    let mut trials = vec![
+        libtest_mimic::Trial::test("blender::usd_round_trip", round_trip),
+        libtest_mimic::Trial::test("blender::the_look_beside_cycles", beside_cycles),
+    ];
     if let Some(reason) = missing_bpy() {
         println!("Blender tests ignored: {reason}");
-        trial = trial.with_ignored_flag(true);
+        trials = trials
+            .into_iter()
+            .map(|t| t.with_ignored_flag(true))
+            .collect();
+    } else if let Err(reason) = {
+        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+            std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+        }
+        pollster::block_on(hairmesh::gpu::GpuContext::headless())
+    } {
+        println!("the path tracer comparison ignored: no GPU adapter ({reason})");
+        trials[1] = trials.remove(1).with_ignored_flag(true);
     }
-    libtest_mimic::run(&args, vec![trial]).exit();
+    libtest_mimic::run(&args, trials).exit();
 }

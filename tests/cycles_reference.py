@@ -314,7 +314,9 @@ def compare(ours_png, head_png, cycles_a, cycles_b, hair_alpha):
     noise = band_pass(luminance(a) - luminance(b))[inner].var() / 4.0
     detail_cycles = math.sqrt(max(detail_mean - noise, 1e-12))
     rim = both & ~binary_erosion(both, iterations=3)
-    hair_cycles = hair_alpha >= 0.5
+    # Faint hair counts on both sides: ours differs from the head alone by
+    # 0.01 where a strand covers a few percent of a pixel.
+    hair_cycles = hair_alpha >= 0.05
     union = (ours_hair | hair_cycles).sum()
     return {
         "pixels": int(both.sum()),
@@ -382,7 +384,10 @@ def main():
                    "lighting": args.lighting, "size": args.size, "strands": args.strands,
                    "samples": args.samples, "supersample": k})
     print()
-    print(json.dumps(report))
+    # A measure with no pixels to measure (no hair inside 3 px of its edge
+    # in a tiny picture) is null, not NaN: the line stays JSON.
+    print(json.dumps({k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                      for k, v in report.items()}))
 
 
 if __name__ == "__main__":
