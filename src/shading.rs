@@ -199,7 +199,9 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let chord = 2.0 * (1.0 - h * h * a * a).clamp(0.0, 1.0).sqrt() / cos_theta_d;
     let t_tt = exp3(-fibre.sigma_a * chord);
     let n_tt = (-3.65 * cos_phi - 3.98).exp();
-    let tt = t_tt * (m_tt * n_tt * (1.0 - f_tt) * (1.0 - f_tt));
+    // What R takes across the fibre's width does not enter it.
+    let entering = 1.0 - fresnel_across_fibre(cos_theta_d);
+    let tt = t_tt * (m_tt * n_tt * entering * (1.0 - f_tt));
 
     // TRT: evaluated at h = √3/2, twice the path.
     let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);

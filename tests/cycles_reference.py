@@ -30,6 +30,13 @@ Run with a Python that has `bpy` (Blender 5.0.1 as a module), numpy and scikit-i
 
 and writes DIR/side_by_side.png (hairmesh | Cycles | 4x the difference). Both sides use the
 "Standard" view: linear radiance, clipped at 1, through the sRGB curve.
+
+  python cycles_reference.py --hairmesh BIN --table --docs web/docs/shading.html
+      [--size N --samples S ...] --work DIR
+
+runs every built-in look under three lights (sun-sky three-quarter, studio, sun-sky from
+behind seen from the front) and writes the table, with its pictures (web/images/cycles/),
+between the `cycles-table` markers of the docs page.
 """
 import argparse
 import json
@@ -344,6 +351,72 @@ def save_side_by_side(path, ours_srgb, cycles_srgb):
     os.replace(temporary, path)
 
 
+# The table's cases: (label, lighting, camera, light).
+TABLE_LIGHTS = [
+    ("sun-sky, three-quarter", "sun-sky", "three-quarter", "-35,35"),
+    ("studio, three-quarter", "studio", "three-quarter", "-35,35"),
+    ("sun-sky from behind, front camera", "sun-sky", "front", "180,10"),
+]
+
+
+def one_case(args):
+    """Renders and compares one case in a fresh Python (Blender's state is global)."""
+    command = [sys.executable, os.path.abspath(__file__), "--hairmesh", args.hairmesh,
+               "--preset", args.preset, "--camera", args.camera, "--light", args.light,
+               "--lighting", args.lighting, "--size", str(args.size), "--strands", str(args.strands),
+               "--samples", str(args.samples), "--supersample", str(args.supersample),
+               "--work", args.work]
+    result = run(command)
+    return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+def table(args):
+    import copy
+    import shutil
+    presets = [line.split()[0] for line in run([args.hairmesh, "presets"]).stdout.splitlines() if line.strip()]
+    docs = os.path.abspath(args.docs)
+    images = os.path.join(os.path.dirname(os.path.dirname(docs)), "images", "cycles")
+    os.makedirs(images, exist_ok=True)
+    rows = []
+    for label, lighting, camera, light in TABLE_LIGHTS:
+        for preset in presets:
+            case = copy.copy(args)
+            case.preset, case.lighting, case.camera, case.light = preset, lighting, camera, light
+            case.work = os.path.join(args.work, f"{preset}-{lighting}-{camera}")
+            report = one_case(case)
+            picture = f"{preset}-{lighting}-{camera}.png"
+            shutil.copyfile(os.path.join(case.work, "side_by_side.png"), os.path.join(images, picture))
+            rows.append((label, preset, picture, report))
+            print(label, preset, json.dumps(report), flush=True)
+    fmt = lambda v, spec: "–" if v is None else format(v, spec)
+    lines = [f"<p>Measured by <code>python tests/cycles_reference.py --table</code>: {args.size} px, "
+             f"{args.strands} strands, Cycles at {args.samples} samples a pixel over two seeds, "
+             f"{args.supersample}x{args.supersample} supersampled; ours with LOD off. Goals: luminance "
+             "and chroma 0.85-1.15, ΔE under 4, profile correlation 0.95, detail 0.85-1.2.</p>",
+             "<table>", "<thead><tr><th>lights</th><th>look</th><th>luminance</th><th>ΔE2000</th>"
+             "<th>chroma</th><th>highlight profile</th><th>strand detail</th><th>edge</th>"
+             "<th>ours | Cycles | 4x difference</th></tr></thead>", "<tbody>"]
+    for label, preset, picture, r in rows:
+        lines.append(f"<tr><td>{label}</td><td><code>{preset}</code></td>"
+                     f"<td>{fmt(r['luminance_ratio'], '.2f')}</td><td>{fmt(r['delta_e'], '.1f')}</td>"
+                     f"<td>{fmt(r['chroma_ratio'], '.2f')}</td><td>{fmt(r['profile_corr'], '.2f')}</td>"
+                     f"<td>{fmt(r['detail_ratio'], '.2f')}</td><td>{fmt(r['rim_ratio'], '.2f')}</td>"
+                     f"<td><img src=\"../images/cycles/{picture}\" alt=\"{preset}, {label}: ours, Cycles, "
+                     f"difference\" width=\"{3 * args.size}\"></td></tr>")
+    lines += ["</tbody>", "</table>"]
+    with open(docs) as f:
+        page = f.read()
+    start, end = "<!-- cycles-table -->", "<!-- /cycles-table -->"
+    if start not in page or end not in page:
+        sys.exit(f"{docs} has no {start} ... {end} markers")
+    before, rest = page.split(start, 1)
+    _, after = rest.split(end, 1)
+    temporary = docs + ".tmp"
+    with open(temporary, "w") as f:
+        f.write(before + start + "\n" + "\n".join(lines) + "\n" + end + after)
+    os.replace(temporary, docs)
+
+
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -358,8 +431,15 @@ def main():
     parser.add_argument("--supersample", type=int, default=2)
     parser.add_argument("--set", action="append", default=[])
     parser.add_argument("--work", required=True)
+    parser.add_argument("--table", action="store_true", help="every built-in look, three lights")
+    parser.add_argument("--docs", help="with --table: the page whose cycles-table markers get it")
     args = parser.parse_args(argv)
     os.makedirs(args.work, exist_ok=True)
+    if args.table:
+        if not args.docs:
+            sys.exit("--table needs --docs PAGE")
+        table(args)
+        return
     scene = hairmesh_inputs(args)
     head, curves = build_blender_scene(scene, args.work, args.supersample)
     k = args.supersample

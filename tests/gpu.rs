@@ -458,6 +458,10 @@ fn main() {
         look::backlit_blond_glows_at_the_silhouette,
     ));
     trials.push(timed_test(
+        "look::the_lighting_contract_holds_in_pixels",
+        look::the_lighting_contract_holds_in_pixels,
+    ));
+    trials.push(timed_test(
         "groom::hair_and_usda_of_one_look_draw_the_same_picture",
         groom::hair_and_usda_of_one_look_draw_the_same_picture,
     ));

@@ -88,12 +88,15 @@ fn no_lobe_returns_more_energy_than_it_receives() {
             "{name} returns {value} of the energy it receives"
         );
     }
-    // Together, Karis's three fits return up to 1.8% more than they receive
-    // (measured: 1.018 at θi = -30 degrees), because each lobe takes its
-    // Fresnel factor at its own angle where Marschner's share one exit
-    // offset h. Bounded here so that a change that makes it worse fails.
+    // Together, the three lobes return up to 5.1% more than they receive
+    // (measured: 1.051), because each takes its Fresnel factor at its own
+    // angle where Marschner's share one exit offset h: R the average across
+    // the fibre's width (Chiang's, what Cycles renders), TT what R leaves
+    // times Karis's exit Fresnel, TRT Karis's at h = √3/2. (Karis's own
+    // three reached 1.018.) Bounded here so that a change that makes it
+    // worse fails.
     assert!(
-        worst[4] <= 1.02,
+        worst[4] <= 1.055,
         "R+TT+TRT returns {} of the energy it receives",
         worst[4]
     );
@@ -189,4 +192,103 @@ fn thick_light_hair_lets_more_light_through_than_dark() {
         black.x >= (-depth).exp(),
         "never less than the single-scattering shadow"
     );
+}
+
+/// What Cycles' Principled Hair returns under a uniform white sky (the
+/// `furnace` rig's scene, rebuilt by `tests/cycles_reference.py`: the
+/// wavy and curly looks, three-quarter camera, head held out, 128 px, 32
+/// samples a pixel), normalised by what hair of no absorption returns once
+/// the white floor of the cuticle's reflection (what is left at σa = 4) is
+/// taken off: (σa per unit radius, wavy, curly). Measured 2026-12-18 with
+/// bpy 5.0.1.
+const CYCLES_FURNACE: [(f32, f32, f32); 13] = [
+    (0.01, 0.9146, 0.9003),
+    (0.03, 0.7772, 0.7456),
+    (0.06, 0.6278, 0.5889),
+    (0.1, 0.4895, 0.448),
+    (0.15, 0.3743, 0.3348),
+    (0.22, 0.2703, 0.231),
+    (0.3, 0.1961, 0.1648),
+    (0.4, 0.1382, 0.1142),
+    (0.55, 0.0886, 0.0736),
+    (0.75, 0.0527, 0.0426),
+    (1.0, 0.0297, 0.0234),
+    (1.4, 0.013, 0.0099),
+    (2.0, 0.004, 0.0031),
+];
+
+#[test]
+fn the_volume_albedo_is_what_cycles_renders() {
+    for (sigma_a, wavy, curly) in CYCLES_FURNACE {
+        let fitted = hairmesh::shading::volume_albedo(Vec3::splat(sigma_a)).x;
+        let measured = 0.5 * (wavy + curly);
+        // Relative, with 0.01 of slack where both are nearly black.
+        let error = (fitted - measured).abs() / (measured + 0.01);
+        assert!(
+            error <= 0.085,
+            "σa {sigma_a}: fitted {fitted:.4}, Cycles {measured:.4} ({:.0}% off)",
+            error * 100.0
+        );
+        // Chiang's colour fit, which the volume albedo was before, is far off.
+        assert!(colour_from_sigma_a(Vec3::splat(sigma_a)).x < measured);
+    }
+}
+
+/// Exact unpolarised Fresnel reflectance of a dielectric of index `eta`.
+fn dielectric_fresnel(cos_i: f64, eta: f64) -> f64 {
+    let sin_t2 = (1.0 - cos_i * cos_i) / (eta * eta);
+    let cos_t = (1.0 - sin_t2).max(0.0).sqrt();
+    let rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    let rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    0.5 * (rs * rs + rp * rp)
+}
+
+#[test]
+fn r_takes_the_fresnel_of_the_whole_fibre_width() {
+    for step in 1..=20 {
+        let cos_theta = step as f64 / 20.0;
+        let samples = 20_000;
+        let average = (0..samples)
+            .map(|i| {
+                let h = (i as f64 + 0.5) / samples as f64;
+                dielectric_fresnel(
+                    cos_theta * (1.0 - h * h).sqrt(),
+                    hairmesh::shading::ETA as f64,
+                )
+            })
+            .sum::<f64>()
+            / samples as f64;
+        let fitted = hairmesh::shading::fresnel_across_fibre(cos_theta as f32) as f64;
+        assert!(
+            (fitted - average).abs() <= 0.14 * average,
+            "cos θ {cos_theta}: fit {fitted:.4}, average over the width {average:.4}"
+        );
+    }
+}
+
+/// The shader's copies of the fitted constants are the Rust ones.
+#[test]
+fn the_shaders_carry_the_same_fitted_constants() {
+    use hairmesh::shading::*;
+    let fibre = include_str!("../shaders/shading/fibre.wgsl");
+    let value = |name: &str| -> f32 {
+        let line = fibre
+            .lines()
+            .find(|l| l.starts_with(&format!("const {name}: f32 = ")))
+            .unwrap_or_else(|| panic!("fibre.wgsl has no const {name}"));
+        line.rsplit("= ")
+            .next()
+            .unwrap()
+            .trim_end_matches(';')
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(value("VOLUME_ALBEDO_SCALE"), VOLUME_ALBEDO_SCALE);
+    assert_eq!(value("VOLUME_ALBEDO_POWER"), VOLUME_ALBEDO_POWER);
+    assert_eq!(
+        value("MULTIPLE_SCATTERING_SCALE"),
+        MULTIPLE_SCATTERING_SCALE
+    );
+    assert_eq!(value("MULTIPLE_SCATTERING_LEAK"), MULTIPLE_SCATTERING_LEAK);
+    assert!(fibre.contains("return 0.0845 + 0.747 * pow(clamp(1.0 - cos_theta, 0.0, 1.0), 3.08);"));
 }

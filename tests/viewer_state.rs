@@ -253,11 +253,16 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
             yaw_degrees: -120.5,
             pitch_degrees: -10.0,
         },
+        lighting: hairmesh::lighting::Lighting {
+            rig: hairmesh::lighting::LightingRig::SunSky,
+            view: hairmesh::lighting::ViewTransform::Standard,
+        },
     };
     let hash = encode_page(&preset, "wavy", false, &scene);
     assert_eq!(
         hash,
-        "preset=wavy&scene=crowd&characters=24&lod=0&lod_pixels=40&animate=1&explicit=1&light=-120.5,-10"
+        "preset=wavy&scene=crowd&characters=24&lod=0&lod_pixels=40&animate=1&explicit=1&light=-120.5,-10\
+         &lighting=sun-sky&view=standard"
     );
     let look = decode(&hash);
     assert_eq!(look.scene, scene);
@@ -270,8 +275,11 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
     );
     assert_eq!(decode("scene=crowd").scene.crowd, Some(100));
 
-    let bad = decode("#scene=mob&characters=100000&lod=maybe&lod_pixels=-3&light=10,95&animate=1");
-    assert_eq!(bad.notices.len(), 5, "{:?}", bad.notices);
+    let bad = decode(
+        "#scene=mob&characters=100000&lod=maybe&lod_pixels=-3&light=10,95&animate=1\
+         &lighting=moon&view=log",
+    );
+    assert_eq!(bad.notices.len(), 7, "{:?}", bad.notices);
     let all = bad.notices.join(" | ");
     for culprit in [
         "scene=mob",
@@ -279,10 +287,17 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
         "lod=maybe",
         "lod_pixels=-3",
         "light=10,95",
+        "lighting=moon",
+        "view=log",
     ] {
         assert!(all.contains(culprit), "{culprit} not named in {all}");
     }
     assert_eq!(bad.scene.crowd, None);
+    assert_eq!(
+        bad.scene.lighting,
+        Default::default(),
+        "bad pairs keep the defaults"
+    );
     assert!(bad.scene.animate, "good pairs still apply");
 }
 

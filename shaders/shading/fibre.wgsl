@@ -87,7 +87,9 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
     let chord = 2.0 * sqrt(clamp(1.0 - h * h * a * a, 0.0, 1.0)) / cos_theta_d;
     let t_tt = exp(-fibre.sigma_a * chord);
     let n_tt = exp(-3.65 * cos_phi - 3.98);
-    out.tt = t_tt * (m_tt * n_tt * (1.0 - f_tt) * (1.0 - f_tt));
+    // What R takes across the fibre's width does not enter it.
+    let entering = 1.0 - fresnel_across_fibre(cos_theta_d);
+    out.tt = t_tt * (m_tt * n_tt * entering * (1.0 - f_tt));
 
     let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);
     let f_trt = fresnel(cos_theta_d * 0.5);

@@ -224,3 +224,66 @@ pub fn backlit_blond_glows_at_the_silhouette() -> Result<(), Failed> {
     }
     Ok(())
 }
+
+/// The lighting contract, as pixels: under `sun-sky` with the standard
+/// view the backdrop is the sky, radiance 0.3 through the sRGB curve (149
+/// of 255); `furnace` is radiance 1 (255); the studio's backdrop is dark;
+/// `describe_scene` gives the sun's irradiance (π; 2.2π in the studio).
+pub fn the_lighting_contract_holds_in_pixels() -> Result<(), Failed> {
+    use hairmesh::lighting::{Lighting, LightingRig, ViewTransform};
+    let mut gpu = Headless::new()?;
+    let preset = builtin_preset("bangs").ok_or("no built-in bangs")?;
+    let camera = parse_camera("front")?;
+    let mut corner = |rig: LightingRig| -> Result<[u8; 4], Failed> {
+        let options = RenderOptions {
+            lighting: Lighting {
+                rig,
+                view: ViewTransform::Standard,
+            },
+            ..RenderOptions::default()
+        };
+        let image = gpu.render(&preset, (64, 64), camera, &options)?;
+        Ok(image.get_pixel(1, 1).0)
+    };
+    let (sky, furnace, studio) = (
+        corner(LightingRig::SunSky)?,
+        corner(LightingRig::Furnace)?,
+        corner(LightingRig::Studio)?,
+    );
+    println!("backdrop: sun-sky {sky:?}, furnace {furnace:?}, studio {studio:?}");
+    if sky[..3].iter().any(|&c| c.abs_diff(149) > 1) {
+        return Err(format!("sun-sky's sky of radiance 0.3 is {sky:?}, not 149").into());
+    }
+    if furnace[..3].iter().any(|&c| c < 254) {
+        return Err(format!("the furnace's sky of radiance 1 is {furnace:?}, not 255").into());
+    }
+    if studio[..3].iter().any(|&c| c > 120) {
+        return Err(format!("the studio's backdrop is {studio:?}, not dark").into());
+    }
+    let describe = |rig| {
+        let options = RenderOptions {
+            lighting: Lighting {
+                rig,
+                view: ViewTransform::Standard,
+            },
+            ..RenderOptions::default()
+        };
+        hairmesh::headless::describe_scene(&preset, (64, 64), camera, &options)
+    };
+    let sun_sky = describe(LightingRig::SunSky)?;
+    let studio = describe(LightingRig::Studio)?;
+    let irradiance = |d: &serde_json::Value| d["sun"]["irradiance"].as_f64().unwrap_or(0.0);
+    let pi = std::f64::consts::PI;
+    if (irradiance(&sun_sky) - pi).abs() > 1e-5 || (irradiance(&studio) - 2.2 * pi).abs() > 1e-4 {
+        return Err(format!(
+            "sun irradiance {} and {}",
+            irradiance(&sun_sky),
+            irradiance(&studio)
+        )
+        .into());
+    }
+    if sun_sky["rim"] != serde_json::Value::Null || studio["rim"].is_null() {
+        return Err("only the studio has a rim".into());
+    }
+    Ok(())
+}
