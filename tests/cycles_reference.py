@@ -362,7 +362,7 @@ TABLE_LIGHTS = [
 def one_case(args):
     """Renders and compares one case in a fresh Python (Blender's state is global)."""
     command = [sys.executable, os.path.abspath(__file__), "--hairmesh", args.hairmesh,
-               "--preset", args.preset, "--camera", args.camera, "--light", args.light,
+               "--preset", args.preset, "--camera", args.camera, f"--light={args.light}",
                "--lighting", args.lighting, "--size", str(args.size), "--strands", str(args.strands),
                "--samples", str(args.samples), "--supersample", str(args.supersample),
                "--work", args.work]
@@ -424,7 +424,7 @@ def main():
     parser.add_argument("--preset", default="wavy")
     parser.add_argument("--camera", default="three-quarter")
     parser.add_argument("--light", default="-35,35")
-    parser.add_argument("--lighting", default="sun-sky", choices=["sun-sky", "studio"])
+    parser.add_argument("--lighting", default="sun-sky", choices=["sun-sky", "studio", "furnace"])
     parser.add_argument("--size", type=int, default=256)
     parser.add_argument("--strands", type=int, default=20000)
     parser.add_argument("--samples", type=int, default=512, help="per pixel, over both seeds")

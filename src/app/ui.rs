@@ -212,33 +212,47 @@ fn light_controls(ui: &mut egui::Ui, scene: &mut super::url::SceneControls, acti
     });
     ui.horizontal(|ui| {
         let lighting = &mut scene.lighting;
-        egui::ComboBox::from_id_salt("lighting")
-            .selected_text(lighting.rig.name())
-            .show_ui(ui, |ui| {
-                for rig in LightingRig::ALL {
-                    actions.view_changed |= ui
-                        .selectable_value(&mut lighting.rig, rig, rig.name())
-                        .changed();
-                }
-            })
-            .response
-            .on_hover_text(
-                "studio: a key light, a rim and a studio sky. sun-sky: one white sun of irradiance π \
-                 and a uniform white sky of radiance 0.3, both shadowed (what a path tracer is given). \
-                 furnace: a uniform white sky of radiance 1 alone.",
-            );
-        egui::ComboBox::from_id_salt("view transform")
-            .selected_text(lighting.view.name())
-            .show_ui(ui, |ui| {
-                for view in ViewTransform::ALL {
-                    actions.view_changed |= ui
-                        .selectable_value(&mut lighting.view, view, view.name())
-                        .changed();
-                }
-            })
-            .response
-            .on_hover_text("filmic: ACES tone mapping. standard: the sRGB curve alone, clipped at 1 (Blender's Standard view).");
+        actions.view_changed |= choice(
+            ui,
+            "lighting",
+            &mut lighting.rig,
+            &LightingRig::ALL,
+            LightingRig::name,
+            "studio: a key light, a rim and a studio sky. sun-sky: one white sun of irradiance π \
+             and a uniform white sky of radiance 0.3, both shadowed (what a path tracer is given). \
+             furnace: a uniform white sky of radiance 1 alone.",
+        );
+        actions.view_changed |= choice(
+            ui,
+            "view transform",
+            &mut lighting.view,
+            &ViewTransform::ALL,
+            ViewTransform::name,
+            "filmic: ACES tone mapping. standard: the sRGB curve alone, clipped at 1 (Blender's Standard view).",
+        );
     });
+}
+
+/// A drop-down of `options` named by `name`; true when the pick changed.
+fn choice<T: Copy + PartialEq>(
+    ui: &mut egui::Ui,
+    id: &str,
+    value: &mut T,
+    options: &[T],
+    name: fn(T) -> &'static str,
+    hover: &str,
+) -> bool {
+    let mut changed = false;
+    egui::ComboBox::from_id_salt(id)
+        .selected_text(name(*value))
+        .show_ui(ui, |ui| {
+            for &option in options {
+                changed |= ui.selectable_value(value, option, name(option)).changed();
+            }
+        })
+        .response
+        .on_hover_text(hover);
+    changed
 }
 
 /// Draws the overlay and applies the user's edits to `state`.

@@ -127,6 +127,13 @@ impl SceneControls {
 
     /// Applies one page pair; an error names what is wrong.
     fn apply(&mut self, key: &str, value: &str) -> Result<(), PageOptionError> {
+        let lighting = |key: &'static str| {
+            move |e: crate::camera::ArgumentError| PageOptionError::Lighting {
+                key,
+                value: crate::preset::echoed(value),
+                message: e.to_string(),
+            }
+        };
         let flag = |value: &str| match value {
             "1" | "true" => Ok(true),
             "0" | "false" => Ok(false),
@@ -161,21 +168,9 @@ impl SceneControls {
                 })?
             }
             "lighting" => {
-                self.lighting.rig =
-                    LightingRig::parse(value).map_err(|e| PageOptionError::Lighting {
-                        key: "lighting",
-                        value: crate::preset::echoed(value),
-                        message: e.to_string(),
-                    })?
+                self.lighting.rig = LightingRig::parse(value).map_err(lighting("lighting"))?
             }
-            "view" => {
-                self.lighting.view =
-                    ViewTransform::parse(value).map_err(|e| PageOptionError::Lighting {
-                        key: "view",
-                        value: crate::preset::echoed(value),
-                        message: e.to_string(),
-                    })?
-            }
+            "view" => self.lighting.view = ViewTransform::parse(value).map_err(lighting("view"))?,
             _ => {}
         }
         Ok(())
