@@ -103,11 +103,11 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
     let l = frame.light_dir;
     let n = ribbon_normal(t, v, in.across);
     let sigma_a = strand_sigma_a(strands.sigma_a, in.shade, strands.variation, in.w);
-    let albedo = colour_from_sigma_a(sigma_a);
     let fibre = Fibre(sigma_a, strands.roughness, strands.cuticle_tilt);
     let depth = self_shadow(in.w);
     var colour: vec3<f32>;
     if (strands.shading_model == 1u) {
+        let albedo = colour_from_sigma_a(sigma_a);
         colour = frame.light_intensity * exp(-depth)
                 * kajiya_kay(FALLBACK_KAJIYA_KAY, t, n, v, l, albedo, strands.specular, in.shade)
             + environment_radiance(n) * albedo * (0.3 + 0.5 * exp(-depth));

@@ -88,6 +88,12 @@ fn fs_head_unshadowed(in: HeadVarying) -> @location(0) vec4<f32> {
     return shade_head(in, 1.0);
 }
 
+// The head's albedo: skin, or under the roots the scalp in a darkened hair
+// colour, or a tie's.
+fn head_albedo(in: HeadVarying) -> vec3<f32> {
+    return mix(mix(frame.skin_color, in.hair * 0.7, in.scalp), TIE_ALBEDO, in.tie);
+}
+
 // The head's colour, `shadow` the key light's transmittance to the point.
 fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
     if (frame.lighting != LIGHTING_STUDIO) {
@@ -107,8 +113,7 @@ fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
     // A broad sheen: skin is rough, and a tight highlight on the face's
     // small features would flicker under a moving camera.
     let specular = mix(pow(max(dot(n, h), 0.0), 14.0) * 0.05, pow(max(dot(n, h), 0.0), 24.0) * 0.12, in.tie);
-    // Under the roots the scalp takes a darkened hair colour.
-    let albedo = mix(mix(frame.skin_color, in.hair * 0.7, in.scalp), TIE_ALBEDO, in.tie);
+    let albedo = head_albedo(in);
     // Light scattered under the skin reaches a little way into shadows,
     // reddened; a dim fill from the other side keeps shadowed features
     // (the nose's shadow above the lip) from reading as holes.
@@ -126,7 +131,7 @@ fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
 // lit by the shadowed sun and the sky, the sky dimmed under the hair.
 fn sun_sky_head(in: HeadVarying, shadow: f32) -> vec3<f32> {
     let n = normalize(in.normal);
-    let albedo = mix(mix(frame.skin_color, in.hair * 0.7, in.scalp), TIE_ALBEDO, in.tie);
+    let albedo = head_albedo(in);
     let sky = environment_radiance(n) * mix(1.0, 0.3, in.scalp);
     return albedo * (frame.light_intensity * shadow * max(dot(n, frame.light_dir), 0.0) + sky);
 }

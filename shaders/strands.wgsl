@@ -173,7 +173,6 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     let l = frame.light_dir;
     let n = ribbon_normal(t, v, in.across);
     let sigma_a = strand_sigma_a(in.sigma_a, in.shade, in.variation, in.w);
-    let albedo = colour_from_sigma_a(sigma_a);
     // Specular anti-aliasing: where the fibre turns within a pixel (curls
     // and coils far away), one shading sample per pixel would catch the
     // highlight at a random point of the turn and flicker as the view
@@ -194,6 +193,7 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     // light (the head's convention), E/π; the fibre lobes take irradiance E.
     var colour: vec3<f32>;
     if (in.shading_model == 1u) {
+        let albedo = colour_from_sigma_a(sigma_a);
         let ambient = environment_radiance(n) * albedo * (0.3 + 0.5 * exp(-visible.x));
         let root_shade = mix(0.55, 1.0, smoothstep(0.0, 0.35, in.w));
         let kk_albedo = albedo * root_shade * mix(1.0, 1.25, in.w * in.w);

@@ -169,16 +169,25 @@ fn scene_settings(
 /// The scene [`render_scene`] draws, in numbers a path tracer can rebuild
 /// it from (`render --describe`; `tests/cycles_reference.py` reads it):
 /// the camera, the lights in the units of [`crate::lighting`], the skin.
-/// Positions in the head's frame, cm, +Y up.
+/// Positions in the head's frame, cm, +Y up. ([`Headless::render_described`]
+/// gives it beside the picture, from the scene it drew.)
 pub fn describe_scene(
     preset: &Preset,
     size: (u32, u32),
     camera: CameraArg,
     options: &RenderOptions,
 ) -> Result<serde_json::Value, HeadlessError> {
-    use crate::lighting::{LightingRig, STUDIO_RIM_RADIANCE};
     let scene = scene_for(preset, options)?;
-    let settings = scene_settings(&scene, size, camera, options);
+    Ok(describe_settings(
+        preset,
+        &scene_settings(&scene, size, camera, options),
+    ))
+}
+
+/// [`describe_scene`] for the settings of a frame of `preset`.
+fn describe_settings(preset: &Preset, settings: &RenderSettings) -> serde_json::Value {
+    use crate::lighting::{LightingRig, STUDIO_RIM_RADIANCE};
+    let size = (settings.width, settings.height);
     let view = settings.camera;
     let rig = settings.lighting.rig;
     let to_sun = settings.light.to_vector();
@@ -191,7 +200,7 @@ pub fn describe_scene(
             "irradiance": pi * STUDIO_RIM_RADIANCE,
         })
     });
-    Ok(serde_json::json!({
+    serde_json::json!({
         "units": "cm",
         "up": [0.0, 1.0, 0.0],
         "camera": {
@@ -230,7 +239,7 @@ pub fn describe_scene(
             "tint_srgb": preset.shading.tint,
             "color_srgb": preset.shading.color,
         },
-    }))
+    })
 }
 
 /// A headless device with its generator and renderer, for several renders
@@ -261,12 +270,25 @@ impl Headless {
         camera: CameraArg,
         options: &RenderOptions,
     ) -> Result<RgbaImage, HeadlessError> {
+        Ok(self.render_described(preset, size, camera, options)?.0)
+    }
+
+    /// [`Headless::render`], and the scene it drew in numbers
+    /// ([`describe_scene`]).
+    pub fn render_described(
+        &mut self,
+        preset: &Preset,
+        size: (u32, u32),
+        camera: CameraArg,
+        options: &RenderOptions,
+    ) -> Result<(RgbaImage, serde_json::Value), HeadlessError> {
         let scene = scene_for(preset, options)?;
         let settings = scene_settings(&scene, size, camera, options);
         let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
         let mut frame = SceneFrame::new(ctx, generator, renderer, scene, options.mode)?;
         let pixels = frame.render_to_image(ctx, generator, renderer, &settings, &options.frame)?;
-        RgbaImage::from_raw(size.0, size.1, pixels).ok_or(HeadlessError::ShortImage)
+        let image = RgbaImage::from_raw(size.0, size.1, pixels).ok_or(HeadlessError::ShortImage)?;
+        Ok((image, describe_settings(preset, &settings)))
     }
 
     /// Draws `groom` (placed) with `preset`'s shading and width.

@@ -228,9 +228,9 @@ pub struct FrameUniforms {
     pub light_depth_range: f32,
     /// `crate::lighting::ViewTransform::code`: 0 filmic, 1 standard.
     pub view_transform: u32,
-    /// The environment's radiance straight up (sun-sky: uniform).
+    /// The environment's radiance straight up (sun-sky and furnace: everywhere).
     pub sky_radiance: Vec3,
-    /// `crate::lighting::LightingRig::code`: 0 studio, 1 sun-sky.
+    /// `crate::lighting::LightingRig::code`: 0 studio, 1 sun-sky, 2 furnace.
     pub lighting: u32,
 }
 

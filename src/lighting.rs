@@ -150,11 +150,11 @@ impl ViewTransform {
 
     /// `filmic` or `standard` (the CLI's `--view`, the URL's `view=`).
     pub fn parse(text: &str) -> Result<Self, ArgumentError> {
-        match text.trim() {
-            "filmic" => Ok(ViewTransform::Filmic),
-            "standard" => Ok(ViewTransform::Standard),
-            _ => Err(format!("expected filmic or standard, got {:?}", echoed(text)).into()),
-        }
+        let name = text.trim();
+        Self::ALL
+            .into_iter()
+            .find(|view| view.name() == name)
+            .ok_or_else(|| format!("expected filmic or standard, got {:?}", echoed(text)).into())
     }
 
     /// The shaders' code for the view (`frame.view_transform`).

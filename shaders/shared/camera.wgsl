@@ -21,7 +21,7 @@ struct FrameUniforms {
     light_depth_range: f32,        // the light's far - near, cm
     view_transform: u32,           // 0 filmic (ACES), 1 standard (sRGB curve only)
     sky_radiance: vec3<f32>,       // the environment's radiance straight up
-    lighting: u32,                 // 0 studio, 1 sun-sky (src/lighting.rs)
+    lighting: u32,                 // 0 studio, 1 sun-sky, 2 furnace (src/lighting.rs)
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;

@@ -4,9 +4,7 @@
 use super::args::{parse_size, GroomArgs, LookArgs, SceneArgs, SceneKind, Switch};
 use super::error::CliError;
 use crate::formats::read_groom_placed;
-use crate::headless::{
-    describe_scene, parse_camera, render_scene, CameraArg, GroomRender, Headless,
-};
+use crate::headless::{parse_camera, CameraArg, GroomRender, Headless};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -61,6 +59,7 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
             "--up, --scale and --time-code describe a groom file: give it with --groom".into(),
         ));
     }
+    let mut description = None;
     let image = match &groom.groom {
         Some(path) => {
             if scene.scene == SceneKind::Crowd || scene.explicit {
@@ -89,12 +88,16 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
                 "--head off applies to --groom; a generated look is drawn on its head".into(),
             ))
         }
-        None => render_scene(&preset, size, camera, &scene.options())?,
+        None => {
+            let (image, described) =
+                Headless::new()?.render_described(&preset, size, camera, &scene.options())?;
+            description = Some(described);
+            image
+        }
     };
     super::output::write_png(&out, &image)?;
-    if let Some(path) = &describe {
-        let description = describe_scene(&preset, size, camera, &scene.options())?;
-        let text = serde_json::to_string_pretty(&description).unwrap_or_default();
+    if let (Some(path), Some(description)) = (&describe, &description) {
+        let text = serde_json::to_string_pretty(description).unwrap_or_default();
         super::output::write_bytes(path, text.as_bytes())?;
     }
     eprintln!("rendered {}x{} to {}", size.0, size.1, out.display());
