@@ -292,3 +292,32 @@ fn the_shaders_carry_the_same_fitted_constants() {
     assert_eq!(value("MULTIPLE_SCATTERING_LEAK"), MULTIPLE_SCATTERING_LEAK);
     assert!(fibre.contains("return 0.0845 + 0.747 * pow(clamp(1.0 - cos_theta, 0.0, 1.0), 3.08);"));
 }
+
+/// The shaders' copies of the lighting contract's numbers are
+/// `hairmesh::lighting`'s (the docs and `render --describe` give those).
+#[test]
+fn the_shaders_carry_the_lighting_contracts_numbers() {
+    use hairmesh::lighting::{STUDIO_RIM_RADIANCE, STUDIO_SKY_DOWN};
+    let rig = include_str!("../shaders/shading/rig.wgsl");
+    let camera = include_str!("../shaders/shared/camera.wgsl");
+    assert!(
+        rig.contains(&format!(
+            "const STUDIO_RIM_RADIANCE: f32 = {STUDIO_RIM_RADIANCE:?};"
+        )),
+        "rig.wgsl's rim is not {STUDIO_RIM_RADIANCE}"
+    );
+    let line = camera
+        .lines()
+        .find(|l| l.starts_with("const STUDIO_SKY_DOWN: vec3<f32> = vec3<f32>("))
+        .expect("camera.wgsl has no const STUDIO_SKY_DOWN");
+    let inside = line.split('(').nth(1).unwrap().split(')').next().unwrap();
+    let down: Vec<f32> = inside
+        .split(',')
+        .map(|c| c.trim().parse().unwrap())
+        .collect();
+    assert_eq!(
+        down,
+        STUDIO_SKY_DOWN.to_array(),
+        "camera.wgsl's studio sky below"
+    );
+}
