@@ -33,6 +33,11 @@ pub struct OrbitCamera {
     pub pitch_degrees: f32,
     pub distance: f32,
     pub fov_y_degrees: f32,
+    /// Moves the picture on the image plane by this much, in normalized
+    /// device coordinates (2 is the image's width or height), without
+    /// turning the camera: the viewer centres the character in the part of
+    /// the canvas its overlay leaves free, and orbiting still turns about it.
+    pub lens_shift: [f32; 2],
 }
 
 impl OrbitCamera {
@@ -50,6 +55,7 @@ impl OrbitCamera {
             pitch_degrees,
             distance: fit * 0.92 / zoom.max(1e-3),
             fov_y_degrees,
+            lens_shift: [0.0; 2],
         }
     }
 
@@ -81,12 +87,15 @@ impl OrbitCamera {
 
     pub fn projection(&self, aspect: f32) -> Mat4 {
         let near = (self.distance * 0.02).max(0.1);
-        glam::camera::rh::proj::directx::perspective(
-            self.fov_y_degrees.to_radians(),
-            aspect,
-            near,
-            self.distance * 4.0 + 100.0,
-        )
+        let [shift_x, shift_y] = self.lens_shift;
+        // The shift after the projection: x' = x + shift w, as a shifted lens.
+        Mat4::from_translation(Vec3::new(shift_x, shift_y, 0.0))
+            * glam::camera::rh::proj::directx::perspective(
+                self.fov_y_degrees.to_radians(),
+                aspect,
+                near,
+                self.distance * 4.0 + 100.0,
+            )
     }
 
     /// World-space size of one pixel at unit distance, for `height` pixels.

@@ -73,15 +73,15 @@ fn viewer_end_to_end() -> Result<(), Failed> {
     // browser draws with a CPU implementation of WebGPU here.
     let expectations = serde_json::json!({
         "": cli_preset(&[])?,
-        "preset=curly&curl.rotations=7&strands.count=20000":
-            cli_preset(&["--preset", "curly", "--set", "curl.rotations=7", "--set", "strands.count=20000"])?,
-        "preset=coily&garbled&curl.rotations=abc&strands.count=-4&no.such.key=1&%ZZ=1&clump.grid=12&strands.count=15000":
-            cli_preset(&["--preset", "coily", "--set", "clump.grid=12", "--set", "strands.count=15000"])?,
+        "preset=curly&curl.rotations=7&strands.count=3000":
+            cli_preset(&["--preset", "curly", "--set", "curl.rotations=7", "--set", "strands.count=3000"])?,
+        "preset=coily&garbled&curl.rotations=abc&strands.count=-4&no.such.key=1&%ZZ=1&clump.grid=12&strands.count=2500":
+            cli_preset(&["--preset", "coily", "--set", "clump.grid=12", "--set", "strands.count=2500"])?,
         // Also what embed.html's curly <hairmesh-viewer> must show.
         "preset=curly&curl.rotations=5&strands.count=10000":
             cli_preset(&["--preset", "curly", "--set", "curl.rotations=5", "--set", "strands.count=10000"])?,
-        "preset=frizzy&shading.color=0.5,0.3,0.2&strands.count=12000":
-            cli_preset(&["--preset", "frizzy", "--set", "shading.color=[0.5,0.3,0.2]", "--set", "strands.count=12000"])?,
+        "preset=frizzy&shading.color=0.5,0.3,0.2&strands.count=2000":
+            cli_preset(&["--preset", "frizzy", "--set", "shading.color=[0.5,0.3,0.2]", "--set", "strands.count=2000"])?,
     });
     // Files the page drops on itself: a hair mesh, grooms, a broken groom.
     let files = root().join("target/site/test-files");

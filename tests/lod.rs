@@ -208,6 +208,7 @@ fn culling_keeps_hair_whose_shadow_falls_in_view() {
         pitch_degrees: 0.0,
         distance: 20.0,
         fov_y_degrees: 30.0,
+        lens_shift: [0.0; 2],
     };
     let lod = Some(LodSettings::default());
     let unlit = plan_frame(&views, 32, &view_of(&camera, 300), lod, u64::MAX).unwrap();

@@ -216,12 +216,19 @@ fn the_overlay_draws_without_a_gpu_and_reports_no_change_when_untouched() {
                 adapter: "test".into(),
                 download_progress: None,
                 fallback: false,
+                detail: None,
+                full_vertex_cap: None,
             },
         ));
     });
     assert!(!output.shapes.is_empty(), "the overlay painted something");
     output.textures_delta.clear();
-    assert_eq!(actions.unwrap(), Default::default());
+    let shown = actions.unwrap();
+    assert_eq!(shown.actions, Default::default());
+    assert!(
+        shown.covers.is_some(),
+        "the overlay starts open on a wide canvas"
+    );
     assert_eq!(state, before);
 }
 
@@ -403,7 +410,7 @@ fn the_overlay_draws_a_groom_with_styling_greyed_out() {
                     ..Default::default()
                 },
             );
-            assert_eq!(actions, Default::default());
+            assert_eq!(actions.actions, Default::default());
         });
         output.textures_delta.clear();
         text = format!("{:?}", output.shapes);
@@ -448,4 +455,166 @@ fn exported(look: &str, strands: u32, usda: bool) -> Vec<u8> {
         hairmesh::formats::cyhair::write_hair(&mut bytes, &export).unwrap();
     }
     bytes
+}
+
+/// A software adapter: a preview first, the full frame once the view has
+/// rested, a preview again while it moves; the preview's cap follows the
+/// measured speed but never drops below the first one's.
+#[test]
+fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
+    use hairmesh::app::detail::*;
+    let mut detail = DetailControl::new(true);
+    assert!(detail.adaptive());
+    assert_eq!(
+        detail.next(0.0),
+        Detail::Preview,
+        "the first frame is a preview"
+    );
+    assert_eq!(detail.vertex_cap(Detail::Preview), Some(PREVIEW_VERTICES));
+    assert_eq!(
+        detail.vertex_cap(Detail::Full),
+        Some(SOFTWARE_FULL_VERTICES)
+    );
+    detail.changed(0.0);
+    detail.submitted(Detail::Preview);
+    assert_eq!(detail.full_frame_due_in(100.0), Some(REST_DELAY_MS - 100.0));
+    assert_eq!(detail.next(100.0), Detail::Preview, "not yet at rest");
+    // SwiftShader's pace: 50 000 vertices in 5 s.
+    detail.finished(Detail::Preview, 50_000, 5_000.0);
+    assert_eq!(detail.vertex_cap(Detail::Preview), Some(PREVIEW_VERTICES));
+    assert_eq!(detail.full_frame_due_in(REST_DELAY_MS + 1.0), Some(0.0));
+    assert_eq!(detail.next(REST_DELAY_MS + 1.0), Detail::Full);
+    detail.submitted(Detail::Full);
+    assert_eq!(
+        detail.full_frame_due_in(1e6),
+        None,
+        "nothing owed after the full frame"
+    );
+    detail.finished(Detail::Full, 400_000, 40_000.0);
+    detail.changed(50_000.0);
+    assert_eq!(
+        detail.next(50_100.0),
+        Detail::Preview,
+        "a drag draws previews"
+    );
+    // A faster adapter's previews hold more, up to the full frame's cap.
+    detail.finished(Detail::Preview, 100_000, 1.0);
+    assert_eq!(
+        detail.vertex_cap(Detail::Preview),
+        Some(SOFTWARE_FULL_VERTICES)
+    );
+    // Nonsense timings change nothing.
+    detail.finished(Detail::Full, 1, f64::NAN);
+    assert!(detail.adaptive());
+}
+
+/// A hardware adapter draws every frame full until one takes over
+/// SLOW_FRAME_MS; then it previews while moving, with no cap at rest; a
+/// fast full frame makes it plain again.
+#[test]
+fn a_hardware_adapter_adapts_only_after_a_slow_frame() {
+    use hairmesh::app::detail::*;
+    let mut detail = DetailControl::new(false);
+    assert!(!detail.adaptive());
+    assert_eq!(detail.next(0.0), Detail::Full);
+    assert_eq!(detail.vertex_cap(Detail::Full), None);
+    detail.submitted(Detail::Full);
+    detail.finished(Detail::Full, 3_000_000, 30.0);
+    assert!(!detail.adaptive());
+    detail.finished(Detail::Full, 3_000_000, 300.0);
+    assert!(detail.adaptive());
+    detail.changed(1000.0);
+    assert_eq!(detail.next(1010.0), Detail::Preview);
+    // 3 M vertices in 300 ms: a 50 ms preview holds 500 000.
+    assert_eq!(detail.vertex_cap(Detail::Preview), Some(500_000));
+    assert_eq!(detail.vertex_cap(Detail::Full), None);
+    detail.finished(Detail::Full, 3_000_000, 40.0);
+    assert!(!detail.adaptive());
+}
+
+/// The character is centred in the part of the canvas the overlay leaves
+/// free, moved back to fit its width; centred when nothing covers it.
+#[test]
+fn the_character_is_framed_beside_the_overlay() {
+    use egui::{pos2, Rect};
+    use hairmesh::app::ui::Framing;
+    let canvas = Rect::from_min_max(pos2(0.0, 0.0), pos2(800.0, 600.0));
+    let overlay = Rect::from_min_max(pos2(12.0, 12.0), pos2(354.0, 590.0));
+    let framing = Framing::beside(canvas, Some(overlay));
+    // The free part is 354..800: its middle, 577, is 177 px right of the
+    // canvas's, 0.4425 of its half width.
+    assert!((framing.lens_shift_x - 0.4425).abs() < 1e-4, "{framing:?}");
+    assert!(
+        (framing.distance_scale - (600.0f32 / 446.0).sqrt()).abs() < 1e-4,
+        "{framing:?}"
+    );
+    assert_eq!(Framing::beside(canvas, None), Framing::CENTRED);
+    // An overlay on the right: the character goes left.
+    let right = Rect::from_min_max(pos2(500.0, 12.0), pos2(790.0, 590.0));
+    assert!(Framing::beside(canvas, Some(right)).lens_shift_x < 0.0);
+    // Too little left free: centred (the overlay starts collapsed there).
+    let wide = Rect::from_min_max(pos2(0.0, 0.0), pos2(700.0, 600.0));
+    assert_eq!(Framing::beside(canvas, Some(wide)), Framing::CENTRED);
+    // The shift moves the picture and not the camera: the target lands at
+    // the shifted point of the image.
+    let bounds = (glam::Vec3::splat(-10.0), glam::Vec3::splat(10.0));
+    let mut camera = hairmesh::camera::OrbitCamera::framing(bounds, 30.0, 10.0, 1.0);
+    let eye = camera.eye();
+    camera.lens_shift = [framing.lens_shift_x, 0.0];
+    let clip = camera.projection(800.0 / 600.0) * camera.view() * camera.target.extend(1.0);
+    assert!((clip.x / clip.w - framing.lens_shift_x).abs() < 1e-5);
+    assert!((clip.y / clip.w).abs() < 1e-5);
+    assert_eq!(camera.eye(), eye);
+}
+
+/// On a narrow canvas the overlay starts collapsed, covering nothing.
+#[test]
+fn the_overlay_starts_collapsed_on_a_narrow_canvas() {
+    let ctx = egui::Context::default();
+    let mut state = ViewerState::default();
+    let narrow = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(hairmesh::app::ui::NARROW_CANVAS_POINTS - 100.0, 800.0),
+        )),
+        ..Default::default()
+    };
+    let mut covers = Some(egui::Rect::NOTHING);
+    let mut output = ctx.run_pass(narrow, |ctx| {
+        covers = overlay(ctx, &mut state, &Stats::default()).covers;
+    });
+    output.textures_delta.clear();
+    assert_eq!(covers, None);
+}
+
+/// The corner's figures read one a line, value first, and say what detail
+/// a slow adapter drew and its cap.
+#[test]
+fn the_corner_reads_value_then_label_a_line_each() {
+    use hairmesh::app::detail::Detail;
+    use hairmesh::app::ui::stats_lines;
+    let lines = stats_lines(&Stats {
+        frame_ms: 5123.4,
+        strands: 1515,
+        vertices: 49_995,
+        characters: 1,
+        draws: 2,
+        adapter: "SwiftShader Device (Subzero)".into(),
+        detail: Some(Detail::Preview),
+        full_vertex_cap: Some(400_000),
+        ..Default::default()
+    });
+    assert_eq!(
+        lines,
+        [
+            "5123.4 ms/frame",
+            "1 characters",
+            "1515 strands",
+            "49995 vertices",
+            "2 draws/pass",
+            "preview detail (full when still)",
+            "SwiftShader Device (Subzero)",
+            "400000 vertices at most (software)",
+        ]
+    );
 }

@@ -22,14 +22,18 @@ const server = spawn("python3", [new URL("serve.py", import.meta.url).pathname, 
 const base = `http://127.0.0.1:${port}`;
 let failures = 0;
 let passes = 0;
+const testStart = Date.now();
 
+// Each line carries the seconds since the run began, so that a slow run
+// shows where its time went.
 function check(condition, message) {
+  const at = `[${((Date.now() - testStart) / 1000).toFixed(0).padStart(4)} s]`;
   if (condition) {
     passes++;
-    console.log(`ok   ${message}`);
+    console.log(`ok   ${at} ${message}`);
   } else {
     failures++;
-    console.log(`FAIL ${message}`);
+    console.log(`FAIL ${at} ${message}`);
   }
 }
 
@@ -70,6 +74,10 @@ async function saveArtifact(page, label, path) {
   if (shot) writeFileSync(path, shot);
 }
 
+// Brown hair (and skin): clearly redder than blue, unlike the grey backdrop
+// and the overlay.
+const isHair = (data, i) => data[i] > data[i + 2] + 18 && data[i] > 35;
+
 // The fraction of a screenshot's pixels (or of those in the box [x, y, w, h])
 // that are hair.
 function hairPixelFraction(png, box) {
@@ -79,14 +87,27 @@ function hairPixelFraction(png, box) {
   let hair = 0, all = 0;
   for (let y = Math.max(0, Math.floor(y0)); y < Math.min(image.height, y0 + h); y++) {
     for (let x = Math.max(0, Math.floor(x0)); x < Math.min(image.width, x0 + w); x++) {
-      const i = (y * image.width + x) * 4;
-      const [r, g, b] = [image.data[i], image.data[i + 1], image.data[i + 2]];
       all++;
-      // Brown hair: clearly redder than blue, unlike the grey backdrop.
-      if (r > b + 18 && r > 35) hair++;
+      if (isHair(image.data, (y * image.width + x) * 4)) hair++;
     }
   }
   return hair / Math.max(all, 1);
+}
+
+// The mean x of a screenshot's hair pixels, and the share of them inside
+// the box [x, y, w, h].
+function hairPlacement(png, [bx, by, bw, bh]) {
+  const image = PNG.sync.read(png);
+  let count = 0, sumX = 0, inside = 0;
+  for (let y = 0; y < image.height; y++) {
+    for (let x = 0; x < image.width; x++) {
+      if (!isHair(image.data, (y * image.width + x) * 4)) continue;
+      count++;
+      sumX += x;
+      if (x >= bx && x < bx + bw && y >= by && y < by + bh) inside++;
+    }
+  }
+  return { meanX: sumX / Math.max(count, 1), insideShare: inside / Math.max(count, 1) };
 }
 
 // Order-independent deep equality of two JSON values.
@@ -108,13 +129,36 @@ const browser = await chromium.launch({
   ],
 });
 try {
-  const context = await browser.newContext({ viewport: { width: 1100, height: 760 } });
+  // 800x600: the page a reader without a GPU opens first (and the frames
+  // SwiftShader draws cheapest).
+  const context = await browser.newContext({ viewport: { width: 800, height: 600 } });
   const page = await context.newPage();
   page.on("console", (m) => { if (m.type() === "error") console.log(`  console: ${m.text()}`); });
 
-  // 1. The default look: ready, hair on the canvas, the resolved preset.
+  // 1. The default look: hair within 30 s on this software adapter (a
+  // preview, fewer strands), beside the overlay, then the full frame once
+  // the view rests; the resolved preset.
+  const defaultStart = Date.now();
   await page.goto(`${base}/index.html`);
   if (await waitReady(page, "index.html")) {
+    const readySeconds = (Date.now() - defaultStart) / 1000;
+    const stats = await page.evaluate(() => window.hairmesh.stats());
+    const preview = stats.finished ?? {};
+    check(readySeconds < 30 && preview.detail === "preview",
+      `the default page shows hair in ${readySeconds.toFixed(1)} s (under 30 s), a ${preview.detail} of ${preview.strands} strands, ${preview.vertices} vertices`);
+    const previewShot = await screenshot(page, "the preview");
+    if (previewShot && stats.overlay) {
+      const { meanX, insideShare } = hairPlacement(previewShot, stats.overlay);
+      const [ox, , ow] = stats.overlay;
+      check(meanX > ox + ow && insideShare < 0.05,
+        `the character is framed beside the overlay (hair's mean x ${meanX.toFixed(0)} px, the overlay ends at ${(ox + ow).toFixed(0)}; ${(100 * insideShare).toFixed(1)}% under it)`);
+    } else {
+      check(false, `a screenshot and the overlay's box (${JSON.stringify(stats.overlay)})`);
+    }
+    const full = await page.waitForFunction(() => window.hairmesh.stats().finished?.detail === "full", null, { timeout: READY_TIMEOUT })
+      .then(() => page.evaluate(() => window.hairmesh.stats().finished), () => null);
+    check(full && full.vertices > preview.vertices,
+      `the full frame follows at rest, ${((Date.now() - defaultStart) / 1000).toFixed(1)} s after the page opened: ${full?.strands} strands, ${full?.vertices} vertices in ${(full?.ms / 1000).toFixed(1)} s`);
     const shot = await screenshot(page, "the default look");
     const fraction = hairPixelFraction(shot);
     check(fraction > 0.02, `hair pixels on the canvas (${(fraction * 100).toFixed(1)}% of the page)`);
@@ -155,7 +199,11 @@ try {
     // 4b. A lost GPU device (destroyed on purpose, as a driver reset would
     // lose it): a notice, then the same look on a new device.
     await page.evaluate(() => window.hairmesh.loseDevice());
-    await page.waitForSelector("canvas[data-state=lost]", { timeout: 30_000 }).catch(() => {});
+    // The lost state may pass before a poll sees it: the notice stays.
+    await page.waitForFunction(() => {
+      const canvas = document.querySelector("canvas");
+      return canvas?.dataset.state === "lost" || /device was lost/.test(canvas?.dataset.notice ?? "");
+    }, null, { timeout: 30_000, polling: 100 }).catch(() => {});
     const lostText = await page.textContent("#status");
     check(/device was lost/.test(lostText ?? ""), `a lost device shows a notice: ${lostText}`);
     await page.waitForFunction(
@@ -282,6 +330,8 @@ try {
 
   // 6. The embedding example: three <hairmesh-viewer> elements on one
   // module and one device, events and methods, and an iframe.
+  // A page tall enough for its three elements to be on screen together.
+  await page.setViewportSize({ width: 1100, height: 760 });
   await page.goto(`${base}/embed.html`);
   const elements = await page.$$eval("hairmesh-viewer", (list) => list.map((e) => e.id));
   check(elements.length === 3, `embed.html holds three elements (${elements.join(", ")})`);

@@ -10,6 +10,7 @@
 //!                                    GpuGenerator (strands)    Renderer (texture in the panel)
 //! ```
 
+pub mod detail;
 pub mod downloads;
 pub mod params;
 pub mod state;

@@ -7,6 +7,7 @@
 //! from the preset key table ([`crate::preset::keys`], through
 //! [`super::params`]); nothing here spells a preset key.
 
+use super::detail::Detail;
 use super::downloads::DownloadKind;
 use super::params::{field_mut, sections, FieldMut, Kind, ParamSpec, Section};
 use super::state::ViewerState;
@@ -30,6 +31,72 @@ pub struct Stats {
     pub download_progress: Option<f32>,
     /// Drawn by the WebGL2 fallback (no WebGPU in this browser).
     pub fallback: bool,
+    /// What the frame shown drew, when the adapter adapts it
+    /// ([`super::detail`]): `None` where every frame is full.
+    pub detail: Option<Detail>,
+    /// Most vertices a full frame draws on this adapter (`None`: no cap).
+    pub full_vertex_cap: Option<u64>,
+}
+
+/// What the overlay did this frame: the user's actions and the part of the
+/// canvas its window covers (`None` while it is collapsed).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Overlay {
+    pub actions: Actions,
+    pub covers: Option<egui::Rect>,
+}
+
+/// Canvases narrower than this (in points) start with the overlay
+/// collapsed: open, it would cover the character.
+pub const NARROW_CANVAS_POINTS: f32 = 700.0;
+
+/// Where the camera puts the character on the canvas: centred in the part
+/// the overlay leaves free, and far enough back to fit that part's width.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Framing {
+    /// The picture's shift across the canvas, in normalized device
+    /// coordinates (see [`crate::camera::OrbitCamera::lens_shift`]).
+    pub lens_shift_x: f32,
+    /// The camera's distance relative to the usual framing's (at least 1).
+    pub distance_scale: f32,
+}
+
+impl Framing {
+    /// The whole canvas is free.
+    pub const CENTRED: Framing = Framing {
+        lens_shift_x: 0.0,
+        distance_scale: 1.0,
+    };
+
+    /// The framing for a `canvas` whose part `covers` is under the overlay:
+    /// the character in the middle of the wider side left free. Centred
+    /// when nothing covers the canvas, or what is left is under a third of
+    /// its width (there the overlay starts collapsed).
+    pub fn beside(canvas: egui::Rect, covers: Option<egui::Rect>) -> Framing {
+        let Some(covers) = covers else {
+            return Framing::CENTRED;
+        };
+        let left = (covers.left() - canvas.left()).max(0.0);
+        let right = (canvas.right() - covers.right()).max(0.0);
+        let (free_from, free_to) = if right >= left {
+            (covers.right().max(canvas.left()), canvas.right())
+        } else {
+            (canvas.left(), covers.left().min(canvas.right()))
+        };
+        let free = free_to - free_from;
+        if free < canvas.width() / 3.0 || free >= canvas.width() || canvas.height() <= 0.0 {
+            return Framing::CENTRED;
+        }
+        let centre = 0.5 * (free_from + free_to);
+        Framing {
+            lens_shift_x: (centre - canvas.center().x) / (0.5 * canvas.width()),
+            // The usual framing fits the character's bounding sphere in the
+            // canvas's height; a free part narrower than that moves the
+            // camera back, by less than the sphere asks (the character is
+            // narrower than its sphere).
+            distance_scale: (canvas.height() / free).sqrt().clamp(1.0, 1.3),
+        }
+    }
 }
 
 /// What the user asked for this frame, beyond edits of the state itself.
@@ -255,12 +322,14 @@ fn choice<T: Copy + PartialEq>(
     changed
 }
 
-/// Draws the overlay and applies the user's edits to `state`.
-pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> Actions {
+/// Draws the overlay and applies the user's edits to `state`; it starts
+/// collapsed on a canvas narrower than [`NARROW_CANVAS_POINTS`].
+pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> Overlay {
     let mut actions = Actions::default();
-    egui::Window::new("hairmesh")
+    let shown = egui::Window::new("hairmesh")
         .default_pos([12.0, 12.0])
         .default_width(330.0)
+        .default_open(ctx.content_rect().width() >= NARROW_CANVAS_POINTS)
         .resizable(true)
         .collapsible(true)
         .show(ctx, |ui| {
@@ -269,7 +338,8 @@ pub fn overlay(ctx: &egui::Context, state: &mut ViewerState, stats: &Stats) -> A
                 .show(ui, |ui| overlay_contents(ui, state, stats, &mut actions));
         });
     stats_corner(ctx, stats);
-    actions
+    let covers = shown.and_then(|shown| shown.inner.map(|_| shown.response.rect));
+    Overlay { actions, covers }
 }
 
 /// The window's contents, top to bottom.
@@ -419,33 +489,53 @@ fn section_controls(
     header.response.on_disabled_hover_text(GROOM_STYLING_NOTE);
 }
 
-/// Frame time, counts and the adapter, in the top right corner.
+/// Frame time, counts, the frame's detail and the adapter, in the top
+/// right corner: a figure a line, value then label, never wrapped apart.
 fn stats_corner(ctx: &egui::Context, stats: &Stats) {
     egui::Area::new(egui::Id::unique("hairmesh-stats"))
         .anchor(egui::Align2::RIGHT_TOP, [-10.0, 10.0])
         .interactable(false)
         .show(ctx, |ui| {
-            ui.label(
-                egui::RichText::new(format!(
-                    "{:.1} ms/frame\n{} characters\n{} strands\n{} vertices\n{} draws/pass\n{}",
-                    stats.frame_ms,
-                    stats.characters,
-                    stats.strands,
-                    stats.vertices,
-                    stats.draws,
-                    stats.adapter
-                ))
-                .monospace()
-                .color(egui::Color32::from_gray(220)),
-            );
-            if stats.fallback {
-                ui.label(
-                    egui::RichText::new(FALLBACK_NOTE)
-                        .monospace()
-                        .color(egui::Color32::from_rgb(255, 200, 120)),
+            let line = |ui: &mut egui::Ui, text: String, colour: egui::Color32| {
+                ui.add(
+                    egui::Label::new(egui::RichText::new(text).monospace().color(colour)).extend(),
                 );
+            };
+            let grey = egui::Color32::from_gray(220);
+            ui.spacing_mut().item_spacing.y = 0.0;
+            for text in stats_lines(stats) {
+                line(ui, text, grey);
+            }
+            if stats.fallback {
+                for text in FALLBACK_NOTE.lines() {
+                    line(ui, text.to_owned(), egui::Color32::from_rgb(255, 200, 120));
+                }
             }
         });
+}
+
+/// The corner's lines (see [`stats_corner`]).
+pub fn stats_lines(stats: &Stats) -> Vec<String> {
+    let mut lines = vec![
+        format!("{:.1} ms/frame", stats.frame_ms),
+        format!("{} characters", stats.characters),
+        format!("{} strands", stats.strands),
+        format!("{} vertices", stats.vertices),
+        format!("{} draws/pass", stats.draws),
+    ];
+    match stats.detail {
+        Some(Detail::Preview) => lines.push("preview detail (full when still)".into()),
+        Some(Detail::Full) => lines.push("full detail".into()),
+        None => {}
+    }
+    // Browsers may keep the adapter's name to themselves.
+    if !stats.adapter.is_empty() {
+        lines.push(stats.adapter.clone());
+    }
+    if let Some(cap) = stats.full_vertex_cap {
+        lines.push(format!("{cap} vertices at most (software)"));
+    }
+    lines
 }
 
 /// What the stats say in the WebGL2 fallback.

@@ -66,8 +66,8 @@ pub struct SceneFrame {
 
 impl SceneFrame {
     /// Caps the vertices a frame with LOD draws at `cap`: LOD's α rises
-    /// until the frame fits. The web viewer does this on a software adapter,
-    /// where a full-detail frame takes minutes.
+    /// until the frame fits. The web viewer does this on a slow adapter
+    /// (`app::detail`), where a full-detail frame takes minutes.
     pub fn cap_vertices(&mut self, cap: u64) {
         self.vertex_cap = cap;
     }

@@ -77,6 +77,10 @@ pub(super) trait Backend {
     /// are new, `None` when they already were that size.
     fn resize(&mut self, gpu: &GpuContext, width: u32, height: u32) -> Option<&wgpu::TextureView>;
 
+    /// Caps the vertices the scene's next frames draw (LOD's α rises until
+    /// a frame fits; `None`: no cap). The fallback draws its own budget.
+    fn cap_vertices(&mut self, _cap: Option<u64>) {}
+
     /// Readies the next frame (poses and plans the scene).
     fn prepare(
         &mut self,
@@ -140,12 +144,6 @@ fn groom_json(
     })
 }
 
-/// Most vertices a frame draws on a software adapter (Chromium's
-/// SwiftShader): LOD's α rises until the frame fits, so the first frame
-/// comes in seconds instead of minutes (about 12 000 strands of 33 points;
-/// the full default look took 200 s there).
-pub(super) const SOFTWARE_VERTEX_CAP: u64 = 400_000;
-
 struct WebGpuBackend {
     generator: GpuGenerator,
     renderer: Renderer,
@@ -166,10 +164,7 @@ impl Backend for WebGpuBackend {
         scene: Scene,
         mode: StrandMode,
     ) -> Result<(), GpuError> {
-        let mut frame = SceneFrame::new(gpu, &self.generator, &mut self.renderer, scene, mode)?;
-        if gpu.is_software() {
-            frame.cap_vertices(SOFTWARE_VERTEX_CAP);
-        }
+        let frame = SceneFrame::new(gpu, &self.generator, &mut self.renderer, scene, mode)?;
         self.frame = Some(frame);
         Ok(())
     }
@@ -232,6 +227,12 @@ impl Backend for WebGpuBackend {
         }
         let targets = FrameTargets::new(gpu, &self.renderer, width, height);
         Some(&self.targets.insert(targets).resolved_view)
+    }
+
+    fn cap_vertices(&mut self, cap: Option<u64>) {
+        if let Some(frame) = &mut self.frame {
+            frame.cap_vertices(cap.unwrap_or(u64::MAX));
+        }
     }
 
     fn prepare(

@@ -9,9 +9,10 @@
 
 use super::backend::{self, Backend};
 use super::page::{self, Page};
+use crate::app::detail::{Detail, DetailControl};
 use crate::app::downloads::{hair_mesh_file, DownloadKind, StrandJob};
 use crate::app::state::{Loaded, ViewerState};
-use crate::app::ui::{overlay, Actions, Stats};
+use crate::app::ui::{overlay, Actions, Framing, Stats};
 use crate::app::url::encode_page;
 use crate::gpu::frame::scene_camera;
 use crate::gpu::groom::{groom_camera, groom_scene_bounds};
@@ -19,8 +20,8 @@ use crate::gpu::{FrameOptions, GpuContext, RenderSettings, StrandMode};
 use crate::lod::LodSettings;
 use crate::scene::{Motion, Scene};
 use std::rc::Rc;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// Why a viewer did not start (the page shows it as the error).
 #[derive(Debug, thiserror::Error)]
@@ -68,6 +69,33 @@ pub(crate) struct Viewer {
     /// Set when the GPU has finished the first frame: the next frame says
     /// `ready` to the page (the GPU's callback may run on no thread of ours).
     first_frame_done: Arc<AtomicBool>,
+    /// Each frame's detail on a slow adapter (see [`crate::app::detail`]).
+    detail: DetailControl,
+    /// Frames submitted and not yet finished by the GPU, and the last one
+    /// finished (its detail, vertices and milliseconds), for `detail`.
+    in_flight: Arc<AtomicU32>,
+    finished: Arc<Mutex<Option<FinishedFrame>>>,
+    /// The detail of the frame shown.
+    shown_detail: Detail,
+    /// The settings of the last pass, drawn or not: a change is a change
+    /// of view even while the frame waits for the GPU.
+    seen_settings: Option<RenderSettings>,
+    /// The page's stats of the last frame submitted (`frame_stats`), and
+    /// of the last one the GPU finished (its `finished` member).
+    stats_json: serde_json::Value,
+    finished_json: serde_json::Value,
+    /// The canvas and the part of it the overlay covered last pass.
+    canvas: egui::Rect,
+    covered: Option<egui::Rect>,
+}
+
+/// A frame the GPU finished.
+#[derive(Clone, Copy, Debug)]
+struct FinishedFrame {
+    detail: Detail,
+    strands: u32,
+    vertices: u64,
+    ms: f64,
 }
 
 impl Viewer {
@@ -89,6 +117,8 @@ impl Viewer {
             msaa_samples: if fallback { 1 } else { 4 },
         };
         let backend = backend::for_context(&gpu, fallback);
+        // The fallback draws its own budget: its frames do not adapt.
+        let detail = DetailControl::new(gpu.is_software() && !fallback);
         let mut state = ViewerState::startup(&page.startup_hash(), page.stored_look());
         if let Some(notice) = page.take_recovery_notice() {
             state.notice = Some(notice);
@@ -113,7 +143,23 @@ impl Viewer {
             gpu_ms: Arc::new(AtomicU64::new(0)),
             ready: false,
             first_frame_done: Arc::default(),
+            detail,
+            in_flight: Arc::default(),
+            finished: Arc::default(),
+            shown_detail: Detail::Full,
+            seen_settings: None,
+            stats_json: serde_json::Value::Null,
+            finished_json: serde_json::Value::Null,
+            canvas: egui::Rect::NOTHING,
+            covered: None,
         })
+    }
+
+    /// Something the frame shows changed: redraw, and (on a slow adapter)
+    /// draw previews until the view rests.
+    fn invalidate(&mut self) {
+        self.dirty_frame = true;
+        self.detail.changed(page::now_ms());
     }
 
     /// Rebuilds the scene when what it is made of changed; on failure the
@@ -150,7 +196,7 @@ impl Viewer {
         match built {
             Ok(()) => {
                 self.scene_key = Some(key);
-                self.dirty_frame = true;
+                self.invalidate();
             }
             Err(e) => self.state.notice = Some(e),
         }
@@ -176,7 +222,7 @@ impl Viewer {
             preset.strands.width,
         );
         match built {
-            Ok(()) => self.dirty_frame = true,
+            Ok(()) => self.invalidate(),
             Err(e) => {
                 self.state.notice = Some(format!("{} not shown: {e}", loaded.name));
                 self.state.groom = None;
@@ -199,7 +245,7 @@ impl Viewer {
         } else {
             self.backend.drop_groom();
         }
-        self.dirty_frame = true;
+        self.invalidate();
     }
 
     /// Forgets the groom and the scene: the look's scene is built again
@@ -271,16 +317,40 @@ impl Viewer {
         }
     }
 
-    /// Submits a recorded frame and, once the GPU has done it, stores its
-    /// time and (for the first frame) says `ready` on the next frame.
-    fn submit(&mut self, ctx: &egui::Context, encoder: wgpu::CommandEncoder, start: f64) {
+    /// Submits a recorded frame of `detail` and, once the GPU has done it,
+    /// stores its time (for the overlay and [`DetailControl`]) and, for the
+    /// first frame, says `ready` on the next frame.
+    fn submit(
+        &mut self,
+        ctx: &egui::Context,
+        encoder: wgpu::CommandEncoder,
+        start: f64,
+        detail: Detail,
+    ) {
         self.gpu.queue.submit([encoder.finish()]);
+        self.detail.submitted(detail);
+        self.shown_detail = detail;
+        let counts = self.backend.stats();
+        let (strands, vertices) = (counts.strands, counts.vertices);
         let gpu_ms = self.gpu_ms.clone();
         let ctx = ctx.clone();
         let first_frame = !self.ready;
         let first_frame_done = self.first_frame_done.clone();
+        let in_flight = self.in_flight.clone();
+        let finished = self.finished.clone();
+        in_flight.fetch_add(1, Ordering::Relaxed);
         self.gpu.queue.on_submitted_work_done(move || {
-            gpu_ms.store((page::now_ms() - start).to_bits(), Ordering::Relaxed);
+            let ms = page::now_ms() - start;
+            gpu_ms.store(ms.to_bits(), Ordering::Relaxed);
+            if let Ok(mut finished) = finished.lock() {
+                *finished = Some(FinishedFrame {
+                    detail,
+                    strands,
+                    vertices,
+                    ms,
+                });
+            }
+            in_flight.fetch_sub(1, Ordering::Relaxed);
             if first_frame {
                 first_frame_done.store(true, Ordering::Relaxed);
             }
@@ -290,11 +360,39 @@ impl Viewer {
         self.dirty_frame = false;
     }
 
+    /// Tells [`DetailControl`] what the GPU finished since the last pass.
+    fn take_finished_frame(&mut self) {
+        let finished = self.finished.lock().ok().and_then(|mut f| f.take());
+        if let Some(frame) = finished {
+            self.detail.finished(frame.detail, frame.vertices, frame.ms);
+            // What the page can wait for: what is on screen, done.
+            self.finished_json = serde_json::json!({
+                "detail": frame.detail.name(),
+                "strands": frame.strands,
+                "vertices": frame.vertices,
+                "ms": frame.ms,
+            });
+            if self.stats_json.is_object() {
+                self.stats_json["finished"] = self.finished_json.clone();
+                self.page.set_stats_json(self.stats_json.to_string());
+            }
+        }
+    }
+
     fn camera(&self, scene: &Scene) -> crate::camera::OrbitCamera {
         let view = &self.state.view;
         let mut camera = scene_camera(scene, view.yaw, view.pitch, view.zoom);
         camera.pan(view.pan, scene.bounds());
         camera
+    }
+
+    /// Puts `camera`'s picture in the part of the canvas the overlay
+    /// leaves free (an embedded viewer has no overlay).
+    fn frame_beside_overlay(&self, camera: &mut crate::camera::OrbitCamera) {
+        let covered = if self.state.embed { None } else { self.covered };
+        let framing = Framing::beside(self.canvas, covered);
+        camera.lens_shift[0] = framing.lens_shift_x;
+        camera.distance *= framing.distance_scale;
     }
 
     /// How the groom shown, else the scene, is seen at `width` x `height`;
@@ -310,6 +408,8 @@ impl Viewer {
             let scene = self.backend.scene()?;
             (self.camera(scene), scene.bounds())
         };
+        let mut camera = camera;
+        self.frame_beside_overlay(&mut camera);
         Some(RenderSettings {
             light: self.state.scene.light,
             lighting: self.state.scene.lighting,
@@ -354,7 +454,8 @@ impl Viewer {
                 ))
             }
         }
-        self.dirty_frame = true;
+        drop(egui_renderer);
+        self.invalidate();
     }
 
     /// Plays the animation on by the time since the last frame (the scene
@@ -369,7 +470,7 @@ impl Viewer {
             // A hidden tab or a slow frame does not jump the motion.
             self.time += step.clamp(0.0, 0.1);
             self.last_ms = Some(now);
-            self.dirty_frame = true;
+            self.invalidate();
             ctx.request_repaint();
         } else {
             self.last_ms = None;
@@ -388,13 +489,28 @@ impl Viewer {
         let Some(settings) = self.render_settings(width, height) else {
             return;
         };
-        if self.last_settings != Some(settings) {
+        if self.seen_settings != Some(settings) {
+            self.seen_settings = Some(settings);
+            self.invalidate();
+        } else if self.last_settings != Some(settings) {
             self.dirty_frame = true;
         }
         if !groom_drawn {
             self.advance_time(&ctx);
         }
-        if self.dirty_frame && !self.draw_frame(&ctx, settings) && !groom_drawn {
+        let busy = self.in_flight.load(Ordering::Relaxed) > 0;
+        // The full frame once the view rests and the preview is done.
+        match self.detail.full_frame_due_in(page::now_ms()) {
+            Some(wait) if wait > 0.0 => {
+                ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait / 1000.0))
+            }
+            Some(_) if !busy => self.dirty_frame = true,
+            _ => {}
+        }
+        // On a slow adapter one frame at a time: the next one draws the
+        // latest view when the GPU is done (its callback repaints).
+        let wait_for_gpu = busy && self.detail.adaptive();
+        if self.dirty_frame && !wait_for_gpu && !self.draw_frame(&ctx, settings) && !groom_drawn {
             return;
         }
         self.paint(ui, rect);
@@ -406,6 +522,12 @@ impl Viewer {
     fn draw_frame(&mut self, ctx: &egui::Context, settings: RenderSettings) -> bool {
         let options = self.frame_options();
         let start = page::now_ms();
+        let detail = if self.backend.groom_load().is_some() {
+            Detail::Full // a groom is drawn as it is
+        } else {
+            self.detail.next(start)
+        };
+        self.backend.cap_vertices(self.detail.vertex_cap(detail));
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         if let Err(e) = self.backend.prepare(&self.gpu, &settings, &options) {
             self.state.notice = Some(e.to_string());
@@ -416,11 +538,18 @@ impl Viewer {
         if !self.backend.draw(&self.gpu, &mut encoder, &settings) {
             return false;
         }
-        self.submit(ctx, encoder, start);
+        self.submit(ctx, encoder, start, detail);
         self.last_settings = Some(settings);
         let groom = self.state.groom.as_ref().map(|g| g.name.as_str());
-        let stats = self.backend.stats_json(self.time, groom);
+        let mut stats = self.backend.stats_json(self.time, groom);
+        stats["detail"] = self.detail.adaptive().then_some(detail.name()).into();
+        stats["overlay"] = (self.covered)
+            .filter(|_| !self.state.embed)
+            .map(|r| [r.left(), r.top(), r.width(), r.height()])
+            .into();
+        stats["finished"] = self.finished_json.clone();
         self.page.set_stats_json(stats.to_string());
+        self.stats_json = stats;
         true
     }
 
@@ -489,17 +618,11 @@ impl Viewer {
             vertices: counts.vertices,
             characters: counts.characters,
             draws: counts.draws,
-            adapter: if self.gpu.is_software() {
-                format!(
-                    "{} (software: at most {} vertices a frame)",
-                    self.gpu.adapter_info.name,
-                    super::backend::SOFTWARE_VERTEX_CAP
-                )
-            } else {
-                self.gpu.adapter_info.name.clone()
-            },
+            adapter: self.gpu.adapter_info.name.clone(),
             download_progress: self.download.as_ref().map(StrandJob::progress),
             fallback: self.backend.is_fallback(),
+            detail: self.detail.adaptive().then_some(self.shown_detail),
+            full_vertex_cap: self.detail.vertex_cap(Detail::Full),
         }
     }
 
@@ -547,7 +670,7 @@ impl Viewer {
             self.download(kind);
         }
         if actions.view_changed {
-            self.dirty_frame = true;
+            self.invalidate();
         }
         if actions.save {
             page::download("hairmesh-look.json", &self.state.preset_json());
@@ -583,16 +706,20 @@ impl eframe::App for Viewer {
         if self.first_frame_done.swap(false, Ordering::Relaxed) {
             self.page.set_state("ready", "");
         }
+        self.take_finished_frame();
         self.take_page_requests();
         self.step_download(&ctx);
         let stats = self.overlay_stats();
+        // The overlay first: the hair is framed beside it in this pass.
+        if !self.state.embed {
+            let shown = overlay(&ctx, &mut self.state, &stats);
+            self.covered = shown.covers;
+            self.apply(shown.actions);
+        }
+        self.canvas = ctx.content_rect();
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.central_panel(ui));
-        if !self.state.embed {
-            let actions = overlay(&ctx, &mut self.state, &stats);
-            self.apply(actions);
-        }
         self.report_to_page();
     }
 }

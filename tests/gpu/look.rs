@@ -232,7 +232,9 @@ pub fn backlit_blond_glows_at_the_silhouette() -> Result<(), Failed> {
 pub fn the_lighting_contract_holds_in_pixels() -> Result<(), Failed> {
     use hairmesh::lighting::{Lighting, LightingRig, ViewTransform};
     let mut gpu = Headless::new()?;
-    let preset = builtin_preset("bangs").ok_or("no built-in bangs")?;
+    // The backdrop is what is measured: a few strands are enough.
+    let mut preset = builtin_preset("bangs").ok_or("no built-in bangs")?;
+    preset.strands.count = 1000;
     let camera = parse_camera("front")?;
     let mut corner = |rig: LightingRig| -> Result<[u8; 4], Failed> {
         let options = RenderOptions {

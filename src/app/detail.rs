@@ -1,0 +1,157 @@
+//! How much hair the viewer's next frame draws, so that every machine sees
+//! hair fast.
+//!
+//! A GPU frame cannot be interrupted: on a software adapter (Chromium's
+//! SwiftShader WebGPU draws about 10 000 hair vertices a second on two
+//! cores) a frame of the whole default look takes minutes, and every frame
+//! queued behind it waits as long. So on an *adaptive* adapter (a software
+//! one, or any whose last full frame took over [`SLOW_FRAME_MS`]) the
+//! viewer draws two kinds of frame:
+//!
+//! - a **preview** while the view, the look or the clock changes, and for
+//!   the very first frame: LOD's α is raised until the frame holds at most
+//!   [`Detail::Preview`]'s vertex cap (LOD widens the strands it keeps, so
+//!   the hair's coverage holds while its strands thin out);
+//! - the **full** frame once nothing has changed for [`REST_DELAY_MS`] and
+//!   the preview is on screen: the look as it asks to be drawn, capped on a
+//!   software adapter at [`SOFTWARE_FULL_VERTICES`].
+//!
+//! Only one frame is in flight at a time on an adaptive adapter (the
+//! viewer waits for the GPU before it submits the next), so a drag after a
+//! full frame waits for that frame alone, never for a queue of them.
+//! Elsewhere every frame is full and nothing here changes what is drawn.
+//! Free of GPU code so that it is tested natively (`tests/viewer_state.rs`).
+
+/// Most vertices the first preview draws, before any frame was measured:
+/// about 5 s on SwiftShader on two cores (1 500 strands of 33 points, the
+/// default look's shape at a glance).
+pub const PREVIEW_VERTICES: u64 = 50_000;
+
+/// Most vertices a full frame draws on a software adapter: about 40 s there,
+/// the most a still frame is worth waiting for.
+pub const SOFTWARE_FULL_VERTICES: u64 = 400_000;
+
+/// A full frame slower than this makes a hardware adapter adaptive.
+pub const SLOW_FRAME_MS: f64 = 100.0;
+
+/// What a preview frame aims to take once the adapter's speed is measured.
+pub const PREVIEW_FRAME_MS: f64 = 50.0;
+
+/// How long the view must rest before the full frame is drawn.
+pub const REST_DELAY_MS: f64 = 400.0;
+
+/// The two kinds of frame an adaptive adapter draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detail {
+    /// Fewer strands, while something changes.
+    Preview,
+    /// The look as it asks to be drawn.
+    Full,
+}
+
+impl Detail {
+    /// The name the page's stats and the overlay's corner use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Detail::Preview => "preview",
+            Detail::Full => "full",
+        }
+    }
+}
+
+/// Chooses each frame's [`Detail`] and vertex cap from what changed and
+/// what the frames before took.
+#[derive(Clone, Debug)]
+pub struct DetailControl {
+    software: bool,
+    /// The last full frame took over [`SLOW_FRAME_MS`].
+    slow: bool,
+    /// Milliseconds per vertex of the last measured frame.
+    ms_per_vertex: Option<f64>,
+    /// When the view, the look or the clock last changed.
+    last_change_ms: Option<f64>,
+    /// What the last frame submitted drew (`None` before the first).
+    drawn: Option<Detail>,
+}
+
+impl DetailControl {
+    /// The control for an adapter; `software` makes it adaptive from the
+    /// first frame.
+    pub fn new(software: bool) -> Self {
+        DetailControl {
+            software,
+            slow: false,
+            ms_per_vertex: None,
+            last_change_ms: None,
+            drawn: None,
+        }
+    }
+
+    /// Whether frames adapt (a software adapter, or slow full frames).
+    pub fn adaptive(&self) -> bool {
+        self.software || self.slow
+    }
+
+    /// The view, the look or the clock changed at `now_ms`.
+    pub fn changed(&mut self, now_ms: f64) {
+        self.last_change_ms = Some(now_ms);
+    }
+
+    /// What a frame drawn at `now_ms` should be.
+    pub fn next(&self, now_ms: f64) -> Detail {
+        if !self.adaptive() {
+            return Detail::Full;
+        }
+        let resting = self
+            .last_change_ms
+            .is_none_or(|changed| now_ms - changed >= REST_DELAY_MS);
+        if self.drawn.is_some() && resting {
+            Detail::Full
+        } else {
+            Detail::Preview
+        }
+    }
+
+    /// Milliseconds from `now_ms` until the full frame is due, when the
+    /// frame on screen is a preview (`None`: nothing is owed).
+    pub fn full_frame_due_in(&self, now_ms: f64) -> Option<f64> {
+        if self.drawn != Some(Detail::Preview) {
+            return None;
+        }
+        let since = self.last_change_ms.map_or(REST_DELAY_MS, |t| now_ms - t);
+        Some((REST_DELAY_MS - since).max(0.0))
+    }
+
+    /// Most vertices a frame of `detail` draws (`None`: no cap).
+    pub fn vertex_cap(&self, detail: Detail) -> Option<u64> {
+        let full = self.software.then_some(SOFTWARE_FULL_VERTICES);
+        match detail {
+            Detail::Full => full,
+            Detail::Preview => {
+                let measured = self.ms_per_vertex.map_or(PREVIEW_VERTICES, |rate| {
+                    (PREVIEW_FRAME_MS / rate.max(1e-9)).min(u64::MAX as f64 / 2.0) as u64
+                });
+                let cap = measured.max(PREVIEW_VERTICES);
+                Some(full.map_or(cap, |full| cap.min(full)))
+            }
+        }
+    }
+
+    /// A frame of `detail` was submitted.
+    pub fn submitted(&mut self, detail: Detail) {
+        self.drawn = Some(detail);
+    }
+
+    /// A frame of `detail` that drew `vertices` took `ms` on the GPU.
+    pub fn finished(&mut self, detail: Detail, vertices: u64, ms: f64) {
+        if !ms.is_finite() || ms < 0.0 {
+            return;
+        }
+        if vertices > 0 {
+            self.ms_per_vertex = Some(ms / vertices as f64);
+        }
+        if detail == Detail::Full {
+            self.slow = ms > SLOW_FRAME_MS;
+        }
+    }
+}
