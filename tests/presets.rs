@@ -486,3 +486,41 @@ fn errors_cut_what_they_echo() {
     assert!(err.len() < 300 && err.contains("(500 bytes)"), "{err}");
     assert_eq!(hairmesh::preset::echoed("short"), "short");
 }
+
+/// A count may be written as any JSON number that is an integer (`1e3`,
+/// `2000.0`); a fraction or a count past u32 is still refused, naming the key.
+#[test]
+fn counts_take_integers_in_any_json_spelling() {
+    let base = Preset::default();
+    for (text, count) in [("1e3", 1000), ("2000.0", 2000), ("1.5e3", 1500)] {
+        let preset = base
+            .with_assignment(&format!("strands.count={text}"))
+            .unwrap_or_else(|e| panic!("strands.count={text}: {e}"));
+        assert_eq!(preset.strands.count, count, "{text}");
+    }
+    let document = Preset::from_json(r#"{"strands":{"count":3e3}}"#).unwrap();
+    assert_eq!(document.strands.count, 3000);
+    for text in ["2.5", "1e10", "-1e3"] {
+        let error = base
+            .with_assignment(&format!("strands.count={text}"))
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("strands.count"), "{text}: {error}");
+    }
+}
+
+/// A non-zero number a 32-bit float would flush to zero (or keep only as a
+/// subnormal) is refused, naming the key, instead of silently becoming 0.
+#[test]
+fn numbers_too_close_to_zero_for_f32_are_refused() {
+    let base = Preset::default();
+    for assignment in ["strands.width=1e-50", "shading.color=[1e-45,0.5,0.5]"] {
+        let error = base.with_assignment(assignment).unwrap_err().to_string();
+        let key = assignment.split('=').next().unwrap();
+        assert!(
+            error.contains(key) && error.contains("32-bit"),
+            "{assignment}: {error}"
+        );
+    }
+    assert!(base.with_assignment("strands.width=0").is_ok());
+}

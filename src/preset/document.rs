@@ -80,12 +80,47 @@ fn describe_type(value: &Value) -> &'static str {
     }
 }
 
+/// `value` as a count (a key whose default is a non-negative integer):
+/// an integer, or a number written with a fraction or exponent that is one
+/// (`1e3`, `2000.0`), at most `u32::MAX`.
+fn as_count(value: &Value) -> Option<u64> {
+    let count = value.as_u64().or_else(|| {
+        value
+            .as_f64()
+            .filter(|f| f.fract() == 0.0 && (0.0..=u32::MAX as f64).contains(f))
+            .map(|f| f as u64)
+    })?;
+    (count <= u32::MAX as u64).then_some(count)
+}
+
+/// `value` with every count written as an integer (see [`as_count`]), so
+/// that it deserializes where the default has `template`.
+fn with_counts_as_integers(template: &Value, value: Value) -> Value {
+    match (template, value) {
+        (Value::Number(t), value) if t.is_u64() => as_count(&value).map_or(value, Value::from),
+        (Value::Array(t), Value::Array(items)) if t.len() == items.len() => Value::Array(
+            t.iter()
+                .zip(items)
+                .map(|(t, v)| with_counts_as_integers(t, v))
+                .collect(),
+        ),
+        (_, value) => value,
+    }
+}
+
+/// A number that a 32-bit float cannot hold apart from zero: it would
+/// silently become 0 (or lose all precision as a subnormal).
+fn underflows_f32(value: &Value) -> bool {
+    value.as_f64().is_some_and(|v| {
+        let single = v as f32;
+        v != 0.0 && (single == 0.0 || single.is_subnormal())
+    })
+}
+
 /// Whether `value` may stand where the default has `template`.
 fn type_matches(template: &Value, value: &Value) -> bool {
     match (template, value) {
-        (Value::Number(t), Value::Number(v)) if t.is_u64() => {
-            v.is_u64() && v.as_u64().unwrap() <= u32::MAX as u64
-        }
+        (Value::Number(t), Value::Number(_)) if t.is_u64() => as_count(value).is_some(),
         (Value::Number(_), Value::Number(_)) => true,
         (Value::String(_), Value::String(_)) => true,
         (Value::Bool(_), Value::Bool(_)) => true,
@@ -186,6 +221,19 @@ impl Preset {
                         got: leaf.to_string(),
                     })
                 }
+                Some(_)
+                    if underflows_f32(leaf)
+                        || leaf
+                            .as_array()
+                            .is_some_and(|a| a.iter().any(underflows_f32)) =>
+                {
+                    return Err(PresetError::OutOfRange {
+                        key: key.clone(),
+                        value: leaf.to_string(),
+                        rule: "is too close to 0 for a 32-bit float (write 0, or at least 1.2e-38)"
+                            .into(),
+                    })
+                }
                 Some(_) => {}
             }
         }
@@ -194,10 +242,13 @@ impl Preset {
         }
         let mut merged = base.to_value();
         for (key, leaf) in leaves {
-            if get_path(&template, &key).is_some_and(|expected| is_empty_section(expected, &leaf)) {
+            let Some(expected) = get_path(&template, &key) else {
+                continue;
+            };
+            if is_empty_section(expected, &leaf) {
                 continue;
             }
-            set_path(&mut merged, &key, leaf);
+            set_path(&mut merged, &key, with_counts_as_integers(expected, leaf));
         }
         let preset: Preset =
             serde_json::from_value(merged).map_err(|e| PresetError::Json(e.to_string()))?;
