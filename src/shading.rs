@@ -222,6 +222,17 @@ pub const MULTIPLE_SCATTERING_SCALE: f32 = 0.32;
 /// shadows from the light (it arrives through the hair around the shadow):
 /// Cycles' head-shadowed view returns 0.29 of its lit one.
 pub const MULTIPLE_SCATTERING_LEAK: f32 = 0.5;
+/// The direct light's optical depth per unit of deep-opacity depth. The
+/// deep opacity map adds half a fibre's cover (the renderer's strand
+/// opacity, 0.5) for what the volume's light is dimmed by; the single
+/// scattering lobes take the light that reaches a fibre straight from the
+/// sun, which any fibre in the way stops (Cycles' shadow rays end at hair):
+/// the fibres' whole cover, twice that depth. Measured against Cycles at
+/// 128 px, 20 000 strands: backlit (light 180,10, front camera) curly 5.8x
+/// as bright as Cycles with the depth as it was, 3.6x with this; wavy 1.70x
+/// and 1.26x; front-lit (three-quarter, -35,35) curly 1.07x and 0.95x,
+/// wavy 0.95x both.
+pub const DIRECT_LIGHT_DEPTH_SCALE: f32 = 2.0;
 
 /// Fraction of intercepted light a fibre scatters forward (the TT
 /// lobe's attenuation at normal incidence straight through): what keeps

@@ -131,16 +131,20 @@ fn strand_sigma_a(sigma_a: vec3<f32>, shade: f32, variation: f32, w: f32) -> vec
 }
 
 // Radiance from one directional light of unit irradiance: the three lobes
-// through the hair's own shadow and the head's visibility `visible`, and
-// multiple scattering through the forward-scattering transmittance of the
-// same optical depth (some of it reaching hair the head shadows).
+// through the fibres that cover the light (their deep-opacity depth over
+// the strand opacity it was drawn with) and the head's visibility
+// `visible`, and multiple scattering through the forward-scattering
+// transmittance of the deep-opacity depth (some of it reaching hair the
+// head shadows).
 fn physical(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, l: vec3<f32>, depth: f32, visible: f32, specular: f32, albedo: vec3<f32>) -> vec3<f32> {
     let lobes = fibre_lobes(fibre, t, l, v);
     let single = (lobes.r + lobes.trt) * specular + lobes.tt;
     let multiple = multiple_scattering_transmittance(fibre.sigma_a, depth)
         * albedo * multiple_scattering_lobe(t, l, v);
-    return single * (exp(-depth) * visible) + multiple * (MULTIPLE_SCATTERING_SCALE * max(visible, MULTIPLE_SCATTERING_LEAK));
+    let direct = exp(-depth * DIRECT_LIGHT_DEPTH_SCALE) * visible;
+    return single * direct + multiple * (MULTIPLE_SCATTERING_SCALE * max(visible, MULTIPLE_SCATTERING_LEAK));
 }
 // Keep in sync with src/shading.rs, which says how they were fitted.
 const MULTIPLE_SCATTERING_SCALE: f32 = 0.32;
 const MULTIPLE_SCATTERING_LEAK: f32 = 0.5;
+const DIRECT_LIGHT_DEPTH_SCALE: f32 = 2.0;
