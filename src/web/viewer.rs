@@ -364,7 +364,11 @@ impl Viewer {
     fn take_finished_frame(&mut self) {
         let finished = self.finished.lock().ok().and_then(|mut f| f.take());
         if let Some(frame) = finished {
-            self.detail.finished(frame.detail, frame.vertices, frame.ms);
+            // The fallback draws its own budget whatever the detail: its
+            // frames do not make it adaptive.
+            if !self.backend.is_fallback() {
+                self.detail.finished(frame.detail, frame.vertices, frame.ms);
+            }
             // What the page can wait for: what is on screen, done.
             self.finished_json = serde_json::json!({
                 "detail": frame.detail.name(),
