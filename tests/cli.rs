@@ -520,7 +520,7 @@ fn nonsense_in_presets_and_hair_mesh_files_is_named() {
         ),
         (
             vec!["preset".into(), "--set".into(), "curl.rotations=1e40".into()],
-            "--set curl.rotations=1e40: curl.rotations = inf is out of range: must be in [-1000, 1000]",
+            "--set curl.rotations=1e40: curl.rotations = 1e40 is out of range: must be in [-1000, 1000]",
         ),
         (
             vec!["preset".into(), "--set".into(), "version=0".into()],

@@ -521,6 +521,9 @@ fn numbers_too_close_to_zero_for_f32_are_refused() {
             error.contains(key) && error.contains("32-bit"),
             "{assignment}: {error}"
         );
+        // The value as it was typed, not as JSON writes the f64 it became.
+        let typed = assignment.split_once('=').unwrap().1;
+        assert!(error.contains(typed), "{assignment}: {error}");
     }
     assert!(base.with_assignment("strands.width=0").is_ok());
 }

@@ -284,6 +284,6 @@ impl Preset {
         };
         let mut overlay = Value::Object(Map::new());
         set_path(&mut overlay, key, value);
-        Preset::from_value(self, &overlay)
+        Preset::from_value(self, &overlay).map_err(|e| e.written_as(key, raw.trim()))
     }
 }

@@ -40,6 +40,29 @@ pub enum PresetError {
     InvalidHairMesh { name: String, message: String },
 }
 
+impl PresetError {
+    /// This error with the value of `key` shown as the user typed it
+    /// (`raw`, from `--set` or a link) rather than as JSON writes the
+    /// number it parsed to (`1e-50`, not `9.999999999999999e-51`).
+    pub fn written_as(self, key: &str, raw: &str) -> PresetError {
+        match self {
+            PresetError::WrongType {
+                key: k, expected, ..
+            } if k == key => PresetError::WrongType {
+                key: k,
+                expected,
+                got: raw.to_string(),
+            },
+            PresetError::OutOfRange { key: k, rule, .. } if k == key => PresetError::OutOfRange {
+                key: k,
+                value: raw.to_string(),
+                rule,
+            },
+            other => other,
+        }
+    }
+}
+
 /// The most characters of the user's input an error repeats.
 pub const MAX_ECHOED_CHARS: usize = 200;
 
