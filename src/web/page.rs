@@ -41,6 +41,17 @@ struct Embedded {
 
 const STORAGE_KEY: &str = "hairmesh.look";
 
+/// How long a starting viewer holds back the full frames of the others on
+/// its page (one that never shows a frame must not hold them forever).
+const STARTING_HOLD_MS: f64 = 60_000.0;
+
+thread_local! {
+    /// The viewers of this page that are loading (not yet showing their
+    /// first frame), and since when: on a slow adapter the others' full
+    /// frames wait for them (see [`Page::others_starting`]).
+    static STARTING: std::cell::RefCell<Vec<(usize, f64)>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 fn window() -> web_sys::Window {
     web_sys::window().expect("a browser window")
 }
@@ -174,6 +185,14 @@ impl Page {
     /// viewer `window.hairmeshStatus(state, message)` (which shows an error),
     /// for an embedded one its element's `events`.
     pub(crate) fn set_state(&self, state: &str, message: &str) {
+        let me = self as *const Page as usize;
+        STARTING.with(|starting| {
+            let mut starting = starting.borrow_mut();
+            starting.retain(|(page, _)| *page != me);
+            if state == "loading" {
+                starting.push((me, now_ms()));
+            }
+        });
         let _ = self.canvas.set_attribute("data-state", state);
         let _ = match &self.embedded {
             Some(embedded) => embedded.events.call3(
@@ -186,6 +205,22 @@ impl Page {
                 .and_then(|f| f.dyn_into::<js_sys::Function>())
                 .and_then(|f| f.call2(&JsValue::NULL, &state.into(), &message.into())),
         };
+    }
+
+    /// Whether another viewer of this page is still loading (for at most
+    /// [`STARTING_HOLD_MS`]). Viewers share one device, whose queue draws
+    /// frames in turn: on a slow adapter a full frame of one (tens of
+    /// seconds on SwiftShader) would hold back the first preview of the
+    /// next, so full frames wait until every viewer shows something.
+    pub(crate) fn others_starting(&self) -> bool {
+        let me = self as *const Page as usize;
+        let now = now_ms();
+        STARTING.with(|starting| {
+            starting
+                .borrow()
+                .iter()
+                .any(|&(page, since)| page != me && now - since < STARTING_HOLD_MS)
+        })
     }
 
     /// Mirrors the viewer's notice into `data-notice` on the canvas (empty

@@ -503,10 +503,14 @@ impl Viewer {
             self.advance_time(&ctx);
         }
         let busy = self.in_flight.load(Ordering::Relaxed) > 0;
-        // The full frame once the view rests and the preview is done.
+        // The full frame once the view rests, the preview is done and no
+        // other viewer of the page still waits for its first frame.
         match self.detail.full_frame_due_in(page::now_ms()) {
             Some(wait) if wait > 0.0 => {
                 ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait / 1000.0))
+            }
+            Some(_) if self.page.others_starting() => {
+                ctx.request_repaint_after(std::time::Duration::from_millis(250))
             }
             Some(_) if !busy => self.dirty_frame = true,
             _ => {}
@@ -528,6 +532,8 @@ impl Viewer {
         let start = page::now_ms();
         let detail = if self.backend.groom_load().is_some() {
             Detail::Full // a groom is drawn as it is
+        } else if self.detail.adaptive() && self.page.others_starting() {
+            Detail::Preview // see Page::others_starting
         } else {
             self.detail.next(start)
         };
