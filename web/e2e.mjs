@@ -372,7 +372,10 @@ try {
     const fractions = boxes.map((box) => hairPixelFraction(shots, box));
     check(fractions.every((f) => f > 0.02), `every element draws hair (${fractions.map((f) => (100 * f).toFixed(1) + "%").join(", ")} of its box)`);
   }
-  await page.locator("#curly-frame").scrollIntoViewIfNeeded();
+  // Scrolling waits for two steady frames of the page; with the elements'
+  // full frames in SwiftShader's queue those can take tens of seconds.
+  await page.locator("#curly-frame").scrollIntoViewIfNeeded({ timeout: SCREENSHOT_TIMEOUT })
+    .catch((error) => console.log(`  could not scroll to the iframe: ${error.message.split("\n")[0]}`));
   {
     const start = Date.now();
     const canvas = page.frameLocator("#curly-frame").locator("canvas[data-state=ready]");
