@@ -137,6 +137,11 @@ impl DetailControl {
         }
     }
 
+    /// What the last frame submitted drew (`None` before the first).
+    pub fn drawn(&self) -> Option<Detail> {
+        self.drawn
+    }
+
     /// A frame of `detail` was submitted.
     pub fn submitted(&mut self, detail: Detail) {
         self.drawn = Some(detail);

@@ -75,8 +75,6 @@ pub(crate) struct Viewer {
     /// finished (its detail, vertices and milliseconds), for `detail`.
     in_flight: Arc<AtomicU32>,
     finished: Arc<Mutex<Option<FinishedFrame>>>,
-    /// The detail of the frame shown.
-    shown_detail: Detail,
     /// The settings of the last pass, drawn or not: a change is a change
     /// of view even while the frame waits for the GPU.
     seen_settings: Option<RenderSettings>,
@@ -146,7 +144,6 @@ impl Viewer {
             detail,
             in_flight: Arc::default(),
             finished: Arc::default(),
-            shown_detail: Detail::Full,
             seen_settings: None,
             stats_json: serde_json::Value::Null,
             finished_json: serde_json::Value::Null,
@@ -329,7 +326,6 @@ impl Viewer {
     ) {
         self.gpu.queue.submit([encoder.finish()]);
         self.detail.submitted(detail);
-        self.shown_detail = detail;
         let counts = self.backend.stats();
         let (strands, vertices) = (counts.strands, counts.vertices);
         let gpu_ms = self.gpu_ms.clone();
@@ -631,7 +627,7 @@ impl Viewer {
             adapter: self.gpu.adapter_info.name.clone(),
             download_progress: self.download.as_ref().map(StrandJob::progress),
             fallback: self.backend.is_fallback(),
-            detail: self.detail.adaptive().then_some(self.shown_detail),
+            detail: self.detail.drawn().filter(|_| self.detail.adaptive()),
             full_vertex_cap: self.detail.vertex_cap(Detail::Full),
         }
     }
