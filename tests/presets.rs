@@ -527,3 +527,31 @@ fn numbers_too_close_to_zero_for_f32_are_refused() {
     }
     assert!(base.with_assignment("strands.width=0").is_ok());
 }
+
+/// A preset file's bad value is quoted as the file writes it (`1E40`,
+/// `-1.50`), not as JSON writes the number it parsed to, and on one line.
+#[test]
+fn a_files_bad_value_is_quoted_as_the_file_writes_it() {
+    for (text, shown) in [
+        (
+            r#"{"curl": {"rotations": 1E40}}"#,
+            "curl.rotations = 1E40 is out of range",
+        ),
+        (
+            r#"{"strands": {"width": -1.50}}"#,
+            "strands.width = -1.50 is out of range",
+        ),
+        (
+            "{\"shading\": {\"tint\": [0.5,\n      \"red\",  0.5]}}",
+            "shading.tint expects",
+        ),
+    ] {
+        let error = Preset::from_json(text).unwrap_err().to_string();
+        assert!(error.contains(shown), "{text}: {error}");
+        assert!(!error.contains('\n'), "{text}: {error}");
+    }
+    let error = Preset::from_json("{\"shading\": {\"tint\": [0.5,\n  \"red\", 0.5]}}")
+        .unwrap_err()
+        .to_string();
+    assert!(error.ends_with("[0.5, \"red\", 0.5]"), "{error}");
+}

@@ -28,6 +28,7 @@ mod quiet;
 mod reader;
 mod resolver;
 mod stage;
+mod text_check;
 mod value;
 pub use curves::SAMPLES_PER_SEGMENT;
 #[cfg(not(target_arch = "wasm32"))]

@@ -178,7 +178,17 @@ impl Preset {
         if !value.is_object() {
             return Err(PresetError::Json("the top level must be an object".into()));
         }
-        Preset::from_value(&Preset::default(), &value)
+        Preset::from_value(&Preset::default(), &value).map_err(|error| {
+            // The value as the file writes it (`1.50`, `1E3`), not as JSON
+            // writes the number it parsed to.
+            let written = error
+                .key()
+                .and_then(|key| Some((key.to_string(), value_as_written(text, key)?)));
+            match written {
+                Some((key, written)) => error.written_as(&key, &written),
+                None => error,
+            }
+        })
     }
 
     /// Overlays the keys present in `value` on `base`. Keys nest as the
@@ -286,4 +296,18 @@ impl Preset {
         set_path(&mut overlay, key, value);
         Preset::from_value(self, &overlay).map_err(|e| e.written_as(key, raw.trim()))
     }
+}
+
+/// The text of the value at dotted `key` in a preset document, on one line
+/// (runs of white space as one space); `None` where the document has no
+/// such value.
+fn value_as_written(text: &str, key: &str) -> Option<String> {
+    use serde_json::value::RawValue;
+    let mut raw: &RawValue = serde_json::from_str(text).ok()?;
+    for part in key.split('.') {
+        let object: std::collections::HashMap<String, &RawValue> =
+            serde_json::from_str(raw.get()).ok()?;
+        raw = object.get(part)?;
+    }
+    Some(raw.get().split_whitespace().collect::<Vec<_>>().join(" "))
 }

@@ -41,8 +41,16 @@ pub enum PresetError {
 }
 
 impl PresetError {
+    /// The dotted key a wrong value was given for.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            PresetError::WrongType { key, .. } | PresetError::OutOfRange { key, .. } => Some(key),
+            _ => None,
+        }
+    }
+
     /// This error with the value of `key` shown as the user typed it
-    /// (`raw`, from `--set` or a link) rather than as JSON writes the
+    /// (`raw`, from `--set`, a link or a preset file) rather than as JSON writes the
     /// number it parsed to (`1e-50`, not `9.999999999999999e-51`).
     pub fn written_as(self, key: &str, raw: &str) -> PresetError {
         match self {

@@ -16,7 +16,10 @@
 //! text layer nests brackets or prims deeper than [`MAX_NESTING`] (openusd's
 //! text parser recurses once per level, so a hostile file would overflow
 //! the stack: an abort, not an error), or when a binary layer's counts
-//! claim more than its bytes hold ([`super::crate_check`]).
+//! claim more than its bytes hold ([`super::crate_check`]), or when a text
+//! layer says what openusd's parser would misread
+//! ([`super::text_check`]: tuples of the wrong size, quoted numbers,
+//! metadata given twice, variant selections that are not strings).
 
 use super::super::groom::{GroomError, MAX_GROOM_BYTES};
 use openusd::ar::{self, Asset, ResolvedPath, Resolver};
@@ -147,6 +150,12 @@ impl<R: Resolver> Resolver for Bounded<R> {
                     shown(resolved_path)
                 )));
             }
+            // Not UTF-8: openusd's parser refuses it, naming the encoding.
+            if let Ok(text) = std::str::from_utf8(&bytes) {
+                if let Err(problem) = super::text_check::check_text_layer(text) {
+                    return Err(self.refuse(format!("{}: {problem}", shown(resolved_path))));
+                }
+            }
         }
         Ok(Box::new(Cursor::new(bytes)))
     }
@@ -189,6 +198,13 @@ pub fn parse_error_at(text: &[u8]) -> Option<String> {
 fn check_package(bytes: &[u8]) -> Result<(), GroomError> {
     let mut archive = zip::ZipArchive::new(Cursor::new(bytes))
         .map_err(|e| format!("not a readable USDZ package: {e}"))?;
+    if let Some(name) = entry_named_twice(bytes) {
+        return Err(format!(
+            "two of its entries are named {}: a package's entries have one name each",
+            crate::preset::echoed(&format!("{name:?}"))
+        )
+        .into());
+    }
     let mut total = 0u64;
     for index in 0..archive.len() {
         let entry = archive
@@ -215,6 +231,39 @@ fn check_package(bytes: &[u8]) -> Result<(), GroomError> {
         .into());
     }
     Ok(())
+}
+
+/// The first name that two entries of a zip's central directory share.
+/// The zip crate keys entries by name, so the second would silently hide
+/// the first: the directory is read here as it is written. (A zip64
+/// directory, which a groom package never needs, is not read.)
+fn entry_named_twice(bytes: &[u8]) -> Option<String> {
+    const END_SIGNATURE: &[u8] = b"PK\x05\x06";
+    const ENTRY_SIGNATURE: &[u8] = b"PK\x01\x02";
+    let u16_at = |at: usize| Some(u16::from_le_bytes(bytes.get(at..at + 2)?.try_into().ok()?));
+    let u32_at = |at: usize| Some(u32::from_le_bytes(bytes.get(at..at + 4)?.try_into().ok()?));
+    // The end record is the last 22 bytes and a comment of at most 64 KiB.
+    let search_from = bytes.len().saturating_sub(22 + usize::from(u16::MAX));
+    let end = (search_from..=bytes.len().saturating_sub(22))
+        .rev()
+        .find(|&at| bytes[at..].starts_with(END_SIGNATURE))?;
+    let entries = u16_at(end + 10)?;
+    let mut at = usize::try_from(u32_at(end + 16)?).ok()?;
+    let mut names = std::collections::HashSet::new();
+    for _ in 0..entries {
+        if !bytes.get(at..)?.starts_with(ENTRY_SIGNATURE) {
+            return None;
+        }
+        let name_length = usize::from(u16_at(at + 28)?);
+        let extra_length = usize::from(u16_at(at + 30)?);
+        let comment_length = usize::from(u16_at(at + 32)?);
+        let name = bytes.get(at + 46..at + 46 + name_length)?;
+        if !names.insert(name) {
+            return Some(String::from_utf8_lossy(name).into_owned());
+        }
+        at += 46 + name_length + extra_length + comment_length;
+    }
+    None
 }
 
 /// A layer's name as a message shows it: its file name.
