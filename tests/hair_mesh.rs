@@ -69,7 +69,7 @@ fn each_invalid_mesh_is_rejected_with_the_culprit_named() {
             build(|_, uv, _| {
                 uv.pop();
             }),
-            "uv missing",
+            "uv has 4 entries, but the root layer has 5 vertices: it takes one uv per root vertex",
         ),
         (
             build(|_, uv, _| uv[2] = Vec2::new(f32::INFINITY, 0.0)),

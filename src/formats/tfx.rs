@@ -61,7 +61,13 @@ pub fn read_tfx(bytes: &[u8]) -> Result<Groom, GroomError> {
     }
     let points = strands as u64 * per_strand as u64;
     let end = offset as u64 + points * 16;
-    if offset < HEADER_BYTES || end > bytes.len() as u64 {
+    if offset < HEADER_BYTES {
+        return Err(format!(
+            "the positions' offset is {offset}: inside the {HEADER_BYTES}-byte header, where no positions are"
+        )
+        .into());
+    }
+    if end > bytes.len() as u64 {
         return Err(format!(
             "{strands} strands of {per_strand} vertices need {} bytes of positions at offset {offset}, but the file has {} bytes",
             points * 16,
@@ -142,6 +148,14 @@ mod tests {
                     b
                 },
                 "4294967295 strands of 4 vertices need",
+            ),
+            (
+                {
+                    let mut b = bytes.clone();
+                    b[12..16].copy_from_slice(&8u32.to_le_bytes());
+                    b
+                },
+                "the positions' offset is 8: inside the 160-byte header",
             ),
             (
                 {

@@ -117,7 +117,7 @@ pub enum MeshError {
         found: usize,
         expected: usize,
     },
-    #[error("uv has {found} entries, but the root layer has {expected} vertices (uv missing)")]
+    #[error("uv has {found} entries, but the root layer has {expected} vertices: it takes one uv per root vertex")]
     UvCount { found: usize, expected: usize },
     #[error("face {face} has {found} corners; faces must be triangles or quads")]
     FaceArity { face: usize, found: usize },
