@@ -56,6 +56,8 @@
 //! 100 (which would need 18 s a second). A compute-shader twin is the way
 //! to crowds; it is not written yet.
 
+pub mod scene;
+
 use crate::hairmesh::{face_corners, HairMesh};
 use crate::preset::Dynamics;
 use glam::{Affine3A, Quat, Vec3};

@@ -9,6 +9,8 @@
 //! ```
 
 use crate::camera::{ArgumentError, LightDirection, OrbitCamera};
+use crate::dynamics::scene::SceneDynamics;
+use crate::dynamics::HeadMotion;
 use crate::formats::groom::Groom;
 use crate::gpu::frame::scene_camera;
 use crate::gpu::{
@@ -79,6 +81,9 @@ pub struct RenderOptions {
     /// Characters: 1 is the look alone, more a crowd (see [`Scene::crowd`]).
     pub characters: u32,
     pub frame: FrameOptions,
+    /// The hair simulated through this motion from 0 to `frame.time`
+    /// (`crate::dynamics::scene`), instead of `frame.motion`'s scripted sway.
+    pub simulated: Option<HeadMotion>,
     pub mode: StrandMode,
     pub light: LightDirection,
     /// Which lights, and the view transform.
@@ -96,6 +101,7 @@ impl Default for RenderOptions {
                 motion: Motion::STILL,
                 lod: None,
             },
+            simulated: None,
             mode: StrandMode::OnTheFly,
             light: LightDirection::default(),
             lighting: Lighting::default(),
@@ -282,13 +288,55 @@ impl Headless {
         camera: CameraArg,
         options: &RenderOptions,
     ) -> Result<(RgbaImage, serde_json::Value), HeadlessError> {
-        let scene = scene_for(preset, options)?;
-        let settings = scene_settings(&scene, size, camera, options);
-        let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
-        let mut frame = SceneFrame::new(ctx, generator, renderer, scene, options.mode)?;
-        let pixels = frame.render_to_image(ctx, generator, renderer, &settings, &options.frame)?;
-        let image = RgbaImage::from_raw(size.0, size.1, pixels).ok_or(HeadlessError::ShortImage)?;
+        let mut image = None;
+        let time = [options.frame.time];
+        let settings = self.render_times(preset, size, camera, options, &time, |_, frame| {
+            image = Some(frame);
+            Ok::<(), HeadlessError>(())
+        })?;
+        let image = image.ok_or(HeadlessError::ShortImage)?;
         Ok((image, describe_settings(preset, &settings)))
+    }
+
+    /// Renders the scene at each of `times` (seconds, increasing), handing
+    /// each picture to `each`: one scene on the GPU, and with
+    /// `options.simulated` one simulation stepped through them all
+    /// (`simulate --frames`). Returns the settings it drew with.
+    pub fn render_times<E: From<HeadlessError>>(
+        &mut self,
+        preset: &Preset,
+        size: (u32, u32),
+        camera: CameraArg,
+        options: &RenderOptions,
+        times: &[f32],
+        mut each: impl FnMut(f32, RgbaImage) -> Result<(), E>,
+    ) -> Result<RenderSettings, E> {
+        let scene = scene_for(preset, options).map_err(HeadlessError::from)?;
+        let settings = scene_settings(&scene, size, camera, options);
+        let mut dynamics = options
+            .simulated
+            .map(|motion| SceneDynamics::new(&scene, motion));
+        let (ctx, generator, renderer) = (&self.ctx, &self.generator, &mut self.renderer);
+        let mut frame = SceneFrame::new(ctx, generator, renderer, scene, options.mode)
+            .map_err(HeadlessError::from)?;
+        for &time in times {
+            let mut frame_options = FrameOptions {
+                time,
+                ..options.frame
+            };
+            if let Some(dynamics) = &mut dynamics {
+                dynamics.advance_to(time, u64::MAX);
+                frame.set_poses(ctx, &dynamics.poses());
+                frame_options.motion = Motion::STILL;
+            }
+            let pixels = frame
+                .render_to_image(ctx, generator, renderer, &settings, &frame_options)
+                .map_err(HeadlessError::from)?;
+            let image =
+                RgbaImage::from_raw(size.0, size.1, pixels).ok_or(HeadlessError::ShortImage)?;
+            each(time, image)?;
+        }
+        Ok(settings)
     }
 
     /// Draws `groom` (placed) with `preset`'s shading and width.

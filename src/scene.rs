@@ -76,6 +76,16 @@ pub struct Character {
     pub phase: f32,
 }
 
+/// A character as drawn this frame, posed from outside the scene's own
+/// scripted motion (the dynamics, `crate::dynamics::scene`).
+#[derive(Clone, Debug)]
+pub struct CharacterPose {
+    /// The hair mesh, world space.
+    pub mesh: HairMesh,
+    /// The head's world transform.
+    pub head: Affine3A,
+}
+
 /// Animation amplitudes; `Motion::STILL` leaves every mesh at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Motion {

@@ -441,6 +441,10 @@ fn main() {
         scene::animation_regenerates_the_same_strands,
     ));
     trials.push(timed_test(
+        "dynamics::simulate_draws_the_motion_and_render_draws_its_moment",
+        scene::simulate_draws_the_motion_and_render_draws_its_moment,
+    ));
+    trials.push(timed_test(
         "explicit::draws_the_same_picture",
         scene::explicit_baseline_draws_the_same_picture,
     ));

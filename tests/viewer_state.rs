@@ -218,6 +218,8 @@ fn the_overlay_draws_without_a_gpu_and_reports_no_change_when_untouched() {
                 fallback: false,
                 detail: None,
                 full_vertex_cap: None,
+                simulation_ms: None,
+                simulation_slowed: false,
             },
         ));
     });
@@ -255,6 +257,7 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
         lod: false,
         lod_pixels: 40.0,
         animate: true,
+        motion: hairmesh::dynamics::HeadMotion::Turn,
         explicit: true,
         light: hairmesh::camera::LightDirection {
             yaw_degrees: -120.5,
@@ -268,8 +271,8 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
     let hash = encode_page(&preset, "wavy", false, &scene);
     assert_eq!(
         hash,
-        "preset=wavy&scene=crowd&characters=24&lod=0&lod_pixels=40&animate=1&explicit=1&light=-120.5,-10\
-         &lighting=sun-sky&view=standard"
+        "preset=wavy&scene=crowd&characters=24&lod=0&lod_pixels=40&animate=1&motion=turn&explicit=1\
+         &light=-120.5,-10&lighting=sun-sky&view=standard"
     );
     let look = decode(&hash);
     assert_eq!(look.scene, scene);
@@ -284,9 +287,9 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
 
     let bad = decode(
         "#scene=mob&characters=100000&lod=maybe&lod_pixels=-3&light=10,95&animate=1\
-         &lighting=moon&view=log",
+         &lighting=moon&view=log&motion=dance",
     );
-    assert_eq!(bad.notices.len(), 7, "{:?}", bad.notices);
+    assert_eq!(bad.notices.len(), 8, "{:?}", bad.notices);
     let all = bad.notices.join(" | ");
     for culprit in [
         "scene=mob",
@@ -296,6 +299,7 @@ fn scene_page_options_round_trip_and_bad_ones_are_named() {
         "light=10,95",
         "lighting=moon",
         "view=log",
+        "motion=dance",
     ] {
         assert!(all.contains(culprit), "{culprit} not named in {all}");
     }
@@ -602,6 +606,8 @@ fn the_corner_reads_value_then_label_a_line_each() {
         adapter: "SwiftShader Device (Subzero)".into(),
         detail: Some(Detail::Preview),
         full_vertex_cap: Some(400_000),
+        simulation_ms: None,
+        simulation_slowed: false,
         ..Default::default()
     });
     assert_eq!(
@@ -617,4 +623,23 @@ fn the_corner_reads_value_then_label_a_line_each() {
             "400000 vertices at most (software)",
         ]
     );
+}
+
+/// While the dynamics play, the corner shows the simulation's time apart
+/// from the frame's, and says when a crowd's steps run over budget.
+#[test]
+fn the_corner_shows_simulation_time_apart_from_frame_time() {
+    use hairmesh::app::ui::stats_lines;
+    let lines = stats_lines(&Stats {
+        frame_ms: 16.0,
+        simulation_ms: Some(3.4),
+        simulation_slowed: true,
+        ..Default::default()
+    });
+    assert_eq!(lines[0], "16.0 ms/frame");
+    let at = lines.iter().position(|l| l == "3.4 ms/simulation");
+    let at = at.expect("a simulation line");
+    assert_eq!(lines[at + 1], "slow motion (over budget)");
+    let still = stats_lines(&Stats::default());
+    assert!(!still.iter().any(|l| l.contains("simulation")));
 }

@@ -36,6 +36,11 @@ pub struct Stats {
     pub detail: Option<Detail>,
     /// Most vertices a full frame draws on this adapter (`None`: no cap).
     pub full_vertex_cap: Option<u64>,
+    /// Milliseconds the last frame's dynamics took, while they play
+    /// (apart from the frame's: they run on the CPU before it).
+    pub simulation_ms: Option<f32>,
+    /// The dynamics did not fit the frame's budget: the motion plays slower.
+    pub simulation_slowed: bool,
 }
 
 /// What the overlay did this frame: the user's actions and the part of the
@@ -117,6 +122,10 @@ pub struct Actions {
     pub close_groom: bool,
     /// Fit a hair mesh and a preset to the groom shown.
     pub fit_groom: bool,
+    /// Start the motion again from rest.
+    pub reset_motion: bool,
+    /// Shake the heads: the hair flies and settles.
+    pub shake: bool,
 }
 
 /// Why styling controls are greyed out while a groom is shown.
@@ -215,13 +224,14 @@ fn generated_scene_controls(
         let label = if scene.animate { "pause" } else { "▶ play" };
         if ui
             .button(label)
-            .on_hover_text("Animate: a head turn and a sway of the hair mesh; strands are regenerated from it every frame.")
+            .on_hover_text("Play the motion: the hair mesh is simulated (or, where the look's dynamics are off, swayed by a scripted head turn) and the strands regenerated from it every frame.")
             .clicked()
         {
             scene.animate = !scene.animate;
             actions.view_changed = true;
         }
     });
+    motion_controls(ui, scene, actions);
     if let Some(count) = &mut scene.crowd {
         ui.horizontal(|ui| {
             ui.label("Characters");
@@ -255,6 +265,56 @@ fn generated_scene_controls(
         .checkbox(&mut scene.explicit, "Stored strands (explicit baseline)")
         .on_hover_text("Generate every strand once and only draw them each frame, as engines that store grooms do (no animation).")
         .changed();
+}
+
+/// The motion *play* simulates, a reset and a shake.
+fn motion_controls(
+    ui: &mut egui::Ui,
+    scene: &mut super::url::SceneControls,
+    actions: &mut Actions,
+) {
+    use crate::dynamics::HeadMotion;
+    ui.horizontal(|ui| {
+        ui.label("Motion").on_hover_text(
+            "What play simulates: the hair mesh's dynamics (the look's Dynamics section) as the head moves. Ctrl-drag (or ⌘-drag) on the hair pulls the head; the hair follows.",
+        );
+        egui::ComboBox::from_id_salt("hairmesh-motion")
+            .selected_text(scene.motion.name())
+            .show_ui(ui, |ui| {
+                for motion in HeadMotion::ALL {
+                    let hint = match motion {
+                        HeadMotion::Still => "The head holds still.",
+                        HeadMotion::Turn => "A turn of 90 degrees in half a second, then held.",
+                        HeadMotion::Nod => "Nodding, a nod a second.",
+                        HeadMotion::Walk => "Walking, drawn in place: the camera follows.",
+                        HeadMotion::Wind => "The head still in a gust of wind every 2 s.",
+                    };
+                    if ui
+                        .selectable_value(&mut scene.motion, motion, motion.name())
+                        .on_hover_text(hint)
+                        .clicked()
+                    {
+                        scene.animate = true;
+                        actions.reset_motion = true;
+                    }
+                }
+            });
+        if ui
+            .button("reset")
+            .on_hover_text("Back to rest: the motion starts again.")
+            .clicked()
+        {
+            actions.reset_motion = true;
+        }
+        if ui
+            .button("shake")
+            .on_hover_text("Shake the head side to side: the hair flies and settles.")
+            .clicked()
+        {
+            scene.animate = true;
+            actions.shake = true;
+        }
+    });
 }
 
 fn light_controls(ui: &mut egui::Ui, scene: &mut super::url::SceneControls, actions: &mut Actions) {
@@ -523,6 +583,12 @@ pub fn stats_lines(stats: &Stats) -> Vec<String> {
         format!("{} vertices", stats.vertices),
         format!("{} draws/pass", stats.draws),
     ];
+    if let Some(ms) = stats.simulation_ms {
+        lines.push(format!("{ms:.1} ms/simulation"));
+        if stats.simulation_slowed {
+            lines.push("slow motion (over budget)".into());
+        }
+    }
     match stats.detail {
         Some(Detail::Preview) => lines.push("preview detail (full when still)".into()),
         Some(Detail::Full) => lines.push("full detail".into()),

@@ -8,11 +8,12 @@
 //! or malformed pairs are skipped with a notice and the rest still applies.
 //! Page options are not part of the look: `embed=1` (only the canvas),
 //! `scene=crowd` with `characters=N`, `lod=0`, `lod_pixels=α`,
-//! `animate=1`, `explicit=1`, `light=YAW,PITCH`, `lighting=sun-sky` and
+//! `animate=1`, `motion=turn`, `explicit=1`, `light=YAW,PITCH`, `lighting=sun-sky` and
 //! `view=standard` (see [`SceneControls`]); only those that
 //! differ from the defaults are written.
 
 use crate::camera::LightDirection;
+use crate::dynamics::HeadMotion;
 use crate::hairmesh::builtin;
 use crate::lighting::{Lighting, LightingRig, ViewTransform};
 use crate::preset::keys::{self, Kind};
@@ -34,7 +35,7 @@ pub enum PageOptionError {
     #[error("ignored light={value}: {message}")]
     Light { value: String, message: String },
     #[error("ignored {key}={value}: {message}")]
-    Lighting {
+    Value {
         key: &'static str,
         value: String,
         message: String,
@@ -50,14 +51,21 @@ pub struct SceneControls {
     pub lod: bool,
     /// LOD's α in pixels.
     pub lod_pixels: f32,
-    /// Playing (head turn and sway); paused when false.
+    /// Playing (the dynamics through `motion`, or where the look's
+    /// dynamics are off the scripted head turn and sway); paused when false.
     pub animate: bool,
+    /// The motion *play* simulates.
+    pub motion: HeadMotion,
     pub explicit: bool,
     /// Where the key light comes from.
     pub light: LightDirection,
     /// The lighting rig and view transform.
     pub lighting: Lighting,
 }
+
+/// The motion *play* starts with: walking (drawn in place) keeps the hair
+/// moving for as long as it plays.
+pub const DEFAULT_MOTION: HeadMotion = HeadMotion::Walk;
 
 /// Characters a crowd gets when none is asked for, and the most a page asks for.
 pub const DEFAULT_CROWD: u32 = 100;
@@ -70,6 +78,7 @@ impl Default for SceneControls {
             lod: true,
             lod_pixels: crate::lod::DEFAULT_LOD_PIXELS,
             animate: false,
+            motion: DEFAULT_MOTION,
             explicit: false,
             light: LightDirection::default(),
             lighting: Lighting::default(),
@@ -78,13 +87,14 @@ impl Default for SceneControls {
 }
 
 /// Keys of page options (everything else in a hash is the look).
-pub const PAGE_KEYS: [&str; 10] = [
+pub const PAGE_KEYS: [&str; 11] = [
     "embed",
     "scene",
     "characters",
     "lod",
     "lod_pixels",
     "animate",
+    "motion",
     "explicit",
     "light",
     "lighting",
@@ -110,6 +120,9 @@ impl SceneControls {
         if self.animate {
             pairs.push("animate=1".into());
         }
+        if self.motion != default.motion {
+            pairs.push(format!("motion={}", self.motion.name()));
+        }
         if self.explicit {
             pairs.push("explicit=1".into());
         }
@@ -128,7 +141,7 @@ impl SceneControls {
     /// Applies one page pair; an error names what is wrong.
     fn apply(&mut self, key: &str, value: &str) -> Result<(), PageOptionError> {
         let lighting = |key: &'static str| {
-            move |e: crate::camera::ArgumentError| PageOptionError::Lighting {
+            move |e: crate::camera::ArgumentError| PageOptionError::Value {
                 key,
                 value: crate::preset::echoed(value),
                 message: e.to_string(),
@@ -160,6 +173,13 @@ impl SceneControls {
                 _ => return Err(PageOptionError::LodPixels(value.to_string())),
             },
             "animate" => self.animate = flag(value)?,
+            "motion" => {
+                self.motion = value.parse().map_err(|message| PageOptionError::Value {
+                    key: "motion",
+                    value: crate::preset::echoed(value),
+                    message,
+                })?
+            }
             "explicit" => self.explicit = flag(value)?,
             "light" => {
                 self.light = LightDirection::parse(value).map_err(|e| PageOptionError::Light {

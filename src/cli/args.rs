@@ -97,9 +97,14 @@ pub struct SceneArgs {
     /// LOD's α: a bundle this many pixels across gets all its strands.
     #[arg(long, default_value_t = crate::lod::DEFAULT_LOD_PIXELS, value_parser = parse_lod_pixels, allow_hyphen_values = true)]
     pub lod_pixels: f32,
-    /// Seconds into the animation (head turn and sway); 0 is at rest.
+    /// Seconds into the animation (the scripted head turn and sway, or with
+    /// --motion the simulated motion); 0 is at rest.
     #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_hyphen_values = true)]
     pub time: f32,
+    /// Simulate the hair (`hairmesh simulate`) through this motion from 0
+    /// to --time: still, turn, nod, walk (drawn in place) or wind.
+    #[arg(long)]
+    pub motion: Option<crate::dynamics::HeadMotion>,
     /// Where the key light comes from, YAW,PITCH in degrees: 0,0 is light
     /// from the front camera's position; yaw turns toward the character's
     /// left, pitch raises it.
@@ -142,7 +147,7 @@ impl SceneArgs {
             },
             frame: FrameOptions {
                 time: self.time,
-                motion: if self.time == 0.0 {
+                motion: if self.time == 0.0 || self.motion.is_some() {
                     Motion::STILL
                 } else {
                     Motion::DEFAULT
@@ -151,6 +156,7 @@ impl SceneArgs {
                     pixels: self.lod_pixels,
                 }),
             },
+            simulated: self.motion,
             mode: if self.explicit {
                 StrandMode::Explicit
             } else {

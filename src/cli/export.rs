@@ -40,12 +40,7 @@ pub fn simulated_mesh(
     match (time, motion) {
         (None, None) => Ok(mesh.clone()),
         (Some(time), Some(motion)) => {
-            super::simulate::check_timing(time, 60.0).map_err(|_| {
-                CliError::Usage(format!(
-                    "--time {time}: 0 to {} seconds",
-                    super::simulate::MAX_SECONDS
-                ))
-            })?;
+            super::simulate::check_moment(time)?;
             let run = crate::dynamics::Simulation::run(
                 mesh,
                 preset.dynamics,

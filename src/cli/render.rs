@@ -59,6 +59,14 @@ pub fn run(args: RenderArgs) -> Result<String, CliError> {
             "--up, --scale and --time-code describe a groom file: give it with --groom".into(),
         ));
     }
+    if scene.motion.is_some() {
+        if groom.groom.is_some() {
+            return Err(CliError::Usage(
+                "--motion moves a generated look's hair mesh, not a --groom".into(),
+            ));
+        }
+        super::simulate::check_moment(scene.time)?;
+    }
     let mut description = None;
     let image = match &groom.groom {
         Some(path) => {

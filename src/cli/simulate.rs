@@ -2,11 +2,12 @@
 //! motion (`crate::dynamics`), a report a frame; `hairmesh head`: the
 //! built-in head and shoulders as OBJ, so that others can check collisions.
 
-use super::args::LookArgs;
+use super::args::{parse_size, LookArgs};
 use super::error::CliError;
 use crate::dynamics::{FrameReport, HeadMotion, Simulation};
 use crate::formats::{self, StrandExport};
 use crate::generate::{generate, GeneratorInputs};
+use crate::headless::{parse_camera, CameraArg, Headless, RenderOptions};
 use clap::Args;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -27,13 +28,30 @@ pub struct SimulateArgs {
     /// Write the generated strands (.hair) every --every seconds into this folder.
     #[arg(long)]
     strands: Option<PathBuf>,
-    /// Seconds between --strands snapshots.
+    /// Seconds between --strands snapshots and --frames pictures.
     #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     every: f32,
+    /// Write a picture (PNG) every --every seconds into this folder.
+    #[arg(long)]
+    frames: Option<PathBuf>,
+    /// Write the whole motion as an animated PNG (APNG), 15 pictures a second.
+    #[arg(long)]
+    animation: Option<PathBuf>,
+    /// Picture size of --frames and --animation, WIDTHxHEIGHT.
+    #[arg(long, default_value = "480x480", value_parser = parse_size, allow_hyphen_values = true)]
+    size: (u32, u32),
+    /// The camera of --frames and --animation (as `render --camera`).
+    #[arg(long, default_value = "three-quarter", value_parser = parse_camera, allow_hyphen_values = true)]
+    camera: CameraArg,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
 }
+
+/// Pictures a second of `simulate --animation`.
+const ANIMATION_FPS: u32 = 15;
+/// The most pictures `--frames` and `--animation` draw together.
+const MAX_PICTURES: usize = 2000;
 
 /// The longest simulation `simulate` runs, seconds.
 pub const MAX_SECONDS: f32 = 600.0;
@@ -53,6 +71,13 @@ pub fn check_timing(seconds: f32, fps: f32) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Checks `--time` of `render --motion` and `export --motion`: a moment
+/// of a simulation from rest.
+pub fn check_moment(time: f32) -> Result<(), CliError> {
+    check_timing(time, 60.0)
+        .map_err(|_| CliError::Usage(format!("--time {time}: 0 to {MAX_SECONDS} seconds")))
+}
+
 pub fn run(args: SimulateArgs) -> Result<String, CliError> {
     check_timing(args.seconds, args.fps)?;
     if !(args.every.is_finite() && args.every > 0.0) {
@@ -62,13 +87,23 @@ pub fn run(args: SimulateArgs) -> Result<String, CliError> {
         )));
     }
     let preset = args.look.resolve()?;
-    if let Some(dir) = &args.strands {
-        if !dir.is_dir() {
-            return Err(CliError::Usage(format!(
-                "--strands {}: not a folder",
-                dir.display()
-            )));
+    for (option, dir) in [("--strands", &args.strands), ("--frames", &args.frames)] {
+        if let Some(dir) = dir {
+            if !dir.is_dir() {
+                return Err(CliError::Usage(format!(
+                    "{option} {}: not a folder",
+                    dir.display()
+                )));
+            }
         }
+    }
+    if let Some(path) = &args.animation {
+        crate::files::check_output(
+            "--animation",
+            path,
+            &["png"],
+            &args.look.input_files(&preset),
+        )?;
     }
     let mesh = formats::preset_hair_mesh(&preset)?;
     let every = (args.every * args.fps).round().max(1.0) as u64;
@@ -95,6 +130,7 @@ pub fn run(args: SimulateArgs) -> Result<String, CliError> {
     if let Some(e) = failed {
         return Err(e);
     }
+    draw_pictures(&args, &preset)?;
     let summary = Summary::of(&reports);
     if args.json {
         let json = serde_json::json!({
@@ -141,6 +177,68 @@ pub fn run(args: SimulateArgs) -> Result<String, CliError> {
         summary.most_inverted_prisms
     );
     Ok(out)
+}
+
+/// `--frames` and `--animation`: the look simulated through the motion
+/// again, scene by scene (`crate::dynamics::scene`, 60 steps a second,
+/// the walk drawn in place), drawn headless at the moments they show.
+fn draw_pictures(args: &SimulateArgs, preset: &crate::preset::Preset) -> Result<(), CliError> {
+    if args.frames.is_none() && args.animation.is_none() {
+        return Ok(());
+    }
+    // Moments in 60 Hz steps, so that both outputs share the pictures
+    // they have in common.
+    let steps_per = |seconds: f32| ((seconds * 60.0).round() as u64).max(1);
+    let last = (args.seconds * 60.0).round() as u64;
+    let frame_every = steps_per(args.every);
+    let animation_every = steps_per(1.0 / ANIMATION_FPS as f32);
+    let wanted = |step: u64| {
+        (args.frames.is_some() && step.is_multiple_of(frame_every))
+            || (args.animation.is_some() && step.is_multiple_of(animation_every))
+    };
+    let steps: Vec<u64> = (0..=last).filter(|&s| wanted(s)).collect();
+    if steps.len() > MAX_PICTURES {
+        return Err(CliError::Usage(format!(
+            "{} pictures asked for: at most {MAX_PICTURES} (fewer --seconds, a longer --every)",
+            steps.len()
+        )));
+    }
+    let times: Vec<f32> = steps.iter().map(|&s| s as f32 / 60.0).collect();
+    let options = RenderOptions {
+        simulated: Some(args.motion),
+        frame: crate::gpu::FrameOptions {
+            lod: Some(crate::lod::LodSettings::default()),
+            ..RenderOptions::default().frame
+        },
+        ..RenderOptions::default()
+    };
+    let progress = super::progress::Progress::start(&format!("drawing {} pictures", steps.len()));
+    let mut animation = Vec::new();
+    let mut k = 0;
+    Headless::new()?.render_times(
+        preset,
+        args.size,
+        args.camera,
+        &options,
+        &times,
+        |_, image| {
+            let step = steps[k];
+            k += 1;
+            if let (Some(dir), true) = (&args.frames, step.is_multiple_of(frame_every)) {
+                let frame = (step as f64 / 60.0 * f64::from(args.fps)).round() as u64;
+                super::output::write_png(&dir.join(format!("frame-{frame:05}.png")), &image)?;
+            }
+            if args.animation.is_some() && step.is_multiple_of(animation_every) {
+                animation.push(image);
+            }
+            Ok::<(), CliError>(())
+        },
+    )?;
+    if let Some(path) = &args.animation {
+        progress.stage(&format!("writing {}", path.display()));
+        super::output::write_animated_png(path, &animation, (1000 / ANIMATION_FPS) as u16)?;
+    }
+    Ok(())
 }
 
 /// The worst of every frame.

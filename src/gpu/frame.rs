@@ -19,7 +19,7 @@ use crate::hairmesh::evaluate::HairMeshArrays;
 use crate::lod::{
     bundle_extents, plan_frame, BundleExtent, CharacterView, FramePlan, LodSettings, ViewInfo,
 };
-use crate::scene::{Motion, Scene};
+use crate::scene::{CharacterPose, Motion, Scene};
 
 /// How a frame is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,8 +54,12 @@ pub struct SceneFrame {
     pub data: SceneData,
     pub strands: GpuStrands,
     group: Option<wgpu::BindGroup>,
-    /// The pose uploaded last (time, motion) and its bundles' extents.
+    /// The scripted pose uploaded last (time, motion) and its bundles'
+    /// extents; a NaN time when the poses were given ([`SceneFrame::set_poses`]).
     pose: (f32, Motion),
+    /// The heads of the poses given from outside, which replace the
+    /// scripted motion until [`SceneFrame::clear_poses`].
+    given_heads: Option<Vec<glam::Affine3A>>,
     extents: Vec<Vec<BundleExtent>>,
     scalp_channels: Vec<u32>,
     pub stats: FrameStats,
@@ -106,12 +110,47 @@ impl SceneFrame {
             strands,
             group: None,
             pose: (0.0, Motion::STILL),
+            given_heads: None,
             extents,
             scalp_channels,
             scene,
             stats: FrameStats::default(),
             vertex_cap: u64::MAX,
         })
+    }
+
+    /// Poses the characters as `poses` say (one a character, world space:
+    /// the dynamics), instead of the scripted motion, until
+    /// [`SceneFrame::clear_poses`]. The explicit baseline's strands stay
+    /// where they were baked, so it ignores them.
+    pub fn set_poses(&mut self, ctx: &GpuContext, poses: &[CharacterPose]) {
+        if self.strands.mode == StrandMode::Explicit {
+            return;
+        }
+        for (i, pose) in poses.iter().enumerate().take(self.scene.characters.len()) {
+            self.data
+                .write_pose(ctx, i, &HairMeshArrays::new(&pose.mesh).vertices);
+            self.extents[i] = bundle_extents(&pose.mesh);
+        }
+        let mut heads: Vec<_> = (0..self.scene.characters.len())
+            .map(|i| self.scene.head_transform(i, 0.0, Motion::STILL))
+            .collect();
+        for (head, pose) in heads.iter_mut().zip(poses) {
+            *head = pose.head;
+        }
+        self.given_heads = Some(heads);
+        // No scripted pose is uploaded now: the next one is written again.
+        self.pose = (f32::NAN, Motion::STILL);
+    }
+
+    /// Back to the scripted motion of [`FrameOptions`] (the dynamics stopped).
+    pub fn clear_poses(&mut self) {
+        self.given_heads = None;
+    }
+
+    /// Whether the poses drawn are given ([`SceneFrame::set_poses`]).
+    pub fn poses_given(&self) -> bool {
+        self.given_heads.is_some()
     }
 
     /// Poses the hair meshes and heads, plans the frame and uploads the plan.
@@ -134,8 +173,9 @@ impl SceneFrame {
         } else {
             (options.time, motion)
         };
-        // Only a new pose moves the hair meshes (and their bundles).
-        if self.pose != pose {
+        // Only a new pose moves the hair meshes (and their bundles); given
+        // poses are already uploaded.
+        if self.given_heads.is_none() && self.pose != pose {
             for i in 0..self.scene.characters.len() {
                 let mesh = self.scene.posed_mesh(i, options.time, motion);
                 self.data
@@ -150,7 +190,11 @@ impl SceneFrame {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let model = glam::Mat4::from(self.scene.head_transform(i, options.time, motion));
+                let head = match &self.given_heads {
+                    Some(heads) => heads[i],
+                    None => self.scene.head_transform(i, options.time, motion),
+                };
+                let model = glam::Mat4::from(head);
                 HeadInstance::new(model, &c.preset.shading, self.scalp_channels[i])
             })
             .collect();

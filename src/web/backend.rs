@@ -15,7 +15,7 @@ use crate::gpu::{
     SceneFrame, StrandMode,
 };
 use crate::preset::Shading;
-use crate::scene::Scene;
+use crate::scene::{CharacterPose, Scene};
 use glam::Vec3;
 
 /// The hair is drawn into a plain (non-sRGB) texture with the shaders
@@ -80,6 +80,11 @@ pub(super) trait Backend {
     /// Caps the vertices the scene's next frames draw (LOD's α rises until
     /// a frame fits; `None`: no cap). The fallback draws its own budget.
     fn cap_vertices(&mut self, _cap: Option<u64>) {}
+
+    /// Poses the scene's characters from outside (the dynamics) until
+    /// `None` gives them back to the scripted motion. The fallback draws
+    /// the scene at rest.
+    fn set_poses(&mut self, _gpu: &GpuContext, _poses: Option<&[CharacterPose]>) {}
 
     /// Readies the next frame (poses and plans the scene).
     fn prepare(
@@ -232,6 +237,15 @@ impl Backend for WebGpuBackend {
     fn cap_vertices(&mut self, cap: Option<u64>) {
         if let Some(frame) = &mut self.frame {
             frame.cap_vertices(cap.unwrap_or(u64::MAX));
+        }
+    }
+
+    fn set_poses(&mut self, gpu: &GpuContext, poses: Option<&[CharacterPose]>) {
+        if let Some(frame) = &mut self.frame {
+            match poses {
+                Some(poses) => frame.set_poses(gpu, poses),
+                None => frame.clear_poses(),
+            }
         }
     }
 

@@ -14,6 +14,7 @@ use crate::app::downloads::{hair_mesh_file, DownloadKind, StrandJob};
 use crate::app::state::{Loaded, ViewerState};
 use crate::app::ui::{overlay, Actions, Framing, Stats};
 use crate::app::url::encode_page;
+use crate::dynamics::scene::{SceneDynamics, STEP_S};
 use crate::gpu::frame::scene_camera;
 use crate::gpu::groom::{groom_camera, groom_scene_bounds};
 use crate::gpu::{FrameOptions, GpuContext, RenderSettings, StrandMode};
@@ -44,6 +45,13 @@ struct SceneKey {
 /// the CPU reference in wasm, so that the page stays responsive.
 const DOWNLOAD_STRANDS_PER_FRAME: u32 = 4000;
 
+/// Milliseconds of a frame the dynamics may take: a crowd whose steps do
+/// not fit plays slower, evenly (see `crate::dynamics::scene`).
+const SIMULATION_BUDGET_MS: f64 = 12.0;
+/// How much of a held head's pull is left after each frame once the drag
+/// ends: the head eases back to its motion in a few tenths of a second.
+const HOLD_RELEASE_PER_FRAME: f32 = 0.85;
+
 pub(crate) struct Viewer {
     /// Where this viewer is on the page (its canvas, its look's home).
     page: Rc<Page>,
@@ -59,6 +67,20 @@ pub(crate) struct Viewer {
     dirty_frame: bool,
     /// Seconds of animation played, and the clock of the last frame.
     time: f32,
+    /// The hair in motion while the look's dynamics play, with the scene
+    /// build it simulates (see [`Viewer::step_dynamics`]).
+    dynamics: Option<(u32, SceneDynamics)>,
+    /// Scenes built so far: a new one restarts the dynamics.
+    scene_builds: u32,
+    /// Milliseconds the last frame's simulation took, and the running
+    /// cost of one character's step (for the frame's step budget).
+    simulation_ms: f64,
+    step_cost_ms: f64,
+    simulation_slowed: bool,
+    /// How a modifier-drag holds the heads turned (yaw and pitch about the
+    /// neck, degrees), and whether one is on.
+    hold: glam::Vec2,
+    holding: bool,
     last_ms: Option<f64>,
     last_hash: String,
     last_notice: Option<String>,
@@ -134,6 +156,13 @@ impl Viewer {
             dirty_scene: true,
             dirty_frame: true,
             time: 0.0,
+            dynamics: None,
+            scene_builds: 0,
+            simulation_ms: 0.0,
+            step_cost_ms: 1.0,
+            simulation_slowed: false,
+            hold: glam::Vec2::ZERO,
+            holding: false,
             last_ms: None,
             last_hash: String::new(),
             last_notice: Some(String::new()),
@@ -193,6 +222,7 @@ impl Viewer {
         match built {
             Ok(()) => {
                 self.scene_key = Some(key);
+                self.scene_builds += 1;
                 self.invalidate();
             }
             Err(e) => self.state.notice = Some(e),
@@ -417,6 +447,74 @@ impl Viewer {
         })
     }
 
+    /// Whether play runs the dynamics: the look's are on, a generated
+    /// scene drawn on the fly (a groom, the stored strands and the WebGL2
+    /// fallback stand still or sway).
+    fn dynamics_on(&self) -> bool {
+        self.state.preset.dynamics.enabled
+            && !self.state.scene.explicit
+            && self.state.groom.is_none()
+            && !self.backend.is_fallback()
+    }
+
+    /// Steps the dynamics up to the clock within the frame's budget and
+    /// poses the scene from them; hands the scene back to the scripted
+    /// motion when they are off. A new scene, motion or reset starts them
+    /// from rest.
+    fn step_dynamics(&mut self) {
+        let on = self.dynamics_on() && (self.state.scene.animate || self.dynamics.is_some());
+        let Some(scene) = self.backend.scene().filter(|_| on) else {
+            if self.dynamics.take().is_some() {
+                self.backend.set_poses(&self.gpu, None);
+            }
+            return;
+        };
+        let motion = self.state.scene.motion;
+        let current = self
+            .dynamics
+            .as_ref()
+            .map(|(build, d)| (*build, d.motion()));
+        if current != Some((self.scene_builds, motion)) {
+            self.dynamics = Some((self.scene_builds, SceneDynamics::new(scene, motion)));
+            self.time = 0.0;
+        }
+        let Some((_, dynamics)) = &mut self.dynamics else {
+            return;
+        };
+        dynamics.hold(self.hold);
+        if !self.holding {
+            self.hold *= HOLD_RELEASE_PER_FRAME;
+            if self.hold.length() < 0.05 {
+                self.hold = glam::Vec3::ZERO;
+            }
+        }
+        if self.state.scene.animate {
+            let start = page::now_ms();
+            let budget = (SIMULATION_BUDGET_MS / self.step_cost_ms).floor().max(1.0) as u64;
+            let taken = dynamics.advance_to(self.time, budget);
+            self.simulation_ms = page::now_ms() - start;
+            if taken > 0 {
+                let cost = self.simulation_ms / taken as f64;
+                self.step_cost_ms = 0.8 * self.step_cost_ms + 0.2 * cost.max(0.01);
+            }
+            // The clock never runs ahead of the character furthest behind:
+            // over budget, the motion slows down instead of jumping.
+            self.simulation_slowed = dynamics.time() + STEP_S < self.time;
+            self.time = self.time.min(dynamics.time() + STEP_S);
+        }
+        let poses = dynamics.poses();
+        self.backend.set_poses(&self.gpu, Some(&poses));
+    }
+
+    /// Starts the motion again from rest.
+    fn reset_motion(&mut self) {
+        if self.dynamics.take().is_some() {
+            self.backend.set_poses(&self.gpu, None);
+        }
+        self.time = 0.0;
+        self.invalidate();
+    }
+
     fn frame_options(&self) -> FrameOptions {
         let scene = &self.state.scene;
         FrameOptions {
@@ -534,6 +632,7 @@ impl Viewer {
             self.detail.next(start)
         };
         self.backend.cap_vertices(self.detail.vertex_cap(detail));
+        self.step_dynamics();
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         if let Err(e) = self.backend.prepare(&self.gpu, &settings, &options) {
             self.state.notice = Some(e.to_string());
@@ -571,7 +670,30 @@ impl Viewer {
         }
     }
 
+    /// Ctrl- (or ⌘-) drag turns the heads while the dynamics play (the
+    /// hair follows, and the head eases back when let go); true when it
+    /// did (the camera stays).
+    fn handle_hold_input(&mut self, ui: &egui::Ui, response: &egui::Response) -> bool {
+        let pulling = response.dragged() && ui.input(|i| i.modifiers.command);
+        let playing = self.dynamics.is_some() && self.state.scene.animate;
+        self.holding = pulling && playing;
+        if !self.holding {
+            return false;
+        }
+        // The head turns toward the pointer: across the canvas's height
+        // is 120 degrees.
+        let degrees_per_point = 120.0 / response.rect.height().max(1.0);
+        let delta = response.drag_delta() * degrees_per_point;
+        let limit = crate::dynamics::scene::MAX_HOLD_DEGREES;
+        self.hold = (self.hold + glam::Vec2::new(delta.x, delta.y))
+            .clamp(glam::Vec2::splat(-limit), glam::Vec2::splat(limit));
+        true
+    }
+
     fn handle_camera_input(&mut self, ui: &egui::Ui, response: &egui::Response) {
+        if self.handle_hold_input(ui, response) {
+            return;
+        }
         let view = &mut self.state.view;
         let delta = response.drag_delta();
         let panning = response.dragged_by(egui::PointerButton::Secondary)
@@ -629,6 +751,8 @@ impl Viewer {
             fallback: self.backend.is_fallback(),
             detail: self.detail.drawn().filter(|_| self.detail.adaptive()),
             full_vertex_cap: self.detail.vertex_cap(Detail::Full),
+            simulation_ms: self.dynamics.as_ref().map(|_| self.simulation_ms as f32),
+            simulation_slowed: self.simulation_slowed,
         }
     }
 
@@ -674,6 +798,15 @@ impl Viewer {
         }
         if let Some(kind) = actions.download {
             self.download(kind);
+        }
+        if actions.reset_motion {
+            self.reset_motion();
+        }
+        if actions.shake {
+            if let Some((_, dynamics)) = &mut self.dynamics {
+                dynamics.shake();
+            }
+            self.invalidate();
         }
         if actions.view_changed {
             self.invalidate();

@@ -382,3 +382,53 @@ pub fn bench_reports_json() -> Result<(), Failed> {
     }
     Ok(())
 }
+
+/// `simulate --frames --animation` draws the motion: the pictures change
+/// as the head turns, the animation holds every fifteenth of a second, and
+/// `render --time T --motion M` draws simulate's picture at T, pixel for
+/// pixel (one simulation, however it is asked for).
+pub fn simulate_draws_the_motion_and_render_draws_its_moment() -> Result<(), Failed> {
+    let dir = super::scratch_dir("simulate-frames");
+    let look = ["--preset", "straight", "--set", "strands.count=1500"];
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hairmesh"))
+        .arg("simulate")
+        .args(look)
+        .args(["--motion", "turn", "--seconds", "0.5", "--every", "0.5"])
+        .args(["--size", "64x64", "--frames"])
+        .arg(&dir)
+        .arg("--animation")
+        .arg(dir.join("turn.png"))
+        .output()?;
+    if !out.status.success() {
+        return Err(format!("simulate failed: {}", String::from_utf8_lossy(&out.stderr)).into());
+    }
+    let at_rest = image::open(dir.join("frame-00000.png"))?.to_rgba8();
+    let turned = image::open(dir.join("frame-00030.png"))?.to_rgba8();
+    let changed = 255.0 * mean_difference(&at_rest, &turned);
+    if changed < 2.0 {
+        return Err(format!("the turn changes the picture by only {changed:.2}/255").into());
+    }
+    // 0 to 0.5 s at 15 pictures a second: 8 pictures, each 66 ms.
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(
+        dir.join("turn.png"),
+    )?));
+    let reader = decoder.read_info()?;
+    let control = reader
+        .info()
+        .animation_control
+        .ok_or("not an animated PNG")?;
+    if control.num_frames != 8 {
+        return Err(format!("{} pictures in the animation, not 8", control.num_frames).into());
+    }
+    let mut args: Vec<&str> = look.to_vec();
+    args.extend(["--time", "0.5", "--motion", "turn", "--size", "64x64"]);
+    let rendered = super::render_with_cli(&args, (64, 64))?;
+    if rendered != turned {
+        let off = 255.0 * mean_difference(&rendered, &turned);
+        return Err(
+            format!("render --time 0.5 --motion turn is {off:.3}/255 off simulate's").into(),
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(())
+}

@@ -26,8 +26,16 @@ use logos::Logos;
 use openusd::usda::token::Token;
 use std::collections::HashSet;
 
-/// The first problem in `text`, as "line L: what is wrong".
-pub fn check_text_layer(text: &str) -> Result<(), String> {
+/// What is wrong with a text layer, and where.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("line {line}: {message}")]
+pub struct TextLayerProblem {
+    pub line: usize,
+    pub message: String,
+}
+
+/// The first problem in `text`.
+pub fn check_text_layer(text: &str) -> Result<(), TextLayerProblem> {
     let mut scan = Scan::new(text);
     let mut lexer = Token::lexer(text);
     while let Some(token) = lexer.next() {
@@ -209,11 +217,14 @@ impl<'a> Scan<'a> {
         self.line_counted_to = offset;
     }
 
-    fn refuse(&self, message: String) -> Result<(), String> {
-        Err(format!("line {}: {message}", self.line))
+    fn refuse(&self, message: String) -> Result<(), TextLayerProblem> {
+        Err(TextLayerProblem {
+            line: self.line,
+            message,
+        })
     }
 
-    fn token(&mut self, token: &Token, start: usize, end: usize) -> Result<(), String> {
+    fn token(&mut self, token: &Token, start: usize, end: usize) -> Result<(), TextLayerProblem> {
         if self.value.is_some() {
             self.value_token(token, start, end)?;
         }
@@ -312,7 +323,12 @@ impl<'a> Scan<'a> {
     }
 
     /// One token of the value being checked.
-    fn value_token(&mut self, token: &Token, start: usize, end: usize) -> Result<(), String> {
+    fn value_token(
+        &mut self,
+        token: &Token,
+        start: usize,
+        end: usize,
+    ) -> Result<(), TextLayerProblem> {
         let Some(value) = self.value.as_mut() else {
             return Ok(());
         };
@@ -402,8 +418,8 @@ impl<'a> Scan<'a> {
         Ok(())
     }
 
-    /// Brackets, metadata keys and variant selections.
-    fn frame_token(&mut self, token: &Token) -> Result<(), String> {
+    /// Opens and closes the frames of brackets.
+    fn bracket_token(&mut self, token: &Token) {
         let previous = self.previous;
         match token {
             Token::Punctuation('(') => {
@@ -433,6 +449,12 @@ impl<'a> Scan<'a> {
             }
             _ => {}
         }
+    }
+
+    /// Brackets, metadata keys and variant selections.
+    fn frame_token(&mut self, token: &Token) -> Result<(), TextLayerProblem> {
+        let previous = self.previous;
+        self.bracket_token(token);
         if !matches!(token, Token::Punctuation('=' | '{')) {
             self.variants_next = false;
         }
@@ -456,7 +478,10 @@ impl<'a> Scan<'a> {
                             } else {
                                 "one metadata block"
                             };
-                            return Err(format!("line {line}: {key} is given twice in {block}"));
+                            return Err(TextLayerProblem {
+                                line,
+                                message: format!("{key} is given twice in {block}"),
+                            });
                         }
                         if *layer && NUMERIC_LAYER_METADATA.contains(&key.as_str()) {
                             self.value = Some(Value {
@@ -490,9 +515,12 @@ impl<'a> Scan<'a> {
                         && is_type_name(type_name)
                         && *type_name != "string"
                     {
-                        return Err(format!(
-                            "line {line}: a variant selection is typed {type_name}: a selection is a string (string set = \"variant\")"
-                        ));
+                        return Err(TextLayerProblem {
+                            line,
+                            message: format!(
+                                "a variant selection is typed {type_name}: a selection is a string (string set = \"variant\")"
+                            ),
+                        });
                     }
                 }
             }
@@ -599,7 +627,11 @@ mod tests {
             ),
         ];
         for (text, expected) in cases {
-            assert_eq!(check_text_layer(&text), Err(expected.to_string()), "{text}");
+            assert_eq!(
+                check_text_layer(&text).map_err(|e| e.to_string()),
+                Err(expected.to_string()),
+                "{text}"
+            );
         }
     }
 }
