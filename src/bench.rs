@@ -13,6 +13,10 @@
 //! (`timer` says which). The scene is still (no animation) so that both
 //! modes draw the same picture; on the fly still regenerates every strand
 //! every frame.
+//!
+//! Beside them, the dynamics (`crate::dynamics::scene`): the CPU time of
+//! one 60 Hz step of every character of each crowd walking, and its share
+//! of a frame that also generates and draws that crowd (on the fly, LOD).
 
 use crate::generate::GeneratorInputs;
 use crate::gpu::frame::scene_camera;
@@ -127,6 +131,20 @@ pub struct CaseSpread {
     pub frame: Spread,
 }
 
+/// The dynamics of one crowd (`crate::dynamics::scene`, on the CPU): the
+/// median 60 Hz step of every character walking, and its share of a frame
+/// that also generates and draws the crowd on the fly with LOD.
+#[derive(Clone, Debug, Serialize)]
+pub struct SimulationCase {
+    pub characters: u32,
+    /// Simulated hair mesh vertices in all.
+    pub particles: u64,
+    pub step_ms: Spread,
+    /// step / (step + the on-the-fly LOD frame of this crowd), when that
+    /// frame was measured.
+    pub share_of_frame: Option<f64>,
+}
+
 /// A case that could not run here, and why.
 #[derive(Clone, Debug, Serialize)]
 pub struct Skipped {
@@ -151,6 +169,9 @@ pub struct Report {
     pub write_limit_ms: Option<f64>,
     pub cases: Vec<Case>,
     pub skipped: Vec<Skipped>,
+    /// Substeps of each simulated step (the preset's).
+    pub substeps: u32,
+    pub simulation: Vec<SimulationCase>,
 }
 
 /// `--quick`: lavapipe sets up every ribbon triangle on the CPU, so a run
@@ -273,8 +294,10 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
 
     let mut cases = Vec::new();
     let mut skipped = Vec::new();
+    let mut simulation = Vec::new();
     for &characters in &args.characters {
         let scene = Scene::crowd(characters, &config.preset)?;
+        simulation.push(measure_simulation(&scene, config.frames));
         for lod in [false, true] {
             for mode in [StrandMode::OnTheFly, StrandMode::Explicit] {
                 match measure_case(
@@ -318,9 +341,48 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
         hair_mesh_bytes: one.hair_mesh_bytes,
         explicit_bytes: GpuStrands::stored_bytes(&one),
         write_limit_ms,
+        substeps: config.preset.dynamics.substeps,
+        simulation: with_shares(simulation, &cases),
         cases,
         skipped,
     })
+}
+
+/// Times `frames` 60 Hz steps of `scene` walking, after one untimed step.
+fn measure_simulation(scene: &Scene, frames: u32) -> SimulationCase {
+    use crate::dynamics::scene::{SceneDynamics, STEP_S};
+    let mut dynamics = SceneDynamics::new(scene, crate::dynamics::HeadMotion::Walk);
+    let mut step = 1u64;
+    dynamics.advance_to(STEP_S, u64::MAX);
+    let samples: Vec<f64> = (0..frames)
+        .map(|_| {
+            step += 1;
+            let start = Instant::now();
+            dynamics.advance_to(step as f32 * STEP_S, u64::MAX);
+            elapsed_ms(start)
+        })
+        .collect();
+    SimulationCase {
+        characters: scene.characters.len() as u32,
+        particles: scene
+            .characters
+            .iter()
+            .map(|c| c.mesh.vertex_count() as u64)
+            .sum(),
+        step_ms: Spread::of(&samples),
+        share_of_frame: None,
+    }
+}
+
+/// Each simulation's share of its crowd's on-the-fly LOD frame.
+fn with_shares(mut simulation: Vec<SimulationCase>, cases: &[Case]) -> Vec<SimulationCase> {
+    for s in &mut simulation {
+        let frame = cases
+            .iter()
+            .find(|c| c.characters == s.characters && c.lod && c.mode == "on_the_fly");
+        s.share_of_frame = frame.map(|c| s.step_ms.median / (s.step_ms.median + c.frame_ms));
+    }
+    simulation
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -534,6 +596,29 @@ fn table(report: &Report) -> String {
             if s.lod { "on" } else { "off" },
             s.mode,
             s.reason
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nsimulation (CPU, one thread): a 60 Hz step of {} substeps, every character walking",
+        report.substeps
+    );
+    let _ = writeln!(
+        out,
+        "{:>5} {:>9} {:>24} {:>28}",
+        "chars", "particles", "step ms", "share of an LOD frame"
+    );
+    for s in &report.simulation {
+        let share = s
+            .share_of_frame
+            .map_or("not measured".to_string(), |f| format!("{:.1}%", 100.0 * f));
+        let _ = writeln!(
+            out,
+            "{:>5} {:>9} {:>24} {:>28}",
+            s.characters,
+            s.particles,
+            cell(&s.step_ms),
+            share
         );
     }
     out

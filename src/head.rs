@@ -13,11 +13,31 @@ const NECK_TOP: Vec3 = Vec3::new(0.0, -4.0, -1.6);
 const NECK_BOTTOM: Vec3 = Vec3::new(0.0, -27.0, -2.8);
 const NECK_RADIUS: f32 = 5.4;
 
+/// A direction's angles from an axis: yaw (atan2 of x over the axis's
+/// component) and pitch (asin of y), radians. Computed once per direction
+/// and shared by every feature on that axis: the collisions of the
+/// dynamics ask for the head's radius every substep of every particle.
+#[derive(Clone, Copy)]
+struct Angles {
+    yaw: f32,
+    pitch: f32,
+}
+
+impl Angles {
+    /// The angles of `d` about +z (yaw toward +x).
+    fn of(d: Vec3) -> Angles {
+        Angles {
+            yaw: d.x.atan2(d.z),
+            pitch: d.y.clamp(-1.0, 1.0).asin(),
+        }
+    }
+}
+
 /// A face feature: an elliptical bump at (`yaw`, `pitch`) radians from the
 /// face's axis (+z; yaw toward +x), `width` across and `tall` high (both
-/// angular radii), tilted by `roll`.
-fn feature(d: Vec3, yaw: f32, pitch: f32, width: f32, tall: f32, roll: f32, height: f32) -> f32 {
-    let (dyaw, dpitch) = (d.x.atan2(d.z) - yaw, d.y.clamp(-1.0, 1.0).asin() - pitch);
+/// angular radii), tilted by `roll`; `d` is the direction's [`Angles`].
+fn feature(d: Angles, yaw: f32, pitch: f32, width: f32, tall: f32, roll: f32, height: f32) -> f32 {
+    let (dyaw, dpitch) = (d.yaw - yaw, d.pitch - pitch);
     let (s, c) = roll.sin_cos();
     let (across, up) = (c * dyaw + s * dpitch, -s * dyaw + c * dpitch);
     let q = (across / width).powi(2) + (up / tall).powi(2);
@@ -37,9 +57,10 @@ fn face_relief(d: Vec3) -> f32 {
     if d.z < -0.2 {
         return 0.0;
     }
-    let mirrored = Vec3::new(d.x.abs(), d.y, d.z);
+    let mirrored = Angles::of(Vec3::new(d.x.abs(), d.y, d.z));
+    let direct = Angles::of(d);
     let m = |yaw, pitch, w, t, roll, h| feature(mirrored, yaw, pitch, w, t, roll, h);
-    let c = |yaw, pitch, w, t, h| feature(d, yaw, pitch, w, t, 0.0, h);
+    let c = |yaw, pitch, w, t, h| feature(direct, yaw, pitch, w, t, 0.0, h);
     // Nose: a bridge from the brow down to a rounded tip, small wings.
     c(0.0, -0.04, 0.065, 0.16, 1.3)
         + c(0.0, -0.17, 0.085, 0.075, 1.9)
@@ -79,8 +100,9 @@ pub fn head_radius(d: Vec3) -> f32 {
     let ear = |side: f32| {
         let e = Vec3::new(side * d.x, d.y, d.z);
         // A shell taller than wide, tilted back, with its rim.
-        feature(Vec3::new(-e.z, e.y, e.x), 0.08, -0.02, 0.09, 0.2, 0.25, 1.6)
-            + feature(Vec3::new(-e.z, e.y, e.x), 0.12, 0.0, 0.05, 0.16, 0.25, 0.4)
+        let angles = Angles::of(Vec3::new(-e.z, e.y, e.x));
+        feature(angles, 0.08, -0.02, 0.09, 0.2, 0.25, 1.6)
+            + feature(angles, 0.12, 0.0, 0.05, 0.16, 0.25, 0.4)
     };
     skull + face_relief(d) + ear(1.0) + ear(-1.0)
 }

@@ -325,3 +325,66 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
     }
 }
+
+/// A turn of `name`: the tips' lag (degrees) every frame for `seconds`,
+/// and the kinetic energy at the end over its peak.
+fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64) {
+    let (preset, mesh) = look(name);
+    let mut lags = Vec::new();
+    let mut peak = 0.0f64;
+    let run = Simulation::run(
+        &mesh,
+        preset.dynamics,
+        HeadMotion::Turn,
+        seconds,
+        FPS,
+        |frame, sim| {
+            let (_, head) = HeadMotion::Turn.at(frame as f32 / FPS);
+            lags.push(tip_lag(&mesh, &sim.mesh(), head));
+            peak = peak.max(sim.report().kinetic_energy);
+        },
+    );
+    (lags, run.report().kinetic_energy / peak)
+}
+
+/// Seconds from the end of the turn (0.5 s) to the tips' first swing past
+/// the turned pose and back: the swing's period.
+fn swing_period(lags: &[f32]) -> f32 {
+    let held = (0.5 * FPS) as usize;
+    let crossings: Vec<usize> = (held + 1..lags.len())
+        .filter(|&i| lags[i - 1].signum() != lags[i].signum())
+        .collect();
+    match crossings.as_slice() {
+        [first, _, third, ..] => (third - first) as f32 / FPS,
+        _ => f32::INFINITY,
+    }
+}
+
+/// Every built-in look moves like its hair type (the `dynamics` of its
+/// preset): long straight hair and the ponytail swing (a lag of 10
+/// degrees or more as the head ends its turn, a slow swing), coils and
+/// the afro hold their shape and bounce back fast (less lag, a shorter
+/// swing), and every look settles (under 1% of its peak energy by 4 s).
+#[test]
+fn every_look_moves_like_its_hair_type() {
+    let mut measured = Vec::new();
+    for (name, _) in hairmesh::preset::builtin_presets() {
+        let (lags, energy) = turn_lags(name, 4.0);
+        let (lag, period) = (lags[(0.5 * FPS) as usize], swing_period(&lags));
+        println!("{name}: lag {lag:.1} degrees at 0.5 s, swing {period:.2} s, energy at 4 s {energy:.1e} of its peak");
+        assert!(energy < 0.01, "{name}: {energy} of its peak energy at 4 s");
+        measured.push((name, lag, period));
+    }
+    let of = |name: &str| *measured.iter().find(|m| m.0 == name).unwrap();
+    for swinging in ["straight", "ponytail"] {
+        let (_, lag, period) = of(swinging);
+        assert!(lag >= 10.0, "{swinging} lags {lag} degrees");
+        for springy in ["coily", "afro"] {
+            let (_, spring_lag, spring_period) = of(springy);
+            assert!(
+                spring_lag < lag && spring_period < period,
+                "{springy} (lag {spring_lag}, swing {spring_period} s) against {swinging} (lag {lag}, swing {period} s)"
+            );
+        }
+    }
+}

@@ -110,6 +110,21 @@ function hairPlacement(png, [bx, by, bw, bh]) {
   return { meanX: sumX / Math.max(count, 1), insideShare: inside / Math.max(count, 1) };
 }
 
+// The mean difference (0-255) of two screenshots over the pixels that are
+// hair in either: the overlay's changing figures are not hair.
+function hairDifference(a, b) {
+  if (!a || !b) return 0;
+  const [x, y] = [PNG.sync.read(a), PNG.sync.read(b)];
+  if (x.width !== y.width || x.height !== y.height) return 0;
+  let sum = 0, count = 0;
+  for (let i = 0; i < x.data.length; i += 4) {
+    if (!isHair(x.data, i) && !isHair(y.data, i)) continue;
+    count++;
+    for (let k = 0; k < 3; k++) sum += Math.abs(x.data[i + k] - y.data[i + k]);
+  }
+  return sum / Math.max(3 * count, 1);
+}
+
 // Order-independent deep equality of two JSON values.
 const canonical = (value) =>
   Array.isArray(value) ? value.map(canonical)
@@ -311,21 +326,44 @@ try {
   }
 
   // 5. A crowd from the URL: one dispatch and a few draws for every
-  // character, LOD on, and the animation playing (frames keep coming and
-  // its clock advances).
-  await page.goto(`${base}/index.html#preset=wavy&strands.count=300&scene=crowd&characters=12&animate=1`);
+  // character, LOD on, and play simulating the walk: its clock advances,
+  // the hair moves between frames; a lost device restarts the simulation.
+  await page.goto(`${base}/index.html#preset=wavy&strands.count=300&scene=crowd&characters=12&animate=1&motion=walk`);
   await page.reload();
   if (await waitReady(page, "crowd")) {
     const first = await page.evaluate(() => window.hairmesh.stats());
-    // SwiftShader draws a frame every few seconds here: wait for the next ones.
-    await page.waitForFunction((t) => window.hairmesh.stats().time > t, first.time, { timeout: 120_000 }).catch(() => {});
+    const shotBefore = await screenshot(page, "the crowd walking");
+    const simTime = (stats) => stats?.simulation?.time ?? 0;
+    // SwiftShader draws a frame every few seconds here: wait for the next
+    // ones, until the walk has moved on a tenth of a second.
+    const t0 = simTime(await page.evaluate(() => window.hairmesh.stats()));
+    await page.waitForFunction((t) => (window.hairmesh.stats().simulation?.time ?? 0) > t + 0.1, t0, { timeout: 180_000 }).catch(() => {});
     const later = await page.evaluate(() => window.hairmesh.stats());
+    const shotAfter = await screenshot(page, "the crowd walking, later");
     check(first.characters === 12, `the crowd has 12 characters (${first.characters})`);
     check(first.dispatches === 1 && first.draws_per_pass >= 1 && first.draws_per_pass <= 8
       && first.hair_draws === 3 * first.draws_per_pass && first.head_draws === 2,
       `the crowd is one dispatch, ${first.hair_draws} hair draws and ${first.head_draws} head draws`);
-    check(later.time > first.time, `the animation plays (t = ${first.time?.toFixed(2)} s, then ${later.time?.toFixed(2)} s)`);
+    check(later.simulation?.motion === "walk" && simTime(later) > t0,
+      `play simulates the walk (t = ${t0.toFixed(3)} s, then ${simTime(later).toFixed(3)} s; ${later.simulation?.ms?.toFixed(1)} ms a frame)`);
+    const moved = hairDifference(shotBefore, shotAfter);
+    check(moved > 1, `the hair moves between frames (hair pixels ${moved.toFixed(1)}/255 apart)`);
     await saveArtifact(page, "the crowd", screenshotPath?.replace(/\.png$/, "-crowd.png"));
+    // A lost device: the same crowd on a new device, its walk from rest.
+    const beforeLoss = simTime(await page.evaluate(() => window.hairmesh.stats()));
+    await page.evaluate(() => window.hairmesh.loseDevice());
+    await page.waitForFunction(() => {
+      const canvas = document.querySelector("canvas");
+      return canvas?.dataset.state === "lost" || /device was lost/.test(canvas?.dataset.notice ?? "");
+    }, null, { timeout: 30_000, polling: 100 }).catch(() => {});
+    await page.waitForFunction(
+      () => document.querySelector("canvas").dataset.state !== "lost", null, { timeout: READY_TIMEOUT },
+    ).catch(() => {});
+    if (await waitReady(page, "the walking crowd after a lost device")) {
+      const restarted = await page.evaluate(() => window.hairmesh.stats());
+      check(restarted.characters === 12 && restarted.simulation?.motion === "walk" && simTime(restarted) < beforeLoss,
+        `the simulation restarts on the new device (t = ${beforeLoss.toFixed(3)} s before, ${simTime(restarted).toFixed(3)} s after)`);
+    }
   }
 
   // 6. The embedding example: three <hairmesh-viewer> elements on one

@@ -45,8 +45,9 @@ struct SceneKey {
 /// the CPU reference in wasm, so that the page stays responsive.
 const DOWNLOAD_STRANDS_PER_FRAME: u32 = 4000;
 
-/// Milliseconds of a frame the dynamics may take: a crowd whose steps do
-/// not fit plays slower, evenly (see `crate::dynamics::scene`).
+/// Milliseconds of a frame the dynamics may take (or half the last
+/// frame's GPU time, when more): a crowd whose steps do not fit plays
+/// slower, evenly (see `crate::dynamics::scene`).
 const SIMULATION_BUDGET_MS: f64 = 12.0;
 /// How much of a held head's pull is left after each frame once the drag
 /// ends: the head eases back to its motion in a few tenths of a second.
@@ -485,12 +486,16 @@ impl Viewer {
         if !self.holding {
             self.hold *= HOLD_RELEASE_PER_FRAME;
             if self.hold.length() < 0.05 {
-                self.hold = glam::Vec3::ZERO;
+                self.hold = glam::Vec2::ZERO;
             }
         }
         if self.state.scene.animate {
             let start = page::now_ms();
-            let budget = (SIMULATION_BUDGET_MS / self.step_cost_ms).floor().max(1.0) as u64;
+            // A slow adapter's frames leave the CPU waiting: the dynamics
+            // may take up to half a frame there.
+            let frame_ms = f64::from_bits(self.gpu_ms.load(Ordering::Relaxed));
+            let budget_ms = SIMULATION_BUDGET_MS.max(0.5 * frame_ms);
+            let budget = (budget_ms / self.step_cost_ms).floor().max(1.0) as u64;
             let taken = dynamics.advance_to(self.time, budget);
             self.simulation_ms = page::now_ms() - start;
             if taken > 0 {
@@ -653,6 +658,15 @@ impl Viewer {
             .map(|r| [r.left(), r.top(), r.width(), r.height()])
             .into();
         stats["finished"] = self.finished_json.clone();
+        stats["simulation"] = match &self.dynamics {
+            Some((_, dynamics)) => serde_json::json!({
+                "motion": dynamics.motion().name(),
+                "time": dynamics.time(),
+                "ms": self.simulation_ms,
+                "slowed": self.simulation_slowed,
+            }),
+            None => serde_json::Value::Null,
+        };
         self.page.set_stats_json(stats.to_string());
         self.stats_json = stats;
         true

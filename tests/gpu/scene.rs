@@ -357,6 +357,21 @@ pub fn bench_reports_json() -> Result<(), Failed> {
     if !report["write_limit_ms"].as_f64().is_some_and(|t| t > 0.0) {
         return Err("no write_limit_ms".into());
     }
+    let simulation = report["simulation"].as_array().ok_or("no simulation")?;
+    let particles: Vec<u64> = simulation
+        .iter()
+        .map(|s| s["particles"].as_u64().unwrap_or(0))
+        .collect();
+    if simulation.len() != 2 || particles[1] <= particles[0] || particles[0] == 0 {
+        return Err(format!("simulation cases {simulation:?}").into());
+    }
+    for s in simulation {
+        let share = s["share_of_frame"].as_f64().unwrap_or(-1.0);
+        if !s["step_ms"]["median"].as_f64().is_some_and(|t| t > 0.0) || !(0.0..1.0).contains(&share)
+        {
+            return Err(format!("malformed simulation case {s}").into());
+        }
+    }
     let cases = report["cases"].as_array().ok_or("no cases")?;
     if cases.len() != 8 {
         return Err(format!("{} cases, expected 2 crowds x 2 LOD x 2 modes", cases.len()).into());
