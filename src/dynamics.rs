@@ -49,12 +49,14 @@
 //! **Deterministic**: a fixed step, serial loops in a fixed order, f32
 //! arithmetic and no clock; the same inputs give the same bits.
 //!
-//! **Cost, measured**: on the CPU (this 2-core machine, the test profile at
-//! opt-level 2), 16 substeps of the `long` hair mesh's 1 600 particles take
-//! about 3 ms a 60 Hz step (`hairmesh simulate --motion walk --seconds 10`:
-//! 1.8 s for 600 steps): a character or a few in real time, not a crowd of
-//! 100 (which would need 18 s a second). A compute-shader twin is the way
-//! to crowds; it is not written yet.
+//! **Cost, measured** (`hairmesh bench --quick`, this 2-core machine, the
+//! debug build: the crate at opt-level 1): 1.14 ms a 60 Hz step of 16
+//! substeps for the wavy look's 360 particles, 134 ms for a crowd of 100
+//! (40 032 particles), about 0.2 µs a particle and substep: a character or
+//! a few in real time, not a crowd of 100 (8 s of CPU a second). A
+//! compute-shader twin is the way to crowds; it is not written yet, and
+//! the viewer plays crowds over its step budget in slow motion
+//! ([`scene::SceneDynamics::advance_to`]).
 
 pub mod scene;
 

@@ -82,6 +82,9 @@ pub(crate) struct Viewer {
     /// neck, degrees), and whether one is on.
     hold: glam::Vec2,
     holding: bool,
+    /// A shake asked for before the dynamics started (the press of
+    /// *shake* also starts play).
+    shake_pending: bool,
     last_ms: Option<f64>,
     last_hash: String,
     last_notice: Option<String>,
@@ -164,6 +167,7 @@ impl Viewer {
             simulation_slowed: false,
             hold: glam::Vec2::ZERO,
             holding: false,
+            shake_pending: false,
             last_ms: None,
             last_hash: String::new(),
             last_notice: Some(String::new()),
@@ -482,6 +486,9 @@ impl Viewer {
         let Some((_, dynamics)) = &mut self.dynamics else {
             return;
         };
+        if std::mem::take(&mut self.shake_pending) {
+            dynamics.shake();
+        }
         dynamics.hold(self.hold);
         if !self.holding {
             self.hold *= HOLD_RELEASE_PER_FRAME;
@@ -817,9 +824,7 @@ impl Viewer {
             self.reset_motion();
         }
         if actions.shake {
-            if let Some((_, dynamics)) = &mut self.dynamics {
-                dynamics.shake();
-            }
+            self.shake_pending = true;
             self.invalidate();
         }
         if actions.view_changed {
