@@ -903,7 +903,7 @@ fn broken_hair_mesh_and_groom_files_get_one_clear_error_each() {
                 &usda_text[first_point..]
             )
             .into_bytes(),
-            "nan.usda: line 17 column 55: failed to parse USDA layer: tuple has too many elements (expected 3)",
+            "nan.usda: line 17: a point3f of points is (nan, ",
         ),
         (
             "nurbs.usda",
