@@ -239,7 +239,7 @@ fn walk(
             "purpose".to_string(),
         ];
         let mut authored = read_prim(&prim, &text, &order, options, &mut reading.notes)?;
-        let mut names = xform_ops(&authored);
+        let mut names = xform_ops(&authored, &text)?;
         if type_name == "BasisCurves" {
             names.extend(CURVE_ATTRIBUTES.iter().map(|n| n.to_string()));
         }
@@ -319,9 +319,12 @@ fn note_unrendered(
     }
 }
 
-/// The ops `xformOpOrder` names (without `!invert!`).
-fn xform_ops(prim: &Prim) -> Vec<String> {
-    match prim.attribute("xformOpOrder").map(|a| &a.value) {
+/// The ops `xformOpOrder` names (without `!invert!`), each a property
+/// name: openusd 0.6 walks the parents of a malformed property path
+/// forever (`xformOp:rotate}YZ` hung the reader), so a name that is not
+/// one is refused before it is looked up.
+fn xform_ops(prim: &Prim, path: &str) -> Result<Vec<String>, GroomError> {
+    let ops: Vec<String> = match prim.attribute("xformOpOrder").map(|a| &a.value) {
         Some(Value::List(items)) => items
             .iter()
             .filter_map(|v| v.text())
@@ -329,7 +332,29 @@ fn xform_ops(prim: &Prim) -> Vec<String> {
             .filter(|op| op != "!resetXformStack!")
             .collect(),
         _ => Vec::new(),
+    };
+    if let Some(bad) = ops.iter().find(|op| !is_xform_op_name(op)) {
+        return Err(format!(
+            "{path}: xformOpOrder names {}, which is not a transform op's name (xformOp:KIND[:SUFFIX], each part letters, digits and _)",
+            crate::preset::echoed(&format!("{bad:?}"))
+        )
+        .into());
     }
+    Ok(ops)
+}
+
+/// Whether `name` is `xformOp:` and identifiers joined by `:`.
+fn is_xform_op_name(name: &str) -> bool {
+    let Some(rest) = name.strip_prefix("xformOp:") else {
+        return false;
+    };
+    rest.split(':').all(|part| {
+        let mut chars = part.chars();
+        chars
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    })
 }
 
 /// The named attributes of `prim` that are authored, at the time code read.

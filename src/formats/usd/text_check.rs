@@ -195,6 +195,9 @@ struct Scan<'a> {
     /// `variants` was the metadata key committed last: its `{` holds
     /// selections.
     variants_next: bool,
+    /// A prim specifier (`def`, `over`, `class`) came last, maybe with its
+    /// type name after it: the next string is the prim's name.
+    prim_name_next: bool,
 }
 
 impl<'a> Scan<'a> {
@@ -208,6 +211,7 @@ impl<'a> Scan<'a> {
             declaration: Declaration::None,
             value: None,
             variants_next: false,
+            prim_name_next: false,
         }
     }
 
@@ -225,6 +229,20 @@ impl<'a> Scan<'a> {
     }
 
     fn token(&mut self, token: &Token, start: usize, end: usize) -> Result<(), TextLayerProblem> {
+        self.prim_name_next = match token {
+            Token::Def | Token::Over | Token::Class => true,
+            Token::Identifier(_) | Token::NamespacedIdentifier(_) => self.prim_name_next,
+            Token::String(name) if self.prim_name_next => {
+                if !is_prim_name(name) {
+                    return self.refuse(format!(
+                        "the prim name {} is not a name (letters, digits and _, not starting with a digit)",
+                        crate::preset::echoed(&format!("{name:?}"))
+                    ));
+                }
+                false
+            }
+            _ => false,
+        };
         if self.value.is_some() {
             self.value_token(token, start, end)?;
         }
@@ -528,6 +546,18 @@ impl<'a> Scan<'a> {
         }
         Ok(())
     }
+}
+
+/// Whether `name` can name a prim: not empty, no leading digit, and of
+/// ASCII only letters, digits and `_` (USD's UTF-8 identifiers keep their
+/// other characters). openusd 0.6 overflows its stack on a prim named
+/// `characte}_0`.
+fn is_prim_name(name: &str) -> bool {
+    !name.is_empty()
+        && !name.starts_with(|c: char| c.is_ascii_digit())
+        && name
+            .chars()
+            .all(|c| !c.is_ascii() || c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// The text of a word-like token (an identifier or a keyword).
