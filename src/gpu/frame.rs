@@ -132,12 +132,12 @@ impl SceneFrame {
                 .write_pose(ctx, i, &HairMeshArrays::new(&pose.mesh).vertices);
             self.extents[i] = bundle_extents(&pose.mesh);
         }
-        let mut heads: Vec<_> = (0..self.scene.characters.len())
-            .map(|i| self.scene.head_transform(i, 0.0, Motion::STILL))
+        let heads = (0..self.scene.characters.len())
+            .map(|i| match poses.get(i) {
+                Some(pose) => pose.head,
+                None => self.scene.head_transform(i, 0.0, Motion::STILL),
+            })
             .collect();
-        for (head, pose) in heads.iter_mut().zip(poses) {
-            *head = pose.head;
-        }
         self.given_heads = Some(heads);
         // No scripted pose is uploaded now: the next one is written again.
         self.pose = (f32::NAN, Motion::STILL);
@@ -146,11 +146,6 @@ impl SceneFrame {
     /// Back to the scripted motion of [`FrameOptions`] (the dynamics stopped).
     pub fn clear_poses(&mut self) {
         self.given_heads = None;
-    }
-
-    /// Whether the poses drawn are given ([`SceneFrame::set_poses`]).
-    pub fn poses_given(&self) -> bool {
-        self.given_heads.is_some()
     }
 
     /// Poses the hair meshes and heads, plans the frame and uploads the plan.
