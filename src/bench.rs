@@ -350,18 +350,8 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
 
 /// Times `frames` 60 Hz steps of `scene` walking, after one untimed step.
 fn measure_simulation(scene: &Scene, frames: u32) -> SimulationCase {
-    use crate::dynamics::scene::{SceneDynamics, STEP_S};
-    let mut dynamics = SceneDynamics::new(scene, crate::dynamics::HeadMotion::Walk);
-    let mut step = 1u64;
-    dynamics.advance_to(STEP_S, u64::MAX);
-    let samples: Vec<f64> = (0..frames)
-        .map(|_| {
-            step += 1;
-            let start = Instant::now();
-            dynamics.advance_to(step as f32 * STEP_S, u64::MAX);
-            elapsed_ms(start)
-        })
-        .collect();
+    let clock = Instant::now();
+    let samples = crate::dynamics::scene::time_walk_steps(scene, frames, || elapsed_ms(clock));
     SimulationCase {
         characters: scene.characters.len() as u32,
         particles: scene

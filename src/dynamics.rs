@@ -20,8 +20,19 @@
 //!                  column stretch (hard; out and back in)       │
 //!                  prism volume ≥ 25% of rest (no inversion)     │
 //!                  head, neck and shoulders (outside, friction)  │
+//!                  prism volume again (contact folds thin ones)  │
 //!                v = (x - x_prev) / h  ─────────────────────────-┘
 //! ```
+//!
+//! Face edges and prisms share particles, so they are solved in colours
+//! (no two constraints of a colour share a moving particle): the order is
+//! then one a GPU can run a colour at a time and get the same answer as
+//! the serial loop. Bends and column segments are solved column by
+//! column, each column root to tip (and back): columns share nothing.
+//! That is the compute shader's twin (`shaders/simulate.wgsl`,
+//! [`crate::gpu::simulation`]): a workgroup a character, every substep of
+//! a step in one dispatch, a barrier between phases and between colours;
+//! [`packed`] lays a crowd's simulations out for it.
 //!
 //! * **Shape.** Each particle is pulled toward where the authored pose,
 //!   carried by the head, puts it: a zero-length XPBD constraint of
@@ -58,6 +69,7 @@
 //! the viewer plays crowds over its step budget in slow motion
 //! ([`scene::SceneDynamics::advance_to`]).
 
+pub mod packed;
 pub mod scene;
 
 use crate::hairmesh::{face_corners, HairMesh};
@@ -94,28 +106,75 @@ struct Distance {
     rest: f32,
 }
 
-/// A tetrahedron of a prism between two layers, with its rest volume.
-#[derive(Clone, Copy, Debug)]
-struct Tetrahedron {
-    corners: [u32; 4],
-    rest: f32,
-}
+/// The three tetrahedra a prism is cut in, as indices into its six
+/// corners (the low triangle a, b, c, then the high one a', b', c'):
+/// (a b c a'), (b c a' b'), (c a' b' c').
+const PRISM_TETRAHEDRA: [[usize; 4]; 3] = [[0, 1, 2, 3], [1, 2, 3, 4], [2, 3, 4, 5]];
 
-/// A triangular prism between two layers: three tetrahedra, the rest
-/// volume of the whole.
+/// A triangular prism between two layers: its six particles (low
+/// triangle, then the same corners one layer up) and its rest volume.
 #[derive(Clone, Copy, Debug)]
 struct Prism {
-    tetrahedra: [Tetrahedron; 3],
+    corners: [u32; 6],
     rest: f32,
 }
 
 impl Prism {
     fn volume(&self, x: &[Vec3]) -> f32 {
-        self.tetrahedra
-            .iter()
-            .map(|t| signed_volume(t.corners.map(|i| x[i as usize])))
-            .sum()
+        prism_volume(self.corners.map(|i| x[i as usize]))
     }
+}
+
+fn prism_volume(p: [Vec3; 6]) -> f32 {
+    PRISM_TETRAHEDRA
+        .iter()
+        .map(|t| signed_volume(t.map(|k| p[k])))
+        .sum()
+}
+
+/// Constraints in colours: each colour's constraints share no particle
+/// that moves, so they can be solved in any order, or all at once (the
+/// compute shader solves a colour per pass). `order` lists the
+/// constraints colour by colour, in their order within each; `starts`
+/// has each colour's first index and the total last. Greedy, in the
+/// constraints' own order: the fewest colours is not the point, a fixed
+/// order is.
+fn colour<T: Copy>(
+    items: &[T],
+    particles: impl Fn(&T) -> Vec<u32>,
+    fixed: u32,
+) -> (Vec<T>, Vec<u32>) {
+    // Per particle, the colours it is in (a bit each).
+    let mut used: Vec<u64> = Vec::new();
+    let mut colours: Vec<Vec<T>> = Vec::new();
+    for item in items {
+        let moving: Vec<usize> = (particles(item).into_iter())
+            .filter(|&i| i >= fixed)
+            .map(|i| i as usize)
+            .collect();
+        let taken = moving
+            .iter()
+            .fold(0u64, |m, &i| m | used.get(i).copied().unwrap_or(0));
+        // A mesh whose vertex is in 64 faces' prisms would share the last.
+        let c = (!taken).trailing_zeros().min(63) as usize;
+        for i in moving {
+            if used.len() <= i {
+                used.resize(i + 1, 0);
+            }
+            used[i] |= 1 << c;
+        }
+        if colours.len() <= c {
+            colours.resize_with(c + 1, Vec::new);
+        }
+        colours[c].push(*item);
+    }
+    let mut starts = vec![0u32];
+    let mut order = Vec::with_capacity(items.len());
+    for c in colours {
+        order.extend(c);
+        starts.push(order.len() as u32);
+    }
+    (order, starts)
 }
 
 /// What a frame's state says about the simulation.
@@ -146,10 +205,17 @@ pub struct Simulation {
     /// The positions at the start of the substep (kept, not reallocated,
     /// from one substep to the next).
     previous: Vec<Vec3>,
+    /// Each column's segments, root first, column by column (the layers
+    /// of vertex 0, then of vertex 1, ...).
     columns: Vec<Distance>,
+    /// Each column's bends (every other layer), column by column.
     bends: Vec<Distance>,
+    /// The layers' face edges, in colours ([`colour`]).
     edges: Vec<Distance>,
+    edge_colours: Vec<u32>,
+    /// The prisms between layers, in colours.
     prisms: Vec<Prism>,
+    prism_colours: Vec<u32>,
     head: Affine3A,
     body: Affine3A,
     time: f64,
@@ -207,16 +273,8 @@ impl Simulation {
             for [a, b, c] in &triangles {
                 let low = |k: u32| index(l - 1, k as usize);
                 let high = |k: u32| index(l, k as usize);
-                let tetrahedra = [
-                    [low(*a), low(*b), low(*c), high(*a)],
-                    [low(*b), low(*c), high(*a), high(*b)],
-                    [low(*c), high(*a), high(*b), high(*c)],
-                ]
-                .map(|corners| Tetrahedron {
-                    corners,
-                    rest: signed_volume(corners.map(rest_at)),
-                });
-                let rest: f32 = tetrahedra.iter().map(|t| t.rest).sum();
+                let corners = [low(*a), low(*b), low(*c), high(*a), high(*b), high(*c)];
+                let rest = prism_volume(corners.map(rest_at));
                 // Prisms flat at rest (columns lying in the layers, hair
                 // combed flat) have no orientation to keep: one under a
                 // fiftieth of its base times its height is left out.
@@ -228,10 +286,13 @@ impl Simulation {
                     .sum::<f32>()
                     / 3.0;
                 if rest.abs() > 0.02 * base * height && rest.abs() > 1e-6 {
-                    prisms.push(Prism { tetrahedra, rest });
+                    prisms.push(Prism { corners, rest });
                 }
             }
         }
+        let fixed = per_layer as u32;
+        let (edges, edge_colours) = colour(&edges, |e| vec![e.a, e.b], fixed);
+        let (prisms, prism_colours) = colour(&prisms, |p| p.corners.to_vec(), fixed);
         let x = (0..layers * per_layer)
             .map(|i| head.transform_point3(rest_at(i as u32)))
             .collect();
@@ -245,7 +306,9 @@ impl Simulation {
             columns,
             bends,
             edges,
+            edge_colours,
             prisms,
+            prism_colours,
             head,
             body,
             time: 0.0,
@@ -257,10 +320,27 @@ impl Simulation {
     /// `body`, in the preset's substeps (the roots follow the head along
     /// the way, interpolated).
     pub fn step(&mut self, dt: f32, head: Affine3A, body: Affine3A) {
-        let substeps = self.params.substeps.max(1);
-        let h = dt / substeps as f32;
+        let h = dt / self.substeps() as f32;
+        let frames = self.substep_frames(dt, head, body);
+        for pair in frames.windows(2) {
+            let (before, (now, time)) = (pair[0].0, pair[1]);
+            self.substep(h, now, before, time);
+        }
+        self.end_step(dt, head, body);
+    }
+
+    fn substeps(&self) -> u32 {
+        self.params.substeps.max(1)
+    }
+
+    /// Where the colliders are at each substep's end of a step of `dt` to
+    /// `head` and `body` (the first entry where the step starts), with the
+    /// substep's time: the roots follow the head along the way,
+    /// interpolated.
+    fn substep_frames(&self, dt: f32, head: Affine3A, body: Affine3A) -> Vec<(Colliders, f32)> {
+        let substeps = self.substeps();
         let (from_head, from_body) = (self.head, self.body);
-        let mut before = Colliders::new(from_head, from_body);
+        let mut frames = vec![(Colliders::new(from_head, from_body), self.time as f32)];
         for k in 1..=substeps {
             let t = k as f32 / substeps as f32;
             let now = Colliders::new(
@@ -268,9 +348,13 @@ impl Simulation {
                 interpolate(from_body, body, t),
             );
             let time = self.time + f64::from(dt * t);
-            self.substep(h, now, before, time as f32);
-            before = now;
+            frames.push((now, time as f32));
         }
+        frames
+    }
+
+    /// The clock and the colliders moved on by a step whose substeps ran.
+    fn end_step(&mut self, dt: f32, head: Affine3A, body: Affine3A) {
         self.head = head;
         self.body = body;
         self.steps += 1;
@@ -329,9 +413,16 @@ impl Simulation {
             solve_volume(&mut self.x, prism, root_count);
         }
         let friction = p.friction.clamp(0.0, 1.0);
-        let moving = self.x.iter_mut().zip(self.v.iter_mut()).zip(&self.previous);
-        for ((x, v), &before_step) in moving.skip(root_count) {
+        let moving = self.x.iter_mut().zip(&self.previous);
+        for (x, &before_step) in moving.skip(root_count) {
             *x = collide(*x, before_step, now, before, friction);
+        }
+        // Contact can fold a thin prism against the head: once more.
+        for prism in &self.prisms {
+            solve_volume(&mut self.x, prism, root_count);
+        }
+        let moving = self.x.iter().zip(self.v.iter_mut()).zip(&self.previous);
+        for ((x, v), &before_step) in moving.skip(root_count) {
             *v = (*x - before_step) / h;
         }
     }
@@ -444,35 +535,36 @@ fn solve_volume(x: &mut [Vec3], prism: &Prism, fixed: usize) {
     if volume >= least {
         return;
     }
-    let mut corners: [(u32, Vec3); 6] = [(u32::MAX, Vec3::ZERO); 6];
-    for t in &prism.tetrahedra {
-        let [a, b, c, d] = t.corners.map(|i| x[i as usize]);
-        let gradients = [
+    let p = prism.corners.map(|i| x[i as usize]);
+    let mut gradients = [Vec3::ZERO; 6];
+    for t in PRISM_TETRAHEDRA {
+        let [a, b, c, d] = t.map(|k| p[k]);
+        let g = [
             (d - b).cross(c - b),
             (c - a).cross(d - a),
             (d - a).cross(b - a),
             (b - a).cross(c - a),
         ];
-        for (&i, g) in t.corners.iter().zip(gradients) {
-            let slot = corners
-                .iter()
-                .position(|(j, _)| *j == i || *j == u32::MAX)
-                .expect("a prism has six corners");
-            corners[slot] = (i, corners[slot].1 + g * (sign / 6.0));
+        for (&k, g) in t.iter().zip(g) {
+            gradients[k] += g * (sign / 6.0);
         }
     }
-    let weight = |i: u32| if (i as usize) < fixed { 0.0 } else { 1.0 };
-    let denominator: f32 = corners
-        .iter()
-        .filter(|(i, _)| *i != u32::MAX)
-        .map(|(i, g)| weight(*i) * g.length_squared())
+    let weight = |k: usize| {
+        if (prism.corners[k] as usize) < fixed {
+            0.0
+        } else {
+            1.0
+        }
+    };
+    let denominator: f32 = (0..6)
+        .map(|k| weight(k) * gradients[k].length_squared())
         .sum();
     if denominator <= 1e-12 {
         return;
     }
     let lambda = (least - volume) / denominator;
-    for (i, g) in corners.iter().filter(|(i, _)| *i != u32::MAX) {
-        x[*i as usize] += *g * (weight(*i) * lambda);
+    for (k, g) in gradients.iter().enumerate() {
+        x[prism.corners[k] as usize] += *g * (weight(k) * lambda);
     }
 }
 
@@ -502,6 +594,13 @@ impl Colliders {
         }
     }
 
+    /// Whether `x` (world) is certainly `clearance` outside them, by the
+    /// head's cheap bound (most particles, every substep).
+    fn clear_of(&self, x: Vec3, clearance: f32) -> bool {
+        crate::head::outside_distance_bound(self.to_head.transform_point3(x)) >= clearance
+            && shoulder_distance(self.to_body.transform_point3(x)) >= clearance
+    }
+
     /// How far `x` (world) is outside them, cm; negative inside.
     fn distance(&self, x: Vec3) -> f32 {
         crate::head::outside_distance(self.to_head.transform_point3(x))
@@ -514,6 +613,9 @@ impl Colliders {
 /// surface, relative to the surface's own (from `before`), shrunk by
 /// `friction`.
 fn collide(x: Vec3, previous: Vec3, now: Colliders, before: Colliders, friction: f32) -> Vec3 {
+    if now.clear_of(x, CLEARANCE_CM) {
+        return x;
+    }
     let distance = |p: Vec3| now.distance(p);
     let d = distance(x);
     if d >= CLEARANCE_CM {

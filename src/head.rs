@@ -48,47 +48,131 @@ fn feature(d: Angles, yaw: f32, pitch: f32, width: f32, tall: f32, roll: f32, he
     }
 }
 
+/// One bump of the face: at (`yaw`, `pitch`) radians from +z, `width`
+/// across and `tall` high (angular radii), tilted by `roll`, `height` cm
+/// out (in, when negative); a `mirrored` one is on both sides of the face.
+struct Bump {
+    yaw: f32,
+    pitch: f32,
+    width: f32,
+    tall: f32,
+    roll: f32,
+    height: f32,
+    mirrored: bool,
+}
+
+const fn bump(yaw: f32, pitch: f32, width: f32, tall: f32, roll: f32, height: f32) -> Bump {
+    Bump {
+        yaw,
+        pitch,
+        width,
+        tall,
+        roll,
+        height,
+        mirrored: false,
+    }
+}
+
+const fn both_sides(bump: Bump) -> Bump {
+    Bump {
+        mirrored: true,
+        ..bump
+    }
+}
+
 /// The face: nose (bridge, tip, wings), brow ridge, eyes in their sockets
 /// with lids, cheekbones, lips with a closed mouth line, chin and jaw
 /// angles, sculpted as sums of smooth bumps so that the surface stays
 /// star-shaped (exact inside test) and its normal smooth. Sizes follow an
 /// adult's proportions on a 15 cm wide head.
+const FACE: [Bump; 16] = [
+    // Nose: a bridge from the brow down to a rounded tip, small wings.
+    bump(0.0, -0.04, 0.065, 0.16, 0.0, 1.3),
+    bump(0.0, -0.17, 0.085, 0.075, 0.0, 1.9),
+    bump(0.0, -0.215, 0.07, 0.04, 0.0, 0.4),
+    both_sides(bump(0.11, -0.2, 0.055, 0.045, 0.0, 0.6)),
+    // Brow ridge (the forehead above stays the skull's: the hair meshes
+    // are fitted around it).
+    both_sides(bump(0.28, 0.2, 0.26, 0.07, -0.15, 0.55)),
+    // Eye sockets, the eyeballs in them, and the upper lids' crease.
+    both_sides(bump(0.33, 0.07, 0.17, 0.1, 0.0, -1.2)),
+    both_sides(bump(0.33, 0.065, 0.1, 0.065, 0.0, 0.75)),
+    both_sides(bump(0.33, 0.11, 0.12, 0.025, 0.0, 0.18)),
+    // Cheekbones and the soft cheeks under them.
+    both_sides(bump(0.52, -0.06, 0.16, 0.1, 0.3, 0.55)),
+    both_sides(bump(0.45, -0.3, 0.22, 0.18, 0.0, 0.35)),
+    // Philtrum, lips and the closed line between them, chin and jaw.
+    bump(0.0, -0.32, 0.06, 0.05, 0.0, 0.25),
+    bump(0.0, -0.375, 0.17, 0.035, 0.0, 0.55),
+    bump(0.0, -0.44, 0.15, 0.04, 0.0, 0.45),
+    bump(0.0, -0.41, 0.16, 0.008, 0.0, -0.2),
+    bump(0.0, -0.66, 0.2, 0.12, 0.0, 0.8),
+    both_sides(bump(0.78, -0.55, 0.18, 0.14, 0.0, 0.6)),
+];
+
+/// The face's relief along unit vector `d`: the sum of its [`FACE`] bumps
+/// (nothing behind the ears).
 fn face_relief(d: Vec3) -> f32 {
     if d.z < -0.2 {
         return 0.0;
     }
     let mirrored = Angles::of(Vec3::new(d.x.abs(), d.y, d.z));
     let direct = Angles::of(d);
-    let m = |yaw, pitch, w, t, roll, h| feature(mirrored, yaw, pitch, w, t, roll, h);
-    let c = |yaw, pitch, w, t, h| feature(direct, yaw, pitch, w, t, 0.0, h);
-    // Nose: a bridge from the brow down to a rounded tip, small wings.
-    c(0.0, -0.04, 0.065, 0.16, 1.3)
-        + c(0.0, -0.17, 0.085, 0.075, 1.9)
-        + c(0.0, -0.215, 0.07, 0.04, 0.4)
-        + m(0.11, -0.2, 0.055, 0.045, 0.0, 0.6)
-        // Brow ridge (the forehead above stays the skull's: the hair
-        // meshes are fitted around it).
-        + m(0.28, 0.2, 0.26, 0.07, -0.15, 0.55)
-        // Eye sockets, the eyeballs in them, and the upper lids' crease.
-        + m(0.33, 0.07, 0.17, 0.1, 0.0, -1.2)
-        + m(0.33, 0.065, 0.1, 0.065, 0.0, 0.75)
-        + m(0.33, 0.11, 0.12, 0.025, 0.0, 0.18)
-        // Cheekbones and the soft cheeks under them.
-        + m(0.52, -0.06, 0.16, 0.1, 0.3, 0.55)
-        + m(0.45, -0.3, 0.22, 0.18, 0.0, 0.35)
-        // Philtrum, lips and the closed line between them, chin and jaw.
-        + c(0.0, -0.32, 0.06, 0.05, 0.25)
-        + c(0.0, -0.375, 0.17, 0.035, 0.55)
-        + c(0.0, -0.44, 0.15, 0.04, 0.45)
-        + c(0.0, -0.41, 0.16, 0.008, -0.2)
-        + c(0.0, -0.66, 0.2, 0.12, 0.8)
-        + m(0.78, -0.55, 0.18, 0.14, 0.0, 0.6)
+    let height = |b: &Bump| {
+        let angles = if b.mirrored { mirrored } else { direct };
+        feature(angles, b.yaw, b.pitch, b.width, b.tall, b.roll, b.height)
+    };
+    // Summed from the first bump (not from 0.0), as the surface always was.
+    FACE.iter()
+        .map(height)
+        .reduce(|sum, h| sum + h)
+        .unwrap_or(0.0)
 }
 
-/// Distance from the head's centre to its surface along unit vector `d`.
-pub fn head_radius(d: Vec3) -> f32 {
+/// Where a face bump can be non-zero: a cone about its centre's direction.
+/// A bump vanishes where its `q` passes 16, beyond 4·√(width² + tall²) of
+/// (yaw, pitch) from its centre; an arc of that much yaw and pitch is at
+/// most √2 times as long on the sphere. Each entry: the centre's unit
+/// vector, the cosine of the cone's half angle, the bump's height.
+fn face_bump_cones() -> &'static [(Vec3, f32, f32); 16] {
+    static CONES: std::sync::OnceLock<[(Vec3, f32, f32); 16]> = std::sync::OnceLock::new();
+    CONES.get_or_init(|| {
+        FACE.map(|b| {
+            let (sy, cy) = b.yaw.sin_cos();
+            let (sp, cp) = b.pitch.sin_cos();
+            let reach = std::f32::consts::SQRT_2 * 4.0 * b.width.hypot(b.tall);
+            // A little wider than exact, against rounding.
+            let cos_reach = if reach >= std::f32::consts::PI {
+                -1.0
+            } else {
+                (reach + 1e-3).cos()
+            };
+            (Vec3::new(cp * sy, sp, cp * cy), cos_reach, b.height)
+        })
+    })
+}
+
+/// An upper bound of [`face_relief`] at unit vector `d`: the heights of
+/// the raised bumps whose cones hold `d` (its mirror image for a bump on
+/// both sides). Dot products only, no trigonometry.
+fn face_relief_bound(d: Vec3) -> f32 {
+    if d.z < -0.2 {
+        return 0.0;
+    }
+    let mirror = Vec3::new(d.x.abs(), d.y, d.z);
+    (FACE.iter().zip(face_bump_cones()))
+        .filter(|(b, (centre, cos_reach, height))| {
+            let seen = if b.mirrored { mirror } else { d };
+            *height > 0.0 && seen.dot(*centre) >= *cos_reach
+        })
+        .map(|(_, (_, _, height))| *height)
+        .sum()
+}
+
+/// The skull's ellipsoid along unit vector `d`: the head's radius before
+/// the face's and ears' bumps. The lower half narrows into jaw and chin.
+fn skull_radius(d: Vec3) -> f32 {
     let below = (-d.y).max(0.0);
-    // Skull ellipsoid; the lower half narrows into jaw and chin.
     let ax = 7.6 * (1.0 - 0.3 * below * below);
     let ay = if d.y > 0.0 { 11.6 } else { 11.2 };
     let az = if d.z > 0.0 {
@@ -96,7 +180,48 @@ pub fn head_radius(d: Vec3) -> f32 {
     } else {
         10.2
     };
-    let skull = 1.0 / ((d.x / ax).powi(2) + (d.y / ay).powi(2) + (d.z / az).powi(2)).sqrt();
+    1.0 / ((d.x / ax).powi(2) + (d.y / ay).powi(2) + (d.z / az).powi(2)).sqrt()
+}
+
+/// The most one ear adds: its shell's height plus its rim's.
+const EAR_MAX: f32 = 2.0;
+/// An ear's bumps vanish (their `q` passes 16) more than 0.957 radians of
+/// yaw or 0.9 of pitch from the ear's axis (the larger of 0.08 or 0.02 +
+/// 4·√(0.09² + 0.2²) and 0.12 + 4·√(0.05² + 0.16²)): where |z| >
+/// tan(0.957)·|x| on that side, or |y| > sin(0.9).
+const EAR_REACH: f32 = 1.43;
+const EAR_HEIGHT: f32 = 0.79;
+
+/// An upper bound of [`head_radius`] at unit vector `d`, cheap (no
+/// trigonometry): the skull, plus the face's raised bumps that can reach
+/// `d` and an ear's most where an ear can be. The dynamics' collisions
+/// test every particle every substep; most are over the back and top of
+/// the head or hang below it, where this bound is the skull's ellipsoid
+/// itself and settles that they are clear.
+fn head_radius_bound(d: Vec3) -> f32 {
+    let ear = if d.z.abs() <= EAR_REACH * d.x.abs() && d.y.abs() <= EAR_HEIGHT {
+        EAR_MAX
+    } else {
+        0.0
+    };
+    skull_radius(d) + face_relief_bound(d) + ear
+}
+
+/// A lower bound of [`outside_distance`], cheap where the point is clear
+/// of the head's face and ears (see [`head_radius_bound`]).
+pub fn outside_distance_bound(p: Vec3) -> f32 {
+    let length = p.length();
+    let head = if length > 0.0 {
+        length - head_radius_bound(p / length)
+    } else {
+        -head_radius_bound(Vec3::Y)
+    };
+    head.min(neck_outside_distance(p))
+}
+
+/// Distance from the head's centre to its surface along unit vector `d`.
+pub fn head_radius(d: Vec3) -> f32 {
+    let skull = skull_radius(d);
     let ear = |side: f32| {
         let e = Vec3::new(side * d.x, d.y, d.z);
         // A shell taller than wide, tilted back, with its rim.
@@ -290,4 +415,33 @@ pub fn tie_mesh(centre: Vec3, axis: Vec3, radius: f32) -> TriangleMesh {
         }
     }
     mesh
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cheap bound the collisions skip with is above the head's radius
+    /// in every direction of a fine grid (0.1 degree steps near the face's
+    /// and ears' edges would not do better: the bumps end exactly where the
+    /// bound's regions do).
+    #[test]
+    fn the_radius_bound_is_above_the_radius_everywhere() {
+        let (rows, columns) = (720, 1440);
+        let mut tightest = f32::INFINITY;
+        for r in 0..=rows {
+            for c in 0..columns {
+                let theta = std::f32::consts::PI * r as f32 / rows as f32;
+                let phi = std::f32::consts::TAU * c as f32 / columns as f32;
+                let d = direction(theta, phi).normalize();
+                let (radius, bound) = (head_radius(d), head_radius_bound(d));
+                assert!(
+                    bound >= radius,
+                    "at {d}: radius {radius} over its bound {bound}"
+                );
+                tightest = tightest.min(bound - radius);
+            }
+        }
+        assert!(tightest < 1e-4, "the bound is never tight: {tightest}");
+    }
 }

@@ -13,6 +13,8 @@
 //!  shaders/shared/camera.wgsl  FrameUniforms
 //!  shaders/strands.wgsl        DrawUniform
 //!  shaders/head.wgsl           HeadVertex  HeadInstance   (vertex attributes)
+//!  shaders/simulate.wgsl       SimUniforms  SimParticle (Particle)  SimDistance (Distance)
+//!                              SimPrism (Prism)  SimCharacter  SimFrame
 //! ```
 //!
 //! Members named `_pad*` only fill out WGSL's alignment (a `vec3` or
@@ -316,4 +318,99 @@ impl FallbackPoint {
             ],
         }
     }
+}
+
+/// The dynamics kernel's uniforms: Improved Noise's permutation (the
+/// wind's turbulence). Mirrors `SimUniforms` in shaders/simulate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct SimUniforms {
+    pub permutation: [u32; 256],
+}
+
+/// One particle of the hair's dynamics (48 bytes): position, velocity and
+/// the position at the substep's start (w lanes unused). Mirrors
+/// `Particle` in shaders/simulate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SimParticle {
+    pub x: [f32; 4],
+    pub v: [f32; 4],
+    pub previous: [f32; 4],
+}
+
+/// A distance constraint between particles `a` and `b` (16 bytes):
+/// `Distance` in shaders/simulate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SimDistance {
+    pub a: u32,
+    pub b: u32,
+    pub rest: f32,
+    pub _pad: u32,
+}
+
+/// A prism between two layers (32 bytes): its six particles (the low
+/// triangle, then the high) and rest volume. `Prism` in
+/// shaders/simulate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SimPrism {
+    pub corners: [u32; 6],
+    pub rest: f32,
+    pub _pad: u32,
+}
+
+/// One character's simulation: where its particles and constraints are in
+/// the crowd's arrays, and this step's parameters (96 bytes).
+/// `SimCharacter` in shaders/simulate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SimCharacter {
+    pub first_particle: u32,
+    pub particle_count: u32,
+    pub per_layer: u32,
+    pub layers: u32,
+    /// Into the distances: the bends (layers - 2 a column), the column
+    /// segments (layers - 1 a column), column by column.
+    pub first_bend: u32,
+    pub first_column: u32,
+    /// Into the colour starts: the edges' colours, then the prisms'.
+    pub first_edge_colour: u32,
+    pub edge_colours: u32,
+    pub first_prism_colour: u32,
+    pub prism_colours: u32,
+    /// Into the frames: this step's `substeps + 1` collider frames.
+    pub first_frame: u32,
+    pub substeps: u32,
+    /// The substep, s.
+    pub h: f32,
+    /// Compliances over h² (negative: the constraint is off).
+    pub bend_alpha: f32,
+    pub edge_alpha: f32,
+    pub shape_alpha: f32,
+    /// The velocity kept over a substep (damping).
+    pub keep: f32,
+    pub friction: f32,
+    pub gravity: f32,
+    pub wind_strength: f32,
+    /// The wind's direction (x, z), unit.
+    pub wind_x: f32,
+    pub wind_z: f32,
+    pub wind_turbulence: f32,
+    pub _pad: u32,
+}
+
+/// Where the colliders are at a substep's end (272 bytes): the head's and
+/// body's world transforms and their inverses, and the substep's time.
+/// `SimFrame` in shaders/simulate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SimFrame {
+    pub head: Mat4,
+    pub body: Mat4,
+    pub to_head: Mat4,
+    pub to_body: Mat4,
+    pub time: f32,
+    pub _pad: [f32; 3],
 }

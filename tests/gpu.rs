@@ -18,6 +18,8 @@ use libtest_mimic::{Arguments, Failed, Trial};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+#[path = "gpu/dynamics.rs"]
+mod dynamics;
 #[path = "gpu/fallback.rs"]
 mod fallback;
 #[path = "gpu/groom.rs"]
@@ -443,6 +445,10 @@ fn main() {
     trials.push(timed_test(
         "dynamics::simulate_draws_the_motion_and_render_draws_its_moment",
         scene::simulate_draws_the_motion_and_render_draws_its_moment,
+    ));
+    trials.push(timed_test(
+        "dynamics::gpu_simulation_is_the_cpu_twin",
+        dynamics::gpu_simulation_is_the_cpu_twin,
     ));
     trials.push(timed_test(
         "explicit::draws_the_same_picture",

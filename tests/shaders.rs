@@ -7,8 +7,8 @@ use hairmesh::gpu::bindings;
 use hairmesh::gpu::shaders::{resolve, ENTRY_POINTS, SOURCES};
 use hairmesh::layout::{
     CharacterGpu, ClumpTexel, DrawUniform, DrawnBundle, FallbackStrands, FrameUniforms,
-    GenerateParams, GenerateUniforms, HeadInstance, HeadVertex, MeshVertex, StrandRecord,
-    StrandVertex,
+    GenerateParams, GenerateUniforms, HeadInstance, HeadVertex, MeshVertex, SimCharacter,
+    SimDistance, SimFrame, SimParticle, SimPrism, SimUniforms, StrandRecord, StrandVertex,
 };
 use std::mem::{offset_of, size_of};
 
@@ -124,6 +124,72 @@ macro_rules! members {
 
 #[test]
 fn wgsl_structs_match_their_rust_mirrors() {
+    check(
+        "simulate.wgsl",
+        "SimUniforms",
+        size_of::<SimUniforms>(),
+        members!(SimUniforms { permutation }),
+    );
+    check(
+        "simulate.wgsl",
+        "Particle",
+        size_of::<SimParticle>(),
+        members!(SimParticle { x, v, previous }),
+    );
+    check(
+        "simulate.wgsl",
+        "Distance",
+        size_of::<SimDistance>(),
+        members!(SimDistance { a, b, rest }),
+    );
+    check(
+        "simulate.wgsl",
+        "Prism",
+        size_of::<SimPrism>(),
+        members!(SimPrism { corners, rest }),
+    );
+    check(
+        "simulate.wgsl",
+        "SimCharacter",
+        size_of::<SimCharacter>(),
+        members!(SimCharacter {
+            first_particle,
+            particle_count,
+            per_layer,
+            layers,
+            first_bend,
+            first_column,
+            first_edge_colour,
+            edge_colours,
+            first_prism_colour,
+            prism_colours,
+            first_frame,
+            substeps,
+            h,
+            bend_alpha,
+            edge_alpha,
+            shape_alpha,
+            keep,
+            friction,
+            gravity,
+            wind_strength,
+            wind_x,
+            wind_z,
+            wind_turbulence,
+        }),
+    );
+    check(
+        "simulate.wgsl",
+        "SimFrame",
+        size_of::<SimFrame>(),
+        members!(SimFrame {
+            head,
+            body,
+            to_head,
+            to_body,
+            time,
+        }),
+    );
     check(
         "generate.wgsl",
         "GenerateParams",

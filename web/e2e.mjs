@@ -364,6 +364,15 @@ try {
       check(restarted.characters === 12 && restarted.simulation?.motion === "walk" && simTime(restarted) < beforeLoss,
         `the simulation restarts on the new device (t = ${beforeLoss.toFixed(3)} s before, ${simTime(restarted).toFixed(3)} s after)`);
     }
+    // The dynamics' cost in this browser's wasm (one thread), as the motion
+    // page's "measure" button reports it: printed for the docs, checked
+    // only for being a measurement of the crowd asked for.
+    for (const characters of [1, 10, 100]) {
+      const result = await page.evaluate((n) => window.hairmesh.simulationBenchmark(n, 20), characters);
+      const ms = result?.step_ms?.median;
+      check(result?.characters === characters && result.particles >= 100 * characters && ms > 0 && Number.isFinite(ms),
+        `the wasm simulation of ${characters} walking: ${result?.particles} particles, ${ms?.toFixed(2)} ms a 60 Hz step (median of ${result?.steps}; p10 ${result?.step_ms?.p10?.toFixed(2)}, p90 ${result?.step_ms?.p90?.toFixed(2)})`);
+    }
   }
 
   // 6. The embedding example: three <hairmesh-viewer> elements on one

@@ -7,6 +7,7 @@
 //! ```text
 //!  generate.wgsl          group 0: uniforms, the scene's arrays, a frame's bundles and outputs
 //!  strands.wgsl head.wgsl group 0: frame   1: strands (hair only)   2: shadow maps
+//!  simulate.wgsl          group 0: noise uniforms, the crowd's particles, constraints, frames
 //!  composite.wgsl         group 0: the hair's blend sums
 //! ```
 
@@ -50,6 +51,30 @@ pub mod generate {
         BUNDLES,
         STRAND_VERTICES,
         STRAND_RECORDS,
+    ];
+}
+
+/// The hair's dynamics (`simulate.wgsl`), one group.
+pub mod simulate {
+    use super::{slot, Slot};
+    pub const UNIFORMS: Slot = slot("uniforms", 0, 0);
+    /// Written by the kernel.
+    pub const PARTICLES: Slot = slot("particles", 0, 1);
+    pub const REST: Slot = slot("rest", 0, 2);
+    pub const DISTANCES: Slot = slot("distances", 0, 3);
+    pub const PRISMS: Slot = slot("prisms", 0, 4);
+    pub const COLOUR_STARTS: Slot = slot("colour_starts", 0, 5);
+    pub const CHARACTERS: Slot = slot("characters", 0, 6);
+    pub const FRAMES: Slot = slot("frames", 0, 7);
+    pub const ALL: &[Slot] = &[
+        UNIFORMS,
+        PARTICLES,
+        REST,
+        DISTANCES,
+        PRISMS,
+        COLOUR_STARTS,
+        CHARACTERS,
+        FRAMES,
     ];
 }
 
@@ -109,6 +134,7 @@ pub const SHADERS: &[(&str, &[Slot])] = &[
     ("generate.wgsl", generate::ALL),
     ("strands.wgsl", render::ALL),
     ("head.wgsl", render::ALL),
+    ("simulate.wgsl", simulate::ALL),
     ("composite.wgsl", composite::ALL),
     ("fallback.wgsl", fallback::ALL),
 ];

@@ -20,6 +20,7 @@ pub mod generator;
 pub mod groom;
 pub mod renderer;
 pub mod shaders;
+pub mod simulation;
 
 pub use context::{GpuContext, GpuError};
 pub use frame::{FrameOptions, FrameStats, SceneFrame};

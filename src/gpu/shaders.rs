@@ -77,6 +77,7 @@ pub const SOURCES: &[(&str, &str)] = &[
     ("generate.wgsl", include_str!("../../shaders/generate.wgsl")),
     ("strands.wgsl", include_str!("../../shaders/strands.wgsl")),
     ("head.wgsl", include_str!("../../shaders/head.wgsl")),
+    ("simulate.wgsl", include_str!("../../shaders/simulate.wgsl")),
     (
         "composite.wgsl",
         include_str!("../../shaders/composite.wgsl"),
@@ -89,6 +90,7 @@ pub const ENTRY_POINTS: &[&str] = &[
     "generate.wgsl",
     "strands.wgsl",
     "head.wgsl",
+    "simulate.wgsl",
     "composite.wgsl",
     "fallback.wgsl",
 ];

@@ -254,3 +254,34 @@ pub fn request_fit(id: u32) {
         page.request_fit();
     }
 }
+
+/// Times the hair's dynamics in this browser's wasm: `steps` 60 Hz steps
+/// of a crowd of `characters` (1 to the crowd limit) in the default look,
+/// walking, on this thread. Returns JSON: `{"characters", "particles",
+/// "substeps", "steps", "step_ms": {"median", "p10", "p90"}}`, or an error
+/// naming a count out of range. The motion docs page's "measure" button
+/// and the browser test call it.
+#[wasm_bindgen]
+pub fn simulation_benchmark(characters: u32, steps: u32) -> Result<String, JsValue> {
+    let preset = crate::preset::Preset::default();
+    let scene = crate::scene::Scene::crowd(characters, &preset)
+        .map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let steps = steps.clamp(1, 1000);
+    let now = || {
+        web_sys::window()
+            .and_then(|w| w.performance())
+            .map_or(0.0, |p| p.now())
+    };
+    let mut samples = crate::dynamics::scene::time_walk_steps(&scene, steps, now);
+    samples.sort_by(f64::total_cmp);
+    let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize];
+    let particles: usize = scene.characters.iter().map(|c| c.mesh.vertex_count()).sum();
+    Ok(serde_json::json!({
+        "characters": characters,
+        "particles": particles,
+        "substeps": preset.dynamics.substeps,
+        "steps": steps,
+        "step_ms": {"median": at(0.5), "p10": at(0.1), "p90": at(0.9)},
+    })
+    .to_string())
+}

@@ -1,0 +1,304 @@
+//! The hair's dynamics on the GPU: `shaders/simulate.wgsl`, the twin of
+//! [`Simulation`]'s CPU step, for a crowd at once.
+//!
+//! ```text
+//!  Vec<Simulation> ──PackedCrowd──> particles, rest, distances, prisms, colour starts (once)
+//!  per step: step_inputs ──> characters (parameters) + frames (colliders per substep)
+//!            one dispatch, a workgroup a character, every substep inside it
+//!  read_back ──> each Simulation's positions and velocities (reports, meshes)
+//! ```
+//!
+//! The [`Simulation`]s stay the CPU side's record of each character: its
+//! clock, parameters and constraint layout; their own positions are only
+//! brought up to date by [`GpuSimulation::read_back`].
+
+use super::bindings::simulate as slots;
+use super::generator::{map_and_read, read_buffer};
+use super::{shaders, GpuContext, GpuError};
+use crate::dynamics::packed::{step_inputs, PackedCrowd};
+use crate::dynamics::Simulation;
+use crate::layout::{SimCharacter, SimParticle, SimUniforms};
+use crate::noise::PERMUTATION;
+use glam::Affine3A;
+use wgpu::util::DeviceExt;
+
+/// Lanes of a workgroup: `LANES` in shaders/simulate.wgsl.
+pub const SIMULATION_WORKGROUP_SIZE: u32 = 64;
+
+/// A crowd's hair meshes simulated by the compute shader.
+pub struct GpuSimulation {
+    simulations: Vec<Simulation>,
+    layout: Vec<SimCharacter>,
+    pipeline: wgpu::ComputePipeline,
+    bind_layout: wgpu::BindGroupLayout,
+    uniforms: wgpu::Buffer,
+    particles: wgpu::Buffer,
+    constants: [wgpu::Buffer; 4],
+    characters: wgpu::Buffer,
+    frames: wgpu::Buffer,
+    group: wgpu::BindGroup,
+}
+
+fn storage(
+    ctx: &GpuContext,
+    label: &str,
+    contents: &[u8],
+    extra: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    // wgpu refuses an empty binding: a crowd without prisms binds 16 bytes.
+    let padded;
+    let contents = if contents.len() < 16 {
+        padded = [contents, &[0u8; 16][contents.len()..]].concat();
+        &padded[..]
+    } else {
+        contents
+    };
+    ctx.device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | extra,
+        })
+}
+
+impl GpuSimulation {
+    /// Uploads `simulations` (each at its current state).
+    pub fn new(ctx: &GpuContext, simulations: Vec<Simulation>) -> GpuSimulation {
+        let packed = PackedCrowd::new(&simulations);
+        let (pipeline, bind_layout) = pipeline(ctx);
+        let uniforms = SimUniforms {
+            permutation: PERMUTATION.map(|p| p as u32),
+        };
+        let uniforms = ctx
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("simulate uniforms"),
+                contents: bytemuck::bytes_of(&uniforms),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+        let none = wgpu::BufferUsages::empty();
+        let particles = storage(
+            ctx,
+            "particles",
+            bytemuck::cast_slice(&packed.particles),
+            wgpu::BufferUsages::COPY_SRC,
+        );
+        let constants = [
+            storage(ctx, "rest", bytemuck::cast_slice(&packed.rest), none),
+            storage(
+                ctx,
+                "distances",
+                bytemuck::cast_slice(&packed.distances),
+                none,
+            ),
+            storage(ctx, "prisms", bytemuck::cast_slice(&packed.prisms), none),
+            storage(
+                ctx,
+                "colour starts",
+                bytemuck::cast_slice(&packed.colour_starts),
+                none,
+            ),
+        ];
+        let characters = storage(
+            ctx,
+            "sim characters",
+            bytemuck::cast_slice(&packed.characters),
+            none,
+        );
+        let frames = storage(ctx, "sim frames", &[], none);
+        let group = Self::bind(
+            ctx,
+            &bind_layout,
+            &uniforms,
+            &particles,
+            &constants,
+            &characters,
+            &frames,
+        );
+        GpuSimulation {
+            simulations,
+            layout: packed.characters,
+            pipeline,
+            bind_layout,
+            uniforms,
+            particles,
+            constants,
+            characters,
+            frames,
+            group,
+        }
+    }
+
+    fn bind(
+        ctx: &GpuContext,
+        layout: &wgpu::BindGroupLayout,
+        uniforms: &wgpu::Buffer,
+        particles: &wgpu::Buffer,
+        constants: &[wgpu::Buffer; 4],
+        characters: &wgpu::Buffer,
+        frames: &wgpu::Buffer,
+    ) -> wgpu::BindGroup {
+        let [rest, distances, prisms, colour_starts] = constants;
+        let buffers = [
+            (slots::UNIFORMS, uniforms),
+            (slots::PARTICLES, particles),
+            (slots::REST, rest),
+            (slots::DISTANCES, distances),
+            (slots::PRISMS, prisms),
+            (slots::COLOUR_STARTS, colour_starts),
+            (slots::CHARACTERS, characters),
+            (slots::FRAMES, frames),
+        ];
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .map(|(slot, buffer)| wgpu::BindGroupEntry {
+                binding: slot.binding,
+                resource: buffer.as_entire_binding(),
+            })
+            .collect();
+        ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("simulate"),
+            layout,
+            entries: &entries,
+        })
+    }
+
+    /// The characters simulated (their positions as of the last
+    /// [`GpuSimulation::read_back`]).
+    pub fn simulations(&self) -> &[Simulation] {
+        &self.simulations
+    }
+
+    /// Sets character `i`'s parameters from the next step (a gust's wind).
+    pub fn set_params(&mut self, i: usize, params: crate::preset::Dynamics) {
+        self.simulations[i].set_params(params);
+    }
+
+    /// Submits one step of `dt` seconds of every character to its `poses`
+    /// (head, body): one dispatch, a workgroup a character.
+    pub fn step(&mut self, ctx: &GpuContext, dt: f32, poses: &[(Affine3A, Affine3A)]) {
+        let (characters, frames) = step_inputs(&self.layout, &self.simulations, dt, poses);
+        let frame_bytes: &[u8] = bytemuck::cast_slice(&frames);
+        if frame_bytes.len() as u64 > self.frames.size() {
+            self.frames = storage(ctx, "sim frames", frame_bytes, wgpu::BufferUsages::empty());
+            self.group = Self::bind(
+                ctx,
+                &self.bind_layout,
+                &self.uniforms,
+                &self.particles,
+                &self.constants,
+                &self.characters,
+                &self.frames,
+            );
+        } else {
+            ctx.queue.write_buffer(&self.frames, 0, frame_bytes);
+        }
+        ctx.queue
+            .write_buffer(&self.characters, 0, bytemuck::cast_slice(&characters));
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("simulate"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.group, &[]);
+            pass.dispatch_workgroups(self.layout.len() as u32, 1, 1);
+        }
+        ctx.queue.submit([encoder.finish()]);
+        for (s, &(head, body)) in self.simulations.iter_mut().zip(poses) {
+            s.end_gpu_step(dt, head, body);
+        }
+    }
+
+    /// Waits for the steps submitted and copies every particle back into
+    /// its [`Simulation`].
+    pub fn read_back(&mut self, ctx: &GpuContext) -> Result<(), GpuError> {
+        let particles: Vec<SimParticle> = bytemuck::pod_collect_to_vec(&read_buffer(
+            ctx,
+            &self.particles,
+            self.particles_size(),
+        )?);
+        for (s, c) in self.simulations.iter_mut().zip(&self.layout) {
+            let first = c.first_particle as usize;
+            s.set_state(&particles[first..first + c.particle_count as usize]);
+        }
+        Ok(())
+    }
+
+    fn particles_size(&self) -> u64 {
+        let count: u64 = self
+            .layout
+            .iter()
+            .map(|c| u64::from(c.particle_count))
+            .sum();
+        count * std::mem::size_of::<SimParticle>() as u64
+    }
+
+    /// Waits until every step submitted has run (for timing).
+    pub fn wait(&self, ctx: &GpuContext) -> Result<(), GpuError> {
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("simulate wait"),
+            size: 16,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(&self.particles, 0, &staging, 0, 16);
+        ctx.queue.submit([encoder.finish()]);
+        map_and_read(ctx, &staging, 16).map(|_| ())
+    }
+}
+
+/// The kernel and the layout of its one bind group.
+fn pipeline(ctx: &GpuContext) -> (wgpu::ComputePipeline, wgpu::BindGroupLayout) {
+    let module = ctx
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("simulate.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shaders::resolve("simulate.wgsl").into()),
+        });
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = slots::ALL
+        .iter()
+        .map(|slot| wgpu::BindGroupLayoutEntry {
+            binding: slot.binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: if *slot == slots::UNIFORMS {
+                    wgpu::BufferBindingType::Uniform
+                } else {
+                    wgpu::BufferBindingType::Storage {
+                        read_only: *slot != slots::PARTICLES,
+                    }
+                },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        })
+        .collect();
+    let bind_layout = ctx
+        .device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("simulate"),
+            entries: &entries,
+        });
+    let pipeline_layout = ctx
+        .device
+        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("simulate"),
+            bind_group_layouts: &[Some(&bind_layout)],
+            immediate_size: 0,
+        });
+    let pipeline = ctx
+        .device
+        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("simulate"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("simulate"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+    (pipeline, bind_layout)
+}
