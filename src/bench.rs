@@ -89,6 +89,11 @@ pub struct Spread {
 }
 
 impl Spread {
+    /// "median [p10-p90]", as the tables print it.
+    fn cell(&self) -> String {
+        format!("{:.2} [{:.2}-{:.2}]", self.median, self.p10, self.p90)
+    }
+
     pub fn of(samples: &[f64]) -> Spread {
         let mut sorted = samples.to_vec();
         sorted.sort_by(f64::total_cmp);
@@ -139,9 +144,13 @@ pub struct SimulationCase {
     pub characters: u32,
     /// Simulated hair mesh vertices in all.
     pub particles: u64,
+    /// The CPU step (one thread).
     pub step_ms: Spread,
-    /// step / (step + the on-the-fly LOD frame of this crowd), when that
-    /// frame was measured.
+    /// The compute shader's step (`gpu::simulation`), from its submission
+    /// to its end, waited for.
+    pub gpu_step_ms: Spread,
+    /// CPU step / (CPU step + the on-the-fly LOD frame of this crowd), when
+    /// that frame was measured.
     pub share_of_frame: Option<f64>,
 }
 
@@ -297,7 +306,7 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
     let mut simulation = Vec::new();
     for &characters in &args.characters {
         let scene = Scene::crowd(characters, &config.preset)?;
-        simulation.push(measure_simulation(&scene, config.frames));
+        simulation.push(measure_simulation(&ctx, &scene, config.frames)?);
         for lod in [false, true] {
             for mode in [StrandMode::OnTheFly, StrandMode::Explicit] {
                 match measure_case(
@@ -348,11 +357,37 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
     })
 }
 
-/// Times `frames` 60 Hz steps of `scene` walking, after one untimed step.
-fn measure_simulation(scene: &Scene, frames: u32) -> SimulationCase {
+/// Times `frames` 60 Hz steps of `scene` walking, after one untimed step,
+/// on the CPU and with the compute shader.
+fn measure_simulation(
+    ctx: &GpuContext,
+    scene: &Scene,
+    frames: u32,
+) -> Result<SimulationCase, GpuError> {
+    use crate::dynamics::{scene::STEP_S, HeadMotion, Simulation};
     let clock = Instant::now();
     let samples = crate::dynamics::scene::time_walk_steps(scene, frames, || elapsed_ms(clock));
-    SimulationCase {
+    let motion = HeadMotion::Walk;
+    let (body, head) = motion.at(0.0);
+    let simulations = (scene.characters.iter())
+        .map(|c| Simulation::new(&c.mesh, c.preset.dynamics, head, body))
+        .collect();
+    let mut gpu = crate::gpu::simulation::GpuSimulation::new(ctx, simulations);
+    let poses = |step: u32| {
+        let (body, head) = motion.at(step as f32 * STEP_S);
+        vec![(head, body); scene.characters.len()]
+    };
+    gpu.step(ctx, STEP_S, &poses(1));
+    gpu.wait(ctx)?;
+    let mut gpu_samples = Vec::with_capacity(frames as usize);
+    for step in 2..frames + 2 {
+        let poses = poses(step);
+        let start = Instant::now();
+        gpu.step(ctx, STEP_S, &poses);
+        gpu.wait(ctx)?;
+        gpu_samples.push(elapsed_ms(start));
+    }
+    Ok(SimulationCase {
         characters: scene.characters.len() as u32,
         particles: scene
             .characters
@@ -360,8 +395,9 @@ fn measure_simulation(scene: &Scene, frames: u32) -> SimulationCase {
             .map(|c| c.mesh.vertex_count() as u64)
             .sum(),
         step_ms: Spread::of(&samples),
+        gpu_step_ms: Spread::of(&gpu_samples),
         share_of_frame: None,
-    }
+    })
 }
 
 /// Each simulation's share of its crowd's on-the-fly LOD frame.
@@ -561,7 +597,6 @@ fn table(report: &Report) -> String {
         "Mstr/s",
         "Mvtx/s"
     );
-    let cell = |s: &Spread| format!("{:.2} [{:.2}-{:.2}]", s.median, s.p10, s.p90);
     for c in &report.cases {
         let _ = writeln!(
             out,
@@ -569,9 +604,9 @@ fn table(report: &Report) -> String {
             c.characters,
             if c.lod { "on" } else { "off" },
             c.mode,
-            cell(&c.spread_ms.generate),
-            cell(&c.spread_ms.draw),
-            cell(&c.spread_ms.frame),
+            c.spread_ms.generate.cell(),
+            c.spread_ms.draw.cell(),
+            c.spread_ms.frame.cell(),
             c.strands,
             c.vertices,
             c.strands_per_s / 1e6,
@@ -588,15 +623,22 @@ fn table(report: &Report) -> String {
             s.reason
         );
     }
+    simulation_table(&mut out, report);
+    out
+}
+
+/// The simulation's rows of [`table`].
+fn simulation_table(out: &mut String, report: &Report) {
+    use std::fmt::Write;
     let _ = writeln!(
         out,
-        "\nsimulation (CPU, one thread): a 60 Hz step of {} substeps, every character walking",
+        "\nsimulation: a 60 Hz step of {} substeps, every character walking (CPU: one thread; GPU: the compute shader, waited for)",
         report.substeps
     );
     let _ = writeln!(
         out,
-        "{:>5} {:>9} {:>24} {:>28}",
-        "chars", "particles", "step ms", "share of an LOD frame"
+        "{:>5} {:>9} {:>24} {:>24} {:>28}",
+        "chars", "particles", "CPU step ms", "GPU step ms", "CPU share of an LOD frame"
     );
     for s in &report.simulation {
         let share = s
@@ -604,12 +646,12 @@ fn table(report: &Report) -> String {
             .map_or("not measured".to_string(), |f| format!("{:.1}%", 100.0 * f));
         let _ = writeln!(
             out,
-            "{:>5} {:>9} {:>24} {:>28}",
+            "{:>5} {:>9} {:>24} {:>24} {:>28}",
             s.characters,
             s.particles,
-            cell(&s.step_ms),
+            s.step_ms.cell(),
+            s.gpu_step_ms.cell(),
             share
         );
     }
-    out
 }

@@ -60,13 +60,15 @@
 //! **Deterministic**: a fixed step, serial loops in a fixed order, f32
 //! arithmetic and no clock; the same inputs give the same bits.
 //!
-//! **Cost, measured** (`hairmesh bench --quick`, this 2-core machine, the
-//! debug build: the crate at opt-level 1): 1.14 ms a 60 Hz step of 16
-//! substeps for the wavy look's 360 particles, 134 ms for a crowd of 100
-//! (40 032 particles), about 0.2 µs a particle and substep: a character or
-//! a few in real time, not a crowd of 100 (8 s of CPU a second). A
-//! compute-shader twin is the way to crowds; it is not written yet, and
-//! the viewer plays crowds over its step budget in slow motion
+//! **Cost, measured.** In the browser's wasm (the motion docs page's
+//! *Measure*, this 2-core machine, Chromium): 4.0 ms a 60 Hz step of 16
+//! substeps for the wavy look's 360 particles, 26 ms for 10 characters,
+//! 276 ms for a crowd of 100 (40 032 particles): about 0.4 µs a particle
+//! and substep, so the CPU holds a character or a few in real time and a
+//! crowd of 100 needs 16 times what a second holds. That is why the
+//! compute shader exists (`gpu::simulation`, agreeing with this code
+//! within 0.01 cm over a turn); the viewer still steps on the CPU and
+//! plays crowds over its step budget in slow motion
 //! ([`scene::SceneDynamics::advance_to`]).
 
 pub mod packed;
@@ -121,15 +123,17 @@ struct Prism {
 
 impl Prism {
     fn volume(&self, x: &[Vec3]) -> f32 {
-        prism_volume(self.corners.map(|i| x[i as usize]))
+        let [a, b, c, d, e, f] = self.corners.map(|i| i as usize);
+        prism_volume([x[a], x[b], x[c], x[d], x[e], x[f]])
     }
 }
 
 fn prism_volume(p: [Vec3; 6]) -> f32 {
-    PRISM_TETRAHEDRA
-        .iter()
-        .map(|t| signed_volume(t.map(|k| p[k])))
-        .sum()
+    // PRISM_TETRAHEDRA, spelled out: this runs for every prism twice a
+    // substep, and the debug build does not see through the index arrays.
+    signed_volume([p[0], p[1], p[2], p[3]])
+        + signed_volume([p[1], p[2], p[3], p[4]])
+        + signed_volume([p[2], p[3], p[4], p[5]])
 }
 
 /// Constraints in colours: each colour's constraints share no particle

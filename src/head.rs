@@ -37,8 +37,22 @@ impl Angles {
 /// face's axis (+z; yaw toward +x), `width` across and `tall` high (both
 /// angular radii), tilted by `roll`; `d` is the direction's [`Angles`].
 fn feature(d: Angles, yaw: f32, pitch: f32, width: f32, tall: f32, roll: f32, height: f32) -> f32 {
+    feature_turned(d, yaw, pitch, width, tall, roll.sin_cos(), height)
+}
+
+/// [`feature`] with its roll's sine and cosine given (the face's table
+/// has them ready: a sine and cosine per bump per call was half the
+/// dynamics' collision test).
+fn feature_turned(
+    d: Angles,
+    yaw: f32,
+    pitch: f32,
+    width: f32,
+    tall: f32,
+    (s, c): (f32, f32),
+    height: f32,
+) -> f32 {
     let (dyaw, dpitch) = (d.yaw - yaw, d.pitch - pitch);
-    let (s, c) = roll.sin_cos();
     let (across, up) = (c * dyaw + s * dpitch, -s * dyaw + c * dpitch);
     let q = (across / width).powi(2) + (up / tall).powi(2);
     if q > 16.0 {
@@ -118,25 +132,42 @@ fn face_relief(d: Vec3) -> f32 {
     }
     let mirrored = Angles::of(Vec3::new(d.x.abs(), d.y, d.z));
     let direct = Angles::of(d);
-    let height = |b: &Bump| {
+    let height = |(b, prepared): (&Bump, &PreparedBump)| {
         let angles = if b.mirrored { mirrored } else { direct };
-        feature(angles, b.yaw, b.pitch, b.width, b.tall, b.roll, b.height)
+        feature_turned(
+            angles,
+            b.yaw,
+            b.pitch,
+            b.width,
+            b.tall,
+            prepared.roll,
+            b.height,
+        )
     };
     // Summed from the first bump (not from 0.0), as the surface always was.
-    FACE.iter()
+    (FACE.iter().zip(prepared_face()))
         .map(height)
         .reduce(|sum, h| sum + h)
         .unwrap_or(0.0)
 }
 
-/// Where a face bump can be non-zero: a cone about its centre's direction.
-/// A bump vanishes where its `q` passes 16, beyond 4·√(width² + tall²) of
-/// (yaw, pitch) from its centre; an arc of that much yaw and pitch is at
-/// most √2 times as long on the sphere. Each entry: the centre's unit
-/// vector, the cosine of the cone's half angle, the bump's height.
-fn face_bump_cones() -> &'static [(Vec3, f32, f32); 16] {
-    static CONES: std::sync::OnceLock<[(Vec3, f32, f32); 16]> = std::sync::OnceLock::new();
-    CONES.get_or_init(|| {
+/// What a face bump needs that is not a constant expression, computed
+/// once: its roll's sine and cosine, and the cone it can reach.
+struct PreparedBump {
+    roll: (f32, f32),
+    /// The centre's unit vector and the cosine of the cone's half angle
+    /// (see [`face_relief_bound`]).
+    centre: Vec3,
+    cos_reach: f32,
+}
+
+/// The face's bumps prepared. Where a bump can be non-zero is a cone about
+/// its centre's direction: a bump vanishes where its `q` passes 16, beyond
+/// 4·√(width² + tall²) of (yaw, pitch) from its centre, and an arc of that
+/// much yaw and pitch is at most √2 times as long on the sphere.
+fn prepared_face() -> &'static [PreparedBump; 16] {
+    static PREPARED: std::sync::OnceLock<[PreparedBump; 16]> = std::sync::OnceLock::new();
+    PREPARED.get_or_init(|| {
         FACE.map(|b| {
             let (sy, cy) = b.yaw.sin_cos();
             let (sp, cp) = b.pitch.sin_cos();
@@ -147,7 +178,11 @@ fn face_bump_cones() -> &'static [(Vec3, f32, f32); 16] {
             } else {
                 (reach + 1e-3).cos()
             };
-            (Vec3::new(cp * sy, sp, cp * cy), cos_reach, b.height)
+            PreparedBump {
+                roll: b.roll.sin_cos(),
+                centre: Vec3::new(cp * sy, sp, cp * cy),
+                cos_reach,
+            }
         })
     })
 }
@@ -160,12 +195,12 @@ fn face_relief_bound(d: Vec3) -> f32 {
         return 0.0;
     }
     let mirror = Vec3::new(d.x.abs(), d.y, d.z);
-    (FACE.iter().zip(face_bump_cones()))
-        .filter(|(b, (centre, cos_reach, height))| {
+    (FACE.iter().zip(prepared_face()))
+        .filter(|(b, prepared)| {
             let seen = if b.mirrored { mirror } else { d };
-            *height > 0.0 && seen.dot(*centre) >= *cos_reach
+            b.height > 0.0 && seen.dot(prepared.centre) >= prepared.cos_reach
         })
-        .map(|(_, (_, _, height))| *height)
+        .map(|(b, _)| b.height)
         .sum()
 }
 

@@ -367,8 +367,8 @@ pub fn bench_reports_json() -> Result<(), Failed> {
     }
     for s in simulation {
         let share = s["share_of_frame"].as_f64().unwrap_or(-1.0);
-        if !s["step_ms"]["median"].as_f64().is_some_and(|t| t > 0.0) || !(0.0..1.0).contains(&share)
-        {
+        let positive = |key: &str| s[key]["median"].as_f64().is_some_and(|t| t > 0.0);
+        if !positive("step_ms") || !positive("gpu_step_ms") || !(0.0..1.0).contains(&share) {
             return Err(format!("malformed simulation case {s}").into());
         }
     }
