@@ -26,6 +26,10 @@ pub enum ReadError {
     NotUtf8(#[from] std::string::FromUtf8Error),
     #[error("UTF-16 text ({order}-endian byte order mark): save it as UTF-8")]
     Utf16 { order: &'static str },
+    #[error("UTF-32 text ({order}-endian byte order mark): save it as UTF-8")]
+    Utf32 { order: &'static str },
+    #[error("UTF-16 or UTF-32 text (NUL bytes, no byte order mark): save it as UTF-8")]
+    NulBytes,
     #[error("a named pipe, not a file (it would wait for a writer)")]
     Pipe,
     #[error("not a readable gzip file ({0})")]
@@ -99,12 +103,22 @@ pub fn read_text(path: &Path) -> Result<String, ReadError> {
 
 /// The text of a preset or hair mesh file's bytes (see [`read_text`]).
 pub fn text_of(mut bytes: Vec<u8>) -> Result<String, ReadError> {
+    // UTF-32's marks first: little-endian UTF-32's begins with UTF-16's.
+    if bytes.starts_with(&[0xFF, 0xFE, 0, 0]) || bytes.starts_with(&[0, 0, 0xFE, 0xFF]) {
+        let order = if bytes[0] == 0xFF { "little" } else { "big" };
+        return Err(ReadError::Utf32 { order });
+    }
     if bytes.starts_with(&[0xFF, 0xFE]) || bytes.starts_with(&[0xFE, 0xFF]) {
         let order = if bytes[0] == 0xFF { "little" } else { "big" };
         return Err(ReadError::Utf16 { order });
     }
     if bytes.starts_with(&[0xEF, 0xBB, 0xBF]) {
         bytes.drain(..3);
+    }
+    // Text in JSON or OBJ holds no NUL: UTF-16 or UTF-32 without a mark
+    // (ASCII in them is every other, or every fourth, byte 0).
+    if bytes.iter().take(64).any(|&b| b == 0) {
+        return Err(ReadError::NulBytes);
     }
     Ok(String::from_utf8(bytes)?)
 }

@@ -274,6 +274,7 @@ fn render_rejects_bad_sizes_and_cameras() {
         ["--lod", "maybe"],
         ["--lod-pixels", "-3"],
         ["--time", "NaN"],
+        ["--time", "-1"],
         ["--light", "10,95"],
         ["--light", "-10"],
         ["--ribbon-pixels", "0"],
@@ -304,7 +305,7 @@ fn negative_numbers_are_values_not_flags() {
                 "--camera",
                 "-30,8",
                 "--time",
-                "-1",
+                "0.5",
                 "--light",
                 "-20,-5",
                 "--out",
@@ -1239,6 +1240,29 @@ fn preset_files_name_their_encoding_and_empty_keys() {
     std::fs::write(&empty, "{\"\": 1}").unwrap();
     let out = hairmesh(&["preset", "--preset", empty.to_str().unwrap()]);
     assert_one_line_error(&out, "unknown preset key \"\"", "an empty key");
+    // An empty object under the empty key, too (it named the whole preset).
+    std::fs::write(&empty, "{\"\": {}}").unwrap();
+    let out = hairmesh(&["preset", "--preset", empty.to_str().unwrap()]);
+    assert_one_line_error(
+        &out,
+        "unknown preset key \"\"",
+        "an empty key's empty object",
+    );
+    // UTF-32 (its mark begins with UTF-16's) and UTF-16 without a mark.
+    let utf32 = dir.join("utf32.json");
+    std::fs::write(&utf32, b"\xff\xfe\x00\x00{\x00\x00\x00}\x00\x00\x00").unwrap();
+    let out = hairmesh(&["preset", "--preset", utf32.to_str().unwrap()]);
+    assert_one_line_error(&out, "UTF-32 text (little-endian", "a UTF-32 preset");
+    std::fs::write(&utf16, b"{\x00}\x00").unwrap();
+    let out = hairmesh(&["preset", "--preset", utf16.to_str().unwrap()]);
+    assert_one_line_error(
+        &out,
+        "NUL bytes, no byte order mark",
+        "UTF-16 without a mark",
+    );
+    // A look names a hair mesh that exists.
+    let out = hairmesh(&["preset", "--set", "hair_mesh=no-such-mesh"]);
+    assert_one_line_error(&out, "no-such-mesh", "a hair mesh that is not there");
 }
 
 /// Outputs written together (fit's hair mesh and preset) are all written

@@ -19,8 +19,12 @@
 //!
 //! The binary targets (`.hair`, TressFX `.tfx`, USC-HairSalon `.data`,
 //! binary USD `.usdc` and packaged `.usdz`) mutate bytes: header fields,
-//! array values, cuts. The others mutate text, and USD text is also
-//! generated from its grammar ([`structured_usda`]): prims nested to random
+//! array values, cuts; TressFX and USC-HairSalon files are also built from
+//! their structure ([`structured_tfx`], [`structured_data`]): counts and
+//! offsets that mostly agree with the data after them, sometimes zero,
+//! one, one too many, past the file or overflowing, coordinates sometimes
+//! not finite, files sometimes cut. The others mutate text, and USD text is
+//! also generated from its grammar ([`structured_usda`]): prims nested to random
 //! depths (past the reader's limit too), curves with random counts, bases,
 //! wraps and width interpolations, time samples, arcs to files that do not
 //! exist. Every refusal must be one line.
@@ -511,6 +515,174 @@ fn fuzz_bytes(
         accepted * ACCEPTED_ONE_IN >= cases,
         "{name}: only {accepted} of {cases} mutated files were accepted"
     );
+}
+
+/// A groom file built from its format's structure by `build`, `cases`
+/// times: whatever `read` accepts holds up ([`check_groom`]), whatever it
+/// refuses it refuses in one line.
+fn fuzz_built(
+    name: &str,
+    build: fn(&mut Rng) -> Vec<u8>,
+    read: fn(&[u8]) -> Result<Groom, hairmesh::formats::groom::GroomError>,
+    seed_offset: u64,
+) {
+    let cases = env_number("HAIRMESH_FUZZ_CASES", 1500);
+    let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ seed_offset);
+    let mut accepted = 0;
+    for case in 0..cases {
+        let input = build(&mut rng);
+        let outcome = catch_unwind(AssertUnwindSafe(|| check_groom(read(&input))))
+            .unwrap_or_else(|_| Err("panicked".into()));
+        match outcome {
+            Ok(true) => accepted += 1,
+            Ok(false) => {}
+            Err(problem) => {
+                let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
+                std::fs::create_dir_all(&dir).expect("failure directory");
+                let kept = dir.join(format!("{name}-built-{case}.bin"));
+                std::fs::write(&kept, &input).expect("keep the failing input");
+                panic!("{name} built case {case}: {problem}\ninput kept in {}; add it to tests/data/fuzz/{name}/", kept.display());
+            }
+        }
+    }
+    assert!(
+        accepted * ACCEPTED_ONE_IN >= cases,
+        "{name}: only {accepted} of {cases} built files were accepted"
+    );
+}
+
+/// A coordinate: a plausible one, or in a damaged file sometimes one that
+/// breaks arithmetic.
+fn coordinate(rng: &mut Rng, damaged: bool) -> f32 {
+    if !damaged {
+        return (rng.below(2001) as f32 - 1000.0) / 100.0;
+    }
+    match rng.below(40) {
+        0 => f32::NAN,
+        1 => f32::INFINITY,
+        2 => -3.0e38,
+        3 => 1.0e-40,
+        _ => (rng.below(2001) as f32 - 1000.0) / 100.0,
+    }
+}
+
+/// A count: the one that fits the file, or in a damaged file sometimes an
+/// edge.
+fn count(rng: &mut Rng, fitting: u32, damaged: bool) -> u32 {
+    if !damaged {
+        return fitting;
+    }
+    match rng.below(12) {
+        0 => 0,
+        1 => 1,
+        2 => u32::MAX,
+        3 => i32::MAX as u32 + 1,
+        4 => fitting.wrapping_add(1),
+        5 => fitting.saturating_sub(1),
+        6 => 1 << 20,
+        _ => fitting,
+    }
+}
+
+/// Ends a built file: whole, or a damaged one sometimes cut short or
+/// padded.
+fn ending(rng: &mut Rng, mut bytes: Vec<u8>, damaged: bool) -> Vec<u8> {
+    if !damaged {
+        return bytes;
+    }
+    match rng.below(10) {
+        0 => {
+            let keep = rng.below(bytes.len() + 1);
+            bytes.truncate(keep);
+        }
+        1 => bytes.extend(std::iter::repeat_n(0xAB, rng.below(64))),
+        _ => {}
+    }
+    bytes
+}
+
+/// A TressFX file from its header's structure: a version, counts and
+/// offsets that mostly agree with the positions that follow, sometimes
+/// not (zero, one, too many, past the file, overflowing).
+fn structured_tfx(rng: &mut Rng) -> Vec<u8> {
+    // Half the files whole and consistent (what a reader must accept),
+    // half damaged somewhere.
+    let damaged = rng.below(2) == 0;
+    let strands = 1 + rng.below(20) as u32;
+    let per_strand = [2, 3, 4, 16, 64][rng.below(5)];
+    let header = tfx::HEADER_BYTES as u32;
+    let version = if damaged && rng.below(4) == 0 {
+        [3.0f32, 1.0, 0.0, f32::NAN, -1.0][rng.below(5)]
+    } else {
+        4.0
+    };
+    let offset = match if damaged { rng.below(10) } else { 9 } {
+        0 => 0,
+        1 => header + 4 * rng.below(8) as u32,
+        2 => u32::MAX - rng.below(16) as u32,
+        3 => header - 4,
+        _ => header,
+    };
+    let mut bytes = Vec::new();
+    let fields = [
+        version.to_bits(),
+        count(rng, strands, damaged),
+        count(rng, per_strand, damaged),
+        offset,
+        rng.next() as u32,
+        rng.next() as u32,
+        rng.next() as u32,
+        rng.next() as u32,
+    ];
+    for field in fields {
+        bytes.extend_from_slice(&field.to_le_bytes());
+    }
+    bytes.resize(tfx::HEADER_BYTES, 0);
+    for i in 0..strands * per_strand {
+        let w = if i % per_strand == 0 { 0.0 } else { 1.0 };
+        let mut c = || coordinate(rng, damaged);
+        for c in [c(), c(), c(), w] {
+            bytes.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    ending(rng, bytes, damaged)
+}
+
+/// A USC-HairSalon file from its structure: a strand count, then per
+/// strand a vertex count and its points, the counts mostly agreeing with
+/// the points, sometimes not (negative, zero, one, past the file).
+fn structured_data(rng: &mut Rng) -> Vec<u8> {
+    let damaged = rng.below(2) == 0;
+    let strands = rng.below(20) as u32;
+    let mut bytes = Vec::new();
+    bytes.extend_from_slice(&count(rng, strands, damaged).to_le_bytes());
+    for _ in 0..strands {
+        // Strands of one vertex are dropped with a note (the dataset's
+        // padding): a file of only those holds no groom.
+        let vertices = [1u32, 2, 3, 8, 33][rng.below(5)];
+        let written = if damaged && rng.below(20) == 0 {
+            -(rng.below(5) as i32) as u32
+        } else {
+            count(rng, vertices, damaged)
+        };
+        bytes.extend_from_slice(&written.to_le_bytes());
+        for _ in 0..vertices {
+            for _ in 0..3 {
+                bytes.extend_from_slice(&coordinate(rng, damaged).to_le_bytes());
+            }
+        }
+    }
+    ending(rng, bytes, damaged)
+}
+
+#[test]
+fn tressfx_files_built_from_the_header_are_refused_or_hold_up() {
+    fuzz_built("tfx", structured_tfx, tfx::read_tfx, 0x99);
+}
+
+#[test]
+fn hairsalon_files_built_from_the_format_are_refused_or_hold_up() {
+    fuzz_built("data", structured_data, hairsalon::read_data, 0xbb);
 }
 
 /// Points and counts of a small look, for the binary seeds.

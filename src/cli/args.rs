@@ -77,8 +77,8 @@ fn parse_ribbon_pixels(text: &str) -> Result<f32, ArgumentError> {
 
 fn parse_time(text: &str) -> Result<f32, ArgumentError> {
     match text.parse::<f32>() {
-        Ok(v) if v.is_finite() && v.abs() <= 1.0e6 => Ok(v),
-        _ => Err(format!("expected seconds (a finite number), got {text:?}").into()),
+        Ok(v) if (0.0..=1.0e6).contains(&v) => Ok(v),
+        _ => Err(format!("expected seconds from the start (0 to 1e6), got {text:?}").into()),
     }
 }
 

@@ -27,7 +27,11 @@ pub fn meshes() -> String {
 
 /// `hairmesh preset`: the resolved look as JSON.
 pub fn preset(look: &LookArgs) -> Result<String, CliError> {
-    Ok(format!("{}\n", look.resolve()?.to_json_pretty()))
+    let preset = look.resolve()?;
+    // A look is whole only with its hair mesh: a name that is no built-in
+    // mesh and no file is refused here, not when the look is first drawn.
+    crate::formats::preset_hair_mesh(&preset)?;
+    Ok(format!("{}\n", preset.to_json_pretty()))
 }
 
 /// `hairmesh info`: the hair mesh's size next to its strands'.

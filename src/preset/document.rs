@@ -12,9 +12,11 @@ use serde_json::{Map, Value};
 /// object below the top is a leaf of its own (`{"strands": {"count": {}}}`
 /// names `strands.count`), so that it is checked, never silently dropped.
 pub fn flatten(value: &Value) -> Vec<(String, Value)> {
-    fn walk(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>) {
+    // `root`: the document itself (an empty one is no leaf; an empty
+    // object under any key, the empty key "" included, is).
+    fn walk(prefix: &str, value: &Value, out: &mut Vec<(String, Value)>, root: bool) {
         match value {
-            Value::Object(map) if map.is_empty() && !prefix.is_empty() => {
+            Value::Object(map) if map.is_empty() && !root => {
                 out.push((prefix.to_string(), value.clone()))
             }
             Value::Object(map) => {
@@ -24,14 +26,14 @@ pub fn flatten(value: &Value) -> Vec<(String, Value)> {
                     } else {
                         format!("{prefix}.{key}")
                     };
-                    walk(&path, child, out);
+                    walk(&path, child, out, false);
                 }
             }
             leaf => out.push((prefix.to_string(), leaf.clone())),
         }
     }
     let mut out = Vec::new();
-    walk("", value, &mut out);
+    walk("", value, &mut out, true);
     out
 }
 
@@ -207,7 +209,10 @@ impl Preset {
         let leaves = flatten(value);
         for (key, leaf) in &leaves {
             let spec = keys::key(key);
-            match get_path(&template, key) {
+            // `{"": {}}` would otherwise name the whole preset: an empty
+            // key (or an empty part of one) is no key.
+            let path = (!key.split('.').any(str::is_empty)).then(|| get_path(&template, key));
+            match path.flatten() {
                 None => unknown.push(key.clone()),
                 // `"curl": {}`: a section that changes nothing.
                 Some(expected) if is_empty_section(expected, leaf) => {}
