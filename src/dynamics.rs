@@ -67,8 +67,9 @@
 //! and substep, so the CPU holds a character or a few in real time and a
 //! crowd of 100 needs 16 times what a second holds. That is why the
 //! compute shader exists (`gpu::simulation`, agreeing with this code
-//! within 0.01 cm over a turn); the viewer still steps on the CPU and
-//! plays crowds over its step budget in slow motion
+//! within 0.01 cm over a turn), which the viewer steps on WebGPU
+//! ([`scene::SceneDynamics::plan_step`]); on the CPU the viewer plays
+//! crowds over its step budget in slow motion
 //! ([`scene::SceneDynamics::advance_to`]).
 
 pub mod packed;

@@ -451,6 +451,10 @@ fn main() {
         dynamics::gpu_simulation_is_the_cpu_twin,
     ));
     trials.push(timed_test(
+        "dynamics::scene_dynamics_on_the_gpu_draw_what_the_cpu_draws",
+        dynamics::scene_dynamics_on_the_gpu_draw_what_the_cpu_draws,
+    ));
+    trials.push(timed_test(
         "explicit::draws_the_same_picture",
         scene::explicit_baseline_draws_the_same_picture,
     ));

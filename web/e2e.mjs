@@ -346,6 +346,8 @@ try {
       `the crowd is one dispatch, ${first.hair_draws} hair draws and ${first.head_draws} head draws`);
     check(later.simulation?.motion === "walk" && simTime(later) > t0,
       `play simulates the walk (t = ${t0.toFixed(3)} s, then ${simTime(later).toFixed(3)} s; ${later.simulation?.ms?.toFixed(1)} ms a frame)`);
+    check(later.simulation?.engine === "gpu",
+      `on WebGPU the compute shader steps the crowd (engine: ${later.simulation?.engine})`);
     const moved = hairDifference(shotBefore, shotAfter);
     check(moved > 1, `the hair moves between frames (hair pixels ${moved.toFixed(1)}/255 apart)`);
     await saveArtifact(page, "the crowd", screenshotPath?.replace(/\.png$/, "-crowd.png"));

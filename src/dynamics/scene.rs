@@ -44,6 +44,10 @@ struct Simulated {
     params: crate::preset::Dynamics,
     /// Steps taken.
     steps: u64,
+    /// Steps the simulation's positions are at: `steps`, but for an
+    /// engine elsewhere ([`SceneDynamics::plan_step`]) whose positions
+    /// arrive later.
+    shown: u64,
 }
 
 impl Simulated {
@@ -53,15 +57,36 @@ impl Simulated {
         self.steps as f32 * STEP_S
     }
 
-    fn step(&mut self, motion: HeadMotion, push: Affine3A) {
+    /// Counts the next step and gives its head and body transforms and
+    /// parameters.
+    fn next_step(&mut self, motion: HeadMotion, push: Affine3A) -> StepPlan {
         self.steps += 1;
         let t = (self.time() - self.delay).max(0.0);
         let (body, head) = motion.at(t);
-        let head = head * push;
-        self.simulation
-            .set_params(motion.dynamics_at(self.params, t));
-        self.simulation.step(STEP_S, head, body);
+        let plan = StepPlan {
+            head: head * push,
+            body,
+            params: motion.dynamics_at(self.params, t),
+        };
+        self.simulation.set_params(plan.params);
+        plan
     }
+
+    fn step(&mut self, motion: HeadMotion, push: Affine3A) {
+        let plan = self.next_step(motion, push);
+        self.simulation.step(STEP_S, plan.head, plan.body);
+        self.shown = self.steps;
+    }
+}
+
+/// One character's next step, for an engine that takes it elsewhere: the
+/// head's and body's transforms at its end and the parameters it runs
+/// with (a gust's wind).
+#[derive(Clone, Copy, Debug)]
+pub struct StepPlan {
+    pub head: Affine3A,
+    pub body: Affine3A,
+    pub params: crate::preset::Dynamics,
 }
 
 /// Every character of a scene simulated through one motion.
@@ -109,6 +134,7 @@ impl SceneDynamics {
                     delay,
                     params,
                     steps: 0,
+                    shown: 0,
                 }
             })
             .collect();
@@ -192,19 +218,61 @@ impl SceneDynamics {
     }
 
     /// Where each character's hair mesh and head are drawn now (world
-    /// space, the walk's forward travel taken out).
+    /// space, the walk's forward travel taken out): as of the steps its
+    /// positions are at.
     pub fn poses(&self) -> Vec<CharacterPose> {
         self.characters
             .iter()
             .map(|c| {
-                let (body, head) = self.motion.at((c.time() - c.delay).max(0.0));
+                let shown = c.shown as f32 * STEP_S;
+                let (body, head) = self.motion.at((shown - c.delay).max(0.0));
                 let travel = Affine3A::from_translation(Vec3::new(0.0, 0.0, -body.translation.z));
                 let drawn = c.placement * travel;
                 CharacterPose {
                     mesh: c.simulation.mesh().transformed(drawn),
-                    head: drawn * head * self.push(c.time()),
+                    head: drawn * head * self.push(shown),
                 }
             })
+            .collect()
+    }
+
+    /// One step of every character, planned and not simulated, for an
+    /// engine that steps them all at once elsewhere (the compute shader,
+    /// `gpu::simulation`): the characters' clocks move on; their positions
+    /// wait for [`SceneDynamics::set_states`]. In character order.
+    pub fn plan_step(&mut self) -> Vec<StepPlan> {
+        let pushes: Vec<Affine3A> = (self.characters.iter())
+            .map(|c| self.push((c.steps + 1) as f32 * STEP_S))
+            .collect();
+        (self.characters.iter_mut().zip(pushes))
+            .map(|(c, push)| {
+                let plan = c.next_step(self.motion, push);
+                c.simulation.end_gpu_step(STEP_S, plan.head, plan.body);
+                plan
+            })
+            .collect()
+    }
+
+    /// Steps each character has taken (planned ones included).
+    pub fn steps(&self) -> Vec<u64> {
+        self.characters.iter().map(|c| c.steps).collect()
+    }
+
+    /// The engine's positions and velocities for every character, as of
+    /// `steps` steps each (what [`SceneDynamics::steps`] said when they
+    /// were asked for).
+    pub fn set_states(&mut self, states: &[&[crate::layout::SimParticle]], steps: &[u64]) {
+        for ((c, state), &steps) in self.characters.iter_mut().zip(states).zip(steps) {
+            c.simulation.set_state(state);
+            c.shown = steps;
+        }
+    }
+
+    /// Every character's simulation (to hand to an engine elsewhere).
+    pub fn simulations(&self) -> Vec<Simulation> {
+        self.characters
+            .iter()
+            .map(|c| c.simulation.clone())
             .collect()
     }
 

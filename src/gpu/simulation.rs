@@ -226,6 +226,46 @@ impl GpuSimulation {
         Ok(())
     }
 
+    /// Asks for every particle back without waiting (the browser cannot
+    /// wait): the copy is queued after the steps submitted, and
+    /// [`ReadBack::take`] has it once the GPU is done (natively, after a
+    /// poll of the device).
+    pub fn start_read_back(&self, ctx: &GpuContext) -> ReadBack {
+        let size = self.particles_size();
+        let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("simulate read back"),
+            size: size.max(16),
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        encoder.copy_buffer_to_buffer(&self.particles, 0, &staging, 0, size);
+        ctx.queue.submit([encoder.finish()]);
+        let state = std::sync::Arc::new(std::sync::atomic::AtomicU8::new(READING));
+        let signal = state.clone();
+        staging
+            .slice(..size)
+            .map_async(wgpu::MapMode::Read, move |result| {
+                let now = if result.is_ok() { MAPPED } else { FAILED };
+                signal.store(now, std::sync::atomic::Ordering::Release);
+            });
+        ReadBack {
+            staging,
+            size,
+            state,
+        }
+    }
+
+    /// Each character's particles within all of them (as read back).
+    pub fn per_character<'a>(&self, particles: &'a [SimParticle]) -> Vec<&'a [SimParticle]> {
+        (self.layout.iter())
+            .map(|c| {
+                let first = c.first_particle as usize;
+                &particles[first..first + c.particle_count as usize]
+            })
+            .collect()
+    }
+
     fn particles_size(&self) -> u64 {
         let count: u64 = self
             .layout
@@ -301,4 +341,37 @@ fn pipeline(ctx: &GpuContext) -> (wgpu::ComputePipeline, wgpu::BindGroupLayout) 
             cache: None,
         });
     (pipeline, bind_layout)
+}
+
+const READING: u8 = 0;
+const MAPPED: u8 = 1;
+const FAILED: u8 = 2;
+
+/// Particles on their way back from the GPU ([`GpuSimulation::start_read_back`]).
+pub struct ReadBack {
+    staging: wgpu::Buffer,
+    size: u64,
+    state: std::sync::Arc<std::sync::atomic::AtomicU8>,
+}
+
+impl ReadBack {
+    /// Whether the particles have arrived (or the copy failed: a lost
+    /// device); `take` then answers.
+    pub fn is_done(&self) -> bool {
+        self.state.load(std::sync::atomic::Ordering::Acquire) != READING
+    }
+
+    /// The particles, once arrived; `None` while they are on their way or
+    /// when the copy failed.
+    pub fn take(&self) -> Option<Vec<SimParticle>> {
+        if self.state.load(std::sync::atomic::Ordering::Acquire) != MAPPED {
+            return None;
+        }
+        let particles = {
+            let view = self.staging.slice(..self.size).get_mapped_range().ok()?;
+            bytemuck::pod_collect_to_vec(&view)
+        };
+        self.staging.unmap();
+        Some(particles)
+    }
 }

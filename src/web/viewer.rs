@@ -52,6 +52,22 @@ const SIMULATION_BUDGET_MS: f64 = 12.0;
 /// How much of a held head's pull is left after each frame once the drag
 /// ends: the head eases back to its motion in a few tenths of a second.
 const HOLD_RELEASE_PER_FRAME: f32 = 0.85;
+/// Most 60 Hz steps the compute shader takes in one frame (a frame of
+/// 1/15 s or longer plays its motion slower rather than queue more).
+const GPU_STEPS_PER_FRAME: u32 = 4;
+
+/// The dynamics stepped by the compute shader (`gpu::simulation`): each
+/// frame queues its steps (one dispatch a step for the whole crowd) and
+/// asks for the particles back without waiting; the frame that finds them
+/// arrived draws them (a frame or two behind the steps, with the heads as
+/// of the same step). They come back because the rest of a frame's CPU
+/// side (each layer's styling frames, LOD's bundle extents) is computed
+/// from them.
+struct GpuDynamics {
+    engine: crate::gpu::simulation::GpuSimulation,
+    /// The particles on their way back, and each character's steps then.
+    reading: Option<(crate::gpu::simulation::ReadBack, Vec<u64>)>,
+}
 
 pub(crate) struct Viewer {
     /// Where this viewer is on the page (its canvas, its look's home).
@@ -71,6 +87,9 @@ pub(crate) struct Viewer {
     /// The hair in motion while the look's dynamics play, with the scene
     /// build it simulates (see [`Viewer::step_dynamics`]).
     dynamics: Option<(u32, SceneDynamics)>,
+    /// The compute shader's engine for them, where the adapter runs
+    /// compute shaders (the WebGPU path); else the CPU steps them.
+    gpu_dynamics: Option<GpuDynamics>,
     /// Scenes built so far: a new one restarts the dynamics.
     scene_builds: u32,
     /// Milliseconds the last frame's simulation took, and the running
@@ -163,6 +182,7 @@ impl Viewer {
             dynamics: None,
             scene_builds: 0,
             simulation_ms: 0.0,
+            gpu_dynamics: None,
             step_cost_ms: 1.0,
             simulation_slowed: false,
             hold: glam::Vec2::ZERO,
@@ -472,6 +492,7 @@ impl Viewer {
             if self.dynamics.take().is_some() {
                 self.backend.set_poses(&self.gpu, None);
             }
+            self.gpu_dynamics = None;
             return;
         };
         let motion = self.state.scene.motion;
@@ -480,7 +501,15 @@ impl Viewer {
             .as_ref()
             .map(|(build, d)| (*build, d.motion()));
         if current != Some((self.scene_builds, motion)) {
-            self.dynamics = Some((self.scene_builds, SceneDynamics::new(scene, motion)));
+            let dynamics = SceneDynamics::new(scene, motion);
+            self.gpu_dynamics = Some(GpuDynamics {
+                engine: crate::gpu::simulation::GpuSimulation::new(
+                    &self.gpu,
+                    dynamics.simulations(),
+                ),
+                reading: None,
+            });
+            self.dynamics = Some((self.scene_builds, dynamics));
             self.time = 0.0;
         }
         let Some((_, dynamics)) = &mut self.dynamics else {
@@ -496,7 +525,13 @@ impl Viewer {
                 self.hold = glam::Vec2::ZERO;
             }
         }
-        if self.state.scene.animate {
+        if let (true, Some(engine)) = (self.state.scene.animate, &mut self.gpu_dynamics) {
+            let start = page::now_ms();
+            step_on_gpu(&self.gpu, engine, dynamics, self.time);
+            self.simulation_ms = page::now_ms() - start;
+            self.simulation_slowed = dynamics.time() + STEP_S < self.time;
+            self.time = self.time.min(dynamics.time() + STEP_S);
+        } else if self.state.scene.animate {
             let start = page::now_ms();
             // A slow adapter's frames leave the CPU waiting: the dynamics
             // may take up to half a frame there.
@@ -520,6 +555,7 @@ impl Viewer {
 
     /// Starts the motion again from rest.
     fn reset_motion(&mut self) {
+        self.gpu_dynamics = None;
         if self.dynamics.take().is_some() {
             self.backend.set_poses(&self.gpu, None);
         }
@@ -671,6 +707,7 @@ impl Viewer {
                 "time": dynamics.time(),
                 "ms": self.simulation_ms,
                 "slowed": self.simulation_slowed,
+                "engine": if self.gpu_dynamics.is_some() { "gpu" } else { "cpu" },
             }),
             None => serde_json::Value::Null,
         };
@@ -879,5 +916,38 @@ impl eframe::App for Viewer {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.central_panel(ui));
         self.report_to_page();
+    }
+}
+
+/// One frame of the compute shader's dynamics: takes the particles that
+/// have arrived, then (when none are on their way) queues the steps up to
+/// `time`, at most [`GPU_STEPS_PER_FRAME`], and asks for the particles.
+fn step_on_gpu(
+    gpu: &GpuContext,
+    engine: &mut GpuDynamics,
+    dynamics: &mut SceneDynamics,
+    time: f32,
+) {
+    if let Some((pending, steps)) = engine.reading.as_ref().filter(|(r, _)| r.is_done()) {
+        if let Some(particles) = pending.take() {
+            dynamics.set_states(&engine.engine.per_character(&particles), steps);
+        }
+        engine.reading = None;
+    }
+    if engine.reading.is_some() {
+        return;
+    }
+    let mut taken = 0;
+    while taken < GPU_STEPS_PER_FRAME && dynamics.time() + STEP_S <= time + 1e-6 {
+        let plans = dynamics.plan_step();
+        for (i, plan) in plans.iter().enumerate() {
+            engine.engine.set_params(i, plan.params);
+        }
+        let poses: Vec<_> = plans.iter().map(|p| (p.head, p.body)).collect();
+        engine.engine.step(gpu, STEP_S, &poses);
+        taken += 1;
+    }
+    if taken > 0 {
+        engine.reading = Some((engine.engine.start_read_back(gpu), dynamics.steps()));
     }
 }

@@ -50,7 +50,20 @@ pub fn gpu_simulation_is_the_cpu_twin() -> Result<(), Failed> {
         }
         gpu.step(ctx, dt, &poses);
     }
+    // The browser's way back (no waiting), then the waiting one: the same.
+    let pending = gpu.start_read_back(ctx);
+    ctx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| e.to_string())?;
+    let arrived = pending.take().ok_or("the read back never arrived")?;
     gpu.read_back(ctx)?;
+    for (twin, particles) in gpu.simulations().iter().zip(gpu.per_character(&arrived)) {
+        let mut copy = twin.clone();
+        copy.set_state(particles);
+        if copy.mesh() != twin.mesh() {
+            return Err("the read back without waiting differs from the waited one".into());
+        }
+    }
     let (mut report, mut drifted) = (Vec::new(), false);
     for ((simulation, motion, _), twin) in cpu.iter().zip(gpu.simulations()) {
         let (a, b) = (simulation.mesh(), twin.mesh());
@@ -76,6 +89,59 @@ pub fn gpu_simulation_is_the_cpu_twin() -> Result<(), Failed> {
     Ok(())
 }
 
+/// Steps the crowd is compared over (see above).
+const CROWD_STEPS: u32 = 10;
+
 /// How far a particle of the GPU's simulation may be from the CPU's after
-/// [`STEPS`] steps, cm.
+/// [`STEPS`] steps (a crowd: [`CROWD_STEPS`]), cm.
 const TOLERANCE_CM: f32 = 0.05;
+
+/// A crowd's scene dynamics stepped by the compute shader, as the viewer
+/// steps them ([`SceneDynamics::plan_step`], one dispatch a step, the
+/// particles read back without waiting), against the same crowd stepped on
+/// the CPU: the poses drawn agree within [`TOLERANCE_CM`] after
+/// [`CROWD_STEPS`], and the drawn heads are the very same. Over a crowd's
+/// mixed looks contact amplifies the twins' rounding: a look resting on
+/// the head drifts 3e-5 cm in a step, 1e-2 cm in 10 and 0.7 cm in 20
+/// (measured), each plausible, no longer the same.
+pub fn scene_dynamics_on_the_gpu_draw_what_the_cpu_draws() -> Result<(), Failed> {
+    use hairmesh::dynamics::scene::{SceneDynamics, STEP_S};
+    let ctx = super::gpu();
+    let preset = hairmesh::preset::builtin_preset("wavy").ok_or("a built-in look")?;
+    let scene = hairmesh::scene::Scene::crowd(4, &preset)?;
+    let mut cpu = SceneDynamics::new(&scene, HeadMotion::Walk);
+    let mut planned = SceneDynamics::new(&scene, HeadMotion::Walk);
+    let mut engine = GpuSimulation::new(ctx, planned.simulations());
+    for step in 1..=CROWD_STEPS {
+        cpu.advance_to(step as f32 * STEP_S, u64::MAX);
+        let plans = planned.plan_step();
+        for (i, plan) in plans.iter().enumerate() {
+            engine.set_params(i, plan.params);
+        }
+        let poses: Vec<_> = plans.iter().map(|p| (p.head, p.body)).collect();
+        engine.step(ctx, STEP_S, &poses);
+    }
+    let pending = engine.start_read_back(ctx);
+    ctx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| e.to_string())?;
+    let particles = pending.take().ok_or("the read back never arrived")?;
+    planned.set_states(&engine.per_character(&particles), &planned.steps());
+    let mut farthest = 0.0f32;
+    for (a, b) in cpu.poses().iter().zip(planned.poses()) {
+        if a.head != b.head {
+            return Err("the GPU's crowd draws its heads elsewhere".into());
+        }
+        let points = |m: &hairmesh::hairmesh::HairMesh| -> Vec<Vec3> {
+            m.layers.iter().flat_map(|l| l.positions.clone()).collect()
+        };
+        for (p, q) in points(&a.mesh).iter().zip(points(&b.mesh)) {
+            farthest = farthest.max(p.distance(q));
+        }
+    }
+    println!("a crowd of 4 walking, GPU against CPU after {CROWD_STEPS} steps: farthest {farthest:.2e} cm");
+    if farthest > TOLERANCE_CM {
+        return Err(format!("the GPU's crowd is {farthest} cm from the CPU's").into());
+    }
+    Ok(())
+}
