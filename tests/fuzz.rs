@@ -502,18 +502,25 @@ fn fuzz_bytes(
         match outcome {
             Ok(true) => accepted += 1,
             Ok(false) => {}
-            Err(problem) => {
-                let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
-                std::fs::create_dir_all(&dir).expect("failure directory");
-                let kept = dir.join(format!("{name}-{case}.bin"));
-                std::fs::write(&kept, &input).expect("keep the failing input");
-                panic!("{name} case {case}: {problem}\ninput kept in {}; add it to tests/data/fuzz/{name}/", kept.display());
-            }
+            Err(problem) => keep_failure(name, &format!("{case}"), &input, &problem),
         }
     }
     assert!(
         accepted * ACCEPTED_ONE_IN >= cases,
         "{name}: only {accepted} of {cases} mutated files were accepted"
+    );
+}
+
+/// Keeps a binary input that broke target `name` (case `case`) under
+/// `target/fuzz-failures/` and fails, naming it.
+fn keep_failure(name: &str, case: &str, input: &[u8], problem: &str) -> ! {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
+    std::fs::create_dir_all(&dir).expect("failure directory");
+    let kept = dir.join(format!("{name}-{case}.bin"));
+    std::fs::write(&kept, input).expect("keep the failing input");
+    panic!(
+        "{name} case {case}: {problem}\ninput kept in {}; add it to tests/data/fuzz/{name}/",
+        kept.display()
     );
 }
 
@@ -536,13 +543,7 @@ fn fuzz_built(
         match outcome {
             Ok(true) => accepted += 1,
             Ok(false) => {}
-            Err(problem) => {
-                let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fuzz-failures");
-                std::fs::create_dir_all(&dir).expect("failure directory");
-                let kept = dir.join(format!("{name}-built-{case}.bin"));
-                std::fs::write(&kept, &input).expect("keep the failing input");
-                panic!("{name} built case {case}: {problem}\ninput kept in {}; add it to tests/data/fuzz/{name}/", kept.display());
-            }
+            Err(problem) => keep_failure(name, &format!("built-{case}"), &input, &problem),
         }
     }
     assert!(

@@ -138,3 +138,24 @@ pub const SHADERS: &[(&str, &[Slot])] = &[
     ("composite.wgsl", composite::ALL),
     ("fallback.wgsl", fallback::ALL),
 ];
+
+/// A bind group of whole buffers, each at its slot's binding (one group).
+pub fn bind_buffers(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    buffers: &[(Slot, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .map(|(slot, buffer)| wgpu::BindGroupEntry {
+            binding: slot.binding,
+            resource: buffer.as_entire_binding(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &entries,
+    })
+}

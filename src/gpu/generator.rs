@@ -795,18 +795,7 @@ fn bind(
         (slots::STRAND_VERTICES, vertices),
         (slots::STRAND_RECORDS, records),
     ];
-    let entries: Vec<wgpu::BindGroupEntry> = buffers
-        .iter()
-        .map(|(slot, buffer)| wgpu::BindGroupEntry {
-            binding: slot.binding,
-            resource: buffer.as_entire_binding(),
-        })
-        .collect();
-    ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("generate"),
-        layout: &generator.layout,
-        entries: &entries,
-    })
+    super::bindings::bind_buffers(&ctx.device, "generate", &generator.layout, &buffers)
 }
 
 /// Copies the first `size` bytes of `buffer` (which needs COPY_SRC) to the CPU.

@@ -149,18 +149,7 @@ impl GpuSimulation {
             (slots::CHARACTERS, characters),
             (slots::FRAMES, frames),
         ];
-        let entries: Vec<wgpu::BindGroupEntry> = buffers
-            .iter()
-            .map(|(slot, buffer)| wgpu::BindGroupEntry {
-                binding: slot.binding,
-                resource: buffer.as_entire_binding(),
-            })
-            .collect();
-        ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("simulate"),
-            layout,
-            entries: &entries,
-        })
+        super::bindings::bind_buffers(&ctx.device, "simulate", layout, &buffers)
     }
 
     /// The characters simulated (their positions as of the last
