@@ -492,22 +492,44 @@ fn fuzz_bytes(
     read: fn(&[u8]) -> Result<Groom, hairmesh::formats::groom::GroomError>,
     seed_offset: u64,
 ) {
+    fuzz_groom_files(name, "mutated", read, seed_offset, |rng| {
+        mutate_bytes(&seeds[rng.below(seeds.len())], rng)
+    });
+}
+
+/// The harness of [`fuzz_bytes`] and [`fuzz_built`]: `cases` inputs from
+/// `input` (each `kind`: mutated or built), read by `read`, each accepted
+/// one checked ([`check_groom`]), a failing one kept.
+fn fuzz_groom_files(
+    name: &str,
+    kind: &str,
+    read: fn(&[u8]) -> Result<Groom, hairmesh::formats::groom::GroomError>,
+    seed_offset: u64,
+    mut input: impl FnMut(&mut Rng) -> Vec<u8>,
+) {
     let cases = env_number("HAIRMESH_FUZZ_CASES", 1500);
     let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ seed_offset);
     let mut accepted = 0;
     for case in 0..cases {
-        let input = mutate_bytes(&seeds[rng.below(seeds.len())], &mut rng);
+        let input = input(&mut rng);
         let outcome = catch_unwind(AssertUnwindSafe(|| check_groom(read(&input))))
             .unwrap_or_else(|_| Err("panicked".into()));
         match outcome {
             Ok(true) => accepted += 1,
             Ok(false) => {}
-            Err(problem) => keep_failure(name, &format!("{case}"), &input, &problem),
+            Err(problem) => {
+                let case = if kind == "built" {
+                    format!("built-{case}")
+                } else {
+                    format!("{case}")
+                };
+                keep_failure(name, &case, &input, &problem)
+            }
         }
     }
     assert!(
         accepted * ACCEPTED_ONE_IN >= cases,
-        "{name}: only {accepted} of {cases} mutated files were accepted"
+        "{name}: only {accepted} of {cases} {kind} files were accepted"
     );
 }
 
@@ -533,23 +555,7 @@ fn fuzz_built(
     read: fn(&[u8]) -> Result<Groom, hairmesh::formats::groom::GroomError>,
     seed_offset: u64,
 ) {
-    let cases = env_number("HAIRMESH_FUZZ_CASES", 1500);
-    let mut rng = Rng(env_number("HAIRMESH_FUZZ_SEED", 1) ^ seed_offset);
-    let mut accepted = 0;
-    for case in 0..cases {
-        let input = build(&mut rng);
-        let outcome = catch_unwind(AssertUnwindSafe(|| check_groom(read(&input))))
-            .unwrap_or_else(|_| Err("panicked".into()));
-        match outcome {
-            Ok(true) => accepted += 1,
-            Ok(false) => {}
-            Err(problem) => keep_failure(name, &format!("built-{case}"), &input, &problem),
-        }
-    }
-    assert!(
-        accepted * ACCEPTED_ONE_IN >= cases,
-        "{name}: only {accepted} of {cases} built files were accepted"
-    );
+    fuzz_groom_files(name, "built", read, seed_offset, build);
 }
 
 /// A coordinate: a plausible one, or in a damaged file sometimes one that
