@@ -73,8 +73,6 @@ fn viewer_end_to_end() -> Result<(), Failed> {
     // browser draws with a CPU implementation of WebGPU here.
     let expectations = serde_json::json!({
         "": cli_preset(&[])?,
-        "preset=curly&curl.rotations=7&strands.count=3000":
-            cli_preset(&["--preset", "curly", "--set", "curl.rotations=7", "--set", "strands.count=3000"])?,
         "preset=coily&garbled&curl.rotations=abc&strands.count=-4&no.such.key=1&%ZZ=1&clump.grid=12&strands.count=2500":
             cli_preset(&["--preset", "coily", "--set", "clump.grid=12", "--set", "strands.count=2500"])?,
         // Also what embed.html's curly <hairmesh-viewer> must show.

@@ -495,15 +495,24 @@ fn main() {
         "groom::a_hair_mesh_picture_shows_its_columns_and_layers",
         groom::a_hair_mesh_picture_shows_its_columns_and_layers,
     ));
-    // Anti-aliasing renders a look five times, two of them 1024 px with
-    // 100 000 strands: every run measures the look closest to the limits;
-    // the others run with `-- --ignored`, and `hairmesh aa --all` prints
-    // the table for every look (the Renderer docs page).
+    // Anti-aliasing renders a look five times, two of them 1024 px: every
+    // run measures the look closest to the limits with fewer strands (see
+    // look::AA_CHECKED_STRANDS); every look at its own count runs with
+    // `-- --ignored`, and `hairmesh aa --all` prints the table for every
+    // look (the Renderer docs page).
+    trials.push(timed_test(
+        format!(
+            "look::antialiasing::{}_at_{}_strands",
+            look::AA_CHECKED_LOOK,
+            look::AA_CHECKED_STRANDS
+        ),
+        || look::antialiasing(look::AA_CHECKED_LOOK, Some(look::AA_CHECKED_STRANDS)),
+    ));
     for (name, _) in builtin_presets() {
         let trial = timed_test(format!("look::antialiasing::{name}"), move || {
-            look::antialiasing(name)
+            look::antialiasing(name, None)
         });
-        trials.push(trial.with_ignored_flag(!look::AA_LOOKS_CHECKED.contains(&name)));
+        trials.push(trial.with_ignored_flag(true));
     }
     for (name, _) in builtin_presets() {
         trials.push(timed_test(format!("snapshot::{name}"), move || {

@@ -512,6 +512,32 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
     assert!(detail.adaptive());
 }
 
+/// Viewers sharing a software adapter's device share its full-frame
+/// budget (their full frames queue on the one device), never below a
+/// preview's; a hardware adapter's full frames stay uncapped.
+#[test]
+fn viewers_on_one_software_device_share_the_full_frame_budget() {
+    use hairmesh::app::detail::*;
+    let mut detail = DetailControl::new(true);
+    detail.share_device(4);
+    assert_eq!(
+        detail.vertex_cap(Detail::Full),
+        Some(SOFTWARE_FULL_VERTICES / 4)
+    );
+    detail.share_device(1_000);
+    assert_eq!(detail.vertex_cap(Detail::Full), Some(PREVIEW_VERTICES));
+    assert_eq!(detail.vertex_cap(Detail::Preview), Some(PREVIEW_VERTICES));
+    detail.share_device(0);
+    assert_eq!(
+        detail.vertex_cap(Detail::Full),
+        Some(SOFTWARE_FULL_VERTICES),
+        "no viewer counted is one viewer"
+    );
+    let mut hardware = DetailControl::new(false);
+    hardware.share_device(6);
+    assert_eq!(hardware.vertex_cap(Detail::Full), None);
+}
+
 /// A hardware adapter draws every frame full until one takes over
 /// SLOW_FRAME_MS; then it previews while moving, with no cap at rest; a
 /// fast full frame makes it plain again.

@@ -38,7 +38,9 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$bindgen_ver
     # Not --locked: one of its locked dependencies is missing from the
     # registry. Built without LTO and at opt-level 1: it runs for seconds,
     # and this cuts its build by about a third.
-    CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
+    # Outside CI's lint wrapper (.ci/run): the tool is not ours to lint.
+    env -u RUSTC_WORKSPACE_WRAPPER -u CLIPPY_ARGS \
+        CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
         CARGO_PROFILE_RELEASE_OPT_LEVEL=1 \
         cargo install wasm-bindgen-cli --version "=$bindgen_version"
 fi

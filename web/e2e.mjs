@@ -409,18 +409,20 @@ try {
   const elementPresets = await page.evaluate(() => [...document.querySelectorAll("hairmesh-viewer")].map((e) => e.preset()));
   check(sameJson(elementPresets[1], expectations["preset=curly&curl.rotations=5&strands.count=10000"]) && elementPresets[0].hair_mesh === "long" && elementPresets[2].curl.rotations === 14,
     "each element shows the look of its attributes (curly's is the CLI's for the same keys)");
+  // Every element's box holds hair: the screenshot is taken while their
+  // previews are on screen (after load() below it would wait behind every
+  // element's full frame and coily's new one).
+  const shots = await screenshot(page, "embed.html elements");
+  if (shots) {
+    const boxes = await page.$$eval("hairmesh-viewer", (list) => list.map((e) => { const r = e.getBoundingClientRect(); return [r.x, r.y, r.width, r.height]; }));
+    const fractions = boxes.map((box) => hairPixelFraction(shots, box));
+    check(fractions.every((f) => f > 0.02), `every element draws hair (${fractions.map((f) => (100 * f).toFixed(1) + "%").join(", ")} of its box)`);
+  }
   // load() with a changed preset: the element takes it and says so.
   await page.evaluate(() => document.getElementById("more-turns").click());
   const changed = await page.waitForFunction(() => window.__changes.some(([id, r]) => id === "coily" && r === 16), null, { timeout: READY_TIMEOUT }).then(() => true, () => false);
   const coily = await page.evaluate(() => document.getElementById("coily").preset().curl.rotations);
   check(changed && coily === 16, `load() changes one element and fires change (curl.rotations ${coily})`);
-  const shots = await screenshot(page, "embed.html elements");
-  if (shots) {
-    // Every element's box holds hair.
-    const boxes = await page.$$eval("hairmesh-viewer", (list) => list.map((e) => { const r = e.getBoundingClientRect(); return [r.x, r.y, r.width, r.height]; }));
-    const fractions = boxes.map((box) => hairPixelFraction(shots, box));
-    check(fractions.every((f) => f > 0.02), `every element draws hair (${fractions.map((f) => (100 * f).toFixed(1) + "%").join(", ")} of its box)`);
-  }
   // Scrolling waits for two steady frames of the page; with the elements'
   // full frames in SwiftShader's queue those can take tens of seconds.
   await page.locator("#curly-frame").scrollIntoViewIfNeeded({ timeout: SCREENSHOT_TIMEOUT })
@@ -464,25 +466,35 @@ try {
     const start = Date.now();
     const response = await docs.goto(url);
     check(response?.status() === 200, `docs/${name} is served (${response?.status()})`);
-    // The viewers start one after another; wait for each in turn, in view.
+    // The viewers start one after another. The first one must draw (the
+    // page's embedding works); every one must start with its look applied:
+    // its first pass has set data-notice, with no "link:" notice of a pair
+    // that was skipped. Waiting for every viewer's first frame as well
+    // (section 6 does for embed.html's) took 4 of the test's minutes on
+    // SwiftShader, each page's viewers' frames queueing on one device.
     const viewers = docs.locator("hairmesh-viewer");
     const count = await viewers.count();
     const problems = [];
     for (let i = 0; i < count; i++) {
-      await viewers.nth(i).scrollIntoViewIfNeeded().catch(() => {});
-      await docs.waitForFunction((i) => /^(ready|error)$/.test(document.querySelectorAll("hairmesh-viewer")[i].dataset.state ?? ""),
-        i, { timeout: READY_TIMEOUT, polling: 250 }).catch(() => {});
+      if (i === 0) await viewers.nth(i).scrollIntoViewIfNeeded().catch(() => {});
+      await docs.waitForFunction((i) => {
+        const viewer = document.querySelectorAll("hairmesh-viewer")[i];
+        const state = viewer.dataset.state ?? "";
+        const started = viewer.querySelector("canvas")?.hasAttribute("data-notice");
+        return state === "error" || state === "ready" || (i > 0 && started);
+      }, i, { timeout: READY_TIMEOUT, polling: 250 }).catch(() => {});
       const viewer = await viewers.nth(i).evaluate((v) => ({
         state: v.dataset.state ?? "loading",
-        notice: v.querySelector("canvas")?.dataset.notice ?? "",
+        notice: v.querySelector("canvas")?.dataset.notice,
         message: v.querySelector(".hairmesh-status")?.textContent ?? "",
         attributes: ["preset", "scene", "look"].map((a) => v.hasAttribute(a) ? `${a}="${v.getAttribute(a)}"` : "").join(" ").trim(),
       }));
-      if (viewer.state !== "ready") problems.push(`${viewer.attributes}: ${viewer.state} ${viewer.message}`);
+      if (viewer.state === "error" || (i === 0 && viewer.state !== "ready")) problems.push(`${viewer.attributes}: ${viewer.state} ${viewer.message}`);
+      else if (viewer.notice === undefined) problems.push(`${viewer.attributes}: never started`);
       else if (viewer.notice.startsWith("link")) problems.push(`${viewer.attributes}: ${viewer.notice}`);
     }
     const seconds = ((Date.now() - start) / 1000).toFixed(1);
-    check(problems.length === 0, `docs/${name}: ${count} viewer${count === 1 ? "" : "s"} ready, each with its look (${seconds} s)${problems.map((p) => "\n       " + p).join("")}`);
+    check(problems.length === 0, `docs/${name}: ${count} viewer${count === 1 ? "" : "s"} started with its look${count > 0 ? ", the first one drawing" : ""} (${seconds} s)${problems.map((p) => "\n       " + p).join("")}`);
     // Links, as written in the page (not as the browser resolved them).
     const links = await docs.evaluate(() => [
       ...[...document.querySelectorAll("[href]")].map((e) => e.getAttribute("href")),

@@ -14,7 +14,10 @@
 //!   the hair's coverage holds while its strands thin out);
 //! - the **full** frame once nothing has changed for [`REST_DELAY_MS`] and
 //!   the preview is on screen: the look as it asks to be drawn, capped on a
-//!   software adapter at [`SOFTWARE_FULL_VERTICES`].
+//!   software adapter at [`SOFTWARE_FULL_VERTICES`]. Viewers that share one
+//!   device (the `<hairmesh-viewer>` elements of a page) share that cap:
+//!   their full frames queue on the one device, so six viewers at the
+//!   whole cap would keep the last waiting four minutes on SwiftShader.
 //!
 //! Only one frame is in flight at a time on an adaptive adapter (the
 //! viewer waits for the GPU before it submits the next), so a drag after a
@@ -72,6 +75,8 @@ pub struct DetailControl {
     last_change_ms: Option<f64>,
     /// What the last frame submitted drew (`None` before the first).
     drawn: Option<Detail>,
+    /// How many viewers draw on this viewer's device (at least 1).
+    sharing: u32,
 }
 
 impl DetailControl {
@@ -84,7 +89,15 @@ impl DetailControl {
             ms_per_vertex: None,
             last_change_ms: None,
             drawn: None,
+            sharing: 1,
         }
+    }
+
+    /// `viewers` viewers (this one among them) draw on this device: a
+    /// software adapter's full frame gets their share of
+    /// [`SOFTWARE_FULL_VERTICES`] (never less than a preview).
+    pub fn share_device(&mut self, viewers: u32) {
+        self.sharing = viewers.max(1);
     }
 
     /// Whether frames adapt (a software adapter, or slow full frames).
@@ -124,7 +137,9 @@ impl DetailControl {
 
     /// Most vertices a frame of `detail` draws (`None`: no cap).
     pub fn vertex_cap(&self, detail: Detail) -> Option<u64> {
-        let full = self.software.then_some(SOFTWARE_FULL_VERTICES);
+        let full = self
+            .software
+            .then_some((SOFTWARE_FULL_VERTICES / self.sharing as u64).max(PREVIEW_VERTICES));
         match detail {
             Detail::Full => full,
             Detail::Preview => {

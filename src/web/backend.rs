@@ -8,7 +8,7 @@
 //! look's scene, into its own targets, which the viewer shows in egui.
 
 use crate::formats::groom::Groom;
-use crate::gpu::renderer::fallback::{FallbackRenderer, FallbackTargets, FALLBACK_STRAND_BUDGET};
+use crate::gpu::renderer::fallback::{FallbackRenderer, FallbackTargets};
 use crate::gpu::renderer::FrameTargets;
 use crate::gpu::{
     FrameOptions, GpuContext, GpuError, GpuGenerator, GroomFrame, RenderSettings, Renderer,
@@ -374,7 +374,7 @@ impl Backend for FallbackBackend {
         width: f32,
     ) -> Result<(), GpuError> {
         // The fallback's budget of strand points.
-        let budget = FALLBACK_STRAND_BUDGET as u64 * 33;
+        let budget = self.renderer.strand_budget() as u64 * 33;
         let drawable = groom.drawable(width, budget);
         let roots: Vec<Vec3> = groom.strands().map(|s| s[0]).collect();
         self.renderer

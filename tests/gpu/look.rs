@@ -11,16 +11,25 @@ use libtest_mimic::Failed;
 /// real-time frame as the viewer draws it (LOD on) against the 4x
 /// supersampled reference.
 pub const AA_SIZE: u32 = 256;
-/// The look whose anti-aliasing every run checks: `afro`, the closest to
-/// the limits (its halo is mostly single strands against the backdrop).
-/// Each look costs five renders, two of them 1024 px with 100 000 strands.
-pub const AA_LOOKS_CHECKED: [&str; 1] = ["afro"];
+/// The look whose anti-aliasing every run checks, `afro`, the closest to
+/// the limits (its halo is mostly single strands against the backdrop), at
+/// [`AA_CHECKED_STRANDS`] strands: each look costs five renders, two of
+/// them 1024 px, and on lavapipe their time follows the strands, not the
+/// pixels (afro's 100 000 took 222 s of CI, 30 000 take 78 s, with the
+/// figures 2.31/255, -0.3% and 1.30x). Every look at its own count runs
+/// with `-- --ignored antialiasing`.
+pub const AA_CHECKED_LOOK: &str = "afro";
+pub const AA_CHECKED_STRANDS: u32 = 30_000;
 const MAX_ERROR: f32 = 5.0;
 const MAX_BRIGHTNESS_OFF: f32 = 0.03;
 const MAX_SHIMMER: f32 = 1.4;
 
-pub fn antialiasing(name: &str) -> Result<(), Failed> {
-    let preset = builtin_preset(name).unwrap();
+/// `name`'s anti-aliasing at `strands` strands (`None`: its own count).
+pub fn antialiasing(name: &str, strands: Option<u32>) -> Result<(), Failed> {
+    let mut preset = builtin_preset(name).unwrap();
+    if let Some(strands) = strands {
+        preset.strands.count = strands;
+    }
     let report = hairmesh::aa::measure(
         &preset,
         AA_SIZE,

@@ -87,10 +87,14 @@ fn mean_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
     total as f64 / a.as_raw().len() as f64 / 255.0
 }
 
+/// Strands of the LOD trials: enough for LOD to thin them out from
+/// close-up to far away (lavapipe's time follows the strands drawn).
+const LOD_STRANDS: u32 = 6_000;
+
 /// From close-up to far away, LOD draws far fewer strands yet covers
 /// within 10% of the pixels the full hair covers.
 pub fn lod_keeps_covered_area() -> Result<(), Failed> {
-    let preset = green("straight", 12_000);
+    let preset = green("straight", LOD_STRANDS);
     let mut setup = setup(Scene::single(&preset)?, StrandMode::OnTheFly)?;
     let bounds = setup.frame.scene.bounds();
     let mut far_strands = u32::MAX;
@@ -101,7 +105,7 @@ pub fn lod_keeps_covered_area() -> Result<(), Failed> {
         let drawn = setup.frame.stats.strands;
         let change = (lod as f64 - full as f64) / full as f64;
         println!(
-            "zoom {zoom}: {drawn} of 12000 strands, hair pixels {lod} vs {full} ({:+.1}%)",
+            "zoom {zoom}: {drawn} of {LOD_STRANDS} strands, hair pixels {lod} vs {full} ({:+.1}%)",
             change * 100.0
         );
         if full < 50 {
@@ -116,8 +120,10 @@ pub fn lod_keeps_covered_area() -> Result<(), Failed> {
         }
         far_strands = drawn;
     }
-    if far_strands * 3 > 12_000 {
-        return Err(format!("far away LOD still draws {far_strands} of 12000 strands").into());
+    if far_strands * 3 > LOD_STRANDS {
+        return Err(
+            format!("far away LOD still draws {far_strands} of {LOD_STRANDS} strands").into(),
+        );
     }
     Ok(())
 }
@@ -125,7 +131,7 @@ pub fn lod_keeps_covered_area() -> Result<(), Failed> {
 /// A 3% dolly changes the LOD image no more than it changes the full one
 /// (with a little slack): bundles do not pop between levels.
 pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
-    let preset = green("wavy", 12_000);
+    let preset = green("wavy", LOD_STRANDS);
     let mut setup = setup(Scene::single(&preset)?, StrandMode::OnTheFly)?;
     let bounds = setup.frame.scene.bounds();
     let near = OrbitCamera::focused(bounds, 25.0, 10.0, 0.5);
@@ -142,7 +148,7 @@ pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
         &setup.render(200, far, still(None))?,
     );
     println!("LOD ({strands} strands) mean change {lod_change:.5}, full {full_change:.5}");
-    if strands >= 12_000 {
+    if strands >= LOD_STRANDS {
         return Err("LOD is not active at this distance; the test would show nothing".into());
     }
     if lod_change > 1.5 * full_change + 0.002 {

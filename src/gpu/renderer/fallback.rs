@@ -17,7 +17,8 @@
 //! shadow is an optical depth that grows toward the roots), MSAA, LOD and
 //! motion (the scene is drawn at rest). Strands are capped at
 //! [`FALLBACK_STRAND_BUDGET`] over all characters, since the CPU generates
-//! them.
+//! them ([`SOFTWARE_FALLBACK_STRAND_BUDGET`] where the GL context draws in
+//! software).
 //!
 //! It draws with `shaders/fallback.wgsl`, the twin of `strands.wgsl` (and
 //! of `composite.wgsl` for its last pass): both import the same ribbon
@@ -47,6 +48,12 @@ use wgpu::util::DeviceExt;
 
 /// Most strands the fallback generates for a frame, over all characters.
 pub const FALLBACK_STRAND_BUDGET: u32 = 30_000;
+
+/// The budget where the WebGL2 context draws in software (SwiftShader's
+/// GL, Mesa's llvmpipe): the fallback has no preview frames, so its one
+/// frame must come soon (the default look's first frame took 69 s there at
+/// 30 000 strands).
+pub const SOFTWARE_FALLBACK_STRAND_BUDGET: u32 = 8_000;
 
 /// One character's strands, ready to draw.
 struct FallbackHair {
@@ -89,6 +96,7 @@ pub struct FallbackRenderer {
     hair: Vec<FallbackHair>,
     pub stats: FallbackStats,
     color_format: wgpu::TextureFormat,
+    strand_budget: u32,
 }
 
 impl FallbackRenderer {
@@ -127,15 +135,26 @@ impl FallbackRenderer {
             hair: Vec::new(),
             stats: FallbackStats::default(),
             color_format,
+            strand_budget: if ctx.is_software() {
+                SOFTWARE_FALLBACK_STRAND_BUDGET
+            } else {
+                FALLBACK_STRAND_BUDGET
+            },
         }
     }
 
+    /// Most strands a frame generates, over all characters, on this
+    /// context.
+    pub fn strand_budget(&self) -> u32 {
+        self.strand_budget
+    }
+
     /// Generates every character of `scene` at rest on the CPU, at most
-    /// [`FALLBACK_STRAND_BUDGET`] strands in all (each character the same
+    /// [`Self::strand_budget`] strands in all (each character the same
     /// share, its look's count or fewer).
     pub fn set_scene(&mut self, ctx: &GpuContext, scene: &Scene) {
         let count = scene.characters.len().max(1) as u32;
-        let share = (FALLBACK_STRAND_BUDGET / count).max(1);
+        let share = (self.strand_budget / count).max(1);
         self.hair.clear();
         // `add_hair` counts the vertices.
         self.stats = FallbackStats {
