@@ -172,9 +172,11 @@ fn difference_image(golden: &image::RgbaImage, actual: &image::RgbaImage) -> ima
     })
 }
 
-/// The snapshot size, camera and strand count.
+/// The snapshot size, camera and strand count: 10 000 strands keep every
+/// look's shape and colour at 200 px, and on lavapipe a render's time
+/// follows its strands (20 000 took 11 s a look).
 pub const SNAPSHOT_SIZE: (u32, u32) = (200, 200);
-pub const SNAPSHOT_STRANDS: u32 = 20_000;
+pub const SNAPSHOT_STRANDS: u32 = 10_000;
 
 fn snapshot(name: &str) -> Result<(), Failed> {
     let ctx = gpu();
