@@ -16,6 +16,9 @@
 //! * **A variant selection that is not a string** (`variants = { int
 //!   shape = 1 }`): openusd drops it, and the default variant would be
 //!   read instead of the one asked for.
+//! * **A second `#usda` header** (two layers pasted into one file):
+//!   openusd's parser refuses it in Rust's debug notation
+//!   (`Unexpected prim specifier: Magic("1.0")`).
 //!
 //! The scan keeps a bracket stack and at most one value being checked, so
 //! its memory does not grow with the layer, and it stops at the first
@@ -38,11 +41,23 @@ pub struct TextLayerProblem {
 pub fn check_text_layer(text: &str) -> Result<(), TextLayerProblem> {
     let mut scan = Scan::new(text);
     let mut lexer = Token::lexer(text);
+    let mut first = true;
     while let Some(token) = lexer.next() {
         // A byte the lexer does not know is openusd's parser's to report.
         let Ok(token) = token else { continue };
         let span = lexer.span();
         scan.advance_line_to(span.start);
+        if let Token::Magic(version) = token {
+            if !first {
+                return Err(TextLayerProblem {
+                    line: scan.line,
+                    message: format!(
+                        "a second header (#usda {version}): a layer has one, on its first line"
+                    ),
+                });
+            }
+        }
+        first = false;
         scan.token(&token, span.start, span.end)?;
         scan.previous = Previous::of(&token);
     }
@@ -650,6 +665,10 @@ mod tests {
             (
                 layer("    float[] widths = [1] (\n        interpolation = \"vertex\"\n        interpolation = \"constant\"\n    )"),
                 "line 11: interpolation is given twice in one metadata block",
+            ),
+            (
+                "#usda 1.0\ndef \"x\"\n{\n}\n#usda 1.0\ndef \"y\"\n{\n}\n".to_string(),
+                "line 5: a second header (#usda 1.0): a layer has one, on its first line",
             ),
             (
                 "#usda 1.0\ndef \"x\" (\n    variants = { int shape = 1 }\n)\n{\n}\n".to_string(),
