@@ -159,3 +159,68 @@ pub fn bind_buffers(
         entries: &entries,
     })
 }
+
+/// A compute shader of one bind group of buffers, ready to dispatch: its
+/// group's layout and a pipeline for each entry point asked for.
+pub struct ComputeKernels<const N: usize> {
+    pub layout: wgpu::BindGroupLayout,
+    pub pipelines: [wgpu::ComputePipeline; N],
+}
+
+/// Compiles `shader` (a file under `shaders/`) and lays out its one group
+/// from its slot table: `uniforms` is a uniform buffer, the slots in
+/// `written` are storage the shader writes, every other slot read-only
+/// storage. The generator's and the dynamics' kernels are built here.
+pub fn compute_kernels<const N: usize>(
+    device: &wgpu::Device,
+    shader: &'static str,
+    slots: &[Slot],
+    uniforms: Slot,
+    written: &[Slot],
+    entry_points: [&str; N],
+) -> ComputeKernels<N> {
+    let label = shader.trim_end_matches(".wgsl");
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(shader),
+        source: wgpu::ShaderSource::Wgsl(super::shaders::resolve(shader).into()),
+    });
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = slots
+        .iter()
+        .map(|slot| wgpu::BindGroupLayoutEntry {
+            binding: slot.binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: if *slot == uniforms {
+                    wgpu::BufferBindingType::Uniform
+                } else {
+                    wgpu::BufferBindingType::Storage {
+                        read_only: !written.contains(slot),
+                    }
+                },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        })
+        .collect();
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &entries,
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let pipelines = entry_points.map(|entry| {
+        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(entry),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some(entry),
+            compilation_options: Default::default(),
+            cache: None,
+        })
+    });
+    ComputeKernels { layout, pipelines }
+}

@@ -17,7 +17,7 @@
 //! writes the records pointing at the stored strands the plan draws.
 
 use super::bindings::generate as slots;
-use super::shaders;
+use super::bindings::{compute_kernels, ComputeKernels};
 use super::{GpuContext, GpuError};
 use crate::generate::{GeneratorInputs, MeshVertex, StrandVertex};
 pub use crate::layout::{CharacterGpu, StrandRecord};
@@ -110,19 +110,6 @@ pub struct GpuStrands {
     capacity_bundles: u64,
 }
 
-fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 fn storage_buffer(ctx: &GpuContext, label: &str, contents: &[u8]) -> wgpu::Buffer {
     // Zero-length storage bindings are invalid; pad empty arrays.
     let padded;
@@ -157,60 +144,21 @@ pub fn vertex_budget(ctx: &GpuContext) -> u64 {
 
 impl GpuGenerator {
     pub fn new(ctx: &GpuContext) -> Self {
-        let module = ctx
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("generate.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(shaders::resolve("generate.wgsl").into()),
-            });
-        let written = [slots::STRAND_VERTICES, slots::STRAND_RECORDS];
-        let entries: Vec<wgpu::BindGroupLayoutEntry> = slots::ALL
-            .iter()
-            .map(|slot| {
-                if *slot == slots::UNIFORMS {
-                    wgpu::BindGroupLayoutEntry {
-                        binding: slot.binding,
-                        visibility: wgpu::ShaderStages::COMPUTE,
-                        ty: wgpu::BindingType::Buffer {
-                            ty: wgpu::BufferBindingType::Uniform,
-                            has_dynamic_offset: false,
-                            min_binding_size: None,
-                        },
-                        count: None,
-                    }
-                } else {
-                    storage_entry(slot.binding, !written.contains(slot))
-                }
-            })
-            .collect();
-        let layout = ctx
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("generate"),
-                entries: &entries,
-            });
-        let pipeline_layout = ctx
-            .device
-            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("generate"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
-        let pipeline = |entry: &str| {
-            ctx.device
-                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(entry),
-                    layout: Some(&pipeline_layout),
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    cache: None,
-                })
-        };
+        let ComputeKernels {
+            layout,
+            pipelines: [generate, select_explicit, write_limit],
+        } = compute_kernels(
+            &ctx.device,
+            "generate.wgsl",
+            slots::ALL,
+            slots::UNIFORMS,
+            &[slots::STRAND_VERTICES, slots::STRAND_RECORDS],
+            ["generate", "select_explicit", "write_limit"],
+        );
         GpuGenerator {
-            generate: pipeline("generate"),
-            select_explicit: pipeline("select_explicit"),
-            write_limit: pipeline("write_limit"),
+            generate,
+            select_explicit,
+            write_limit,
             layout,
             dispatches: Default::default(),
         }

@@ -13,8 +13,9 @@
 //! brought up to date by [`GpuSimulation::read_back`].
 
 use super::bindings::simulate as slots;
+use super::bindings::{compute_kernels, ComputeKernels};
 use super::generator::{map_and_read, read_buffer};
-use super::{shaders, GpuContext, GpuError};
+use super::{GpuContext, GpuError};
 use crate::dynamics::packed::{step_inputs, PackedCrowd};
 use crate::dynamics::Simulation;
 use crate::layout::{SimCharacter, SimParticle, SimUniforms};
@@ -64,8 +65,20 @@ fn storage(
 impl GpuSimulation {
     /// Uploads `simulations` (each at its current state).
     pub fn new(ctx: &GpuContext, simulations: Vec<Simulation>) -> GpuSimulation {
+        Self::with_kernel(ctx, &SimulationKernel::new(ctx), simulations)
+    }
+
+    /// [`Self::new`] with the kernel already compiled for `ctx`'s device.
+    pub fn with_kernel(
+        ctx: &GpuContext,
+        kernel: &SimulationKernel,
+        simulations: Vec<Simulation>,
+    ) -> GpuSimulation {
         let packed = PackedCrowd::new(&simulations);
-        let (pipeline, bind_layout) = pipeline(ctx);
+        let SimulationKernel {
+            pipeline,
+            layout: bind_layout,
+        } = kernel.clone();
         let uniforms = SimUniforms {
             permutation: PERMUTATION.map(|p| p as u32),
         };
@@ -280,56 +293,30 @@ impl GpuSimulation {
 }
 
 /// The kernel and the layout of its one bind group.
-fn pipeline(ctx: &GpuContext) -> (wgpu::ComputePipeline, wgpu::BindGroupLayout) {
-    let module = ctx
-        .device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("simulate.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(shaders::resolve("simulate.wgsl").into()),
-        });
-    let entries: Vec<wgpu::BindGroupLayoutEntry> = slots::ALL
-        .iter()
-        .map(|slot| wgpu::BindGroupLayoutEntry {
-            binding: slot.binding,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: if *slot == slots::UNIFORMS {
-                    wgpu::BufferBindingType::Uniform
-                } else {
-                    wgpu::BufferBindingType::Storage {
-                        read_only: *slot != slots::PARTICLES,
-                    }
-                },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        })
-        .collect();
-    let bind_layout = ctx
-        .device
-        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("simulate"),
-            entries: &entries,
-        });
-    let pipeline_layout = ctx
-        .device
-        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("simulate"),
-            bind_group_layouts: &[Some(&bind_layout)],
-            immediate_size: 0,
-        });
-    let pipeline = ctx
-        .device
-        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("simulate"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("simulate"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
-    (pipeline, bind_layout)
+/// `simulate.wgsl` compiled, with its group's layout: made once per device
+/// and shared by every [`GpuSimulation`] on it (the viewer starts its
+/// dynamics again with every new scene, motion or reset).
+#[derive(Clone)]
+pub struct SimulationKernel {
+    pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
+}
+
+impl SimulationKernel {
+    pub fn new(ctx: &GpuContext) -> Self {
+        let ComputeKernels {
+            layout,
+            pipelines: [pipeline],
+        } = compute_kernels(
+            &ctx.device,
+            "simulate.wgsl",
+            slots::ALL,
+            slots::UNIFORMS,
+            &[slots::PARTICLES],
+            ["simulate"],
+        );
+        SimulationKernel { pipeline, layout }
+    }
 }
 
 const READING: u8 = 0;

@@ -17,6 +17,7 @@ use crate::app::url::encode_page;
 use crate::dynamics::scene::{SceneDynamics, STEP_S};
 use crate::gpu::frame::scene_camera;
 use crate::gpu::groom::{groom_camera, groom_scene_bounds};
+use crate::gpu::simulation::{GpuSimulation, SimulationKernel};
 use crate::gpu::{FrameOptions, GpuContext, RenderSettings, StrandMode};
 use crate::lod::LodSettings;
 use crate::scene::{Motion, Scene};
@@ -64,7 +65,7 @@ const GPU_STEPS_PER_FRAME: u32 = 4;
 /// side (each layer's styling frames, LOD's bundle extents) is computed
 /// from them.
 struct GpuDynamics {
-    engine: crate::gpu::simulation::GpuSimulation,
+    engine: GpuSimulation,
     /// The particles on their way back, and each character's steps then.
     reading: Option<(crate::gpu::simulation::ReadBack, Vec<u64>)>,
 }
@@ -90,6 +91,8 @@ pub(crate) struct Viewer {
     /// The compute shader's engine for them, where the adapter runs
     /// compute shaders (the WebGPU path); else the CPU steps them.
     gpu_dynamics: Option<GpuDynamics>,
+    /// The compute shader of the dynamics, compiled once for the device.
+    simulation_kernel: Option<SimulationKernel>,
     /// Scenes built so far: a new one restarts the dynamics.
     scene_builds: u32,
     /// Milliseconds the last frame's simulation took, and the running
@@ -183,6 +186,7 @@ impl Viewer {
             scene_builds: 0,
             simulation_ms: 0.0,
             gpu_dynamics: None,
+            simulation_kernel: None,
             step_cost_ms: 1.0,
             simulation_slowed: false,
             hold: glam::Vec2::ZERO,
@@ -502,11 +506,11 @@ impl Viewer {
             .map(|(build, d)| (*build, d.motion()));
         if current != Some((self.scene_builds, motion)) {
             let dynamics = SceneDynamics::new(scene, motion);
+            let kernel = self
+                .simulation_kernel
+                .get_or_insert_with(|| SimulationKernel::new(&self.gpu));
             self.gpu_dynamics = Some(GpuDynamics {
-                engine: crate::gpu::simulation::GpuSimulation::new(
-                    &self.gpu,
-                    dynamics.simulations(),
-                ),
+                engine: GpuSimulation::with_kernel(&self.gpu, kernel, dynamics.simulations()),
                 reading: None,
             });
             self.dynamics = Some((self.scene_builds, dynamics));
