@@ -490,12 +490,14 @@ try {
         const started = viewer.querySelector("canvas")?.hasAttribute("data-notice");
         return state === "error" || state === "ready" || (!draw && started);
       }, [i, mustDraw(i)], { timeout: READY_TIMEOUT, polling: 250 }).catch(() => {});
+      // The page's thread may be busy for long with the next viewer
+      // starting: over playwright's default 30 s on a loaded machine.
       const viewer = await viewers.nth(i).evaluate((v) => ({
         state: v.dataset.state ?? "loading",
         notice: v.querySelector("canvas")?.dataset.notice,
         message: v.querySelector(".hairmesh-status")?.textContent ?? "",
         attributes: ["preset", "scene", "look"].map((a) => v.hasAttribute(a) ? `${a}="${v.getAttribute(a)}"` : "").join(" ").trim(),
-      }));
+      }), undefined, { timeout: READY_TIMEOUT });
       if (viewer.state === "error" || (mustDraw(i) && viewer.state !== "ready")) problems.push(`${viewer.attributes}: ${viewer.state} ${viewer.message}`);
       else if (viewer.notice === undefined) problems.push(`${viewer.attributes}: never started`);
       else if (viewer.notice.startsWith("link")) problems.push(`${viewer.attributes}: ${viewer.notice}`);
