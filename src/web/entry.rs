@@ -73,13 +73,6 @@ async fn start_page(page: Page) -> Result<u32, JsValue> {
     Ok(id)
 }
 
-/// How many viewers this page has started: on WebGPU they share one
-/// device, and on a software adapter its full-frame budget
-/// ([`crate::app::detail::DetailControl::share_device`]).
-pub(crate) fn viewers_started() -> u32 {
-    PAGES.with(|p| p.borrow().len() as u32)
-}
-
 /// How many WebGPU devices the viewers of this page have created.
 #[wasm_bindgen]
 pub fn devices_created() -> u32 {

@@ -52,6 +52,18 @@ thread_local! {
     static STARTING: std::cell::RefCell<Vec<(usize, f64)>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
+thread_local! {
+    /// Viewers this page has started (a page each): on WebGPU they share
+    /// one device, and on a software adapter its full-frame budget.
+    static VIEWERS_STARTED: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
+/// How many viewers this page has started (a removed element still
+/// counts): see [`crate::app::detail::DetailControl::share_device`].
+pub(crate) fn viewers_started() -> u32 {
+    VIEWERS_STARTED.with(std::cell::Cell::get)
+}
+
 fn window() -> web_sys::Window {
     web_sys::window().expect("a browser window")
 }
@@ -81,6 +93,7 @@ impl Page {
     }
 
     fn new(canvas: web_sys::HtmlCanvasElement, embedded: Option<Embedded>) -> Self {
+        VIEWERS_STARTED.with(|n| n.set(n.get() + 1));
         Page {
             canvas,
             embedded,

@@ -683,7 +683,7 @@ impl Viewer {
         } else {
             self.detail.next(start)
         };
-        self.detail.share_device(super::entry::viewers_started());
+        self.detail.share_device(page::viewers_started());
         self.backend.cap_vertices(self.detail.vertex_cap(detail));
         self.step_dynamics();
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
