@@ -292,7 +292,6 @@ impl GpuSimulation {
     }
 }
 
-/// The kernel and the layout of its one bind group.
 /// `simulate.wgsl` compiled, with its group's layout: made once per device
 /// and shared by every [`GpuSimulation`] on it (the viewer starts its
 /// dynamics again with every new scene, motion or reset).
