@@ -486,6 +486,11 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
     // SwiftShader's pace: 50 000 vertices in 5 s.
     detail.finished(Detail::Preview, 50_000, 5_000.0);
     assert_eq!(detail.vertex_cap(Detail::Preview), Some(PREVIEW_VERTICES));
+    // The full frame gets what its time budget draws at that pace.
+    assert_eq!(
+        detail.vertex_cap(Detail::Full),
+        Some((SOFTWARE_FULL_FRAME_MS / 0.1) as u64)
+    );
     assert_eq!(detail.full_frame_due_in(REST_DELAY_MS + 1.0), Some(0.0));
     assert_eq!(detail.next(REST_DELAY_MS + 1.0), Detail::Full);
     detail.submitted(Detail::Full);
@@ -494,17 +499,25 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
         None,
         "nothing owed after the full frame"
     );
-    detail.finished(Detail::Full, 400_000, 40_000.0);
+    // A slower day: the full frame took twice its budget, the next one
+    // draws half as much.
+    detail.finished(Detail::Full, 300_000, 2.0 * SOFTWARE_FULL_FRAME_MS);
+    assert_eq!(detail.vertex_cap(Detail::Full), Some(150_000));
     detail.changed(50_000.0);
     assert_eq!(
         detail.next(50_100.0),
         Detail::Preview,
         "a drag draws previews"
     );
-    // A faster adapter's previews hold more, up to the full frame's cap.
+    // A faster adapter's previews hold more, up to the full frame's cap,
+    // which never passes SOFTWARE_FULL_VERTICES.
     detail.finished(Detail::Preview, 100_000, 1.0);
     assert_eq!(
         detail.vertex_cap(Detail::Preview),
+        Some(SOFTWARE_FULL_VERTICES)
+    );
+    assert_eq!(
+        detail.vertex_cap(Detail::Full),
         Some(SOFTWARE_FULL_VERTICES)
     );
     // Nonsense timings change nothing.
@@ -533,6 +546,13 @@ fn viewers_on_one_software_device_share_the_full_frame_budget() {
         Some(SOFTWARE_FULL_VERTICES),
         "no viewer counted is one viewer"
     );
+    // Two viewers at a pace whose budget holds 150 000 vertices: 75 000
+    // each; at a slower one, a preview's worth each.
+    detail.share_device(2);
+    detail.finished(Detail::Preview, 50_000, SOFTWARE_FULL_FRAME_MS / 3.0);
+    assert_eq!(detail.vertex_cap(Detail::Full), Some(75_000));
+    detail.finished(Detail::Preview, 50_000, SOFTWARE_FULL_FRAME_MS);
+    assert_eq!(detail.vertex_cap(Detail::Full), Some(PREVIEW_VERTICES));
     let mut hardware = DetailControl::new(false);
     hardware.share_device(6);
     assert_eq!(hardware.vertex_cap(Detail::Full), None);

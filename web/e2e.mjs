@@ -133,6 +133,14 @@ const canonical = (value) =>
       : value;
 const sameJson = (a, b) => JSON.stringify(canonical(a)) === JSON.stringify(canonical(b));
 
+// Opens `url` as a new document. Going from one hash of a page to another
+// is a same-document navigation: the old viewer would start drawing the
+// new look (work SwiftShader cannot drop) before a reload replaced it.
+async function openFresh(page, url) {
+  await page.goto("about:blank");
+  await page.goto(url);
+}
+
 await waitForServer();
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
@@ -147,6 +155,10 @@ try {
   // 800x600: the page a reader without a GPU opens first (and the frames
   // SwiftShader draws cheapest).
   const context = await browser.newContext({ viewport: { width: 800, height: 600 } });
+  // A navigation waits for the page before to unload and for the new one's
+  // module to load; behind a frame SwiftShader is still drawing that takes
+  // longer than playwright's 30 s (a clean CI run timed out reloading).
+  context.setDefaultNavigationTimeout(READY_TIMEOUT);
   const page = await context.newPage();
   page.on("console", (m) => { if (m.type() === "error") console.log(`  console: ${m.text()}`); });
 
@@ -190,8 +202,7 @@ try {
   // 2. Every hash reproduces the look `hairmesh preset` resolves for it.
   for (const [hash, expected] of Object.entries(expectations)) {
     if (hash === "") continue;
-    await page.goto(`${base}/index.html#${hash}`);
-    await page.reload(); // a hash-only navigation does not reload the page
+    await openFresh(page, `${base}/index.html#${hash}`);
     if (await waitReady(page, `#${hash}`)) {
       const preset = await page.evaluate(() => window.hairmesh.preset());
       check(sameJson(preset, expected), `#${hash} reproduces its look`);
@@ -201,10 +212,9 @@ try {
     }
   }
 
-  // 3. The last look survives a reload without a hash (local storage).
+  // 3. The last look survives a new visit without a hash (local storage).
   const last = Object.keys(expectations).filter((h) => h !== "").at(-1);
-  await page.goto(`${base}/index.html`);
-  await page.reload();
+  await openFresh(page, `${base}/index.html`);
   if (await waitReady(page, "index.html after a reload")) {
     const preset = await page.evaluate(() => window.hairmesh.preset());
     check(sameJson(preset, expectations[last]), "the last look survived the reload");
@@ -251,8 +261,7 @@ try {
   }, name);
   const notice = () => page.getAttribute("canvas", "data-notice");
   const waitFor = (fn, arg) => page.waitForFunction(fn, arg, { timeout: READY_TIMEOUT }).then(() => true, () => false);
-  await page.goto(`${base}/index.html#preset=wavy&strands.count=4000`);
-  await page.reload();
+  await openFresh(page, `${base}/index.html#preset=wavy&strands.count=4000`);
   if (await waitReady(page, "the viewer before drops")) {
     await drop("bob.obj");
     const meshLoaded = await waitFor(() => window.hairmesh.preset().hair_mesh === "bob.obj");
@@ -333,8 +342,7 @@ try {
   // 5. A crowd from the URL: one dispatch and a few draws for every
   // character, LOD on, and play simulating the walk: its clock advances,
   // the hair moves between frames; a lost device restarts the simulation.
-  await page.goto(`${base}/index.html#preset=wavy&strands.count=300&scene=crowd&characters=12&animate=1&motion=walk`);
-  await page.reload();
+  await openFresh(page, `${base}/index.html#preset=wavy&strands.count=300&scene=crowd&characters=12&animate=1&motion=walk`);
   if (await waitReady(page, "crowd")) {
     const first = await page.evaluate(() => window.hairmesh.stats());
     const shotBefore = await screenshot(page, "the crowd walking");
@@ -540,6 +548,7 @@ try {
   for (const [hash, label] of [["", "the default look"], ["preset=wavy&strands.count=300&scene=crowd&characters=12", "a crowd"]]) {
     // A page of its own each: a changed hash alone does not restart the viewer.
     const page = await plain.newPage({ viewport: { width: 900, height: 640 } });
+    page.setDefaultNavigationTimeout(READY_TIMEOUT);
     await page.goto(`${base}/index.html#${hash}`);
     if (hash === "") {
       // With WebGPU disabled Chromium may still expose navigator.gpu, but it

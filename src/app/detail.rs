@@ -14,10 +14,18 @@
 //!   the hair's coverage holds while its strands thin out);
 //! - the **full** frame once nothing has changed for [`REST_DELAY_MS`] and
 //!   the preview is on screen: the look as it asks to be drawn, capped on a
-//!   software adapter at [`SOFTWARE_FULL_VERTICES`]. Viewers that share one
-//!   device (the `<hairmesh-viewer>` elements of a page) share that cap:
-//!   their full frames queue on the one device, so six viewers at the
-//!   whole cap would keep the last waiting four minutes on SwiftShader.
+//!   software adapter at what [`SOFTWARE_FULL_FRAME_MS`] of its measured
+//!   pace draws (and never over [`SOFTWARE_FULL_VERTICES`]). A budget in
+//!   time, not in vertices, because a software adapter's pace is the
+//!   machine's: SwiftShader on two cores drew the same 400 000 vertices in
+//!   45 s one day and 113 s another. While a full frame draws, the GPU
+//!   process composites nothing else (the page's other content, a
+//!   screenshot, the next page's first frame all wait), so its length is
+//!   bounded where the machine is slow. The pace is the last frame's
+//!   milliseconds per vertex, its fixed costs included, so the budget errs
+//!   short. Viewers that share one device (the `<hairmesh-viewer>` elements
+//!   of a page) share that cap: their full frames queue on the one device,
+//!   so six viewers at the whole cap would keep the last waiting minutes.
 //!
 //! Only one frame is in flight at a time on an adaptive adapter (the
 //! viewer waits for the GPU before it submits the next), so a drag after a
@@ -30,9 +38,14 @@
 /// default look's shape at a glance).
 pub const PREVIEW_VERTICES: u64 = 50_000;
 
-/// Most vertices a full frame draws on a software adapter: about 40 s there,
-/// the most a still frame is worth waiting for.
+/// Most vertices a full frame draws on a software adapter, however fast it
+/// is (the default look's 23 500 strands on a software adapter's canvas).
 pub const SOFTWARE_FULL_VERTICES: u64 = 400_000;
+
+/// What a software adapter's full frame may take at its measured pace: the
+/// most a still frame is worth waiting for (and keeping the browser's GPU
+/// process busy for).
+pub const SOFTWARE_FULL_FRAME_MS: f64 = 30_000.0;
 
 /// A full frame slower than this makes a hardware adapter adaptive.
 pub const SLOW_FRAME_MS: f64 = 100.0;
@@ -94,8 +107,8 @@ impl DetailControl {
     }
 
     /// `viewers` viewers (this one among them) draw on this device: a
-    /// software adapter's full frame gets their share of
-    /// [`SOFTWARE_FULL_VERTICES`] (never less than a preview).
+    /// software adapter's full frame gets their share of its budget (never
+    /// less than a preview).
     pub fn share_device(&mut self, viewers: u32) {
         self.sharing = viewers.max(1);
     }
@@ -137,15 +150,18 @@ impl DetailControl {
 
     /// Most vertices a frame of `detail` draws (`None`: no cap).
     pub fn vertex_cap(&self, detail: Detail) -> Option<u64> {
-        let full = self
-            .software
-            .then_some((SOFTWARE_FULL_VERTICES / self.sharing as u64).max(PREVIEW_VERTICES));
+        let full = self.software.then(|| {
+            let in_budget = self.ms_per_vertex.map_or(SOFTWARE_FULL_VERTICES, |rate| {
+                vertices_in(SOFTWARE_FULL_FRAME_MS, rate).min(SOFTWARE_FULL_VERTICES)
+            });
+            (in_budget / self.sharing as u64).max(PREVIEW_VERTICES)
+        });
         match detail {
             Detail::Full => full,
             Detail::Preview => {
-                let measured = self.ms_per_vertex.map_or(PREVIEW_VERTICES, |rate| {
-                    (PREVIEW_FRAME_MS / rate.max(1e-9)).min(u64::MAX as f64 / 2.0) as u64
-                });
+                let measured = self
+                    .ms_per_vertex
+                    .map_or(PREVIEW_VERTICES, |rate| vertices_in(PREVIEW_FRAME_MS, rate));
                 let cap = measured.max(PREVIEW_VERTICES);
                 Some(full.map_or(cap, |full| cap.min(full)))
             }
@@ -174,4 +190,9 @@ impl DetailControl {
             self.slow = ms > SLOW_FRAME_MS;
         }
     }
+}
+
+/// How many vertices `ms` milliseconds draw at `ms_per_vertex`.
+fn vertices_in(ms: f64, ms_per_vertex: f64) -> u64 {
+    (ms / ms_per_vertex.max(1e-9)).min(u64::MAX as f64 / 2.0) as u64
 }
