@@ -37,6 +37,28 @@
 //! around it. Everything is derived from the current hair mesh and the fixed
 //! uv, so styling follows the mesh when it moves or deforms.
 //!
+//! **Deformed hair.** A hair mesh the dynamics moved is not an authored
+//! one: styling computed from it directly would follow every shear and
+//! twist of its layers. A clump's pull toward a reference strand in
+//! another bundle changes length as the bundles part, and a curl's turns
+//! gain or lose the twist of the styling frame; measured over a turn, the
+//! wavy look's strands changed length by up to 12% where the unstyled ones
+//! changed 1.7%. So a deformed mesh is generated with its rest pose
+//! ([`GeneratorInputs::deformed`]): each strand is styled on the rest mesh,
+//! and the offset of each styled point from the unstyled strand is carried
+//! onto the deformed unstyled strand by a frame that starts as the rotation
+//! between the two root frames and then turns, vertex to vertex, by the
+//! least rotation that takes the rest strand's direction onto the deformed
+//! one's (parallel transport, as a rotation-minimizing frame; Wang et al.,
+//! "Computation of Rotation Minimizing Frames", TOG 2008). The strand keeps
+//! its styled shape about its own axis, as a real lock does, and its length
+//! follows the unstyled strand's. Where the deformed strand bends where the
+//! rest one did not, a carried offset still swings (a clump's pull across
+//! a tight curl); so, last, each segment is given its rest length, in the
+//! direction the carried point lies, root to tip ("follow the leader":
+//! Müller, Kim and Chentanez, "Fast Simulation of Inextensible Hair and
+//! Fur", VRIPHYS 2012): hair does not stretch.
+//!
 //! **Tangents.** Central differences of the styled points; at both ends the
 //! neighbouring tangent reflected about the end segment.
 
@@ -48,7 +70,7 @@ use crate::hash::{hash2, pcg_hash, strand_random, unit_float, Stream};
 pub use crate::layout::{GenerateParams, MeshVertex, StrandVertex};
 use crate::preset::Preset;
 use crate::style::{self, clump::ClumpTexel};
-use glam::{Vec2, Vec3};
+use glam::{Mat3, Vec2, Vec3};
 
 /// R2 sequence increments, 1/phi2 and 1/phi2^2 (phi2 the plastic number) in
 /// 0.32 fixed point.
@@ -115,6 +137,10 @@ pub struct GeneratorInputs {
     pub tip_texture: Vec<ClumpTexel>,
     pub params: GenerateParams,
     pub style: StyleSections,
+    /// The hair mesh as authored, when `mesh` is it deformed by the
+    /// dynamics: the strands are styled on it and carried onto `mesh` (the
+    /// module docs, "Deformed hair").
+    pub rest: Option<HairMeshArrays>,
 }
 
 /// The five parameter sections as the CPU functions take them.
@@ -191,7 +217,18 @@ impl GeneratorInputs {
                 curl,
                 clump,
             },
+            rest: None,
         }
+    }
+
+    /// Prepares `now`, the hair mesh `rest` deformed by the dynamics: the
+    /// strands are styled on `rest` and carried onto `now` (the module
+    /// docs, "Deformed hair"), so that a bend does not stretch a curl or
+    /// tear a clump apart.
+    pub fn deformed(rest: &HairMesh, now: &HairMesh, preset: &Preset) -> Self {
+        let mut inputs = Self::posed(rest, now, preset);
+        inputs.rest = Some(HairMeshArrays::new(rest));
+        inputs
     }
 
     pub fn vertices_per_strand(&self) -> usize {
@@ -230,6 +267,79 @@ pub fn strand_root_uv(inputs: &GeneratorInputs, strand: u32) -> Vec2 {
     blend_uv(&inputs.mesh, &face, face_corner_weights(&face, root.local))
 }
 
+/// What a strand's styling reads at every w: its face and root weights,
+/// its random numbers, its clump (reference face, weights and h) and the
+/// uvs its noises and curl read.
+struct StrandStyling {
+    face: [u32; 4],
+    weights: [f32; 4],
+    xi_amplitude: f32,
+    xi_angle: f32,
+    reference: Option<([u32; 4], [f32; 4], f32)>,
+    noise_uv: Vec2,
+    curl_uv: Vec2,
+}
+
+/// The unstyled point of a strand at `w` and its styled position (the
+/// root, `k == 0`, is never styled), on the hair mesh `mesh`.
+fn styled_point(
+    mesh: &HairMeshArrays,
+    style: &StyleSections,
+    strand: &StrandStyling,
+    k: usize,
+    w: f32,
+) -> (MeshPoint, Vec3) {
+    let point = evaluate_point(mesh, &strand.face, strand.weights, w);
+    let mut position = point.position;
+    if k == 0 {
+        return (point, position);
+    }
+    let mut frame_point = point;
+    if let Some((reference_face, reference_weights, h)) = strand.reference {
+        let centre = evaluate_point(mesh, &reference_face, reference_weights, w);
+        let fraction =
+            style::clump::clump_fraction(&style.clump, centre.position.distance(position), h, w);
+        position += (centre.position - position) * fraction;
+        frame_point = MeshPoint {
+            position,
+            along: point.along.lerp(centre.along, fraction),
+            frame_u: point.frame_u.lerp(centre.frame_u, fraction),
+            frame_v: point.frame_v.lerp(centre.frame_v, fraction),
+        };
+    }
+    let (u_hat, v_hat, w_hat) = styling_frame(&frame_point);
+    let offset = style::fuzz::fuzz(&style.fuzz, w, strand.xi_amplitude, strand.xi_angle)
+        + style::frizz::frizz(&style.frizz, strand.noise_uv, w)
+        + style::kink::kink(&style.kink, strand.noise_uv, w)
+        + style::curl::curl(&style.curl, strand.curl_uv, w);
+    position += u_hat * offset.x + v_hat * offset.y + w_hat * offset.z;
+    (point, position)
+}
+
+/// The styling frame at a point as a rotation (its axes as columns).
+fn frame_matrix(point: &MeshPoint) -> Mat3 {
+    let (u_hat, v_hat, w_hat) = styling_frame(point);
+    Mat3::from_cols(u_hat, v_hat, w_hat)
+}
+
+/// The least rotation that turns the unit vector `from` onto `to`
+/// (Rodrigues' formula; half a turn about an axis across `from` when they
+/// are opposite). Mirrors `rotation_between` in `shaders/generate.wgsl`.
+pub fn rotation_between(from: Vec3, to: Vec3) -> Mat3 {
+    let c = from.dot(to);
+    if c < -0.9999 {
+        let n = from.any_orthonormal_vector();
+        return Mat3::from_cols(n * (2.0 * n.x), n * (2.0 * n.y), n * (2.0 * n.z)) - Mat3::IDENTITY;
+    }
+    let v = from.cross(to);
+    let cross = Mat3::from_cols(
+        Vec3::new(0.0, v.z, -v.y),
+        Vec3::new(-v.z, 0.0, v.x),
+        Vec3::new(v.y, -v.x, 0.0),
+    );
+    Mat3::IDENTITY + cross + cross * cross * (1.0 / (1.0 + c))
+}
+
 /// Generates strand `strand` into `out` (`segments + 1` vertices, root first).
 pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandVertex]) {
     let mesh = &inputs.mesh;
@@ -239,14 +349,19 @@ pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandV
     let face = mesh.faces[root.face as usize];
     let weights = face_corner_weights(&face, root.local);
     let uv = blend_uv(mesh, &face, weights);
-    let xi_amplitude = strand_random(root.key, Stream::FuzzAmplitude);
-    let xi_angle = strand_random(root.key, Stream::FuzzAngle);
     let shade = strand_random(root.key, Stream::Shading);
+    let mut styling = StrandStyling {
+        face,
+        weights,
+        xi_amplitude: strand_random(root.key, Stream::FuzzAmplitude),
+        xi_angle: strand_random(root.key, Stream::FuzzAngle),
+        reference: None,
+        noise_uv: uv,
+        curl_uv: uv,
+    };
 
     // Clump membership, reference strand and h: constant along the strand.
     let clumped = strand_random(root.key, Stream::ClumpMembership) < style.clump.percentage;
-    let mut reference = None;
-    let (mut noise_uv, mut curl_uv) = (uv, uv);
     if clumped {
         let grid = inputs.params.clump_grid;
         let offset_uv = style::clump::clump_offset_uv(&style.clump, uv);
@@ -255,41 +370,42 @@ pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandV
         let h = style::clump::clump_distance(grid, offset_uv, cell);
         let reference_face = mesh.faces[texel.face as usize];
         let reference_weights = face_corner_weights(&reference_face, Vec2::from(texel.face_local));
-        reference = Some((reference_face, reference_weights, h));
+        styling.reference = Some((reference_face, reference_weights, h));
         let centre_uv = Vec2::from(texel.uv);
-        noise_uv = centre_uv.lerp(uv, style.clump.variation);
-        curl_uv = centre_uv;
+        styling.noise_uv = centre_uv.lerp(uv, style.clump.variation);
+        styling.curl_uv = centre_uv;
     }
 
+    // Deformed hair (see the module docs): the strand styled on the rest
+    // mesh, its offsets carried along the unstyled strand by a frame that
+    // turns as little as the strand's direction allows.
+    // Each segment then keeps its rest length (follow the leader).
+    let mut carry = Mat3::IDENTITY;
+    let (mut previous, mut previous_rest) = (Vec3::ZERO, Vec3::ZERO);
     for (k, vertex) in out.iter_mut().enumerate().take(segments as usize + 1) {
         let w = k as f32 / segments as f32;
-        let point = evaluate_point(mesh, &face, weights, w);
-        let mut position = point.position;
-        if k > 0 {
-            let mut frame_point = point;
-            if let Some((reference_face, reference_weights, h)) = reference {
-                let centre = evaluate_point(mesh, &reference_face, reference_weights, w);
-                let fraction = style::clump::clump_fraction(
-                    &style.clump,
-                    centre.position.distance(position),
-                    h,
-                    w,
-                );
-                position += (centre.position - position) * fraction;
-                frame_point = MeshPoint {
-                    position,
-                    along: point.along.lerp(centre.along, fraction),
-                    frame_u: point.frame_u.lerp(centre.frame_u, fraction),
-                    frame_v: point.frame_v.lerp(centre.frame_v, fraction),
+        let position = match &inputs.rest {
+            None => styled_point(mesh, style, &styling, k, w).1,
+            Some(rest) => {
+                let (rest_point, rest_styled) = styled_point(rest, style, &styling, k, w);
+                let now = evaluate_point(mesh, &face, weights, w);
+                let position = if k == 0 {
+                    carry = frame_matrix(&now) * frame_matrix(&rest_point).transpose();
+                    now.position
+                } else {
+                    let from = (carry * rest_point.along).normalize_or_zero();
+                    let to = now.along.normalize_or_zero();
+                    if from != Vec3::ZERO && to != Vec3::ZERO {
+                        carry = rotation_between(from, to) * carry;
+                    }
+                    let carried = now.position + carry * (rest_styled - rest_point.position);
+                    let step = (carried - previous).normalize_or_zero();
+                    previous + step * rest_styled.distance(previous_rest)
                 };
+                (previous, previous_rest) = (position, rest_styled);
+                position
             }
-            let (u_hat, v_hat, w_hat) = styling_frame(&frame_point);
-            let offset = style::fuzz::fuzz(&style.fuzz, w, xi_amplitude, xi_angle)
-                + style::frizz::frizz(&style.frizz, noise_uv, w)
-                + style::kink::kink(&style.kink, noise_uv, w)
-                + style::curl::curl(&style.curl, curl_uv, w);
-            position += u_hat * offset.x + v_hat * offset.y + w_hat * offset.z;
-        }
+        };
         *vertex = StrandVertex {
             position: position.to_array(),
             w,

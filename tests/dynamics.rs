@@ -21,7 +21,16 @@ fn look(name: &str) -> (Preset, HairMesh) {
 
 /// Strands of `preset` generated from `mesh`: each a polyline.
 fn strands(preset: &Preset, mesh: &HairMesh) -> Vec<Vec<Vec3>> {
-    let inputs = GeneratorInputs::new(mesh, preset);
+    polylines(GeneratorInputs::new(mesh, preset))
+}
+
+/// Strands of `preset` generated from `now`, its hair mesh `rest` as the
+/// dynamics moved it (styled on `rest`, carried onto `now`).
+fn moved_strands(preset: &Preset, rest: &HairMesh, now: &HairMesh) -> Vec<Vec<Vec3>> {
+    polylines(GeneratorInputs::deformed(rest, now, preset))
+}
+
+fn polylines(inputs: GeneratorInputs) -> Vec<Vec<Vec3>> {
     let per = inputs.vertices_per_strand();
     generate(&inputs)
         .chunks(per)
@@ -53,7 +62,10 @@ fn at_rest_the_hair_keeps_the_authored_look() {
             FPS,
             |_, _| {},
         );
-        let off = farthest(&strands(&preset, &mesh), &strands(&preset, &run.mesh()));
+        let off = farthest(
+            &strands(&preset, &mesh),
+            &moved_strands(&preset, &mesh, &run.mesh()),
+        );
         let size = mesh.bounding_box_diagonal();
         assert!(
             off <= 0.01 * size,
@@ -118,7 +130,7 @@ fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
             }
             if frame % 10 == 0 {
                 let (_, head) = HeadMotion::Turn.at(report.time as f32);
-                let now = strands(&preset, &sim.mesh());
+                let now = moved_strands(&preset, &mesh, &sim.mesh());
                 more_inside = more_inside.max(inside(&now, head).saturating_sub(inside_at_rest));
                 for (strand, rest) in now.iter().zip(&rest_strands) {
                     stretch = stretch.max((length(strand) / length(rest) - 1.0).abs());
@@ -128,7 +140,7 @@ fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
     );
     let settled = farthest(
         &strands(&preset, &run.rest_pose()),
-        &strands(&preset, &run.mesh()),
+        &moved_strands(&preset, &mesh, &run.mesh()),
     ) / mesh.bounding_box_diagonal();
     let energy = run.report().kinetic_energy / peak;
     println!(
@@ -143,10 +155,11 @@ fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
 /// by 10 degrees or more, the energy falls under 1% of its peak and the
 /// hair settles within 1% of its size of the turned pose by 4 s, no strand
 /// point goes inside the head and no strand's length changes by 2%.
-/// Styled hair (wavy: curl) lags and settles within 1% too; but its curl
-/// follows the styling frame the motion bends, so its strands' lengths
-/// change with it (measured: up to 12%) and some curled points dip into
-/// the head (10 more than at rest): printed, not bounded here.
+/// Styled hair (wavy: curl and clumps) lags, settles and keeps its
+/// strands' lengths too (styled on the rest mesh and carried, then each
+/// segment at its rest length; plain styling of the moved mesh changed
+/// them by up to 12%); but some curled points still dip into the head (81
+/// more than at rest, measured): printed, not bounded here.
 #[test]
 fn a_turn_makes_the_tips_lag_then_settle_on_the_turned_pose() {
     let (lag, energy, settled, more_inside, stretch) = turn("straight");
@@ -164,7 +177,11 @@ fn a_turn_makes_the_tips_lag_then_settle_on_the_turned_pose() {
     );
     assert_eq!(more_inside, 0, "strand points inside the head");
     assert!(stretch <= 0.02, "a strand's length changed by {stretch}");
-    let (lag, energy, settled, _, _) = turn("wavy");
+    let (lag, energy, settled, _, stretch) = turn("wavy");
+    assert!(
+        stretch <= 0.02,
+        "wavy: a strand's length changed by {stretch}"
+    );
     assert!(
         lag >= 10.0,
         "wavy: the tips lag the head by {lag} degrees at 0.5 s"
@@ -317,6 +334,12 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
             &["export", "--time", "1", "--out", "x.hair"][..],
             "--time and --motion go together",
         ),
+        (
+            &[
+                "export", "--time", "0.1", "--motion", "turn", "--on", "gpu", "--out", "x.hair",
+            ][..],
+            "--on gpu does not carry the styling onto simulated hair",
+        ),
     ] {
         let out = common::hairmesh(args);
         assert!(!out.status.success(), "{args:?}");
@@ -327,11 +350,13 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
 }
 
 /// A turn of `name`: the tips' lag (degrees) every frame for `seconds`,
-/// and the kinetic energy at the end over its peak.
-fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64) {
+/// the kinetic energy at the end over its peak, and every half second the
+/// largest change of a strand's length.
+fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32) {
     let (preset, mesh) = look(name);
+    let rest_strands = strands(&preset, &mesh);
     let mut lags = Vec::new();
-    let mut peak = 0.0f64;
+    let (mut peak, mut stretch) = (0.0f64, 0.0f32);
     let run = Simulation::run(
         &mesh,
         preset.dynamics,
@@ -342,9 +367,15 @@ fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64) {
             let (_, head) = HeadMotion::Turn.at(frame as f32 / FPS);
             lags.push(tip_lag(&mesh, &sim.mesh(), head));
             peak = peak.max(sim.report().kinetic_energy);
+            if frame % 30 == 0 {
+                let now = moved_strands(&preset, &mesh, &sim.mesh());
+                for (strand, rest) in now.iter().zip(&rest_strands) {
+                    stretch = stretch.max((length(strand) / length(rest) - 1.0).abs());
+                }
+            }
         },
     );
-    (lags, run.report().kinetic_energy / peak)
+    (lags, run.report().kinetic_energy / peak, stretch)
 }
 
 /// Seconds from the end of the turn (0.5 s) to the tips' first swing past
@@ -364,15 +395,20 @@ fn swing_period(lags: &[f32]) -> f32 {
 /// preset): long straight hair and the ponytail swing (a lag of 10
 /// degrees or more as the head ends its turn, a slow swing), coils and
 /// the afro hold their shape and bounce back fast (less lag, a shorter
-/// swing), and every look settles (under 1% of its peak energy by 4 s).
+/// swing), every look settles (under 1% of its peak energy by 4 s), and
+/// no strand of any look changes its length by 2% on the way.
 #[test]
 fn every_look_moves_like_its_hair_type() {
     let mut measured = Vec::new();
     for (name, _) in hairmesh::preset::builtin_presets() {
-        let (lags, energy) = turn_lags(name, 4.0);
+        let (lags, energy, stretch) = turn_lags(name, 4.0);
         let (lag, period) = (lags[(0.5 * FPS) as usize], swing_period(&lags));
-        println!("{name}: lag {lag:.1} degrees at 0.5 s, swing {period:.2} s, energy at 4 s {energy:.1e} of its peak");
+        println!("{name}: lag {lag:.1} degrees at 0.5 s, swing {period:.2} s, energy at 4 s {energy:.1e} of its peak, strands {:.2}% longer or shorter at most", stretch * 100.0);
         assert!(energy < 0.01, "{name}: {energy} of its peak energy at 4 s");
+        assert!(
+            stretch <= 0.02,
+            "{name}: a strand's length changed by {stretch}"
+        );
         measured.push((name, lag, period));
     }
     let of = |name: &str| *measured.iter().find(|m| m.0 == name).unwrap();

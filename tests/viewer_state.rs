@@ -477,7 +477,7 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
     assert_eq!(detail.vertex_cap(Detail::Preview), Some(PREVIEW_VERTICES));
     assert_eq!(
         detail.vertex_cap(Detail::Full),
-        Some(SOFTWARE_FULL_VERTICES)
+        Some(SOFTWARE_FIRST_FULL_VERTICES)
     );
     detail.changed(0.0);
     detail.submitted(Detail::Preview);
@@ -486,10 +486,11 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
     // SwiftShader's pace: 50 000 vertices in 5 s.
     detail.finished(Detail::Preview, 50_000, 5_000.0);
     assert_eq!(detail.vertex_cap(Detail::Preview), Some(PREVIEW_VERTICES));
-    // The full frame gets what its time budget draws at that pace.
+    // A preview's pace is mostly its fixed costs: no guide for the full
+    // frame, whose first one is SOFTWARE_FIRST_FULL_VERTICES.
     assert_eq!(
         detail.vertex_cap(Detail::Full),
-        Some((SOFTWARE_FULL_FRAME_MS / 0.1) as u64)
+        Some(SOFTWARE_FIRST_FULL_VERTICES)
     );
     assert_eq!(detail.full_frame_due_in(REST_DELAY_MS + 1.0), Some(0.0));
     assert_eq!(detail.next(REST_DELAY_MS + 1.0), Detail::Full);
@@ -503,6 +504,9 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
     // draws half as much.
     detail.finished(Detail::Full, 300_000, 2.0 * SOFTWARE_FULL_FRAME_MS);
     assert_eq!(detail.vertex_cap(Detail::Full), Some(150_000));
+    // A faster one: the next full frame gets what the budget draws.
+    detail.finished(Detail::Full, 150_000, SOFTWARE_FULL_FRAME_MS / 2.0);
+    assert_eq!(detail.vertex_cap(Detail::Full), Some(300_000));
     detail.changed(50_000.0);
     assert_eq!(
         detail.next(50_100.0),
@@ -511,6 +515,7 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
     );
     // A faster adapter's previews hold more, up to the full frame's cap,
     // which never passes SOFTWARE_FULL_VERTICES.
+    detail.finished(Detail::Full, 100_000, 1.0);
     detail.finished(Detail::Preview, 100_000, 1.0);
     assert_eq!(
         detail.vertex_cap(Detail::Preview),
@@ -532,10 +537,10 @@ fn a_slow_adapter_previews_while_moving_and_draws_full_detail_at_rest() {
 fn viewers_on_one_software_device_share_the_full_frame_budget() {
     use hairmesh::app::detail::*;
     let mut detail = DetailControl::new(true);
-    detail.share_device(4);
+    detail.share_device(2);
     assert_eq!(
         detail.vertex_cap(Detail::Full),
-        Some(SOFTWARE_FULL_VERTICES / 4)
+        Some(SOFTWARE_FIRST_FULL_VERTICES / 2)
     );
     detail.share_device(1_000);
     assert_eq!(detail.vertex_cap(Detail::Full), Some(PREVIEW_VERTICES));
@@ -543,15 +548,15 @@ fn viewers_on_one_software_device_share_the_full_frame_budget() {
     detail.share_device(0);
     assert_eq!(
         detail.vertex_cap(Detail::Full),
-        Some(SOFTWARE_FULL_VERTICES),
+        Some(SOFTWARE_FIRST_FULL_VERTICES),
         "no viewer counted is one viewer"
     );
     // Two viewers at a pace whose budget holds 150 000 vertices: 75 000
     // each; at a slower one, a preview's worth each.
     detail.share_device(2);
-    detail.finished(Detail::Preview, 50_000, SOFTWARE_FULL_FRAME_MS / 3.0);
+    detail.finished(Detail::Full, 50_000, SOFTWARE_FULL_FRAME_MS / 3.0);
     assert_eq!(detail.vertex_cap(Detail::Full), Some(75_000));
-    detail.finished(Detail::Preview, 50_000, SOFTWARE_FULL_FRAME_MS);
+    detail.finished(Detail::Full, 50_000, SOFTWARE_FULL_FRAME_MS);
     assert_eq!(detail.vertex_cap(Detail::Full), Some(PREVIEW_VERTICES));
     let mut hardware = DetailControl::new(false);
     hardware.share_device(6);

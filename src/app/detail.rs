@@ -15,15 +15,18 @@
 //! - the **full** frame once nothing has changed for [`REST_DELAY_MS`] and
 //!   the preview is on screen: the look as it asks to be drawn, capped on a
 //!   software adapter at what [`SOFTWARE_FULL_FRAME_MS`] of its measured
-//!   pace draws (and never over [`SOFTWARE_FULL_VERTICES`]). A budget in
+//!   pace draws (and never over [`SOFTWARE_FULL_VERTICES`]), the first one
+//!   at [`SOFTWARE_FIRST_FULL_VERTICES`]. A budget in
 //!   time, not in vertices, because a software adapter's pace is the
 //!   machine's: SwiftShader on two cores drew the same 400 000 vertices in
 //!   45 s one day and 113 s another. While a full frame draws, the GPU
 //!   process composites nothing else (the page's other content, a
 //!   screenshot, the next page's first frame all wait), so its length is
-//!   bounded where the machine is slow. The pace is the last frame's
-//!   milliseconds per vertex, its fixed costs included, so the budget errs
-//!   short. Viewers that share one device (the `<hairmesh-viewer>` elements
+//!   bounded where the machine is slow. The pace is the last full frame's
+//!   milliseconds per vertex: a preview's is no guide, its fixed costs
+//!   (the first one compiles every pipeline) are most of it (SwiftShader
+//!   took 39 s for a first preview of 46 634 vertices, 71 s for a full
+//!   frame of 396 761). Viewers that share one device (the `<hairmesh-viewer>` elements
 //!   of a page) share that cap: their full frames queue on the one device,
 //!   so six viewers at the whole cap would keep the last waiting minutes.
 //!
@@ -46,6 +49,11 @@ pub const SOFTWARE_FULL_VERTICES: u64 = 400_000;
 /// most a still frame is worth waiting for (and keeping the browser's GPU
 /// process busy for).
 pub const SOFTWARE_FULL_FRAME_MS: f64 = 30_000.0;
+
+/// Most vertices the first full frame on a software adapter draws, before
+/// a full frame was measured: about 30 s on SwiftShader on two cores on a
+/// slow day.
+pub const SOFTWARE_FIRST_FULL_VERTICES: u64 = 150_000;
 
 /// A full frame slower than this makes a hardware adapter adaptive.
 pub const SLOW_FRAME_MS: f64 = 100.0;
@@ -84,6 +92,8 @@ pub struct DetailControl {
     slow: bool,
     /// Milliseconds per vertex of the last measured frame.
     ms_per_vertex: Option<f64>,
+    /// Milliseconds per vertex of the last measured full frame.
+    full_ms_per_vertex: Option<f64>,
     /// When the view, the look or the clock last changed.
     last_change_ms: Option<f64>,
     /// What the last frame submitted drew (`None` before the first).
@@ -100,6 +110,7 @@ impl DetailControl {
             software,
             slow: false,
             ms_per_vertex: None,
+            full_ms_per_vertex: None,
             last_change_ms: None,
             drawn: None,
             sharing: 1,
@@ -151,9 +162,12 @@ impl DetailControl {
     /// Most vertices a frame of `detail` draws (`None`: no cap).
     pub fn vertex_cap(&self, detail: Detail) -> Option<u64> {
         let full = self.software.then(|| {
-            let in_budget = self.ms_per_vertex.map_or(SOFTWARE_FULL_VERTICES, |rate| {
-                vertices_in(SOFTWARE_FULL_FRAME_MS, rate).min(SOFTWARE_FULL_VERTICES)
-            });
+            let in_budget = self
+                .full_ms_per_vertex
+                .map_or(SOFTWARE_FIRST_FULL_VERTICES, |rate| {
+                    vertices_in(SOFTWARE_FULL_FRAME_MS, rate)
+                })
+                .min(SOFTWARE_FULL_VERTICES);
             (in_budget / self.sharing as u64).max(PREVIEW_VERTICES)
         });
         match detail {
@@ -184,7 +198,11 @@ impl DetailControl {
             return;
         }
         if vertices > 0 {
-            self.ms_per_vertex = Some(ms / vertices as f64);
+            let rate = ms / vertices as f64;
+            self.ms_per_vertex = Some(rate);
+            if detail == Detail::Full {
+                self.full_ms_per_vertex = Some(rate);
+            }
         }
         if detail == Detail::Full {
             self.slow = ms > SLOW_FRAME_MS;

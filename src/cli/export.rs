@@ -72,8 +72,18 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
         &["hair", "usda", "usdc", "usd", "usdz"],
         &look.input_files(&preset),
     )?;
-    let mesh = simulated_mesh(&formats::preset_hair_mesh(&preset)?, &preset, time, motion)?;
-    let inputs = GeneratorInputs::new(&mesh, &preset);
+    let rest = formats::preset_hair_mesh(&preset)?;
+    let inputs = match simulated_mesh(&rest, &preset, time, motion)? {
+        moved if time.is_some() => {
+            if on == Device::Gpu {
+                return Err(CliError::Usage(
+                    "--on gpu does not carry the styling onto simulated hair yet (the CPU does: leave --on out)".into(),
+                ));
+            }
+            GeneratorInputs::deformed(&rest, &moved, &preset)
+        }
+        mesh => GeneratorInputs::new(&mesh, &preset),
+    };
     let progress =
         super::progress::Progress::start(&format!("generating {} strands", preset.strands.count));
     let vertices = match on {
