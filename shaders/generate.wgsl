@@ -2,13 +2,14 @@
 // One invocation per drawn strand: find its bundle in the frame's table,
 // root sampling, interpolation through the layers, clumping, the styling
 // frame, fuzz/frizz/kink/curl, tangents. Mirrors `generate_strand` in
-// src/strands.rs, which is its reference. All characters of a scene and all
+// src/generate.rs, which is its reference. All characters of a scene and all
 // levels of detail go through one dispatch.
 //
 // Bindings (group 0):
 //   0 uniforms        counts + Improved Noise permutation  (uniform)
 //   1 characters      Character[characters]
-//   2 mesh_vertices   MeshVertex[...]        (per character, layer-major)
+//   2 mesh_vertices   MeshVertex[...]        (per character, layer-major; then
+//                                            each one's rest pose, for Character.rest_mesh_base)
 //   3 faces           vec4<u32>[...]         (NO_CORNER for triangles)
 //   4 first_strand    u32[...]               (per character: strands per face, prefix sums)
 //   5 tip_texture     ClumpTexel[...]        (per character: grid * grid)
@@ -120,6 +121,77 @@ fn write_record(strand: u32, bundle_index: u32, vertex_base: u32) {
     );
 }
 
+// What a strand's styling reads at every w (StrandStyling in src/generate.rs).
+struct StrandStyling {
+    face: vec4<u32>,
+    weights: vec4<f32>,
+    xi_amplitude: f32,
+    xi_angle: f32,
+    clumped: bool,
+    reference_face: vec4<u32>,
+    reference_weights: vec4<f32>,
+    h: f32,
+    noise_uv: vec2<f32>,
+    curl_uv: vec2<f32>,
+}
+
+struct StyledPoint {
+    point: MeshPoint,
+    position: vec3<f32>,
+}
+
+// The unstyled point of a strand at w and its styled position, on the hair
+// mesh at `mesh_base` (the root, k = 0, is never styled).
+fn styled_point(s: StrandStyling, k: u32, w: f32) -> StyledPoint {
+    let point = evaluate_point(s.face, s.weights, w);
+    var position = point.position;
+    if (k == 0u) {
+        return StyledPoint(point, position);
+    }
+    var frame_point = point;
+    if (s.clumped) {
+        let centre = evaluate_point(s.reference_face, s.reference_weights, w);
+        let fraction = clump_fraction(distance(centre.position, position), s.h, w);
+        position += (centre.position - position) * fraction;
+        frame_point = MeshPoint(
+            position,
+            mix(point.along, centre.along, fraction),
+            mix(point.frame_u, centre.frame_u, fraction),
+            mix(point.frame_v, centre.frame_v, fraction),
+        );
+    }
+    let frame = styling_frame(frame_point);
+    let offset = fuzz(w, s.xi_amplitude, s.xi_angle)
+        + frizz(s.noise_uv, w)
+        + kink(s.noise_uv, w)
+        + curl(s.curl_uv, w);
+    position += frame.u_hat * offset.x + frame.v_hat * offset.y + frame.w_hat * offset.z;
+    return StyledPoint(point, position);
+}
+
+fn identity_3x3() -> mat3x3<f32> {
+    return mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
+}
+
+// The styling frame at a point as a rotation (its axes as columns).
+fn frame_matrix(point: MeshPoint) -> mat3x3<f32> {
+    let frame = styling_frame(point);
+    return mat3x3<f32>(frame.u_hat, frame.v_hat, frame.w_hat);
+}
+
+// The least rotation turning unit `a` onto unit `b` (rotation_between in
+// src/generate.rs).
+fn rotation_between(a: vec3<f32>, b: vec3<f32>) -> mat3x3<f32> {
+    let c = dot(a, b);
+    if (c < -0.9999) {
+        let n = any_orthonormal_vector(a);
+        return mat3x3<f32>(n * (2.0 * n.x), n * (2.0 * n.y), n * (2.0 * n.z)) - identity_3x3();
+    }
+    let v = cross(a, b);
+    let k = mat3x3<f32>(vec3<f32>(0.0, v.z, -v.y), vec3<f32>(-v.z, 0.0, v.x), vec3<f32>(v.y, -v.x, 0.0));
+    return identity_3x3() + k + k * k * (1.0 / (1.0 + c));
+}
+
 @compute @workgroup_size(64)
 fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let strand = strand_index(id, groups);
@@ -146,48 +218,56 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroup
 
     // Clump membership, reference strand and h: constant along the strand.
     let clumped = strand_random(root.key, STREAM_CLUMP_MEMBERSHIP) < params.clump_percentage;
-    var reference_face = vec4<u32>(0u);
-    var reference_weights = vec4<f32>(0.0);
-    var h = 0.0;
-    var noise_uv = uv;
-    var curl_uv = uv;
+    var styling = StrandStyling(face, weights, xi_amplitude, xi_angle, clumped,
+        vec4<u32>(0u), vec4<f32>(0.0), 0.0, uv, uv);
     if (clumped) {
         let grid = params.clump_grid;
         let offset_uv = clump_offset_uv(uv);
         let cell = clump_cell(offset_uv);
         let texel = tip_texture[character.tip_base + cell.y * grid + cell.x];
-        h = clump_distance(offset_uv, cell);
-        reference_face = faces[character.face_base + texel.face];
-        reference_weights = face_corner_weights(reference_face, texel.face_local);
-        noise_uv = mix(texel.uv, uv, params.clump_variation);
-        curl_uv = texel.uv;
+        styling.h = clump_distance(offset_uv, cell);
+        styling.reference_face = faces[character.face_base + texel.face];
+        styling.reference_weights = face_corner_weights(styling.reference_face, texel.face_local);
+        styling.noise_uv = mix(texel.uv, uv, params.clump_variation);
+        styling.curl_uv = texel.uv;
     }
 
-    for (var k = 0u; k <= segments; k++) {
-        let w = f32(k) / f32(segments);
-        let point = evaluate_point(face, weights, w);
-        var position = point.position;
-        if (k > 0u) {
-            var frame_point = point;
-            if (clumped) {
-                let centre = evaluate_point(reference_face, reference_weights, w);
-                let fraction = clump_fraction(distance(centre.position, position), h, w);
-                position += (centre.position - position) * fraction;
-                frame_point = MeshPoint(
-                    position,
-                    mix(point.along, centre.along, fraction),
-                    mix(point.frame_u, centre.frame_u, fraction),
-                    mix(point.frame_v, centre.frame_v, fraction),
-                );
-            }
-            let frame = styling_frame(frame_point);
-            let offset = fuzz(w, xi_amplitude, xi_angle)
-                + frizz(noise_uv, w)
-                + kink(noise_uv, w)
-                + curl(curl_uv, w);
-            position += frame.u_hat * offset.x + frame.v_hat * offset.y + frame.w_hat * offset.z;
+    if (character.rest_mesh_base == NO_REST_MESH) {
+        for (var k = 0u; k <= segments; k++) {
+            let w = f32(k) / f32(segments);
+            let styled = styled_point(styling, k, w);
+            strand_vertices[base + k] = StrandVertex(styled.position, w, vec3<f32>(0.0), shade);
         }
-        strand_vertices[base + k] = StrandVertex(position, w, vec3<f32>(0.0), shade);
+    } else {
+        // Deformed hair (src/generate.rs): styled on the rest mesh, the
+        // offsets carried by a rotation-minimizing frame, each segment at
+        // its rest length.
+        var carry = identity_3x3();
+        var previous = vec3<f32>(0.0);
+        var previous_rest = vec3<f32>(0.0);
+        for (var k = 0u; k <= segments; k++) {
+            let w = f32(k) / f32(segments);
+            mesh_base = character.rest_mesh_base;
+            let rest = styled_point(styling, k, w);
+            mesh_base = character.mesh_base;
+            let now = evaluate_point(face, weights, w);
+            var position = now.position;
+            if (k == 0u) {
+                carry = frame_matrix(now) * transpose(frame_matrix(rest.point));
+            } else {
+                let rest_direction = normalize_or(carry * rest.point.along, vec3<f32>(0.0));
+                let direction = normalize_or(now.along, vec3<f32>(0.0));
+                if (any(rest_direction != vec3<f32>(0.0)) && any(direction != vec3<f32>(0.0))) {
+                    carry = rotation_between(rest_direction, direction) * carry;
+                }
+                let carried = now.position + carry * (rest.position - rest.point.position);
+                let step = normalize_or(carried - previous, vec3<f32>(0.0));
+                position = previous + step * distance(rest.position, previous_rest);
+            }
+            previous = position;
+            previous_rest = rest.position;
+            strand_vertices[base + k] = StrandVertex(position, w, vec3<f32>(0.0), shade);
+        }
     }
 
     // Tangents from this invocation's own writes: central differences, the

@@ -171,8 +171,15 @@ pub struct CharacterGpu {
     pub cuticle_tilt: f32,
     /// 0: physical, 1: Kajiya-Kay (`ShadingModel`).
     pub shading_model: u32,
-    pub _pad1: [u32; 3],
+    /// First `MeshVertex` of its hair mesh as authored, when the one at
+    /// `mesh_base` is it deformed by the dynamics (the styling is carried:
+    /// `crate::generate`'s "Deformed hair"); [`NO_REST_MESH`] otherwise.
+    pub rest_mesh_base: u32,
+    pub _pad1: [u32; 2],
 }
+
+/// [`CharacterGpu::rest_mesh_base`] of a hair mesh styled as it is.
+pub const NO_REST_MESH: u32 = u32::MAX;
 
 /// What the ribbons read per drawn strand. Mirrors `StrandRecord`.
 #[repr(C)]

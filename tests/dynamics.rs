@@ -334,12 +334,6 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
             &["export", "--time", "1", "--out", "x.hair"][..],
             "--time and --motion go together",
         ),
-        (
-            &[
-                "export", "--time", "0.1", "--motion", "turn", "--on", "gpu", "--out", "x.hair",
-            ][..],
-            "--on gpu does not carry the styling onto simulated hair",
-        ),
     ] {
         let out = common::hairmesh(args);
         assert!(!out.status.success(), "{args:?}");

@@ -53,11 +53,37 @@ fn compare(preset: Preset) -> Result<(), Failed> {
 
 /// Generates `preset` on `mesh` with both generators and compares them.
 fn compare_on_mesh(mesh: &hairmesh::hairmesh::HairMesh, preset: &Preset) -> Result<(), Failed> {
-    let inputs = GeneratorInputs::new(mesh, preset);
-    let cpu = generate(&inputs);
+    compare_inputs(&GeneratorInputs::new(mesh, preset), mesh)
+}
+
+/// `name`'s hair mesh as the dynamics leave it 0.4 s into a turn (the
+/// tips swinging behind): both generators style it on the rest pose and
+/// carry the styling onto it (`generate`'s "Deformed hair").
+fn compare_deformed(name: &str) -> Result<(), Failed> {
+    use hairmesh::dynamics::{HeadMotion, Simulation};
+    let mut preset = builtin_preset(name).unwrap();
+    preset.strands.count = COMPARE_STRANDS;
+    let rest = hairmesh::formats::preset_hair_mesh(&preset)?;
+    let run = Simulation::run(
+        &rest,
+        preset.dynamics,
+        HeadMotion::Turn,
+        0.4,
+        60.0,
+        |_, _| {},
+    );
+    let moved = run.mesh();
+    compare_inputs(&GeneratorInputs::deformed(&rest, &moved, &preset), &moved)
+}
+
+fn compare_inputs(
+    inputs: &GeneratorInputs,
+    mesh: &hairmesh::hairmesh::HairMesh,
+) -> Result<(), Failed> {
+    let cpu = generate(inputs);
     let ctx = gpu();
     let gpu_vertices = GpuGenerator::new(ctx)
-        .generate(ctx, &inputs)?
+        .generate(ctx, inputs)?
         .read_back(ctx)?;
     compare_vertices(&cpu, &gpu_vertices, mesh.bounding_box_diagonal())
 }
@@ -411,6 +437,12 @@ fn main() {
             &preset,
         )
     }));
+    for name in ["wavy", "curly"] {
+        trials.push(timed_test(
+            format!("gpu_equals_cpu::deformed_{name}"),
+            move || compare_deformed(name),
+        ));
+    }
     trials.push(timed_test(
         "export_on_gpu_matches_cpu",
         export_on_gpu_matches_cpu,

@@ -287,6 +287,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             roughness,
             cuticle_tilt,
             shading_model,
+            rest_mesh_base,
         }),
     );
     check(

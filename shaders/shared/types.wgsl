@@ -3,6 +3,8 @@
 // tests/shaders.rs checks sizes and offsets against naga's layout.
 
 const NO_CORNER: u32 = 0xffffffffu;
+// Character.rest_mesh_base of a hair mesh styled as it is (NO_REST_MESH in src/layout.rs).
+const NO_REST_MESH: u32 = 0xffffffffu;
 
 // Keep in sync with `GenerateParams` in src/layout.rs.
 struct GenerateParams {
@@ -59,7 +61,7 @@ struct Character {
     roughness: f32,         // longitudinal
     cuticle_tilt: f32,      // radians
     shading_model: u32,     // 0 physical, 1 Kajiya-Kay
-    _pad3: u32,
+    rest_mesh_base: u32,    // its hair mesh as authored when the one at mesh_base is it deformed; NO_REST_MESH otherwise
     _pad4: u32,
     _pad5: u32,
 }

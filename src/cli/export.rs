@@ -74,14 +74,7 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
     )?;
     let rest = formats::preset_hair_mesh(&preset)?;
     let inputs = match simulated_mesh(&rest, &preset, time, motion)? {
-        moved if time.is_some() => {
-            if on == Device::Gpu {
-                return Err(CliError::Usage(
-                    "--on gpu does not carry the styling onto simulated hair yet (the CPU does: leave --on out)".into(),
-                ));
-            }
-            GeneratorInputs::deformed(&rest, &moved, &preset)
-        }
+        moved if time.is_some() => GeneratorInputs::deformed(&rest, &moved, &preset),
         mesh => GeneratorInputs::new(&mesh, &preset),
     };
     let progress =

@@ -80,11 +80,17 @@ pub struct SceneData {
     pub first_strands: Vec<Vec<u32>>,
     /// First MeshVertex of each character.
     mesh_bases: Vec<u32>,
+    /// Where each character's rest copy of its hair mesh starts (after
+    /// every character's pose).
+    rest_bases: Vec<u32>,
     /// Segments of every strand (one count for the whole scene).
     pub segments: u32,
     /// Strands of all characters at full detail.
     pub full_strands: u64,
-    /// Bytes of hair mesh data uploaded (vertices, faces, strand counts, tip textures, styling).
+    /// Bytes of hair mesh data uploaded (vertices, faces, strand counts, tip
+    /// textures, styling), less the rest copies of the vertices that only
+    /// the dynamics read ([`SceneData::carry_styling`]): a still or
+    /// scripted scene needs none of them.
     pub hair_mesh_bytes: u64,
 }
 
@@ -312,7 +318,8 @@ impl CharacterGpu {
                 ShadingModel::Physical => 0,
                 ShadingModel::KajiyaKay => 1,
             },
-            _pad1: [0; 3],
+            rest_mesh_base: crate::layout::NO_REST_MESH,
+            _pad1: [0; 2],
         }
     }
 }
@@ -332,6 +339,7 @@ impl SceneData {
             tip_texture: storage_buffer(ctx, "tip texture", &[]),
             first_strands: vec![vec![0]],
             mesh_bases: vec![0],
+            rest_bases: vec![crate::layout::NO_REST_MESH],
             segments: 1,
             full_strands: 0,
             hair_mesh_bytes: 0,
@@ -387,6 +395,19 @@ impl SceneData {
             tips.extend_from_slice(&inputs.tip_texture);
             first_strands.push(inputs.first_strand.clone());
         }
+        // Each character's rest pose after every pose: what the styling is
+        // carried from once the dynamics move the poses (carry_styling).
+        // Inputs that are themselves deformed carry theirs from the start.
+        let mut rest_bases = Vec::with_capacity(characters.len());
+        let rest_copy_bytes = std::mem::size_of_val(mesh.as_slice());
+        for (c, character) in characters.iter().zip(gpu.iter_mut()) {
+            rest_bases.push(mesh.len() as u32);
+            let rest = c.inputs.rest.as_ref().unwrap_or(&c.inputs.mesh);
+            mesh.extend_from_slice(&rest.vertices);
+            if c.inputs.rest.is_some() {
+                character.rest_mesh_base = *rest_bases.last().unwrap();
+            }
+        }
         if strand_base > u32::MAX as u64 / (segments as u64 + 1) {
             return Err(GpuError::Scene(format!(
                 "{strand_base} strands are more than one scene can index"
@@ -399,8 +420,9 @@ impl SceneData {
             ("the strand allocation", bytemuck::cast_slice(&first)),
             ("the tip texture", bytemuck::cast_slice(&tips)),
         ];
-        let hair_mesh_bytes =
-            (characters.len() + inputs.iter().map(|(_, b)| b.len()).sum::<usize>()) as u64;
+        let hair_mesh_bytes = (characters.len()
+            + inputs.iter().map(|(_, b)| b.len()).sum::<usize>()
+            - rest_copy_bytes) as u64;
         // Each input is one storage binding: one too big for the device is
         // refused here, with the limit named, rather than by wgpu's
         // validation (a panic) when it is bound.
@@ -425,10 +447,29 @@ impl SceneData {
             tip_texture: storage_buffer(ctx, "tip texture", tip_texture),
             first_strands,
             mesh_bases,
+            rest_bases,
             segments,
             full_strands: strand_base,
             hair_mesh_bytes,
         })
+    }
+
+    /// Whether the poses written are the hair meshes deformed by the
+    /// dynamics (`true`: every character is styled on its rest pose and
+    /// the styling carried, `crate::generate`'s "Deformed hair") or moved
+    /// rigidly, as authored (`false`: styled as they are).
+    pub fn carry_styling(&self, ctx: &GpuContext, carry: bool) {
+        let field = std::mem::offset_of!(CharacterGpu, rest_mesh_base);
+        for (character, &rest) in self.rest_bases.iter().enumerate() {
+            let base = if carry {
+                rest
+            } else {
+                crate::layout::NO_REST_MESH
+            };
+            let offset = (character * std::mem::size_of::<CharacterGpu>() + field) as u64;
+            ctx.queue
+                .write_buffer(&self.characters, offset, bytemuck::bytes_of(&base));
+        }
     }
 
     /// Replaces character `character`'s hair mesh vertices (a new pose; the
