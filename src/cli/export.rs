@@ -73,9 +73,11 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
         &look.input_files(&preset),
     )?;
     let rest = formats::preset_hair_mesh(&preset)?;
-    let inputs = match simulated_mesh(&rest, &preset, time, motion)? {
-        moved if time.is_some() => GeneratorInputs::deformed(&rest, &moved, &preset),
-        mesh => GeneratorInputs::new(&mesh, &preset),
+    let mesh = simulated_mesh(&rest, &preset, time, motion)?;
+    let inputs = if time.is_some() {
+        GeneratorInputs::deformed(&rest, &mesh, &preset)
+    } else {
+        GeneratorInputs::new(&mesh, &preset)
     };
     let progress =
         super::progress::Progress::start(&format!("generating {} strands", preset.strands.count));

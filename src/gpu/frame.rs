@@ -60,9 +60,6 @@ pub struct SceneFrame {
     /// The heads of the poses given from outside, which replace the
     /// scripted motion until [`SceneFrame::clear_poses`].
     given_heads: Option<Vec<glam::Affine3A>>,
-    /// Whether the kernel carries the styling from the rest poses (while
-    /// the poses are given: the dynamics deform the hair meshes).
-    carrying_styling: bool,
     extents: Vec<Vec<BundleExtent>>,
     scalp_channels: Vec<u32>,
     pub stats: FrameStats,
@@ -114,7 +111,6 @@ impl SceneFrame {
             group: None,
             pose: (0.0, Motion::STILL),
             given_heads: None,
-            carrying_styling: false,
             extents,
             scalp_channels,
             scene,
@@ -143,10 +139,8 @@ impl SceneFrame {
             })
             .collect();
         self.given_heads = Some(heads);
-        if !self.carrying_styling {
-            self.data.carry_styling(ctx, true);
-            self.carrying_styling = true;
-        }
+        // Given poses are the dynamics' deformed hair meshes.
+        self.data.carry_styling(ctx, true);
         // No scripted pose is uploaded now: the next one is written again.
         self.pose = (f32::NAN, Motion::STILL);
     }
@@ -177,9 +171,8 @@ impl SceneFrame {
             (options.time, motion)
         };
         // A scripted pose moves the hair meshes rigidly: styled as they are.
-        if self.given_heads.is_none() && self.carrying_styling {
+        if self.given_heads.is_none() {
             self.data.carry_styling(ctx, false);
-            self.carrying_styling = false;
         }
         // Only a new pose moves the hair meshes (and their bundles); given
         // poses are already uploaded.

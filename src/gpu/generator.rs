@@ -83,6 +83,9 @@ pub struct SceneData {
     /// Where each character's rest copy of its hair mesh starts (after
     /// every character's pose).
     rest_bases: Vec<u32>,
+    /// Whether the characters' `rest_mesh_base` point at those copies
+    /// ([`SceneData::carry_styling`]).
+    carrying_styling: bool,
     /// Segments of every strand (one count for the whole scene).
     pub segments: u32,
     /// Strands of all characters at full detail.
@@ -340,6 +343,7 @@ impl SceneData {
             first_strands: vec![vec![0]],
             mesh_bases: vec![0],
             rest_bases: vec![crate::layout::NO_REST_MESH],
+            carrying_styling: false,
             segments: 1,
             full_strands: 0,
             hair_mesh_bytes: 0,
@@ -399,6 +403,8 @@ impl SceneData {
         // carried from once the dynamics move the poses (carry_styling).
         // Inputs that are themselves deformed carry theirs from the start.
         let mut rest_bases = Vec::with_capacity(characters.len());
+        let carrying_styling = characters.iter().any(|c| c.inputs.rest.is_some());
+        // The rest copies are as large as the poses before them.
         let rest_copy_bytes = std::mem::size_of_val(mesh.as_slice());
         for (c, character) in characters.iter().zip(gpu.iter_mut()) {
             rest_bases.push(mesh.len() as u32);
@@ -447,6 +453,7 @@ impl SceneData {
             tip_texture: storage_buffer(ctx, "tip texture", tip_texture),
             first_strands,
             mesh_bases,
+            carrying_styling,
             rest_bases,
             segments,
             full_strands: strand_base,
@@ -457,8 +464,13 @@ impl SceneData {
     /// Whether the poses written are the hair meshes deformed by the
     /// dynamics (`true`: every character is styled on its rest pose and
     /// the styling carried, `crate::generate`'s "Deformed hair") or moved
-    /// rigidly, as authored (`false`: styled as they are).
-    pub fn carry_styling(&self, ctx: &GpuContext, carry: bool) {
+    /// rigidly, as authored (`false`: styled as they are). Writes only
+    /// when that changes.
+    pub fn carry_styling(&mut self, ctx: &GpuContext, carry: bool) {
+        if carry == self.carrying_styling {
+            return;
+        }
+        self.carrying_styling = carry;
         let field = std::mem::offset_of!(CharacterGpu, rest_mesh_base);
         for (character, &rest) in self.rest_bases.iter().enumerate() {
             let base = if carry {
