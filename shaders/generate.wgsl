@@ -22,6 +22,7 @@
 #import shared/hash.wgsl
 #import shared/noise.wgsl
 #import shared/hair_mesh.wgsl
+#import shared/head_shape.wgsl
 #import styling/fuzz.wgsl
 #import styling/frizz.wgsl
 #import styling/kink.wgsl
@@ -169,6 +170,35 @@ fn styled_point(s: StrandStyling, k: u32, w: f32) -> StyledPoint {
     return StyledPoint(point, position);
 }
 
+// src/generate.rs: STRAND_CLEARANCE_CM.
+const STRAND_CLEARANCE_CM: f32 = 0.1;
+
+fn affine_point(rows: array<vec4<f32>, 3>, p: vec3<f32>) -> vec3<f32> {
+    let q = vec4<f32>(p, 1.0);
+    return vec3<f32>(dot(rows[0], q), dot(rows[1], q), dot(rows[2], q));
+}
+
+// src/generate.rs: KEEP_OUTSIDE_ROUNDS.
+const KEEP_OUTSIDE_ROUNDS: u32 = 4u;
+
+// `HeadCollider::keep_outside` (src/generate.rs): `p` pushed out of the
+// character's head and put back at `segment` from `previous`, while that
+// takes it back inside; then pushed out a last time.
+fn keep_outside(character: Character, p: vec3<f32>, previous: vec3<f32>, segment: f32) -> vec3<f32> {
+    var out = p;
+    for (var i = 0u; i < KEEP_OUTSIDE_ROUNDS; i++) {
+        let local = affine_point(character.world_to_head, out);
+        let pushed = pushed_outside(local, STRAND_CLEARANCE_CM);
+        if (all(pushed == local)) {
+            return out;
+        }
+        let toward = affine_point(character.head_to_world, pushed) - previous;
+        out = previous + normalize_or(toward, vec3<f32>(0.0)) * segment;
+    }
+    let local = affine_point(character.world_to_head, out);
+    return affine_point(character.head_to_world, pushed_outside(local, STRAND_CLEARANCE_CM));
+}
+
 fn identity_3x3() -> mat3x3<f32> {
     return mat3x3<f32>(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, 0.0, 1.0));
 }
@@ -241,7 +271,7 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroup
     } else {
         // Deformed hair (src/generate.rs): styled on the rest mesh, the
         // offsets carried by a rotation-minimizing frame, each segment at
-        // its rest length.
+        // its rest length and outside the head.
         var carry = identity_3x3();
         var previous = vec3<f32>(0.0);
         var previous_rest = vec3<f32>(0.0);
@@ -262,7 +292,8 @@ fn generate(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroup
                 }
                 let carried = now.position + carry * (rest.position - rest.point.position);
                 let step = normalize_or(carried - previous, vec3<f32>(0.0));
-                position = previous + step * distance(rest.position, previous_rest);
+                let segment = distance(rest.position, previous_rest);
+                position = keep_outside(character, previous + step * segment, previous, segment);
             }
             previous = position;
             previous_rest = rest.position;

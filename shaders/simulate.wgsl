@@ -20,6 +20,7 @@
 
 #import shared/math.wgsl
 #import shared/noise.wgsl
+#import shared/head_shape.wgsl
 
 struct SimUniforms {
     permutation: array<vec4<u32>, 64>,
@@ -101,95 +102,6 @@ const SHOULDER_LEFT: vec3<f32> = vec3<f32>(-16.0, -34.0, -3.0);
 const SHOULDER_RIGHT: vec3<f32> = vec3<f32>(16.0, -34.0, -3.0);
 const SHOULDER_RADIUS: f32 = 5.0;
 
-// src/head.rs: the neck.
-const NECK_TOP: vec3<f32> = vec3<f32>(0.0, -4.0, -1.6);
-const NECK_BOTTOM: vec3<f32> = vec3<f32>(0.0, -27.0, -2.8);
-const NECK_RADIUS: f32 = 5.4;
-
-// ---- The built-in head (src/head.rs, the same numbers) ----
-
-// A direction's (yaw, pitch) about +z.
-fn angles_of(d: vec3<f32>) -> vec2<f32> {
-    return vec2<f32>(atan2(d.x, d.z), asin(clamp(d.y, -1.0, 1.0)));
-}
-
-fn feature(d: vec2<f32>, yaw: f32, pitch: f32, width: f32, tall: f32, roll: f32, height: f32) -> f32 {
-    let dyaw = d.x - yaw;
-    let dpitch = d.y - pitch;
-    let s = sin(roll);
-    let c = cos(roll);
-    let across = c * dyaw + s * dpitch;
-    let up = -s * dyaw + c * dpitch;
-    let q = (across / width) * (across / width) + (up / tall) * (up / tall);
-    if (q > 16.0) {
-        return 0.0;
-    }
-    return height * exp(-q);
-}
-
-fn face_relief(d: vec3<f32>) -> f32 {
-    if (d.z < -0.2) {
-        return 0.0;
-    }
-    let m = angles_of(vec3<f32>(abs(d.x), d.y, d.z));
-    let c = angles_of(d);
-    return feature(c, 0.0, -0.04, 0.065, 0.16, 0.0, 1.3)
-        + feature(c, 0.0, -0.17, 0.085, 0.075, 0.0, 1.9)
-        + feature(c, 0.0, -0.215, 0.07, 0.04, 0.0, 0.4)
-        + feature(m, 0.11, -0.2, 0.055, 0.045, 0.0, 0.6)
-        + feature(m, 0.28, 0.2, 0.26, 0.07, -0.15, 0.55)
-        + feature(m, 0.33, 0.07, 0.17, 0.1, 0.0, -1.2)
-        + feature(m, 0.33, 0.065, 0.1, 0.065, 0.0, 0.75)
-        + feature(m, 0.33, 0.11, 0.12, 0.025, 0.0, 0.18)
-        + feature(m, 0.52, -0.06, 0.16, 0.1, 0.3, 0.55)
-        + feature(m, 0.45, -0.3, 0.22, 0.18, 0.0, 0.35)
-        + feature(c, 0.0, -0.32, 0.06, 0.05, 0.0, 0.25)
-        + feature(c, 0.0, -0.375, 0.17, 0.035, 0.0, 0.55)
-        + feature(c, 0.0, -0.44, 0.15, 0.04, 0.0, 0.45)
-        + feature(c, 0.0, -0.41, 0.16, 0.008, 0.0, -0.2)
-        + feature(c, 0.0, -0.66, 0.2, 0.12, 0.0, 0.8)
-        + feature(m, 0.78, -0.55, 0.18, 0.14, 0.0, 0.6);
-}
-
-fn skull_radius(d: vec3<f32>) -> f32 {
-    let below = max(-d.y, 0.0);
-    let ax = 7.6 * (1.0 - 0.3 * below * below);
-    let ay = select(11.2, 11.6, d.y > 0.0);
-    let az = select(10.2, 9.4 * (1.0 - 0.08 * below), d.z > 0.0);
-    let q = vec3<f32>(d.x / ax, d.y / ay, d.z / az);
-    return 1.0 / sqrt(dot(q, q));
-}
-
-fn ear(d: vec3<f32>, side: f32) -> f32 {
-    let e = vec3<f32>(side * d.x, d.y, d.z);
-    let a = angles_of(vec3<f32>(-e.z, e.y, e.x));
-    return feature(a, 0.08, -0.02, 0.09, 0.2, 0.25, 1.6) + feature(a, 0.12, 0.0, 0.05, 0.16, 0.25, 0.4);
-}
-
-fn head_radius(d: vec3<f32>) -> f32 {
-    return skull_radius(d) + face_relief(d) + ear(d, 1.0) + ear(d, -1.0);
-}
-
-fn neck_outside_distance(p: vec3<f32>) -> f32 {
-    let axis = NECK_BOTTOM - NECK_TOP;
-    let t = clamp(dot(p - NECK_TOP, axis) / dot(axis, axis), 0.0, 1.0);
-    let radial = length(p - (NECK_TOP + axis * t)) - NECK_RADIUS;
-    let along = dot(p - NECK_TOP, axis) / length(axis);
-    if (along < 0.0 || along > length(axis)) {
-        return max(radial, 0.01);
-    }
-    return radial;
-}
-
-fn outside_distance(p: vec3<f32>) -> f32 {
-    let len = length(p);
-    var head = -head_radius(vec3<f32>(0.0, 1.0, 0.0));
-    if (len > 0.0) {
-        head = len - head_radius(p / len);
-    }
-    return min(head, neck_outside_distance(p));
-}
-
 fn shoulder_distance(p: vec3<f32>) -> f32 {
     let axis = SHOULDER_RIGHT - SHOULDER_LEFT;
     let t = clamp(dot(p - SHOULDER_LEFT, axis) / dot(axis, axis), 0.0, 1.0);
@@ -257,10 +169,11 @@ fn wind(c: SimCharacter, x: vec3<f32>, time: f32) -> vec3<f32> {
     return (direction + gust) * c.wind_strength;
 }
 
-// `solve_distance`: particles below `fixed` (the roots) do not move.
-fn solve_distance(c: Distance, alpha: f32, fixed: u32) {
-    let wa = select(1.0, 0.0, c.a < fixed);
-    let wb = select(1.0, 0.0, c.b < fixed);
+// `solve_distance`: by the particles' inverse masses (rest[i].w); held
+// ones (the roots, what a tie gathers) do not move.
+fn solve_distance(c: Distance, alpha: f32) {
+    let wa = rest[c.a].w;
+    let wb = rest[c.b].w;
     let w = wa + wb;
     if (w == 0.0) {
         return;
@@ -288,7 +201,7 @@ fn signed_volume(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, d: vec3<f32>) -> f32 
 }
 
 // `solve_volume`: the three tetrahedra (a b c a'), (b c a' b'), (c a' b' c').
-fn solve_volume(prism: Prism, fixed: u32) {
+fn solve_volume(prism: Prism) {
     var p: array<vec3<f32>, 6>;
     for (var k = 0u; k < 6u; k++) {
         p[k] = particles[prism.corners[k]].x.xyz;
@@ -313,7 +226,7 @@ fn solve_volume(prism: Prism, fixed: u32) {
     }
     var denominator = 0.0;
     for (var k = 0u; k < 6u; k++) {
-        let w = select(1.0, 0.0, prism.corners[k] < fixed);
+        let w = rest[prism.corners[k]].w;
         denominator += w * dot(g[k], g[k]);
     }
     if (denominator <= 1e-12) {
@@ -321,20 +234,21 @@ fn solve_volume(prism: Prism, fixed: u32) {
     }
     let lambda = (least - volume) / denominator;
     for (var k = 0u; k < 6u; k++) {
-        if (prism.corners[k] >= fixed) {
-            particles[prism.corners[k]].x = vec4<f32>(p[k] + g[k] * lambda, 0.0);
+        let w = rest[prism.corners[k]].w;
+        if (w > 0.0) {
+            particles[prism.corners[k]].x = vec4<f32>(p[k] + g[k] * (w * lambda), 0.0);
         }
     }
 }
 
 var<workgroup> this_character: SimCharacter;
 
-fn solve_prisms(c: SimCharacter, lane: u32, fixed: u32) {
+fn solve_prisms(c: SimCharacter, lane: u32) {
     for (var colour = 0u; colour < c.prism_colours; colour++) {
         let start = colour_starts[c.first_prism_colour + colour];
         let end = colour_starts[c.first_prism_colour + colour + 1u];
         for (var j = start + lane; j < end; j += LANES) {
-            solve_volume(prisms[j], fixed);
+            solve_volume(prisms[j]);
         }
         storageBarrier();
     }
@@ -347,19 +261,18 @@ fn simulate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
     }
     let c = workgroupUniformLoad(&this_character);
     let first = c.first_particle;
-    let fixed = first + c.per_layer;
     let end = first + c.particle_count;
     for (var k = 1u; k <= c.substeps; k++) {
         let now = frames[c.first_frame + k];
         let before = frames[c.first_frame + k - 1u];
         // Integrate (gravity less what the pose holds up, wind, damping);
-        // the roots follow the head.
+        // held particles (the roots, what a tie gathers) follow the head.
         let down = vec3<f32>(0.0, -c.gravity, 0.0);
         let gravity = down - (now.head * vec4<f32>(down, 0.0)).xyz;
         for (var i = first + lane; i < end; i += LANES) {
             var p = particles[i];
             p.previous = p.x;
-            if (i >= fixed) {
+            if (rest[i].w > 0.0) {
                 let a = gravity + wind(c, p.x.xyz, now.time);
                 let v = (p.v.xyz + a * c.h) * c.keep;
                 p.v = vec4<f32>(v, 0.0);
@@ -374,7 +287,7 @@ fn simulate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
         if (c.bend_alpha >= 0.0 && c.layers > 2u) {
             for (var v = lane; v < c.per_layer; v += LANES) {
                 for (var l = 0u; l < c.layers - 2u; l++) {
-                    solve_distance(distances[c.first_bend + v * (c.layers - 2u) + l], c.bend_alpha, fixed);
+                    solve_distance(distances[c.first_bend + v * (c.layers - 2u) + l], c.bend_alpha);
                 }
             }
         }
@@ -384,13 +297,16 @@ fn simulate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
             let start = colour_starts[c.first_edge_colour + colour];
             let stop = colour_starts[c.first_edge_colour + colour + 1u];
             for (var j = start + lane; j < stop; j += LANES) {
-                solve_distance(distances[j], c.edge_alpha, fixed);
+                solve_distance(distances[j], c.edge_alpha);
             }
             storageBarrier();
         }
         // Shape toward the pose the head carries.
         if (c.shape_alpha >= 0.0) {
-            for (var i = fixed + lane; i < end; i += LANES) {
+            for (var i = first + lane; i < end; i += LANES) {
+                if (rest[i].w == 0.0) {
+                    continue;
+                }
                 let target_point = transform_point(now.head, rest[i].xyz);
                 let x = particles[i].x.xyz;
                 particles[i].x = vec4<f32>(x - (x - target_point) / (1.0 + c.shape_alpha), 0.0);
@@ -403,23 +319,29 @@ fn simulate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
             for (var v = lane; v < c.per_layer; v += LANES) {
                 let column = c.first_column + v * segments;
                 for (var l = 0u; l < segments; l++) {
-                    solve_distance(distances[column + l], 0.0, fixed);
+                    solve_distance(distances[column + l], 0.0);
                 }
                 for (var l = segments; l > 0u; l--) {
-                    solve_distance(distances[column + l - 1u], 0.0, fixed);
+                    solve_distance(distances[column + l - 1u], 0.0);
                 }
             }
         }
         storageBarrier();
-        solve_prisms(c, lane, fixed);
+        solve_prisms(c, lane);
         // Contact, then the prisms once more, then the velocities.
-        for (var i = fixed + lane; i < end; i += LANES) {
+        for (var i = first + lane; i < end; i += LANES) {
+            if (rest[i].w == 0.0) {
+                continue;
+            }
             let p = particles[i];
             particles[i].x = vec4<f32>(collide(p.x.xyz, p.previous.xyz, now, before, c.friction), 0.0);
         }
         storageBarrier();
-        solve_prisms(c, lane, fixed);
-        for (var i = fixed + lane; i < end; i += LANES) {
+        solve_prisms(c, lane);
+        for (var i = first + lane; i < end; i += LANES) {
+            if (rest[i].w == 0.0) {
+                continue;
+            }
             let p = particles[i];
             particles[i].v = vec4<f32>((p.x.xyz - p.previous.xyz) / c.h, 0.0);
         }

@@ -1,8 +1,10 @@
 //! Hair that moves: the hair mesh simulated, strands regenerated from it.
 //!
 //! The paper's promise is that a hair mesh is small enough to be simulated
-//! per frame. Here it is: the root layer follows the head rigidly and every
-//! other layer vertex is a particle (unit mass), stepped by XPBD (Macklin,
+//! per frame. Here it is: the root layer follows the head rigidly, and so
+//! does what a tie gathers (a ponytail swings from its tie:
+//! [`held_by_ties`]); every other layer vertex is a particle (unit mass;
+//! held ones have an inverse mass of 0), stepped by XPBD (Macklin,
 //! Müller and Chentanez, "XPBD: Position-Based Simulation of Compliant
 //! Constrained Dynamics", MIG 2016) with many small substeps of one
 //! Gauss-Seidel iteration each (Macklin et al., "Small Steps in Physics
@@ -13,7 +15,7 @@
 //! ```text
 //!  per frame: head (and body) transforms at t + dt ── substeps ──┐
 //!   per substep  v += h (gravity + wind); v *= damping; x += h v │
-//!                roots ← head · rest roots (interpolated)       │
+//!                roots, tied ← head · rest (interpolated)        │
 //!                constraints, in a fixed order (one iteration):  │
 //!                  column bending          layer edges (stiff)   │
 //!                  shape toward the pose                         │
@@ -206,6 +208,9 @@ pub struct Simulation {
     per_layer: usize,
     /// Positions (world, cm), layer-major: `layer * per_layer + vertex`.
     x: Vec<Vec3>,
+    /// Each particle's inverse mass: 1, or 0 where the head holds it (the
+    /// roots, and what a tie gathers: [`held_by_ties`]).
+    inverse_mass: Vec<f32>,
     v: Vec<Vec3>,
     /// The positions at the start of the substep (kept, not reallocated,
     /// from one substep to the next).
@@ -301,11 +306,13 @@ impl Simulation {
         let x = (0..layers * per_layer)
             .map(|i| head.transform_point3(rest_at(i as u32)))
             .collect();
+        let inverse_mass = inverse_masses(rest);
         Simulation {
             rest: rest.clone(),
             params,
             per_layer,
             x,
+            inverse_mass,
             v: vec![Vec3::ZERO; layers * per_layer],
             previous: Vec::with_capacity(layers * per_layer),
             columns,
@@ -358,6 +365,11 @@ impl Simulation {
         frames
     }
 
+    /// The head's world transform now (at the end of the last step).
+    pub fn head(&self) -> Affine3A {
+        self.head
+    }
+
     /// The clock and the colliders moved on by a step whose substeps ran.
     fn end_step(&mut self, dt: f32, head: Affine3A, body: Affine3A) {
         self.head = head;
@@ -370,7 +382,7 @@ impl Simulation {
     fn substep(&mut self, h: f32, now: Colliders, before: Colliders, time: f32) {
         let Colliders { head, .. } = now;
         let p = self.params;
-        let root_count = self.per_layer;
+        let w = &self.inverse_mass;
         // Gravity less what the styled pose already holds up, as the head
         // carries it: nothing while the head is upright (or turns about
         // the vertical), a fall toward the ground as it tilts.
@@ -378,32 +390,33 @@ impl Simulation {
         let gravity = gravity - head.transform_vector3(gravity);
         let keep = (-p.damping.max(0.0) * h).exp();
         self.previous.clone_from(&self.x);
-        for i in root_count..self.x.len() {
-            let a = gravity + self.wind(self.x[i], time);
-            self.v[i] = (self.v[i] + a * h) * keep;
-            self.x[i] += self.v[i] * h;
-        }
-        for v in 0..root_count {
-            self.x[v] = head.transform_point3(self.rest.layers[0].positions[v]);
+        for (i, &inverse_mass) in w.iter().enumerate() {
+            if inverse_mass > 0.0 {
+                let a = gravity + self.wind(self.x[i], time);
+                self.v[i] = (self.v[i] + a * h) * keep;
+                self.x[i] += self.v[i] * h;
+            } else {
+                // Held: the roots, and what a tie gathers, follow the head.
+                self.x[i] = head.transform_point3(self.rest_position(i));
+            }
         }
         let h2 = h * h;
         let bend = compliance(p.bending, 1e-4) / h2;
         if bend.is_finite() {
             for c in &self.bends {
-                solve_distance(&mut self.x, c, bend, root_count);
+                solve_distance(&mut self.x, c, bend, w);
             }
         }
         let edge = EDGE_COMPLIANCE / h2;
         for c in &self.edges {
-            solve_distance(&mut self.x, c, edge, root_count);
+            solve_distance(&mut self.x, c, edge, w);
         }
         let alpha = compliance(p.stiffness, 0.01);
         if alpha.is_finite() {
             // The pose moved by -α·g in the head's frame (see the module docs).
             let weight = alpha / h2;
-            for i in root_count..self.x.len() {
-                let (l, v) = (i / root_count, i % root_count);
-                let target = head.transform_point3(self.rest.layers[l].positions[v]);
+            for i in (0..self.x.len()).filter(|&i| w[i] > 0.0) {
+                let target = head.transform_point3(self.rest_position(i));
                 let d = self.x[i] - target;
                 self.x[i] -= d / (1.0 + weight);
             }
@@ -411,25 +424,36 @@ impl Simulation {
         // Columns last, in a sweep out from the root and one back in
         // (symmetric Gauss-Seidel): near inextensible, as hair is.
         for c in self.columns.iter().chain(self.columns.iter().rev()) {
-            solve_distance(&mut self.x, c, 0.0, root_count);
+            solve_distance(&mut self.x, c, 0.0, w);
         }
         // Prisms after the columns, so that nothing undoes them but contact.
         for prism in &self.prisms {
-            solve_volume(&mut self.x, prism, root_count);
+            solve_volume(&mut self.x, prism, w);
         }
         let friction = p.friction.clamp(0.0, 1.0);
-        let moving = self.x.iter_mut().zip(&self.previous);
-        for (x, &before_step) in moving.skip(root_count) {
+        let moving = (self.x.iter_mut().zip(&self.previous).zip(w)).filter(|(_, &w)| w > 0.0);
+        for ((x, &before_step), _) in moving {
             *x = collide(*x, before_step, now, before, friction);
         }
         // Contact can fold a thin prism against the head: once more.
         for prism in &self.prisms {
-            solve_volume(&mut self.x, prism, root_count);
+            solve_volume(&mut self.x, prism, w);
         }
-        let moving = self.x.iter().zip(self.v.iter_mut()).zip(&self.previous);
-        for ((x, v), &before_step) in moving.skip(root_count) {
+        let moving = (self
+            .x
+            .iter()
+            .zip(self.v.iter_mut())
+            .zip(&self.previous)
+            .zip(w))
+        .filter(|(_, &w)| w > 0.0);
+        for (((x, v), &before_step), _) in moving {
             *v = (*x - before_step) / h;
         }
+    }
+
+    /// Particle `i`'s authored position (the head's frame).
+    fn rest_position(&self, i: usize) -> Vec3 {
+        self.rest.layers[i / self.per_layer].positions[i % self.per_layer]
     }
 
     /// The wind's acceleration at `x` and `time`.
@@ -478,11 +502,9 @@ impl Simulation {
             .map(|v| 0.5 * f64::from(v.length_squared()))
             .sum();
         let colliders = Colliders::new(self.head, self.body);
-        let deepest = self
-            .x
-            .iter()
-            .skip(self.per_layer)
-            .map(|&x| -colliders.distance(x))
+        let deepest = (self.x.iter().zip(&self.inverse_mass))
+            .filter(|(_, &w)| w > 0.0)
+            .map(|(&x, _)| -colliders.distance(x))
             .fold(0.0f32, f32::max);
         let largest_stretch = self
             .columns
@@ -505,16 +527,52 @@ impl Simulation {
     }
 }
 
+/// Each particle's inverse mass, layer-major: 0 for the roots and what a
+/// tie holds ([`held_by_ties`]), 1 for the rest.
+fn inverse_masses(rest: &HairMesh) -> Vec<f32> {
+    let per_layer = rest.vertices_per_layer();
+    let positions = rest.layers.iter().flat_map(|l| &l.positions);
+    positions
+        .enumerate()
+        .map(|(i, &p)| {
+            if i < per_layer || held_by_ties(rest, p) {
+                0.0
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+/// How far along its axis a tie holds the hair it gathers, either side of
+/// its centre, cm (a band is about a centimetre wide, and the hair mesh's
+/// layer through it need not be exactly at its centre).
+pub const TIE_HOLD_CM: f32 = 1.0;
+
+/// Whether a tie of `mesh` holds the particle whose authored position is
+/// `p`: within [`TIE_HOLD_CM`] of a tie's plane, and inside its band (its
+/// radius, and as much again for the band's give). Such a particle
+/// follows the head as the roots do, and the hair beyond it swings from
+/// the tie.
+pub fn held_by_ties(mesh: &HairMesh, p: Vec3) -> bool {
+    mesh.ties.iter().any(|tie| {
+        let axis = tie.axis.normalize_or_zero();
+        let d = p - tie.centre;
+        let along = d.dot(axis);
+        along.abs() <= TIE_HOLD_CM && (d - axis * along).length() <= 2.0 * tie.radius
+    })
+}
+
 fn signed_volume([a, b, c, d]: [Vec3; 4]) -> f32 {
     (b - a).cross(c - a).dot(d - a) / 6.0
 }
 
-/// Moves the particles of `c` (roots, below `fixed`, do not move) toward its
-/// rest length, with compliance `alpha` already divided by h².
-fn solve_distance(x: &mut [Vec3], c: &Distance, alpha: f32, fixed: usize) {
+/// Moves the particles of `c` (by their inverse masses `inverse_mass`:
+/// held ones do not move) toward its rest length, with compliance `alpha`
+/// already divided by h².
+fn solve_distance(x: &mut [Vec3], c: &Distance, alpha: f32, inverse_mass: &[f32]) {
     let (a, b) = (c.a as usize, c.b as usize);
-    let wa = if a < fixed { 0.0 } else { 1.0 };
-    let wb = if b < fixed { 0.0 } else { 1.0 };
+    let (wa, wb) = (inverse_mass[a], inverse_mass[b]);
     let w = wa + wb;
     if w == 0.0 {
         return;
@@ -533,7 +591,7 @@ fn solve_distance(x: &mut [Vec3], c: &Distance, alpha: f32, fixed: usize) {
 /// Pushes a prism whose volume fell under [`MIN_VOLUME_FRACTION`] of its
 /// rest volume back to it (an inequality: larger volumes are left). The
 /// volume's gradient at each corner sums its tetrahedra's.
-fn solve_volume(x: &mut [Vec3], prism: &Prism, fixed: usize) {
+fn solve_volume(x: &mut [Vec3], prism: &Prism, inverse_mass: &[f32]) {
     let sign = prism.rest.signum();
     let volume = prism.volume(x) * sign;
     let least = MIN_VOLUME_FRACTION * prism.rest.abs();
@@ -554,13 +612,7 @@ fn solve_volume(x: &mut [Vec3], prism: &Prism, fixed: usize) {
             gradients[k] += g * (sign / 6.0);
         }
     }
-    let weight = |k: usize| {
-        if (prism.corners[k] as usize) < fixed {
-            0.0
-        } else {
-            1.0
-        }
-    };
+    let weight = |k: usize| inverse_mass[prism.corners[k] as usize];
     let denominator: f32 = (0..6)
         .map(|k| weight(k) * gradients[k].length_squared())
         .sum();

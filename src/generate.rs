@@ -57,7 +57,15 @@
 //! a tight curl); so, last, each segment is given its rest length, in the
 //! direction the carried point lies, root to tip ("follow the leader":
 //! Müller, Kim and Chentanez, "Fast Simulation of Inextensible Hair and
-//! Fur", VRIPHYS 2012): hair does not stretch.
+//! Fur", VRIPHYS 2012): hair does not stretch. And hair does not enter
+//! the head: a point the carried offsets put inside the head or neck (a
+//! curl's turn dipping under the scalp; the authored wavy look has 78
+//! such points at rest, up to 2.2 cm deep) is pushed out along the
+//! surface's normal to [`STRAND_CLEARANCE_CM`] outside
+//! ([`crate::head::pushed_outside`], in the head's frame) and its segment
+//! given its rest length again, so the strands that follow start from
+//! outside. The dynamics keep the hair mesh's particles outside too, but
+//! a strand's styling reaches past its bundle.
 //!
 //! **Tangents.** Central differences of the styled points; at both ends the
 //! neighbouring tangent reflected about the end segment.
@@ -70,7 +78,56 @@ use crate::hash::{hash2, pcg_hash, strand_random, unit_float, Stream};
 pub use crate::layout::{GenerateParams, MeshVertex, StrandVertex};
 use crate::preset::Preset;
 use crate::style::{self, clump::ClumpTexel};
-use glam::{Mat3, Vec2, Vec3};
+use glam::{Affine3A, Mat3, Vec2, Vec3};
+
+/// How far outside the head a deformed strand's points are kept, cm: a
+/// tenth of a millimetre more than the segment's renewed length can take
+/// back.
+pub const STRAND_CLEARANCE_CM: f32 = 0.1;
+
+/// How many times a deformed strand's point is pushed out of the head and
+/// put back at its segment's length ([`HeadCollider`]).
+pub const KEEP_OUTSIDE_ROUNDS: u32 = 4;
+
+/// The head a deformed hair mesh's strands are kept outside of: its world
+/// transform and that transform's inverse (both, so that CPU and GPU use
+/// the same numbers).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeadCollider {
+    pub head: Affine3A,
+    pub to_head: Affine3A,
+}
+
+impl HeadCollider {
+    pub fn new(head: Affine3A) -> Self {
+        HeadCollider {
+            head,
+            to_head: head.inverse(),
+        }
+    }
+
+    /// `p` (world) kept [`STRAND_CLEARANCE_CM`] outside the head at
+    /// `length` from `previous`: pushed out, put back at `length` toward
+    /// where it was pushed, and again while that takes it back inside (a
+    /// segment along a surface that curves away), at most
+    /// [`KEEP_OUTSIDE_ROUNDS`] times; then pushed out a last time, and the
+    /// segment keeps what little it is longer: outside comes first.
+    fn keep_outside(&self, p: Vec3, previous: Vec3, length: f32) -> Vec3 {
+        let mut out = p;
+        for _ in 0..KEEP_OUTSIDE_ROUNDS {
+            let local = self.to_head.transform_point3(out);
+            let pushed = crate::head::pushed_outside(local, STRAND_CLEARANCE_CM);
+            if pushed == local {
+                return out;
+            }
+            let toward = self.head.transform_point3(pushed) - previous;
+            out = previous + toward.normalize_or_zero() * length;
+        }
+        let local = self.to_head.transform_point3(out);
+        self.head
+            .transform_point3(crate::head::pushed_outside(local, STRAND_CLEARANCE_CM))
+    }
+}
 
 /// R2 sequence increments, 1/phi2 and 1/phi2^2 (phi2 the plastic number) in
 /// 0.32 fixed point.
@@ -141,6 +198,9 @@ pub struct GeneratorInputs {
     /// dynamics: the strands are styled on it and carried onto `mesh` (the
     /// module docs, "Deformed hair").
     pub rest: Option<HairMeshArrays>,
+    /// The head that strand points carried onto a deformed `mesh` are kept
+    /// outside of (with `rest`).
+    pub collider: Option<HeadCollider>,
 }
 
 /// The five parameter sections as the CPU functions take them.
@@ -218,16 +278,19 @@ impl GeneratorInputs {
                 clump,
             },
             rest: None,
+            collider: None,
         }
     }
 
-    /// Prepares `now`, the hair mesh `rest` deformed by the dynamics: the
-    /// strands are styled on `rest` and carried onto `now` (the module
-    /// docs, "Deformed hair"), so that a bend does not stretch a curl or
-    /// tear a clump apart.
-    pub fn deformed(rest: &HairMesh, now: &HairMesh, preset: &Preset) -> Self {
+    /// Prepares `now`, the hair mesh `rest` deformed by the dynamics while
+    /// the head is at `head` (its world transform): the strands are styled
+    /// on `rest` and carried onto `now` (the module docs, "Deformed
+    /// hair"), so that a bend does not stretch a curl or tear a clump
+    /// apart, and kept outside the head.
+    pub fn deformed(rest: &HairMesh, now: &HairMesh, head: Affine3A, preset: &Preset) -> Self {
         let mut inputs = Self::posed(rest, now, preset);
         inputs.rest = Some(HairMeshArrays::new(rest));
+        inputs.collider = Some(HeadCollider::new(head));
         inputs
     }
 
@@ -400,7 +463,12 @@ pub fn generate_strand(inputs: &GeneratorInputs, strand: u32, out: &mut [StrandV
                     }
                     let carried = now.position + carry * (rest_styled - rest_point.position);
                     let step = (carried - previous).normalize_or_zero();
-                    previous + step * rest_styled.distance(previous_rest)
+                    let length = rest_styled.distance(previous_rest);
+                    let position = previous + step * length;
+                    match &inputs.collider {
+                        Some(collider) => collider.keep_outside(position, previous, length),
+                        None => position,
+                    }
                 };
                 (previous, previous_rest) = (position, rest_styled);
                 position

@@ -271,13 +271,24 @@ pub fn head_radius(d: Vec3) -> f32 {
 /// (negative inside). Radial for the head and true distance for the neck: it
 /// is exact in sign, which is what the fitting and the tests need.
 pub fn outside_distance(p: Vec3) -> f32 {
+    head_outside_distance(p).min(neck_outside_distance(p))
+}
+
+/// The head's part of [`outside_distance`]: radial, without the neck.
+fn head_outside_distance(p: Vec3) -> f32 {
     let length = p.length();
-    let head = if length > 0.0 {
+    if length > 0.0 {
         length - head_radius(p / length)
     } else {
         -head_radius(Vec3::Y)
-    };
-    head.min(neck_outside_distance(p))
+    }
+}
+
+/// The way out of the neck at `p`: away from its axis.
+fn neck_normal(p: Vec3) -> Vec3 {
+    let axis = NECK_BOTTOM - NECK_TOP;
+    let t = ((p - NECK_TOP).dot(axis) / axis.length_squared()).clamp(0.0, 1.0);
+    (p - (NECK_TOP + axis * t)).normalize_or(Vec3::X)
 }
 
 fn neck_outside_distance(p: Vec3) -> f32 {
@@ -297,6 +308,58 @@ fn neck_outside_distance(p: Vec3) -> f32 {
 pub fn is_inside(p: Vec3) -> bool {
     outside_distance(p) < 0.0
 }
+
+/// More than the largest radius the head has in any direction, cm (12.01,
+/// at the nose and brow: the face's bumps on the skull). Past it only the
+/// neck can be near; the strand
+/// generator's clearance (`shaders/shared/head_shape.wgsl`'s twin of
+/// [`pushed_outside`]) skips the head's test there.
+pub const MAX_HEAD_RADIUS: f32 = 12.5;
+
+/// `p` (head frame) moved to lie about `clearance` outside the head and
+/// neck (at least 0.9 of it), or `p` itself when it already does: Newton
+/// steps out of the deeper of the two, away from the neck's axis or along
+/// the gradient of the head's radial distance (central differences, 0.01
+/// cm apart), taken anew each step because the surface curves (the ears,
+/// the jaw, where the neck meets the head); at most [`PUSH_STEPS`]. What the strand generator keeps a strand's points
+/// outside with; the dynamics' particles have their own collisions, with
+/// friction (`crate::dynamics`).
+pub fn pushed_outside(p: Vec3, clearance: f32) -> Vec3 {
+    if outside_distance_bound(p) >= clearance {
+        return p;
+    }
+    let mut d = outside_distance(p);
+    if d >= clearance {
+        return p;
+    }
+    let e = 0.01;
+    let head = head_outside_distance;
+    let mut out = p;
+    for _ in 0..PUSH_STEPS {
+        // Out of whichever is deeper: the neck's way out is exact, the
+        // head's its distance's gradient (the minimum of the two has none
+        // where they meet, nor at the neck's ends).
+        let normal = if neck_outside_distance(out) < head(out) {
+            neck_normal(out)
+        } else {
+            Vec3::new(
+                head(out + Vec3::X * e) - head(out - Vec3::X * e),
+                head(out + Vec3::Y * e) - head(out - Vec3::Y * e),
+                head(out + Vec3::Z * e) - head(out - Vec3::Z * e),
+            )
+            .normalize_or(Vec3::Y)
+        };
+        out += normal * (clearance - d);
+        d = outside_distance(out);
+        if d >= 0.9 * clearance {
+            break;
+        }
+    }
+    out
+}
+
+/// The most Newton steps [`pushed_outside`] takes.
+pub const PUSH_STEPS: u32 = 6;
 
 /// An indexed triangle mesh with per-vertex normals, for drawing.
 #[derive(Clone, Debug, Default)]
@@ -460,6 +523,51 @@ mod tests {
     /// in every direction of a fine grid (0.1 degree steps near the face's
     /// and ears' edges would not do better: the bumps end exactly where the
     /// bound's regions do).
+    /// [`MAX_HEAD_RADIUS`] is above the head's radius in every direction
+    /// (the strand generator's shortcut depends on it), and not far above.
+    #[test]
+    fn no_direction_reaches_past_the_largest_radius() {
+        let (rows, columns) = (360, 720);
+        let mut largest = 0.0f32;
+        for r in 0..=rows {
+            for c in 0..columns {
+                let theta = std::f32::consts::PI * r as f32 / rows as f32;
+                let phi = std::f32::consts::TAU * c as f32 / columns as f32;
+                largest = largest.max(head_radius(direction(theta, phi).normalize()));
+            }
+        }
+        assert!(largest < MAX_HEAD_RADIUS, "the head reaches {largest} cm");
+        assert!(
+            largest > MAX_HEAD_RADIUS - 1.0,
+            "the head reaches only {largest} cm"
+        );
+    }
+
+    /// A point inside the head, or in the neck, comes out about
+    /// `clearance` outside; one outside stays where it is.
+    #[test]
+    fn pushed_outside_lands_clear_of_the_head() {
+        for p in [
+            Vec3::new(0.0, 9.0, 0.0),
+            Vec3::new(6.5, 0.0, 0.0),
+            Vec3::new(-7.0, 1.0, -2.0),
+            Vec3::new(0.0, -15.0, -2.0),
+            Vec3::new(3.97, -26.79, -6.25),
+            Vec3::new(2.0, -6.5, -3.0),
+            Vec3::new(2.0, 3.0, 8.5),
+        ] {
+            assert!(is_inside(p), "{p} should be inside");
+            let out = pushed_outside(p, 0.1);
+            let d = outside_distance(out);
+            assert!(
+                (0.09..0.2).contains(&d),
+                "{p} went to {out}, {d} cm outside"
+            );
+        }
+        let clear = Vec3::new(0.0, 14.0, 0.0);
+        assert_eq!(pushed_outside(clear, 0.1), clear);
+    }
+
     #[test]
     fn the_radius_bound_is_above_the_radius_everywhere() {
         let (rows, columns) = (720, 1440);

@@ -176,6 +176,22 @@ pub struct CharacterGpu {
     /// `crate::generate`'s "Deformed hair"); [`NO_REST_MESH`] otherwise.
     pub rest_mesh_base: u32,
     pub _pad1: [u32; 2],
+    /// With `rest_mesh_base`: the head its strands are kept outside of
+    /// (`crate::generate::HeadCollider`), as the rows of the affine
+    /// transforms from world to head and back.
+    pub world_to_head: [[f32; 4]; 3],
+    pub head_to_world: [[f32; 4]; 3],
+}
+
+/// The rows of `transform` (three of a 3x4 matrix), as
+/// [`CharacterGpu::world_to_head`] holds them.
+pub fn affine_rows(transform: glam::Affine3A) -> [[f32; 4]; 3] {
+    let m = glam::Mat4::from(transform).transpose();
+    [
+        m.x_axis.to_array(),
+        m.y_axis.to_array(),
+        m.z_axis.to_array(),
+    ]
 }
 
 /// [`CharacterGpu::rest_mesh_base`] of a hair mesh styled as it is.

@@ -5,7 +5,7 @@
 
 mod common;
 
-use glam::Vec3;
+use glam::{Affine3A, Vec3};
 use hairmesh::dynamics::{HeadMotion, Simulation};
 use hairmesh::generate::{generate, GeneratorInputs};
 use hairmesh::hairmesh::HairMesh;
@@ -25,9 +25,30 @@ fn strands(preset: &Preset, mesh: &HairMesh) -> Vec<Vec<Vec3>> {
 }
 
 /// Strands of `preset` generated from `now`, its hair mesh `rest` as the
-/// dynamics moved it (styled on `rest`, carried onto `now`).
-fn moved_strands(preset: &Preset, rest: &HairMesh, now: &HairMesh) -> Vec<Vec<Vec3>> {
-    polylines(GeneratorInputs::deformed(rest, now, preset))
+/// dynamics moved it with the head at `head` (styled on `rest`, carried
+/// onto `now`, kept outside the head).
+fn moved_strands(
+    preset: &Preset,
+    rest: &HairMesh,
+    now: &HairMesh,
+    head: Affine3A,
+) -> Vec<Vec<Vec3>> {
+    polylines(GeneratorInputs::deformed(rest, now, head, preset))
+}
+
+/// The strands of `simulation` (of `preset`'s hair mesh `rest`) now.
+fn simulated_strands(preset: &Preset, rest: &HairMesh, simulation: &Simulation) -> Vec<Vec<Vec3>> {
+    moved_strands(preset, rest, &simulation.mesh(), simulation.head())
+}
+
+/// How many points of `strands` are inside the head (at `head`) or neck.
+fn points_inside(strands: &[Vec<Vec3>], head: Affine3A) -> usize {
+    let to_head = head.inverse();
+    strands
+        .iter()
+        .flatten()
+        .filter(|p| hairmesh::head::is_inside(to_head.transform_point3(**p)))
+        .count()
 }
 
 fn polylines(inputs: GeneratorInputs) -> Vec<Vec<Vec3>> {
@@ -62,10 +83,10 @@ fn at_rest_the_hair_keeps_the_authored_look() {
             FPS,
             |_, _| {},
         );
-        let off = farthest(
-            &strands(&preset, &mesh),
-            &moved_strands(&preset, &mesh, &run.mesh()),
-        );
+        // The authored look as the dynamics draw it: kept outside the head
+        // (the module docs of `generate`, "Deformed hair").
+        let authored = moved_strands(&preset, &mesh, &mesh, Affine3A::IDENTITY);
+        let off = farthest(&authored, &simulated_strands(&preset, &mesh, &run));
         let size = mesh.bounding_box_diagonal();
         assert!(
             off <= 0.01 * size,
@@ -99,21 +120,12 @@ fn tip_lag(rest: &HairMesh, now: &HairMesh, head: glam::Affine3A) -> f32 {
 /// A turn (90 degrees in 0.5 s, then held) of `name`: the lag of the tips
 /// at 0.5 s (degrees), the kinetic energy at 4 s over its peak, how far
 /// the strands are from the rigidly turned pose at 4 s over the hair's
-/// size, and every 10th frame the strand points inside the head beyond
-/// those of the authored look and the largest change of a strand's length.
+/// size, and every 10th frame the most strand points inside the head and
+/// the largest change of a strand's length.
 fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
     let (preset, mesh) = look(name);
     let rest_strands = strands(&preset, &mesh);
-    let inside = |strands: &[Vec<Vec3>], head: glam::Affine3A| {
-        let to_head = head.inverse();
-        strands
-            .iter()
-            .flatten()
-            .filter(|p| hairmesh::head::is_inside(to_head.transform_point3(**p)))
-            .count()
-    };
-    let inside_at_rest = inside(&rest_strands, glam::Affine3A::IDENTITY);
-    let (mut lag, mut peak, mut more_inside, mut stretch) = (0.0, 0.0f64, 0, 0.0f32);
+    let (mut lag, mut peak, mut inside, mut stretch) = (0.0, 0.0f64, 0, 0.0f32);
     let run = Simulation::run(
         &mesh,
         preset.dynamics,
@@ -129,40 +141,40 @@ fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
                 lag = tip_lag(&mesh, &sim.mesh(), head);
             }
             if frame % 10 == 0 {
-                let (_, head) = HeadMotion::Turn.at(report.time as f32);
-                let now = moved_strands(&preset, &mesh, &sim.mesh());
-                more_inside = more_inside.max(inside(&now, head).saturating_sub(inside_at_rest));
+                let now = simulated_strands(&preset, &mesh, sim);
+                inside = inside.max(points_inside(&now, sim.head()));
                 for (strand, rest) in now.iter().zip(&rest_strands) {
                     stretch = stretch.max((length(strand) / length(rest) - 1.0).abs());
                 }
             }
         },
     );
-    let settled = farthest(
-        &strands(&preset, &run.rest_pose()),
-        &moved_strands(&preset, &mesh, &run.mesh()),
-    ) / mesh.bounding_box_diagonal();
+    // The rigidly turned rest pose, drawn as the dynamics draw it (outside
+    // the head).
+    let turned = moved_strands(&preset, &mesh, &run.rest_pose(), run.head());
+    let settled =
+        farthest(&turned, &simulated_strands(&preset, &mesh, &run)) / mesh.bounding_box_diagonal();
     let energy = run.report().kinetic_energy / peak;
     println!(
-        "{name}: lag {lag:.1} degrees, energy at 4 s {energy:.2e} of its peak, {:.2}% from the turned pose, {more_inside} more points inside, strands {:.1}% longer or shorter at most",
+        "{name}: lag {lag:.1} degrees, energy at 4 s {energy:.2e} of its peak, {:.2}% from the turned pose, {inside} points inside the head, strands {:.1}% longer or shorter at most",
         settled * 100.0,
         stretch * 100.0
     );
-    (lag, energy, settled, more_inside, stretch)
+    (lag, energy, settled, inside, stretch)
 }
 
 /// Unstyled (straight) hair meets every bound of the turn: the tips lag
 /// by 10 degrees or more, the energy falls under 1% of its peak and the
 /// hair settles within 1% of its size of the turned pose by 4 s, no strand
 /// point goes inside the head and no strand's length changes by 2%.
-/// Styled hair (wavy: curl and clumps) lags, settles and keeps its
-/// strands' lengths too (styled on the rest mesh and carried, then each
-/// segment at its rest length; plain styling of the moved mesh changed
-/// them by up to 12%); but some curled points still dip into the head (81
-/// more than at rest, measured): printed, not bounded here.
+/// Styled hair (wavy: curl and clumps) meets them too (styled on the rest
+/// mesh and carried, then each segment at its rest length and outside the
+/// head; plain styling of the moved mesh changed lengths by up to 12% and
+/// put 81 points more than the authored 78 inside the head), settling
+/// within 1.5%.
 #[test]
 fn a_turn_makes_the_tips_lag_then_settle_on_the_turned_pose() {
-    let (lag, energy, settled, more_inside, stretch) = turn("straight");
+    let (lag, energy, settled, inside, stretch) = turn("straight");
     assert!(
         lag >= 10.0,
         "the tips lag the head by {lag} degrees at 0.5 s"
@@ -175,9 +187,10 @@ fn a_turn_makes_the_tips_lag_then_settle_on_the_turned_pose() {
         settled <= 0.01,
         "{settled} of the size from the turned pose"
     );
-    assert_eq!(more_inside, 0, "strand points inside the head");
+    assert_eq!(inside, 0, "strand points inside the head");
     assert!(stretch <= 0.02, "a strand's length changed by {stretch}");
-    let (lag, energy, settled, _, stretch) = turn("wavy");
+    let (lag, energy, settled, inside, stretch) = turn("wavy");
+    assert_eq!(inside, 0, "wavy: strand points inside the head");
     assert!(
         stretch <= 0.02,
         "wavy: a strand's length changed by {stretch}"
@@ -197,11 +210,16 @@ fn a_turn_makes_the_tips_lag_then_settle_on_the_turned_pose() {
 }
 
 #[test]
-fn every_motion_keeps_the_mesh_outside_and_unstretched() {
+fn every_motion_keeps_the_mesh_and_strands_outside_and_unstretched() {
     let (preset, mesh) = look("wavy");
     for motion in HeadMotion::ALL {
         let mut worst = hairmesh::dynamics::FrameReport::default();
-        Simulation::run(&mesh, preset.dynamics, motion, 2.0, FPS, |_, sim| {
+        let mut strands_inside = 0;
+        Simulation::run(&mesh, preset.dynamics, motion, 2.0, FPS, |frame, sim| {
+            if frame % 15 == 0 {
+                let now = simulated_strands(&preset, &mesh, sim);
+                strands_inside = strands_inside.max(points_inside(&now, sim.head()));
+            }
             let r = sim.report();
             worst.deepest_penetration_cm =
                 worst.deepest_penetration_cm.max(r.deepest_penetration_cm);
@@ -215,6 +233,10 @@ fn every_motion_keeps_the_mesh_outside_and_unstretched() {
         );
         assert!(worst.largest_stretch <= 0.025, "{motion:?}: {worst:?}");
         assert_eq!(worst.inverted_prisms, 0, "{motion:?}: {worst:?}");
+        assert_eq!(
+            strands_inside, 0,
+            "{motion:?}: strand points inside the head"
+        );
     }
 }
 
@@ -345,12 +367,13 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
 
 /// A turn of `name`: the tips' lag (degrees) every frame for `seconds`,
 /// the kinetic energy at the end over its peak, and every half second the
-/// largest change of a strand's length.
-fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32) {
+/// largest change of a strand's length and the most strand points inside
+/// the head.
+fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32, usize) {
     let (preset, mesh) = look(name);
     let rest_strands = strands(&preset, &mesh);
     let mut lags = Vec::new();
-    let (mut peak, mut stretch) = (0.0f64, 0.0f32);
+    let (mut peak, mut stretch, mut inside) = (0.0f64, 0.0f32, 0);
     let run = Simulation::run(
         &mesh,
         preset.dynamics,
@@ -362,14 +385,15 @@ fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32) {
             lags.push(tip_lag(&mesh, &sim.mesh(), head));
             peak = peak.max(sim.report().kinetic_energy);
             if frame % 30 == 0 {
-                let now = moved_strands(&preset, &mesh, &sim.mesh());
+                let now = simulated_strands(&preset, &mesh, sim);
+                inside = inside.max(points_inside(&now, sim.head()));
                 for (strand, rest) in now.iter().zip(&rest_strands) {
                     stretch = stretch.max((length(strand) / length(rest) - 1.0).abs());
                 }
             }
         },
     );
-    (lags, run.report().kinetic_energy / peak, stretch)
+    (lags, run.report().kinetic_energy / peak, stretch, inside)
 }
 
 /// Seconds from the end of the turn (0.5 s) to the tips' first swing past
@@ -390,14 +414,16 @@ fn swing_period(lags: &[f32]) -> f32 {
 /// degrees or more as the head ends its turn, a slow swing), coils and
 /// the afro hold their shape and bounce back fast (less lag, a shorter
 /// swing), every look settles (under 1% of its peak energy by 4 s), and
-/// no strand of any look changes its length by 2% on the way.
+/// no strand of any look changes its length by 2% or enters the head on
+/// the way.
 #[test]
 fn every_look_moves_like_its_hair_type() {
     let mut measured = Vec::new();
     for (name, _) in hairmesh::preset::builtin_presets() {
-        let (lags, energy, stretch) = turn_lags(name, 4.0);
+        let (lags, energy, stretch, inside) = turn_lags(name, 4.0);
         let (lag, period) = (lags[(0.5 * FPS) as usize], swing_period(&lags));
-        println!("{name}: lag {lag:.1} degrees at 0.5 s, swing {period:.2} s, energy at 4 s {energy:.1e} of its peak, strands {:.2}% longer or shorter at most", stretch * 100.0);
+        println!("{name}: lag {lag:.1} degrees at 0.5 s, swing {period:.2} s, energy at 4 s {energy:.1e} of its peak, strands {:.2}% longer or shorter at most, {inside} points inside the head", stretch * 100.0);
+        assert_eq!(inside, 0, "{name}: strand points inside the head");
         assert!(energy < 0.01, "{name}: {energy} of its peak energy at 4 s");
         assert!(
             stretch <= 0.02,
@@ -417,4 +443,50 @@ fn every_look_moves_like_its_hair_type() {
             );
         }
     }
+}
+
+/// A ponytail swings from its tie: the hair mesh's vertices inside the
+/// tie's band are held there, carried by the head as the roots are (at
+/// the head's turn they are exactly where the turned head puts them),
+/// while the tail below them lags the turn.
+#[test]
+fn a_ponytail_swings_from_its_tie() {
+    let (preset, mesh) = look("ponytail");
+    let held: Vec<(usize, usize)> = (1..mesh.layer_count())
+        .flat_map(|l| (0..mesh.vertices_per_layer()).map(move |v| (l, v)))
+        .filter(|&(l, v)| hairmesh::dynamics::held_by_ties(&mesh, mesh.layers[l].positions[v]))
+        .collect();
+    let per_layer = mesh.vertices_per_layer();
+    assert!(
+        held.len() >= per_layer,
+        "the tie holds {} vertices, fewer than a layer ({per_layer})",
+        held.len()
+    );
+    let (mut off, mut lag) = (0.0f32, 0.0);
+    Simulation::run(
+        &mesh,
+        preset.dynamics,
+        HeadMotion::Turn,
+        0.5,
+        FPS,
+        |frame, sim| {
+            let now = sim.mesh();
+            for &(l, v) in &held {
+                let carried = sim.head().transform_point3(mesh.layers[l].positions[v]);
+                off = off.max(carried.distance(now.layers[l].positions[v]));
+            }
+            if frame == 30 {
+                lag = tip_lag(&mesh, &now, sim.head());
+            }
+        },
+    );
+    println!("{} vertices held by the tie, at most {off} cm from the turned head's; tips lag {lag} degrees", held.len());
+    assert!(
+        off <= 1e-4,
+        "a held vertex is {off} cm from where the head puts it"
+    );
+    assert!(
+        lag >= 10.0,
+        "the tail lags the head by {lag} degrees at 0.5 s"
+    );
 }

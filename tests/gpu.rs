@@ -57,8 +57,9 @@ fn compare_on_mesh(mesh: &hairmesh::hairmesh::HairMesh, preset: &Preset) -> Resu
 }
 
 /// `name`'s hair mesh as the dynamics leave it 0.4 s into a turn (the
-/// tips swinging behind): both generators style it on the rest pose and
-/// carry the styling onto it (`generate`'s "Deformed hair").
+/// tips swinging behind): both generators style it on the rest pose,
+/// carry the styling onto it and keep it outside the head (`generate`'s
+/// "Deformed hair").
 fn compare_deformed(name: &str) -> Result<(), Failed> {
     use hairmesh::dynamics::{HeadMotion, Simulation};
     let mut preset = builtin_preset(name).unwrap();
@@ -73,7 +74,20 @@ fn compare_deformed(name: &str) -> Result<(), Failed> {
         |_, _| {},
     );
     let moved = run.mesh();
-    compare_inputs(&GeneratorInputs::deformed(&rest, &moved, &preset), &moved)
+    let inputs = GeneratorInputs::deformed(&rest, &moved, run.head(), &preset);
+    // The comparison covers points kept out of the head too.
+    let free = GeneratorInputs {
+        collider: None,
+        ..inputs.clone()
+    };
+    let kept_out = (generate(&inputs).iter().zip(generate(&free)))
+        .filter(|(kept, free)| kept.position != free.position)
+        .count();
+    if kept_out == 0 {
+        return Err(format!("{name}: no strand point was kept out of the head").into());
+    }
+    println!("{name}: {kept_out} strand points kept out of the head");
+    compare_inputs(&inputs, &moved)
 }
 
 fn compare_inputs(

@@ -288,6 +288,8 @@ fn wgsl_structs_match_their_rust_mirrors() {
             cuticle_tilt,
             shading_model,
             rest_mesh_base,
+            world_to_head,
+            head_to_world,
         }),
     );
     check(

@@ -36,9 +36,9 @@ pub fn simulated_mesh(
     preset: &crate::preset::Preset,
     time: Option<f32>,
     motion: Option<crate::dynamics::HeadMotion>,
-) -> Result<crate::hairmesh::HairMesh, CliError> {
+) -> Result<(crate::hairmesh::HairMesh, glam::Affine3A), CliError> {
     match (time, motion) {
-        (None, None) => Ok(mesh.clone()),
+        (None, None) => Ok((mesh.clone(), glam::Affine3A::IDENTITY)),
         (Some(time), Some(motion)) => {
             super::simulate::check_moment(time)?;
             let run = crate::dynamics::Simulation::run(
@@ -49,7 +49,7 @@ pub fn simulated_mesh(
                 60.0,
                 |_, _| {},
             );
-            Ok(run.mesh())
+            Ok((run.mesh(), run.head()))
         }
         _ => Err(CliError::Usage(
             "--time and --motion go together: the moment of a motion".into(),
@@ -73,9 +73,9 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
         &look.input_files(&preset),
     )?;
     let rest = formats::preset_hair_mesh(&preset)?;
-    let mesh = simulated_mesh(&rest, &preset, time, motion)?;
+    let (mesh, head) = simulated_mesh(&rest, &preset, time, motion)?;
     let inputs = if time.is_some() {
-        GeneratorInputs::deformed(&rest, &mesh, &preset)
+        GeneratorInputs::deformed(&rest, &mesh, head, &preset)
     } else {
         GeneratorInputs::new(&mesh, &preset)
     };

@@ -120,7 +120,7 @@ pub fn run(args: SimulateArgs) -> Result<String, CliError> {
             if let (Some(dir), None) = (&args.strands, &failed) {
                 if frame % every == 0 {
                     let path = dir.join(format!("frame-{frame:05}.hair"));
-                    if let Err(e) = write_strands(&path, &preset, &mesh, &simulation.mesh()) {
+                    if let Err(e) = write_strands(&path, &preset, &mesh, simulation) {
                         failed = Some(e);
                     }
                 }
@@ -276,15 +276,15 @@ impl Summary {
     }
 }
 
-/// The strands `preset` generates from `now`, its hair mesh `rest` moved by
-/// the dynamics, as cyHair `.hair`.
+/// The strands `preset` generates from its hair mesh `rest` as `simulation`
+/// has moved it, as cyHair `.hair`.
 fn write_strands(
     path: &std::path::Path,
     preset: &crate::preset::Preset,
     rest: &crate::hairmesh::HairMesh,
-    now: &crate::hairmesh::HairMesh,
+    simulation: &crate::dynamics::Simulation,
 ) -> Result<(), CliError> {
-    let inputs = GeneratorInputs::deformed(rest, now, preset);
+    let inputs = GeneratorInputs::deformed(rest, &simulation.mesh(), simulation.head(), preset);
     let vertices = generate(&inputs);
     let strands = StrandExport::new(preset, &inputs, &vertices);
     crate::files::write_atomically(path, |writer| formats::cyhair::write_hair(writer, &strands))?;

@@ -40,11 +40,12 @@ impl PackedCrowd {
                     v: v.extend(0.0).to_array(),
                     previous: x.extend(0.0).to_array(),
                 }));
-            for layer in &s.rest.layers {
-                packed
-                    .rest
-                    .extend(layer.positions.iter().map(|p| p.extend(0.0).to_array()));
-            }
+            // The rest pose, each particle's inverse mass in w (0: held).
+            let rest = s.rest.layers.iter().flat_map(|l| &l.positions);
+            packed.rest.extend(
+                rest.zip(&s.inverse_mass)
+                    .map(|(p, &w)| p.extend(w).to_array()),
+            );
             let distance = |c: &super::Distance| SimDistance {
                 a: to_particle(c.a),
                 b: to_particle(c.b),

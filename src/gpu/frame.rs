@@ -130,6 +130,7 @@ impl SceneFrame {
         for (i, pose) in poses.iter().enumerate().take(self.scene.characters.len()) {
             self.data
                 .write_pose(ctx, i, &HairMeshArrays::new(&pose.mesh).vertices);
+            self.data.write_head(ctx, i, pose.head);
             self.extents[i] = bundle_extents(&pose.mesh);
         }
         let heads = (0..self.scene.characters.len())

@@ -323,8 +323,37 @@ impl CharacterGpu {
             },
             rest_mesh_base: crate::layout::NO_REST_MESH,
             _pad1: [0; 2],
+            world_to_head: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
+            head_to_world: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
         }
     }
+}
+
+/// Appends each character's rest pose after every pose in `mesh`: what
+/// the styling is carried from once the dynamics move the poses
+/// ([`SceneData::carry_styling`]). Inputs that are themselves deformed
+/// carry theirs from the start (their `rest_mesh_base` and head set).
+/// Returns where each rest copy starts.
+fn append_rest_poses(
+    characters: &[CharacterInputs],
+    gpu: &mut [CharacterGpu],
+    mesh: &mut Vec<MeshVertex>,
+) -> Vec<u32> {
+    let mut rest_bases = Vec::with_capacity(characters.len());
+    for (c, character) in characters.iter().zip(gpu.iter_mut()) {
+        let base = mesh.len() as u32;
+        rest_bases.push(base);
+        let rest = c.inputs.rest.as_ref().unwrap_or(&c.inputs.mesh);
+        mesh.extend_from_slice(&rest.vertices);
+        if c.inputs.rest.is_some() {
+            character.rest_mesh_base = base;
+        }
+        if let Some(collider) = c.inputs.collider {
+            character.world_to_head = crate::layout::affine_rows(collider.to_head);
+            character.head_to_world = crate::layout::affine_rows(collider.head);
+        }
+    }
+    rest_bases
 }
 
 impl SceneData {
@@ -399,21 +428,10 @@ impl SceneData {
             tips.extend_from_slice(&inputs.tip_texture);
             first_strands.push(inputs.first_strand.clone());
         }
-        // Each character's rest pose after every pose: what the styling is
-        // carried from once the dynamics move the poses (carry_styling).
-        // Inputs that are themselves deformed carry theirs from the start.
-        let mut rest_bases = Vec::with_capacity(characters.len());
         let carrying_styling = characters.iter().any(|c| c.inputs.rest.is_some());
         // The rest copies are as large as the poses before them.
         let rest_copy_bytes = std::mem::size_of_val(mesh.as_slice());
-        for (c, character) in characters.iter().zip(gpu.iter_mut()) {
-            rest_bases.push(mesh.len() as u32);
-            let rest = c.inputs.rest.as_ref().unwrap_or(&c.inputs.mesh);
-            mesh.extend_from_slice(&rest.vertices);
-            if c.inputs.rest.is_some() {
-                character.rest_mesh_base = *rest_bases.last().unwrap();
-            }
-        }
+        let rest_bases = append_rest_poses(characters, &mut gpu, &mut mesh);
         if strand_base > u32::MAX as u64 / (segments as u64 + 1) {
             return Err(GpuError::Scene(format!(
                 "{strand_base} strands are more than one scene can index"
@@ -482,6 +500,20 @@ impl SceneData {
             ctx.queue
                 .write_buffer(&self.characters, offset, bytemuck::bytes_of(&base));
         }
+    }
+
+    /// Where character `character`'s head is now (its world transform):
+    /// what its carried strands are kept outside of.
+    pub fn write_head(&self, ctx: &GpuContext, character: usize, head: glam::Affine3A) {
+        let collider = crate::generate::HeadCollider::new(head);
+        let rows = [
+            crate::layout::affine_rows(collider.to_head),
+            crate::layout::affine_rows(collider.head),
+        ];
+        let field = std::mem::offset_of!(CharacterGpu, world_to_head);
+        let offset = (character * std::mem::size_of::<CharacterGpu>() + field) as u64;
+        ctx.queue
+            .write_buffer(&self.characters, offset, bytemuck::cast_slice(&rows));
     }
 
     /// Replaces character `character`'s hair mesh vertices (a new pose; the

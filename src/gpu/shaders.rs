@@ -31,6 +31,10 @@ pub const SOURCES: &[(&str, &str)] = &[
         include_str!("../../shaders/shared/hair_mesh.wgsl"),
     ),
     (
+        "shared/head_shape.wgsl",
+        include_str!("../../shaders/shared/head_shape.wgsl"),
+    ),
+    (
         "shared/camera.wgsl",
         include_str!("../../shaders/shared/camera.wgsl"),
     ),

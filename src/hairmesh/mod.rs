@@ -66,8 +66,9 @@ pub struct HairMesh {
 
 /// An elastic band around gathered hair: a flat ring around `centre`, in
 /// the plane normal to `axis` (the direction the hair runs through it),
-/// hugging hair that fills a disc of `radius`. It is drawn, not simulated:
-/// the hair mesh's layers must gather the hair inside it themselves.
+/// hugging hair that fills a disc of `radius`. The hair mesh's layers must
+/// gather the hair inside it themselves; the dynamics then hold what it
+/// gathers where the head carries it (`crate::dynamics::held_by_ties`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tie {
     pub centre: Vec3,

@@ -10,10 +10,10 @@ use libtest_mimic::Failed;
 /// Steps of 1/60 s compared: half a second, the whole of the turn.
 const STEPS: u32 = 30;
 
-/// Three looks, each in its own motion (a turn, the wind's gust with
-/// turbulence, a walk), stepped on the CPU and on the GPU: every particle
-/// stays within [`TOLERANCE_CM`] of its twin, and on average within a
-/// tenth of that. The two are not bit for bit (WGSL's transcendental
+/// Four looks, each in its own motion (a turn, the wind's gust with
+/// turbulence, a walk, the ponytail held by its tie in the wind), stepped
+/// on the CPU and on the GPU: every particle stays within
+/// [`TOLERANCE_CM`] of its twin, and on average within a tenth of that. The two are not bit for bit (WGSL's transcendental
 /// functions are not Rust's, and a driver may fuse multiply-adds), and the
 /// difference grows with contact, which is not smooth.
 pub fn gpu_simulation_is_the_cpu_twin() -> Result<(), Failed> {
@@ -22,6 +22,12 @@ pub fn gpu_simulation_is_the_cpu_twin() -> Result<(), Failed> {
         ("straight", HeadMotion::Turn),
         ("wavy", HeadMotion::Wind),
         ("coily", HeadMotion::Walk),
+        // Held by its tie: inverse masses of 0 past the roots. In the wind:
+        // its tail's swing in a turn, against the neck, is chaotic (a
+        // 1e-5 cm nudge of the head moves the CPU's own particles 2.2e-2
+        // cm on average in these 30 steps, measured), which the twins'
+        // rounding is too.
+        ("ponytail", HeadMotion::Wind),
     ];
     let mut cpu = Vec::new();
     for (name, motion) in cases {
