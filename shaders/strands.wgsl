@@ -143,7 +143,7 @@ fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_ind
 }
 
 @fragment
-fn fs_hair_opacity(in: HairVarying) -> @location(0) vec4<f32> {
+fn fs_hair_opacity(in: HairVarying) -> OpacityLayers {
     let opacity = frame.strand_opacity * in.coverage * f32(draw.stride);
     return opacity_layers_for(in.clip.z, vec2<i32>(in.clip.xy), opacity);
 }

@@ -234,9 +234,10 @@ pub struct FrameUniforms {
     /// The nearest distance from the eye that hair can have (the scene
     /// bounds' near side), cm: where the hair's blend weights start.
     pub nearest_hair_distance: f32,
-    /// Ends of the four deep opacity layers, in light-depth units past the
-    /// first surface the light sees.
+    /// Ends of the eight deep opacity layers, in light-depth units past the
+    /// first surface the light sees: the near four, then the far four.
     pub opacity_layers: Vec4,
+    pub opacity_layers_far: Vec4,
     /// A pixel's size at unit distance from the eye.
     pub pixel_size: f32,
     /// A shadow map texel's size, cm.

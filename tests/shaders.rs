@@ -363,6 +363,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
                 skin_color,
                 nearest_hair_distance,
                 opacity_layers,
+                opacity_layers_far,
                 pixel_size,
                 light_texel_size,
                 tip_width_fraction,

@@ -11,7 +11,8 @@ struct FrameUniforms {
     light_intensity: f32,
     skin_color: vec3<f32>,         // linear albedo
     nearest_hair_distance: f32,    // from the eye, cm: where the blend weights start
-    opacity_layers: vec4<f32>,     // deep opacity layer ends, light-depth units past the first surface
+    opacity_layers: vec4<f32>,     // deep opacity layer ends, light-depth units past the first surface: the near four
+    opacity_layers_far: vec4<f32>, // and the far four
     pixel_size: f32,               // a pixel's size at unit distance from the eye
     light_texel_size: f32,         // a shadow map texel, cm
     tip_width_fraction: f32,       // a strand's tip width over its root width
@@ -28,6 +29,7 @@ struct FrameUniforms {
 @group(2) @binding(0) var opacity_map: texture_2d<f32>;
 @group(2) @binding(1) var hair_depth: texture_depth_2d;
 @group(2) @binding(2) var head_depth: texture_depth_2d;
+@group(2) @binding(3) var opacity_map_far: texture_2d<f32>;
 
 // Position in the light's view: texture uv and depth (0 near, 1 far).
 fn light_space(world: vec3<f32>) -> vec3<f32> {
@@ -38,24 +40,37 @@ fn light_space(world: vec3<f32>) -> vec3<f32> {
 
 // Deep opacity maps (Yuksel & Keyser 2008): the opacity accumulated between
 // the first surface seen from the light and this point, interpolated between
-// the four layer ends, turned into transmittance.
+// the eight layer ends, turned into transmittance.
 fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32) -> f32 {
     let size = vec2<i32>(textureDimensions(hair_depth));
     let clamped = clamp(texel, vec2<i32>(0), size - 1);
     let first = textureLoad(hair_depth, clamped, 0);
-    let layers = textureLoad(opacity_map, clamped, 0);
     let depth = max(p.z - bias - first, 0.0);
-    let ends = frame.opacity_layers;
-    if (depth < ends.x) {
-        return layers.x * depth / ends.x;
-    } else if (depth < ends.y) {
-        return mix(layers.x, layers.y, (depth - ends.x) / (ends.y - ends.x));
-    } else if (depth < ends.z) {
-        return mix(layers.y, layers.z, (depth - ends.y) / (ends.z - ends.y));
-    } else if (depth < ends.w) {
-        return mix(layers.z, layers.w, (depth - ends.z) / (ends.w - ends.z));
+    let near = frame.opacity_layers;
+    let near_sums = textureLoad(opacity_map, clamped, 0);
+    if (depth < near.w) {
+        return layers_between(depth, 0.0, 0.0, near, near_sums);
     }
-    return layers.w;
+    // Past the near four: the far four, from the last near one.
+    let far = frame.opacity_layers_far;
+    let far_sums = textureLoad(opacity_map_far, clamped, 0);
+    if (depth >= far.w) {
+        return far_sums.w;
+    }
+    return layers_between(depth, near.w, near_sums.w, far, far_sums);
+}
+
+// The opacity at `depth` between four layer ends `ends` (their sums
+// `sums`), linear from the end before them (`start`, its sum `start_sum`).
+fn layers_between(depth: f32, start: f32, start_sum: f32, ends: vec4<f32>, sums: vec4<f32>) -> f32 {
+    if (depth < ends.x) {
+        return mix(start_sum, sums.x, (depth - start) / (ends.x - start));
+    } else if (depth < ends.y) {
+        return mix(sums.x, sums.y, (depth - ends.x) / (ends.y - ends.x));
+    } else if (depth < ends.z) {
+        return mix(sums.y, sums.z, (depth - ends.y) / (ends.z - ends.y));
+    }
+    return mix(sums.z, sums.w, (depth - ends.z) / (ends.w - ends.z));
 }
 
 // The key light's angular size as a penumbra's growth: a receiver d cm
@@ -127,18 +142,27 @@ fn light_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
     let f = position - floor(position);
     var taps: array<f32, 4>;
     for (var i = 0; i < 4; i++) {
-        taps[i] = exp(-opacity_at(p, base + vec2<i32>(i & 1, i >> 1u), bias));
+        taps[i] = opacity_at(p, base + vec2<i32>(i & 1, i >> 1u), bias);
     }
     let hair = mix(mix(taps[0], taps[1], f.x), mix(taps[2], taps[3], f.x), f.y);
-    return vec2<f32>(-log(max(hair, 1e-6)), head_visibility(p, bias));
+    return vec2<f32>(hair, head_visibility(p, bias));
 }
 
-// Opacity written by one fragment at light depth `z` into the four layers:
-// each channel accumulates everything in front of its layer end.
-fn opacity_layers_for(z: f32, texel: vec2<i32>, opacity: f32) -> vec4<f32> {
+// Opacity written by one fragment at light depth `z` into the eight
+// layers (two targets of four): each channel accumulates everything in
+// front of its layer end.
+struct OpacityLayers {
+    @location(0) near: vec4<f32>,
+    @location(1) far: vec4<f32>,
+}
+
+fn opacity_layers_for(z: f32, texel: vec2<i32>, opacity: f32) -> OpacityLayers {
     let first = textureLoad(hair_depth, texel, 0);
-    let depth = z - first;
-    return select(vec4<f32>(0.0), vec4<f32>(opacity), vec4<f32>(depth) < frame.opacity_layers);
+    let depth = vec4<f32>(z - first);
+    return OpacityLayers(
+        select(vec4<f32>(0.0), vec4<f32>(opacity), depth < frame.opacity_layers),
+        select(vec4<f32>(0.0), vec4<f32>(opacity), depth < frame.opacity_layers_far),
+    );
 }
 
 // Weight of a fragment `distance` from the eye: falls by e every

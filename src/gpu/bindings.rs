@@ -93,6 +93,8 @@ pub mod render {
     pub const OPACITY_MAP: Slot = slot("opacity_map", SHADOWS_GROUP, 0);
     pub const HAIR_DEPTH: Slot = slot("hair_depth", SHADOWS_GROUP, 1);
     pub const HEAD_DEPTH: Slot = slot("head_depth", SHADOWS_GROUP, 2);
+    /// The deep opacity map's far four layers (`OPACITY_MAP` the near four).
+    pub const OPACITY_MAP_FAR: Slot = slot("opacity_map_far", SHADOWS_GROUP, 3);
     pub const ALL: &[Slot] = &[
         FRAME,
         STRAND_VERTICES,
@@ -102,6 +104,7 @@ pub mod render {
         OPACITY_MAP,
         HAIR_DEPTH,
         HEAD_DEPTH,
+        OPACITY_MAP_FAR,
     ];
 }
 

@@ -165,11 +165,9 @@ fn encode_light_passes(
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("deep opacity"),
-            color_attachments: &[colour_attachment(
-                &shadows.opacity_view,
-                None,
-                wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-            )],
+            color_attachments: &shadows.opacity_views.each_ref().map(|view| {
+                colour_attachment(view, None, wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT))
+            }),
             ..Default::default()
         });
         pass.set_bind_group(slots::FRAME_GROUP, &renderer.frame_group, &[]);

@@ -193,6 +193,11 @@ impl Layouts {
                     ),
                     texture_entry(slots::HAIR_DEPTH, depth, false),
                     texture_entry(slots::HEAD_DEPTH, depth, false),
+                    texture_entry(
+                        slots::OPACITY_MAP_FAR,
+                        wgpu::TextureSampleType::Float { filterable: true },
+                        false,
+                    ),
                 ],
             ),
             hair_layers: layout(

@@ -4,7 +4,7 @@
 //! ```text
 //!  head depth    Depth32Float   the heads, for the hair's and the skin's shadow
 //!  hair depth    Depth32Float   the first hair the light meets
-//!  deep opacity  Rgba16Float    opacity summed in four layers behind that first hair
+//!  deep opacity  2 Rgba16Float  opacity summed in eight layers behind that first hair
 //! ```
 //!
 //! Light reaching a point is the hair's transmittance from the deep opacity
@@ -22,17 +22,25 @@ use glam::{Mat4, Vec3, Vec4};
 
 /// Resolution of the light's depth and deep opacity maps.
 pub const SHADOW_MAP_SIZE: u32 = 1024;
-/// Ends of the four deep opacity layers, in cm past the first surface the
-/// light sees: thin near the surface where the shadow gradient is steep.
-const OPACITY_LAYER_ENDS_CM: [f32; 4] = [0.3, 1.0, 2.5, 7.0];
+/// Ends of the eight deep opacity layers, in cm past the first surface
+/// the light sees: thin near the surface where the shadow gradient is
+/// steep, and reaching through a head's depth of hair, since hair lit from
+/// behind is seen through all of it. Measured against shadow rays traced
+/// through every strand (a curly bob lit from behind, 3000 strand points):
+/// four layers ending at 7 cm let 3.3 times the light through to hair 10
+/// to 20 cm deep (every point past the last layer gets only its opacity);
+/// these eight stay within 15% of the traced light at every depth but the
+/// first 2 cm (10-15% darker: a strand's own cover).
+const OPACITY_LAYER_ENDS_CM: [f32; 8] = [0.25, 0.6, 1.2, 2.2, 4.0, 7.0, 12.0, 24.0];
 
 /// Where the light sees the scene from, as the shaders need it.
 pub(super) struct LightView {
     pub view_proj: Mat4,
     /// A shadow map texel's size, cm.
     pub texel_size: f32,
-    /// [`OPACITY_LAYER_ENDS_CM`] in the projection's depth units.
-    pub opacity_layers: Vec4,
+    /// [`OPACITY_LAYER_ENDS_CM`] in the projection's depth units: the
+    /// near four, then the far four.
+    pub opacity_layers: [Vec4; 2],
     /// Far minus near, cm: one unit of the projection's depth.
     pub depth_range: f32,
 }
@@ -59,7 +67,9 @@ impl LightView {
         LightView {
             view_proj: projection * view,
             texel_size: 2.0 * radius / SHADOW_MAP_SIZE as f32,
-            opacity_layers: Vec4::from_array(OPACITY_LAYER_ENDS_CM) / (far - near),
+            opacity_layers: [0, 4].map(|first| {
+                Vec4::from_slice(&OPACITY_LAYER_ENDS_CM[first..first + 4]) / (far - near)
+            }),
             depth_range: far - near,
         }
     }
@@ -67,10 +77,11 @@ impl LightView {
 
 /// The light's maps and the bind groups that read them.
 pub(super) struct ShadowMaps {
-    opacity: wgpu::Texture,
+    /// The near four layers, then the far four.
+    opacity: [wgpu::Texture; 2],
     pub hair_depth_view: wgpu::TextureView,
     pub head_depth_view: wgpu::TextureView,
-    pub opacity_view: wgpu::TextureView,
+    pub opacity_views: [wgpu::TextureView; 2],
     /// The hair depth alone, for the deep opacity pass.
     pub light_depth_group: wgpu::BindGroup,
     /// Every map, for the camera passes.
@@ -100,8 +111,9 @@ impl ShadowMaps {
         let hair_depth_view =
             texture("hair light depth", DEPTH_FORMAT).create_view(&Default::default());
         let head_depth_view = texture("head shadow", DEPTH_FORMAT).create_view(&Default::default());
-        let opacity = texture("deep opacity", OPACITY_FORMAT);
-        let opacity_view = opacity.create_view(&Default::default());
+        let opacity = ["deep opacity, near layers", "deep opacity, far layers"]
+            .map(|label| texture(label, OPACITY_FORMAT));
+        let opacity_views = [0, 1].map(|i| opacity[i].create_view(&Default::default()));
         let view_entry = |slot: crate::gpu::bindings::Slot, view| wgpu::BindGroupEntry {
             binding: slot.binding,
             resource: wgpu::BindingResource::TextureView(view),
@@ -115,7 +127,8 @@ impl ShadowMaps {
             label: Some("shadows"),
             layout: &layouts.shadows,
             entries: &[
-                view_entry(slots::OPACITY_MAP, &opacity_view),
+                view_entry(slots::OPACITY_MAP, &opacity_views[0]),
+                view_entry(slots::OPACITY_MAP_FAR, &opacity_views[1]),
                 view_entry(slots::HAIR_DEPTH, &hair_depth_view),
                 view_entry(slots::HEAD_DEPTH, &head_depth_view),
             ],
@@ -124,7 +137,7 @@ impl ShadowMaps {
             opacity,
             hair_depth_view,
             head_depth_view,
-            opacity_view,
+            opacity_views,
             light_depth_group,
             shadow_group,
         }
@@ -142,8 +155,9 @@ impl ShadowMaps {
             mapped_at_creation: false,
         });
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        let deepest = &self.opacity[1];
         encoder.copy_texture_to_buffer(
-            self.opacity.as_image_copy(),
+            deepest.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &staging,
                 layout: wgpu::TexelCopyBufferLayout {
@@ -152,7 +166,7 @@ impl ShadowMaps {
                     rows_per_image: Some(SHADOW_MAP_SIZE),
                 },
             },
-            self.opacity.size(),
+            deepest.size(),
         );
         ctx.queue.submit([encoder.finish()]);
         let bytes = map_and_read(ctx, &staging, size)?;

@@ -109,7 +109,11 @@ impl HairDraw {
             depth,
             samples,
         };
-        let opacity_target = [target(pipeline::OPACITY_FORMAT, Some(pipeline::ADDITIVE))];
+        // The deep opacity map's near and far four layers.
+        let opacity_target = [
+            target(pipeline::OPACITY_FORMAT, Some(pipeline::ADDITIVE)),
+            target(pipeline::OPACITY_FORMAT, Some(pipeline::ADDITIVE)),
+        ];
         // Weighted blended OIT: sums of weighted colour and weight, and the
         // product of (1 - alpha), whatever the order of the fragments.
         let blend_targets = [
