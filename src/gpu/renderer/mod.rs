@@ -5,7 +5,7 @@
 //! ```text
 //!  pass 1  head shadow    heads from the light                   -> Depth32Float 1024²       shadows.rs
 //!  pass 2  hair depth     hair ribbons facing the light          -> Depth32Float 1024²       (first hair)
-//!  pass 3  deep opacity   hair ribbons, additive                 -> Rgba16Float 1024², 4 layers
+//!  pass 3  deep opacity   hair ribbons, additive                 -> 2 Rgba16Float 1024², 8 layers
 //!  pass 4  opaque         backdrop, heads (4x MSAA)              -> colour, depth (per sample) head.rs
 //!  pass 5  hair           ribbons, weighted blended OIT (4x MSAA) -> Rgba16Float sums, R16Float product  strands.rs
 //!  pass 6  composite      hair over the opaque colour, per sample -> MSAA resolve -> final   composite.rs

@@ -23,7 +23,7 @@ pub(super) enum Phase {
 /// Format the native renderer produces (sRGB-encoded by the hardware).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 pub(super) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// The four deep opacity layers.
+/// Four deep opacity layers (the map has two of these: eight layers).
 pub(super) const OPACITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// The hair's weighted colour and weight sums (blendable in core WebGPU).
 pub(super) const ACCUMULATION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
