@@ -110,10 +110,8 @@ impl HairDraw {
             samples,
         };
         // The deep opacity map's near and far four layers.
-        let opacity_target = [
-            target(pipeline::OPACITY_FORMAT, Some(pipeline::ADDITIVE)),
-            target(pipeline::OPACITY_FORMAT, Some(pipeline::ADDITIVE)),
-        ];
+        let opacity_target: [_; 2] =
+            std::array::from_fn(|_| target(pipeline::OPACITY_FORMAT, Some(pipeline::ADDITIVE)));
         // Weighted blended OIT: sums of weighted colour and weight, and the
         // product of (1 - alpha), whatever the order of the fragments.
         let blend_targets = [
