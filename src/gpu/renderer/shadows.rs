@@ -26,11 +26,13 @@ pub const SHADOW_MAP_SIZE: u32 = 1024;
 /// the light sees: thin near the surface where the shadow gradient is
 /// steep, and reaching through a head's depth of hair, since hair lit from
 /// behind is seen through all of it. Measured against shadow rays traced
-/// through every strand (a curly bob lit from behind, 3000 strand points):
-/// four layers ending at 7 cm let 3.3 times the light through to hair 10
-/// to 20 cm deep (every point past the last layer gets only its opacity);
-/// these eight stay within 15% of the traced light at every depth but the
-/// first 2 cm (10-15% darker: a strand's own cover).
+/// through every strand (`tests/shadow_reference.py` on a curly bob lit
+/// from behind, 3000 strand points): four layers ending at 7 cm let 3.3
+/// times the traced light through to hair 10 to 20 cm deep (every point
+/// past the last layer gets only its opacity); these eight, 0.9 times.
+/// Past the first 2 cm they stay within 20% of the traced light over all
+/// strand points; on the points the camera sees, within 10% but at 10-20
+/// cm (1.5 times; four layers: 3.4 times).
 const OPACITY_LAYER_ENDS_CM: [f32; 8] = [0.25, 0.6, 1.2, 2.2, 4.0, 7.0, 12.0, 24.0];
 
 /// Where the light sees the scene from, as the shaders need it.
