@@ -311,9 +311,9 @@ pub fn is_inside(p: Vec3) -> bool {
 
 /// More than the largest radius the head has in any direction, cm (12.01,
 /// at the nose and brow: the face's bumps on the skull). Past it only the
-/// neck can be near; the strand
-/// generator's clearance (`shaders/shared/head_shape.wgsl`'s twin of
-/// [`pushed_outside`]) skips the head's test there.
+/// neck can be near; the strand generator's clearance
+/// (`shaders/shared/head_shape.wgsl`'s twin of [`pushed_outside`]) skips
+/// the head's test there.
 pub const MAX_HEAD_RADIUS: f32 = 12.5;
 
 /// `p` (head frame) moved to lie about `clearance` outside the head and
@@ -321,9 +321,10 @@ pub const MAX_HEAD_RADIUS: f32 = 12.5;
 /// steps out of the deeper of the two, away from the neck's axis or along
 /// the gradient of the head's radial distance (central differences, 0.01
 /// cm apart), taken anew each step because the surface curves (the ears,
-/// the jaw, where the neck meets the head); at most [`PUSH_STEPS`]. What the strand generator keeps a strand's points
-/// outside with; the dynamics' particles have their own collisions, with
-/// friction (`crate::dynamics`).
+/// the jaw, where the neck meets the head); at most [`PUSH_STEPS`]. What
+/// the strand generator keeps a strand's points outside with; the
+/// dynamics' particles have their own collisions, with friction
+/// (`crate::dynamics`).
 pub fn pushed_outside(p: Vec3, clearance: f32) -> Vec3 {
     if outside_distance_bound(p) >= clearance {
         return p;
@@ -519,10 +520,6 @@ pub fn tie_mesh(centre: Vec3, axis: Vec3, radius: f32) -> TriangleMesh {
 mod tests {
     use super::*;
 
-    /// The cheap bound the collisions skip with is above the head's radius
-    /// in every direction of a fine grid (0.1 degree steps near the face's
-    /// and ears' edges would not do better: the bumps end exactly where the
-    /// bound's regions do).
     /// [`MAX_HEAD_RADIUS`] is above the head's radius in every direction
     /// (the strand generator's shortcut depends on it), and not far above.
     #[test]
@@ -568,6 +565,10 @@ mod tests {
         assert_eq!(pushed_outside(clear, 0.1), clear);
     }
 
+    /// The cheap bound the collisions skip with is above the head's radius
+    /// in every direction of a fine grid (0.1 degree steps near the face's
+    /// and ears' edges would not do better: the bumps end exactly where the
+    /// bound's regions do).
     #[test]
     fn the_radius_bound_is_above_the_radius_everywhere() {
         let (rows, columns) = (720, 1440);

@@ -120,17 +120,19 @@ fn head_visibility(p: vec3<f32>, bias: f32) -> f32 {
     return visible / 9.0;
 }
 
-// Light reaching `world` from the key light: the hair's transmittance,
-// bilinearly filtered between the four nearest texels (each with its own
-// first hair surface) so that its edges do not stair-step, times the head's
-// visibility.
+// Light reaching `world` from the key light: the hair's transmittance from
+// its optical depth, bilinearly filtered between the four nearest texels
+// (each with its own first hair surface) so that its edges do not
+// stair-step, times the head's visibility.
 fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
     let visible = light_visibility(world, bias);
     return exp(-visible.x) * visible.y;
 }
 
 // What the key light meets on its way to `world`: x, the hair's optical
-// depth (filtered as its transmittance is); y, the head's visibility.
+// depth, bilinear between the four nearest texels (filtering the depth,
+// not the transmittance, lets one texel that sees hardly any hair in front
+// lift the light less); y, the head's visibility.
 fn light_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
     let p = light_space(world);
     if (any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0) {

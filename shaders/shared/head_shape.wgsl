@@ -128,8 +128,10 @@ fn pushed_outside(p: vec3<f32>, clearance: f32) -> vec3<f32> {
     var out = p;
     for (var i = 0u; i < PUSH_STEPS; i++) {
         // Out of whichever is deeper (src/head.rs).
-        var normal = neck_normal(out);
-        if (neck_outside_distance(out) >= head_outside_distance(out)) {
+        var normal: vec3<f32>;
+        if (neck_outside_distance(out) < head_outside_distance(out)) {
+            normal = neck_normal(out);
+        } else {
             let gradient = vec3<f32>(
                 head_outside_distance(out + vec3<f32>(e, 0.0, 0.0)) - head_outside_distance(out - vec3<f32>(e, 0.0, 0.0)),
                 head_outside_distance(out + vec3<f32>(0.0, e, 0.0)) - head_outside_distance(out - vec3<f32>(0.0, e, 0.0)),
