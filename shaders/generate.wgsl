@@ -181,22 +181,56 @@ fn affine_point(rows: array<vec4<f32>, 3>, p: vec3<f32>) -> vec3<f32> {
 // src/generate.rs: KEEP_OUTSIDE_ROUNDS.
 const KEEP_OUTSIDE_ROUNDS: u32 = 4u;
 
+// How far outside the character's bust world point `x` is.
+fn posed_bust_distance(character: Character, x: vec3<f32>) -> f32 {
+    return bust_distance(affine_point(character.world_to_head, x), affine_point(character.world_to_body, x));
+}
+
+// src/head.rs: `pushed_outside_posed`, the bust placed by the character's
+// world-to-head and world-to-body rows. The cheap bound is the CPU's
+// shortcut with the same answer (past MAX_HEAD_RADIUS only the neck and
+// the torso need asking; each blend takes at most a quarter of its width).
+fn pushed_outside_posed(character: Character, x: vec3<f32>, clearance: f32) -> vec3<f32> {
+    let in_head = affine_point(character.world_to_head, x);
+    let near = min(min(length(in_head) - MAX_HEAD_RADIUS, neck_distance(in_head)) - JAW_BLEND / 4.0,
+        torso_distance(affine_point(character.world_to_body, x)));
+    if (near - TRAPEZIUS_BLEND / 4.0 >= clearance) {
+        return x;
+    }
+    var d = posed_bust_distance(character, x);
+    if (d >= clearance) {
+        return x;
+    }
+    let e = 0.01;
+    var out = x;
+    for (var i = 0u; i < PUSH_STEPS; i++) {
+        let gradient = vec3<f32>(
+            posed_bust_distance(character, out + vec3<f32>(e, 0.0, 0.0)) - posed_bust_distance(character, out - vec3<f32>(e, 0.0, 0.0)),
+            posed_bust_distance(character, out + vec3<f32>(0.0, e, 0.0)) - posed_bust_distance(character, out - vec3<f32>(0.0, e, 0.0)),
+            posed_bust_distance(character, out + vec3<f32>(0.0, 0.0, e)) - posed_bust_distance(character, out - vec3<f32>(0.0, 0.0, e)),
+        );
+        out += normalize_or(gradient, vec3<f32>(0.0, 1.0, 0.0)) * (clearance - d);
+        d = posed_bust_distance(character, out);
+        if (d >= 0.9 * clearance) {
+            break;
+        }
+    }
+    return out;
+}
+
 // `HeadCollider::keep_outside` (src/generate.rs): `p` pushed out of the
-// character's head and put back at `segment` from `previous`, while that
+// character's bust and put back at `segment` from `previous`, while that
 // takes it back inside; then pushed out a last time.
 fn keep_outside(character: Character, p: vec3<f32>, previous: vec3<f32>, segment: f32) -> vec3<f32> {
     var out = p;
     for (var i = 0u; i < KEEP_OUTSIDE_ROUNDS; i++) {
-        let local = affine_point(character.world_to_head, out);
-        let pushed = pushed_outside(local, STRAND_CLEARANCE_CM);
-        if (all(pushed == local)) {
+        let pushed = pushed_outside_posed(character, out, STRAND_CLEARANCE_CM);
+        if (all(pushed == out)) {
             return out;
         }
-        let toward = affine_point(character.head_to_world, pushed) - previous;
-        out = previous + normalize_or(toward, vec3<f32>(0.0)) * segment;
+        out = previous + normalize_or(pushed - previous, vec3<f32>(0.0)) * segment;
     }
-    let local = affine_point(character.world_to_head, out);
-    return affine_point(character.head_to_world, pushed_outside(local, STRAND_CLEARANCE_CM));
+    return pushed_outside_posed(character, out, STRAND_CLEARANCE_CM);
 }
 
 fn identity_3x3() -> mat3x3<f32> {

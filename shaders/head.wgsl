@@ -13,16 +13,24 @@ struct HeadVertex {
     @location(2) scalp: vec4<f32>,
     // 1 on a hair tie (drawn only with its own hair mesh's channel), 0 on the head.
     @location(8) tie: f32,
+    // How much the head carries the vertex rather than the body.
+    @location(9) head_share: f32,
 }
 
-// Keep in sync with `HeadInstance` in src/layout.rs: one character's head.
+// Keep in sync with `HeadInstance` in src/layout.rs: one character's bust.
 struct HeadInstance {
+    // The body's world transform.
     @location(3) model_x: vec4<f32>,
     @location(4) model_y: vec4<f32>,
     @location(5) model_z: vec4<f32>,
     @location(6) model_w: vec4<f32>,
     // Linear hair albedo; w: which scalp weight (0-3) its hair mesh uses.
     @location(7) hair: vec4<f32>,
+    // The head's turn on the body: a unit quaternion about head_pivot,
+    // which then moves by head_shift (rest frame).
+    @location(10) head_turn: vec4<f32>,
+    @location(11) head_pivot: vec4<f32>,
+    @location(12) head_shift: vec4<f32>,
 }
 
 struct PlacedHead {
@@ -32,11 +40,23 @@ struct PlacedHead {
     tie: f32,
 }
 
+// `v` turned by the unit quaternion `q`.
+fn quat_rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
+    let t = 2.0 * cross(q.xyz, v);
+    return v + q.w * t + cross(q.xyz, t);
+}
+
 fn place_head(in: HeadVertex, instance: HeadInstance) -> PlacedHead {
+    // The vertex's share of the head's turn on the body (normalized
+    // linear blend of the quaternions: the neck twists between the two
+    // without shrinking), then the body's transform.
+    let turn = normalize(mix(vec4<f32>(0.0, 0.0, 0.0, 1.0), instance.head_turn, in.head_share));
+    let pivot = instance.head_pivot.xyz;
+    let local = quat_rotate(turn, in.position - pivot) + pivot + instance.head_shift.xyz * in.head_share;
     let model = mat4x4<f32>(instance.model_x, instance.model_y, instance.model_z, instance.model_w);
-    let world = (model * vec4<f32>(in.position, 1.0)).xyz;
+    let world = (model * vec4<f32>(local, 1.0)).xyz;
     // Rotation and uniform scale only: the normal turns with the model.
-    let normal = normalize((model * vec4<f32>(in.normal, 0.0)).xyz);
+    let normal = normalize((model * vec4<f32>(quat_rotate(turn, in.normal), 0.0)).xyz);
     let channel = u32(instance.hair.w + 0.5);
     let scalp = dot(in.scalp, select(vec4<f32>(0.0), vec4<f32>(1.0), vec4<u32>(0u, 1u, 2u, 3u) == vec4<u32>(channel)));
     return PlacedHead(world, normal, scalp, in.tie);

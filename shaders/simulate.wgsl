@@ -95,25 +95,16 @@ struct SimFrame {
 // Lanes of a workgroup: `SIMULATION_WORKGROUP_SIZE` in src/gpu/simulation.rs.
 const LANES: u32 = 64u;
 
-// src/dynamics.rs: CLEARANCE_CM, MIN_VOLUME_FRACTION, the shoulders.
+// src/dynamics.rs: CLEARANCE_CM, MIN_VOLUME_FRACTION.
 const CLEARANCE_CM: f32 = 0.3;
 const MIN_VOLUME_FRACTION: f32 = 0.25;
-const SHOULDER_LEFT: vec3<f32> = vec3<f32>(-16.0, -34.0, -3.0);
-const SHOULDER_RIGHT: vec3<f32> = vec3<f32>(16.0, -34.0, -3.0);
-const SHOULDER_RADIUS: f32 = 5.0;
-
-fn shoulder_distance(p: vec3<f32>) -> f32 {
-    let axis = SHOULDER_RIGHT - SHOULDER_LEFT;
-    let t = clamp(dot(p - SHOULDER_LEFT, axis) / dot(axis, axis), 0.0, 1.0);
-    return distance(p, SHOULDER_LEFT + axis * t) - SHOULDER_RADIUS;
-}
 
 fn transform_point(m: mat4x4<f32>, p: vec3<f32>) -> vec3<f32> {
     return (m * vec4<f32>(p, 1.0)).xyz;
 }
 
 fn collider_distance(p: vec3<f32>, f: SimFrame) -> f32 {
-    return min(outside_distance(transform_point(f.to_head, p)), shoulder_distance(transform_point(f.to_body, p)));
+    return bust_distance(transform_point(f.to_head, p), transform_point(f.to_body, p));
 }
 
 // `collide` in src/dynamics.rs.
@@ -137,8 +128,8 @@ fn collide(x: vec3<f32>, previous: vec3<f32>, now: SimFrame, before: SimFrame, f
         }
         out += normal * (CLEARANCE_CM - again);
     }
-    let on_head = outside_distance(transform_point(now.to_head, out))
-        <= shoulder_distance(transform_point(now.to_body, out));
+    let on_head = head_and_neck_distance(transform_point(now.to_head, out))
+        <= torso_distance(transform_point(now.to_body, out));
     var was = before.body;
     var to_is = now.to_body;
     if (on_head) {

@@ -88,10 +88,6 @@ pub const CLEARANCE_CM: f32 = 0.3;
 const MIN_VOLUME_FRACTION: f32 = 0.25;
 /// Compliance of the layers' face edges (s²): stiff, not rigid.
 const EDGE_COMPLIANCE: f32 = 1e-6;
-/// The shoulders: a capsule across them in the body's frame (cm).
-const SHOULDER_LEFT: Vec3 = Vec3::new(-16.0, -34.0, -3.0);
-const SHOULDER_RIGHT: Vec3 = Vec3::new(16.0, -34.0, -3.0);
-const SHOULDER_RADIUS: f32 = 5.0;
 
 /// Compliance (s²) of a stiffness in [0, 1]: 0 is free, 1 rigid, 0.5 gives
 /// `at_half`; the square keeps the slider's middle where looks differ.
@@ -370,6 +366,11 @@ impl Simulation {
         self.head
     }
 
+    /// The body's world transform now.
+    pub fn body(&self) -> Affine3A {
+        self.body
+    }
+
     /// The clock and the colliders moved on by a step whose substeps ran.
     fn end_step(&mut self, dt: f32, head: Affine3A, body: Affine3A) {
         self.head = head;
@@ -625,12 +626,6 @@ fn solve_volume(x: &mut [Vec3], prism: &Prism, inverse_mass: &[f32]) {
     }
 }
 
-fn shoulder_distance(p: Vec3) -> f32 {
-    let axis = SHOULDER_RIGHT - SHOULDER_LEFT;
-    let t = ((p - SHOULDER_LEFT).dot(axis) / axis.length_squared()).clamp(0.0, 1.0);
-    p.distance(SHOULDER_LEFT + axis * t) - SHOULDER_RADIUS
-}
-
 /// Where the colliders are: the head (and neck) and the body (shoulders),
 /// with their inverses (a particle is tested in each one's frame).
 #[derive(Clone, Copy, Debug)]
@@ -654,14 +649,18 @@ impl Colliders {
     /// Whether `x` (world) is certainly `clearance` outside them, by the
     /// head's cheap bound (most particles, every substep).
     fn clear_of(&self, x: Vec3, clearance: f32) -> bool {
-        crate::head::outside_distance_bound(self.to_head.transform_point3(x)) >= clearance
-            && shoulder_distance(self.to_body.transform_point3(x)) >= clearance
+        // The blend takes at most a quarter of its width from the nearer.
+        let clearance = clearance + crate::head::TRAPEZIUS_BLEND / 4.0;
+        crate::head::head_and_neck_distance_bound(self.to_head.transform_point3(x)) >= clearance
+            && crate::head::torso_distance(self.to_body.transform_point3(x)) >= clearance
     }
 
-    /// How far `x` (world) is outside them, cm; negative inside.
+    /// How far `x` (world) is outside the bust, cm; negative inside.
     fn distance(&self, x: Vec3) -> f32 {
-        crate::head::outside_distance(self.to_head.transform_point3(x))
-            .min(shoulder_distance(self.to_body.transform_point3(x)))
+        crate::head::bust_distance(
+            self.to_head.transform_point3(x),
+            self.to_body.transform_point3(x),
+        )
     }
 }
 
@@ -696,8 +695,8 @@ fn collide(x: Vec3, previous: Vec3, now: Colliders, before: Colliders, friction:
     }
     // The surface point under `out` a substep ago: on whichever collider
     // is nearer.
-    let on_head = crate::head::outside_distance(now.to_head.transform_point3(out))
-        <= shoulder_distance(now.to_body.transform_point3(out));
+    let on_head = crate::head::head_and_neck_distance(now.to_head.transform_point3(out))
+        <= crate::head::torso_distance(now.to_body.transform_point3(out));
     let (was, to_is) = if on_head {
         (before.head, now.to_head)
     } else {
@@ -742,7 +741,7 @@ pub enum HeadMotion {
 const WALK_SPEED: f32 = 120.0;
 
 /// The top of the neck, which the head turns and nods about (head frame, cm).
-const NECK_PIVOT: Vec3 = Vec3::new(0.0, -9.0, -1.0);
+pub use crate::head::NECK_PIVOT;
 
 impl HeadMotion {
     pub const ALL: [HeadMotion; 5] = [
@@ -861,66 +860,20 @@ impl Simulation {
     }
 }
 
-/// The colliders as Wavefront OBJ (cm, +Y up, the head's frame at rest):
-/// the built-in head and neck as drawn, and the shoulders' capsule.
+/// The bust as Wavefront OBJ (cm, +Y up, at rest): what is drawn and
+/// what the dynamics collide with, one object named `head`.
 pub fn colliders_obj() -> String {
     use std::fmt::Write;
     let mut out = String::from(
-        "# hairmesh colliders: the built-in head and neck, and the shoulders (cm, +Y up)\n",
+        "# hairmesh bust: head, neck and shoulders, drawn and collided with (cm, +Y up)\n",
     );
-    let head = crate::head::head_mesh();
+    let bust = crate::head::head_mesh();
     let _ = writeln!(out, "o head");
-    for p in &head.positions {
+    for p in &bust.positions {
         let _ = writeln!(out, "v {} {} {}", p.x, p.y, p.z);
     }
-    for t in head.indices.chunks_exact(3) {
+    for t in bust.indices.chunks_exact(3) {
         let _ = writeln!(out, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
-    }
-    // The capsule: rings along its axis (x), hemispheres at the ends.
-    let offset = head.positions.len() as u32;
-    let (around, along) = (24u32, 16u32);
-    let length = SHOULDER_RIGHT.x - SHOULDER_LEFT.x;
-    let _ = writeln!(out, "o shoulders");
-    for i in 0..=along {
-        // -1..1: the first and last quarter are the hemispheres.
-        let s = i as f32 / along as f32 * 2.0 - 1.0;
-        let (x, radius) = if s.abs() <= 0.5 {
-            (SHOULDER_LEFT.x + length * (s + 0.5), SHOULDER_RADIUS)
-        } else {
-            let angle = (s.abs() - 0.5) * 2.0 * std::f32::consts::FRAC_PI_2;
-            let end = if s < 0.0 {
-                SHOULDER_LEFT.x
-            } else {
-                SHOULDER_RIGHT.x
-            };
-            (
-                end + s.signum() * SHOULDER_RADIUS * angle.sin(),
-                SHOULDER_RADIUS * angle.cos(),
-            )
-        };
-        for k in 0..around {
-            let a = k as f32 / around as f32 * std::f32::consts::TAU;
-            let _ = writeln!(
-                out,
-                "v {} {} {}",
-                x,
-                SHOULDER_LEFT.y + radius * a.cos(),
-                SHOULDER_LEFT.z + radius * a.sin()
-            );
-        }
-    }
-    for i in 0..along {
-        for k in 0..around {
-            let at = |i: u32, k: u32| offset + i * around + k % around + 1;
-            let _ = writeln!(
-                out,
-                "f {} {} {} {}",
-                at(i, k),
-                at(i + 1, k),
-                at(i + 1, k + 1),
-                at(i, k + 1)
-            );
-        }
     }
     out
 }
@@ -935,7 +888,7 @@ mod tests {
             let mesh = crate::hairmesh::builtin::builtin(name).unwrap();
             for layer in mesh.layers.iter().skip(1) {
                 for p in &layer.positions {
-                    let d = crate::head::outside_distance(*p).min(super::shoulder_distance(*p));
+                    let d = crate::head::outside_distance(*p);
                     assert!(d >= super::CLEARANCE_CM, "{name}: {p} is {d} cm outside");
                 }
             }

@@ -61,8 +61,8 @@
 //! the head: a point the carried offsets put inside the head or neck (a
 //! curl's turn dipping under the scalp; the authored wavy look has 78
 //! such points at rest, up to 2.2 cm deep) is pushed out along the
-//! surface's normal to [`STRAND_CLEARANCE_CM`] outside
-//! ([`crate::head::pushed_outside`], in the head's frame) and its segment
+//! surface's normal to [`STRAND_CLEARANCE_CM`] outside the bust
+//! ([`crate::head::pushed_outside_posed`]: head and shoulders) and its segment
 //! given its rest length again, so the strands that follow start from
 //! outside. The dynamics keep the hair mesh's particles outside too, but
 //! a strand's styling reaches past its bundle.
@@ -89,24 +89,30 @@ pub const STRAND_CLEARANCE_CM: f32 = 0.1;
 /// put back at its segment's length ([`HeadCollider`]).
 pub const KEEP_OUTSIDE_ROUNDS: u32 = 4;
 
-/// The head a deformed hair mesh's strands are kept outside of: its world
-/// transform and that transform's inverse (both, so that CPU and GPU use
-/// the same numbers).
+/// The bust a deformed hair mesh's strands are kept outside of: the
+/// transforms from world to its head's frame and to its body's (the same
+/// numbers on CPU and GPU).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeadCollider {
-    pub head: Affine3A,
     pub to_head: Affine3A,
+    pub to_body: Affine3A,
 }
 
 impl HeadCollider {
-    pub fn new(head: Affine3A) -> Self {
+    /// The bust with its head at `head` and its body at `body` (world
+    /// transforms).
+    pub fn new(head: Affine3A, body: Affine3A) -> Self {
         HeadCollider {
-            head,
             to_head: head.inverse(),
+            to_body: body.inverse(),
         }
     }
 
-    /// `p` (world) kept [`STRAND_CLEARANCE_CM`] outside the head at
+    fn pushed(&self, p: Vec3) -> Vec3 {
+        crate::head::pushed_outside_posed(p, &self.to_head, &self.to_body, STRAND_CLEARANCE_CM)
+    }
+
+    /// `p` (world) kept [`STRAND_CLEARANCE_CM`] outside the bust at
     /// `length` from `previous`: pushed out, put back at `length` toward
     /// where it was pushed, and again while that takes it back inside (a
     /// segment along a surface that curves away), at most
@@ -115,17 +121,13 @@ impl HeadCollider {
     fn keep_outside(&self, p: Vec3, previous: Vec3, length: f32) -> Vec3 {
         let mut out = p;
         for _ in 0..KEEP_OUTSIDE_ROUNDS {
-            let local = self.to_head.transform_point3(out);
-            let pushed = crate::head::pushed_outside(local, STRAND_CLEARANCE_CM);
-            if pushed == local {
+            let pushed = self.pushed(out);
+            if pushed == out {
                 return out;
             }
-            let toward = self.head.transform_point3(pushed) - previous;
-            out = previous + toward.normalize_or_zero() * length;
+            out = previous + (pushed - previous).normalize_or_zero() * length;
         }
-        let local = self.to_head.transform_point3(out);
-        self.head
-            .transform_point3(crate::head::pushed_outside(local, STRAND_CLEARANCE_CM))
+        self.pushed(out)
     }
 }
 
@@ -283,14 +285,20 @@ impl GeneratorInputs {
     }
 
     /// Prepares `now`, the hair mesh `rest` deformed by the dynamics while
-    /// the head is at `head` (its world transform): the strands are styled
-    /// on `rest` and carried onto `now` (the module docs, "Deformed
-    /// hair"), so that a bend does not stretch a curl or tear a clump
-    /// apart, and kept outside the head.
-    pub fn deformed(rest: &HairMesh, now: &HairMesh, head: Affine3A, preset: &Preset) -> Self {
+    /// the head is at `head` and the body at `body` (world transforms): the
+    /// strands are styled on `rest` and carried onto `now` (the module
+    /// docs, "Deformed hair"), so that a bend does not stretch a curl or
+    /// tear a clump apart, and kept outside the bust.
+    pub fn deformed(
+        rest: &HairMesh,
+        now: &HairMesh,
+        head: Affine3A,
+        body: Affine3A,
+        preset: &Preset,
+    ) -> Self {
         let mut inputs = Self::posed(rest, now, preset);
         inputs.rest = Some(HairMeshArrays::new(rest));
-        inputs.collider = Some(HeadCollider::new(head));
+        inputs.collider = Some(HeadCollider::new(head, body));
         inputs
     }
 

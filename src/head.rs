@@ -1,17 +1,125 @@
-//! The built-in head: an analytic, star-shaped surface (a radius per
-//! direction from the head's centre) plus a tilted cylinder for the neck.
+//! The built-in bust: the head (an analytic, star-shaped surface: a
+//! radius per direction from the head's centre, sculpted with the face's
+//! and ears' bumps), the neck (a round cone) and the torso (shoulders and
+//! chest), joined by smooth minima into one surface without creases.
 //!
-//! Coordinates: centimetres, y up, the face looking down +z, the origin at the
-//! centre of the skull about ear height. Being analytic gives two things for
-//! free: an exact inside test (hair meshes are fitted against it and tests
-//! check that no hair is inside the head) and a render mesh at any resolution.
+//! Coordinates: centimetres, y up, the face looking down +z, the origin at
+//! the centre of the skull about ear height. Being implicit gives two
+//! things: an exact inside test ([`outside_distance`]: hair meshes are
+//! fitted against it, the dynamics collide with it and tests check that no
+//! hair is inside) and a render mesh made from that same function
+//! ([`head_mesh`], by surface nets), so what is drawn is what is tested.
+//!
+//! The head and neck move with the head, the torso with the body: a head
+//! turned on its body is [`bust_distance`] of the point in each one's
+//! frame, and the drawn mesh carries per vertex how much the head moves
+//! it ([`head_share`]), the neck twisting between the two.
 
-use glam::Vec3;
+mod surface_net;
 
-/// Where the neck's axis starts (inside the head) and ends (at the shoulders).
+use glam::{Affine3A, Vec3};
+use surface_net::{gradient, surface_net};
+
+/// The neck: a round cone (the hull of two spheres, the lower wider)
+/// from inside the head down into the chest, leaning back a little; both
+/// ends are hidden, one in the head, one in the torso.
 const NECK_TOP: Vec3 = Vec3::new(0.0, -4.0, -1.6);
-const NECK_BOTTOM: Vec3 = Vec3::new(0.0, -27.0, -2.8);
-const NECK_RADIUS: f32 = 5.4;
+const NECK_TOP_RADIUS: f32 = 5.1;
+const NECK_BOTTOM: Vec3 = Vec3::new(0.0, -23.0, -3.6);
+const NECK_BOTTOM_RADIUS: f32 = 5.8;
+/// The fillet where the neck meets the jaw and the nape: the smooth
+/// minimum's width, cm. It takes at most a quarter of this (where head
+/// and neck are equally near) from the distance, so hair roots at the
+/// nape, lifted 0.45 cm, stay outside.
+const JAW_BLEND: f32 = 1.4;
+
+/// The torso (the body's frame): two capsules sloping from the base of the
+/// neck out to the shoulders' tips (collarbones and trapezius), the upper
+/// arms hanging from them, and an ellipsoid for the chest and upper back,
+/// blended, cut flat below. An
+/// adult's proportions: the shoulders' top 10 cm below the chin, 39 cm
+/// across.
+const SHOULDERS_MIDDLE: Vec3 = Vec3::new(0.0, -20.5, SHOULDER_LINE_Z);
+const SHOULDER_TIP: Vec3 = Vec3::new(15.0, -25.5, SHOULDER_LINE_Z);
+const SHOULDER_RADIUS: f32 = 4.6;
+/// The upper arms: round cones from the shoulders' tips down to the cut,
+/// narrowing, blended with the shoulders over [`ARM_BLEND`].
+const ARM_END: Vec3 = Vec3::new(17.0, -44.0, -3.9);
+const ARM_END_RADIUS: f32 = 4.0;
+const ARM_BLEND: f32 = 2.0;
+/// Where the shoulders' ridge runs, front to back (z, cm): hair falling
+/// onto it goes to the front in front of it, to the back behind.
+pub const SHOULDER_LINE_Z: f32 = -3.5;
+const CHEST_CENTRE: Vec3 = Vec3::new(0.0, -41.0, -3.4);
+const CHEST_RADII: Vec3 = Vec3::new(14.5, 17.5, 9.6);
+/// The smooth minimum's width between shoulders and chest, cm.
+const CHEST_BLEND: f32 = 5.0;
+/// Where the bust is cut off below (a plane), cm.
+const BUST_BOTTOM_Y: f32 = -42.0;
+/// The smooth minimum's width between the neck and the torso (the slope
+/// of the trapezius), cm.
+pub const TRAPEZIUS_BLEND: f32 = 6.0;
+
+/// The polynomial smooth minimum of `a` and `b` over a width `k` (Quílez,
+/// "Smooth minimum", 2013), and the share of `a` in it (1 where `a` alone
+/// decides, 0 where `b` does). It is at most `k / 4` below `min(a, b)`,
+/// equal to it where the two differ by `k` or more, and as smooth as
+/// they are: the bust's parts meet without a crease.
+pub fn smooth_min(a: f32, b: f32, k: f32) -> (f32, f32) {
+    let h = (0.5 + 0.5 * (b - a) / k).clamp(0.0, 1.0);
+    (b + (a - b) * h - k * h * (1.0 - h), h)
+}
+
+/// Exact signed distance to the round cone from `a` (radius `ra`) to `b`
+/// (radius `rb`) (Quílez, "distance functions": sdRoundCone).
+fn round_cone_distance(p: Vec3, a: Vec3, b: Vec3, ra: f32, rb: f32) -> f32 {
+    let ba = b - a;
+    let l2 = ba.length_squared();
+    let rr = ra - rb;
+    let a2 = l2 - rr * rr;
+    let pa = p - a;
+    let y = pa.dot(ba);
+    let z = y - l2;
+    let x2 = (pa * l2 - ba * y).length_squared();
+    let (y2, z2) = (y * y * l2, z * z * l2);
+    let k = rr.signum() * rr * rr * x2;
+    if z.signum() * a2 * z2 > k {
+        return (x2 + z2).sqrt() / l2 - rb;
+    }
+    if y.signum() * a2 * y2 < k {
+        return (x2 + y2).sqrt() / l2 - ra;
+    }
+    ((x2 * a2 / l2).sqrt() + y * rr) / l2 - ra
+}
+
+/// Signed distance to the ellipsoid of `radii` about the origin: exact in
+/// sign, close to the distance near the surface (Quílez's bound, `k0 (k0 -
+/// 1) / k1`).
+fn ellipsoid_distance(p: Vec3, radii: Vec3) -> f32 {
+    let k0 = (p / radii).length();
+    let k1 = (p / (radii * radii)).length();
+    if k1 > 0.0 {
+        k0 * (k0 - 1.0) / k1
+    } else {
+        -radii.min_element()
+    }
+}
+
+/// How far `p` (the body's frame, cm) is outside the torso: shoulders and
+/// chest in one smooth surface, cut at [`BUST_BOTTOM_Y`].
+pub fn torso_distance(p: Vec3) -> f32 {
+    // Symmetric: the nearer shoulder is the one on p's side.
+    let side = Vec3::new(p.x.abs(), p.y, p.z);
+    let axis = SHOULDER_TIP - SHOULDERS_MIDDLE;
+    let t = ((side - SHOULDERS_MIDDLE).dot(axis) / axis.length_squared()).clamp(0.0, 1.0);
+    let shoulder = side.distance(SHOULDERS_MIDDLE + axis * t) - SHOULDER_RADIUS;
+    let arm = round_cone_distance(side, SHOULDER_TIP, ARM_END, SHOULDER_RADIUS, ARM_END_RADIUS);
+    let shoulders = smooth_min(shoulder, arm, ARM_BLEND).0;
+    let chest = ellipsoid_distance(p - CHEST_CENTRE, CHEST_RADII);
+    smooth_min(shoulders, chest, CHEST_BLEND)
+        .0
+        .max(BUST_BOTTOM_Y - p.y)
+}
 
 /// A direction's angles from an axis: yaw (atan2 of x over the axis's
 /// component) and pitch (asin of y), radians. Computed once per direction
@@ -242,16 +350,16 @@ fn head_radius_bound(d: Vec3) -> f32 {
     skull_radius(d) + face_relief_bound(d) + ear
 }
 
-/// A lower bound of [`outside_distance`], cheap where the point is clear
-/// of the head's face and ears (see [`head_radius_bound`]).
-pub fn outside_distance_bound(p: Vec3) -> f32 {
+/// A lower bound of [`head_and_neck_distance`], cheap where the point is
+/// clear of the head's face and ears (see [`head_radius_bound`]).
+pub fn head_and_neck_distance_bound(p: Vec3) -> f32 {
     let length = p.length();
     let head = if length > 0.0 {
         length - head_radius_bound(p / length)
     } else {
         -head_radius_bound(Vec3::Y)
     };
-    head.min(neck_outside_distance(p))
+    head.min(neck_distance(p)) - JAW_BLEND / 4.0
 }
 
 /// Distance from the head's centre to its surface along unit vector `d`.
@@ -267,11 +375,28 @@ pub fn head_radius(d: Vec3) -> f32 {
     skull + face_relief(d) + ear(1.0) + ear(-1.0)
 }
 
-/// Signed distance-like measure of how far `p` is outside the head and neck
-/// (negative inside). Radial for the head and true distance for the neck: it
-/// is exact in sign, which is what the fitting and the tests need.
+/// How far `p` is outside the bust at rest (the head's frame, which is
+/// the body's at rest; negative inside): the head and neck and the torso
+/// in one smooth surface. Radial for the head, a true distance for the
+/// neck and close to one for the torso, blended: exact in sign, which is
+/// what the fitting, the tests and the mesh need.
 pub fn outside_distance(p: Vec3) -> f32 {
-    head_outside_distance(p).min(neck_outside_distance(p))
+    bust_distance(p, p)
+}
+
+/// How far outside the bust a point is whose place in the head's frame is
+/// `in_head` and in the body's `in_body` (the same point, the head turned
+/// on the body): the head and neck, carried by the head, blended with the
+/// torso, carried by the body.
+pub fn bust_distance(in_head: Vec3, in_body: Vec3) -> f32 {
+    let head = head_and_neck_distance(in_head);
+    smooth_min(head, torso_distance(in_body), TRAPEZIUS_BLEND).0
+}
+
+/// How far outside the head and neck `p` (head frame) is: the part of the
+/// bust the head carries, jaw and neck blended.
+pub fn head_and_neck_distance(p: Vec3) -> f32 {
+    smooth_min(head_outside_distance(p), neck_distance(p), JAW_BLEND).0
 }
 
 /// The head's part of [`outside_distance`]: radial, without the neck.
@@ -284,27 +409,41 @@ fn head_outside_distance(p: Vec3) -> f32 {
     }
 }
 
-/// The way out of the neck at `p`: away from its axis.
-fn neck_normal(p: Vec3) -> Vec3 {
-    let axis = NECK_BOTTOM - NECK_TOP;
-    let t = ((p - NECK_TOP).dot(axis) / axis.length_squared()).clamp(0.0, 1.0);
-    (p - (NECK_TOP + axis * t)).normalize_or(Vec3::X)
+fn neck_distance(p: Vec3) -> f32 {
+    round_cone_distance(
+        p,
+        NECK_TOP,
+        NECK_BOTTOM,
+        NECK_TOP_RADIUS,
+        NECK_BOTTOM_RADIUS,
+    )
 }
 
-fn neck_outside_distance(p: Vec3) -> f32 {
-    let axis = NECK_BOTTOM - NECK_TOP;
-    let t = ((p - NECK_TOP).dot(axis) / axis.length_squared()).clamp(0.0, 1.0);
-    let radial = (p - (NECK_TOP + axis * t)).length() - NECK_RADIUS;
-    // Past the ends of the neck nothing is inside.
-    let along = (p - NECK_TOP).dot(axis) / axis.length();
-    if along < 0.0 || along > axis.length() {
-        radial.max(0.01)
-    } else {
-        radial
-    }
+/// How much of the bust's surface at `p` (rest) the head carries, 0 to
+/// 1: the head's share in the neck's blend with the torso, and up the
+/// neck a share rising from its base to under the jaw, so that a head
+/// turned on the body twists the whole neck and not a ring of it.
+pub fn head_share(p: Vec3) -> f32 {
+    let (_, blend) = smooth_min(
+        head_and_neck_distance(p),
+        torso_distance(p),
+        TRAPEZIUS_BLEND,
+    );
+    let up_the_neck =
+        ((p.y - NECK_TWIST_BOTTOM_Y) / (NECK_TWIST_TOP_Y - NECK_TWIST_BOTTOM_Y)).clamp(0.0, 1.0);
+    blend.min(up_the_neck * up_the_neck * (3.0 - 2.0 * up_the_neck))
 }
 
-/// Whether `p` is inside the head or the neck.
+/// The top of the neck, which the head turns and nods about (head frame,
+/// cm): the motions' pivot and the drawn neck's.
+pub const NECK_PIVOT: Vec3 = Vec3::new(0.0, -9.0, -1.0);
+
+/// The heights between which the neck goes over from the body to the head
+/// ([`head_share`]), cm.
+const NECK_TWIST_BOTTOM_Y: f32 = -20.0;
+const NECK_TWIST_TOP_Y: f32 = -10.0;
+
+/// Whether `p` is inside the bust at rest.
 pub fn is_inside(p: Vec3) -> bool {
     outside_distance(p) < 0.0
 }
@@ -316,42 +455,51 @@ pub fn is_inside(p: Vec3) -> bool {
 /// the head's test there.
 pub const MAX_HEAD_RADIUS: f32 = 12.5;
 
-/// `p` (head frame) moved to lie about `clearance` outside the head and
-/// neck (at least 0.9 of it), or `p` itself when it already does: Newton
-/// steps out of the deeper of the two, away from the neck's axis or along
-/// the gradient of the head's radial distance (central differences, 0.01
-/// cm apart), taken anew each step because the surface curves (the ears,
-/// the jaw, where the neck meets the head); at most [`PUSH_STEPS`]. What
-/// the strand generator keeps a strand's points outside with; the
-/// dynamics' particles have their own collisions, with friction
-/// (`crate::dynamics`).
+/// `p` (the rest frame) moved to lie about `clearance` outside the bust:
+/// [`pushed_outside_posed`] with head and body at rest.
 pub fn pushed_outside(p: Vec3, clearance: f32) -> Vec3 {
-    if outside_distance_bound(p) >= clearance {
-        return p;
+    pushed_outside_posed(p, &Affine3A::IDENTITY, &Affine3A::IDENTITY, clearance)
+}
+
+/// `x` (world) moved to lie about `clearance` outside the bust whose head
+/// and body the world-to-local transforms `to_head` and `to_body` place
+/// (at least 0.9 of it), or `x` itself when it already does: Newton steps
+/// along the gradient of [`bust_distance`] (central differences, 0.01 cm
+/// apart; the blends make it smooth where jaw, neck and shoulders meet),
+/// taken anew each step because the surface curves (the ears, the jaw);
+/// at most [`PUSH_STEPS`]. What the strand generator keeps a strand's
+/// points outside with; the dynamics' particles have their own
+/// collisions, with friction (`crate::dynamics`).
+pub fn pushed_outside_posed(
+    x: Vec3,
+    to_head: &Affine3A,
+    to_body: &Affine3A,
+    clearance: f32,
+) -> Vec3 {
+    let distance =
+        |q: Vec3| bust_distance(to_head.transform_point3(q), to_body.transform_point3(q));
+    // Each blend takes at most a quarter of its width from the nearer part.
+    let bound = head_and_neck_distance_bound(to_head.transform_point3(x))
+        .min(torso_distance(to_body.transform_point3(x)))
+        - TRAPEZIUS_BLEND / 4.0;
+    if bound >= clearance {
+        return x;
     }
-    let mut d = outside_distance(p);
+    let mut d = distance(x);
     if d >= clearance {
-        return p;
+        return x;
     }
     let e = 0.01;
-    let head = head_outside_distance;
-    let mut out = p;
+    let mut out = x;
     for _ in 0..PUSH_STEPS {
-        // Out of whichever is deeper: the neck's way out is exact, the
-        // head's its distance's gradient (the minimum of the two has none
-        // where they meet, nor at the neck's ends).
-        let normal = if neck_outside_distance(out) < head(out) {
-            neck_normal(out)
-        } else {
-            Vec3::new(
-                head(out + Vec3::X * e) - head(out - Vec3::X * e),
-                head(out + Vec3::Y * e) - head(out - Vec3::Y * e),
-                head(out + Vec3::Z * e) - head(out - Vec3::Z * e),
-            )
-            .normalize_or(Vec3::Y)
-        };
+        let normal = Vec3::new(
+            distance(out + Vec3::X * e) - distance(out - Vec3::X * e),
+            distance(out + Vec3::Y * e) - distance(out - Vec3::Y * e),
+            distance(out + Vec3::Z * e) - distance(out - Vec3::Z * e),
+        )
+        .normalize_or(Vec3::Y);
         out += normal * (clearance - d);
-        d = outside_distance(out);
+        d = distance(out);
         if d >= 0.9 * clearance {
             break;
         }
@@ -367,6 +515,9 @@ pub const PUSH_STEPS: u32 = 6;
 pub struct TriangleMesh {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
+    /// Per vertex, how much the head carries it (1) rather than the body
+    /// (0): see [`head_share`].
+    pub head_shares: Vec<f32>,
     pub indices: Vec<u32>,
 }
 
@@ -386,6 +537,7 @@ impl TriangleMesh {
                 let p = point(r, c);
                 self.positions.push(p);
                 self.normals.push(normal(p));
+                self.head_shares.push(1.0);
             }
         }
         let stride = columns as u32 + 1;
@@ -399,68 +551,41 @@ impl TriangleMesh {
     }
 }
 
-/// Unit direction for polar angle `theta` (from +y) and azimuth `phi` (from +z).
-fn direction(theta: f32, phi: f32) -> Vec3 {
-    Vec3::new(
-        theta.sin() * phi.sin(),
-        theta.cos(),
-        theta.sin() * phi.cos(),
-    )
-}
+/// Half the bust's width, cm, and more: past the shoulders' tips, where
+/// the arms begin (2 cm more than the arms reach at the cut).
+const BUST_HALF_WIDTH: f32 = SHOULDER_TIP.x + SHOULDER_RADIUS + 2.0;
 
-/// Outward normal of the head surface at `p`: the normalized gradient of
-/// `|p| - head_radius(p / |p|)` by central differences (the surface is
-/// smooth, so this is seamless where an averaged mesh normal would not be).
-fn head_normal(p: Vec3) -> Vec3 {
-    let f = |q: Vec3| q.length() - head_radius(q.normalize_or(Vec3::Y));
-    let h = 1e-2;
-    Vec3::new(
-        f(p + Vec3::X * h) - f(p - Vec3::X * h),
-        f(p + Vec3::Y * h) - f(p - Vec3::Y * h),
-        f(p + Vec3::Z * h) - f(p - Vec3::Z * h),
-    )
-    .normalize_or(Vec3::Y)
-}
+/// The grid step the bust is meshed at, cm: fine enough for the face's
+/// features (the lips' line is the finest, 0.2 cm deep), coarse enough to
+/// draw a crowd of busts.
+const BUST_CELL_CM: f32 = 0.4;
 
-/// The head and neck as a triangle mesh (about 20 000 vertices: enough for
-/// the face's features).
+/// The bust (head, face, ears, neck and shoulders) as one triangle mesh,
+/// meshed once from [`outside_distance`] by [`surface_net`]: about 40 000
+/// vertices on the surface, each with the gradient's normal (the surface
+/// is smooth, so shading is seamless) and its [`head_share`] (what the
+/// renderer needs to turn the head on the body).
 pub fn head_mesh() -> TriangleMesh {
-    use std::f32::consts::{PI, TAU};
-    let mut mesh = TriangleMesh::default();
-    let (rings, segments) = (96, 128);
-    // The azimuth starts at the back of the head, so the seam is never in view
-    // from the front.
-    mesh.add_grid(
-        rings,
-        segments,
-        |r, c| {
-            let d = direction(
-                PI * r as f32 / rings as f32,
-                PI + TAU * c as f32 / segments as f32,
-            );
-            d * head_radius(d)
-        },
-        head_normal,
-    );
-    let axis = NECK_BOTTOM - NECK_TOP;
-    let side = Vec3::X;
-    let front = axis.normalize().cross(side).normalize();
-    let (neck_rings, neck_segments) = (12, 40);
-    mesh.add_grid(
-        neck_rings,
-        neck_segments,
-        |r, c| {
-            // From just under the jaw down to the shoulders.
-            let t = 0.12 + 0.88 * r as f32 / neck_rings as f32;
-            let phi = PI + TAU * c as f32 / neck_segments as f32;
-            NECK_TOP + axis * t + (side * phi.sin() + front * phi.cos()) * NECK_RADIUS
-        },
-        |p| {
-            let t = (p - NECK_TOP).dot(axis) / axis.length_squared();
-            (p - (NECK_TOP + axis * t)).normalize_or(Vec3::Z)
-        },
-    );
-    mesh
+    static BUST: std::sync::OnceLock<TriangleMesh> = std::sync::OnceLock::new();
+    BUST.get_or_init(|| {
+        let margin = Vec3::splat(2.0 * BUST_CELL_CM);
+        let (min, max) = (
+            Vec3::new(-BUST_HALF_WIDTH, BUST_BOTTOM_Y, -14.0) - margin,
+            Vec3::new(BUST_HALF_WIDTH, MAX_HEAD_RADIUS, MAX_HEAD_RADIUS) + margin,
+        );
+        let net = surface_net(&outside_distance, min, max, BUST_CELL_CM);
+        let normals = (net.positions.iter())
+            .map(|p| gradient(&outside_distance, *p, 1e-2).normalize_or(Vec3::Y))
+            .collect();
+        let head_shares = net.positions.iter().map(|p| head_share(*p)).collect();
+        TriangleMesh {
+            positions: net.positions,
+            normals,
+            head_shares,
+            indices: net.indices,
+        }
+    })
+    .clone()
 }
 
 /// A hair tie's band: its thickness (radial) and its width (along the
@@ -520,6 +645,15 @@ pub fn tie_mesh(centre: Vec3, axis: Vec3, radius: f32) -> TriangleMesh {
 mod tests {
     use super::*;
 
+    /// Unit direction for polar angle `theta` (from +y) and azimuth `phi` (from +z).
+    fn direction(theta: f32, phi: f32) -> Vec3 {
+        Vec3::new(
+            theta.sin() * phi.sin(),
+            theta.cos(),
+            theta.sin() * phi.cos(),
+        )
+    }
+
     /// [`MAX_HEAD_RADIUS`] is above the head's radius in every direction
     /// (the strand generator's shortcut depends on it), and not far above.
     #[test]
@@ -549,7 +683,7 @@ mod tests {
             Vec3::new(6.5, 0.0, 0.0),
             Vec3::new(-7.0, 1.0, -2.0),
             Vec3::new(0.0, -15.0, -2.0),
-            Vec3::new(3.97, -26.79, -6.25),
+            Vec3::new(3.97, -18.79, -6.25),
             Vec3::new(2.0, -6.5, -3.0),
             Vec3::new(2.0, 3.0, 8.5),
         ] {
@@ -587,5 +721,37 @@ mod tests {
             }
         }
         assert!(tightest < 1e-4, "the bound is never tight: {tightest}");
+    }
+
+    /// The bust's mesh is closed, faces out, and lies on the surface of
+    /// the inside test it was made from.
+    #[test]
+    fn the_bust_mesh_is_the_inside_tests_surface() {
+        let started = std::time::Instant::now();
+        let mesh = head_mesh();
+        eprintln!(
+            "{} vertices, {} triangles in {:?}",
+            mesh.positions.len(),
+            mesh.indices.len() / 3,
+            started.elapsed()
+        );
+        let mut edges = std::collections::HashMap::new();
+        let mut volume = 0.0;
+        for t in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|v| mesh.positions[v as usize]);
+            volume += a.dot(b.cross(c)) / 6.0;
+            for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                *edges.entry((u.min(v), u.max(v))).or_insert(0) += 1;
+            }
+        }
+        let open = edges.values().filter(|&&count| count != 2).count();
+        let worst = mesh
+            .positions
+            .iter()
+            .map(|p| outside_distance(*p).abs())
+            .fold(0.0, f32::max);
+        eprintln!("volume {volume}, open edges {open}, worst {worst}");
+        assert_eq!(open, 0);
+        assert!(worst < 1e-3);
     }
 }

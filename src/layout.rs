@@ -176,11 +176,11 @@ pub struct CharacterGpu {
     /// `crate::generate`'s "Deformed hair"); [`NO_REST_MESH`] otherwise.
     pub rest_mesh_base: u32,
     pub _pad1: [u32; 2],
-    /// With `rest_mesh_base`: the head its strands are kept outside of
+    /// With `rest_mesh_base`: the bust its strands are kept outside of
     /// (`crate::generate::HeadCollider`), as the rows of the affine
-    /// transforms from world to head and back.
+    /// transforms from world to its head's frame and to its body's.
     pub world_to_head: [[f32; 4]; 3],
-    pub head_to_world: [[f32; 4]; 3],
+    pub world_to_body: [[f32; 4]; 3],
 }
 
 /// The rows of `transform` (three of a 3x4 matrix), as
@@ -277,9 +277,16 @@ pub struct DrawUniform {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct HeadInstance {
+    /// The body's world transform.
     pub model: Mat4,
     /// Linear hair albedo (the scalp's tint); w: the scalp channel (0-3).
     pub hair: Vec4,
+    /// The head's turn on the body (in the bust's rest frame): a unit
+    /// quaternion (x, y, z, w), w ≥ 0, about `head_pivot`, which then
+    /// moves by `head_shift`. A vertex moves by its share of it.
+    pub head_turn: Vec4,
+    pub head_pivot: Vec4,
+    pub head_shift: Vec4,
 }
 
 /// One head vertex. Mirrors `HeadVertex` in shaders/head.wgsl.
@@ -294,6 +301,9 @@ pub struct HeadVertex {
     /// 1 on a hair tie ([`crate::hairmesh::Tie`]), 0 on the head: a tie is
     /// drawn only on heads whose scalp channel is its hair mesh's.
     pub tie: f32,
+    /// How much the head carries this vertex rather than the body
+    /// ([`crate::head::head_share`]).
+    pub head_share: f32,
 }
 
 /// The look of one character's strands in the WebGL2 fallback (a uniform

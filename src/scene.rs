@@ -84,6 +84,8 @@ pub struct CharacterPose {
     pub mesh: HairMesh,
     /// The head's world transform.
     pub head: Affine3A,
+    /// The body's world transform (the head turns on it).
+    pub body: Affine3A,
 }
 
 /// Animation amplitudes; `Motion::STILL` leaves every mesh at rest.
@@ -107,7 +109,7 @@ impl Motion {
 }
 
 /// The pivot of the head turn, at the top of the neck (head frame, cm).
-const NECK_PIVOT: Vec3 = Vec3::new(0.0, -9.0, -1.0);
+use crate::head::NECK_PIVOT;
 /// Seconds per head-turn cycle and per sway cycle.
 const TURN_PERIOD_S: f32 = 7.0;
 const SWAY_PERIOD_S: f32 = 2.6;
@@ -230,6 +232,12 @@ impl Scene {
         c.placement.transform() * head_pose(time, motion, c.phase)
     }
 
+    /// The body's world transform of `character`: where it is placed (the
+    /// scripted motion turns the head alone).
+    pub fn body_transform(&self, character: usize) -> Affine3A {
+        self.characters[character].placement.transform()
+    }
+
     /// A box around every head and hair mesh at rest (with a margin).
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let mut min = Vec3::splat(f32::INFINITY);
@@ -299,15 +307,8 @@ pub fn vary_length(mesh: &HairMesh, factor: f32) -> HairMesh {
 /// the built-in meshes' own fitting clearance, so a mesh at rest is untouched.
 const HEAD_CLEARANCE: f32 = 0.3;
 
+/// `p` moved out of the bust to [`HEAD_CLEARANCE`] along its normal, or
+/// left where it is when it is clear.
 fn keep_outside_head(p: Vec3) -> Vec3 {
-    let mut q = p;
-    for _ in 0..4 {
-        let d = crate::head::outside_distance(q);
-        if d >= HEAD_CLEARANCE {
-            break;
-        }
-        let centre = Vec3::new(0.0, q.y.min(0.0) * 0.5, 0.0);
-        q += (q - centre).normalize_or(Vec3::Y) * (HEAD_CLEARANCE - d);
-    }
-    q
+    crate::head::pushed_outside(p, HEAD_CLEARANCE)
 }

@@ -25,30 +25,36 @@ fn strands(preset: &Preset, mesh: &HairMesh) -> Vec<Vec<Vec3>> {
 }
 
 /// Strands of `preset` generated from `now`, its hair mesh `rest` as the
-/// dynamics moved it with the head at `head` (styled on `rest`, carried
-/// onto `now`, kept outside the head).
+/// dynamics moved it with the head at `head` and the body at `body`
+/// (styled on `rest`, carried onto `now`, kept outside the bust).
 fn moved_strands(
     preset: &Preset,
     rest: &HairMesh,
     now: &HairMesh,
-    head: Affine3A,
+    (head, body): (Affine3A, Affine3A),
 ) -> Vec<Vec<Vec3>> {
-    polylines(GeneratorInputs::deformed(rest, now, head, preset))
+    polylines(GeneratorInputs::deformed(rest, now, head, body, preset))
+}
+
+/// Where `simulation`'s head and body are now.
+fn bust(simulation: &Simulation) -> (Affine3A, Affine3A) {
+    (simulation.head(), simulation.body())
 }
 
 /// The strands of `simulation` (of `preset`'s hair mesh `rest`) now.
 fn simulated_strands(preset: &Preset, rest: &HairMesh, simulation: &Simulation) -> Vec<Vec<Vec3>> {
-    moved_strands(preset, rest, &simulation.mesh(), simulation.head())
+    moved_strands(preset, rest, &simulation.mesh(), bust(simulation))
 }
 
-/// How many points of `strands` are inside the head (at `head`) or neck.
-fn points_inside(strands: &[Vec<Vec3>], head: Affine3A) -> usize {
-    let to_head = head.inverse();
-    strands
-        .iter()
-        .flatten()
-        .filter(|p| hairmesh::head::is_inside(to_head.transform_point3(**p)))
-        .count()
+/// How many points of `strands` are inside the bust (its head at `head`,
+/// its body at `body`).
+fn points_inside(strands: &[Vec<Vec3>], (head, body): (Affine3A, Affine3A)) -> usize {
+    let (to_head, to_body) = (head.inverse(), body.inverse());
+    let inside = |p: Vec3| {
+        hairmesh::head::bust_distance(to_head.transform_point3(p), to_body.transform_point3(p))
+            < 0.0
+    };
+    strands.iter().flatten().filter(|p| inside(**p)).count()
 }
 
 fn polylines(inputs: GeneratorInputs) -> Vec<Vec<Vec3>> {
@@ -85,7 +91,12 @@ fn at_rest_the_hair_keeps_the_authored_look() {
         );
         // The authored look as the dynamics draw it: kept outside the head
         // (the module docs of `generate`, "Deformed hair").
-        let authored = moved_strands(&preset, &mesh, &mesh, Affine3A::IDENTITY);
+        let authored = moved_strands(
+            &preset,
+            &mesh,
+            &mesh,
+            (Affine3A::IDENTITY, Affine3A::IDENTITY),
+        );
         let off = farthest(&authored, &simulated_strands(&preset, &mesh, &run));
         let size = mesh.bounding_box_diagonal();
         assert!(
@@ -142,7 +153,7 @@ fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
             }
             if frame % 10 == 0 {
                 let now = simulated_strands(&preset, &mesh, sim);
-                inside = inside.max(points_inside(&now, sim.head()));
+                inside = inside.max(points_inside(&now, bust(sim)));
                 for (strand, rest) in now.iter().zip(&rest_strands) {
                     stretch = stretch.max((length(strand) / length(rest) - 1.0).abs());
                 }
@@ -151,7 +162,7 @@ fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
     );
     // The rigidly turned rest pose, drawn as the dynamics draw it (outside
     // the head).
-    let turned = moved_strands(&preset, &mesh, &run.rest_pose(), run.head());
+    let turned = moved_strands(&preset, &mesh, &run.rest_pose(), bust(&run));
     let settled =
         farthest(&turned, &simulated_strands(&preset, &mesh, &run)) / mesh.bounding_box_diagonal();
     let energy = run.report().kinetic_energy / peak;
@@ -163,49 +174,67 @@ fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
     (lag, energy, settled, inside, stretch)
 }
 
-/// Unstyled (straight) hair meets every bound of the turn: the tips lag
-/// by 10 degrees or more, the energy falls under 1% of its peak and the
-/// hair settles within 1% of its size of the turned pose by 4 s, no strand
-/// point goes inside the head and no strand's length changes by 2%.
-/// Styled hair (wavy: curl and clumps) meets them too (styled on the rest
-/// mesh and carried, then each segment at its rest length and outside the
-/// head; plain styling of the moved mesh changed lengths by up to 12% and
-/// put 81 points more than the authored 78 inside the head), settling
-/// within 1.5%.
+/// Unstyled (straight) hair meets the bounds of the turn: the tips lag
+/// by 10 degrees or more, the energy falls under 1% of its peak by 4 s, no
+/// strand point goes inside the bust and no strand's length changes by
+/// 2%. Styled hair (wavy: curl and clumps) meets them too (styled on the
+/// rest mesh and carried, then each segment at its rest length and outside
+/// the bust; plain styling of the moved mesh changed lengths by up to 12%
+/// and put 81 points more than the authored 78 inside the head).
+///
+/// Hair that clears the shoulders (`bangs`, chin length) settles within
+/// 1% of its size of the rigidly turned pose by 4 s (0.02%, measured).
+/// Long hair cannot:
+/// it lies on the shoulders, draped in front of them and behind, and the
+/// head turned 90 degrees on a still body would carry it into them (the
+/// turned rest pose has thousands of points inside the shoulders,
+/// counted here); it settles where the shoulders hold it (straight about
+/// 30% of its size from that pose, measured).
 #[test]
 fn a_turn_makes_the_tips_lag_then_settle_on_the_turned_pose() {
-    let (lag, energy, settled, inside, stretch) = turn("straight");
+    for name in ["straight", "wavy"] {
+        let (lag, energy, settled, inside, stretch) = turn(name);
+        assert!(
+            lag >= 10.0,
+            "{name}: the tips lag the head by {lag} degrees at 0.5 s"
+        );
+        assert!(
+            energy < 0.01,
+            "{name}: kinetic energy at 4 s is {energy} of its peak"
+        );
+        assert_eq!(inside, 0, "{name}: strand points inside the bust");
+        assert!(
+            stretch <= 0.02,
+            "{name}: a strand's length changed by {stretch}"
+        );
+        // Why it does not settle on the turned pose: that pose is inside
+        // the shoulders.
+        let (preset, mesh) = look(name);
+        let (_, head) = HeadMotion::Turn.at(4.0);
+        let turned: Vec<Vec<Vec3>> = strands(&preset, &mesh)
+            .iter()
+            .map(|s| s.iter().map(|p| head.transform_point3(*p)).collect())
+            .collect();
+        let in_shoulders = points_inside(&turned, (head, Affine3A::IDENTITY));
+        println!("{name}: {settled:.3} of its size from the turned pose, which has {in_shoulders} points inside the bust");
+        assert!(
+            in_shoulders > 1000,
+            "{name}: the turned pose has only {in_shoulders} points in the shoulders"
+        );
+    }
+    let (_, energy, settled, inside, stretch) = turn("bangs");
+    assert_eq!(inside, 0, "bangs: strand points inside the bust");
     assert!(
-        lag >= 10.0,
-        "the tips lag the head by {lag} degrees at 0.5 s"
+        stretch <= 0.02,
+        "bangs: a strand's length changed by {stretch}"
     );
     assert!(
         energy < 0.01,
-        "kinetic energy at 4 s is {energy} of its peak"
+        "bangs: kinetic energy at 4 s is {energy} of its peak"
     );
     assert!(
         settled <= 0.01,
-        "{settled} of the size from the turned pose"
-    );
-    assert_eq!(inside, 0, "strand points inside the head");
-    assert!(stretch <= 0.02, "a strand's length changed by {stretch}");
-    let (lag, energy, settled, inside, stretch) = turn("wavy");
-    assert_eq!(inside, 0, "wavy: strand points inside the head");
-    assert!(
-        stretch <= 0.02,
-        "wavy: a strand's length changed by {stretch}"
-    );
-    assert!(
-        lag >= 10.0,
-        "wavy: the tips lag the head by {lag} degrees at 0.5 s"
-    );
-    assert!(
-        energy < 0.01,
-        "wavy: kinetic energy at 4 s is {energy} of its peak"
-    );
-    assert!(
-        settled <= 0.015,
-        "wavy: {settled} of the size from the turned pose"
+        "bangs: {settled} of the size from the turned pose"
     );
 }
 
@@ -218,7 +247,7 @@ fn every_motion_keeps_the_mesh_and_strands_outside_and_unstretched() {
         Simulation::run(&mesh, preset.dynamics, motion, 2.0, FPS, |frame, sim| {
             if frame % 15 == 0 {
                 let now = simulated_strands(&preset, &mesh, sim);
-                strands_inside = strands_inside.max(points_inside(&now, sim.head()));
+                strands_inside = strands_inside.max(points_inside(&now, bust(sim)));
             }
             let r = sim.report();
             worst.deepest_penetration_cm =
@@ -344,7 +373,7 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
     let out = common::hairmesh(&["head", "--out", head.to_str().unwrap()]);
     assert!(out.status.success(), "{}", common::stderr(&out));
     let obj = std::fs::read_to_string(&head).unwrap();
-    assert!(obj.contains("o head") && obj.contains("o shoulders"));
+    assert!(obj.contains("o head") && obj.lines().filter(|l| l.starts_with("f ")).count() > 50_000);
     for (args, expected) in [
         (&["simulate", "--seconds", "-1"][..], "--seconds -1"),
         (&["simulate", "--fps", "0"][..], "--fps 0"),
@@ -386,7 +415,7 @@ fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32, usize) {
             peak = peak.max(sim.report().kinetic_energy);
             if frame % 30 == 0 {
                 let now = simulated_strands(&preset, &mesh, sim);
-                inside = inside.max(points_inside(&now, sim.head()));
+                inside = inside.max(points_inside(&now, bust(sim)));
                 for (strand, rest) in now.iter().zip(&rest_strands) {
                     stretch = stretch.max((length(strand) / length(rest) - 1.0).abs());
                 }

@@ -74,7 +74,7 @@ fn compare_deformed(name: &str) -> Result<(), Failed> {
         |_, _| {},
     );
     let moved = run.mesh();
-    let inputs = GeneratorInputs::deformed(&rest, &moved, run.head(), &preset);
+    let inputs = GeneratorInputs::deformed(&rest, &moved, run.head(), run.body(), &preset);
     // The comparison covers points kept out of the head too.
     let free = GeneratorInputs {
         collider: None,
@@ -84,10 +84,22 @@ fn compare_deformed(name: &str) -> Result<(), Failed> {
         .filter(|(kept, free)| kept.position != free.position)
         .count();
     if kept_out == 0 {
-        return Err(format!("{name}: no strand point was kept out of the head").into());
+        return Err(format!("{name}: no strand point was kept out of the bust").into());
     }
-    println!("{name}: {kept_out} strand points kept out of the head");
-    compare_inputs(&inputs, &moved)
+    println!("{name}: {kept_out} strand points kept out of the bust");
+    // Long hair lies on the shoulders and its strands, between columns
+    // kept outside, pass up to 2 cm into them: pushing those out through
+    // the curved blends of neck, shoulders and arms is ill-conditioned (a
+    // 1e-5 cm nudge of the mesh moves the CPU's own wavy strands up to
+    // 3.2e-3 cm, 5.8e-5 of the diagonal, and curly's 2.6e-4 cm, measured;
+    // the twins differ by 3.9e-3 and 2.4e-4), so the twins are held to 5e-4
+    // of the diagonal here, not 1e-4.
+    let cpu = generate(&inputs);
+    let ctx = gpu();
+    let gpu_vertices = GpuGenerator::new(ctx)
+        .generate(ctx, &inputs)?
+        .read_back(ctx)?;
+    compare_vertices_within(&cpu, &gpu_vertices, moved.bounding_box_diagonal(), 5e-4)
 }
 
 fn compare_inputs(
@@ -114,10 +126,21 @@ fn compare_vertices(
     gpu: &[StrandVertex],
     diagonal: f32,
 ) -> Result<(), Failed> {
+    compare_vertices_within(cpu, gpu, diagonal, 1e-4)
+}
+
+/// [`compare_vertices`] with the position tolerance a `share` of the
+/// `diagonal`.
+fn compare_vertices_within(
+    cpu: &[StrandVertex],
+    gpu: &[StrandVertex],
+    diagonal: f32,
+    share: f32,
+) -> Result<(), Failed> {
     if cpu.len() != gpu.len() {
         return Err(format!("{} CPU vertices vs {} GPU vertices", cpu.len(), gpu.len()).into());
     }
-    let tolerance = 1e-4 * diagonal;
+    let tolerance = share * diagonal;
     let mut worst = (0.0f32, 0usize);
     for (i, (c, g)) in cpu.iter().zip(gpu).enumerate() {
         let d = Vec3::from(c.position).distance(Vec3::from(g.position));

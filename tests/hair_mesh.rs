@@ -402,13 +402,17 @@ fn no_unstyled_hair_is_inside_the_head() {
         let mut preset = common::small("straight", 4000);
         preset.hair_mesh = name.to_string();
         let (_, vertices) = common::strands_of(&preset);
-        let worst = vertices
+        let (worst, at) = vertices
             .iter()
-            .map(|v| head::outside_distance(Vec3::from(v.position)))
-            .fold(f32::INFINITY, f32::min);
+            .map(|v| Vec3::from(v.position))
+            .map(|p| (head::outside_distance(p), p))
+            .fold(
+                (f32::INFINITY, Vec3::ZERO),
+                |a, b| if b.0 < a.0 { b } else { a },
+            );
         assert!(
             worst > 0.0,
-            "{name}: a strand point is {worst} cm inside the head"
+            "{name}: a strand point is {worst} cm inside the bust, at {at}"
         );
     }
 }
@@ -416,15 +420,26 @@ fn no_unstyled_hair_is_inside_the_head() {
 #[test]
 fn the_head_is_head_sized_and_closed_over_the_scalp() {
     let mesh = head::head_mesh();
-    let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for p in &mesh.positions {
-        min = min.min(*p);
-        max = max.max(*p);
-    }
+    let extent = |keep: &dyn Fn(&Vec3) -> bool| {
+        let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for p in mesh.positions.iter().filter(|p| keep(p)) {
+            min = min.min(*p);
+            max = max.max(*p);
+        }
+        (min, max)
+    };
+    // The head above the jaw (the ears included), then the whole bust.
+    let (min, max) = extent(&|p| p.y > -6.0);
     let size = max - min;
-    assert!((13.0..19.0).contains(&size.x), "width {}", size.x);
-    assert!((18.0..26.0).contains(&(max.z - min.z)), "depth {}", size.z);
-    assert!(min.y < -20.0, "has a neck");
+    assert!((13.0..19.0).contains(&size.x), "head width {}", size.x);
+    assert!((18.0..26.0).contains(&size.z), "head depth {}", size.z);
+    let (min, max) = extent(&|_| true);
+    assert!(
+        (34.0..46.0).contains(&(max.x - min.x)),
+        "shoulders {} across",
+        max.x - min.x
+    );
+    assert!(min.y < -35.0, "a bust down to the chest: {}", min.y);
     // A face: the nose sticks out beyond the skull's front.
     assert!(
         head::head_radius(Vec3::new(0.0, -0.16, 1.0).normalize())

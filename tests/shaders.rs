@@ -289,7 +289,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             shading_model,
             rest_mesh_base,
             world_to_head,
-            head_to_world,
+            world_to_body,
         }),
     );
     check(
@@ -447,10 +447,13 @@ fn head_vertex_matches_its_vertex_attributes() {
     assert_eq!(offset_of!(HeadVertex, normal), 12);
     assert_eq!(offset_of!(HeadVertex, scalp), 24);
     assert_eq!(offset_of!(HeadVertex, tie), 40);
-    assert_eq!(size_of::<HeadVertex>(), 44);
+    assert_eq!(offset_of!(HeadVertex, head_share), 44);
+    assert_eq!(size_of::<HeadVertex>(), 48);
     assert_eq!(offset_of!(HeadInstance, model), 0);
     assert_eq!(offset_of!(HeadInstance, hair), 64);
-    assert_eq!(size_of::<HeadInstance>(), 80);
+    assert_eq!(offset_of!(HeadInstance, head_turn), 80);
+    assert_eq!(offset_of!(HeadInstance, head_shift), 112);
+    assert_eq!(size_of::<HeadInstance>(), 128);
     let module = parse("head.wgsl");
     let vs = module
         .entry_points

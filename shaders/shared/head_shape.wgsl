@@ -1,14 +1,82 @@
-// The built-in head and neck (src/head.rs, the same numbers): its radius
-// per direction, the neck's cylinder, the signed outside distance, and
-// `pushed_outside` (what the strand generator keeps strand points with).
-// Imported by the simulation's collisions and the strand generator.
+// The built-in bust (src/head.rs, the same numbers): the head's radius
+// per direction, the neck's round cone, the torso, their smooth blends,
+// the signed outside distances, and `pushed_outside` (what the strand
+// generator keeps strand points out of the head and neck with). Imported by
+// the simulation's collisions and the strand generator.
 
 #import shared/math.wgsl
 
-// src/head.rs: the neck.
+// src/head.rs: the neck and the jaw's fillet.
 const NECK_TOP: vec3<f32> = vec3<f32>(0.0, -4.0, -1.6);
-const NECK_BOTTOM: vec3<f32> = vec3<f32>(0.0, -27.0, -2.8);
-const NECK_RADIUS: f32 = 5.4;
+const NECK_TOP_RADIUS: f32 = 5.1;
+const NECK_BOTTOM: vec3<f32> = vec3<f32>(0.0, -23.0, -3.6);
+const NECK_BOTTOM_RADIUS: f32 = 5.8;
+const JAW_BLEND: f32 = 1.4;
+
+// src/head.rs: the torso (body frame) and its blends.
+const SHOULDER_LINE_Z: f32 = -3.5;
+const SHOULDERS_MIDDLE: vec3<f32> = vec3<f32>(0.0, -20.5, SHOULDER_LINE_Z);
+const SHOULDER_TIP: vec3<f32> = vec3<f32>(15.0, -25.5, SHOULDER_LINE_Z);
+const SHOULDER_RADIUS: f32 = 4.6;
+const ARM_END: vec3<f32> = vec3<f32>(17.0, -44.0, -3.9);
+const ARM_END_RADIUS: f32 = 4.0;
+const ARM_BLEND: f32 = 2.0;
+const CHEST_CENTRE: vec3<f32> = vec3<f32>(0.0, -41.0, -3.4);
+const CHEST_RADII: vec3<f32> = vec3<f32>(14.5, 17.5, 9.6);
+const CHEST_BLEND: f32 = 5.0;
+const BUST_BOTTOM_Y: f32 = -42.0;
+const TRAPEZIUS_BLEND: f32 = 6.0;
+
+// src/head.rs: `smooth_min` (its value).
+fn smooth_min(a: f32, b: f32, k: f32) -> f32 {
+    let h = clamp(0.5 + 0.5 * (b - a) / k, 0.0, 1.0);
+    return b + (a - b) * h - k * h * (1.0 - h);
+}
+
+// src/head.rs: `round_cone_distance`.
+fn round_cone_distance(p: vec3<f32>, a: vec3<f32>, b: vec3<f32>, ra: f32, rb: f32) -> f32 {
+    let ba = b - a;
+    let l2 = dot(ba, ba);
+    let rr = ra - rb;
+    let a2 = l2 - rr * rr;
+    let pa = p - a;
+    let y = dot(pa, ba);
+    let z = y - l2;
+    let q = pa * l2 - ba * y;
+    let x2 = dot(q, q);
+    let y2 = y * y * l2;
+    let z2 = z * z * l2;
+    let k = sign(rr) * rr * rr * x2;
+    if (sign(z) * a2 * z2 > k) {
+        return sqrt(x2 + z2) / l2 - rb;
+    }
+    if (sign(y) * a2 * y2 < k) {
+        return sqrt(x2 + y2) / l2 - ra;
+    }
+    return (sqrt(x2 * a2 / l2) + y * rr) / l2 - ra;
+}
+
+// src/head.rs: `ellipsoid_distance`.
+fn ellipsoid_distance(p: vec3<f32>, radii: vec3<f32>) -> f32 {
+    let k0 = length(p / radii);
+    let k1 = length(p / (radii * radii));
+    if (k1 > 0.0) {
+        return k0 * (k0 - 1.0) / k1;
+    }
+    return -min(radii.x, min(radii.y, radii.z));
+}
+
+// src/head.rs: `torso_distance` (body frame).
+fn torso_distance(p: vec3<f32>) -> f32 {
+    let side = vec3<f32>(abs(p.x), p.y, p.z);
+    let axis = SHOULDER_TIP - SHOULDERS_MIDDLE;
+    let t = clamp(dot(side - SHOULDERS_MIDDLE, axis) / dot(axis, axis), 0.0, 1.0);
+    let shoulder = distance(side, SHOULDERS_MIDDLE + axis * t) - SHOULDER_RADIUS;
+    let arm = round_cone_distance(side, SHOULDER_TIP, ARM_END, SHOULDER_RADIUS, ARM_END_RADIUS);
+    let shoulders = smooth_min(shoulder, arm, ARM_BLEND);
+    let chest = ellipsoid_distance(p - CHEST_CENTRE, CHEST_RADII);
+    return max(smooth_min(shoulders, chest, CHEST_BLEND), BUST_BOTTOM_Y - p.y);
+}
 
 // ---- The built-in head (src/head.rs, the same numbers) ----
 
@@ -74,22 +142,21 @@ fn head_radius(d: vec3<f32>) -> f32 {
     return skull_radius(d) + face_relief(d) + ear(d, 1.0) + ear(d, -1.0);
 }
 
-fn neck_outside_distance(p: vec3<f32>) -> f32 {
-    let axis = NECK_BOTTOM - NECK_TOP;
-    let t = clamp(dot(p - NECK_TOP, axis) / dot(axis, axis), 0.0, 1.0);
-    let radial = length(p - (NECK_TOP + axis * t)) - NECK_RADIUS;
-    let along = dot(p - NECK_TOP, axis) / length(axis);
-    if (along < 0.0 || along > length(axis)) {
-        return max(radial, 0.01);
-    }
-    return radial;
+fn neck_distance(p: vec3<f32>) -> f32 {
+    return round_cone_distance(p, NECK_TOP, NECK_BOTTOM, NECK_TOP_RADIUS, NECK_BOTTOM_RADIUS);
 }
 
-fn outside_distance(p: vec3<f32>) -> f32 {
-    return min(head_outside_distance(p), neck_outside_distance(p));
+// src/head.rs: `head_and_neck_distance` (head frame).
+fn head_and_neck_distance(p: vec3<f32>) -> f32 {
+    return smooth_min(head_outside_distance(p), neck_distance(p), JAW_BLEND);
 }
 
-// The head's part of outside_distance: radial, without the neck.
+// src/head.rs: `bust_distance`: a point in the head's frame and the body's.
+fn bust_distance(in_head: vec3<f32>, in_body: vec3<f32>) -> f32 {
+    return smooth_min(head_and_neck_distance(in_head), torso_distance(in_body), TRAPEZIUS_BLEND);
+}
+
+// The head's part of head_and_neck_distance: radial, without the neck.
 fn head_outside_distance(p: vec3<f32>) -> f32 {
     let len = length(p);
     if (len > 0.0) {
@@ -98,52 +165,8 @@ fn head_outside_distance(p: vec3<f32>) -> f32 {
     return -head_radius(vec3<f32>(0.0, 1.0, 0.0));
 }
 
-// The way out of the neck at `p`: away from its axis.
-fn neck_normal(p: vec3<f32>) -> vec3<f32> {
-    let axis = NECK_BOTTOM - NECK_TOP;
-    let t = clamp(dot(p - NECK_TOP, axis) / dot(axis, axis), 0.0, 1.0);
-    return normalize_or(p - (NECK_TOP + axis * t), vec3<f32>(1.0, 0.0, 0.0));
-}
-
 // src/head.rs: MAX_HEAD_RADIUS.
 const MAX_HEAD_RADIUS: f32 = 12.5;
 
 // src/head.rs: PUSH_STEPS.
 const PUSH_STEPS: u32 = 6u;
-
-// src/head.rs: `p` (head frame) moved to lie about `clearance` outside the
-// head and neck (at least 0.9 of it), or `p` itself when it already does:
-// Newton steps out of the deeper of head and neck, taken anew each step.
-// The CPU's cheap bound is a shortcut with the same answer; past
-// MAX_HEAD_RADIUS only the neck needs asking.
-fn pushed_outside(p: vec3<f32>, clearance: f32) -> vec3<f32> {
-    if (length(p) >= MAX_HEAD_RADIUS + clearance && neck_outside_distance(p) >= clearance) {
-        return p;
-    }
-    var d = outside_distance(p);
-    if (d >= clearance) {
-        return p;
-    }
-    let e = 0.01;
-    var out = p;
-    for (var i = 0u; i < PUSH_STEPS; i++) {
-        // Out of whichever is deeper (src/head.rs).
-        var normal: vec3<f32>;
-        if (neck_outside_distance(out) < head_outside_distance(out)) {
-            normal = neck_normal(out);
-        } else {
-            let gradient = vec3<f32>(
-                head_outside_distance(out + vec3<f32>(e, 0.0, 0.0)) - head_outside_distance(out - vec3<f32>(e, 0.0, 0.0)),
-                head_outside_distance(out + vec3<f32>(0.0, e, 0.0)) - head_outside_distance(out - vec3<f32>(0.0, e, 0.0)),
-                head_outside_distance(out + vec3<f32>(0.0, 0.0, e)) - head_outside_distance(out - vec3<f32>(0.0, 0.0, e)),
-            );
-            normal = normalize_or(gradient, vec3<f32>(0.0, 1.0, 0.0));
-        }
-        out += normal * (clearance - d);
-        d = outside_distance(out);
-        if (d >= 0.9 * clearance) {
-            break;
-        }
-    }
-    return out;
-}

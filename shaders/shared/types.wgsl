@@ -67,7 +67,7 @@ struct Character {
     // With rest_mesh_base: the head its strands are kept outside of, as the
     // rows of the affine transforms from world to head and back.
     world_to_head: array<vec4<f32>, 3>,
-    head_to_world: array<vec4<f32>, 3>,
+    world_to_body: array<vec4<f32>, 3>,
 }
 
 // Keep in sync with `DrawnBundle` in src/layout.rs: one bundle of a frame.

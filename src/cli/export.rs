@@ -30,15 +30,20 @@ pub struct ExportArgs {
     motion: Option<crate::dynamics::HeadMotion>,
 }
 
-/// The hair mesh at `time` of `motion` simulated from rest, world space.
+/// The hair mesh at `time` of `motion` simulated from rest, world space,
+/// with the head's and the body's transforms then.
 pub fn simulated_mesh(
     mesh: &crate::hairmesh::HairMesh,
     preset: &crate::preset::Preset,
     time: Option<f32>,
     motion: Option<crate::dynamics::HeadMotion>,
-) -> Result<(crate::hairmesh::HairMesh, glam::Affine3A), CliError> {
+) -> Result<(crate::hairmesh::HairMesh, glam::Affine3A, glam::Affine3A), CliError> {
     match (time, motion) {
-        (None, None) => Ok((mesh.clone(), glam::Affine3A::IDENTITY)),
+        (None, None) => Ok((
+            mesh.clone(),
+            glam::Affine3A::IDENTITY,
+            glam::Affine3A::IDENTITY,
+        )),
         (Some(time), Some(motion)) => {
             super::simulate::check_moment(time)?;
             let run = crate::dynamics::Simulation::run(
@@ -49,7 +54,7 @@ pub fn simulated_mesh(
                 60.0,
                 |_, _| {},
             );
-            Ok((run.mesh(), run.head()))
+            Ok((run.mesh(), run.head(), run.body()))
         }
         _ => Err(CliError::Usage(
             "--time and --motion go together: the moment of a motion".into(),
@@ -73,9 +78,9 @@ pub fn run(args: ExportArgs) -> Result<String, CliError> {
         &look.input_files(&preset),
     )?;
     let rest = formats::preset_hair_mesh(&preset)?;
-    let (mesh, head) = simulated_mesh(&rest, &preset, time, motion)?;
+    let (mesh, head, body) = simulated_mesh(&rest, &preset, time, motion)?;
     let inputs = if time.is_some() {
-        GeneratorInputs::deformed(&rest, &mesh, head, &preset)
+        GeneratorInputs::deformed(&rest, &mesh, head, body, &preset)
     } else {
         GeneratorInputs::new(&mesh, &preset)
     };

@@ -80,8 +80,8 @@ enum Command {
     /// walk, wind) and report each frame: kinetic energy, the deepest point
     /// inside the head, the largest column stretch, inverted prisms.
     Simulate(simulate::SimulateArgs),
-    /// Write the built-in head and neck and the shoulders (the colliders
-    /// of the dynamics) as OBJ.
+    /// Write the built-in bust (head, neck and shoulders: what is drawn and
+    /// what the dynamics collide with) as OBJ.
     Head(simulate::HeadArgs),
     /// Time generation and drawing of 1, 10 and 100 characters, with and
     /// without LOD, on the fly and from stored (explicit) strands.

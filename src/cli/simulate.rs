@@ -1,6 +1,6 @@
 //! `hairmesh simulate`: the look's hair mesh stepped through a scripted
 //! motion (`crate::dynamics`), a report a frame; `hairmesh head`: the
-//! built-in head and shoulders as OBJ, so that others can check collisions.
+//! built-in bust as OBJ, so that others can check collisions.
 
 use super::args::{parse_size, LookArgs};
 use super::error::CliError;
@@ -284,7 +284,13 @@ fn write_strands(
     rest: &crate::hairmesh::HairMesh,
     simulation: &crate::dynamics::Simulation,
 ) -> Result<(), CliError> {
-    let inputs = GeneratorInputs::deformed(rest, &simulation.mesh(), simulation.head(), preset);
+    let inputs = GeneratorInputs::deformed(
+        rest,
+        &simulation.mesh(),
+        simulation.head(),
+        simulation.body(),
+        preset,
+    );
     let vertices = generate(&inputs);
     let strands = StrandExport::new(preset, &inputs, &vertices);
     crate::files::write_atomically(path, |writer| formats::cyhair::write_hair(writer, &strands))?;
@@ -293,7 +299,7 @@ fn write_strands(
 
 #[derive(Args)]
 pub struct HeadArgs {
-    /// Output file (.obj): the head and neck, and the shoulders' capsule.
+    /// Output file (.obj): the bust, head, neck and shoulders.
     #[arg(long)]
     out: PathBuf,
 }
@@ -303,6 +309,6 @@ pub fn head(args: HeadArgs) -> Result<String, CliError> {
     crate::files::check_output("--out", &args.out, &["obj"], &[])?;
     let text = crate::dynamics::colliders_obj();
     super::output::write_bytes(&args.out, text.as_bytes())?;
-    eprintln!("wrote the head and shoulders to {}", args.out.display());
+    eprintln!("wrote the bust to {}", args.out.display());
     Ok(String::new())
 }

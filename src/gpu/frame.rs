@@ -59,7 +59,8 @@ pub struct SceneFrame {
     pose: (f32, Motion),
     /// The heads of the poses given from outside, which replace the
     /// scripted motion until [`SceneFrame::clear_poses`].
-    given_heads: Option<Vec<glam::Affine3A>>,
+    /// The heads' and bodies' world transforms the dynamics gave.
+    given_heads: Option<Vec<(glam::Affine3A, glam::Affine3A)>>,
     extents: Vec<Vec<BundleExtent>>,
     scalp_channels: Vec<u32>,
     pub stats: FrameStats,
@@ -130,13 +131,16 @@ impl SceneFrame {
         for (i, pose) in poses.iter().enumerate().take(self.scene.characters.len()) {
             self.data
                 .write_pose(ctx, i, &HairMeshArrays::new(&pose.mesh).vertices);
-            self.data.write_head(ctx, i, pose.head);
+            self.data.write_head(ctx, i, pose.head, pose.body);
             self.extents[i] = bundle_extents(&pose.mesh);
         }
         let heads = (0..self.scene.characters.len())
             .map(|i| match poses.get(i) {
-                Some(pose) => pose.head,
-                None => self.scene.head_transform(i, 0.0, Motion::STILL),
+                Some(pose) => (pose.head, pose.body),
+                None => (
+                    self.scene.head_transform(i, 0.0, Motion::STILL),
+                    self.scene.body_transform(i),
+                ),
             })
             .collect();
         self.given_heads = Some(heads);
@@ -192,12 +196,14 @@ impl SceneFrame {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let head = match &self.given_heads {
+                let (head, body) = match &self.given_heads {
                     Some(heads) => heads[i],
-                    None => self.scene.head_transform(i, options.time, motion),
+                    None => (
+                        self.scene.head_transform(i, options.time, motion),
+                        self.scene.body_transform(i),
+                    ),
                 };
-                let model = glam::Mat4::from(head);
-                HeadInstance::new(model, &c.preset.shading, self.scalp_channels[i])
+                HeadInstance::new(body, head, &c.preset.shading, self.scalp_channels[i])
             })
             .collect();
         renderer.set_heads(ctx, &heads);

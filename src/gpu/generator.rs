@@ -324,7 +324,7 @@ impl CharacterGpu {
             rest_mesh_base: crate::layout::NO_REST_MESH,
             _pad1: [0; 2],
             world_to_head: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
-            head_to_world: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
+            world_to_body: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
         }
     }
 }
@@ -350,7 +350,7 @@ fn append_rest_poses(
         }
         if let Some(collider) = c.inputs.collider {
             character.world_to_head = crate::layout::affine_rows(collider.to_head);
-            character.head_to_world = crate::layout::affine_rows(collider.head);
+            character.world_to_body = crate::layout::affine_rows(collider.to_body);
         }
     }
     rest_bases
@@ -504,11 +504,17 @@ impl SceneData {
 
     /// Where character `character`'s head is now (its world transform):
     /// what its carried strands are kept outside of.
-    pub fn write_head(&self, ctx: &GpuContext, character: usize, head: glam::Affine3A) {
-        let collider = crate::generate::HeadCollider::new(head);
+    pub fn write_head(
+        &self,
+        ctx: &GpuContext,
+        character: usize,
+        head: glam::Affine3A,
+        body: glam::Affine3A,
+    ) {
+        let collider = crate::generate::HeadCollider::new(head, body);
         let rows = [
             crate::layout::affine_rows(collider.to_head),
-            crate::layout::affine_rows(collider.head),
+            crate::layout::affine_rows(collider.to_body),
         ];
         let field = std::mem::offset_of!(CharacterGpu, world_to_head);
         let offset = (character * std::mem::size_of::<CharacterGpu>() + field) as u64;

@@ -11,7 +11,7 @@ use super::{GpuContext, GpuError, GpuGenerator, GpuStrands, RenderSettings, Rend
 use crate::camera::OrbitCamera;
 use crate::formats::groom::{DrawableGroom, Groom};
 use crate::preset::Shading;
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 
 /// A groom on the GPU, with or without the built-in head.
 pub struct GroomFrame {
@@ -89,7 +89,7 @@ impl GroomFrame {
             .collect();
         renderer.set_scalp_roots(ctx, &roots);
         let heads: Vec<HeadInstance> = if head {
-            vec![HeadInstance::new(Mat4::IDENTITY, shading, 0)]
+            vec![HeadInstance::at_rest(glam::Affine3A::IDENTITY, shading, 0)]
         } else {
             Vec::new()
         };
@@ -108,7 +108,10 @@ impl GroomFrame {
     pub fn set_shading(&self, ctx: &GpuContext, renderer: &mut Renderer, shading: &Shading) {
         self.data.write_shading(ctx, 0, shading, self.width);
         if self.head {
-            renderer.set_heads(ctx, &[HeadInstance::new(Mat4::IDENTITY, shading, 0)]);
+            renderer.set_heads(
+                ctx,
+                &[HeadInstance::at_rest(glam::Affine3A::IDENTITY, shading, 0)],
+            );
         }
     }
 

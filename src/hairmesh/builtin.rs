@@ -15,7 +15,7 @@ use super::evaluate::{
     catmull_rom_span, column_span, evaluate_point, face_corner_weights, HairMeshArrays,
 };
 use super::{HairMesh, Layer, Tie, NO_CORNER};
-use crate::head::{head_radius, outside_distance};
+use crate::head::{head_and_neck_distance, head_radius, outside_distance};
 use glam::{Vec2, Vec3};
 
 /// The names of the built-in hair meshes, in the order `hairmesh` lists them.
@@ -55,7 +55,11 @@ pub fn builtin(name: &str) -> Option<HairMesh> {
 
 fn build_builtin(name: &str) -> Option<HairMesh> {
     let mesh = match name {
-        "long" => build(name, ScalpGrid::parted(4, 9), long_layers),
+        "long" => build(
+            name,
+            ScalpGrid::parted(4, 9).parted_across(3, 6, LONG_SHOULDER_PART),
+            long_layers,
+        ),
         "bob" => build(name, ScalpGrid::parted(4, 9), bob_layers),
         "bangs" => build(
             name,
@@ -148,6 +152,17 @@ impl ScalpGrid {
         }
     }
 
+    /// This grid with a parting across the head too, at sagittal angle
+    /// `at`: `front_rows` rows before it, `back_rows` after.
+    fn parted_across(self, front_rows: usize, back_rows: usize, at: f32) -> Self {
+        let across = ScalpGrid::cross_parted(2, front_rows, back_rows, at);
+        ScalpGrid {
+            betas: across.betas,
+            cross_part: across.cross_part,
+            ..self
+        }
+    }
+
     fn columns(&self) -> usize {
         self.alphas.len()
     }
@@ -214,13 +229,71 @@ fn long_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
     let target = azimuth_elevation(combed_azimuth(root, uv, 75.0), -6.0 - 6.0 * layer);
     let fall_start = shell(target, 2.2 + 1.4 * layer);
     let outward = Vec3::new(fall_start.x, 0.0, fall_start.z).normalize_or_zero();
-    vec![
+    let mut layers = vec![
         shell(root, ROOT_LIFT),
         shell(nlerp(root, target, 0.35), 1.1),
         shell(nlerp(root, target, 0.7), 1.9),
         fall_start,
-        fall_start + Vec3::new(0.0, -26.0, 0.0) + outward * 1.5,
-    ]
+    ];
+    let fall_end = fall_start + Vec3::new(0.0, -26.0, 0.0) + outward * 1.5;
+    let in_front = uv.y < (LONG_SHOULDER_PART - HAIRLINE) / (NAPE - HAIRLINE);
+    let off_shoulder = if in_front { Vec3::Z } else { -Vec3::Z };
+    layers.extend(draped_fall(
+        fall_start,
+        fall_end,
+        3,
+        1.6 + 1.4 * layer,
+        off_shoulder,
+    ));
+    layers
+}
+
+/// Where the `long` look's hair divides over the shoulders (the sagittal
+/// angle of its parting across the head, degrees): what grows in front of
+/// it falls in front of the shoulders, the rest behind. Its falls come down
+/// on either side of the shoulders' ridge ([`SHOULDER_LINE_Z`]), and no
+/// bundle spans the two (one would pass through the shoulder).
+const LONG_SHOULDER_PART: f32 = 90.0;
+
+/// Hair falling from `top` to `bottom` (straight down, or nearly), draped
+/// over the shoulders: where the fall would come within `clearance` of
+/// the bust it is moved along `off_shoulder` (forward or back: hair slides
+/// off a shoulder to the front or the back) and keeps that offset below,
+/// as hair that has slid off a shoulder hangs from where it left it.
+/// `count` points after `top`, evenly spaced down the fall.
+fn draped_fall(
+    top: Vec3,
+    bottom: Vec3,
+    count: usize,
+    clearance: f32,
+    off_shoulder: Vec3,
+) -> Vec<Vec3> {
+    const STEPS_PER_POINT: usize = 16;
+    let mut shift = Vec3::ZERO;
+    let mut points = Vec::with_capacity(count);
+    for step in 1..=count * STEPS_PER_POINT {
+        let mut p = top.lerp(bottom, step as f32 / (count * STEPS_PER_POINT) as f32) + shift;
+        // Half a centimetre at most a move: the torso's distance is not
+        // linear over more (the shoulder is round).
+        for _ in 0..64 {
+            let d = outside_distance(p);
+            if d >= clearance {
+                break;
+            }
+            // How fast the distance grows that way, a third or more.
+            let e = 0.01;
+            let rate = ((outside_distance(p + off_shoulder * e)
+                - outside_distance(p - off_shoulder * e))
+                / (2.0 * e))
+                .max(0.35);
+            p += off_shoulder * ((clearance - d) / rate).min(0.5);
+        }
+        shift = p - top.lerp(bottom, step as f32 / (count * STEPS_PER_POINT) as f32);
+        if step % STEPS_PER_POINT == 0 {
+            points.push(p);
+        }
+    }
+    points
 }
 
 fn bob_layers(root: Vec3, uv: Vec2) -> Vec<Vec3> {
@@ -480,7 +553,7 @@ fn fit_bundles_outside_head(mesh: &mut HairMesh) {
                     for k in 0..=w_samples {
                         let w = k as f32 / w_samples as f32;
                         let point = evaluate_point(&arrays, face, weights, w);
-                        let deficit = CLEARANCE * 0.5 - outside_distance(point.position);
+                        let deficit = CLEARANCE * 0.5 - head_and_neck_distance(point.position);
                         if deficit <= 0.0 {
                             continue;
                         }
@@ -568,7 +641,7 @@ fn fit_outside_head_with(points: &mut [Vec3], w_of: &dyn Fn(&[Vec3]) -> Vec<f32>
                 (points[k as usize], w[k as usize])
             });
             let (p, _) = catmull_rom_span(&curve, at);
-            let deficit = CLEARANCE - outside_distance(p);
+            let deficit = CLEARANCE - head_and_neck_distance(p);
             if deficit > 0.0 && worst.is_none_or(|(_, d)| deficit > d) {
                 worst = Some((span, deficit));
             }

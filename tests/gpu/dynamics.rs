@@ -11,7 +11,8 @@ use libtest_mimic::Failed;
 const STEPS: u32 = 30;
 
 /// Four looks, each in its own motion (a turn, the wind's gust with
-/// turbulence, a walk, the ponytail held by its tie in the wind), stepped
+/// turbulence over long hair on the shoulders, a walk, the ponytail held
+/// by its tie in the wind), stepped
 /// on the CPU and on the GPU: every particle stays within
 /// [`TOLERANCE_CM`] of its twin, and on average within a tenth of that. The two are not bit for bit (WGSL's transcendental
 /// functions are not Rust's, and a driver may fuse multiply-adds), and the
@@ -19,9 +20,14 @@ const STEPS: u32 = 30;
 pub fn gpu_simulation_is_the_cpu_twin() -> Result<(), Failed> {
     let ctx = super::gpu();
     let cases = [
-        ("straight", HeadMotion::Turn),
+        // Not long hair in the turn or the walk: dragged over the
+        // shoulders it is chaotic (a 1e-5 cm nudge of the head moves the
+        // CPU's own particles of `straight` up to 5.6e-2 cm in these 30
+        // steps of the turn, 4.3e-2 of the walk, measured; `coily`'s turn
+        // 7.6e-4).
+        ("coily", HeadMotion::Turn),
         ("wavy", HeadMotion::Wind),
-        ("coily", HeadMotion::Walk),
+        ("bangs", HeadMotion::Walk),
         // Held by its tie: inverse masses of 0 past the roots. In the wind:
         // its tail's swing in a turn, against the neck, is chaotic (a
         // 1e-5 cm nudge of the head moves the CPU's own particles 2.2e-2

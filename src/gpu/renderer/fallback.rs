@@ -43,7 +43,7 @@ use crate::gpu::GpuContext;
 use crate::layout::{FallbackPoint, FallbackStrands, FrameUniforms, HeadInstance, StrandVertex};
 use crate::preset::{Shading, ShadingModel};
 use crate::scene::{Motion, Scene};
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 /// Most strands the fallback generates for a frame, over all characters.
@@ -172,9 +172,8 @@ impl FallbackRenderer {
             self.stats.strands += preset.strands.count;
             self.stats.strands_per_character =
                 self.stats.strands_per_character.max(preset.strands.count);
-            let model = Mat4::from(scene.head_transform(i, 0.0, Motion::STILL));
-            heads.push(HeadInstance::new(
-                model,
+            heads.push(HeadInstance::at_rest(
+                scene.head_transform(i, 0.0, Motion::STILL),
                 &character.preset.shading,
                 channels[i],
             ));
@@ -208,7 +207,7 @@ impl FallbackRenderer {
         self.add_hair(ctx, &groom.vertices, shading, width);
         self.head.set_scalp_roots(ctx, &[roots.to_vec()], &[]);
         let heads = if head {
-            vec![HeadInstance::new(Mat4::IDENTITY, shading, 0)]
+            vec![HeadInstance::at_rest(glam::Affine3A::IDENTITY, shading, 0)]
         } else {
             Vec::new()
         };

@@ -9,19 +9,35 @@ use super::pipeline::{self, build_pipeline, pipeline_layout, target, Phase, Pipe
 use crate::gpu::bindings::render as slots;
 use crate::gpu::GpuContext;
 use crate::hairmesh::HairMesh;
-use crate::head::{head_mesh, tie_mesh, TriangleMesh};
+use crate::head::{head_mesh, tie_mesh, TriangleMesh, NECK_PIVOT};
 use crate::layout::{HeadInstance, HeadVertex};
 use crate::preset::Shading;
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Affine3A, Mat4, Vec2, Vec3, Vec4};
 use std::sync::atomic::{AtomicU32, Ordering};
 use wgpu::util::DeviceExt;
 
 impl HeadInstance {
-    pub fn new(model: Mat4, shading: &Shading, scalp_channel: u32) -> Self {
+    /// A bust whose body is at `body` and head at `head` (world
+    /// transforms; the same at rest), with `shading`'s hair colour on the
+    /// scalp of channel `scalp_channel`.
+    pub fn new(body: Affine3A, head: Affine3A, shading: &Shading, scalp_channel: u32) -> Self {
+        // The head's motion on the body, about the top of the neck.
+        let on_body = body.inverse() * head;
+        let (_, turn, _) = on_body.to_scale_rotation_translation();
+        let turn = if turn.w < 0.0 { -turn } else { turn };
+        let shift = on_body.transform_point3(NECK_PIVOT) - NECK_PIVOT;
         HeadInstance {
-            model,
+            model: Mat4::from(body),
             hair: shading.albedo().extend(scalp_channel as f32),
+            head_turn: Vec4::from(turn),
+            head_pivot: NECK_PIVOT.extend(0.0),
+            head_shift: shift.extend(0.0),
         }
+    }
+
+    /// A bust at rest at `model`.
+    pub fn at_rest(model: Affine3A, shading: &Shading, scalp_channel: u32) -> Self {
+        HeadInstance::new(model, model, shading, scalp_channel)
     }
 }
 
@@ -75,8 +91,8 @@ impl HeadDraw {
             index_count: mesh.indices.len() as u32,
             instances: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("head instances"),
-                contents: bytemuck::bytes_of(&HeadInstance::new(
-                    Mat4::IDENTITY,
+                contents: bytemuck::bytes_of(&HeadInstance::at_rest(
+                    Affine3A::IDENTITY,
                     &Shading::default(),
                     0,
                 )),
@@ -120,6 +136,7 @@ impl HeadDraw {
                         normal: n.to_array(),
                         scalp,
                         tie: 1.0,
+                        head_share: 1.0,
                     }
                 }));
             }
@@ -220,12 +237,12 @@ impl HeadPipelines {
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<HeadVertex>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 8 => Float32],
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 8 => Float32, 9 => Float32],
             }),
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<HeadInstance>() as u64,
                 step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4],
+                attributes: &wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 10 => Float32x4, 11 => Float32x4, 12 => Float32x4],
             }),
         ];
         let colour = [target(color_format, None)];
@@ -302,8 +319,9 @@ pub fn head_vertices_over_roots(head: &TriangleMesh, roots: &[Vec<Vec3>]) -> Vec
     head.positions
         .iter()
         .zip(&head.normals)
+        .zip(&head.head_shares)
         .enumerate()
-        .map(|(i, (p, n))| {
+        .map(|(i, ((p, n), share))| {
             let mut scalp = [0.0; 4];
             for (channel, weights) in channels.iter().enumerate() {
                 scalp[channel] = weights[i];
@@ -313,6 +331,7 @@ pub fn head_vertices_over_roots(head: &TriangleMesh, roots: &[Vec<Vec3>]) -> Vec
                 normal: n.to_array(),
                 scalp,
                 tie: 0.0,
+                head_share: *share,
             }
         })
         .collect()
