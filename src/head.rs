@@ -555,13 +555,14 @@ impl TriangleMesh {
 /// the arms begin (2 cm more than the arms reach at the cut).
 const BUST_HALF_WIDTH: f32 = SHOULDER_TIP.x + SHOULDER_RADIUS + 2.0;
 
-/// The grid step the bust is meshed at, cm: fine enough for the face's
-/// features (the lips' line is the finest, 0.2 cm deep), coarse enough to
-/// draw a crowd of busts.
-const BUST_CELL_CM: f32 = 0.4;
+/// The grid step the bust is meshed at, cm: with the gradient's normals
+/// the face draws as at 0.4 cm (looked at, side by side), at 32 000
+/// triangles instead of 71 000: on lavapipe a 0.4 cm bust made a frame of
+/// ten characters with 400 strands each 1.5-2.1x the old head's.
+const BUST_CELL_CM: f32 = 0.6;
 
 /// The bust (head, face, ears, neck and shoulders) as one triangle mesh,
-/// meshed once from [`outside_distance`] by [`surface_net`]: about 40 000
+/// meshed once from [`outside_distance`] by [`surface_net`]: about 16 000
 /// vertices on the surface, each with the gradient's normal (the surface
 /// is smooth, so shading is seamless) and its [`head_share`] (what the
 /// renderer needs to turn the head on the body).

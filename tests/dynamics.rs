@@ -373,7 +373,7 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
     let out = common::hairmesh(&["head", "--out", head.to_str().unwrap()]);
     assert!(out.status.success(), "{}", common::stderr(&out));
     let obj = std::fs::read_to_string(&head).unwrap();
-    assert!(obj.contains("o head") && obj.lines().filter(|l| l.starts_with("f ")).count() > 50_000);
+    assert!(obj.contains("o head") && obj.lines().filter(|l| l.starts_with("f ")).count() > 20_000);
     for (args, expected) in [
         (&["simulate", "--seconds", "-1"][..], "--seconds -1"),
         (&["simulate", "--fps", "0"][..], "--fps 0"),
