@@ -736,23 +736,17 @@ mod tests {
             mesh.indices.len() / 3,
             started.elapsed()
         );
-        let mut edges = std::collections::HashMap::new();
-        let mut volume = 0.0;
-        for t in mesh.indices.chunks_exact(3) {
-            let [a, b, c] = [t[0], t[1], t[2]].map(|v| mesh.positions[v as usize]);
-            volume += a.dot(b.cross(c)) / 6.0;
-            for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                *edges.entry((u.min(v), u.max(v))).or_insert(0) += 1;
-            }
-        }
-        let open = edges.values().filter(|&&count| count != 2).count();
+        let (volume, open) = surface_net::volume_and_open_edges(&mesh.positions, &mesh.indices);
         let worst = mesh
             .positions
             .iter()
             .map(|p| outside_distance(*p).abs())
             .fold(0.0, f32::max);
         eprintln!("volume {volume}, open edges {open}, worst {worst}");
-        assert_eq!(open, 0);
-        assert!(worst < 1e-3);
+        assert_eq!(open, 0, "the bust's mesh has open edges");
+        // Facing out, and a bust's volume (an adult's head is about 4
+        // litres; with the neck, shoulders, arms and chest to the cut).
+        assert!((10_000.0..20_000.0).contains(&volume), "{volume} cm³");
+        assert!(worst < 1e-3, "a vertex {worst} cm off the surface");
     }
 }

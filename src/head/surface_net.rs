@@ -174,6 +174,23 @@ fn projected(f: &dyn Fn(Vec3) -> f32, p: Vec3, cell: f32) -> Vec3 {
     q
 }
 
+/// The volume a triangle mesh encloses (positive when its faces face
+/// out) and how many of its edges are not in exactly two triangles (0:
+/// closed): what the tests of a net check.
+#[cfg(test)]
+pub fn volume_and_open_edges(positions: &[Vec3], indices: &[u32]) -> (f32, usize) {
+    let mut edges = std::collections::HashMap::new();
+    let mut volume = 0.0;
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|v| positions[v as usize]);
+        volume += a.dot(b.cross(c)) / 6.0;
+        for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *edges.entry((u.min(v), u.max(v))).or_insert(0) += 1;
+        }
+    }
+    (volume, edges.values().filter(|&&count| count != 2).count())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -189,16 +206,8 @@ mod tests {
         for p in &net.positions {
             assert!((p.length() - 3.0).abs() < 1e-4, "{p} off the sphere");
         }
-        let mut edges = std::collections::HashMap::new();
-        let mut volume = 0.0;
-        for t in net.indices.chunks_exact(3) {
-            let [a, b, c] = [t[0], t[1], t[2]].map(|v| net.positions[v as usize]);
-            volume += a.dot(b.cross(c)) / 6.0;
-            for (u, v) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                *edges.entry((u.min(v), u.max(v))).or_insert(0) += 1;
-            }
-        }
-        assert!(edges.values().all(|&count| count == 2), "not closed");
+        let (volume, open) = volume_and_open_edges(&net.positions, &net.indices);
+        assert_eq!(open, 0, "not closed");
         let exact = 4.0 / 3.0 * std::f32::consts::PI * 27.0;
         assert!(
             (volume / exact - 1.0).abs() < 0.01,
