@@ -297,7 +297,15 @@ def compare(ours_png, head_png, cycles_a, cycles_b, hair_alpha):
     ours_srgb = read_png(ours_png)[..., :3]
     ours = srgb_to_linear(ours_srgb)
     head = srgb_to_linear(read_png(head_png)[..., :3])
-    ours_hair = np.abs(luminance(ours) - luminance(head)) > 0.01
+    # Hair: where ours differs from the head alone, but not where the hair's
+    # shadow darkens the skin without changing its colour (on the bust's
+    # shoulders that was 378 pixels of 2 868 at 128 px, every one darker
+    # than the head alone with its chromaticity within 0.009 at the 90th
+    # percentile, against 0.24 at the median on hair).
+    chromaticity = lambda c: c / np.maximum(c.sum(axis=-1, keepdims=True), 1e-6)
+    shadow_on_skin = (luminance(ours) < luminance(head)) & (
+        np.abs(chromaticity(ours) - chromaticity(head)).sum(axis=-1) < 0.01)
+    ours_hair = (np.abs(luminance(ours) - luminance(head)) > 0.01) & ~shadow_on_skin
     # Cycles' film is transparent where it sees the environment: over the
     # backdrop of ours (the head-only picture), then clipped at 1 as the
     # Standard view and the PNG of ours are.
