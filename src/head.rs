@@ -105,8 +105,8 @@ fn ellipsoid_distance(p: Vec3, radii: Vec3) -> f32 {
     }
 }
 
-/// How far `p` (the body's frame, cm) is outside the torso: shoulders and
-/// chest in one smooth surface, cut at [`BUST_BOTTOM_Y`].
+/// How far `p` (the body's frame, cm) is outside the torso: shoulders,
+/// upper arms and chest in one smooth surface, cut at [`BUST_BOTTOM_Y`].
 pub fn torso_distance(p: Vec3) -> f32 {
     // Symmetric: the nearer shoulder is the one on p's side.
     let side = Vec3::new(p.x.abs(), p.y, p.z);
