@@ -26,6 +26,20 @@ fn sky_past_head(offset: vec3<f32>) -> f32 {
     return 0.5 + 0.5 * sqrt(1.0 - 1.0 / d2);
 }
 
+// The share of the sky the torso leaves open to a point `offset` from the
+// head's origin: as the head's, for the ellipsoid around the bust's
+// shoulders and chest (src/head.rs: the shoulders' tips 19.6 cm out, their
+// top 20 cm under the ears, the chest 19 cm deep, the cut at -42), taken
+// unturned: hair lying on the shoulders sees half the sky, as it does in
+// a path tracer.
+const TORSO_CENTRE: vec3<f32> = vec3<f32>(0.0, -32.0, -3.4);
+const TORSO_AXES: vec3<f32> = vec3<f32>(19.0, 11.0, 9.6);
+fn sky_past_torso(offset: vec3<f32>) -> f32 {
+    let p = (offset - TORSO_CENTRE) / TORSO_AXES;
+    let d2 = max(dot(p, p), 1.0);
+    return 0.5 + 0.5 * sqrt(1.0 - 1.0 / d2);
+}
+
 // 1 where a ray from `offset` toward `direction` passes clear of the
 // skull's ellipsoid, 0 where it goes through its middle, soft in between
 // (a light of some size).
@@ -56,8 +70,8 @@ fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_dept
         colour += 3.14159265 * STUDIO_RIM_RADIANCE * physical(fibre, t, v, rim, 0.0, rim_visible, specular, albedo);
     }
     // The environment: the volume's multiply scattered light and the
-    // cuticle's white reflection, through the share of the sky the head
-    // and the hair leave open.
-    let sky_visible = sky_past_head(offset) * hair_open;
+    // cuticle's white reflection, through the share of the sky the head,
+    // the torso and the hair leave open.
+    let sky_visible = sky_past_head(offset) * sky_past_torso(offset) * hair_open;
     return colour + environment_radiance(n) * (albedo + vec3<f32>(ENVIRONMENT_SPECULAR * specular)) * sky_visible;
 }
