@@ -649,10 +649,10 @@ impl Colliders {
     /// Whether `x` (world) is certainly `clearance` outside them, by the
     /// head's cheap bound (most particles, every substep).
     fn clear_of(&self, x: Vec3, clearance: f32) -> bool {
-        // The blend takes at most a quarter of its width from the nearer.
-        let clearance = clearance + crate::head::TRAPEZIUS_BLEND / 4.0;
-        crate::head::head_and_neck_distance_bound(self.to_head.transform_point3(x)) >= clearance
-            && crate::head::torso_distance(self.to_body.transform_point3(x)) >= clearance
+        crate::head::bust_distance_bound(
+            self.to_head.transform_point3(x),
+            self.to_body.transform_point3(x),
+        ) >= clearance
     }
 
     /// How far `x` (world) is outside the bust, cm; negative inside.

@@ -58,14 +58,14 @@ const CHEST_BLEND: f32 = 5.0;
 const BUST_BOTTOM_Y: f32 = -42.0;
 /// The smooth minimum's width between the neck and the torso (the slope
 /// of the trapezius), cm.
-pub const TRAPEZIUS_BLEND: f32 = 6.0;
+const TRAPEZIUS_BLEND: f32 = 6.0;
 
 /// The polynomial smooth minimum of `a` and `b` over a width `k` (Quílez,
 /// "Smooth minimum", 2013), and the share of `a` in it (1 where `a` alone
 /// decides, 0 where `b` does). It is at most `k / 4` below `min(a, b)`,
 /// equal to it where the two differ by `k` or more, and as smooth as
 /// they are: the bust's parts meet without a crease.
-pub fn smooth_min(a: f32, b: f32, k: f32) -> (f32, f32) {
+fn smooth_min(a: f32, b: f32, k: f32) -> (f32, f32) {
     let h = (0.5 + 0.5 * (b - a) / k).clamp(0.0, 1.0);
     (b + (a - b) * h - k * h * (1.0 - h), h)
 }
@@ -352,7 +352,7 @@ fn head_radius_bound(d: Vec3) -> f32 {
 
 /// A lower bound of [`head_and_neck_distance`], cheap where the point is
 /// clear of the head's face and ears (see [`head_radius_bound`]).
-pub fn head_and_neck_distance_bound(p: Vec3) -> f32 {
+fn head_and_neck_distance_bound(p: Vec3) -> f32 {
     let length = p.length();
     let head = if length > 0.0 {
         length - head_radius_bound(p / length)
@@ -391,6 +391,14 @@ pub fn outside_distance(p: Vec3) -> f32 {
 pub fn bust_distance(in_head: Vec3, in_body: Vec3) -> f32 {
     let head = head_and_neck_distance(in_head);
     smooth_min(head, torso_distance(in_body), TRAPEZIUS_BLEND).0
+}
+
+/// A lower bound of [`bust_distance`], cheap where the point is clear of
+/// the head's face and ears: each blend takes at most a quarter of its
+/// width from the nearer part. What the collisions and the strand
+/// generator skip the exact distance with.
+pub fn bust_distance_bound(in_head: Vec3, in_body: Vec3) -> f32 {
+    head_and_neck_distance_bound(in_head).min(torso_distance(in_body)) - TRAPEZIUS_BLEND / 4.0
 }
 
 /// How far outside the head and neck `p` (head frame) is: the part of the
@@ -450,9 +458,9 @@ pub fn is_inside(p: Vec3) -> bool {
 
 /// More than the largest radius the head has in any direction, cm (12.01,
 /// at the nose and brow: the face's bumps on the skull). Past it only the
-/// neck can be near; the strand generator's clearance
-/// (`shaders/shared/head_shape.wgsl`'s twin of [`pushed_outside`]) skips
-/// the head's test there.
+/// neck and the torso can be near; the strand generator's clearance on
+/// the GPU (`shaders/generate.wgsl`'s twin of [`pushed_outside_posed`])
+/// bounds the head's distance with it.
 pub const MAX_HEAD_RADIUS: f32 = 12.5;
 
 /// `p` (the rest frame) moved to lie about `clearance` outside the bust:
@@ -478,11 +486,7 @@ pub fn pushed_outside_posed(
 ) -> Vec3 {
     let distance =
         |q: Vec3| bust_distance(to_head.transform_point3(q), to_body.transform_point3(q));
-    // Each blend takes at most a quarter of its width from the nearer part.
-    let bound = head_and_neck_distance_bound(to_head.transform_point3(x))
-        .min(torso_distance(to_body.transform_point3(x)))
-        - TRAPEZIUS_BLEND / 4.0;
-    if bound >= clearance {
+    if bust_distance_bound(to_head.transform_point3(x), to_body.transform_point3(x)) >= clearance {
         return x;
     }
     let mut d = distance(x);

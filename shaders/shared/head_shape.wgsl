@@ -1,8 +1,9 @@
 // The built-in bust (src/head.rs, the same numbers): the head's radius
 // per direction, the neck's round cone, the torso, their smooth blends,
-// the signed outside distances, and `pushed_outside` (what the strand
-// generator keeps strand points out of the head and neck with). Imported by
-// the simulation's collisions and the strand generator.
+// the signed outside distances, and the constants of the strand
+// generator's push out of the bust (`pushed_outside_posed` in
+// generate.wgsl). Imported by the simulation's collisions and the strand
+// generator.
 
 #import shared/math.wgsl
 

@@ -64,8 +64,9 @@ struct Character {
     rest_mesh_base: u32,    // its hair mesh as authored when the one at mesh_base is it deformed; NO_REST_MESH otherwise
     _pad4: u32,
     _pad5: u32,
-    // With rest_mesh_base: the head its strands are kept outside of, as the
-    // rows of the affine transforms from world to head and back.
+    // With rest_mesh_base: the bust its strands are kept outside of, as the
+    // rows of the affine transforms from world to its head's frame and to
+    // its body's.
     world_to_head: array<vec4<f32>, 3>,
     world_to_body: array<vec4<f32>, 3>,
 }

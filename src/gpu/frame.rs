@@ -57,9 +57,9 @@ pub struct SceneFrame {
     /// The scripted pose uploaded last (time, motion) and its bundles'
     /// extents; a NaN time when the poses were given ([`SceneFrame::set_poses`]).
     pose: (f32, Motion),
-    /// The heads of the poses given from outside, which replace the
-    /// scripted motion until [`SceneFrame::clear_poses`].
-    /// The heads' and bodies' world transforms the dynamics gave.
+    /// The heads' and bodies' world transforms of the poses given from
+    /// outside (the dynamics), which replace the scripted motion until
+    /// [`SceneFrame::clear_poses`].
     given_heads: Option<Vec<(glam::Affine3A, glam::Affine3A)>>,
     extents: Vec<Vec<BundleExtent>>,
     scalp_channels: Vec<u32>,

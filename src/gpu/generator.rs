@@ -502,8 +502,8 @@ impl SceneData {
         }
     }
 
-    /// Where character `character`'s head is now (its world transform):
-    /// what its carried strands are kept outside of.
+    /// Where character `character`'s head and body are now (their world
+    /// transforms): the bust its carried strands are kept outside of.
     pub fn write_head(
         &self,
         ctx: &GpuContext,
