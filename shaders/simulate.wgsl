@@ -62,6 +62,7 @@ struct SimCharacter {
     bend_alpha: f32,
     edge_alpha: f32,
     shape_alpha: f32,
+    volume_alpha: f32,
     keep: f32,
     friction: f32,
     gravity: f32,
@@ -69,7 +70,6 @@ struct SimCharacter {
     wind_x: f32,
     wind_z: f32,
     wind_turbulence: f32,
-    _pad: u32,
 }
 
 struct SimFrame {
@@ -191,8 +191,10 @@ fn signed_volume(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, d: vec3<f32>) -> f32 
     return dot(cross(b - a, c - a), d - a) / 6.0;
 }
 
-// `solve_volume`: the three tetrahedra (a b c a'), (b c a' b'), (c a' b' c').
-fn solve_volume(prism: Prism) {
+// `correct_volume`: one XPBD correction that grows the prism's
+// (rest-oriented) volume by `growth`, at compliance `alpha`, over the
+// three tetrahedra (a b c a'), (b c a' b'), (c a' b' c').
+fn correct_volume(prism: Prism, growth_of: u32, alpha: f32) {
     var p: array<vec3<f32>, 6>;
     for (var k = 0u; k < 6u; k++) {
         p[k] = particles[prism.corners[k]].x.xyz;
@@ -200,8 +202,11 @@ fn solve_volume(prism: Prism) {
     let orientation = sign(prism.rest);
     let volume = (signed_volume(p[0], p[1], p[2], p[3]) + signed_volume(p[1], p[2], p[3], p[4])
         + signed_volume(p[2], p[3], p[4], p[5])) * orientation;
-    let least = MIN_VOLUME_FRACTION * abs(prism.rest);
-    if (volume >= least) {
+    var growth = abs(prism.rest) - volume;
+    if (growth_of == AT_LEAST) {
+        growth = max(MIN_VOLUME_FRACTION * abs(prism.rest) - volume, 0.0);
+    }
+    if (growth == 0.0) {
         return;
     }
     var g: array<vec3<f32>, 6>;
@@ -223,7 +228,7 @@ fn solve_volume(prism: Prism) {
     if (denominator <= 1e-12) {
         return;
     }
-    let lambda = (least - volume) / denominator;
+    let lambda = growth / (denominator + alpha);
     for (var k = 0u; k < 6u; k++) {
         let w = rest[prism.corners[k]].w;
         if (w > 0.0) {
@@ -232,14 +237,28 @@ fn solve_volume(prism: Prism) {
     }
 }
 
+// What `correct_volume` grows a prism to: its rest volume (softly), or at
+// least MIN_VOLUME_FRACTION of it (hard).
+const TOWARD_REST: u32 = 0u;
+const AT_LEAST: u32 = 1u;
+
+// `solve_volume`: toward the rest volume first where `toward_rest`, then
+// the hard bound.
+fn solve_volume(prism: Prism, toward_rest: bool, alpha: f32) {
+    if (toward_rest) {
+        correct_volume(prism, TOWARD_REST, alpha);
+    }
+    correct_volume(prism, AT_LEAST, 0.0);
+}
+
 var<workgroup> this_character: SimCharacter;
 
-fn solve_prisms(c: SimCharacter, lane: u32) {
+fn solve_prisms(c: SimCharacter, lane: u32, toward_rest: bool) {
     for (var colour = 0u; colour < c.prism_colours; colour++) {
         let start = colour_starts[c.first_prism_colour + colour];
         let end = colour_starts[c.first_prism_colour + colour + 1u];
         for (var j = start + lane; j < end; j += LANES) {
-            solve_volume(prisms[j]);
+            solve_volume(prisms[j], toward_rest, c.volume_alpha);
         }
         storageBarrier();
     }
@@ -318,7 +337,7 @@ fn simulate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
             }
         }
         storageBarrier();
-        solve_prisms(c, lane);
+        solve_prisms(c, lane, true);
         // Contact, then the prisms once more, then the velocities.
         for (var i = first + lane; i < end; i += LANES) {
             if (rest[i].w == 0.0) {
@@ -328,7 +347,7 @@ fn simulate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
             particles[i].x = vec4<f32>(collide(p.x.xyz, p.previous.xyz, now, before, c.friction), 0.0);
         }
         storageBarrier();
-        solve_prisms(c, lane);
+        solve_prisms(c, lane, false);
         for (var i = first + lane; i < end; i += LANES) {
             if (rest[i].w == 0.0) {
                 continue;

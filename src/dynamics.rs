@@ -20,7 +20,7 @@
 //!                  column bending          layer edges (stiff)   │
 //!                  shape toward the pose                         │
 //!                  column stretch (hard; out and back in)       │
-//!                  prism volume ≥ 25% of rest (no inversion)     │
+//!                  prism volume toward rest, then ≥ 25% (hard)   │
 //!                  head, neck and shoulders (outside, friction)  │
 //!                  prism volume again (contact folds thin ones)  │
 //!                v = (x - x_prev) / h  ─────────────────────────-┘
@@ -50,6 +50,20 @@
 //!   rest volume is pushed back to that quarter (an inequality constraint),
 //!   so a bundle's layers keep their orientation (strands inside depend on
 //!   it).
+//! * **No resting folds.** Columns, face edges and bends are distances,
+//!   and distances have more than one way to be met: a layer's face can
+//!   fold over, or a column kink the other way, and every length still
+//!   holds. The shape term (a spring of a second or so) is about 10⁴ times
+//!   softer than those, so a fold left by a swing was a place to rest: a
+//!   turn of the character left `curly`'s mesh 1.2 cm and the ponytail's
+//!   1 cm from the turned pose, still, with no contact anywhere. Each prism
+//!   is therefore also pulled toward its rest volume (compliance
+//!   [`PRISM_VOLUME_COMPLIANCE`]), as soft-body tetrahedra are: a fold
+//!   squashes prisms, so it costs energy and springs back. (Raising the
+//!   hard bound instead moved the folds around: at 50%, 60% and 70% a
+//!   different look was left folded.) Measured over the turn with every
+//!   built-in look: each settles within 0.8% of its size of the turned
+//!   pose, where four did not.
 //! * **Colliders.** The built-in head and neck (`crate::head`'s exact
 //!   inside test, in the head's frame) and the shoulders (a capsule in the
 //!   body's frame); a particle is kept [`CLEARANCE_CM`] outside, and its
@@ -88,6 +102,11 @@ pub const CLEARANCE_CM: f32 = 0.3;
 const MIN_VOLUME_FRACTION: f32 = 0.25;
 /// Compliance of the layers' face edges (s²): stiff, not rigid.
 const EDGE_COMPLIANCE: f32 = 1e-6;
+/// Compliance of each prism's pull toward its rest volume (s² per cm⁶):
+/// soft enough that bundles bend and swing as before (the turn's lag moved
+/// by under a degree), firm enough that no fold of a layer is a resting
+/// place (see the module docs, "No resting folds").
+const PRISM_VOLUME_COMPLIANCE: f32 = 1e-3;
 
 /// Compliance (s²) of a stiffness in [0, 1]: 0 is free, 1 rigid, 0.5 gives
 /// `at_half`; the square keeps the slider's middle where looks differ.
@@ -428,8 +447,9 @@ impl Simulation {
             solve_distance(&mut self.x, c, 0.0, w);
         }
         // Prisms after the columns, so that nothing undoes them but contact.
+        let volume = PRISM_VOLUME_COMPLIANCE / h2;
         for prism in &self.prisms {
-            solve_volume(&mut self.x, prism, w);
+            solve_volume(&mut self.x, prism, w, Some(volume));
         }
         let friction = p.friction.clamp(0.0, 1.0);
         let moving = (self.x.iter_mut().zip(&self.previous).zip(w)).filter(|(_, &w)| w > 0.0);
@@ -438,7 +458,7 @@ impl Simulation {
         }
         // Contact can fold a thin prism against the head: once more.
         for prism in &self.prisms {
-            solve_volume(&mut self.x, prism, w);
+            solve_volume(&mut self.x, prism, w, None);
         }
         let moving = (self
             .x
@@ -589,14 +609,33 @@ fn solve_distance(x: &mut [Vec3], c: &Distance, alpha: f32, inverse_mass: &[f32]
     x[b] -= n * (wb * lambda);
 }
 
-/// Pushes a prism whose volume fell under [`MIN_VOLUME_FRACTION`] of its
-/// rest volume back to it (an inequality: larger volumes are left). The
-/// volume's gradient at each corner sums its tetrahedra's.
-fn solve_volume(x: &mut [Vec3], prism: &Prism, inverse_mass: &[f32]) {
+/// A prism's volume kept: toward its rest volume, softly, with compliance
+/// `toward_rest` (s² over h², XPBD's α̃) when given; then, hard, at least
+/// [`MIN_VOLUME_FRACTION`] of it (an inequality: larger volumes are left).
+/// The volume's gradient at each corner sums its tetrahedra's.
+fn solve_volume(x: &mut [Vec3], prism: &Prism, inverse_mass: &[f32], toward_rest: Option<f32>) {
+    let rest = prism.rest.abs();
+    if let Some(alpha) = toward_rest {
+        correct_volume(x, prism, inverse_mass, |volume| (rest - volume, alpha));
+    }
+    let least = MIN_VOLUME_FRACTION * rest;
+    correct_volume(x, prism, inverse_mass, |volume| {
+        ((least - volume).max(0.0), 0.0)
+    });
+}
+
+/// One XPBD correction of a prism's (rest-oriented) volume: `error` maps
+/// the volume to how much it should grow and the constraint's α̃ (no
+/// change for a growth of 0).
+fn correct_volume(
+    x: &mut [Vec3],
+    prism: &Prism,
+    inverse_mass: &[f32],
+    error: impl Fn(f32) -> (f32, f32),
+) {
     let sign = prism.rest.signum();
-    let volume = prism.volume(x) * sign;
-    let least = MIN_VOLUME_FRACTION * prism.rest.abs();
-    if volume >= least {
+    let (growth, alpha) = error(prism.volume(x) * sign);
+    if growth == 0.0 {
         return;
     }
     let p = prism.corners.map(|i| x[i as usize]);
@@ -620,7 +659,7 @@ fn solve_volume(x: &mut [Vec3], prism: &Prism, inverse_mass: &[f32]) {
     if denominator <= 1e-12 {
         return;
     }
-    let lambda = (least - volume) / denominator;
+    let lambda = growth / (denominator + alpha);
     for (k, g) in gradients.iter().enumerate() {
         x[prism.corners[k] as usize] += *g * (weight(k) * lambda);
     }
@@ -725,7 +764,11 @@ fn interpolate(a: Affine3A, b: Affine3A, t: f32) -> Affine3A {
 pub enum HeadMotion {
     /// The head holds still.
     Still,
-    /// A turn of 90 degrees to the left in 0.5 s, then held.
+    /// The character turns 90 degrees to the left on the spot in 0.5 s,
+    /// body and head together, then holds. (The head turning alone on
+    /// still shoulders would have no rest pose for long hair: its rigidly
+    /// turned rest pose lies inside the shoulders. `nod` turns the head on
+    /// the neck.)
     Turn,
     /// Nodding, 20 degrees down and up, a nod a second.
     Nod,
@@ -775,7 +818,8 @@ impl HeadMotion {
                 let s = (time / 0.5).clamp(0.0, 1.0);
                 let eased = s * s * (3.0 - 2.0 * s);
                 let yaw = std::f32::consts::FRAC_PI_2 * eased;
-                (Affine3A::IDENTITY, about_neck(Quat::from_rotation_y(yaw)))
+                let turned = about_neck(Quat::from_rotation_y(yaw));
+                (turned, turned)
             }
             HeadMotion::Nod => {
                 let pitch = 20f32.to_radians() * 0.5 * (1.0 - (std::f32::consts::TAU * time).cos());
@@ -797,6 +841,17 @@ impl HeadMotion {
                 ));
                 (body, body)
             }
+        }
+    }
+
+    /// How far forward (+z, cm) the motion has carried the body by `time`:
+    /// the walk's travel, which a viewer following the walk takes out of
+    /// what it draws (`scene::SceneDynamics::poses`); nothing for the
+    /// others (the turn's body moves too, but on the spot).
+    pub fn forward_travel(self, time: f32) -> f32 {
+        match self {
+            HeadMotion::Walk => self.at(time).0.translation.z,
+            _ => 0.0,
         }
     }
 

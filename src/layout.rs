@@ -423,6 +423,8 @@ pub struct SimCharacter {
     pub bend_alpha: f32,
     pub edge_alpha: f32,
     pub shape_alpha: f32,
+    /// The prisms' pull toward their rest volume.
+    pub volume_alpha: f32,
     /// The velocity kept over a substep (damping).
     pub keep: f32,
     pub friction: f32,
@@ -432,7 +434,6 @@ pub struct SimCharacter {
     pub wind_x: f32,
     pub wind_z: f32,
     pub wind_turbulence: f32,
-    pub _pad: u32,
 }
 
 /// Where the colliders are at a substep's end (272 bytes): the head's and

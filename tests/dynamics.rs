@@ -77,9 +77,11 @@ fn length(strand: &[Vec3]) -> f32 {
     strand.windows(2).map(|p| p[0].distance(p[1])).sum()
 }
 
+/// Still for 5 s, every built-in look keeps its authored strands within
+/// 1% of the hair's size.
 #[test]
 fn at_rest_the_hair_keeps_the_authored_look() {
-    for name in ["wavy", "curly", "ponytail"] {
+    for (name, _) in hairmesh::preset::builtin_presets() {
         let (preset, mesh) = look(name);
         let run = Simulation::run(
             &mesh,
@@ -99,6 +101,10 @@ fn at_rest_the_hair_keeps_the_authored_look() {
         );
         let off = farthest(&authored, &simulated_strands(&preset, &mesh, &run));
         let size = mesh.bounding_box_diagonal();
+        println!(
+            "{name}: {:.3}% of its size from the authored look",
+            100.0 * off / size
+        );
         assert!(
             off <= 0.01 * size,
             "{name}: a strand point {off} cm from the authored look (size {size} cm)"
@@ -126,116 +132,6 @@ fn tip_lag(rest: &HairMesh, now: &HairMesh, head: glam::Affine3A) -> f32 {
         })
         .collect();
     lags.iter().sum::<f32>() / lags.len().max(1) as f32
-}
-
-/// A turn (90 degrees in 0.5 s, then held) of `name`: the lag of the tips
-/// at 0.5 s (degrees), the kinetic energy at 4 s over its peak, how far
-/// the strands are from the rigidly turned pose at 4 s over the hair's
-/// size, and every 10th frame the most strand points inside the head and
-/// the largest change of a strand's length.
-fn turn(name: &str) -> (f32, f64, f32, usize, f32) {
-    let (preset, mesh) = look(name);
-    let rest_strands = strands(&preset, &mesh);
-    let (mut lag, mut peak, mut inside, mut stretch) = (0.0, 0.0f64, 0, 0.0f32);
-    let run = Simulation::run(
-        &mesh,
-        preset.dynamics,
-        HeadMotion::Turn,
-        4.0,
-        FPS,
-        |frame, sim| {
-            let report = sim.report();
-            peak = peak.max(report.kinetic_energy);
-            if frame == 30 {
-                // The head has turned 90 degrees (at 0.5 s).
-                let (_, head) = HeadMotion::Turn.at(0.5);
-                lag = tip_lag(&mesh, &sim.mesh(), head);
-            }
-            if frame % 10 == 0 {
-                let now = simulated_strands(&preset, &mesh, sim);
-                inside = inside.max(points_inside(&now, bust(sim)));
-                for (strand, rest) in now.iter().zip(&rest_strands) {
-                    stretch = stretch.max((length(strand) / length(rest) - 1.0).abs());
-                }
-            }
-        },
-    );
-    // The rigidly turned rest pose, drawn as the dynamics draw it (outside
-    // the head).
-    let turned = moved_strands(&preset, &mesh, &run.rest_pose(), bust(&run));
-    let settled =
-        farthest(&turned, &simulated_strands(&preset, &mesh, &run)) / mesh.bounding_box_diagonal();
-    let energy = run.report().kinetic_energy / peak;
-    println!(
-        "{name}: lag {lag:.1} degrees, energy at 4 s {energy:.2e} of its peak, {:.2}% from the turned pose, {inside} points inside the head, strands {:.1}% longer or shorter at most",
-        settled * 100.0,
-        stretch * 100.0
-    );
-    (lag, energy, settled, inside, stretch)
-}
-
-/// Unstyled (straight) hair meets the bounds of the turn: the tips lag
-/// by 10 degrees or more, the energy falls under 1% of its peak by 4 s, no
-/// strand point goes inside the bust and no strand's length changes by
-/// 2%. Styled hair (wavy: curl and clumps) meets them too (styled on the
-/// rest mesh and carried, then each segment at its rest length and outside
-/// the bust; plain styling of the moved mesh changed lengths by up to 12%
-/// and put 81 points more than the authored 78 inside the head).
-///
-/// Hair that clears the shoulders (`bangs`, chin length) settles within
-/// 1% of its size of the rigidly turned pose by 4 s (0.02%, measured).
-/// Long hair cannot:
-/// it lies on the shoulders, draped in front of them and behind, and the
-/// head turned 90 degrees on a still body would carry it into them (the
-/// turned rest pose has thousands of points inside the shoulders,
-/// counted here); it settles where the shoulders hold it (straight about
-/// 30% of its size from that pose, measured).
-#[test]
-fn a_turn_makes_the_tips_lag_then_settle_on_the_turned_pose() {
-    for name in ["straight", "wavy"] {
-        let (lag, energy, settled, inside, stretch) = turn(name);
-        assert!(
-            lag >= 10.0,
-            "{name}: the tips lag the head by {lag} degrees at 0.5 s"
-        );
-        assert!(
-            energy < 0.01,
-            "{name}: kinetic energy at 4 s is {energy} of its peak"
-        );
-        assert_eq!(inside, 0, "{name}: strand points inside the bust");
-        assert!(
-            stretch <= 0.02,
-            "{name}: a strand's length changed by {stretch}"
-        );
-        // Why it does not settle on the turned pose: that pose is inside
-        // the shoulders.
-        let (preset, mesh) = look(name);
-        let (_, head) = HeadMotion::Turn.at(4.0);
-        let turned: Vec<Vec<Vec3>> = strands(&preset, &mesh)
-            .iter()
-            .map(|s| s.iter().map(|p| head.transform_point3(*p)).collect())
-            .collect();
-        let in_shoulders = points_inside(&turned, (head, Affine3A::IDENTITY));
-        println!("{name}: {settled:.3} of its size from the turned pose, which has {in_shoulders} points inside the bust");
-        assert!(
-            in_shoulders > 1000,
-            "{name}: the turned pose has only {in_shoulders} points in the shoulders"
-        );
-    }
-    let (_, energy, settled, inside, stretch) = turn("bangs");
-    assert_eq!(inside, 0, "bangs: strand points inside the bust");
-    assert!(
-        stretch <= 0.02,
-        "bangs: a strand's length changed by {stretch}"
-    );
-    assert!(
-        energy < 0.01,
-        "bangs: kinetic energy at 4 s is {energy} of its peak"
-    );
-    assert!(
-        settled <= 0.01,
-        "bangs: {settled} of the size from the turned pose"
-    );
 }
 
 #[test]
@@ -394,11 +290,22 @@ fn the_command_line_simulates_exports_a_moment_and_writes_the_head() {
     }
 }
 
-/// A turn of `name`: the tips' lag (degrees) every frame for `seconds`,
-/// the kinetic energy at the end over its peak, and every half second the
-/// largest change of a strand's length and the most strand points inside
-/// the head.
-fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32, usize) {
+/// What a turn of a look did: the tips' lag (degrees) every frame, the
+/// kinetic energy at the end over its peak, how far the strands are from
+/// the rigidly turned rest pose at the end over the hair's size, and every
+/// sixth of a second the largest change of a strand's length and the most strand
+/// points inside the bust.
+struct Turned {
+    lags: Vec<f32>,
+    energy: f64,
+    settled: f32,
+    stretch: f32,
+    inside: usize,
+}
+
+/// The turn (the character turning 90 degrees on the spot in 0.5 s, then
+/// holding) of `name` for `seconds`.
+fn turn(name: &str, seconds: f32) -> Turned {
     let (preset, mesh) = look(name);
     let rest_strands = strands(&preset, &mesh);
     let mut lags = Vec::new();
@@ -413,7 +320,7 @@ fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32, usize) {
             let (_, head) = HeadMotion::Turn.at(frame as f32 / FPS);
             lags.push(tip_lag(&mesh, &sim.mesh(), head));
             peak = peak.max(sim.report().kinetic_energy);
-            if frame % 30 == 0 {
+            if frame % 10 == 0 {
                 let now = simulated_strands(&preset, &mesh, sim);
                 inside = inside.max(points_inside(&now, bust(sim)));
                 for (strand, rest) in now.iter().zip(&rest_strands) {
@@ -422,7 +329,17 @@ fn turn_lags(name: &str, seconds: f32) -> (Vec<f32>, f64, f32, usize) {
             }
         },
     );
-    (lags, run.report().kinetic_energy / peak, stretch, inside)
+    // The rigidly turned rest pose, drawn as the dynamics draw it.
+    let turned = moved_strands(&preset, &mesh, &run.rest_pose(), bust(&run));
+    let settled =
+        farthest(&turned, &simulated_strands(&preset, &mesh, &run)) / mesh.bounding_box_diagonal();
+    Turned {
+        lags,
+        energy: run.report().kinetic_energy / peak,
+        settled,
+        stretch,
+        inside,
+    }
 }
 
 /// Seconds from the end of the turn (0.5 s) to the tips' first swing past
@@ -439,21 +356,41 @@ fn swing_period(lags: &[f32]) -> f32 {
 }
 
 /// Every built-in look moves like its hair type (the `dynamics` of its
-/// preset): long straight hair and the ponytail swing (a lag of 10
-/// degrees or more as the head ends its turn, a slow swing), coils and
-/// the afro hold their shape and bounce back fast (less lag, a shorter
-/// swing), every look settles (under 1% of its peak energy by 4 s), and
-/// no strand of any look changes its length by 2% or enters the head on
-/// the way.
+/// preset) in the turn: long straight and wavy hair and the ponytail swing
+/// (their tips lag 10 degrees or more as the turn ends at 0.5 s), coils
+/// and the afro hold their shape and bounce back fast (less lag, a shorter
+/// swing). And every look meets the turn's bounds: by 4 s the energy is
+/// under 1% of its peak and the strands are within 1% of the hair's size
+/// of the rigidly turned rest pose; no strand point enters the bust and no
+/// strand's length changes by 2% on the way. Styled hair is styled on the
+/// rest mesh and carried (plain styling of the moved mesh changed lengths
+/// by up to 12% and put 81 points more than the authored 78 inside the
+/// head). Before the prisms were pulled toward their rest volume, four
+/// looks came to rest folded, 1.4-8.7% of their size from the turned pose
+/// (`hairmesh::dynamics`, "No resting folds").
 #[test]
-fn every_look_moves_like_its_hair_type() {
+fn every_look_moves_like_its_hair_type_and_settles_on_the_turned_pose() {
     let mut measured = Vec::new();
     for (name, _) in hairmesh::preset::builtin_presets() {
-        let (lags, energy, stretch, inside) = turn_lags(name, 4.0);
+        let Turned {
+            lags,
+            energy,
+            settled,
+            stretch,
+            inside,
+        } = turn(name, 4.0);
         let (lag, period) = (lags[(0.5 * FPS) as usize], swing_period(&lags));
-        println!("{name}: lag {lag:.1} degrees at 0.5 s, swing {period:.2} s, energy at 4 s {energy:.1e} of its peak, strands {:.2}% longer or shorter at most, {inside} points inside the head", stretch * 100.0);
-        assert_eq!(inside, 0, "{name}: strand points inside the head");
+        println!(
+            "{name}: lag {lag:.1} degrees at 0.5 s, swing {period:.2} s, energy at 4 s {energy:.1e} of its peak, {:.2}% of its size from the turned pose, strands {:.2}% longer or shorter at most, {inside} points inside the bust",
+            settled * 100.0,
+            stretch * 100.0
+        );
+        assert_eq!(inside, 0, "{name}: strand points inside the bust");
         assert!(energy < 0.01, "{name}: {energy} of its peak energy at 4 s");
+        assert!(
+            settled <= 0.01,
+            "{name}: {settled} of its size from the turned pose at 4 s"
+        );
         assert!(
             stretch <= 0.02,
             "{name}: a strand's length changed by {stretch}"
@@ -461,7 +398,7 @@ fn every_look_moves_like_its_hair_type() {
         measured.push((name, lag, period));
     }
     let of = |name: &str| *measured.iter().find(|m| m.0 == name).unwrap();
-    for swinging in ["straight", "ponytail"] {
+    for swinging in ["straight", "wavy", "ponytail"] {
         let (_, lag, period) = of(swinging);
         assert!(lag >= 10.0, "{swinging} lags {lag} degrees");
         for springy in ["coily", "afro"] {

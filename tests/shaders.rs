@@ -169,6 +169,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             bend_alpha,
             edge_alpha,
             shape_alpha,
+            volume_alpha,
             keep,
             friction,
             gravity,

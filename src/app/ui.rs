@@ -284,7 +284,7 @@ fn motion_controls(
                 for motion in HeadMotion::ALL {
                     let hint = match motion {
                         HeadMotion::Still => "The head holds still.",
-                        HeadMotion::Turn => "A turn of 90 degrees in half a second, then held.",
+                        HeadMotion::Turn => "The character turns 90 degrees in half a second, then holds.",
                         HeadMotion::Nod => "Nodding, a nod a second.",
                         HeadMotion::Walk => "Walking, drawn in place: the camera follows.",
                         HeadMotion::Wind => "The head still in a gust of wind every 2 s.",

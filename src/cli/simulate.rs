@@ -16,7 +16,8 @@ use std::path::PathBuf;
 pub struct SimulateArgs {
     #[command(flatten)]
     look: LookArgs,
-    /// still, turn (90 degrees in 0.5 s, then held), nod, walk or wind (a gust).
+    /// still, turn (the character turns 90 degrees in 0.5 s, then holds), nod,
+    /// walk or wind (a gust).
     #[arg(long, default_value = "turn")]
     motion: HeadMotion,
     /// Seconds simulated.

@@ -8,7 +8,7 @@
 //! same f32 operations on the same values), so the kernel starts each
 //! phase from the numbers the CPU would use.
 
-use super::{compliance, Colliders, Simulation, EDGE_COMPLIANCE};
+use super::{compliance, Colliders, Simulation, EDGE_COMPLIANCE, PRISM_VOLUME_COMPLIANCE};
 use crate::layout::{SimCharacter, SimDistance, SimFrame, SimParticle, SimPrism};
 use crate::preset::Dynamics;
 use glam::{Affine3A, Mat4};
@@ -127,6 +127,7 @@ fn parameters(placed: SimCharacter, p: &Dynamics, h: f32) -> SimCharacter {
         bend_alpha: off_if_infinite(compliance(p.bending, 1e-4)),
         edge_alpha: EDGE_COMPLIANCE / h2,
         shape_alpha: off_if_infinite(compliance(p.stiffness, 0.01)),
+        volume_alpha: PRISM_VOLUME_COMPLIANCE / h2,
         keep: (-p.damping.max(0.0) * h).exp(),
         friction: p.friction.clamp(0.0, 1.0),
         gravity: p.gravity,
