@@ -33,7 +33,7 @@ struct FallbackStrands {
     roughness: f32,
     cuticle_tilt: f32,
     shading_model: u32,
-    _pad0: u32,
+    roughness_variation: f32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -103,7 +103,8 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
     let l = frame.light_dir;
     let n = ribbon_normal(t, v, in.across);
     let sigma_a = strand_sigma_a(strands.sigma_a, in.shade, strands.variation, in.w);
-    let fibre = Fibre(sigma_a, strands.roughness, strands.cuticle_tilt);
+    let roughness = strand_roughness(strands.roughness, in.shade, strands.roughness_variation);
+    let fibre = Fibre(sigma_a, roughness, strands.cuticle_tilt);
     let depth = self_shadow(in.w);
     var colour: vec3<f32>;
     if (strands.shading_model == 1u) {

@@ -119,7 +119,7 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.sigma_a = characters[c].sigma_a;
     out.specular = characters[c].specular;
     out.variation = characters[c].color_variation;
-    out.roughness = characters[c].roughness;
+    out.roughness = strand_roughness(characters[c].roughness, v.shade, characters[c].roughness_variation);
     out.cuticle_tilt = characters[c].cuticle_tilt;
     out.shading_model = characters[c].shading_model;
     out.head = vec3<f32>(characters[c].head_x, characters[c].head_y, characters[c].head_z);

@@ -238,6 +238,7 @@ fn describe_settings(preset: &Preset, settings: &RenderSettings) -> serde_json::
             "ior": crate::shading::ETA,
             "cuticle_tilt_degrees": preset.shading.cuticle_tilt,
             "variation": preset.shading.variation,
+            "roughness_variation": preset.shading.roughness_variation,
             "specular": preset.shading.specular,
             "model": format!("{:?}", preset.shading.model),
             "melanin": preset.shading.melanin,

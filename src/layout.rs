@@ -175,7 +175,9 @@ pub struct CharacterGpu {
     /// `mesh_base` is it deformed by the dynamics (the styling is carried:
     /// `crate::generate`'s "Deformed hair"); [`NO_REST_MESH`] otherwise.
     pub rest_mesh_base: u32,
-    pub _pad1: [u32; 2],
+    /// How much the strands' roughness varies, 0..1 (`Shading::roughness_variation`).
+    pub roughness_variation: f32,
+    pub _pad1: u32,
     /// With `rest_mesh_base`: the bust its strands are kept outside of
     /// (`crate::generate::HeadCollider`), as the rows of the affine
     /// transforms from world to its head's frame and to its body's.
@@ -322,7 +324,8 @@ pub struct FallbackStrands {
     pub cuticle_tilt: f32,
     /// 0 physical, 1 Kajiya-Kay.
     pub shading_model: u32,
-    pub _pad: [u32; 3],
+    pub roughness_variation: f32,
+    pub _pad: [u32; 2],
 }
 
 /// One strand point of the WebGL2 fallback's vertex buffer (20 bytes):

@@ -158,6 +158,10 @@ def build_blender_scene(scene, work, supersample):
         bsdf.parametrization = "ABSORPTION"
         bsdf.inputs["Absorption Coefficient"].default_value = hair["sigma_a_per_radius"]
     bsdf.inputs["Roughness"].default_value = chiang_roughness(hair["longitudinal_width"])
+    # Cycles scales Roughness by 1 + (2ξ - 1)·this per strand, as the
+    # renderer scales its longitudinal roughness (Cycles scales the Radial
+    # Roughness too; the renderer's azimuthal roughness is one constant).
+    bsdf.inputs["Random Roughness"].default_value = hair.get("roughness_variation", 0.0)
     bsdf.inputs["Radial Roughness"].default_value = hair["azimuthal_roughness"]
     bsdf.inputs["Coat"].default_value = 0.0
     bsdf.inputs["IOR"].default_value = hair["ior"]

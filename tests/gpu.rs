@@ -539,6 +539,10 @@ fn main() {
         look::redness_reddens_hair,
     ));
     trials.push(timed_test(
+        "look::roughness_variation_breaks_the_highlight_into_strands",
+        look::roughness_variation_breaks_the_highlight_into_strands,
+    ));
+    trials.push(timed_test(
         "look::backlit_blond_glows_at_the_silhouette",
         look::backlit_blond_glows_at_the_silhouette,
     ));

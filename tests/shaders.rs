@@ -289,6 +289,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             cuticle_tilt,
             shading_model,
             rest_mesh_base,
+            roughness_variation,
             world_to_head,
             world_to_body,
         }),
@@ -346,6 +347,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             roughness,
             cuticle_tilt,
             shading_model,
+            roughness_variation,
         }),
     );
     // The render shaders import shared/camera.wgsl; check the struct as each sees it.

@@ -123,6 +123,18 @@ fn ribbon_normal(t: vec3<f32>, v: vec3<f32>, across: f32) -> vec3<f32> {
     return normalize(facing * sqrt(max(1.0 - across * across, 0.0)) + bitangent * across);
 }
 
+// A strand's longitudinal roughness: Cycles' "Random Roughness", the
+// roughness scaled by 1 + (2ξ - 1)·variation. ξ is a second random number
+// of the strand, taken from the digits of its `shade` below the first
+// (pigment and roughness vary independently, as in Cycles).
+// Never under the least roughness a preset may set (MIN_ROUGHNESS in
+// src/preset/look.rs):
+// narrower lobes would alias.
+fn strand_roughness(roughness: f32, shade: f32, variation: f32) -> f32 {
+    let xi = fract(shade * 61.0 + 0.5);
+    return max(roughness * (1.0 + (2.0 * xi - 1.0) * variation), 0.1);
+}
+
 // A strand's absorption: per-strand pigment variation (`shade` its random
 // number in [0, 1)), and tips a little lighter (weathered).
 fn strand_sigma_a(sigma_a: vec3<f32>, shade: f32, variation: f32, w: f32) -> vec3<f32> {

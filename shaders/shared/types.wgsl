@@ -62,7 +62,7 @@ struct Character {
     cuticle_tilt: f32,      // radians
     shading_model: u32,     // 0 physical, 1 Kajiya-Kay
     rest_mesh_base: u32,    // its hair mesh as authored when the one at mesh_base is it deformed; NO_REST_MESH otherwise
-    _pad4: u32,
+    roughness_variation: f32, // 0..1
     _pad5: u32,
     // With rest_mesh_base: the bust its strands are kept outside of, as the
     // rows of the affine transforms from world to its head's frame and to

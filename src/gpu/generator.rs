@@ -322,7 +322,8 @@ impl CharacterGpu {
                 ShadingModel::KajiyaKay => 1,
             },
             rest_mesh_base: crate::layout::NO_REST_MESH,
-            _pad1: [0; 2],
+            roughness_variation: shading.roughness_variation,
+            _pad1: 0,
             world_to_head: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
             world_to_body: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
         }

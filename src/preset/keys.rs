@@ -598,6 +598,13 @@ static SHADING: &[Key] = &[
         label: "Colour variation",
         tooltip: "How much strands differ in colour from one another.",
     },
+    Key {
+        name: "shading.roughness_variation",
+        kind: real(field!(shading.roughness_variation), 0.0..=1.0, linear(0.0, 1.0)),
+        symbol: "",
+        label: "Roughness variation",
+        tooltip: "How much strands differ in roughness (Cycles' Random Roughness): highlights break from strand to strand.",
+    },
 ];
 
 static DYNAMICS: &[Key] = &[

@@ -97,6 +97,10 @@ pub struct Shading {
     pub specular: f32,
     /// Strand-to-strand colour variation in [0, 1].
     pub variation: f32,
+    /// Strand-to-strand roughness variation in [0, 1] (Cycles' "Random
+    /// Roughness"): each strand's roughness is scaled by 1 + (2ξ - 1)·this,
+    /// ξ its own random number, so highlights break from strand to strand.
+    pub roughness_variation: f32,
 }
 
 impl Default for Shading {
@@ -111,6 +115,7 @@ impl Default for Shading {
             color: None,
             specular: 1.0,
             variation: 0.3,
+            roughness_variation: 0.0,
         }
     }
 }

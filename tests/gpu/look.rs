@@ -208,6 +208,79 @@ pub fn redness_reddens_hair() -> Result<(), Failed> {
     Ok(())
 }
 
+/// Roughness that varies from strand to strand (Cycles' Random Roughness)
+/// breaks the highlight into strands: on the straight look's hair pixels,
+/// close up, where 20 000 strands are about a pixel wide, the luminance's
+/// difference from its 3x3 neighbourhood grows with
+/// `shading.roughness_variation`, and the hair's mean luminance stays
+/// within 10% (the scale is symmetric about 1; the highlight's peak is
+/// not linear in it).
+pub fn roughness_variation_breaks_the_highlight_into_strands() -> Result<(), Failed> {
+    let mut gpu = Headless::new()?;
+    // Close on the side of the head, where a strand is about a pixel wide.
+    let camera = parse_camera("-40,10,3")?;
+    let size = (200, 200);
+    let mut preset: Preset = builtin_preset("straight").unwrap();
+    preset.strands.count = 20_000;
+    let options = RenderOptions::default();
+    let bare = gpu.render(
+        &preset.with_assignment("strands.count=1")?,
+        size,
+        camera,
+        &options,
+    )?;
+    let luminance = |p: [u8; 4]| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32;
+    let mut measured = Vec::new();
+    for variation in ["0", "0.8"] {
+        let image = gpu.render(
+            &preset.with_assignment(&format!("shading.roughness_variation={variation}"))?,
+            size,
+            camera,
+            &options,
+        )?;
+        let (mut detail, mut mean, mut n) = (0.0f64, 0.0f64, 0u32);
+        for y in 1..size.1 - 1 {
+            for x in 1..size.0 - 1 {
+                let hair = |x: u32, y: u32| {
+                    let (a, b) = (image.get_pixel(x, y).0, bare.get_pixel(x, y).0);
+                    (0..3).any(|c| a[c].abs_diff(b[c]) > 6)
+                };
+                if !(y - 1..=y + 1).all(|j| (x - 1..=x + 1).all(|i| hair(i, j))) {
+                    continue;
+                }
+                let here = luminance(image.get_pixel(x, y).0);
+                let around: f32 = (y - 1..=y + 1)
+                    .flat_map(|j| (x - 1..=x + 1).map(move |i| (i, j)))
+                    .map(|(i, j)| luminance(image.get_pixel(i, j).0))
+                    .sum::<f32>()
+                    / 9.0;
+                detail += f64::from((here - around).powi(2));
+                mean += f64::from(here);
+                n += 1;
+            }
+        }
+        let n = f64::from(n.max(1));
+        measured.push(((detail / n).sqrt(), mean / n));
+    }
+    let [(flat, flat_mean), (varied, varied_mean)] = [measured[0], measured[1]];
+    println!(
+        "luminance detail (rms of the 3x3 high-pass, /255): variation 0: {flat:.2}, 0.8: {varied:.2}; mean {flat_mean:.1} and {varied_mean:.1}"
+    );
+    if varied <= flat * 1.05 {
+        return Err(format!(
+            "roughness variation 0.8 left the strand detail at {varied:.2} (0: {flat:.2})"
+        )
+        .into());
+    }
+    if (varied_mean / flat_mean - 1.0).abs() > 0.1 {
+        return Err(format!(
+            "roughness variation moved the mean luminance from {flat_mean:.1} to {varied_mean:.1}"
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// Blond hair lit from straight behind glows at its silhouette (light
 /// through the fibres, TT): brighter than the backdrop behind it, where
 /// black hair lit the same way is darker than it.

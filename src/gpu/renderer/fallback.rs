@@ -237,7 +237,8 @@ impl FallbackRenderer {
                 ShadingModel::Physical => 0,
                 ShadingModel::KajiyaKay => 1,
             },
-            _pad: [0; 3],
+            roughness_variation: shading.roughness_variation,
+            _pad: [0; 2],
         };
         let device = &ctx.device;
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
