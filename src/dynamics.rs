@@ -103,9 +103,10 @@ const MIN_VOLUME_FRACTION: f32 = 0.25;
 /// Compliance of the layers' face edges (s²): stiff, not rigid.
 const EDGE_COMPLIANCE: f32 = 1e-6;
 /// Compliance of each prism's pull toward its rest volume (s² per cm⁶):
-/// soft enough that bundles bend and swing as before (the turn's lag moved
-/// by under a degree), firm enough that no fold of a layer is a resting
-/// place (see the module docs, "No resting folds").
+/// soft enough that bundles bend and swing much as before (the turn's lag
+/// at 0.5 s went from 30.9 to 28.4 degrees on `straight`, 14.6 to 13.3 on
+/// `wavy`), firm enough that no fold of a layer is a resting place (see
+/// the module docs, "No resting folds").
 const PRISM_VOLUME_COMPLIANCE: f32 = 1e-3;
 
 /// Compliance (s²) of a stiffness in [0, 1]: 0 is free, 1 rigid, 0.5 gives
@@ -625,8 +626,8 @@ fn solve_volume(x: &mut [Vec3], prism: &Prism, inverse_mass: &[f32], toward_rest
 }
 
 /// One XPBD correction of a prism's (rest-oriented) volume: `error` maps
-/// the volume to how much it should grow and the constraint's α̃ (no
-/// change for a growth of 0).
+/// the volume to how much it should grow (negative: shrink) and the
+/// constraint's α̃; a growth of 0 changes nothing.
 fn correct_volume(
     x: &mut [Vec3],
     prism: &Prism,
