@@ -845,13 +845,14 @@ impl HeadMotion {
         }
     }
 
-    /// How far forward (+z, cm) the motion has carried the body by `time`:
-    /// the walk's travel, which a viewer following the walk takes out of
-    /// what it draws (`scene::SceneDynamics::poses`); nothing for the
-    /// others (the turn's body moves too, but on the spot).
-    pub fn forward_travel(self, time: f32) -> f32 {
+    /// How far forward (+z, cm) `body`, this motion's body transform at
+    /// some time ([`HeadMotion::at`]), has travelled: the walk's travel,
+    /// which a viewer following the walk takes out of what it draws
+    /// (`scene::SceneDynamics::poses`); nothing for the others (the turn's
+    /// body moves too, but on the spot).
+    pub fn forward_travel(self, body: Affine3A) -> f32 {
         match self {
-            HeadMotion::Walk => self.at(time).0.translation.z,
+            HeadMotion::Walk => body.translation.z,
             _ => 0.0,
         }
     }

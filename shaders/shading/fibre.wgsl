@@ -126,10 +126,9 @@ fn ribbon_normal(t: vec3<f32>, v: vec3<f32>, across: f32) -> vec3<f32> {
 // A strand's longitudinal roughness: Cycles' "Random Roughness", the
 // roughness scaled by 1 + (2ξ - 1)·variation. ξ is a second random number
 // of the strand, taken from the digits of its `shade` below the first
-// (pigment and roughness vary independently, as in Cycles).
-// Never under the least roughness a preset may set (MIN_ROUGHNESS in
-// src/preset/look.rs):
-// narrower lobes would alias.
+// (pigment and roughness vary independently, as in Cycles). Never under
+// the least roughness a preset may set (MIN_ROUGHNESS in
+// src/preset/look.rs): narrower lobes would alias.
 fn strand_roughness(roughness: f32, shade: f32, variation: f32) -> f32 {
     let xi = fract(shade * 61.0 + 0.5);
     return max(roughness * (1.0 + (2.0 * xi - 1.0) * variation), 0.1);

@@ -16,29 +16,27 @@ const SKY_VISIBLE_OPEN: f32 = 0.6;
 const SKY_VISIBLE_DEPTH: f32 = 0.4;
 const ENVIRONMENT_SPECULAR: f32 = 0.028;
 
-// The share of the sky the head leaves open to a point `offset` from its
-// origin: the solid angle of a sphere seen from outside, in the space
-// where the skull's ellipsoid (its horizontal axes averaged, so that it
-// needs no turn) is the unit sphere; half the sky on the scalp.
-const HEAD_AXES: vec3<f32> = vec3<f32>(8.7, 11.4, 8.7);
-fn sky_past_head(offset: vec3<f32>) -> f32 {
-    let d2 = max(dot(offset / HEAD_AXES, offset / HEAD_AXES), 1.0);
-    return 0.5 + 0.5 * sqrt(1.0 - 1.0 / d2);
-}
-
-// The share of the sky the torso leaves open to a point `offset` from the
-// head's origin: as the head's, for the ellipsoid around the bust's
-// shoulders and chest (src/head.rs: the shoulders' tips 19.6 cm out, their
-// top 20 cm under the ears, the chest 19 cm deep, the cut at -42), taken
-// unturned: hair lying on the shoulders sees half the sky, as it does in
-// a path tracer.
-const TORSO_CENTRE: vec3<f32> = vec3<f32>(0.0, -32.0, -3.4);
-const TORSO_AXES: vec3<f32> = vec3<f32>(19.0, 11.0, 9.6);
-fn sky_past_torso(offset: vec3<f32>) -> f32 {
-    let p = (offset - TORSO_CENTRE) / TORSO_AXES;
+// The share of the sky an ellipsoid (`centre`, semi-axes `axes`) leaves
+// open to a point `offset`: the solid angle of a sphere seen from outside,
+// in the space where the ellipsoid is the unit sphere; half the sky on its
+// surface.
+fn sky_past_ellipsoid(offset: vec3<f32>, centre: vec3<f32>, axes: vec3<f32>) -> f32 {
+    let p = (offset - centre) / axes;
     let d2 = max(dot(p, p), 1.0);
     return 0.5 + 0.5 * sqrt(1.0 - 1.0 / d2);
 }
+
+// The skull's ellipsoid about the head's origin, its horizontal axes
+// averaged so that it needs no turn.
+const HEAD_AXES: vec3<f32> = vec3<f32>(8.7, 11.4, 8.7);
+
+// The ellipsoid around the bust's shoulders and chest (src/head.rs: the
+// shoulders' tips 19.6 cm out, their top 20 cm under the ears, the chest
+// 19 cm deep, the cut at -42), from the head's origin, taken unturned:
+// hair lying on the shoulders sees half the sky, as it does in a path
+// tracer.
+const TORSO_CENTRE: vec3<f32> = vec3<f32>(0.0, -32.0, -3.4);
+const TORSO_AXES: vec3<f32> = vec3<f32>(19.0, 11.0, 9.6);
 
 // 1 where a ray from `offset` toward `direction` passes clear of the
 // skull's ellipsoid, 0 where it goes through its middle, soft in between
@@ -72,6 +70,7 @@ fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_dept
     // The environment: the volume's multiply scattered light and the
     // cuticle's white reflection, through the share of the sky the head,
     // the torso and the hair leave open.
-    let sky_visible = sky_past_head(offset) * sky_past_torso(offset) * hair_open;
+    let sky_visible = sky_past_ellipsoid(offset, vec3<f32>(0.0), HEAD_AXES)
+        * sky_past_ellipsoid(offset, TORSO_CENTRE, TORSO_AXES) * hair_open;
     return colour + environment_radiance(n) * (albedo + vec3<f32>(ENVIRONMENT_SPECULAR * specular)) * sky_visible;
 }

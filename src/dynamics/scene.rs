@@ -225,9 +225,8 @@ impl SceneDynamics {
             .iter()
             .map(|c| {
                 let shown = c.shown as f32 * STEP_S;
-                let t = (shown - c.delay).max(0.0);
-                let (body, head) = self.motion.at(t);
-                let forward = self.motion.forward_travel(t);
+                let (body, head) = self.motion.at((shown - c.delay).max(0.0));
+                let forward = self.motion.forward_travel(body);
                 let travel = Affine3A::from_translation(Vec3::new(0.0, 0.0, -forward));
                 let drawn = c.placement * travel;
                 CharacterPose {

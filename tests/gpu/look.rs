@@ -65,6 +65,13 @@ pub fn antialiasing(name: &str, strands: Option<u32>) -> Result<(), Failed> {
     Ok(())
 }
 
+/// Whether pixel (x, y) of `image` is hair: it differs from `bare`, the
+/// same scene with one strand.
+fn is_hair(image: &image::RgbaImage, bare: &image::RgbaImage, x: u32, y: u32) -> bool {
+    let (a, b) = (image.get_pixel(x, y).0, bare.get_pixel(x, y).0);
+    (0..3).any(|c| a[c].abs_diff(b[c]) > 6)
+}
+
 /// A small render of straight hair with `edits`, its hair pixels (those
 /// that differ from the same scene with one strand) and the image.
 struct Probe {
@@ -99,10 +106,7 @@ fn probe(
         &options,
     )?;
     let (w, h) = PROBE_SIZE;
-    let is_hair = |x: u32, y: u32| {
-        let (a, b) = (image.get_pixel(x, y).0, bare.get_pixel(x, y).0);
-        (0..3).any(|c| a[c].abs_diff(b[c]) > 6)
-    };
+    let is_hair = |x: u32, y: u32| is_hair(&image, &bare, x, y);
     let rgb = |x, y| {
         let p = image.get_pixel(x, y).0;
         [
@@ -241,10 +245,7 @@ pub fn roughness_variation_breaks_the_highlight_into_strands() -> Result<(), Fai
         let (mut detail, mut mean, mut n) = (0.0f64, 0.0f64, 0u32);
         for y in 1..size.1 - 1 {
             for x in 1..size.0 - 1 {
-                let hair = |x: u32, y: u32| {
-                    let (a, b) = (image.get_pixel(x, y).0, bare.get_pixel(x, y).0);
-                    (0..3).any(|c| a[c].abs_diff(b[c]) > 6)
-                };
+                let hair = |i: u32, j: u32| is_hair(&image, &bare, i, j);
                 if !(y - 1..=y + 1).all(|j| (x - 1..=x + 1).all(|i| hair(i, j))) {
                     continue;
                 }
