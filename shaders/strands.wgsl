@@ -59,6 +59,7 @@ struct HairVarying {
     @location(10) @interpolate(flat) cuticle_tilt: f32,
     @location(11) @interpolate(flat) shading_model: u32,
     @location(12) @interpolate(flat) head: vec3<f32>,
+    @location(13) @interpolate(flat) hair_shell_radius: f32,
 }
 
 fn stored_position(record: StrandRecord, k: u32) -> vec3<f32> {
@@ -123,6 +124,7 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.cuticle_tilt = characters[c].cuticle_tilt;
     out.shading_model = characters[c].shading_model;
     out.head = vec3<f32>(characters[c].head_x, characters[c].head_y, characters[c].head_z);
+    out.hair_shell_radius = characters[c].hair_shell_radius;
     return out;
 }
 
@@ -204,7 +206,14 @@ fn fs_hair(in: HairVarying) -> HairFragment {
         colour = rig_on_fibre(fibre, t, v, n, visible.x, visible.y, in.specular, in.world - in.head);
     }
     let alpha = clamp(in.coverage, 0.0, 1.0);
-    let weight = alpha * oit_weight(distance(frame.eye, in.world));
+    // The blend's weights fall behind the hair's shell over the head where
+    // the character has one, else behind the scene's nearest hair.
+    let eye_distance = distance(frame.eye, in.world);
+    var weight = alpha * oit_weight(eye_distance);
+    if (in.hair_shell_radius > 0.0) {
+        let reference = oit_reference(in.world, in.head, in.hair_shell_radius);
+        weight = alpha * oit_weight_from(eye_distance, reference, shell_depth_scale(in.hair_shell_radius));
+    }
     // Tone mapped per fragment, as the opaque surfaces are before the MSAA
     // resolve averages them: blending radiance first would put the average
     // of a pixel's strands through the curve's toe, darker than the

@@ -177,7 +177,11 @@ pub struct CharacterGpu {
     pub rest_mesh_base: u32,
     /// How much the strands' roughness varies, 0..1 (`Shading::roughness_variation`).
     pub roughness_variation: f32,
-    pub _pad1: u32,
+    /// Radius, cm, of the sphere about `head_x/y/z` that holds the hair
+    /// above the head's origin: where a view ray enters it is where the
+    /// hair's blend weights start to fall (`oit_reference` in
+    /// shaders/shared/camera.wgsl); 0 for none.
+    pub hair_shell_radius: f32,
     /// With `rest_mesh_base`: the bust its strands are kept outside of
     /// (`crate::generate::HeadCollider`), as the rows of the affine
     /// transforms from world to its head's frame and to its body's.

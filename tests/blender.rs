@@ -131,12 +131,15 @@ fn round_trip() -> Result<(), libtest_mimic::Failed> {
     Ok(())
 }
 
-/// The small case of `tests/cycles_reference.py`: the camera contract
+/// The small cases of `tests/cycles_reference.py`: the camera contract
 /// holds (the two pictures' hair overlaps) and the look is within loose
 /// bounds of Cycles' (at 256 px and 512 samples the goals are 15% and
-/// ΔE 4; 128 px and 32 samples carry more noise).
-fn beside_cycles() -> Result<(), libtest_mimic::Failed> {
-    let dir = scratch("cycles");
+/// ΔE 4; 128 px and 32 samples carry more noise). Front-lit, and lit
+/// from behind seen from the front, where the blend decides what a pixel
+/// shows (wavy measured 1.56x and ΔE 7.5 with weights falling from the
+/// scene's nearest hair, 1.13x and 4.7 from the hair's shell).
+fn beside_cycles(camera: &str, light: &str) -> Result<(), libtest_mimic::Failed> {
+    let dir = scratch(&format!("cycles-{camera}"));
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cycles_reference.py");
     let out = Command::new(blender_python())
         .arg(script)
@@ -145,6 +148,9 @@ fn beside_cycles() -> Result<(), libtest_mimic::Failed> {
             env!("CARGO_BIN_EXE_hairmesh"),
             "--preset",
             "wavy",
+            "--camera",
+            camera,
+            &format!("--light={light}"),
         ])
         .args(["--size", "128", "--strands", "20000", "--samples", "32"])
         .arg("--work")
@@ -166,7 +172,7 @@ fn beside_cycles() -> Result<(), libtest_mimic::Failed> {
         number("luminance_ratio"),
         number("delta_e"),
     );
-    println!("beside Cycles: {last}");
+    println!("beside Cycles ({camera}, light {light}): {last}");
     if iou < 0.85 {
         return Err(format!("hair silhouettes overlap {iou:.2} (IoU): the scenes differ").into());
     }
@@ -183,7 +189,12 @@ fn main() {
     let args = libtest_mimic::Arguments::from_args();
     let mut trials = vec![
         libtest_mimic::Trial::test("blender::usd_round_trip", round_trip),
-        libtest_mimic::Trial::test("blender::the_look_beside_cycles", beside_cycles),
+        libtest_mimic::Trial::test("blender::the_look_beside_cycles", || {
+            beside_cycles("three-quarter", "-35,35")
+        }),
+        libtest_mimic::Trial::test("blender::backlit_hair_beside_cycles", || {
+            beside_cycles("front", "180,10")
+        }),
     ];
     if let Some(reason) = missing_bpy() {
         println!("Blender tests ignored: {reason}");
@@ -197,8 +208,14 @@ fn main() {
         }
         pollster::block_on(hairmesh::gpu::GpuContext::headless())
     } {
-        println!("the path tracer comparison ignored: no GPU adapter ({reason})");
-        trials[1] = trials.remove(1).with_ignored_flag(true);
+        println!("the path tracer comparisons ignored: no GPU adapter ({reason})");
+        trials = trials
+            .into_iter()
+            .map(|t| {
+                let needs_gpu = t.name().contains("cycles");
+                t.with_ignored_flag(needs_gpu)
+            })
+            .collect();
     }
     libtest_mimic::run(&args, trials).exit();
 }

@@ -2,7 +2,7 @@
 
   python cycles_reference.py --hairmesh BIN [--preset LOOK] [--camera C] [--light YAW,PITCH]
       [--lighting sun-sky|studio] [--size N] [--strands N] [--samples S] [--supersample K]
-      [--set KEY=VALUE ...] --work DIR
+      [--set KEY=VALUE ...] [--reuse-cycles] --work DIR
 
 Run with a Python that has `bpy` (Blender 5.0.1 as a module), numpy and scikit-image. It
 
@@ -28,7 +28,10 @@ Run with a Python that has `bpy` (Blender 5.0.1 as a module), numpy and scikit-i
      rim_ratio          mean luminance of the hair's outermost 3 px, hairmesh / Cycles
      silhouette_iou     of the two pictures' hair, which checks the camera
 
-and writes DIR/side_by_side.png (hairmesh | Cycles | 4x the difference). Both sides use the
+With --reuse-cycles, Cycles' renders already in DIR are reused when the strands, the head,
+the scene in numbers and the sampling they came from are byte for byte the same (a key in
+DIR/cycles.key): what iterating on our own shading needs. It
+writes DIR/side_by_side.png (hairmesh | Cycles | 4x the difference). Both sides use the
 "Standard" view: linear radiance, clipped at 1, through the sRGB curve.
 
   python cycles_reference.py --hairmesh BIN --table --docs web/docs/shading.html
@@ -268,11 +271,49 @@ def cycles_render(path, samples, seed):
     bpy.context.scene.cycles.seed = seed
     bpy.context.scene.render.filepath = path
     bpy.ops.render.render(write_still=True)
+    return read_exr(path)
+
+
+def read_exr(path):
+    import bpy
     image = bpy.data.images.load(path)
     width, height = image.size
     pixels = np.array(image.pixels[:], dtype=np.float64).reshape(height, width, 4)[::-1]
     bpy.data.images.remove(image)
     return pixels
+
+
+def cycles_renders(scene, args):
+    """Cycles' two seeds and the hair's own alpha, box-filtered to the picture's size."""
+    head, _ = build_blender_scene(scene, args.work, args.supersample)
+    k = args.supersample
+    half = max(args.samples // 2, 1)
+    cycles_a = box_down(cycles_render(f"{args.work}/cycles_a.exr", half, 1), k)
+    cycles_b = box_down(cycles_render(f"{args.work}/cycles_b.exr", half, 2), k)
+    # The hair's own alpha: the head held out (it hides hair behind it but
+    # adds no alpha of its own).
+    import bpy
+    holdout = bpy.data.materials.new("holdout")
+    holdout.use_nodes = True
+    holdout.node_tree.nodes.clear()
+    holdout_node = holdout.node_tree.nodes.new("ShaderNodeHoldout")
+    out = holdout.node_tree.nodes.new("ShaderNodeOutputMaterial")
+    holdout.node_tree.links.new(holdout_node.outputs[0], out.inputs["Surface"])
+    head.data.materials[0] = holdout
+    hair_alpha = box_down(cycles_render(f"{args.work}/cycles_alpha.exr", 16, 3), k)[..., 3]
+    return cycles_a, cycles_b, hair_alpha
+
+
+def cycles_key(args):
+    """What Cycles' renders depend on: the strands, the head, the scene in
+    numbers and the sampling (not our picture)."""
+    import hashlib
+    digest = hashlib.sha256()
+    for name in ("hair.usda", "head.obj", "scene.json"):
+        with open(f"{args.work}/{name}", "rb") as f:
+            digest.update(f.read())
+    digest.update(f"{args.samples} {args.supersample} {args.size}".encode())
+    return digest.hexdigest()
 
 
 def box_down(image, k):
@@ -377,7 +418,7 @@ def one_case(args):
                "--preset", args.preset, "--camera", args.camera, f"--light={args.light}",
                "--lighting", args.lighting, "--size", str(args.size), "--strands", str(args.strands),
                "--samples", str(args.samples), "--supersample", str(args.supersample),
-               "--work", args.work]
+               "--work", args.work] + (["--reuse-cycles"] if args.reuse_cycles else [])
     result = run(command)
     return json.loads(result.stdout.strip().splitlines()[-1])
 
@@ -445,6 +486,9 @@ def main():
     parser.add_argument("--work", required=True)
     parser.add_argument("--table", action="store_true", help="every built-in look, three lights")
     parser.add_argument("--docs", help="with --table: the page whose cycles-table markers get it")
+    parser.add_argument("--reuse-cycles", action="store_true",
+                        help="reuse the work folder's Cycles renders when the strands, head, scene and "
+                             "sampling they were made from are unchanged (when iterating on our shading)")
     args = parser.parse_args(argv)
     os.makedirs(args.work, exist_ok=True)
     if args.table:
@@ -453,22 +497,20 @@ def main():
         table(args)
         return
     scene = hairmesh_inputs(args)
-    head, curves = build_blender_scene(scene, args.work, args.supersample)
     k = args.supersample
-    half = max(args.samples // 2, 1)
-    cycles_a = box_down(cycles_render(f"{args.work}/cycles_a.exr", half, 1), k)
-    cycles_b = box_down(cycles_render(f"{args.work}/cycles_b.exr", half, 2), k)
-    # The hair's own alpha: the head held out (it hides hair behind it but
-    # adds no alpha of its own).
-    import bpy
-    holdout = bpy.data.materials.new("holdout")
-    holdout.use_nodes = True
-    holdout.node_tree.nodes.clear()
-    holdout_node = holdout.node_tree.nodes.new("ShaderNodeHoldout")
-    out = holdout.node_tree.nodes.new("ShaderNodeOutputMaterial")
-    holdout.node_tree.links.new(holdout_node.outputs[0], out.inputs["Surface"])
-    head.data.materials[0] = holdout
-    hair_alpha = box_down(cycles_render(f"{args.work}/cycles_alpha.exr", 16, 3), k)[..., 3]
+    key = cycles_key(args)
+    key_path = f"{args.work}/cycles.key"
+    if args.reuse_cycles and os.path.exists(key_path) and open(key_path).read() == key:
+        # The same strands, head, scene and sampling as the renders on disk:
+        # only our side changed (a shader constant), Cycles' would not.
+        cycles_a = box_down(read_exr(f"{args.work}/cycles_a.exr"), k)
+        cycles_b = box_down(read_exr(f"{args.work}/cycles_b.exr"), k)
+        hair_alpha = box_down(read_exr(f"{args.work}/cycles_alpha.exr"), k)[..., 3]
+    else:
+        cycles_a, cycles_b, hair_alpha = cycles_renders(scene, args)
+        with open(key_path + ".tmp", "w") as f:
+            f.write(key)
+        os.replace(key_path + ".tmp", key_path)
     report, ours_srgb, cycles_srgb = compare(f"{args.work}/ours.png", f"{args.work}/ours_head.png",
                                              cycles_a, cycles_b, hair_alpha)
     save_side_by_side(f"{args.work}/side_by_side.png", ours_srgb, cycles_srgb)

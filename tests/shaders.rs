@@ -290,6 +290,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             shading_model,
             rest_mesh_base,
             roughness_variation,
+            hair_shell_radius,
             world_to_head,
             world_to_body,
         }),

@@ -178,7 +178,45 @@ fn opacity_layers_for(z: f32, texel: vec2<i32>, opacity: f32) -> OpacityLayers {
 // 65504.
 const OIT_WEIGHT_SCALE: f32 = 256.0;
 fn oit_weight(distance: f32) -> f32 {
-    return clamp(exp(-(distance - frame.nearest_hair_distance) / frame.oit_depth_scale), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
+    return oit_weight_from(distance, frame.nearest_hair_distance, frame.oit_depth_scale);
+}
+
+// The same, falling by e every `scale` cm from `reference` (the eye's
+// distance where this fragment's view ray meets the hair, as nearly as
+// known).
+fn oit_weight_from(distance: f32, reference: f32, scale: f32) -> f32 {
+    return clamp(exp(-(distance - reference) / scale), 1e-3, 1.0) * OIT_WEIGHT_SCALE;
+}
+
+// How fast the weights fall behind the hair's shell (`oit_reference`), cm:
+// gentler than behind the scene's nearest hair, since the shell is near
+// every pixel's hair and a steep fall makes a pixel's blend follow
+// whichever strands lie in front in it (measured: at 1.5 cm afro's
+// anti-aliasing shimmered 1.53x and coily's 1.45x, over the 1.4x allowed).
+// Larger shells fall more gently, in proportion past a 13 cm one (afro's
+// halo is sparse and 25 cm deep: at 3 cm its shimmer was 1.46x, scaled
+// 1.38x).
+const SHELL_DEPTH_SCALE_CM: f32 = 3.0;
+const SHELL_DEPTH_SCALE_RADIUS_CM: f32 = 13.0;
+fn shell_depth_scale(radius: f32) -> f32 {
+    return SHELL_DEPTH_SCALE_CM * max(radius / SHELL_DEPTH_SCALE_RADIUS_CM, 1.0);
+}
+
+// Where the view ray through `world` enters the sphere of `radius` about
+// `centre` that holds a character's hair over its head: the distance from
+// the eye at which that pixel's hair begins, smooth across the picture
+// (unlike the pixel's own nearest strand, which changes with whichever
+// strand crosses its centre). Where the ray misses the sphere, its point
+// nearest the centre, which is where it grazes the sphere at the
+// sphere's outline: a step there in the weights would be a ring that
+// shimmers. Never nearer than the scene's nearest hair.
+fn oit_reference(world: vec3<f32>, centre: vec3<f32>, radius: f32) -> f32 {
+    let direction = normalize(world - frame.eye);
+    let to_eye = frame.eye - centre;
+    let b = dot(to_eye, direction);
+    let c = dot(to_eye, to_eye) - radius * radius;
+    let discriminant = max(b * b - c, 0.0);
+    return max(-b - sqrt(discriminant), frame.nearest_hair_distance);
 }
 
 // The environment's radiance toward `direction` (src/lighting.rs): the

@@ -63,7 +63,7 @@ struct Character {
     shading_model: u32,     // 0 physical, 1 Kajiya-Kay
     rest_mesh_base: u32,    // its hair mesh as authored when the one at mesh_base is it deformed; NO_REST_MESH otherwise
     roughness_variation: f32, // 0..1
-    _pad5: u32,
+    hair_shell_radius: f32, // cm, the sphere about the head holding the hair above it (0: none)
     // With rest_mesh_base: the bust its strands are kept outside of, as the
     // rows of the affine transforms from world to its head's frame and to
     // its body's.

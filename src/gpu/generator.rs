@@ -298,6 +298,19 @@ impl GpuGenerator {
     }
 }
 
+/// The radius of the sphere about `head` (world) that holds every hair
+/// mesh vertex above it (cm; 0 where none is): the hair's outer shell over
+/// the head, from which its blend weights fall (`oit_reference` in
+/// shaders/shared/camera.wgsl).
+fn hair_shell_radius(vertices: &[crate::layout::MeshVertex], head: glam::Vec3) -> f32 {
+    vertices
+        .iter()
+        .map(|v| glam::Vec3::new(v.point[0], v.point[1], v.point[2]))
+        .filter(|p| p.y >= head.y)
+        .map(|p| p.distance(head))
+        .fold(0.0, f32::max)
+}
+
 impl CharacterGpu {
     /// A character's generation parameters and shading (its table offsets zero).
     pub fn look(params: crate::layout::GenerateParams, shading: &Shading, width: f32) -> Self {
@@ -323,7 +336,7 @@ impl CharacterGpu {
             },
             rest_mesh_base: crate::layout::NO_REST_MESH,
             roughness_variation: shading.roughness_variation,
-            _pad1: 0,
+            hair_shell_radius: 0.0,
             world_to_head: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
             world_to_body: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
         }
@@ -420,6 +433,7 @@ impl SceneData {
                 head_x: c.head_position.x,
                 head_y: c.head_position.y,
                 head_z: c.head_position.z,
+                hair_shell_radius: hair_shell_radius(&inputs.mesh.vertices, c.head_position),
                 ..CharacterGpu::look(inputs.params, &c.shading, c.width)
             });
             strand_base += inputs.params.strand_count as u64;
