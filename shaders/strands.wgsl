@@ -107,8 +107,16 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     if (perspective) {
         view = view_from_eye(v.position, pixel_scale);
     }
+    // The segment to the next drawn point (from the previous, at the tip),
+    // for the joint's mitre.
+    var segment: vec3<f32>;
+    if (k < draw.segments) {
+        segment = stored_position(record, k + 1u) - v.position;
+    } else {
+        segment = v.position - stored_position(record, k - 1u);
+    }
     // A strand fading in under LOD (record.width < 1) fades its minimum width too.
-    let edge = ribbon_edge(v.position, v.tangent, v.w, side, view, characters[c].root_width * record.width, min(record.width, 1.0));
+    let edge = ribbon_edge(v.position, v.tangent, segment, v.w, side, view, characters[c].root_width * record.width, min(record.width, 1.0));
     var out: HairVarying;
     out.clip = view_proj * vec4<f32>(edge.world, 1.0);
     out.world = edge.world;

@@ -104,13 +104,20 @@ pub fn sigma_a_from_colour(colour: Vec3) -> Vec3 {
     Vec3::new(channel(colour.x), channel(colour.y), channel(colour.z))
 }
 
+/// How far a strand's absorption strays from the look's at variation 1:
+/// `σa · (1 ± this)`.
+pub const PIGMENT_VARIATION_SCALE: f32 = 0.45;
+/// The absorption at a strand's tip over its root's (weathered tips are
+/// lighter), reached as `w²`.
+pub const TIP_ABSORPTION: f32 = 0.8;
+
 /// One strand's absorption at `w`: the look's `sigma_a` varied per strand
 /// by its `shade` (0..1) times the look's `variation`, and a little lighter
-/// toward the tip (weathered). The CPU twin of the pigment lines of
-/// `shaders/strands.wgsl`.
+/// toward the tip (weathered): `σa · (1 + (TIP_ABSORPTION - 1)·w²)`. The
+/// CPU twin of `strand_sigma_a` in `shaders/shading/fibre.wgsl`.
 pub fn strand_sigma_a(sigma_a: Vec3, shade: f32, variation: f32, w: f32) -> Vec3 {
     let varied = (shade - 0.5) * 2.0 * variation;
-    sigma_a * (1.0 - 0.45 * varied) * (1.0 + (0.8 - 1.0) * w * w)
+    sigma_a * (1.0 - PIGMENT_VARIATION_SCALE * varied) * (1.0 + (TIP_ABSORPTION - 1.0) * w * w)
 }
 
 /// [`volume_albedo`]'s fit, `exp(-3.69 σa^0.665)`: the multiply scattered

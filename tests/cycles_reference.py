@@ -12,8 +12,9 @@ Run with a Python that has `bpy` (Blender 5.0.1 as a module), numpy and scikit-i
   2. rebuilds the scene in Blender from the numbers `--describe` wrote, never from pictures:
      the camera, a sun of the given irradiance and angular size (and the studio's rim, as a
      second sun), the environment, a Lambertian head of the skin's albedo, and Cycles'
-     Principled Hair BSDF (Chiang et al. 2016) with the fibre's absorption, roughness,
-     cuticle tilt and index; every light shadowed, as light is;
+     Principled Hair BSDF (Chiang et al. 2016) with the fibre's absorption (lighter toward
+     the tip, as the renderer draws it), roughness, cuticle tilt and index; every light
+     shadowed, as light is;
   3. renders with Cycles twice, with two seeds and half the samples each, at K x K the size
      (box filter), plus a cheap pass with the head held out for the hair's own alpha;
   4. compares on pixels both cover (Cycles' hair alpha >= 0.9 and hairmesh's hair) and prints
@@ -150,16 +151,39 @@ def build_blender_scene(scene, work, supersample):
     bsdf = nodes.new("ShaderNodeBsdfHairPrincipled")
     bsdf.model = "CHIANG"
     tint_white = all(abs(t - 1.0) < 1e-6 for t in hair["tint_srgb"])
+    # The tips' lighter absorption: σa times k = 1 + (tip - 1)·w², with
+    # Curves Info's Intercept (0 at the root, 1 at the tip, along the
+    # curve's length) for the renderer's w (along the hair mesh's layers).
+    tip = hair.get("tip_absorption", 1.0)
+    intercept = nodes.new("ShaderNodeHairInfo").outputs["Intercept"]
+
+    def math_node(operation, a, b):
+        node = nodes.new("ShaderNodeMath")
+        node.operation = operation
+        for socket, value in zip(node.inputs, (a, b)):
+            if isinstance(value, (int, float)):
+                socket.default_value = value
+            else:
+                links.new(value, socket)
+        return node.outputs[0]
+
+    k = math_node("ADD", math_node("MULTIPLY", math_node("POWER", intercept, 2.0), tip - 1.0), 1.0)
     if hair["color_srgb"] is None and tint_white:
         # Melanin, so that Cycles' per-strand pigment variation applies.
+        # Cycles' melanin quantity is -ln(1 - m): scaling it by k is the
+        # input 1 - (1 - m)^k.
         bsdf.parametrization = "MELANIN"
-        bsdf.inputs["Melanin"].default_value = hair["melanin"]
+        links.new(math_node("SUBTRACT", 1.0, math_node("POWER", 1.0 - hair["melanin"], k)), bsdf.inputs["Melanin"])
         bsdf.inputs["Melanin Redness"].default_value = hair["melanin_redness"]
         bsdf.inputs["Tint"].default_value = (1, 1, 1, 1)
-        bsdf.inputs["Random Color"].default_value = 0.45 * hair["variation"]
+        bsdf.inputs["Random Color"].default_value = hair.get("pigment_variation_scale", 0.45) * hair["variation"]
     else:
         bsdf.parametrization = "ABSORPTION"
-        bsdf.inputs["Absorption Coefficient"].default_value = hair["sigma_a_per_radius"]
+        scale = nodes.new("ShaderNodeVectorMath")
+        scale.operation = "SCALE"
+        scale.inputs[0].default_value = hair["sigma_a_per_radius"]
+        links.new(k, scale.inputs["Scale"])
+        links.new(scale.outputs["Vector"], bsdf.inputs["Absorption Coefficient"])
     bsdf.inputs["Roughness"].default_value = chiang_roughness(hair["longitudinal_width"])
     # Cycles scales Roughness by 1 + (2ξ - 1)·this per strand, as the
     # renderer scales its longitudinal roughness (Cycles scales the Radial
@@ -306,9 +330,13 @@ def cycles_renders(scene, args):
 
 def cycles_key(args):
     """What Cycles' renders depend on: the strands, the head, the scene in
-    numbers and the sampling (not our picture)."""
+    numbers, the sampling and the code that builds and renders Blender's
+    scene (not our picture)."""
     import hashlib
+    import inspect
     digest = hashlib.sha256()
+    for function in (build_blender_scene, cycles_renders, cycles_render, chiang_roughness):
+        digest.update(inspect.getsource(function).encode())
     for name in ("hair.usda", "head.obj", "scene.json"):
         with open(f"{args.work}/{name}", "rb") as f:
             digest.update(f.read())

@@ -570,6 +570,10 @@ fn main() {
         "groom::a_hair_mesh_picture_shows_its_columns_and_layers",
         groom::a_hair_mesh_picture_shows_its_columns_and_layers,
     ));
+    trials.push(timed_test(
+        "look::a_coil_covers_as_much_with_few_points_as_with_many",
+        look::a_coil_covers_as_much_with_few_points_as_with_many,
+    ));
     // Anti-aliasing renders a look five times, two of them 1024 px: every
     // run measures the look closest to the limits with fewer strands (see
     // look::AA_CHECKED_STRANDS); every look at its own count runs with

@@ -291,6 +291,8 @@ fn the_shaders_carry_the_same_fitted_constants() {
     );
     assert_eq!(value("MULTIPLE_SCATTERING_LEAK"), MULTIPLE_SCATTERING_LEAK);
     assert_eq!(value("DIRECT_LIGHT_DEPTH_SCALE"), DIRECT_LIGHT_DEPTH_SCALE);
+    assert_eq!(value("PIGMENT_VARIATION_SCALE"), PIGMENT_VARIATION_SCALE);
+    assert_eq!(value("TIP_ABSORPTION"), TIP_ABSORPTION);
     assert!(fibre.contains("return 0.0845 + 0.747 * pow(clamp(1.0 - cos_theta, 0.0, 1.0), 3.08);"));
 }
 

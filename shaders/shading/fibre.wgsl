@@ -134,11 +134,15 @@ fn strand_roughness(roughness: f32, shade: f32, variation: f32) -> f32 {
     return max(roughness * (1.0 + (2.0 * xi - 1.0) * variation), 0.1);
 }
 
+// Keep in sync with src/shading.rs.
+const PIGMENT_VARIATION_SCALE: f32 = 0.45;
+const TIP_ABSORPTION: f32 = 0.8;
+
 // A strand's absorption: per-strand pigment variation (`shade` its random
 // number in [0, 1)), and tips a little lighter (weathered).
 fn strand_sigma_a(sigma_a: vec3<f32>, shade: f32, variation: f32, w: f32) -> vec3<f32> {
     let amount = (shade - 0.5) * 2.0 * variation;
-    return sigma_a * (1.0 - 0.45 * amount) * mix(1.0, 0.8, w * w);
+    return sigma_a * (1.0 - PIGMENT_VARIATION_SCALE * amount) * mix(1.0, TIP_ABSORPTION, w * w);
 }
 
 // Radiance from one directional light of unit irradiance: the three lobes

@@ -6,6 +6,7 @@
 // `frame.min_pixel_width` pixels; whatever is drawn wider than the strand
 // counts as partial coverage, the fragments' alpha.
 
+#import shared/math.wgsl
 #import shared/camera.wgsl
 
 // What a ribbon faces: the unit direction toward the viewer, and the world
@@ -30,11 +31,29 @@ struct RibbonEdge {
     coverage: f32,
 }
 
+// The most a joint's offset grows to keep its segments' width (a mitre
+// limit, as 1 / cos of the bend): past it a strand folding back on itself
+// would throw a spike. 4 is SVG's default mitre limit; it keeps the full
+// width through bends of up to 75 degrees between tangent and segment.
+const RIBBON_MITRE_LIMIT: f32 = 4.0;
+
 // The edge vertex on `side` (-1 or 1) of the strand point at `position`,
 // `w` along its strand (0 root, 1 tip), `root_width` its width at the
-// root (cm). `min_width_scale` scales the minimum width: a strand fading
-// in under LOD fades that too (1 otherwise).
-fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, w: f32, side: f32, view: RibbonView, root_width: f32, min_width_scale: f32) -> RibbonEdge {
+// root (cm); `segment` runs along one of the strand's segments at the
+// point. `min_width_scale` scales the minimum width: a strand fading in
+// under LOD fades that too (1 otherwise).
+//
+// The edge vertices lie across the point's tangent (the central
+// difference of its neighbours), which at a bend is not across its
+// segments: a quad between two such joints is narrower across its segment
+// than the strand by the cosine of the angle between them, as seen by the
+// viewer. A coil drawn with a few points a turn bends 60-80 degrees at
+// every point, and lost a fifth to a half of its coverage that way
+// (measured beside Cycles: coily's and afro's halos let 4-5% more of the
+// backdrop through). So the offset grows by 1 / that cosine (a mitre
+// join), up to RIBBON_MITRE_LIMIT; the coverage stays the strand's width
+// over the drawn one, measured across the segment.
+fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, w: f32, side: f32, view: RibbonView, root_width: f32, min_width_scale: f32) -> RibbonEdge {
     var across = cross(tangent, view.to_viewer);
     let across_length = length(across);
     if (across_length < 1e-6) {
@@ -46,5 +65,8 @@ fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, w: f32, side: f32, view:
     // (itself narrowing a little toward the tip).
     let width = root_width * mix(1.0, frame.tip_width_fraction, w);
     let drawn = max(width, view.pixel * frame.min_pixel_width * mix(1.0, 0.6, w) * min_width_scale);
-    return RibbonEdge(position + across * (0.5 * side * drawn), width / drawn);
+    let seen_tangent = normalize_or(tangent - view.to_viewer * dot(tangent, view.to_viewer), vec3<f32>(0.0));
+    let seen_segment = normalize_or(segment - view.to_viewer * dot(segment, view.to_viewer), seen_tangent);
+    let mitre = 1.0 / max(abs(dot(seen_tangent, seen_segment)), 1.0 / RIBBON_MITRE_LIMIT);
+    return RibbonEdge(position + across * (0.5 * side * drawn * mitre), width / drawn);
 }

@@ -372,3 +372,99 @@ pub fn the_lighting_contract_holds_in_pixels() -> Result<(), Failed> {
     }
     Ok(())
 }
+
+/// A coil covers as much of the picture as its strands' own area, drawn
+/// with few points a turn or many: the ribbon's joints are mitred
+/// (shared/ribbon.wgsl), so a quad keeps the strand's width across its own
+/// segment where the strand bends. `afro`'s curl alone (14 turns on 32
+/// segments, 60-80 degrees at every point) against the same curl on 128
+/// segments; the hair's darkening of a grey sky (black hair, sun-sky)
+/// measures coverage, and the ratio of the two darkenings must be the
+/// ratio of the strands' areas (length times tapered width: the coarse
+/// polyline cuts the turns' corners). 600 strands, so that they seldom
+/// overlap and the darkening follows coverage. Measured: 1.05x with the
+/// mitre, 0.61x without.
+pub fn a_coil_covers_as_much_with_few_points_as_with_many() -> Result<(), Failed> {
+    use hairmesh::lighting::{Lighting, LightingRig, ViewTransform};
+    let mut coarse = builtin_preset("afro").unwrap();
+    coarse.strands.count = 600;
+    coarse.fuzz.amplitude = 0.0;
+    coarse.frizz.amplitude = 0.0;
+    coarse.kink.amplitude = 0.0;
+    coarse.shading.melanin = 1.0;
+    let mut fine = coarse.clone();
+    fine.strands.segments = coarse.strands.segments * 4;
+    let mut bald = coarse.clone();
+    bald.strands.count = 1;
+    let options = RenderOptions {
+        lighting: Lighting {
+            rig: LightingRig::SunSky,
+            view: ViewTransform::Standard,
+        },
+        ..RenderOptions::default()
+    };
+    let camera = parse_camera("three-quarter")?;
+    let mut headless = Headless::new()?;
+    let size = (200, 200);
+    let bare = headless.render(&bald, size, camera, &options)?;
+    let linear = |c: u8| {
+        let c = c as f32 / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let luminance = |p: &image::Rgba<u8>| {
+        0.2126 * linear(p.0[0]) + 0.7152 * linear(p.0[1]) + 0.0722 * linear(p.0[2])
+    };
+    let mut darkening = |preset: &Preset| -> Result<f32, Failed> {
+        let image = headless.render(preset, size, camera, &options)?;
+        Ok(image
+            .pixels()
+            .zip(bare.pixels())
+            .map(|(a, b)| (luminance(b) - luminance(a)).max(0.0))
+            .sum())
+    };
+    let (coarse_dark, fine_dark) = (darkening(&coarse)?, darkening(&fine)?);
+    let (coarse_area, fine_area) = (strand_area(&coarse)?, strand_area(&fine)?);
+    let ratio = (coarse_dark / fine_dark.max(1e-6)) / (coarse_area / fine_area);
+    println!(
+        "darkening of the sky: {} segments {coarse_dark:.1}, {} segments {fine_dark:.1}; strand areas {coarse_area:.1} and {fine_area:.1} cm²; coverage per area {ratio:.3}x",
+        coarse.strands.segments, fine.strands.segments
+    );
+    if fine_dark < 50.0 {
+        return Err(format!("the fine coils darken the picture by only {fine_dark:.1}").into());
+    }
+    if !(0.92..=1.08).contains(&ratio) {
+        return Err(format!(
+            "coils on {} segments cover {ratio:.3}x what they cover on {} for their area (within 8%)",
+            coarse.strands.segments, fine.strands.segments
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The area of `preset`'s strands, cm²: each segment's length times its
+/// width (tapered toward the tip as drawn and exported).
+fn strand_area(preset: &Preset) -> Result<f32, Failed> {
+    use hairmesh::generate::{generate, GeneratorInputs};
+    let mesh = hairmesh::formats::preset_hair_mesh(preset)?;
+    let inputs = GeneratorInputs::new(&mesh, preset);
+    let vertices = generate(&inputs);
+    let per_strand = inputs.vertices_per_strand();
+    let width =
+        |w: f32| preset.strands.width * (1.0 + (hairmesh::layout::TIP_WIDTH_FRACTION - 1.0) * w);
+    Ok(vertices
+        .chunks(per_strand)
+        .flat_map(|strand| strand.windows(2))
+        .map(|pair| {
+            let (a, b) = (
+                glam::Vec3::from(pair[0].position),
+                glam::Vec3::from(pair[1].position),
+            );
+            a.distance(b) * width(0.5 * (pair[0].w + pair[1].w))
+        })
+        .sum())
+}
