@@ -34,7 +34,9 @@ struct FallbackStrands {
     cuticle_tilt: f32,
     shading_model: u32,
     roughness_variation: f32,
+    hair_shell_radius: f32, // cm, 0: none
     _pad1: u32,
+    head: vec3<f32>,        // world cm
     _pad2: u32,
 }
 
@@ -113,10 +115,16 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
                 * kajiya_kay(FALLBACK_KAJIYA_KAY, t, n, v, l, albedo, strands.specular, in.shade)
             + environment_radiance(n) * albedo * (0.3 + 0.5 * exp(-depth));
     } else {
-        colour = rig_on_fibre(fibre, t, v, n, depth, 1.0, strands.specular, in.world);
+        colour = rig_on_fibre(fibre, t, v, n, depth, 1.0, strands.specular, in.world - strands.head);
     }
     let alpha = clamp(in.coverage, 0.0, 0.999);
-    let weight = alpha * oit_weight(distance(frame.eye, in.world));
+    // As the main renderer weighs its blend (strands.wgsl).
+    let eye_distance = distance(frame.eye, in.world);
+    var weight = alpha * oit_weight(eye_distance);
+    if (strands.hair_shell_radius > 0.0) {
+        let reference = oit_reference(in.world, strands.head, strands.hair_shell_radius);
+        weight = alpha * oit_weight_from(eye_distance, reference, shell_depth_scale(strands.hair_shell_radius));
+    }
     let mapped = finish_colour(colour).rgb;
     var out: FallbackFragment;
     out.accumulation = vec4<f32>(mapped * weight, weight);

@@ -329,7 +329,14 @@ pub struct FallbackStrands {
     /// 0 physical, 1 Kajiya-Kay.
     pub shading_model: u32,
     pub roughness_variation: f32,
-    pub _pad: [u32; 2],
+    /// cm: the sphere about `head` holding the hair above it, from which the
+    /// blend's weights fall (`CharacterGpu::hair_shell_radius`); 0 for none.
+    pub hair_shell_radius: f32,
+    pub _pad: u32,
+    /// The character's head's origin, world cm: the rig's offsets (the
+    /// head's and the torso's share of the sky) and the shell are about it.
+    pub head: [f32; 3],
+    pub _pad2: u32,
 }
 
 /// One strand point of the WebGL2 fallback's vertex buffer (20 bytes):

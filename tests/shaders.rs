@@ -349,6 +349,8 @@ fn wgsl_structs_match_their_rust_mirrors() {
             cuticle_tilt,
             shading_model,
             roughness_variation,
+            hair_shell_radius,
+            head,
         }),
     );
     // The render shaders import shared/camera.wgsl; check the struct as each sees it.

@@ -302,7 +302,7 @@ impl GpuGenerator {
 /// mesh vertex above it (cm; 0 where none is): the hair's outer shell over
 /// the head, from which its blend weights fall (`oit_reference` in
 /// shaders/shared/camera.wgsl).
-fn hair_shell_radius(vertices: &[crate::layout::MeshVertex], head: glam::Vec3) -> f32 {
+pub(crate) fn hair_shell_radius(vertices: &[crate::layout::MeshVertex], head: glam::Vec3) -> f32 {
     vertices
         .iter()
         .map(|v| glam::Vec3::new(v.point[0], v.point[1], v.point[2]))

@@ -167,8 +167,14 @@ impl FallbackRenderer {
             let mut preset = character.preset.clone();
             preset.strands.count = preset.strands.count.min(share);
             let placed = scene.posed_mesh(i, 0.0, Motion::STILL);
-            let vertices = generate(&GeneratorInputs::posed(&character.mesh, &placed, &preset));
-            self.add_hair(ctx, &vertices, &preset.shading, preset.strands.width);
+            let inputs = GeneratorInputs::posed(&character.mesh, &placed, &preset);
+            let vertices = generate(&inputs);
+            let head = character.placement.position;
+            let shell = HairShell {
+                head,
+                radius: crate::gpu::generator::hair_shell_radius(&inputs.mesh.vertices, head),
+            };
+            self.add_hair(ctx, &vertices, &preset.shading, preset.strands.width, shell);
             self.stats.strands += preset.strands.count;
             self.stats.strands_per_character =
                 self.stats.strands_per_character.max(preset.strands.count);
@@ -204,7 +210,9 @@ impl FallbackRenderer {
         let mut widths = groom.root_widths.clone();
         widths.sort_by(f32::total_cmp);
         let width = widths.get(widths.len() / 2).copied().unwrap_or(0.01);
-        self.add_hair(ctx, &groom.vertices, shading, width);
+        // A groom has no hair mesh: its blend falls from the scene's nearest
+        // hair, as the main renderer's grooms do.
+        self.add_hair(ctx, &groom.vertices, shading, width, HairShell::NONE);
         self.head.set_scalp_roots(ctx, &[roots.to_vec()], &[]);
         let heads = if head {
             vec![HeadInstance::at_rest(glam::Affine3A::IDENTITY, shading, 0)]
@@ -220,6 +228,7 @@ impl FallbackRenderer {
         vertices: &[StrandVertex],
         shading: &Shading,
         width: f32,
+        shell: HairShell,
     ) {
         let points: Vec<FallbackPoint> = vertices.iter().map(FallbackPoint::new).collect();
         self.stats.vertices += points.len() as u32;
@@ -238,7 +247,10 @@ impl FallbackRenderer {
                 ShadingModel::KajiyaKay => 1,
             },
             roughness_variation: shading.roughness_variation,
-            _pad: [0; 2],
+            hair_shell_radius: shell.radius,
+            _pad: 0,
+            head: shell.head.to_array(),
+            _pad2: 0,
         };
         let device = &ctx.device;
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -567,4 +579,19 @@ fn composite_pipeline(
             samples: 1,
         },
     )
+}
+
+/// A character's head and the hair's shell over it (`hair_shell_radius`).
+#[derive(Clone, Copy)]
+struct HairShell {
+    head: Vec3,
+    radius: f32,
+}
+
+impl HairShell {
+    /// No shell (a groom at the origin).
+    const NONE: HairShell = HairShell {
+        head: Vec3::ZERO,
+        radius: 0.0,
+    };
 }
