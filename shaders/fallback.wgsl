@@ -118,13 +118,7 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
         colour = rig_on_fibre(fibre, t, v, n, depth, 1.0, strands.specular, in.world - strands.head);
     }
     let alpha = clamp(in.coverage, 0.0, 0.999);
-    // As the main renderer weighs its blend (strands.wgsl).
-    let eye_distance = distance(frame.eye, in.world);
-    var weight = alpha * oit_weight(eye_distance);
-    if (strands.hair_shell_radius > 0.0) {
-        let reference = oit_reference(in.world, strands.head, strands.hair_shell_radius);
-        weight = alpha * oit_weight_from(eye_distance, reference, shell_depth_scale(strands.hair_shell_radius));
-    }
+    let weight = alpha * hair_blend_weight(in.world, strands.head, strands.hair_shell_radius);
     let mapped = finish_colour(colour).rgb;
     var out: FallbackFragment;
     out.accumulation = vec4<f32>(mapped * weight, weight);

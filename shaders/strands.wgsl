@@ -214,14 +214,7 @@ fn fs_hair(in: HairVarying) -> HairFragment {
         colour = rig_on_fibre(fibre, t, v, n, visible.x, visible.y, in.specular, in.world - in.head);
     }
     let alpha = clamp(in.coverage, 0.0, 1.0);
-    // The blend's weights fall behind the hair's shell over the head where
-    // the character has one, else behind the scene's nearest hair.
-    let eye_distance = distance(frame.eye, in.world);
-    var weight = alpha * oit_weight(eye_distance);
-    if (in.hair_shell_radius > 0.0) {
-        let reference = oit_reference(in.world, in.head, in.hair_shell_radius);
-        weight = alpha * oit_weight_from(eye_distance, reference, shell_depth_scale(in.hair_shell_radius));
-    }
+    let weight = alpha * hair_blend_weight(in.world, in.head, in.hair_shell_radius);
     // Tone mapped per fragment, as the opaque surfaces are before the MSAA
     // resolve averages them: blending radiance first would put the average
     // of a pixel's strands through the curve's toe, darker than the

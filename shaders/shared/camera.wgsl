@@ -219,6 +219,18 @@ fn oit_reference(world: vec3<f32>, centre: vec3<f32>, radius: f32) -> f32 {
     return max(-b - sqrt(discriminant), frame.nearest_hair_distance);
 }
 
+// A hair fragment's blend weight at `world`: falling behind the hair's
+// shell over the character's head (`head`, `shell_radius`) where it has
+// one, else behind the scene's nearest hair (a groom). Both hair
+// renderers weigh their blend with it.
+fn hair_blend_weight(world: vec3<f32>, head: vec3<f32>, shell_radius: f32) -> f32 {
+    let eye_distance = distance(frame.eye, world);
+    if (shell_radius > 0.0) {
+        return oit_weight_from(eye_distance, oit_reference(world, head, shell_radius), shell_depth_scale(shell_radius));
+    }
+    return oit_weight(eye_distance);
+}
+
 // The environment's radiance toward `direction` (src/lighting.rs): the
 // studio's sky gradient, cool above and warm below, or sun-sky's uniform
 // white sky.

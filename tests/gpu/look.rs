@@ -407,14 +407,7 @@ pub fn a_coil_covers_as_much_with_few_points_as_with_many() -> Result<(), Failed
     let mut headless = Headless::new()?;
     let size = (200, 200);
     let bare = headless.render(&bald, size, camera, &options)?;
-    let linear = |c: u8| {
-        let c = c as f32 / 255.0;
-        if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    };
+    let linear = |c: u8| hairmesh::shading::srgb_to_linear(c as f32 / 255.0);
     let luminance = |p: &image::Rgba<u8>| {
         0.2126 * linear(p.0[0]) + 0.7152 * linear(p.0[1]) + 0.0722 * linear(p.0[2])
     };
@@ -453,18 +446,18 @@ fn strand_area(preset: &Preset) -> Result<f32, Failed> {
     let mesh = hairmesh::formats::preset_hair_mesh(preset)?;
     let inputs = GeneratorInputs::new(&mesh, preset);
     let vertices = generate(&inputs);
-    let per_strand = inputs.vertices_per_strand();
-    let width =
-        |w: f32| preset.strands.width * (1.0 + (hairmesh::layout::TIP_WIDTH_FRACTION - 1.0) * w);
+    let export = hairmesh::formats::StrandExport::new(preset, &inputs, &vertices);
     Ok(vertices
-        .chunks(per_strand)
+        .chunks(inputs.vertices_per_strand())
         .flat_map(|strand| strand.windows(2))
         .map(|pair| {
             let (a, b) = (
                 glam::Vec3::from(pair[0].position),
                 glam::Vec3::from(pair[1].position),
             );
-            a.distance(b) * width(0.5 * (pair[0].w + pair[1].w))
+            // The width is linear along the strand: its mean over the
+            // segment is the mean of its ends'.
+            a.distance(b) * 0.5 * (export.width(&pair[0]) + export.width(&pair[1]))
         })
         .sum())
 }
