@@ -35,7 +35,7 @@ struct FallbackStrands {
     shading_model: u32,
     roughness_variation: f32,
     hair_shell_radius: f32, // cm, 0: none
-    _pad1: u32,
+    cuticle_tilt_variation: f32,
     head: vec3<f32>,        // world cm
     _pad2: u32,
 }
@@ -106,7 +106,8 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
     let n = ribbon_normal(t, v, in.across);
     let sigma_a = strand_sigma_a(strands.sigma_a, in.shade, strands.variation, in.w);
     let roughness = strand_roughness(strands.roughness, in.shade, strands.roughness_variation);
-    let fibre = Fibre(sigma_a, roughness, strands.cuticle_tilt);
+    let tilt = strand_cuticle_tilt(strands.cuticle_tilt, in.shade, strands.cuticle_tilt_variation);
+    let fibre = Fibre(sigma_a, roughness, tilt);
     let depth = self_shadow(in.w);
     var colour: vec3<f32>;
     if (strands.shading_model == 1u) {

@@ -129,7 +129,7 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.specular = characters[c].specular;
     out.variation = characters[c].color_variation;
     out.roughness = strand_roughness(characters[c].roughness, v.shade, characters[c].roughness_variation);
-    out.cuticle_tilt = characters[c].cuticle_tilt;
+    out.cuticle_tilt = strand_cuticle_tilt(characters[c].cuticle_tilt, v.shade, characters[c].cuticle_tilt_variation);
     out.shading_model = characters[c].shading_model;
     out.head = vec3<f32>(characters[c].head_x, characters[c].head_y, characters[c].head_z);
     out.hair_shell_radius = characters[c].hair_shell_radius;

@@ -242,6 +242,8 @@ fn describe_settings(preset: &Preset, settings: &RenderSettings) -> serde_json::
             "tip_absorption": crate::shading::TIP_ABSORPTION,
             "tip_absorption_along": "sigma_a times 1 + (tip_absorption - 1) w², w from 0 at the root to 1 at the tip",
             "roughness_variation": preset.shading.roughness_variation,
+            "cuticle_tilt_variation": preset.shading.cuticle_tilt_variation,
+            "cuticle_tilt_variation_along": "each strand's tilt times 1 + (2 xi - 1) cuticle_tilt_variation, xi uniform in [0, 1) per strand",
             "specular": preset.shading.specular,
             "model": format!("{:?}", preset.shading.model),
             "melanin": preset.shading.melanin,

@@ -182,6 +182,10 @@ pub struct CharacterGpu {
     /// hair's blend weights start to fall (`oit_reference` in
     /// shaders/shared/camera.wgsl); 0 for none.
     pub hair_shell_radius: f32,
+    /// How much the strands' cuticle tilt varies, 0..1
+    /// (`Shading::cuticle_tilt_variation`).
+    pub cuticle_tilt_variation: f32,
+    pub _pad: [u32; 3],
     /// With `rest_mesh_base`: the bust its strands are kept outside of
     /// (`crate::generate::HeadCollider`), as the rows of the affine
     /// transforms from world to its head's frame and to its body's.
@@ -332,7 +336,7 @@ pub struct FallbackStrands {
     /// cm: the sphere about `head` holding the hair above it, from which the
     /// blend's weights fall (`CharacterGpu::hair_shell_radius`); 0 for none.
     pub hair_shell_radius: f32,
-    pub _pad: u32,
+    pub cuticle_tilt_variation: f32,
     /// The character's head's origin, world cm: the rig's offsets (the
     /// head's and the torso's share of the sky) and the shell are about it.
     pub head: [f32; 3],

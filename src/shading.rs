@@ -267,6 +267,28 @@ pub fn multiple_scattering_lobe(tangent: Vec3, to_light: Vec3, to_viewer: Vec3) 
     wrapped * MULTIPLE_SCATTERING_NORM
 }
 
+/// The R lobe's reflection of a uniform sky of radiance 1 (the cuticle's
+/// white sheen in the environment): `fibre_lobes`' R integrated over every
+/// incoming direction, for a fibre of `roughness` along `tangent` seen from
+/// `to_viewer`. 0.123 across the view; it rises as the view runs along the
+/// fibre, where the mirror cone meets the cuticle ever more obliquely and
+/// Fresnel grows (0.30 at 85° for roughness 0.35, tilt 2°), less for a
+/// rough fibre, whose lobe the sphere's edge cuts off (and a lobe of
+/// roughness 1 loses a third across the view too). A fit of the numerical
+/// integral, `0.124 - 0.05 ρ⁴ + max(0.3 - 0.4 ρ, 0.02) (t·v)⁴`, within 6%
+/// across the view and 35% at every angle for roughness 0.15 to 1 and
+/// tilt 0 to 5° (`tests/shading.rs`): a narrow lobe's grazing reflection
+/// follows the tilt too, which a fit in angle and roughness alone cannot.
+/// The renderer's environment term takes a share of it
+/// (`ENVIRONMENT_SPECULAR` in shaders/shading/rig.wgsl) through the sky
+/// the head and the hair leave open.
+pub fn environment_reflection(roughness: f32, tangent: Vec3, to_viewer: Vec3) -> f32 {
+    let along = tangent.dot(to_viewer);
+    let across = 0.124 - 0.05 * roughness.powi(4);
+    let grazing = (0.3 - 0.4 * roughness).max(0.02);
+    across + grazing * along.powi(4)
+}
+
 fn exp3(v: Vec3) -> Vec3 {
     Vec3::new(v.x.exp(), v.y.exp(), v.z.exp())
 }

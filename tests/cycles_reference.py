@@ -192,7 +192,18 @@ def build_blender_scene(scene, work, supersample):
     bsdf.inputs["Radial Roughness"].default_value = hair["azimuthal_roughness"]
     bsdf.inputs["Coat"].default_value = 0.0
     bsdf.inputs["IOR"].default_value = hair["ior"]
-    bsdf.inputs["Offset"].default_value = math.radians(hair["cuticle_tilt_degrees"])
+    tilt = math.radians(hair["cuticle_tilt_degrees"])
+    tilt_variation = hair.get("cuticle_tilt_variation", 0.0)
+    if tilt_variation > 0.0:
+        # Each strand's tilt times 1 + (2ξ - 1)·variation, as the renderer's;
+        # ξ from the digits of Curves Info's Random below the ones Random
+        # Roughness and Random Color take, so the three vary independently.
+        random = nodes.new("ShaderNodeHairInfo").outputs["Random"]
+        xi = math_node("FRACT", math_node("ADD", math_node("MULTIPLY", random, 3721.0), 0.25), 0.0)
+        spread = math_node("MULTIPLY", math_node("SUBTRACT", math_node("MULTIPLY", xi, 2.0), 1.0), tilt_variation)
+        links.new(math_node("MULTIPLY", math_node("ADD", spread, 1.0), tilt), bsdf.inputs["Offset"])
+    else:
+        bsdf.inputs["Offset"].default_value = tilt
     output = nodes.new("ShaderNodeOutputMaterial")
     links.new(bsdf.outputs[0], output.inputs["Surface"])
     for obj in curves:

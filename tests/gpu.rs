@@ -543,6 +543,10 @@ fn main() {
         look::roughness_variation_breaks_the_highlight_into_strands,
     ));
     trials.push(timed_test(
+        "look::cuticle_tilt_variation_breaks_the_highlight_into_strands",
+        look::cuticle_tilt_variation_breaks_the_highlight_into_strands,
+    ));
+    trials.push(timed_test(
         "look::backlit_blond_glows_at_the_silhouette",
         look::backlit_blond_glows_at_the_silhouette,
     ));

@@ -291,6 +291,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             rest_mesh_base,
             roughness_variation,
             hair_shell_radius,
+            cuticle_tilt_variation,
             world_to_head,
             world_to_body,
         }),
@@ -350,6 +351,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             shading_model,
             roughness_variation,
             hair_shell_radius,
+            cuticle_tilt_variation,
             head,
         }),
     );

@@ -294,6 +294,9 @@ fn the_shaders_carry_the_same_fitted_constants() {
     assert_eq!(value("PIGMENT_VARIATION_SCALE"), PIGMENT_VARIATION_SCALE);
     assert_eq!(value("TIP_ABSORPTION"), TIP_ABSORPTION);
     assert!(fibre.contains("return 0.0845 + 0.747 * pow(clamp(1.0 - cos_theta, 0.0, 1.0), 3.08);"));
+    // environment_reflection's fit.
+    assert!(fibre.contains("let across = 0.124 - 0.05 * r2 * r2;"));
+    assert!(fibre.contains("let grazing = max(0.3 - 0.4 * roughness, 0.02);"));
 }
 
 /// The shaders' copies of the lighting contract's numbers are
@@ -322,5 +325,43 @@ fn the_shaders_carry_the_lighting_contracts_numbers() {
         down,
         STUDIO_SKY_DOWN.to_array(),
         "camera.wgsl's studio sky below"
+    );
+}
+
+/// The environment's sheen (`environment_reflection`) is the R lobe
+/// integrated over every incoming direction: within 6% across the view and
+/// 35% at every angle, roughness 0.15 to 1, cuticle tilt 0 to 5°.
+#[test]
+fn the_environment_sheen_is_the_r_lobe_over_the_sphere() {
+    use hairmesh::shading::environment_reflection;
+    let mut worst = (1.0f32, 0.0, 0.0, 0.0);
+    for roughness in [0.15f32, 0.35, 0.7, 1.0] {
+        for tilt in [0.0f32, 5.0] {
+            let fibre = Fibre {
+                sigma_a: Vec3::ZERO,
+                roughness,
+                cuticle_tilt: tilt.to_radians(),
+            };
+            for degrees in [0.0f32, 45.0, 75.0, 85.0] {
+                let to_viewer = direction(degrees.to_radians(), 0.0);
+                let integral =
+                    integrate(|to_light| fibre_lobes(&fibre, TANGENT, to_light, to_viewer).r).x;
+                let fit = environment_reflection(roughness, TANGENT, to_viewer);
+                let ratio = fit / integral;
+                let bound = if degrees == 0.0 { 1.06 } else { 1.35 };
+                assert!(
+                    ratio < bound && ratio > 1.0 / bound,
+                    "roughness {roughness}, tilt {tilt}°, view {degrees}° from across: \
+                     fit {fit:.4}, integral {integral:.4}"
+                );
+                if (ratio.ln()).abs() > worst.0.ln().abs() {
+                    worst = (ratio, roughness, tilt, degrees);
+                }
+            }
+        }
+    }
+    println!(
+        "worst fit/integral {:.3} (roughness {}, tilt {}°, {}°)",
+        worst.0, worst.1, worst.2, worst.3
     );
 }

@@ -115,6 +115,17 @@ fn multiple_scattering_lobe(tangent: vec3<f32>, to_light: vec3<f32>, to_viewer: 
     return wrapped * MULTIPLE_SCATTERING_NORM;
 }
 
+// The R lobe under a uniform sky of radiance 1: `fibre_lobes`' R
+// integrated over every incoming direction (src/shading.rs,
+// `environment_reflection`, says how it was fitted).
+fn environment_reflection(roughness: f32, tangent: vec3<f32>, to_viewer: vec3<f32>) -> f32 {
+    let along = dot(tangent, to_viewer);
+    let r2 = roughness * roughness;
+    let across = 0.124 - 0.05 * r2 * r2;
+    let grazing = max(0.3 - 0.4 * roughness, 0.02);
+    return across + grazing * (along * along) * (along * along);
+}
+
 // A cylinder's normal across a ribbon (`across` in [-1, 1] from one edge to
 // the other), from the direction it faces.
 fn ribbon_normal(t: vec3<f32>, v: vec3<f32>, across: f32) -> vec3<f32> {
@@ -132,6 +143,14 @@ fn ribbon_normal(t: vec3<f32>, v: vec3<f32>, across: f32) -> vec3<f32> {
 fn strand_roughness(roughness: f32, shade: f32, variation: f32) -> f32 {
     let xi = fract(shade * 61.0 + 0.5);
     return max(roughness * (1.0 + (2.0 * xi - 1.0) * variation), 0.1);
+}
+
+// A strand's cuticle tilt, scaled by 1 + (2ξ - 1)·variation as its
+// roughness is, ξ from the digits of `shade` below the roughness's (so the
+// three vary independently): each strand's highlights at their own height.
+fn strand_cuticle_tilt(cuticle_tilt: f32, shade: f32, variation: f32) -> f32 {
+    let xi = fract(shade * 3721.0 + 0.25);
+    return cuticle_tilt * (1.0 + (2.0 * xi - 1.0) * variation);
 }
 
 // Keep in sync with src/shading.rs.

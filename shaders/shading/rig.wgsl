@@ -10,11 +10,14 @@ const STUDIO_RIM_RADIANCE: f32 = 0.5;
 
 // The share of the sky a point of hair sees: what is left open over the
 // hair's own depth toward the sun (Cycles' furnace: 0.72 of the sky for
-// the long looks, 0.56 for a curly bob), and the white reflection of the
-// cuticle under a uniform sky (0.028 of it, with roughness 0.35).
+// the long looks, 0.56 for a curly bob); and the share of the R lobe's
+// reflection of a uniform sky (`environment_reflection`, from every
+// direction) that a fibre in a head of hair gathers (fitted to Cycles'
+// furnace on the long looks: 0.028 of the sky across the view, up to
+// 2.4x that where the view runs along the fibre).
 const SKY_VISIBLE_OPEN: f32 = 0.6;
 const SKY_VISIBLE_DEPTH: f32 = 0.4;
-const ENVIRONMENT_SPECULAR: f32 = 0.028;
+const ENVIRONMENT_SPECULAR: f32 = 0.23;
 
 // The share of the sky an ellipsoid (`centre`, semi-axes `axes`) leaves
 // open to a point `offset`: the solid angle of a sphere seen from outside,
@@ -72,5 +75,6 @@ fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_dept
     // the torso and the hair leave open.
     let sky_visible = sky_past_ellipsoid(offset, vec3<f32>(0.0), HEAD_AXES)
         * sky_past_ellipsoid(offset, TORSO_CENTRE, TORSO_AXES) * hair_open;
-    return colour + environment_radiance(n) * (albedo + vec3<f32>(ENVIRONMENT_SPECULAR * specular)) * sky_visible;
+    let sheen = ENVIRONMENT_SPECULAR * specular * environment_reflection(fibre.roughness, t, v);
+    return colour + environment_radiance(n) * (albedo + vec3<f32>(sheen)) * sky_visible;
 }

@@ -65,8 +65,13 @@ fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, w: f
     // (itself narrowing a little toward the tip).
     let width = root_width * mix(1.0, frame.tip_width_fraction, w);
     let drawn = max(width, view.pixel * frame.min_pixel_width * mix(1.0, 0.6, w) * min_width_scale);
-    let seen_tangent = normalize_or(tangent - view.to_viewer * dot(tangent, view.to_viewer), vec3<f32>(0.0));
-    let seen_segment = normalize_or(segment - view.to_viewer * dot(segment, view.to_viewer), seen_tangent);
-    let mitre = 1.0 / max(abs(dot(seen_tangent, seen_segment)), 1.0 / RIBBON_MITRE_LIMIT);
+    // A tangent pointing at the viewer has no direction on screen: there the
+    // ribbon's across direction is a fallback, and no joint to mitre.
+    var mitre = 1.0;
+    if (across_length >= 1e-3) {
+        let seen_tangent = normalize(tangent - view.to_viewer * dot(tangent, view.to_viewer));
+        let seen_segment = normalize_or(segment - view.to_viewer * dot(segment, view.to_viewer), seen_tangent);
+        mitre = 1.0 / max(abs(dot(seen_tangent, seen_segment)), 1.0 / RIBBON_MITRE_LIMIT);
+    }
     return RibbonEdge(position + across * (0.5 * side * drawn * mitre), width / drawn);
 }

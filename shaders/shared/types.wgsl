@@ -64,6 +64,10 @@ struct Character {
     rest_mesh_base: u32,    // its hair mesh as authored when the one at mesh_base is it deformed; NO_REST_MESH otherwise
     roughness_variation: f32, // 0..1
     hair_shell_radius: f32, // cm, the sphere about the head holding the hair above it (0: none)
+    cuticle_tilt_variation: f32, // 0..1
+    _pad3: u32,
+    _pad4: u32,
+    _pad5: u32,
     // With rest_mesh_base: the bust its strands are kept outside of, as the
     // rows of the affine transforms from world to its head's frame and to
     // its body's.

@@ -337,6 +337,8 @@ impl CharacterGpu {
             rest_mesh_base: crate::layout::NO_REST_MESH,
             roughness_variation: shading.roughness_variation,
             hair_shell_radius: 0.0,
+            cuticle_tilt_variation: shading.cuticle_tilt_variation,
+            _pad: [0; 3],
             world_to_head: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
             world_to_body: crate::layout::affine_rows(glam::Affine3A::IDENTITY),
         }

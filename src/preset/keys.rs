@@ -605,6 +605,13 @@ static SHADING: &[Key] = &[
         label: "Roughness variation",
         tooltip: "How much strands differ in roughness (Cycles' Random Roughness): highlights break from strand to strand.",
     },
+    Key {
+        name: "shading.cuticle_tilt_variation",
+        kind: real(field!(shading.cuticle_tilt_variation), 0.0..=1.0, linear(0.0, 1.0)),
+        symbol: "",
+        label: "Tilt variation",
+        tooltip: "How much strands differ in cuticle tilt: each strand's highlights sit at their own height along the hair.",
+    },
 ];
 
 static DYNAMICS: &[Key] = &[

@@ -101,6 +101,11 @@ pub struct Shading {
     /// Roughness"): each strand's roughness is scaled by 1 + (2ξ - 1)·this,
     /// ξ its own random number, so highlights break from strand to strand.
     pub roughness_variation: f32,
+    /// Strand-to-strand cuticle tilt variation in [0, 1]: each strand's
+    /// tilt is scaled by 1 + (2ξ - 1)·this, ξ a random number of its own
+    /// (independent of its roughness's), so its two highlights sit at its
+    /// own height and break across the hair as real ones do.
+    pub cuticle_tilt_variation: f32,
 }
 
 impl Default for Shading {
@@ -116,6 +121,7 @@ impl Default for Shading {
             specular: 1.0,
             variation: 0.3,
             roughness_variation: 0.0,
+            cuticle_tilt_variation: 0.0,
         }
     }
 }

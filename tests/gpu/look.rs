@@ -220,11 +220,35 @@ pub fn redness_reddens_hair() -> Result<(), Failed> {
 /// within 10% (the scale is symmetric about 1; the highlight's peak is
 /// not linear in it).
 pub fn roughness_variation_breaks_the_highlight_into_strands() -> Result<(), Failed> {
+    variation_breaks_the_highlight_into_strands(
+        "shading.roughness_variation",
+        "0.8",
+        "shading.cuticle_tilt=2",
+    )
+}
+
+/// So does a cuticle tilt that varies from strand to strand: each strand's
+/// highlights at their own height (`shading.cuticle_tilt_variation`; the
+/// tilt at 5°, the top of human hair's range, where the shift is wider
+/// than the lobe).
+pub fn cuticle_tilt_variation_breaks_the_highlight_into_strands() -> Result<(), Failed> {
+    variation_breaks_the_highlight_into_strands(
+        "shading.cuticle_tilt_variation",
+        "1",
+        "shading.cuticle_tilt=5",
+    )
+}
+
+fn variation_breaks_the_highlight_into_strands(
+    key: &str,
+    amount: &str,
+    base: &str,
+) -> Result<(), Failed> {
     let mut gpu = Headless::new()?;
     // Close on the side of the head, where a strand is about a pixel wide.
     let camera = parse_camera("-40,10,3")?;
     let size = (200, 200);
-    let mut preset: Preset = builtin_preset("straight").unwrap();
+    let mut preset: Preset = builtin_preset("straight").unwrap().with_assignment(base)?;
     preset.strands.count = 20_000;
     let options = RenderOptions::default();
     let bare = gpu.render(
@@ -235,9 +259,9 @@ pub fn roughness_variation_breaks_the_highlight_into_strands() -> Result<(), Fai
     )?;
     let luminance = |p: [u8; 4]| 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32;
     let mut measured = Vec::new();
-    for variation in ["0", "0.8"] {
+    for variation in ["0", amount] {
         let image = gpu.render(
-            &preset.with_assignment(&format!("shading.roughness_variation={variation}"))?,
+            &preset.with_assignment(&format!("{key}={variation}"))?,
             size,
             camera,
             &options,
@@ -265,17 +289,16 @@ pub fn roughness_variation_breaks_the_highlight_into_strands() -> Result<(), Fai
     }
     let [(flat, flat_mean), (varied, varied_mean)] = [measured[0], measured[1]];
     println!(
-        "luminance detail (rms of the 3x3 high-pass, /255): variation 0: {flat:.2}, 0.8: {varied:.2}; mean {flat_mean:.1} and {varied_mean:.1}"
+        "{key}: luminance detail (rms of the 3x3 high-pass, /255): 0: {flat:.2}, {amount}: {varied:.2}; mean {flat_mean:.1} and {varied_mean:.1}"
     );
     if varied <= flat * 1.05 {
-        return Err(format!(
-            "roughness variation 0.8 left the strand detail at {varied:.2} (0: {flat:.2})"
-        )
-        .into());
+        return Err(
+            format!("{key}={amount} left the strand detail at {varied:.2} (0: {flat:.2})").into(),
+        );
     }
     if (varied_mean / flat_mean - 1.0).abs() > 0.1 {
         return Err(format!(
-            "roughness variation moved the mean luminance from {flat_mean:.1} to {varied_mean:.1}"
+            "{key}={amount} moved the mean luminance from {flat_mean:.1} to {varied_mean:.1}"
         )
         .into());
     }

@@ -248,7 +248,7 @@ impl FallbackRenderer {
             },
             roughness_variation: shading.roughness_variation,
             hair_shell_radius: shell.radius,
-            _pad: 0,
+            cuticle_tilt_variation: shading.cuticle_tilt_variation,
             head: shell.head.to_array(),
             _pad2: 0,
         };
