@@ -108,8 +108,8 @@ fn fs_head_unshadowed(in: HeadVarying) -> @location(0) vec4<f32> {
     return shade_head(in, 1.0);
 }
 
-// The head's albedo: skin, or under the roots the scalp in a darkened hair
-// colour, or a tie's.
+// The head's albedo in the studio: skin, or under the roots the scalp in a
+// darkened hair colour, or a tie's.
 fn head_albedo(in: HeadVarying) -> vec3<f32> {
     return mix(mix(frame.skin_color, in.hair * 0.7, in.scalp), TIE_ALBEDO, in.tie);
 }
@@ -147,11 +147,16 @@ fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
 }
 
 // Under the sun-sky rig the head is what a path tracer is given: a
-// Lambertian surface of the skin's (or the scalp's, or the tie's) albedo,
-// lit by the shadowed sun and the sky, the sky dimmed under the hair.
+// Lambertian surface of the skin's (or the tie's) albedo, lit by the
+// shadowed sun and the sky, the sky dimmed under the hair (its occlusion,
+// which a path tracer finds itself). The scalp is skin here, as in the
+// path tracer: where 20 000 strands leave it open (a parting, a thin
+// crown) it shows, as it does in Cycles. The studio paints it in a
+// darkened hair colour (`head_albedo`), which keeps a head looking full
+// where LOD thins the strands.
 fn sun_sky_head(in: HeadVarying, shadow: f32) -> vec3<f32> {
     let n = normalize(in.normal);
-    let albedo = head_albedo(in);
+    let albedo = mix(frame.skin_color, TIE_ALBEDO, in.tie);
     let sky = environment_radiance(n) * mix(1.0, 0.3, in.scalp);
     return albedo * (frame.light_intensity * shadow * max(dot(n, frame.light_dir), 0.0) + sky);
 }

@@ -134,15 +134,21 @@ fn ribbon_normal(t: vec3<f32>, v: vec3<f32>, across: f32) -> vec3<f32> {
     return normalize(facing * sqrt(max(1.0 - across * across, 0.0)) + bitangent * across);
 }
 
-// A strand's longitudinal roughness: Cycles' "Random Roughness", the
-// roughness scaled by 1 + (2ξ - 1)·variation. ξ is a second random number
-// of the strand, taken from the digits of its `shade` below the first
-// (pigment and roughness vary independently, as in Cycles). Never under
-// the least roughness a preset may set (MIN_ROUGHNESS in
+// A strand's longitudinal roughness: Cycles' "Random Roughness". Cycles
+// scales its roughness parameter r by 1 + (2ξ - 1)·variation, and the
+// longitudinal width that gives, 0.726 r + 0.812 r², grows as about the
+// 1.15th power of r where the presets are (r 0.15-0.2); our width is
+// roughness², so the roughness takes the factor to the power 0.57 and the
+// widths spread as Cycles' do (with the factor itself they spread twice
+// as far: bangs' roughest strands, 2.25x the width, caught the sun's
+// highlight in its fringe where Cycles shows none). ξ is a second random
+// number of the strand, taken from the digits of its `shade` below the
+// first (pigment and roughness vary independently, as in Cycles). Never
+// under the least roughness a preset may set (MIN_ROUGHNESS in
 // src/preset/look.rs): narrower lobes would alias.
 fn strand_roughness(roughness: f32, shade: f32, variation: f32) -> f32 {
     let xi = fract(shade * 61.0 + 0.5);
-    return max(roughness * (1.0 + (2.0 * xi - 1.0) * variation), 0.1);
+    return max(roughness * pow(1.0 + (2.0 * xi - 1.0) * variation, 0.57), 0.1);
 }
 
 // A strand's cuticle tilt, scaled by 1 + (2ξ - 1)·variation as its
