@@ -18,6 +18,12 @@ const STUDIO_RIM_RADIANCE: f32 = 0.5;
 const SKY_VISIBLE_OPEN: f32 = 0.6;
 const SKY_VISIBLE_DEPTH: f32 = 0.4;
 const ENVIRONMENT_SPECULAR: f32 = 0.23;
+// The light the skin sends back into the hair: the part of a fibre's
+// sphere the head and the torso take from the sky is skin, lit by about
+// half the sky (the rest of its own view is the hair and the bust).
+// Cycles' hair of no pigment under the furnace is reddish from it,
+// (0.76, 0.63, 0.58), where ours without it was neutral.
+const SKIN_SKY_SHARE: f32 = 0.5;
 
 // The share of the sky an ellipsoid (`centre`, semi-axes `axes`) leaves
 // open to a point `offset`: the solid angle of a sphere seen from outside,
@@ -72,9 +78,13 @@ fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_dept
     }
     // The environment: the volume's multiply scattered light and the
     // cuticle's white reflection, through the share of the sky the head,
-    // the torso and the hair leave open.
-    let sky_visible = sky_past_ellipsoid(offset, vec3<f32>(0.0), HEAD_AXES)
-        * sky_past_ellipsoid(offset, TORSO_CENTRE, TORSO_AXES) * hair_open;
+    // the torso and the hair leave open; and the skin's light from the
+    // share they take, scattered by the volume too.
+    let head_share = sky_past_ellipsoid(offset, vec3<f32>(0.0), HEAD_AXES);
+    let torso_share = sky_past_ellipsoid(offset, TORSO_CENTRE, TORSO_AXES);
+    let sky_visible = head_share * torso_share * hair_open;
+    let bust_seen = min((1.0 - head_share) + (1.0 - torso_share), 1.0);
+    let skin_back = frame.skin_color * environment_radiance(n) * SKIN_SKY_SHARE * bust_seen * hair_open;
     let sheen = ENVIRONMENT_SPECULAR * specular * environment_reflection(fibre.roughness, t, v);
-    return colour + environment_radiance(n) * (albedo + vec3<f32>(sheen)) * sky_visible;
+    return colour + environment_radiance(n) * (albedo + vec3<f32>(sheen)) * sky_visible + albedo * skin_back;
 }
