@@ -84,7 +84,8 @@ fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_dept
     let torso_share = sky_past_ellipsoid(offset, TORSO_CENTRE, TORSO_AXES);
     let sky_visible = head_share * torso_share * hair_open;
     let bust_seen = min((1.0 - head_share) + (1.0 - torso_share), 1.0);
-    let skin_back = frame.skin_color * environment_radiance(n) * SKIN_SKY_SHARE * bust_seen * hair_open;
+    let sky = environment_radiance(n);
+    let skin_back = frame.skin_color * sky * SKIN_SKY_SHARE * bust_seen * hair_open;
     let sheen = ENVIRONMENT_SPECULAR * specular * environment_reflection(fibre.roughness, t, v);
-    return colour + environment_radiance(n) * (albedo + vec3<f32>(sheen)) * sky_visible + albedo * skin_back;
+    return colour + sky * (albedo + vec3<f32>(sheen)) * sky_visible + albedo * skin_back;
 }

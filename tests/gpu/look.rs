@@ -220,11 +220,7 @@ pub fn redness_reddens_hair() -> Result<(), Failed> {
 /// luminance stays within 10% (the scale is symmetric about 1; the
 /// highlight's peak is not linear in it).
 pub fn roughness_variation_breaks_the_highlight_into_strands() -> Result<(), Failed> {
-    variation_breaks_the_highlight_into_strands(
-        "shading.roughness_variation",
-        "1",
-        "shading.cuticle_tilt=2",
-    )
+    variation_breaks_the_highlight_into_strands("shading.roughness_variation", "1", &[])
 }
 
 /// So does a cuticle tilt that varies from strand to strand: each strand's
@@ -235,20 +231,24 @@ pub fn cuticle_tilt_variation_breaks_the_highlight_into_strands() -> Result<(), 
     variation_breaks_the_highlight_into_strands(
         "shading.cuticle_tilt_variation",
         "1",
-        "shading.cuticle_tilt=5",
+        &["shading.cuticle_tilt=5"],
     )
 }
 
+/// `key` at 0 and at `amount` on the straight look with `extra` assigned.
 fn variation_breaks_the_highlight_into_strands(
     key: &str,
     amount: &str,
-    base: &str,
+    extra: &[&str],
 ) -> Result<(), Failed> {
     let mut gpu = Headless::new()?;
     // Close on the side of the head, where a strand is about a pixel wide.
     let camera = parse_camera("-40,10,3")?;
     let size = (200, 200);
-    let mut preset: Preset = builtin_preset("straight").unwrap().with_assignment(base)?;
+    let mut preset: Preset = builtin_preset("straight").unwrap();
+    for assignment in extra {
+        preset = preset.with_assignment(assignment)?;
+    }
     preset.strands.count = 20_000;
     let options = RenderOptions::default();
     let bare = gpu.render(
@@ -292,7 +292,7 @@ fn variation_breaks_the_highlight_into_strands(
         "{key}: luminance detail (rms of the 3x3 high-pass, /255): 0: {flat:.2}, {amount}: {varied:.2}; mean {flat_mean:.1} and {varied_mean:.1}"
     );
     // Measured: 1.05x for roughness variation 1 (its widths spread as
-    // Cycles' do), 1.07x for tilt variation 1 at 5°.
+    // Cycles' do), 1.06x for tilt variation 1 at 5°.
     if varied <= flat * 1.03 {
         return Err(
             format!("{key}={amount} left the strand detail at {varied:.2} (0: {flat:.2})").into(),
