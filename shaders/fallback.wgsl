@@ -116,7 +116,8 @@ fn fs_fallback_hair(in: FallbackVarying) -> FallbackFragment {
                 * kajiya_kay(FALLBACK_KAJIYA_KAY, t, n, v, l, albedo, strands.specular, in.shade)
             + environment_radiance(n) * albedo * (0.3 + 0.5 * exp(-depth));
     } else {
-        colour = rig_on_fibre(fibre, t, v, n, depth, 1.0, strands.specular, in.world - strands.head);
+        let offset = in.world - strands.head;
+        colour = rig_on_fibre(fibre, t, v, n, vec2<f32>(depth, 1.0), rim_without_maps(offset, depth), strands.specular, offset);
     }
     let alpha = clamp(in.coverage, 0.0, 0.999);
     let weight = alpha * hair_blend_weight(in.world, strands.head, strands.hair_shell_radius);

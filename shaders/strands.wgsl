@@ -8,8 +8,8 @@
 //
 // Shading: the physical fibre model of shading/fibre.wgsl (R, TT, TRT and
 // multiple scattering, colour from absorption), lit by the key light
-// through the deep opacity map and by a dim unshadowed back light, plus
-// ambient; or Kajiya-Kay for comparison (shading/kajiya_kay.wgsl).
+// and the studio's rim through their deep opacity maps, plus the
+// environment; or Kajiya-Kay for comparison (shading/kajiya_kay.wgsl).
 //
 // Coverage: a strand is far thinner than a pixel, so its ribbon is drawn
 // at least `frame.min_pixel_width` pixels wide and its fragments carry the real
@@ -60,6 +60,10 @@ struct HairVarying {
     @location(11) @interpolate(flat) shading_model: u32,
     @location(12) @interpolate(flat) head: vec3<f32>,
     @location(13) @interpolate(flat) hair_shell_radius: f32,
+    // What the studio rim meets on its way here (`rim_visibility`), looked
+    // up at the vertices: the rim is soft fill light, and a lookup in every
+    // fragment made lavapipe's frame with 10 000 strands 1.45 times as long.
+    @location(14) rim: vec2<f32>,
 }
 
 fn stored_position(record: StrandRecord, k: u32) -> vec3<f32> {
@@ -133,13 +137,27 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
     out.shading_model = characters[c].shading_model;
     out.head = vec3<f32>(characters[c].head_x, characters[c].head_y, characters[c].head_z);
     out.hair_shell_radius = characters[c].hair_shell_radius;
+    out.rim = vec2<f32>(0.0, 1.0);
     return out;
 }
+
+// How far past the first hair the rim meets a point must lie to be
+// shadowed, in the rim's texels: a texel's first hair is the nearest over
+// all of it, so where the rim grazes the hair (it does over the crown)
+// fibres at the surface a texel along lie that much deeper. Measured on the
+// rim alone against Cycles' (straight, studio, three-quarter): 0.49 of its
+// light at 0.1 cm, 0.81 at two texels; the afro 0.74 and 0.79 (the old,
+// unmapped rim: 0.86 and 2.7).
+const RIM_BIAS_TEXELS: f32 = 2.0;
 
 @vertex
 fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
     let strand = draw.first_strand + instance;
-    return ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.pixel_size);
+    var out = ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.pixel_size);
+    if (frame.lighting == LIGHTING_STUDIO) {
+        out.rim = rim_visibility(out.world, RIM_BIAS_TEXELS * frame.rim_texel_size / frame.light_depth_range);
+    }
+    return out;
 }
 
 // The light passes draw every `draw.stride`-th strand of the level (instance
@@ -198,7 +216,7 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     let roughness = min(widened, max(in.roughness, SPECULAR_AA_MAX_ROUGHNESS));
     let fibre = Fibre(sigma_a, roughness, in.cuticle_tilt);
 
-    let visible = light_visibility(in.world, 0.0015);
+    let visible = light_visibility(in.world, 0.0015, KEY_LIGHT);
     // light_intensity is the radiance of a white Lambertian surface facing the
     // light (the head's convention), E/π; the fibre lobes take irradiance E.
     var colour: vec3<f32>;
@@ -211,7 +229,7 @@ fn fs_hair(in: HairVarying) -> HairFragment {
                 * kajiya_kay(HAIR_KAJIYA_KAY, t, n, v, l, kk_albedo, in.specular, in.shade)
             + ambient * root_shade;
     } else {
-        colour = rig_on_fibre(fibre, t, v, n, visible.x, visible.y, in.specular, in.world - in.head);
+        colour = rig_on_fibre(fibre, t, v, n, visible, in.rim, in.specular, in.world - in.head);
     }
     let alpha = clamp(in.coverage, 0.0, 1.0);
     let weight = alpha * hair_blend_weight(in.world, in.head, in.hair_shell_radius);

@@ -192,7 +192,7 @@ pub fn describe_scene(
 
 /// [`describe_scene`] for the settings of a frame of `preset`.
 fn describe_settings(preset: &Preset, settings: &RenderSettings) -> serde_json::Value {
-    use crate::lighting::{LightingRig, STUDIO_RIM_RADIANCE};
+    use crate::lighting::{studio_rim_direction, LightingRig, STUDIO_RIM_RADIANCE};
     let size = (settings.width, settings.height);
     let view = settings.camera;
     let rig = settings.lighting.rig;
@@ -200,7 +200,7 @@ fn describe_settings(preset: &Preset, settings: &RenderSettings) -> serde_json::
     let pi = std::f32::consts::PI;
     let (sky_up, sky_down) = (rig.sky_up(), rig.sky_down());
     let rim = (rig == LightingRig::Studio).then(|| {
-        let direction = glam::Vec3::new(-to_sun.x, 0.35, -to_sun.z).normalize();
+        let direction = studio_rim_direction(to_sun);
         serde_json::json!({
             "toward_light": direction.to_array(),
             "irradiance": pi * STUDIO_RIM_RADIANCE,

@@ -230,7 +230,10 @@ pub struct GenerateUniforms {
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct FrameUniforms {
     pub view_proj: Mat4,
+    /// The key light's view (in the rim's light passes, the rim's).
     pub light_view_proj: Mat4,
+    /// The studio rim's view.
+    pub rim_view_proj: Mat4,
     /// The camera's position, cm.
     pub eye: Vec3,
     /// 1: the shaders encode sRGB themselves (a canvas whose format is not
@@ -268,6 +271,13 @@ pub struct FrameUniforms {
     pub sky_radiance: Vec3,
     /// `crate::lighting::LightingRig::code`: 0 studio, 1 sun-sky, 2 furnace.
     pub lighting: u32,
+    /// Toward the studio rim, unit length.
+    pub rim_dir: Vec3,
+    /// The shadow maps' layer the light passes draw: 0 the key, 1 the rim.
+    pub light_layer: u32,
+    /// A texel of the rim's maps, cm.
+    pub rim_texel_size: f32,
+    pub _pad: [u32; 3],
 }
 
 /// Per-draw uniforms, one 256-byte slot per level and pass (dynamic offset).

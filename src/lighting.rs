@@ -10,9 +10,9 @@
 //!
 //! ```text
 //!  rig       sun (key)                          environment                        shadows
-//!  studio    irradiance 2.2π from --light       sky gradient: 0.10 (down, warm)      sun: deep opacity map;
-//!            (a white card facing it: 2.2)      to 0.30-0.38 (up, cool),             environment: the hair's
-//!                                               plus a rim: irradiance 0.5π from     and head's occlusion
+//!  studio    irradiance 2.2π from --light       sky gradient: 0.10 (down, warm)      sun and rim: a deep opacity
+//!            (a white card facing it: 2.2)      to 0.30-0.38 (up, cool),             map each; environment: the
+//!                                               plus a rim: irradiance 0.5π from     hair's and head's occlusion
 //!                                               behind and above the key              (both renderers alike)
 //!  sun-sky   irradiance π from --light          uniform white, radiance 0.3          sun and sky shadowed
 //!            (a white card facing it: 1.0)      (nothing else)
@@ -75,6 +75,12 @@ pub const STUDIO_SKY_UP: Vec3 = Vec3::new(0.30, 0.33, 0.38);
 pub const STUDIO_SKY_DOWN: Vec3 = Vec3::new(0.10, 0.09, 0.085);
 /// The studio rim light's irradiance / π (a white card facing it: 0.5).
 pub const STUDIO_RIM_RADIANCE: f32 = 0.5;
+
+/// Toward the studio rim for a key light toward `to_key` (unit): opposite
+/// the key around the vertical, about 20 degrees up.
+pub fn studio_rim_direction(to_key: Vec3) -> Vec3 {
+    Vec3::new(-to_key.x, 0.35, -to_key.z).normalize()
+}
 
 impl LightingRig {
     pub const ALL: [LightingRig; 3] = [

@@ -416,8 +416,9 @@ fn a_look_split_across_dispatches_is_the_same_strands() -> Result<(), Failed> {
     Ok(())
 }
 
-/// The deep opacity map fills with hair opacity (so hair shadows hair), and
-/// the light passes draw real strands (their stride is set).
+/// The deep opacity maps of the key and of the studio's rim fill with hair
+/// opacity (so hair shadows hair from both), and the light passes draw real
+/// strands (their stride is set).
 fn hair_shadows_hair() -> Result<(), Failed> {
     use hairmesh::gpu::renderer::COLOR_FORMAT;
     use hairmesh::gpu::{RenderSettings, Renderer};
@@ -435,14 +436,17 @@ fn hair_shadows_hair() -> Result<(), Failed> {
         bounds,
     );
     renderer.render_to_image(ctx, &strands, &settings)?;
-    let coverage = renderer.opacity_coverage(ctx)?;
-    // The hair covers a good part of the light's view of the scene box.
-    if coverage < 0.05 {
-        return Err(format!(
-            "only {:.1}% of the deep opacity map holds hair",
-            coverage * 100.0
-        )
-        .into());
+    // The hair covers a good part of each light's view of the scene box.
+    let [key, rim] = renderer.opacity_coverage(ctx)?;
+    println!("deep opacity maps holding hair: key {key:.3}, rim {rim:.3}");
+    for (light, coverage) in [("key", key), ("rim", rim)] {
+        if coverage < 0.05 {
+            return Err(format!(
+                "only {:.1}% of the {light}'s deep opacity map holds hair",
+                coverage * 100.0
+            )
+            .into());
+        }
     }
     Ok(())
 }

@@ -364,6 +364,7 @@ fn wgsl_structs_match_their_rust_mirrors() {
             members!(FrameUniforms {
                 view_proj,
                 light_view_proj,
+                rim_view_proj,
                 eye,
                 encode_srgb,
                 light_dir,
@@ -382,6 +383,9 @@ fn wgsl_structs_match_their_rust_mirrors() {
                 view_transform,
                 sky_radiance,
                 lighting,
+                rim_dir,
+                light_layer,
+                rim_texel_size,
             }),
         );
     }

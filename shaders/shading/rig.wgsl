@@ -58,23 +58,33 @@ fn head_clear_toward(offset: vec3<f32>, direction: vec3<f32>) -> f32 {
     return smoothstep(0.8, 1.05, closest);
 }
 
-// Radiance from a fibre at a point the sun reaches through the hair's
-// optical depth `sun_depth` and the head's visibility `sun_visible`;
-// `n` the ribbon's normal, `offset` the point from its head's origin.
-fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun_depth: f32, sun_visible: f32, specular: f32, offset: vec3<f32>) -> vec3<f32> {
+// What the hair leaves open of the sky at a point the sun reaches through
+// the hair's optical depth `sun_depth`.
+fn hair_open_to_sky(sun_depth: f32) -> f32 {
+    return SKY_VISIBLE_OPEN + SKY_VISIBLE_DEPTH * exp(-sun_depth);
+}
+
+// What the studio rim meets on its way to a point where no map of its own
+// says (the WebGL2 fallback): no hair's depth, the skull's ellipsoid for
+// the head and the sky's share for the hair. Shaped as `light_visibility`.
+fn rim_without_maps(offset: vec3<f32>, sun_depth: f32) -> vec2<f32> {
+    return vec2<f32>(0.0, head_clear_toward(offset, frame.rim_dir) * hair_open_to_sky(sun_depth));
+}
+
+// Radiance from a fibre; `sun` and `rim` what each light meets on its way
+// to the point (x the hair's optical depth, y the head's visibility:
+// `light_visibility`); `n` the ribbon's normal, `offset` the point from
+// its head's origin.
+fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun: vec2<f32>, rim: vec2<f32>, specular: f32, offset: vec3<f32>) -> vec3<f32> {
     let l = frame.light_dir;
     let albedo = volume_albedo(fibre.sigma_a);
-    var colour = 3.14159265 * frame.light_intensity * physical(fibre, t, v, l, sun_depth, sun_visible, specular, albedo);
-    // What the hair leaves open of the sky, and of the rim (its own
-    // depth toward it unknown: taken as the sky's).
-    let hair_open = SKY_VISIBLE_OPEN + SKY_VISIBLE_DEPTH * exp(-sun_depth);
+    var colour = 3.14159265 * frame.light_intensity * physical(fibre, t, v, l, sun.x, sun.y, specular, albedo);
+    let hair_open = hair_open_to_sky(sun.x);
     if (frame.lighting == LIGHTING_STUDIO) {
         // From behind and above the key: what makes hair glow at the
-        // silhouette against a studio backdrop. Shadowed by the head
-        // (the skull's ellipsoid in its way) and by the hair.
-        let rim = normalize(vec3<f32>(-l.x, 0.35, -l.z));
-        let rim_visible = head_clear_toward(offset, rim) * hair_open;
-        colour += 3.14159265 * STUDIO_RIM_RADIANCE * physical(fibre, t, v, rim, 0.0, rim_visible, specular, albedo);
+        // silhouette against a studio backdrop. Shadowed by the head and
+        // the hair as the key is, through maps of its own.
+        colour += 3.14159265 * STUDIO_RIM_RADIANCE * physical(fibre, t, v, frame.rim_dir, rim.x, rim.y, specular, albedo);
     }
     // The environment: the volume's multiply scattered light and the
     // cuticle's white reflection, through the share of the sky the head,

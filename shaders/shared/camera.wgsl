@@ -4,7 +4,8 @@
 
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
-    light_view_proj: mat4x4<f32>,
+    light_view_proj: mat4x4<f32>,  // the key light's view (the rim's in the rim's light passes)
+    rim_view_proj: mat4x4<f32>,    // the studio rim's view
     eye: vec3<f32>,                // camera position, cm
     encode_srgb: u32,              // 1: encode sRGB here (the target format does not)
     light_dir: vec3<f32>,          // toward the key light (unit)
@@ -14,7 +15,7 @@ struct FrameUniforms {
     opacity_layers: vec4<f32>,     // deep opacity layer ends, light-depth units past the first surface: the near four
     opacity_layers_far: vec4<f32>, // and the far four
     pixel_size: f32,               // a pixel's size at unit distance from the eye
-    light_texel_size: f32,         // a shadow map texel, cm
+    light_texel_size: f32,         // a shadow map texel, cm (the rim's in its light passes)
     tip_width_fraction: f32,       // a strand's tip width over its root width
     strand_opacity: f32,           // light a strand absorbs over a whole shadow texel
     min_pixel_width: f32,          // narrowest a ribbon is drawn, pixels
@@ -23,17 +24,32 @@ struct FrameUniforms {
     view_transform: u32,           // 0 filmic (ACES), 1 standard (sRGB curve only)
     sky_radiance: vec3<f32>,       // the environment's radiance straight up
     lighting: u32,                 // 0 studio, 1 sun-sky, 2 furnace (src/lighting.rs)
+    rim_dir: vec3<f32>,            // toward the studio rim (unit)
+    light_layer: u32,              // the maps' layer the light passes draw: 0 the key, 1 the rim
+    rim_texel_size: f32,           // a texel of the rim's maps, cm
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
-@group(2) @binding(0) var opacity_map: texture_2d<f32>;
-@group(2) @binding(1) var hair_depth: texture_depth_2d;
-@group(2) @binding(2) var head_depth: texture_depth_2d;
-@group(2) @binding(3) var opacity_map_far: texture_2d<f32>;
+// Every light's maps are one layer of these arrays (src/gpu/renderer/shadows.rs).
+@group(2) @binding(0) var opacity_map: texture_2d_array<f32>;
+@group(2) @binding(1) var hair_depth: texture_depth_2d_array;
+@group(2) @binding(2) var head_depth: texture_depth_2d_array;
+@group(2) @binding(3) var opacity_map_far: texture_2d_array<f32>;
 
-// Position in the light's view: texture uv and depth (0 near, 1 far).
-fn light_space(world: vec3<f32>) -> vec3<f32> {
-    let clip = frame.light_view_proj * vec4<f32>(world, 1.0);
+// The lights that cast shadows, by their layer of the maps.
+const KEY_LIGHT: u32 = 0u;
+const RIM_LIGHT: u32 = 1u;
+
+// Position in `light`'s view: texture uv and depth (0 near, 1 far).
+fn light_space(world: vec3<f32>, light: u32) -> vec3<f32> {
+    var view_proj = frame.light_view_proj;
+    if (light == RIM_LIGHT) {
+        view_proj = frame.rim_view_proj;
+    }
+    let clip = view_proj * vec4<f32>(world, 1.0);
     let ndc = clip.xyz / clip.w;
     return vec3<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5, ndc.z);
 }
@@ -41,19 +57,19 @@ fn light_space(world: vec3<f32>) -> vec3<f32> {
 // Deep opacity maps (Yuksel & Keyser 2008): the opacity accumulated between
 // the first surface seen from the light and this point, interpolated between
 // the eight layer ends, turned into transmittance.
-fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32) -> f32 {
+fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32, light: u32) -> f32 {
     let size = vec2<i32>(textureDimensions(hair_depth));
     let clamped = clamp(texel, vec2<i32>(0), size - 1);
-    let first = textureLoad(hair_depth, clamped, 0);
+    let first = textureLoad(hair_depth, clamped, light, 0);
     let depth = max(p.z - bias - first, 0.0);
     let near = frame.opacity_layers;
-    let near_sums = textureLoad(opacity_map, clamped, 0);
+    let near_sums = textureLoad(opacity_map, clamped, light, 0);
     if (depth < near.w) {
         return layers_between(depth, 0.0, 0.0, near, near_sums);
     }
     // Past the near four: the far four, from the last near one.
     let far = frame.opacity_layers_far;
-    let far_sums = textureLoad(opacity_map_far, clamped, 0);
+    let far_sums = textureLoad(opacity_map_far, clamped, light, 0);
     if (depth >= far.w) {
         return far_sums.w;
     }
@@ -80,9 +96,9 @@ const LIGHT_PENUMBRA_PER_CM: f32 = 0.14;
 // How far (in shadow-map texels) the blocker search looks around a point.
 const BLOCKER_SEARCH_TEXELS: f32 = 10.0;
 
-fn head_depth_at(texel: vec2<f32>) -> f32 {
+fn head_depth_at(texel: vec2<f32>, light: u32) -> f32 {
     let size = vec2<i32>(textureDimensions(head_depth));
-    return textureLoad(head_depth, clamp(vec2<i32>(texel), vec2<i32>(0), size - 1), 0);
+    return textureLoad(head_depth, clamp(vec2<i32>(texel), vec2<i32>(0), size - 1), light, 0);
 }
 
 // Fraction of the key light that the heads let reach `p`: percentage-closer
@@ -91,14 +107,14 @@ fn head_depth_at(texel: vec2<f32>) -> f32 {
 // hair centimetres behind the head gets the wide, soft shadow edge of an
 // area light while the face's own shadows (the nose on the lip) stay
 // crisp, at least 1.5 texels (about 1 mm).
-fn head_visibility(p: vec3<f32>, bias: f32) -> f32 {
+fn head_visibility(p: vec3<f32>, bias: f32, light: u32) -> f32 {
     let size = vec2<f32>(textureDimensions(head_depth));
     let centre = p.xy * size;
     var blocker_depth = 0.0;
     var blockers = 0.0;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
-            let depth = head_depth_at(centre + vec2<f32>(f32(dx), f32(dy)) * BLOCKER_SEARCH_TEXELS);
+            let depth = head_depth_at(centre + vec2<f32>(f32(dx), f32(dy)) * BLOCKER_SEARCH_TEXELS, light);
             if (p.z - bias > depth) {
                 blocker_depth += depth;
                 blockers += 1.0;
@@ -113,7 +129,7 @@ fn head_visibility(p: vec3<f32>, bias: f32) -> f32 {
     var visible = 0.0;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
-            let depth = head_depth_at(centre + vec2<f32>(f32(dx), f32(dy)) * spacing);
+            let depth = head_depth_at(centre + vec2<f32>(f32(dx), f32(dy)) * spacing, light);
             visible += select(0.0, 1.0, p.z - bias <= depth);
         }
     }
@@ -125,29 +141,57 @@ fn head_visibility(p: vec3<f32>, bias: f32) -> f32 {
 // (each with its own first hair surface) so that its edges do not
 // stair-step, times the head's visibility.
 fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
-    let visible = light_visibility(world, bias);
+    let visible = light_visibility(world, bias, KEY_LIGHT);
     return exp(-visible.x) * visible.y;
 }
 
-// What the key light meets on its way to `world`: x, the hair's optical
+// What `light` (KEY_LIGHT, RIM_LIGHT) meets on its way to `world`: x, the hair's optical
 // depth, bilinear between the four nearest texels (filtering the depth,
 // not the transmittance, lets one texel that sees hardly any hair in front
 // lift the light less); y, the head's visibility.
-fn light_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
-    let p = light_space(world);
-    if (any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0) {
+fn light_visibility(world: vec3<f32>, bias: f32, light: u32) -> vec2<f32> {
+    let p = light_space(world, light);
+    if (outside_light(p)) {
         return vec2<f32>(0.0, 1.0);
     }
+    return vec2<f32>(hair_optical_depth(p, bias, light), head_visibility(p, bias, light));
+}
+
+// Whether a point `p` in a light's space lies outside its maps (it is lit).
+fn outside_light(p: vec3<f32>) -> bool {
+    return any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0;
+}
+
+// The hair's optical depth toward `light` at `p` in its space, bilinear
+// between the four nearest texels.
+fn hair_optical_depth(p: vec3<f32>, bias: f32, light: u32) -> f32 {
     let size = vec2<i32>(textureDimensions(hair_depth));
     let position = p.xy * vec2<f32>(size) - 0.5;
     let base = vec2<i32>(floor(position));
     let f = position - floor(position);
     var taps: array<f32, 4>;
     for (var i = 0; i < 4; i++) {
-        taps[i] = opacity_at(p, base + vec2<i32>(i & 1, i >> 1u), bias);
+        taps[i] = opacity_at(p, base + vec2<i32>(i & 1, i >> 1u), bias, light);
     }
-    let hair = mix(mix(taps[0], taps[1], f.x), mix(taps[2], taps[3], f.x), f.y);
-    return vec2<f32>(hair, head_visibility(p, bias));
+    return mix(mix(taps[0], taps[1], f.x), mix(taps[2], taps[3], f.x), f.y);
+}
+
+// What the studio rim meets on its way to `world`, as `light_visibility`
+// says it at a fraction of the cost: the hair's depth as the key's, and
+// the head from four taps a texel apart (about 2 mm; the key's PCSS
+// blocker search is most of its cost).
+fn rim_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
+    let p = light_space(world, RIM_LIGHT);
+    if (outside_light(p)) {
+        return vec2<f32>(0.0, 1.0);
+    }
+    let centre = p.xy * vec2<f32>(textureDimensions(head_depth));
+    var visible = 0.0;
+    for (var i = 0; i < 4; i++) {
+        let offset = vec2<f32>(f32(i & 1), f32(i >> 1u)) - 0.5;
+        visible += select(0.0, 0.25, p.z - bias <= head_depth_at(centre + offset, RIM_LIGHT));
+    }
+    return vec2<f32>(hair_optical_depth(p, bias, RIM_LIGHT), visible);
 }
 
 // Opacity written by one fragment at light depth `z` into the eight
@@ -159,7 +203,7 @@ struct OpacityLayers {
 }
 
 fn opacity_layers_for(z: f32, texel: vec2<i32>, opacity: f32) -> OpacityLayers {
-    let first = textureLoad(hair_depth, texel, 0);
+    let first = textureLoad(hair_depth, texel, frame.light_layer, 0);
     let depth = vec4<f32>(z - first);
     return OpacityLayers(
         select(vec4<f32>(0.0), vec4<f32>(opacity), depth < frame.opacity_layers),

@@ -216,7 +216,7 @@ pub fn redness_reddens_hair() -> Result<(), Failed> {
 /// breaks the highlight into strands: on the straight look's hair pixels,
 /// close up, where 20 000 strands are about a pixel wide, the luminance's
 /// difference from its 3x3 neighbourhood grows with
-/// `shading.roughness_variation` (by at least 3%), and the hair's mean
+/// `shading.roughness_variation` (by at least 8%), and the hair's mean
 /// luminance stays within 10% (the scale is symmetric about 1; the
 /// highlight's peak is not linear in it).
 pub fn roughness_variation_breaks_the_highlight_into_strands() -> Result<(), Failed> {
@@ -242,8 +242,9 @@ fn variation_breaks_the_highlight_into_strands(
     extra: &[&str],
 ) -> Result<(), Failed> {
     let mut gpu = Headless::new()?;
-    // Close on the side of the head, where a strand is about a pixel wide.
-    let camera = parse_camera("-40,10,3")?;
+    // Close on the side of the head, where a strand is about a pixel wide
+    // and the hair fills most of the frame.
+    let camera = parse_camera("-70,20,3")?;
     let size = (200, 200);
     let mut preset: Preset = builtin_preset("straight").unwrap();
     for assignment in extra {
@@ -291,9 +292,9 @@ fn variation_breaks_the_highlight_into_strands(
     println!(
         "{key}: luminance detail (rms of the 3x3 high-pass, /255): 0: {flat:.2}, {amount}: {varied:.2}; mean {flat_mean:.1} and {varied_mean:.1}"
     );
-    // Measured: 1.05x for roughness variation 1 (its widths spread as
-    // Cycles' do), 1.06x for tilt variation 1 at 5°.
-    if varied <= flat * 1.03 {
+    // Measured: 1.15x for roughness variation 1 (its widths spread as
+    // Cycles' do), 1.13x for tilt variation 1 at 5°.
+    if varied <= flat * 1.08 {
         return Err(
             format!("{key}={amount} left the strand detail at {varied:.2} (0: {flat:.2})").into(),
         );

@@ -160,7 +160,7 @@ pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
     Ok(())
 }
 
-/// 3 or 40 characters: one dispatch, one head draw and at most one hair
+/// 3 or 40 characters: one dispatch, one head draw per pass and at most one hair
 /// draw per level in each pass (counted as recorded); the crowd shows up in
 /// the image.
 pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
@@ -177,12 +177,14 @@ pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
         let image = setup.render(160, camera, options)?;
         let stats = setup.frame.stats;
         println!("{count} characters: {stats:?}");
-        // Three passes draw hair (light depth, deep opacity, camera), two the
-        // heads (head shadow, camera); one dispatch generates everything.
+        // Under the studio rig five passes draw hair (light depth and deep
+        // opacity for the key and for the rim, then the camera), three the
+        // heads (the key's and the rim's head shadow, the camera); one
+        // dispatch generates everything.
         let levels = level_count(preset.strands.segments);
         if stats.dispatches != 1
-            || stats.head_draws != 2
-            || stats.hair_draws != 3 * stats.hair_draws_per_pass
+            || stats.head_draws != 3
+            || stats.hair_draws != 5 * stats.hair_draws_per_pass
             || stats.hair_draws_per_pass > levels
             || stats.hair_draws_per_pass == 0
         {

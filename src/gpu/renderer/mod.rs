@@ -1,11 +1,13 @@
-//! The hair renderer: deep opacity shadows from a key light, then the
-//! backdrop, the heads and camera-facing hair ribbons, blended without
-//! sorting and composited per MSAA sample.
+//! The hair renderer: deep opacity shadows from a key light (and, under
+//! the studio rig, from its rim), then the backdrop, the heads and
+//! camera-facing hair ribbons, blended without sorting and composited per
+//! MSAA sample.
 //!
 //! ```text
 //!  pass 1  head shadow    heads from the light                   -> Depth32Float 1024²       shadows.rs
 //!  pass 2  hair depth     hair ribbons facing the light          -> Depth32Float 1024²       (first hair)
 //!  pass 3  deep opacity   hair ribbons, additive                 -> 2 Rgba16Float 1024², 8 layers
+//!          (passes 1-3 again for the studio's rim: layer 1 of the same maps, its 256² corner)
 //!  pass 4  opaque         backdrop, heads (4x MSAA)              -> colour, depth (per sample) head.rs
 //!  pass 5  hair           ribbons, weighted blended OIT (4x MSAA) -> Rgba16Float sums, R16Float product  strands.rs
 //!  pass 6  composite      hair over the opaque colour, per sample -> MSAA resolve -> final   composite.rs

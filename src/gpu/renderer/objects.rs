@@ -22,6 +22,10 @@ pub struct Renderer {
     pub(super) layouts: Layouts,
     pub(super) frame_buffer: wgpu::Buffer,
     pub(super) frame_group: wgpu::BindGroup,
+    /// The frame's uniforms as the rim's light passes see them (the rim's
+    /// view in the light's place).
+    pub(super) rim_frame_buffer: wgpu::Buffer,
+    pub(super) rim_frame_group: wgpu::BindGroup,
     pub(super) hair: HairDraw,
     pub(super) head: HeadDraw,
     pub(super) shadows: ShadowMaps,
@@ -37,20 +41,25 @@ impl Renderer {
         let device = &ctx.device;
         let sample_count = ctx.msaa_samples;
         let layouts = Layouts::new(device, sample_count);
-        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame uniforms"),
-            size: std::mem::size_of::<FrameUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &layouts.frame,
-            entries: &[wgpu::BindGroupEntry {
-                binding: slots::FRAME.binding,
-                resource: frame_buffer.as_entire_binding(),
-            }],
-        });
+        let uniform_buffer = |label| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: std::mem::size_of::<FrameUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: &layouts.frame,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: slots::FRAME.binding,
+                    resource: buffer.as_entire_binding(),
+                }],
+            });
+            (buffer, group)
+        };
+        let (frame_buffer, frame_group) = uniform_buffer("frame uniforms");
+        let (rim_frame_buffer, rim_frame_group) = uniform_buffer("frame uniforms, rim light");
         Renderer {
             hair: HairDraw::new(device, &layouts, sample_count),
             head: HeadDraw::new(
@@ -65,6 +74,8 @@ impl Renderer {
             layouts,
             frame_buffer,
             frame_group,
+            rim_frame_buffer,
+            rim_frame_group,
             sample_count,
             color_format,
         }
@@ -104,9 +115,10 @@ impl Renderer {
         (self.hair.take_draws(), self.head.take_draws())
     }
 
-    /// Fraction of deep opacity map texels whose deepest layer holds some
-    /// hair opacity after the last frame: a check that hair shadows hair.
-    pub fn opacity_coverage(&self, ctx: &GpuContext) -> Result<f32, GpuError> {
+    /// Fraction of the key's and of the rim's deep opacity map texels whose
+    /// deepest layer holds some hair opacity after the last frame: a check
+    /// that hair shadows hair.
+    pub fn opacity_coverage(&self, ctx: &GpuContext) -> Result<[f32; 2], GpuError> {
         self.shadows.opacity_coverage(ctx)
     }
 }

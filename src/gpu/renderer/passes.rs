@@ -8,6 +8,7 @@
 //!
 //! ```text
 //!  light:   head shadow (LightDepth, heads) ─ hair depth (LightDepth, hair) ─ deep opacity (DeepOpacity, hair)
+//!           for the key, then (studio only) the rim, each into its layer of the maps
 //!  camera:  opaque (Opaque: backdrop, heads) ─ hair (Hair: blend sums) ─ composite (per sample, resolve)
 //! ```
 
@@ -16,9 +17,11 @@ use super::objects::Renderer;
 use super::pipeline::Phase;
 use super::readback::read_texture;
 use super::settings::{DrawnStrands, RenderSettings};
+use super::shadows::{LightTargets, KEY_LIGHT, RIM_LIGHT};
 use crate::gpu::bindings::{composite::HAIR_LAYERS_GROUP, render as slots};
 use crate::gpu::{GpuContext, GpuError, GpuStrands};
 use crate::layout::FrameUniforms;
+use crate::lighting::LightingRig;
 
 impl Renderer {
     /// Records the light passes (when `update_shadows`) and the camera
@@ -41,7 +44,22 @@ impl Renderer {
         // The shadow maps depend on the strands and the light only, not on
         // the camera: a viewer that only orbits keeps them.
         if update_shadows {
-            encode_light_passes(self, encoder, hair, timestamps);
+            let shadows = &self.shadows;
+            let key = &shadows.targets[KEY_LIGHT];
+            encode_light_passes(self, encoder, hair, &self.frame_group, key, timestamps);
+            if uniforms.lighting == LightingRig::Studio.code() {
+                let rim = FrameUniforms {
+                    light_view_proj: uniforms.rim_view_proj,
+                    light_dir: uniforms.rim_dir,
+                    light_texel_size: uniforms.rim_texel_size,
+                    light_layer: RIM_LIGHT as u32,
+                    ..*uniforms
+                };
+                ctx.queue
+                    .write_buffer(&self.rim_frame_buffer, 0, bytemuck::bytes_of(&rim));
+                let targets = &shadows.targets[RIM_LIGHT];
+                encode_light_passes(self, encoder, hair, &self.rim_frame_group, targets, None);
+            }
         }
         let start = (!update_shadows).then_some(timestamps).flatten();
         encode_camera_passes(self, encoder, hair, targets, start, timestamps);
@@ -126,52 +144,59 @@ fn timestamp(
     })
 }
 
-/// The light's three passes. With `timestamps`, query 2 at their start.
+/// A light's three passes into its layer of the maps, `frame_group` the
+/// frame's uniforms with that light's view. With `timestamps`, query 2 at
+/// their start.
 fn encode_light_passes(
     renderer: &Renderer,
     encoder: &mut wgpu::CommandEncoder,
     hair: DrawnStrands<'_>,
+    frame_group: &wgpu::BindGroup,
+    light: &LightTargets,
     timestamps: Option<&wgpu::QuerySet>,
 ) {
-    let shadows = &renderer.shadows;
     let clear = wgpu::LoadOp::Clear(1.0);
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("head shadow"),
             depth_stencil_attachment: depth_attachment(
-                &shadows.head_depth_view,
+                &light.head_depth,
                 clear,
                 wgpu::StoreOp::Store,
             ),
             timestamp_writes: timestamp(timestamps, 2, true),
             ..Default::default()
         });
-        pass.set_bind_group(slots::FRAME_GROUP, &renderer.frame_group, &[]);
+        pass.set_bind_group(slots::FRAME_GROUP, frame_group, &[]);
         renderer.head.draw(&mut pass, Phase::LightDepth);
     }
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("hair light depth"),
             depth_stencil_attachment: depth_attachment(
-                &shadows.hair_depth_view,
+                &light.hair_depth,
                 clear,
                 wgpu::StoreOp::Store,
             ),
             ..Default::default()
         });
-        pass.set_bind_group(slots::FRAME_GROUP, &renderer.frame_group, &[]);
+        pass.set_bind_group(slots::FRAME_GROUP, frame_group, &[]);
         renderer.hair.draw(&mut pass, Phase::LightDepth, hair);
     }
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("deep opacity"),
-            color_attachments: &shadows.opacity_views.each_ref().map(|view| {
+            color_attachments: &light.opacity.each_ref().map(|view| {
                 colour_attachment(view, None, wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT))
             }),
             ..Default::default()
         });
-        pass.set_bind_group(slots::FRAME_GROUP, &renderer.frame_group, &[]);
-        pass.set_bind_group(slots::SHADOWS_GROUP, &shadows.light_depth_group, &[]);
+        pass.set_bind_group(slots::FRAME_GROUP, frame_group, &[]);
+        pass.set_bind_group(
+            slots::SHADOWS_GROUP,
+            &renderer.shadows.light_depth_group,
+            &[],
+        );
         renderer.hair.draw(&mut pass, Phase::DeepOpacity, hair);
     }
 }

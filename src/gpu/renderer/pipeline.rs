@@ -101,12 +101,43 @@ fn texture_entry(
     sample_type: wgpu::TextureSampleType,
     multisampled: bool,
 ) -> wgpu::BindGroupLayoutEntry {
-    entry(
+    texture_entry_of(
         slot,
         wgpu::ShaderStages::FRAGMENT,
+        sample_type,
+        multisampled,
+        wgpu::TextureViewDimension::D2,
+    )
+}
+
+/// A shadow map: one layer per light (shadows.rs), read by fragments and
+/// by the camera's hair vertices (the rim's light).
+fn shadow_map_entry(
+    slot: Slot,
+    sample_type: wgpu::TextureSampleType,
+) -> wgpu::BindGroupLayoutEntry {
+    texture_entry_of(
+        slot,
+        wgpu::ShaderStages::VERTEX_FRAGMENT,
+        sample_type,
+        false,
+        wgpu::TextureViewDimension::D2Array,
+    )
+}
+
+fn texture_entry_of(
+    slot: Slot,
+    stages: wgpu::ShaderStages,
+    sample_type: wgpu::TextureSampleType,
+    multisampled: bool,
+    view_dimension: wgpu::TextureViewDimension,
+) -> wgpu::BindGroupLayoutEntry {
+    entry(
+        slot,
+        stages,
         wgpu::BindingType::Texture {
             sample_type,
-            view_dimension: wgpu::TextureViewDimension::D2,
+            view_dimension,
             multisampled,
         },
     )
@@ -147,6 +178,7 @@ impl Layouts {
         };
         let depth = wgpu::TextureSampleType::Depth;
         let blend_sums = wgpu::TextureSampleType::Float { filterable: false };
+        let opacity = wgpu::TextureSampleType::Float { filterable: true };
         Layouts {
             frame: layout(
                 "frame",
@@ -179,25 +211,14 @@ impl Layouts {
                     ),
                 ],
             ),
-            light_depth: layout(
-                "light depth",
-                &[texture_entry(slots::HAIR_DEPTH, depth, false)],
-            ),
+            light_depth: layout("light depth", &[shadow_map_entry(slots::HAIR_DEPTH, depth)]),
             shadows: layout(
                 "shadows",
                 &[
-                    texture_entry(
-                        slots::OPACITY_MAP,
-                        wgpu::TextureSampleType::Float { filterable: true },
-                        false,
-                    ),
-                    texture_entry(slots::HAIR_DEPTH, depth, false),
-                    texture_entry(slots::HEAD_DEPTH, depth, false),
-                    texture_entry(
-                        slots::OPACITY_MAP_FAR,
-                        wgpu::TextureSampleType::Float { filterable: true },
-                        false,
-                    ),
+                    shadow_map_entry(slots::OPACITY_MAP, opacity),
+                    shadow_map_entry(slots::HAIR_DEPTH, depth),
+                    shadow_map_entry(slots::HEAD_DEPTH, depth),
+                    shadow_map_entry(slots::OPACITY_MAP_FAR, opacity),
                 ],
             ),
             hair_layers: layout(

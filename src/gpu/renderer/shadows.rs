@@ -1,11 +1,18 @@
-//! The light's view of the scene: an orthographic projection that holds
-//! the scene's bounds, and the three maps the camera passes read.
+//! The lights' views of the scene: orthographic projections that hold the
+//! scene's bounds, and the three maps the camera passes read, one layer of
+//! each for every light that casts shadows (the key, and the studio's rim:
+//! `KEY_LIGHT` and `RIM_LIGHT` in shaders/shared/camera.wgsl).
 //!
 //! ```text
 //!  head depth    Depth32Float   the heads, for the hair's and the skin's shadow
 //!  hair depth    Depth32Float   the first hair the light meets
 //!  deep opacity  2 Rgba16Float  opacity summed in eight layers behind that first hair
 //! ```
+//!
+//! The rim's layer is drawn only under the studio rig, the one that has a
+//! rim: lit from behind, voluminous hair is deep, and a rim shadowed only by
+//! the skull's ellipsoid made the studio's afro and bangs glow 2.5 to 3
+//! times as much as Cycles' rim (web/docs/shading.html).
 //!
 //! Light reaching a point is the hair's transmittance from the deep opacity
 //! map (Yuksel and Keyser 2008) times the head's shadow-map visibility.
@@ -22,6 +29,12 @@ use glam::{Mat4, Vec3, Vec4};
 
 /// Resolution of the light's depth and deep opacity maps.
 pub const SHADOW_MAP_SIZE: u32 = 1024;
+/// The texels across the corner of its layer that the rim's maps fill. A
+/// quarter of the key's: the rim is a fill light, and its three passes at
+/// the key's resolution made lavapipe's frame 1.3 times as long (`hairmesh
+/// bench`); a texel, about 0.2 cm, is still near a pixel of a whole-head
+/// view at 256 px.
+pub const RIM_MAP_SIZE: u32 = 256;
 /// Ends of the eight deep opacity layers, in cm past the first surface
 /// the light sees: thin near the surface where the shadow gradient is
 /// steep, and reaching through a head's depth of hair, since hair lit from
@@ -48,13 +61,16 @@ pub(super) struct LightView {
 }
 
 impl LightView {
-    /// The key light of `settings`, looking at the centre of the scene's
-    /// bounds from twice their radius, its frustum just holding them.
-    pub fn new(settings: &RenderSettings) -> Self {
+    /// A light toward `light` (unit) from the scene of `settings`, looking
+    /// at the centre of the scene's bounds from twice their radius, its
+    /// frustum just holding them, drawn into the top left `texels` square
+    /// of its maps' layer (the whole layer: [`SHADOW_MAP_SIZE`]). The
+    /// projection itself lands in the corner, so the passes need no
+    /// viewport and a lookup's texel is its uv times the layer's size.
+    pub fn toward(settings: &RenderSettings, light: Vec3, texels: u32) -> Self {
         let (min, max) = settings.scene_bounds;
         let centre = (min + max) * 0.5;
         let radius = (max - min).length() * 0.5;
-        let light = settings.light.to_vector();
         let eye = centre + light * (radius * 2.0);
         let up = if light.y.abs() > 0.95 {
             Vec3::Z
@@ -66,9 +82,13 @@ impl LightView {
         let projection = glam::camera::rh::proj::directx::orthographic(
             -radius, radius, -radius, radius, near, far,
         );
+        // NDC [-1, 1] to [-1, 2f - 1] across and [1 - 2f, 1] up: uv [0, f].
+        let f = texels as f32 / SHADOW_MAP_SIZE as f32;
+        let corner = Mat4::from_translation(Vec3::new(f - 1.0, 1.0 - f, 0.0))
+            * Mat4::from_scale(Vec3::new(f, f, 1.0));
         LightView {
-            view_proj: projection * view,
-            texel_size: 2.0 * radius / SHADOW_MAP_SIZE as f32,
+            view_proj: corner * projection * view,
+            texel_size: 2.0 * radius / texels as f32,
             opacity_layers: [0, 4].map(|first| {
                 Vec4::from_slice(&OPACITY_LAYER_ENDS_CM[first..first + 4]) / (far - near)
             }),
@@ -77,18 +97,33 @@ impl LightView {
     }
 }
 
-/// The light's maps and the bind groups that read them.
+/// How many lights have maps: the key and the rim.
+pub(super) const SHADOW_LIGHTS: u32 = 2;
+
+/// One light's layer of each map, as the light passes draw them.
+pub(super) struct LightTargets {
+    pub hair_depth: wgpu::TextureView,
+    pub head_depth: wgpu::TextureView,
+    /// The near four deep opacity layers, then the far four.
+    pub opacity: [wgpu::TextureView; 2],
+}
+
+/// The lights' maps and the bind groups that read them.
 pub(super) struct ShadowMaps {
-    /// The near four layers, then the far four.
+    /// The near four deep opacity layers, then the far four.
     opacity: [wgpu::Texture; 2],
-    pub hair_depth_view: wgpu::TextureView,
-    pub head_depth_view: wgpu::TextureView,
-    pub opacity_views: [wgpu::TextureView; 2],
+    /// By light: [`KEY_LIGHT`], [`RIM_LIGHT`].
+    pub targets: [LightTargets; SHADOW_LIGHTS as usize],
     /// The hair depth alone, for the deep opacity pass.
     pub light_depth_group: wgpu::BindGroup,
     /// Every map, for the camera passes.
     pub shadow_group: wgpu::BindGroup,
 }
+
+/// The key light's layer of the maps.
+pub(super) const KEY_LIGHT: usize = 0;
+/// The studio rim's layer of the maps.
+pub(super) const RIM_LIGHT: usize = 1;
 
 impl ShadowMaps {
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Self {
@@ -98,7 +133,7 @@ impl ShadowMaps {
                 size: wgpu::Extent3d {
                     width: SHADOW_MAP_SIZE,
                     height: SHADOW_MAP_SIZE,
-                    depth_or_array_layers: 1,
+                    depth_or_array_layers: SHADOW_LIGHTS,
                 },
                 mip_level_count: 1,
                 sample_count: 1,
@@ -110,12 +145,32 @@ impl ShadowMaps {
                 view_formats: &[],
             })
         };
-        let hair_depth_view =
-            texture("hair light depth", DEPTH_FORMAT).create_view(&Default::default());
-        let head_depth_view = texture("head shadow", DEPTH_FORMAT).create_view(&Default::default());
+        let hair_depth = texture("hair light depth", DEPTH_FORMAT);
+        let head_depth = texture("head shadow", DEPTH_FORMAT);
         let opacity = ["deep opacity, near layers", "deep opacity, far layers"]
             .map(|label| texture(label, OPACITY_FORMAT));
-        let opacity_views = [0, 1].map(|i| opacity[i].create_view(&Default::default()));
+        let layer = |texture: &wgpu::Texture, light: u32| {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2),
+                base_array_layer: light,
+                array_layer_count: Some(1),
+                ..Default::default()
+            })
+        };
+        let targets = [KEY_LIGHT as u32, RIM_LIGHT as u32].map(|light| LightTargets {
+            hair_depth: layer(&hair_depth, light),
+            head_depth: layer(&head_depth, light),
+            opacity: opacity.each_ref().map(|texture| layer(texture, light)),
+        });
+        let every_layer = |texture: &wgpu::Texture| {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                ..Default::default()
+            })
+        };
+        let hair_depth_view = every_layer(&hair_depth);
+        let head_depth_view = every_layer(&head_depth);
+        let opacity_views = opacity.each_ref().map(every_layer);
         let view_entry = |slot: crate::gpu::bindings::Slot, view| wgpu::BindGroupEntry {
             binding: slot.binding,
             resource: wgpu::BindingResource::TextureView(view),
@@ -137,19 +192,19 @@ impl ShadowMaps {
         });
         ShadowMaps {
             opacity,
-            hair_depth_view,
-            head_depth_view,
-            opacity_views,
+            targets,
             light_depth_group,
             shadow_group,
         }
     }
 
-    /// Fraction of deep opacity map texels whose deepest layer holds some
-    /// hair opacity after the last frame: a check that hair shadows hair.
-    pub fn opacity_coverage(&self, ctx: &GpuContext) -> Result<f32, GpuError> {
+    /// Fraction of each light's deep opacity map texels (the key's, then
+    /// the rim's corner) whose deepest layer holds some hair opacity after
+    /// the last frame: a check that hair shadows hair from both.
+    pub fn opacity_coverage(&self, ctx: &GpuContext) -> Result<[f32; 2], GpuError> {
         let row = SHADOW_MAP_SIZE * 8;
-        let size = row as u64 * SHADOW_MAP_SIZE as u64;
+        let layer_bytes = row as u64 * SHADOW_MAP_SIZE as u64;
+        let size = layer_bytes * SHADOW_LIGHTS as u64;
         let staging = ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("opacity readback"),
             size,
@@ -172,12 +227,21 @@ impl ShadowMaps {
         );
         ctx.queue.submit([encoder.finish()]);
         let bytes = map_and_read(ctx, &staging, size)?;
-        // Each texel is four f16; any non-zero bit pattern in the last one
-        // (other than the sign) is a positive opacity.
-        let covered = bytes
-            .chunks_exact(8)
-            .filter(|texel| u16::from_le_bytes([texel[6], texel[7]]) & 0x7fff != 0)
-            .count();
-        Ok(covered as f32 / (SHADOW_MAP_SIZE * SHADOW_MAP_SIZE) as f32)
+        let coverage = |light: usize, texels: u32| {
+            let layer = &bytes[light * layer_bytes as usize..][..layer_bytes as usize];
+            // Each texel is four f16; any non-zero bit pattern in the last
+            // one (other than the sign) is a positive opacity.
+            let covered = layer
+                .chunks_exact(row as usize)
+                .take(texels as usize)
+                .flat_map(|line| line.chunks_exact(8).take(texels as usize))
+                .filter(|texel| u16::from_le_bytes([texel[6], texel[7]]) & 0x7fff != 0)
+                .count();
+            covered as f32 / (texels * texels) as f32
+        };
+        Ok([
+            coverage(KEY_LIGHT, SHADOW_MAP_SIZE),
+            coverage(RIM_LIGHT, RIM_MAP_SIZE),
+        ])
     }
 }

@@ -3,9 +3,10 @@
 //! light's view, and the constants of the look.
 
 use super::settings::RenderSettings;
-use super::shadows::LightView;
+use super::shadows::{LightView, KEY_LIGHT, RIM_MAP_SIZE, SHADOW_MAP_SIZE};
 use super::strands::STRAND_OPACITY;
 use crate::layout::{FrameUniforms, TIP_WIDTH_FRACTION};
+use crate::lighting::studio_rim_direction;
 use crate::shading::srgb_to_linear;
 use glam::Vec3;
 
@@ -28,13 +29,18 @@ pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUnif
     let aspect = settings.width as f32 / settings.height as f32;
     let (min, max) = settings.scene_bounds;
     let radius = (max - min).length() * 0.5;
-    let light = LightView::new(settings);
+    let to_key = settings.light.to_vector();
+    let rim_dir = studio_rim_direction(to_key);
+    let light = LightView::toward(settings, to_key, SHADOW_MAP_SIZE);
+    // Same bounds, so the same depth layers as the key's.
+    let rim = LightView::toward(settings, rim_dir, RIM_MAP_SIZE);
     FrameUniforms {
         view_proj: camera.projection(aspect) * camera.view(),
         light_view_proj: light.view_proj,
+        rim_view_proj: rim.view_proj,
         eye: camera.eye(),
         encode_srgb: encode_srgb as u32,
-        light_dir: settings.light.to_vector(),
+        light_dir: to_key,
         light_intensity: settings.lighting.rig.sun_radiance(),
         skin_color: skin_albedo(),
         nearest_hair_distance: (camera.eye().distance((min + max) * 0.5) - radius).max(0.0),
@@ -50,5 +56,9 @@ pub fn frame_uniforms(settings: &RenderSettings, encode_srgb: bool) -> FrameUnif
         view_transform: settings.lighting.view.code(),
         sky_radiance: settings.lighting.rig.sky_up(),
         lighting: settings.lighting.rig.code(),
+        rim_dir,
+        light_layer: KEY_LIGHT as u32,
+        rim_texel_size: rim.texel_size,
+        _pad: [0; 3],
     }
 }
