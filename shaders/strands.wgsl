@@ -155,7 +155,10 @@ fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
     let strand = draw.first_strand + instance;
     var out = ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.pixel_size);
     if (frame.lighting == LIGHTING_STUDIO) {
-        out.rim = rim_visibility(out.world, RIM_BIAS_TEXELS * frame.rim_texel_size / frame.light_depth_range);
+        // At the strand's centre line, not the ribbon's edge: the edge
+        // moves with the camera, and the rim's light must not.
+        let centre = strand_point(strand_records[strand], vertex_index / 2u).position;
+        out.rim = rim_visibility(centre, RIM_BIAS_TEXELS * frame.rim_texel_size / frame.light_depth_range);
     }
     return out;
 }

@@ -177,9 +177,10 @@ fn hair_optical_depth(p: vec3<f32>, bias: f32, light: u32) -> f32 {
 }
 
 // What the studio rim meets on its way to `world`, as `light_visibility`
-// says it at a fraction of the cost: the hair's depth as the key's, and
-// the head from four taps a texel apart (about 2 mm; the key's PCSS
-// blocker search is most of its cost).
+// says it at a fraction of the cost (it is read at the strands' vertices):
+// the hair's depth, filtered wider than the key's, and the head from four
+// taps a texel apart (about 2 mm; the key's PCSS blocker search is most of
+// its cost).
 fn rim_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
     let p = light_space(world, RIM_LIGHT);
     if (outside_light(p)) {
@@ -191,7 +192,18 @@ fn rim_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
         let offset = vec2<f32>(f32(i & 1), f32(i >> 1u)) - 0.5;
         visible += select(0.0, 0.25, p.z - bias <= head_depth_at(centre + offset, RIM_LIGHT));
     }
-    return vec2<f32>(hair_optical_depth(p, bias, RIM_LIGHT), visible);
+    // The hair's depth averaged over four texels around the point (four
+    // bilinear lookups two texels apart): the map's detail is finer than a
+    // pixel, and one bilinear lookup made the afro shimmer 1.46x as much as
+    // its supersampled picture as the camera orbits (`hairmesh aa`; the
+    // limit is 1.4x): 1.41x a texel apart, 1.39x two.
+    let texel = 1.0 / vec2<f32>(textureDimensions(hair_depth));
+    var hair = 0.0;
+    for (var i = 0; i < 4; i++) {
+        let offset = (vec2<f32>(f32(i & 1), f32(i >> 1u)) - 0.5) * 4.0 * texel;
+        hair += 0.25 * hair_optical_depth(vec3<f32>(p.xy + offset, p.z), bias, RIM_LIGHT);
+    }
+    return vec2<f32>(hair, visible);
 }
 
 // Opacity written by one fragment at light depth `z` into the eight
