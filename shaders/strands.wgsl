@@ -145,9 +145,10 @@ fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspec
 // shadowed, in the rim's texels: a texel's first hair is the nearest over
 // all of it, so where the rim grazes the hair (it does over the crown)
 // fibres at the surface a texel along lie that much deeper. Measured on the
-// rim alone against Cycles' (straight, studio, three-quarter): 0.49 of its
-// light at 0.1 cm, 0.81 at two texels; the afro 0.74 and 0.79 (the old,
-// unmapped rim: 0.86 and 2.7).
+// rim alone against Cycles' (straight, studio, three-quarter), with one
+// lookup: 0.49 of its light at 0.1 cm, 0.81 at two texels; the afro 0.74
+// and 0.79 (the old, unmapped rim: 0.86 and 2.7). With `rim_visibility`'s
+// least of four lookups: 1.08 and 0.94.
 const RIM_BIAS_TEXELS: f32 = 2.0;
 
 @vertex
