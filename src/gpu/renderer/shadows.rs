@@ -30,10 +30,11 @@ use glam::{Mat4, Vec3, Vec4};
 /// Resolution of the light's depth and deep opacity maps.
 pub const SHADOW_MAP_SIZE: u32 = 1024;
 /// The texels across the corner of its layer that the rim's maps fill. A
-/// quarter of the key's: the rim is a fill light, and its three passes at
-/// the key's resolution made lavapipe's frame 1.3 times as long (`hairmesh
-/// bench`); a texel, about 0.2 cm, is still near a pixel of a whole-head
-/// view at 256 px.
+/// quarter of the key's: the rim is a fill light, and its maps at the key's
+/// resolution, read in every fragment as the key's are, made lavapipe's
+/// frame 1.3-1.45 times as long (`hairmesh bench --quick`; most of it the
+/// per-fragment lookup, which is why the rim is read at the vertices); a
+/// texel, about 0.2 cm, is still near a pixel of a whole-head view at 256 px.
 pub const RIM_MAP_SIZE: u32 = 256;
 /// Ends of the eight deep opacity layers, in cm past the first surface
 /// the light sees: thin near the surface where the shadow gradient is
