@@ -98,15 +98,15 @@ fn strand_point(record: StrandRecord, k: u32) -> StrandVertex {
     return v;
 }
 
-// One ribbon vertex. `to_viewer` is the unit direction toward the camera or
-// the light; `pixel` the world size of a pixel (or shadow texel) there.
-fn ribbon_vertex(vertex_index: u32, strand: u32, view_proj: mat4x4<f32>, perspective: bool, light_dir: vec3<f32>, pixel_scale: f32) -> HairVarying {
+// One ribbon vertex: a side (`vertex_index`'s parity) of point `v`, point
+// k of the strand `record`. `perspective` faces the ribbon toward the eye
+// (`pixel_scale` the size of a pixel at unit distance), otherwise toward
+// `light_dir` (`pixel_scale` the world size of a shadow texel).
+fn ribbon_vertex(vertex_index: u32, record: StrandRecord, v: StrandVertex, view_proj: mat4x4<f32>, perspective: bool, light_dir: vec3<f32>, pixel_scale: f32) -> HairVarying {
     let k = vertex_index / 2u;
     let side = f32(vertex_index & 1u) * 2.0 - 1.0;
-    let record = strand_records[strand];
     // Field by field, not the whole Character (its GenerateParams are 128 bytes).
     let c = record.character;
-    let v = strand_point(record, k);
     var view = RibbonView(light_dir, pixel_scale);
     if (perspective) {
         view = view_from_eye(v.position, pixel_scale);
@@ -153,13 +153,13 @@ const RIM_BIAS_TEXELS: f32 = 2.0;
 
 @vertex
 fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
-    let strand = draw.first_strand + instance;
-    var out = ribbon_vertex(vertex_index, strand, frame.view_proj, true, vec3<f32>(0.0), frame.pixel_size);
+    let record = strand_records[draw.first_strand + instance];
+    let point = strand_point(record, vertex_index / 2u);
+    var out = ribbon_vertex(vertex_index, record, point, frame.view_proj, true, vec3<f32>(0.0), frame.pixel_size);
     if (frame.lighting == LIGHTING_STUDIO) {
         // At the strand's centre line, not the ribbon's edge: the edge
         // moves with the camera, and the rim's light must not.
-        let centre = strand_point(strand_records[strand], vertex_index / 2u).position;
-        out.rim = rim_visibility(centre, RIM_BIAS_TEXELS * frame.rim_texel_size / frame.light_depth_range);
+        out.rim = rim_visibility(point.position, RIM_BIAS_TEXELS * frame.rim_texel_size / frame.light_depth_range);
     }
     return out;
 }
@@ -170,8 +170,9 @@ fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 // subset is too.
 @vertex
 fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
-    let strand = min(draw.first_strand + instance * draw.stride, draw.end_strand - 1u);
-    return ribbon_vertex(vertex_index, strand, frame.light_view_proj, false, frame.light_dir, frame.light_texel_size);
+    let record = strand_records[min(draw.first_strand + instance * draw.stride, draw.end_strand - 1u)];
+    let point = strand_point(record, vertex_index / 2u);
+    return ribbon_vertex(vertex_index, record, point, frame.light_view_proj, false, frame.light_dir, frame.light_texel_size);
 }
 
 @fragment
