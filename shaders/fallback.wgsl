@@ -73,7 +73,7 @@ fn vs_fallback_hair(@builtin(vertex_index) vertex_index: u32, segment: SegmentIn
     let packed = select(segment.start_tangent, segment.end_tangent, at_end);
     let tangent = normalize_or(packed.xyz, normalize_or(segment.end.xyz - segment.start.xyz, vec3<f32>(0.0, -1.0, 0.0)));
     let view = view_from_eye(point.xyz, frame.pixel_size);
-    let edge = ribbon_edge(point.xyz, tangent, segment.end.xyz - segment.start.xyz, point.w, side, view, strands.root_width, 1.0);
+    let edge = ribbon_edge(point.xyz, tangent, segment.end.xyz - segment.start.xyz, segment.end.xyz - segment.start.xyz, point.w, side, view, strands.root_width, 1.0);
     out.clip = frame.view_proj * vec4<f32>(edge.world, 1.0);
     out.world = edge.world;
     out.tangent = tangent;

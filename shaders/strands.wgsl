@@ -119,8 +119,13 @@ fn ribbon_vertex(vertex_index: u32, record: StrandRecord, v: StrandVertex, view_
     } else {
         segment = v.position - stored_position(record, k - 1u);
     }
+    // And the one before it, for the fold (the same one at either end).
+    var other_segment = segment;
+    if (k > 0u && k < draw.segments) {
+        other_segment = v.position - stored_position(record, k - 1u);
+    }
     // A strand fading in under LOD (record.width < 1) fades its minimum width too.
-    let edge = ribbon_edge(v.position, v.tangent, segment, v.w, side, view, characters[c].root_width * record.width, min(record.width, 1.0));
+    let edge = ribbon_edge(v.position, v.tangent, segment, other_segment, v.w, side, view, characters[c].root_width * record.width, min(record.width, 1.0));
     var out: HairVarying;
     out.clip = view_proj * vec4<f32>(edge.world, 1.0);
     out.world = edge.world;
@@ -167,12 +172,17 @@ fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) in
 // The light passes draw every `draw.stride`-th strand of the level (instance
 // i is strand i * stride), each standing for the strands it skips: strands
 // of a face are an evenly spread low-discrepancy sequence, so a strided
-// subset is too.
+// subset is too. Its ribbon is at least `stride` texels wide (its
+// coverage as much less), spreading its opacity over about where the
+// strands it stands for lie: a strided map drawn one texel wide is
+// speckled at texel scale, which the camera reads at sub-pixel positions,
+// and made afro's `hairmesh aa` shimmer 1.47x (with the fold correction of
+// `ribbon_edge`); drawn `stride` wide, 1.36x.
 @vertex
 fn vs_hair_light(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
     let record = strand_records[min(draw.first_strand + instance * draw.stride, draw.end_strand - 1u)];
     let point = strand_point(record, vertex_index / 2u);
-    return ribbon_vertex(vertex_index, record, point, frame.light_view_proj, false, frame.light_dir, frame.light_texel_size);
+    return ribbon_vertex(vertex_index, record, point, frame.light_view_proj, false, frame.light_dir, frame.light_texel_size * f32(draw.stride));
 }
 
 @fragment

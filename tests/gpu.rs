@@ -582,6 +582,10 @@ fn main() {
         "look::a_coil_covers_as_much_with_few_points_as_with_many",
         look::a_coil_covers_as_much_with_few_points_as_with_many,
     ));
+    trials.push(timed_test(
+        "look::a_coil_covers_as_much_drawn_wide_as_narrow",
+        look::a_coil_covers_as_much_drawn_wide_as_narrow,
+    ));
     // Anti-aliasing renders a look five times, two of them 1024 px: every
     // run measures the look closest to the limits with fewer strands (see
     // look::AA_CHECKED_STRANDS); every look at its own count runs with

@@ -187,14 +187,17 @@ fn rim_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
         return vec2<f32>(0.0, 1.0);
     }
     // Both from four points around `p`, the corners of a square: the head
-    // a texel across, the hair two. The hair's is the least of its depths
+    // a texel across, the hair four. The hair's is the least of its depths
     // there: the map's detail is finer than a pixel, and one bilinear
     // lookup made the afro shimmer 1.46x as much as its supersampled
     // picture as the camera orbits (`hairmesh aa`; the limit is 1.4x):
-    // 1.39x. Their mean did as well, but where the rim grazes the hair
-    // every texel around a point sees nearer hair, and the mean darkened
-    // the crown (straight's studio 0.99x to 0.86x of Cycles); the least
-    // does not.
+    // 1.39x with corners two texels across. Their mean did as well, but
+    // where the rim grazes the hair every texel around a point sees nearer
+    // hair, and the mean darkened the crown (straight's studio 0.99x to
+    // 0.86x of Cycles); the least does not. Four texels across since the
+    // coils' halos let the backdrop through as they should (the fold
+    // correction in `ribbon_edge`): with it, two across shimmered 1.51x,
+    // four 1.47x (1.36x with the light's ribbons as wide as their stride).
     let head_centre = p.xy * vec2<f32>(textureDimensions(head_depth));
     let hair_texel = 1.0 / vec2<f32>(textureDimensions(hair_depth));
     var visible = 0.0;
@@ -202,7 +205,7 @@ fn rim_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
     for (var i = 0; i < 4; i++) {
         let corner = vec2<f32>(f32(i & 1), f32(i >> 1u)) - 0.5;
         visible += select(0.0, 0.25, p.z - bias <= head_depth_at(head_centre + corner, RIM_LIGHT));
-        let hair_at = vec3<f32>(p.xy + corner * 2.0 * hair_texel, p.z);
+        let hair_at = vec3<f32>(p.xy + corner * 4.0 * hair_texel, p.z);
         hair = min(hair, hair_optical_depth(hair_at, bias, RIM_LIGHT));
     }
     return vec2<f32>(hair, visible);

@@ -40,7 +40,7 @@ const RIBBON_MITRE_LIMIT: f32 = 4.0;
 // The edge vertex on `side` (-1 or 1) of the strand point at `position`,
 // `w` along its strand (0 root, 1 tip), `root_width` its width at the
 // root (cm); `segment` runs along one of the strand's segments at the
-// point. `min_width_scale` scales the minimum width: a strand fading in
+// point, `other_segment` along the other (or the same one at an end). `min_width_scale` scales the minimum width: a strand fading in
 // under LOD fades that too (1 otherwise).
 //
 // The edge vertices lie across the point's tangent (the central
@@ -53,7 +53,21 @@ const RIBBON_MITRE_LIMIT: f32 = 4.0;
 // backdrop through). So the offset grows by 1 / that cosine (a mitre
 // join), up to RIBBON_MITRE_LIMIT; the coverage stays the strand's width
 // over the drawn one, measured across the segment.
-fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, w: f32, side: f32, view: RibbonView, root_width: f32, min_width_scale: f32) -> RibbonEdge {
+//
+// Where the segments are as short as the ribbon is wide (a coil at whole-
+// head size: about a pixel a segment, bending 60-80 degrees), the mitred
+// quads fold over each other on the bend's inside: each joint's inner edge
+// runs back along the segment by about D tan θ (D the drawn width, θ the
+// bend), and the fold is drawn twice at the strand's alpha. The halos of
+// `afro` and `coily` came out twice as opaque as the strands are (backdrop
+// let through at 128 px: 0.014 against 0.031 from the polylines sampled
+// 32x32 at their widths), and the coverage fell with the drawn width. So
+// the coverage is scaled by the share of the drawn length that is not
+// folded, 2l / (l + D tan θ), with l pi/4 of the shorter of the point's two
+// world segments (`other_segment`, the one before it; the same segment
+// where the point has one) and θ from the world tangent: backdrop let
+// through 0.032 (afro) and 0.032 (coily), and at 2 px wide ribbons 0.026.
+fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, other_segment: vec3<f32>, w: f32, side: f32, view: RibbonView, root_width: f32, min_width_scale: f32) -> RibbonEdge {
     var across = cross(tangent, view.to_viewer);
     let across_length = length(across);
     if (across_length < 1e-6) {
@@ -68,10 +82,17 @@ fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, w: f
     // A tangent pointing at the viewer has no direction on screen: there the
     // ribbon's across direction is a fallback, and no joint to mitre.
     var mitre = 1.0;
+    var unfolded = 1.0;
     if (across_length >= 1e-3) {
         let seen_tangent = normalize(tangent - view.to_viewer * dot(tangent, view.to_viewer));
-        let seen_segment = normalize_or(segment - view.to_viewer * dot(segment, view.to_viewer), seen_tangent);
-        mitre = 1.0 / max(abs(dot(seen_tangent, seen_segment)), 1.0 / RIBBON_MITRE_LIMIT);
+        let seen_segment_span = segment - view.to_viewer * dot(segment, view.to_viewer);
+        let seen_segment = normalize_or(seen_segment_span, seen_tangent);
+        let cos_bend = max(abs(dot(seen_tangent, seen_segment)), 1.0 / RIBBON_MITRE_LIMIT);
+        mitre = 1.0 / cos_bend;
+        let unfolded_length = 0.785 * min(length(segment), length(other_segment));
+        let cos_world = max(abs(dot(tangent, normalize_or(segment, tangent))), 1.0 / RIBBON_MITRE_LIMIT);
+        let folded_length = drawn * sqrt(max(1.0 - cos_world * cos_world, 0.0)) / cos_world;
+        unfolded = min(1.0, 2.0 * unfolded_length / max(unfolded_length + folded_length, 1e-12));
     }
-    return RibbonEdge(position + across * (0.5 * side * drawn * mitre), width / drawn);
+    return RibbonEdge(position + across * (0.5 * side * drawn * mitre), width / drawn * unfolded);
 }

@@ -399,53 +399,86 @@ pub fn the_lighting_contract_holds_in_pixels() -> Result<(), Failed> {
     Ok(())
 }
 
+/// `afro`'s curl alone (14 turns on 32 segments, 60-80 degrees at every
+/// point), black, 600 strands so that they seldom overlap, under the
+/// sun-sky rig's grey sky: how much a render darkens the bald picture
+/// measures the hair's coverage.
+struct CoilScene {
+    coils: Preset,
+    options: RenderOptions,
+    camera: CameraArg,
+    headless: Headless,
+    bare: image::RgbaImage,
+}
+
+const COIL_SCENE_SIZE: (u32, u32) = (200, 200);
+
+impl CoilScene {
+    fn new() -> Result<Self, Failed> {
+        use hairmesh::lighting::{Lighting, LightingRig, ViewTransform};
+        let mut coils = builtin_preset("afro").unwrap();
+        coils.strands.count = 600;
+        coils.fuzz.amplitude = 0.0;
+        coils.frizz.amplitude = 0.0;
+        coils.kink.amplitude = 0.0;
+        coils.shading.melanin = 1.0;
+        let mut bald = coils.clone();
+        bald.strands.count = 1;
+        let options = RenderOptions {
+            lighting: Lighting {
+                rig: LightingRig::SunSky,
+                view: ViewTransform::Standard,
+            },
+            ..RenderOptions::default()
+        };
+        let camera = parse_camera("three-quarter")?;
+        let mut headless = Headless::new()?;
+        let bare = headless.render(&bald, COIL_SCENE_SIZE, camera, &options)?;
+        Ok(CoilScene {
+            coils,
+            options,
+            camera,
+            headless,
+            bare,
+        })
+    }
+
+    /// How much `preset` drawn with `options` darkens the bald picture
+    /// (summed linear luminance).
+    fn darkening(&mut self, preset: &Preset, options: &RenderOptions) -> Result<f32, Failed> {
+        let linear = |c: u8| hairmesh::shading::srgb_to_linear(c as f32 / 255.0);
+        let luminance = |p: &image::Rgba<u8>| {
+            0.2126 * linear(p.0[0]) + 0.7152 * linear(p.0[1]) + 0.0722 * linear(p.0[2])
+        };
+        let image = self
+            .headless
+            .render(preset, COIL_SCENE_SIZE, self.camera, options)?;
+        Ok(image
+            .pixels()
+            .zip(self.bare.pixels())
+            .map(|(a, b)| (luminance(b) - luminance(a)).max(0.0))
+            .sum())
+    }
+}
+
 /// A coil covers as much of the picture as its strands' own area, drawn
 /// with few points a turn or many: the ribbon's joints are mitred
 /// (shared/ribbon.wgsl), so a quad keeps the strand's width across its own
-/// segment where the strand bends. `afro`'s curl alone (14 turns on 32
-/// segments, 60-80 degrees at every point) against the same curl on 128
-/// segments; the hair's darkening of a grey sky (black hair, sun-sky)
-/// measures coverage, and the ratio of the two darkenings must be the
-/// ratio of the strands' areas (length times tapered width: the coarse
-/// polyline cuts the turns' corners). 600 strands, so that they seldom
-/// overlap and the darkening follows coverage. Measured: 1.05x with the
-/// mitre, 0.61x without.
+/// segment where the strand bends. The coil scene's curl against the same
+/// curl on 128 segments: the ratio of the two darkenings must be the ratio
+/// of the strands' areas (length times tapered width: the coarse polyline
+/// cuts the turns' corners). Measured: 1.05x with the mitre, 0.61x
+/// without; 1.00x with the fold correction.
 pub fn a_coil_covers_as_much_with_few_points_as_with_many() -> Result<(), Failed> {
-    use hairmesh::lighting::{Lighting, LightingRig, ViewTransform};
-    let mut coarse = builtin_preset("afro").unwrap();
-    coarse.strands.count = 600;
-    coarse.fuzz.amplitude = 0.0;
-    coarse.frizz.amplitude = 0.0;
-    coarse.kink.amplitude = 0.0;
-    coarse.shading.melanin = 1.0;
+    let mut scene = CoilScene::new()?;
+    let coarse = scene.coils.clone();
     let mut fine = coarse.clone();
     fine.strands.segments = coarse.strands.segments * 4;
-    let mut bald = coarse.clone();
-    bald.strands.count = 1;
-    let options = RenderOptions {
-        lighting: Lighting {
-            rig: LightingRig::SunSky,
-            view: ViewTransform::Standard,
-        },
-        ..RenderOptions::default()
-    };
-    let camera = parse_camera("three-quarter")?;
-    let mut headless = Headless::new()?;
-    let size = (200, 200);
-    let bare = headless.render(&bald, size, camera, &options)?;
-    let linear = |c: u8| hairmesh::shading::srgb_to_linear(c as f32 / 255.0);
-    let luminance = |p: &image::Rgba<u8>| {
-        0.2126 * linear(p.0[0]) + 0.7152 * linear(p.0[1]) + 0.0722 * linear(p.0[2])
-    };
-    let mut darkening = |preset: &Preset| -> Result<f32, Failed> {
-        let image = headless.render(preset, size, camera, &options)?;
-        Ok(image
-            .pixels()
-            .zip(bare.pixels())
-            .map(|(a, b)| (luminance(b) - luminance(a)).max(0.0))
-            .sum())
-    };
-    let (coarse_dark, fine_dark) = (darkening(&coarse)?, darkening(&fine)?);
+    let options = scene.options;
+    let (coarse_dark, fine_dark) = (
+        scene.darkening(&coarse, &options)?,
+        scene.darkening(&fine, &options)?,
+    );
     let (coarse_area, fine_area) = (strand_area(&coarse)?, strand_area(&fine)?);
     let ratio = (coarse_dark / fine_dark.max(1e-6)) / (coarse_area / fine_area);
     println!(
@@ -459,6 +492,44 @@ pub fn a_coil_covers_as_much_with_few_points_as_with_many() -> Result<(), Failed
         return Err(format!(
             "coils on {} segments cover {ratio:.3}x what they cover on {} for their area (within 8%)",
             coarse.strands.segments, fine.strands.segments
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// A coil's coverage is its strands', whatever width its ribbons are drawn
+/// at: where segments are as short on screen as the ribbon is wide, the
+/// mitred quads fold over each other on every bend, and without the fold
+/// correction (shared/ribbon.wgsl) the folds are drawn twice, more the
+/// wider the ribbon. The coil scene drawn 1 and 2 pixels wide must darken
+/// the picture alike (within 15%). Measured: 0.88x with the correction
+/// (it takes a little too much out of wide folds), 1.25x without.
+pub fn a_coil_covers_as_much_drawn_wide_as_narrow() -> Result<(), Failed> {
+    let mut scene = CoilScene::new()?;
+    let coils = scene.coils.clone();
+    let narrow = RenderOptions {
+        ribbon_pixels: 1.0,
+        ..scene.options
+    };
+    let wide = RenderOptions {
+        ribbon_pixels: 2.0,
+        ..scene.options
+    };
+    let (narrow_dark, wide_dark) = (
+        scene.darkening(&coils, &narrow)?,
+        scene.darkening(&coils, &wide)?,
+    );
+    let ratio = wide_dark / narrow_dark.max(1e-6);
+    println!(
+        "darkening of the sky: ribbons 1 px {narrow_dark:.1}, 2 px {wide_dark:.1}: {ratio:.3}x"
+    );
+    if narrow_dark < 50.0 {
+        return Err(format!("the coils darken the picture by only {narrow_dark:.1}").into());
+    }
+    if !(0.85..=1.15).contains(&ratio) {
+        return Err(format!(
+            "coils drawn 2 px wide cover {ratio:.3}x what they cover drawn 1 px wide (within 15%)"
         )
         .into());
     }
