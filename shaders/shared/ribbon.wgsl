@@ -40,8 +40,9 @@ const RIBBON_MITRE_LIMIT: f32 = 4.0;
 // The edge vertex on `side` (-1 or 1) of the strand point at `position`,
 // `w` along its strand (0 root, 1 tip), `root_width` its width at the
 // root (cm); `segment` runs along one of the strand's segments at the
-// point, `other_segment` along the other (or the same one at an end). `min_width_scale` scales the minimum width: a strand fading in
-// under LOD fades that too (1 otherwise).
+// point, `other_segment` along the other (or the same one at an end).
+// `min_width_scale` scales the minimum width: a strand fading in under
+// LOD fades that too (1 otherwise).
 //
 // The edge vertices lie across the point's tangent (the central
 // difference of its neighbours), which at a bend is not across its
@@ -63,10 +64,12 @@ const RIBBON_MITRE_LIMIT: f32 = 4.0;
 // let through at 128 px: 0.014 against 0.031 from the polylines sampled
 // 32x32 at their widths), and the coverage fell with the drawn width. So
 // the coverage is scaled by the share of the drawn length that is not
-// folded, 2l / (l + D tan θ), with l pi/4 of the shorter of the point's two
-// world segments (`other_segment`, the one before it; the same segment
-// where the point has one) and θ from the world tangent: backdrop let
+// folded, 2l / (l + D tan θ), with l about pi/4 (RIBBON_UNFOLDED_SHARE,
+// the share that matched the polylines' coverage) of the shorter of the
+// point's two world segments (`other_segment`, the one before it; the
+// same segment where the point has one) and θ from the world tangent: backdrop let
 // through 0.032 (afro) and 0.032 (coily), and at 2 px wide ribbons 0.026.
+const RIBBON_UNFOLDED_SHARE: f32 = 0.785;
 fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, other_segment: vec3<f32>, w: f32, side: f32, view: RibbonView, root_width: f32, min_width_scale: f32) -> RibbonEdge {
     var across = cross(tangent, view.to_viewer);
     let across_length = length(across);
@@ -85,11 +88,9 @@ fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, othe
     var unfolded = 1.0;
     if (across_length >= 1e-3) {
         let seen_tangent = normalize(tangent - view.to_viewer * dot(tangent, view.to_viewer));
-        let seen_segment_span = segment - view.to_viewer * dot(segment, view.to_viewer);
-        let seen_segment = normalize_or(seen_segment_span, seen_tangent);
-        let cos_bend = max(abs(dot(seen_tangent, seen_segment)), 1.0 / RIBBON_MITRE_LIMIT);
-        mitre = 1.0 / cos_bend;
-        let unfolded_length = 0.785 * min(length(segment), length(other_segment));
+        let seen_segment = normalize_or(segment - view.to_viewer * dot(segment, view.to_viewer), seen_tangent);
+        mitre = 1.0 / max(abs(dot(seen_tangent, seen_segment)), 1.0 / RIBBON_MITRE_LIMIT);
+        let unfolded_length = RIBBON_UNFOLDED_SHARE * min(length(segment), length(other_segment));
         let cos_world = max(abs(dot(tangent, normalize_or(segment, tangent))), 1.0 / RIBBON_MITRE_LIMIT);
         let folded_length = drawn * sqrt(max(1.0 - cos_world * cos_world, 0.0)) / cos_world;
         unfolded = min(1.0, 2.0 * unfolded_length / max(unfolded_length + folded_length, 1e-12));
