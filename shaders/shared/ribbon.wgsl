@@ -67,8 +67,9 @@ const RIBBON_MITRE_LIMIT: f32 = 4.0;
 // folded, 2l / (l + D tan θ), with l about pi/4 (RIBBON_UNFOLDED_SHARE,
 // the share that matched the polylines' coverage) of the shorter of the
 // point's two world segments (`other_segment`, the one before it; the
-// same segment where the point has one) and θ from the world tangent: backdrop let
-// through 0.032 (afro) and 0.032 (coily), and at 2 px wide ribbons 0.026.
+// same segment where the point has one) and θ from the world tangent:
+// backdrop let through 0.032 (afro) and 0.032 (coily), and at 2 px wide
+// ribbons 0.026.
 const RIBBON_UNFOLDED_SHARE: f32 = 0.785;
 fn ribbon_edge(position: vec3<f32>, tangent: vec3<f32>, segment: vec3<f32>, other_segment: vec3<f32>, w: f32, side: f32, view: RibbonView, root_width: f32, min_width_scale: f32) -> RibbonEdge {
     var across = cross(tangent, view.to_viewer);
