@@ -21,9 +21,13 @@
 //! follow Marschner (α_R = -2α, α_TT = α, α_TRT = 3α with α the cuticle
 //! tilt). Absorption is Beer's law along the refracted path with the
 //! absorption coefficient σa per unit fibre radius (pbrt-v4 and Chiang et
-//! al. 2016): `exp(-σa · 2 cos γt / cos θd)` for TT, where Karis writes
-//! the same thing as a base colour `C = exp(-4 σa)` raised to a power, and
-//! `exp(-σa · 3.2 / cos θd)` for TRT (his fit of the doubled path).
+//! al. 2016): `exp(-σa · 2 cos γt / cos θt)` for TT, θt the refracted
+//! ray's longitudinal angle (`sin θt = sin θd / η`), and
+//! `exp(-σa · 3.2 / cos θt)` for TRT (Karis's fit of the doubled path).
+//! Karis divides by cos θd, the angle outside the fibre, and writes the
+//! absorption as a base colour `C = exp(-4 σa)` raised to a power; the
+//! two agree near normal incidence, but along a fibre lit from behind
+//! (θd near 80°) his path is 4-5 times Cycles'.
 //!
 //! Multiple scattering (light bounced between many fibres, what makes
 //! blond hair look blond and lets light through thick hair) follows the
@@ -186,6 +190,15 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
         / (light_perp.length_squared() * viewer_perp.length_squared() + 1e-4).sqrt();
     let cos_half_phi = (0.5 + 0.5 * cos_phi).clamp(0.0, 1.0).sqrt();
     let eta_prime = 1.19 / cos_theta_d + 0.36 * cos_theta_d;
+    // The refracted ray's longitudinal angle inside the fibre, θt (Snell's
+    // law on θd, sin θt = sin θd / η): its path through the pigment is the
+    // chord over cos θt, as in pbrt-v4 and Cycles' Chiang model. Karis
+    // divides by cos θd, the angle outside, which is the same near normal
+    // incidence but, where the fibre runs nearly toward the light and the
+    // viewer (θd near 80°, hair lit from behind and seen along it), makes
+    // the path 4-5 times too long and the TT light a fraction of Cycles'.
+    let sin_theta_t = (1.0 - cos_theta_d * cos_theta_d).max(0.0).sqrt() / ETA;
+    let cos_theta_t = (1.0 - sin_theta_t * sin_theta_t).max(0.0).sqrt();
     let alpha = fibre.cuticle_tilt;
     let beta_r = (fibre.roughness * fibre.roughness).max(1e-3);
     let sum = sin_i + sin_o;
@@ -203,7 +216,7 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let a = 1.0 / eta_prime;
     let h = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     let f_tt = fresnel(cos_theta_d * (1.0 - h * h).clamp(0.0, 1.0).sqrt());
-    let chord = 2.0 * (1.0 - h * h * a * a).clamp(0.0, 1.0).sqrt() / cos_theta_d;
+    let chord = 2.0 * (1.0 - h * h * a * a).clamp(0.0, 1.0).sqrt() / cos_theta_t;
     let t_tt = exp3(-fibre.sigma_a * chord);
     let n_tt = (-3.65 * cos_phi - 3.98).exp();
     // What R takes across the fibre's width does not enter it.
@@ -213,7 +226,7 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     // TRT: evaluated at h = √3/2, twice the path.
     let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);
     let f_trt = fresnel(cos_theta_d * 0.5);
-    let t_trt = exp3(-fibre.sigma_a * (3.2 / cos_theta_d));
+    let t_trt = exp3(-fibre.sigma_a * (3.2 / cos_theta_t));
     let n_trt = (17.0 * cos_phi - 16.78).exp();
     let trt = t_trt * (m_trt * n_trt * (1.0 - f_trt) * (1.0 - f_trt) * f_trt);
     Lobes { r, tt, trt }

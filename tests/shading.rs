@@ -141,6 +141,40 @@ fn backlit_hair_transmits_forward() {
     );
 }
 
+/// Light through a fibre travels along the refracted ray: Beer's law over
+/// the chord 2 cos γt / cos θt, θt from Snell's law (pbrt-v4, Cycles'
+/// Chiang model), not over the angle outside the fibre, which made the path
+/// of hair lit from behind and seen along its length 4-5 times too long
+/// (θ near 80°: backlit `ponytail` 0.35x of Cycles' light, 0.51x with the
+/// refracted path).
+#[test]
+fn light_crosses_a_fibre_along_the_refracted_ray() {
+    let clear = white(0.35);
+    let brown = Fibre {
+        sigma_a: sigma_a_from_melanin(0.4, 0.5),
+        ..clear
+    };
+    for theta_degrees in [0.0f32, 40.0, 80.0] {
+        // The viewer looks straight at the light through the fibre
+        // (φ = π, θo = -θi): the ray crosses the fibre's axis, h = 0.
+        let theta = theta_degrees.to_radians();
+        let to_light = direction(theta, PI);
+        let to_viewer = direction(-theta, 0.0);
+        let through = |fibre: &Fibre| fibre_lobes(fibre, TANGENT, to_light, to_viewer).tt;
+        let kept = through(&brown) / through(&clear);
+        let sin_theta_t = theta.sin() / hairmesh::shading::ETA;
+        let path = 2.0 / (1.0 - sin_theta_t * sin_theta_t).sqrt();
+        for c in 0..3 {
+            let expected = (-brown.sigma_a[c] * path).exp();
+            assert!(
+                (kept[c] / expected - 1.0).abs() < 0.01,
+                "at {theta_degrees} degrees channel {c} keeps {} of the light, Beer's law on the refracted path {expected}",
+                kept[c]
+            );
+        }
+    }
+}
+
 #[test]
 fn melanin_darkens_and_redness_reddens() {
     let mut previous = Vec3::splat(f32::INFINITY);

@@ -6,9 +6,10 @@
 //        N = cos(φ/2) / 4, A = F(η, cos(½ angle(ωi, ωo))) averaged across
 //        the fibre (Chiang 2016 integrates over the offset h)
 //   TT   Karis 2016: M = g(β/2, … - α), N = exp(-3.65 cos φ - 3.98),
-//        A = (1 - F)² exp(-σa 2 cos γt / cos θd)   (Beer, pbrt-v4 / Chiang 2016)
+//        A = (1 - F)² exp(-σa 2 cos γt / cos θt)   (Beer along the refracted
+//        ray, sin θt = sin θd / η: pbrt-v4 / Chiang 2016; Karis has cos θd)
 //   TRT  Karis 2016: M = g(2β, … - 3α), N = exp(17 cos φ - 16.78),
-//        A = (1 - F)² F exp(-σa 3.2 / cos θd), F at h = √3/2
+//        A = (1 - F)² F exp(-σa 3.2 / cos θt), F at h = √3/2
 //   multiple scattering: forward-scattered light goes on through the deep
 //        opacity map's optical depth (after dual scattering, Zinke 2008),
 //        scattered by Karis's wrapped diffuse (normalised) with the volume
@@ -70,6 +71,10 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
         / sqrt(dot(light_perp, light_perp) * dot(viewer_perp, viewer_perp) + 1e-4);
     let cos_half_phi = sqrt(clamp(0.5 + 0.5 * cos_phi, 0.0, 1.0));
     let eta_prime = 1.19 / cos_theta_d + 0.36 * cos_theta_d;
+    // The refracted ray's longitudinal angle inside the fibre (Snell's law
+    // on θd): what lengthens its path through the pigment.
+    let sin_theta_t = sqrt(max(1.0 - cos_theta_d * cos_theta_d, 0.0)) / ETA;
+    let cos_theta_t = sqrt(max(1.0 - sin_theta_t * sin_theta_t, 0.0));
     let alpha = fibre.cuticle_tilt;
     let beta_r = max(fibre.roughness * fibre.roughness, 1e-3);
     let sum = sin_i + sin_o;
@@ -84,7 +89,7 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
     let a = 1.0 / eta_prime;
     let h = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     let f_tt = fresnel(cos_theta_d * sqrt(clamp(1.0 - h * h, 0.0, 1.0)));
-    let chord = 2.0 * sqrt(clamp(1.0 - h * h * a * a, 0.0, 1.0)) / cos_theta_d;
+    let chord = 2.0 * sqrt(clamp(1.0 - h * h * a * a, 0.0, 1.0)) / cos_theta_t;
     let t_tt = exp(-fibre.sigma_a * chord);
     let n_tt = exp(-3.65 * cos_phi - 3.98);
     // What R takes across the fibre's width does not enter it.
@@ -93,7 +98,7 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
 
     let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);
     let f_trt = fresnel(cos_theta_d * 0.5);
-    let t_trt = exp(-fibre.sigma_a * (3.2 / cos_theta_d));
+    let t_trt = exp(-fibre.sigma_a * (3.2 / cos_theta_t));
     let n_trt = exp(17.0 * cos_phi - 16.78);
     out.trt = t_trt * (m_trt * n_trt * (1.0 - f_trt) * (1.0 - f_trt) * f_trt);
     return out;
