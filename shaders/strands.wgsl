@@ -64,6 +64,10 @@ struct HairVarying {
     // up at the vertices: the rim is soft fill light, and a lookup in every
     // fragment made lavapipe's frame with 10 000 strands 1.45 times as long.
     @location(14) rim: vec2<f32>,
+    // The heads' shadow of the key light (`head_light`), at the vertices
+    // too: the 18 taps of its soft shadow in every fragment were a sixth
+    // of lavapipe's camera pass (HEAD_LIGHT_AT_VERTICES).
+    @location(15) head_light: f32,
 }
 
 fn stored_position(record: StrandRecord, k: u32) -> vec3<f32> {
@@ -143,6 +147,7 @@ fn ribbon_vertex(vertex_index: u32, record: StrandRecord, v: StrandVertex, view_
     out.head = vec3<f32>(characters[c].head_x, characters[c].head_y, characters[c].head_z);
     out.hair_shell_radius = characters[c].hair_shell_radius;
     out.rim = vec2<f32>(0.0, 1.0);
+    out.head_light = 1.0;
     return out;
 }
 
@@ -155,12 +160,16 @@ fn ribbon_vertex(vertex_index: u32, record: StrandRecord, v: StrandVertex, view_
 // and 0.79 (the old, unmapped rim: 0.86 and 2.7). With `rim_visibility`'s
 // least of four lookups: 1.08 and 0.94.
 const RIM_BIAS_TEXELS: f32 = 2.0;
+// How far past the first hair (in the key light's depth units) a fragment
+// must lie to be shadowed.
+const KEY_LIGHT_BIAS: f32 = 0.0015;
 
 @vertex
 fn vs_hair(@builtin(vertex_index) vertex_index: u32, @builtin(instance_index) instance: u32) -> HairVarying {
     let record = strand_records[draw.first_strand + instance];
     let point = strand_point(record, vertex_index / 2u);
     var out = ribbon_vertex(vertex_index, record, point, frame.view_proj, true, vec3<f32>(0.0), frame.pixel_size);
+    out.head_light = head_light(point.position, KEY_LIGHT_BIAS, KEY_LIGHT);
     if (frame.lighting == LIGHTING_STUDIO) {
         // At the strand's centre line, not the ribbon's edge: the edge
         // moves with the camera, and the rim's light must not.
@@ -231,7 +240,7 @@ fn fs_hair(in: HairVarying) -> HairFragment {
     let roughness = min(widened, max(in.roughness, SPECULAR_AA_MAX_ROUGHNESS));
     let fibre = Fibre(sigma_a, roughness, in.cuticle_tilt);
 
-    let visible = light_visibility(in.world, 0.0015, KEY_LIGHT);
+    let visible = vec2<f32>(hair_light_depth(in.world, KEY_LIGHT_BIAS, KEY_LIGHT), in.head_light);
     // light_intensity is the radiance of a white Lambertian surface facing the
     // light (the head's convention), E/π; the fibre lobes take irradiance E.
     var colour: vec3<f32>;

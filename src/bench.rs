@@ -71,6 +71,34 @@ pub struct BenchArgs {
     /// bracket compute work: they put a 10 ms generation at 0.02 ms).
     #[arg(long, value_enum, default_value_t = TimerChoice::Auto)]
     pub timer: TimerChoice,
+    /// Only these levels of detail, comma separated (to time one change
+    /// on the cases it touches; the table says which ran).
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [LodChoice::Off, LodChoice::On])]
+    pub lod: Vec<LodChoice>,
+    /// Only these ways strands reach the screen, comma separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [ModeChoice::OnTheFly, ModeChoice::Explicit])]
+    pub mode: Vec<ModeChoice>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LodChoice {
+    Off,
+    On,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModeChoice {
+    OnTheFly,
+    Explicit,
+}
+
+impl ModeChoice {
+    fn mode(self) -> StrandMode {
+        match self {
+            ModeChoice::OnTheFly => StrandMode::OnTheFly,
+            ModeChoice::Explicit => StrandMode::Explicit,
+        }
+    }
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -308,7 +336,13 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
         let scene = Scene::crowd(characters, &config.preset)?;
         simulation.push(measure_simulation(&ctx, &scene, config.frames)?);
         for lod in [false, true] {
-            for mode in [StrandMode::OnTheFly, StrandMode::Explicit] {
+            if !args
+                .lod
+                .contains(if lod { &LodChoice::On } else { &LodChoice::Off })
+            {
+                continue;
+            }
+            for mode in args.mode.iter().map(|m| m.mode()) {
                 match measure_case(
                     &ctx,
                     &generator,

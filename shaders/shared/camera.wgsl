@@ -157,6 +157,26 @@ fn light_visibility(world: vec3<f32>, bias: f32, light: u32) -> vec2<f32> {
     return vec2<f32>(hair_optical_depth(p, bias, light), head_visibility(p, bias, light));
 }
 
+// The two halves of `light_visibility` apart, for the hair, which reads
+// the head's at its strands' vertices (`vs_hair`): the hair's optical
+// depth toward `light` at `world` (0 outside its maps)...
+fn hair_light_depth(world: vec3<f32>, bias: f32, light: u32) -> f32 {
+    let p = light_space(world, light);
+    if (outside_light(p)) {
+        return 0.0;
+    }
+    return hair_optical_depth(p, bias, light);
+}
+
+// ...and the heads' visibility (1 outside its maps).
+fn head_light(world: vec3<f32>, bias: f32, light: u32) -> f32 {
+    let p = light_space(world, light);
+    if (outside_light(p)) {
+        return 1.0;
+    }
+    return head_visibility(p, bias, light);
+}
+
 // Whether a point `p` in a light's space lies outside its maps (it is lit).
 fn outside_light(p: vec3<f32>) -> bool {
     return any(p.xy < vec2<f32>(0.0)) || any(p.xy > vec2<f32>(1.0)) || p.z > 1.0;
