@@ -65,8 +65,8 @@ struct HairVarying {
     // fragment made lavapipe's frame with 10 000 strands 1.45 times as long.
     @location(14) rim: vec2<f32>,
     // The heads' shadow of the key light (`head_light`), at the vertices
-    // too: the 18 taps of its soft shadow in every fragment were a sixth
-    // of lavapipe's camera pass (HEAD_LIGHT_AT_VERTICES).
+    // too: the 18 taps of its soft shadow in every fragment were 18% of
+    // lavapipe's camera passes (20 000 strands, 320x180).
     @location(15) head_light: f32,
 }
 

@@ -72,10 +72,11 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value_t = TimerChoice::Auto)]
     pub timer: TimerChoice,
     /// Only these levels of detail, comma separated (to time one change
-    /// on the cases it touches; the table says which ran).
+    /// on the cases it touches; the table says which ran; each runs once).
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [LodChoice::Off, LodChoice::On])]
     pub lod: Vec<LodChoice>,
-    /// Only these ways strands reach the screen, comma separated.
+    /// Only these ways strands reach the screen, comma separated (each
+    /// case runs once, in the table's order, however often it is named).
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [ModeChoice::OnTheFly, ModeChoice::Explicit])]
     pub mode: Vec<ModeChoice>,
 }
@@ -90,6 +91,19 @@ pub enum LodChoice {
 pub enum ModeChoice {
     OnTheFly,
     Explicit,
+}
+
+/// The (LOD, mode) cases `args` asks for, each once, LOD off first.
+fn chosen_cases(args: &BenchArgs) -> Vec<(bool, StrandMode)> {
+    let lods = [LodChoice::Off, LodChoice::On].into_iter();
+    let modes = [ModeChoice::OnTheFly, ModeChoice::Explicit];
+    lods.filter(|lod| args.lod.contains(lod))
+        .flat_map(|lod| {
+            (modes.into_iter())
+                .filter(|mode| args.mode.contains(mode))
+                .map(move |mode| (lod == LodChoice::On, mode.mode()))
+        })
+        .collect()
 }
 
 impl ModeChoice {
@@ -335,37 +349,29 @@ pub fn measure(args: &BenchArgs) -> Result<Report, BenchError> {
     for &characters in &args.characters {
         let scene = Scene::crowd(characters, &config.preset)?;
         simulation.push(measure_simulation(&ctx, &scene, config.frames)?);
-        for lod in [false, true] {
-            if !args
-                .lod
-                .contains(if lod { &LodChoice::On } else { &LodChoice::Off })
-            {
-                continue;
-            }
-            for mode in args.mode.iter().map(|m| m.mode()) {
-                match measure_case(
-                    &ctx,
-                    &generator,
-                    &mut renderer,
-                    &targets,
-                    timer.as_ref(),
-                    &config,
-                    scene.clone(),
-                    lod,
-                    mode,
-                ) {
-                    Ok(case) => cases.push(case),
-                    // Too big for this adapter's buffers: say so, measure the rest.
-                    Err(
-                        e @ (GpuError::TooLarge { .. } | GpuError::Scene(_) | GpuError::Plan(_)),
-                    ) => skipped.push(Skipped {
+        for (lod, mode) in chosen_cases(args) {
+            match measure_case(
+                &ctx,
+                &generator,
+                &mut renderer,
+                &targets,
+                timer.as_ref(),
+                &config,
+                scene.clone(),
+                lod,
+                mode,
+            ) {
+                Ok(case) => cases.push(case),
+                // Too big for this adapter's buffers: say so, measure the rest.
+                Err(e @ (GpuError::TooLarge { .. } | GpuError::Scene(_) | GpuError::Plan(_))) => {
+                    skipped.push(Skipped {
                         characters,
                         lod,
                         mode: mode.name(),
                         reason: e.to_string(),
-                    }),
-                    Err(e) => return Err(e.into()),
+                    })
                 }
+                Err(e) => return Err(e.into()),
             }
         }
     }

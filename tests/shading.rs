@@ -145,7 +145,7 @@ fn backlit_hair_transmits_forward() {
 /// the chord 2 cos γt / cos θt, θt from Snell's law (pbrt-v4, Cycles'
 /// Chiang model), not over the angle outside the fibre, which made the path
 /// of hair lit from behind and seen along its length 4-5 times too long
-/// (θ near 80°: backlit `ponytail` 0.35x of Cycles' light, 0.51x with the
+/// (θ near 80°: backlit `ponytail` 0.35x of Cycles' light, 0.50x with the
 /// refracted path).
 #[test]
 fn light_crosses_a_fibre_along_the_refracted_ray() {

@@ -150,16 +150,12 @@ fn light_transmittance(world: vec3<f32>, bias: f32) -> f32 {
 // not the transmittance, lets one texel that sees hardly any hair in front
 // lift the light less); y, the head's visibility.
 fn light_visibility(world: vec3<f32>, bias: f32, light: u32) -> vec2<f32> {
-    let p = light_space(world, light);
-    if (outside_light(p)) {
-        return vec2<f32>(0.0, 1.0);
-    }
-    return vec2<f32>(hair_optical_depth(p, bias, light), head_visibility(p, bias, light));
+    return vec2<f32>(hair_light_depth(world, bias, light), head_light(world, bias, light));
 }
 
-// The two halves of `light_visibility` apart, for the hair, which reads
-// the head's at its strands' vertices (`vs_hair`): the hair's optical
-// depth toward `light` at `world` (0 outside its maps)...
+// Its two halves apart, for the hair, which reads the heads' at its
+// strands' vertices (`vs_hair`): the hair's optical depth toward `light`
+// at `world` (0 outside its maps)...
 fn hair_light_depth(world: vec3<f32>, bias: f32, light: u32) -> f32 {
     let p = light_space(world, light);
     if (outside_light(p)) {
