@@ -92,13 +92,29 @@ fn vs_head_light(in: HeadVertex, instance: HeadInstance) -> HeadVarying {
     return HeadVarying(head_clip(head, frame.light_view_proj), head.world, head.normal, head.scalp, instance.hair.rgb, head.tie);
 }
 
+// How far past the terminator (in n·l) the skin's wrapped diffuse reaches.
+const SKIN_WRAP: f32 = 0.3;
+
 // A hair tie's linear albedo: a near-black fabric elastic.
 const TIE_ALBEDO: vec3<f32> = vec3<f32>(0.018, 0.016, 0.016);
 
 @fragment
 fn fs_head(in: HeadVarying) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
+    // Turned away from the key light past where the skin's wrapped
+    // diffuse and its scattering end, the point takes none of the key's
+    // light, shadowed or not: the shadow maps need not be read (about a
+    // quarter of a bust's pixels, and most of its fragment's cost).
+    if (dot(n, frame.light_dir) <= key_light_reach()) {
+        return shade_head(in, 0.0);
+    }
     return shade_head(in, light_transmittance(in.world + n * 0.12, 0.002));
+}
+
+// The least n·l at which the key light still adds to the head's colour:
+// -WRAP in the studio (the wrapped diffuse), 0 under the sun-sky rig.
+fn key_light_reach() -> f32 {
+    return select(0.0, -SKIN_WRAP, frame.lighting == LIGHTING_STUDIO);
 }
 
 // The head without shadow maps (the WebGL2 fallback draws none): lit
@@ -127,7 +143,7 @@ fn shade_head(in: HeadVarying, shadow: f32) -> vec4<f32> {
     let skin = 1.0 - in.tie;
     // Wrapped diffuse with a reddish terminator: a cheap stand-in for skin's
     // subsurface scattering.
-    let wrap = max((n_dot_l + 0.3) / 1.3, 0.0);
+    let wrap = max((n_dot_l + SKIN_WRAP) / (1.0 + SKIN_WRAP), 0.0);
     let scatter = vec3<f32>(1.0, 0.55, 0.4) * max(wrap - max(n_dot_l, 0.0), 0.0) * 0.5 * skin;
     let h = normalize(l + v);
     // A broad sheen: skin is rough, and a tight highlight on the face's

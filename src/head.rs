@@ -8,7 +8,9 @@
 //! things: an exact inside test ([`outside_distance`]: hair meshes are
 //! fitted against it, the dynamics collide with it and tests check that no
 //! hair is inside) and a render mesh made from that same function
-//! ([`head_mesh`], by surface nets), so what is drawn is what is tested.
+//! ([`head_mesh`], by surface nets), so what is drawn is what is tested;
+//! and coarser meshes of it for busts small on screen ([`bust_mesh`],
+//! [`bust_level_for`]).
 //!
 //! The head and neck move with the head, the torso with the body: a head
 //! turned on its body is [`bust_distance`] of the point in each one's
@@ -18,7 +20,7 @@
 mod surface_net;
 
 use glam::{Affine3A, Vec3};
-use surface_net::{gradient, surface_net};
+use surface_net::{gradient, surface_net_on, Grid};
 
 /// The neck: a round cone (the hull of two spheres, the lower wider)
 /// from inside the head down into the chest, leaning back a little; both
@@ -559,38 +561,246 @@ impl TriangleMesh {
 /// the arms begin (2 cm more than the arms reach at the cut).
 const BUST_HALF_WIDTH: f32 = SHOULDER_TIP.x + SHOULDER_RADIUS + 2.0;
 
-/// The grid step the bust is meshed at, cm: with the gradient's normals
-/// the face draws as at 0.4 cm (looked at, side by side), at 32 000
-/// triangles instead of 71 000: on lavapipe a 0.4 cm bust made a frame of
-/// ten characters with 400 strands each 1.5-2.1x the old head's.
-const BUST_CELL_CM: f32 = 0.6;
+/// The box (cm) that holds the face and the ears, the front of the skull
+/// and its crown: the bust's detail. Its levels of detail mesh it at their
+/// finest cells and the rest (the back of the skull, the neck, the
+/// shoulders and chest, large and smooth) coarser.
+const DETAIL_MIN: Vec3 = Vec3::new(-10.5, -14.0, -5.0);
+const DETAIL_MAX: Vec3 = Vec3::new(10.5, MAX_HEAD_RADIUS, MAX_HEAD_RADIUS);
 
-/// The bust (head, face, ears, neck and shoulders) as one triangle mesh,
-/// meshed once from [`outside_distance`] by [`surface_net`]: about 16 000
-/// vertices on the surface, each with the gradient's normal (the surface
-/// is smooth, so shading is seamless) and its [`head_share`] (what the
-/// renderer needs to turn the head on the body).
-pub fn head_mesh() -> TriangleMesh {
-    static BUST: std::sync::OnceLock<TriangleMesh> = std::sync::OnceLock::new();
-    BUST.get_or_init(|| {
-        let margin = Vec3::splat(2.0 * BUST_CELL_CM);
-        let (min, max) = (
-            Vec3::new(-BUST_HALF_WIDTH, BUST_BOTTOM_Y, -14.0) - margin,
-            Vec3::new(BUST_HALF_WIDTH, MAX_HEAD_RADIUS, MAX_HEAD_RADIUS) + margin,
-        );
-        let net = surface_net(&outside_distance, min, max, BUST_CELL_CM);
-        let normals = (net.positions.iter())
-            .map(|p| gradient(&outside_distance, *p, 1e-2).normalize_or(Vec3::Y))
-            .collect();
-        let head_shares = net.positions.iter().map(|p| head_share(*p)).collect();
-        TriangleMesh {
-            positions: net.positions,
-            normals,
-            head_shares,
-            indices: net.indices,
+/// How fast the grid's spacing grows past the detail box, per plane.
+const GRADING: f32 = 1.5;
+
+/// The bust's levels of detail, finest first: the cells they resolve
+/// within the detail box and outside it, cm. Level 0 draws the face as a
+/// 0.4 cm grid did (the gradient's normals; looked at, side by side) at
+/// 20 000 triangles instead of 71 000 (32 000 on a uniform 0.6 cm grid);
+/// the others have 9 300, 5 100 and 1 900 (the test prints them).
+/// All but level 1 are surface nets on a grid graded between the two;
+/// level 1 is level 0 with its vertices outside the detail box merged
+/// into one per 2.4 cm cube ([`clustered_outside_detail`]), since a graded
+/// grid, fine along x wherever the face is, stays fine across the chest.
+pub const BUST_LEVEL_CELLS: [(f32, f32); 4] = [(0.6, 1.2), (0.6, 2.4), (1.2, 2.4), (2.4, 2.4)];
+
+/// The level that is level 0 clustered outside the detail box.
+const CLUSTERED_LEVEL: usize = 1;
+
+/// The most pixels a level's finest cells (the face's) may span on
+/// screen: a bust is drawn at the coarsest level whose cells project
+/// smaller. Past about 3 pixels the face's features (the nose, the lips)
+/// visibly soften.
+pub const BUST_CELL_PIXELS: f32 = 2.5;
+
+/// How many times [`BUST_CELL_PIXELS`] the cells outside the detail box
+/// may span: there the surface is smooth and its curvature decides, not
+/// its features. A cell of h cm on an arm (the bust's tightest curve
+/// there, 4 cm radius) sags h²/32 cm from it, so cells of 8 pixels sag
+/// about half a pixel (h = 2.4) or less.
+const SMOOTH_CELL_RATIO: f32 = 3.2;
+
+/// The level of detail for a bust `pixels_per_cm` large on screen (at its
+/// head): the coarsest whose finest cells span at most `cell_pixels`
+/// ([`BUST_CELL_PIXELS`] by default) and its others at most
+/// [`SMOOTH_CELL_RATIO`] times that; level 0 if none does.
+pub fn bust_level_for(pixels_per_cm: f32, cell_pixels: f32) -> usize {
+    (0..BUST_LEVEL_CELLS.len())
+        .rev()
+        .find(|&level| {
+            let (fine, coarse) = BUST_LEVEL_CELLS[level];
+            fine * pixels_per_cm <= cell_pixels
+                && coarse * pixels_per_cm <= SMOOTH_CELL_RATIO * cell_pixels
+        })
+        .unwrap_or(0)
+}
+
+/// Where the bust's grids put a plane on every axis (cm): the finest
+/// planes lie on this lattice, the planes of a 0.6 cm uniform grid that
+/// was looked at. The mouth's crease is narrower than a cell, and every
+/// shift of the grid meshes it differently (one shift of 0.3 cm lit a
+/// facet inside it as a white tooth).
+const LATTICE_ORIGIN: Vec3 = Vec3::new(-BUST_HALF_WIDTH - 1.2, BUST_BOTTOM_Y - 1.2, -15.2);
+
+/// Sample planes covering `lo..hi`: every `fine` over `detail` (widened to
+/// planes at `origin` plus whole steps), and beyond it each step
+/// [`GRADING`] times the one before, up to `coarse`.
+fn graded_axis(
+    lo: f32,
+    hi: f32,
+    detail: (f32, f32),
+    origin: f32,
+    fine: f32,
+    coarse: f32,
+) -> Vec<f32> {
+    let snap = |x: f32, round: fn(f32) -> f32| origin + round((x - origin) / fine) * fine;
+    let (a, b) = (
+        snap(detail.0.max(lo), f32::floor),
+        snap(detail.1.min(hi), f32::ceil),
+    );
+    let cells = ((b - a) / fine).round().max(1.0) as usize;
+    let step = fine;
+    let beyond = |from: f32, end: f32, direction: f32| {
+        let (mut at, mut spacing, mut planes) = (from, step, Vec::new());
+        while (end - at) * direction > 0.0 {
+            spacing = (spacing * GRADING).min(coarse);
+            at += spacing * direction;
+            planes.push(at);
         }
+        planes
+    };
+    let mut planes = beyond(a, lo, -1.0);
+    planes.reverse();
+    planes.extend((0..=cells).map(|i| a + i as f32 * step));
+    planes.extend(beyond(b, hi, 1.0));
+    planes
+}
+
+/// The bust (head, face, ears, neck and shoulders) as one triangle mesh at
+/// its finest level of detail: [`bust_mesh`]`(0)`.
+pub fn head_mesh() -> TriangleMesh {
+    bust_mesh(0).clone()
+}
+
+/// The bust at level of detail `level` (below [`BUST_LEVEL_CELLS`]'s
+/// length), made once from [`outside_distance`]: each vertex on the
+/// surface, with the gradient's normal (the surface is smooth, so shading
+/// is seamless) and its [`head_share`] (what the renderer needs to turn
+/// the head on the body).
+pub fn bust_mesh(level: usize) -> &'static TriangleMesh {
+    static LEVELS: [std::sync::OnceLock<TriangleMesh>; BUST_LEVEL_CELLS.len()] =
+        [const { std::sync::OnceLock::new() }; BUST_LEVEL_CELLS.len()];
+    LEVELS[level].get_or_init(|| {
+        let (fine, coarse) = BUST_LEVEL_CELLS[level];
+        if level == CLUSTERED_LEVEL {
+            return clustered_outside_detail(bust_mesh(0), coarse);
+        }
+        bust_net(fine, coarse)
     })
-    .clone()
+}
+
+/// The bust by surface nets on a grid graded from `fine` cells in the
+/// detail box to `coarse` outside it.
+fn bust_net(fine: f32, coarse: f32) -> TriangleMesh {
+    let margin = Vec3::splat(2.0 * coarse);
+    let (min, max) = (
+        Vec3::new(-BUST_HALF_WIDTH, BUST_BOTTOM_Y, -14.0) - margin,
+        Vec3::new(BUST_HALF_WIDTH, MAX_HEAD_RADIUS, MAX_HEAD_RADIUS) + margin,
+    );
+    let axis = |i: usize| {
+        let detail = (DETAIL_MIN[i], DETAIL_MAX[i]);
+        graded_axis(min[i], max[i], detail, LATTICE_ORIGIN[i], fine, coarse)
+    };
+    let grid = Grid {
+        axes: [axis(0), axis(1), axis(2)],
+    };
+    let net = surface_net_on(&outside_distance, &grid);
+    let normals = (net.positions.iter())
+        .map(|p| gradient(&outside_distance, *p, 1e-2).normalize_or(Vec3::Y))
+        .collect();
+    let head_shares = net.positions.iter().map(|p| head_share(*p)).collect();
+    TriangleMesh {
+        positions: net.positions,
+        normals,
+        head_shares,
+        indices: net.indices,
+    }
+}
+
+/// `mesh` with its vertices outside the detail box merged by vertex
+/// clustering (Rossignac and Borrel 1993): one per `cell`-sized cube of
+/// the lattice, the member nearest the members' mean (so it stays on the
+/// surface, with its normal). Triangles that lose a corner go, and so do
+/// pairs that collapse onto the same three vertices (a fin of no volume).
+/// The surface there is smooth and its cubes are far smaller than its
+/// parts (an arm is 8 cm across), so the merged mesh stays closed. Where a
+/// merge turns a triangle over (a few, where the fine box meets the coarse
+/// cubes), the cubes at its corners are left unmerged, until none is.
+fn clustered_outside_detail(mesh: &TriangleMesh, cell: f32) -> TriangleMesh {
+    let mut unmerged = std::collections::HashSet::new();
+    loop {
+        let (clustered, flipped) = clustered_once(mesh, cell, &unmerged);
+        if flipped.is_empty() {
+            return clustered;
+        }
+        unmerged.extend(flipped);
+    }
+}
+
+/// One pass of [`clustered_outside_detail`], the cubes of `unmerged` left
+/// as they are: the mesh, and the cubes at the corners of the triangles
+/// it turned over.
+fn clustered_once(
+    mesh: &TriangleMesh,
+    cell: f32,
+    unmerged: &std::collections::HashSet<[i32; 3]>,
+) -> (TriangleMesh, Vec<[i32; 3]>) {
+    use std::collections::HashMap;
+    let inside_detail = |p: Vec3| p.cmpge(DETAIL_MIN).all() && p.cmple(DETAIL_MAX).all();
+    let cube_of = |p: Vec3| ((p - LATTICE_ORIGIN) / cell).floor().as_ivec3().to_array();
+    // Clusters numbered in vertex order, so the result does not depend on
+    // the hash map's order.
+    let mut cluster_of_cube: HashMap<[i32; 3], usize> = HashMap::new();
+    let mut members: Vec<Vec<usize>> = Vec::new();
+    let mut cluster = Vec::with_capacity(mesh.positions.len());
+    for (i, p) in mesh.positions.iter().enumerate() {
+        let cube = cube_of(*p);
+        let id = if inside_detail(*p) || unmerged.contains(&cube) {
+            members.push(Vec::new());
+            members.len() - 1
+        } else {
+            *cluster_of_cube.entry(cube).or_insert_with(|| {
+                members.push(Vec::new());
+                members.len() - 1
+            })
+        };
+        members[id].push(i);
+        cluster.push(id);
+    }
+    let kept: Vec<usize> = (members.iter())
+        .map(|group| {
+            let mean = group.iter().map(|&i| mesh.positions[i]).sum::<Vec3>() / group.len() as f32;
+            let distance = |i: &usize| mesh.positions[*i].distance_squared(mean);
+            *group
+                .iter()
+                .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+                .expect("a member")
+        })
+        .collect();
+    let mut triangles: HashMap<[u32; 3], usize> = HashMap::new();
+    let mut indices: Vec<[u32; 3]> = Vec::new();
+    let mut flipped = Vec::new();
+    for t in mesh.indices.chunks_exact(3) {
+        let corners = [t[0], t[1], t[2]].map(|v| cluster[v as usize] as u32);
+        let [a, b, c] = corners;
+        if a == b || b == c || c == a {
+            continue;
+        }
+        let p = |v: u32| mesh.positions[kept[v as usize]];
+        let facing = (p(b) - p(a)).cross(p(c) - p(a));
+        let original = [t[0], t[1], t[2]].map(|v| mesh.positions[v as usize]);
+        if facing.dot((original[1] - original[0]).cross(original[2] - original[0])) <= 0.0 {
+            flipped.extend(original.map(cube_of));
+        }
+        let mut key = corners;
+        key.sort_unstable();
+        match triangles.get(&key) {
+            // The same three vertices twice: a fin (or a duplicate); both go.
+            Some(&at) => indices[at] = [u32::MAX; 3],
+            None => {
+                triangles.insert(key, indices.len());
+                indices.push(corners);
+            }
+        }
+    }
+    let merged = TriangleMesh {
+        positions: kept.iter().map(|&i| mesh.positions[i]).collect(),
+        normals: kept.iter().map(|&i| mesh.normals[i]).collect(),
+        head_shares: kept.iter().map(|&i| mesh.head_shares[i]).collect(),
+        indices: (indices.into_iter())
+            .filter(|t| t[0] != u32::MAX)
+            .flatten()
+            .collect(),
+    };
+    (merged, flipped)
 }
 
 /// A hair tie's band: its thickness (radial) and its width (along the
@@ -729,28 +939,100 @@ mod tests {
     }
 
     /// The bust's mesh is closed, faces out, and lies on the surface of
-    /// the inside test it was made from.
+    /// the inside test it was made from, at every level of detail; each
+    /// level has fewer triangles than the one before, the coarsest a
+    /// tenth of the finest's or less.
     #[test]
     fn the_bust_mesh_is_the_inside_tests_surface() {
-        let started = std::time::Instant::now();
-        let mesh = head_mesh();
-        eprintln!(
-            "{} vertices, {} triangles in {:?}",
-            mesh.positions.len(),
-            mesh.indices.len() / 3,
-            started.elapsed()
+        let (mut finer, mut finest) = (usize::MAX, 0);
+        for level in 0..BUST_LEVEL_CELLS.len() {
+            let started = std::time::Instant::now();
+            let mesh = bust_mesh(level);
+            let triangles = mesh.indices.len() / 3;
+            let (volume, open) = surface_net::volume_and_open_edges(&mesh.positions, &mesh.indices);
+            let worst = mesh
+                .positions
+                .iter()
+                .map(|p| outside_distance(*p).abs())
+                .fold(0.0, f32::max);
+            eprintln!(
+                "level {level}: {} vertices, {triangles} triangles in {:?}; volume {volume}, open edges {open}, worst {worst}",
+                mesh.positions.len(),
+                started.elapsed()
+            );
+            // Closed; at the coarser levels, where an ear is thinner than
+            // a cell, two sheets of the net may share an edge (four
+            // triangles at it), which draws as well and is no hole.
+            let allowed = if level == 0 { 0 } else { 8 };
+            assert!(
+                open <= allowed,
+                "level {level}'s mesh has {open} open edges"
+            );
+            // Facing out, and a bust's volume (an adult's head is about 4
+            // litres; with the neck, shoulders, arms and chest to the cut).
+            assert!((10_000.0..20_000.0).contains(&volume), "{volume} cm³");
+            assert!(worst < 1e-3, "a vertex {worst} cm off the surface");
+            // No triangle turned over (merging vertices can flip one): each
+            // faces the way the surface's normals at its corners do.
+            let flipped = (mesh.indices.chunks_exact(3))
+                .filter(|t| {
+                    let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+                    let p = |v: usize| mesh.positions[v];
+                    let facing = (p(b) - p(a)).cross(p(c) - p(a));
+                    facing.dot(mesh.normals[a] + mesh.normals[b] + mesh.normals[c]) <= 0.0
+                })
+                .count();
+            assert_eq!(flipped, 0, "level {level}: {flipped} triangles face inward");
+            assert!(triangles < finer, "level {level}: {triangles} triangles");
+            finer = triangles;
+            finest = finest.max(triangles);
+        }
+        assert!(
+            10 * finer <= finest,
+            "the coarsest level has {finer} triangles"
         );
-        let (volume, open) = surface_net::volume_and_open_edges(&mesh.positions, &mesh.indices);
-        let worst = mesh
-            .positions
-            .iter()
-            .map(|p| outside_distance(*p).abs())
-            .fold(0.0, f32::max);
-        eprintln!("volume {volume}, open edges {open}, worst {worst}");
-        assert_eq!(open, 0, "the bust's mesh has open edges");
-        // Facing out, and a bust's volume (an adult's head is about 4
-        // litres; with the neck, shoulders, arms and chest to the cut).
-        assert!((10_000.0..20_000.0).contains(&volume), "{volume} cm³");
-        assert!(worst < 1e-3, "a vertex {worst} cm off the surface");
+    }
+
+    /// A bust is drawn at the coarsest level whose finest cells span at
+    /// most [`BUST_CELL_PIXELS`], and at level 0 however close it comes.
+    #[test]
+    fn a_bust_is_drawn_as_coarse_as_its_size_allows() {
+        let level = |pixels_per_cm| bust_level_for(pixels_per_cm, BUST_CELL_PIXELS);
+        let smooth = SMOOTH_CELL_RATIO * BUST_CELL_PIXELS;
+        assert_eq!(level(100.0), 0);
+        // The face's cells at their limit, the rest's too large.
+        assert_eq!(level(BUST_CELL_PIXELS / 0.6), 0);
+        assert_eq!(level(smooth / 2.4 + 0.01), 0);
+        assert_eq!(level(BUST_CELL_PIXELS / 0.6 - 0.01), 0);
+        assert_eq!(level(smooth / 2.4), 1);
+        assert_eq!(level(BUST_CELL_PIXELS / 1.2), 2);
+        assert_eq!(level(BUST_CELL_PIXELS / 1.3), 2);
+        assert_eq!(level(BUST_CELL_PIXELS / 2.4), 3);
+        assert_eq!(level(0.01), 3);
+        // None spans no pixels: every bust at its finest.
+        assert_eq!(bust_level_for(0.01, 0.0), 0);
+    }
+
+    /// The graded grid covers its range, is as fine as asked in the
+    /// detail, and grows smoothly to the coarse step outside it.
+    #[test]
+    fn graded_axes_are_fine_in_the_detail_and_grow_outside() {
+        let planes = graded_axis(-30.0, 20.0, (-5.0, 5.0), -0.1, 0.6, 1.8);
+        assert!(planes.iter().any(|&x| (x - 4.7).abs() < 1e-4), "{planes:?}");
+        assert!(planes[0] <= -30.0 && *planes.last().unwrap() >= 20.0);
+        let steps: Vec<f32> = planes.windows(2).map(|w| w[1] - w[0]).collect();
+        for (w, s) in planes.windows(2).zip(&steps) {
+            if w[0] >= -5.0 && w[1] <= 5.0 {
+                assert!(*s <= 0.6 + 1e-5, "{s} in the detail");
+            }
+            assert!(*s > 0.0 && *s <= 1.8 + 1e-5, "{s}");
+        }
+        for pair in steps.windows(2) {
+            let ratio = pair[1] / pair[0];
+            assert!(
+                (1.0 / GRADING - 1e-4..=GRADING + 1e-4).contains(&ratio),
+                "{ratio}"
+            );
+        }
     }
 }

@@ -510,6 +510,10 @@ fn main() {
         scene::crowd_renders_in_fixed_dispatches_and_draws,
     ));
     trials.push(timed_test(
+        "crowd::busts_are_drawn_coarser_and_look_the_same",
+        scene::crowd_busts_are_drawn_coarser_and_look_the_same,
+    ));
+    trials.push(timed_test(
         "crowd::render_cli",
         scene::render_cli_draws_a_crowd,
     ));

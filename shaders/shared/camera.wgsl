@@ -61,7 +61,12 @@ fn opacity_at(p: vec3<f32>, texel: vec2<i32>, bias: f32, light: u32) -> f32 {
     let size = vec2<i32>(textureDimensions(hair_depth));
     let clamped = clamp(texel, vec2<i32>(0), size - 1);
     let first = textureLoad(hair_depth, clamped, light, 0);
-    let depth = max(p.z - bias - first, 0.0);
+    let depth = p.z - bias - first;
+    // In front of the first hair the light meets (most skin): no hair
+    // between, and no need to read the layers (what they would give: 0).
+    if (depth <= 0.0) {
+        return 0.0;
+    }
     let near = frame.opacity_layers;
     let near_sums = textureLoad(opacity_map, clamped, light, 0);
     if (depth < near.w) {

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //!  pose (CPU, hair meshes only) ─> plan LOD (CPU, bundles) ─> upload
-//!  ─> generate (1 dispatch) ─> shadows + camera (≤ 1 draw per level per pass, 1 head draw)
+//!  ─> generate (1 dispatch) ─> shadows + camera (≤ 1 draw per level per pass, 1 head draw per bust level)
 //! ```
 //!
 //! On the fly, every frame regenerates the drawn strands from the posed

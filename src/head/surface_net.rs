@@ -25,17 +25,50 @@ pub struct SurfaceNet {
 /// Newton steps that bring a vertex onto the surface.
 const PROJECTION_STEPS: usize = 4;
 
+/// A rectilinear grid: the sample planes along each axis, increasing, at
+/// any spacing. A uniform grid is the common case; a graded one spends
+/// its cells where the surface has detail (the bust's face) and saves them
+/// where it is smooth (its shoulders), and stays one grid, so the net is
+/// as watertight across the change of spacing as anywhere else.
+pub struct Grid {
+    pub axes: [Vec<f32>; 3],
+}
+
+impl Grid {
+    /// Planes every `cell` from `min` until `max` is covered.
+    #[cfg(test)]
+    pub fn uniform(min: Vec3, max: Vec3, cell: f32) -> Grid {
+        let axis = |lo: f32, hi: f32| {
+            let cells = ((hi - lo) / cell).ceil() as usize;
+            (0..=cells).map(|i| lo + i as f32 * cell).collect()
+        };
+        Grid {
+            axes: [axis(min.x, max.x), axis(min.y, max.y), axis(min.z, max.z)],
+        }
+    }
+
+    /// The widest spacing on any axis.
+    pub fn widest_cell(&self) -> f32 {
+        (self.axes.iter())
+            .flat_map(|axis| axis.windows(2).map(|w| w[1] - w[0]))
+            .fold(0.0, f32::max)
+    }
+}
+
 /// The surface `f = 0` inside the box `min`..`max` (which must hold all of
 /// it), sampled every `cell`. `f` is negative inside.
+#[cfg(test)]
 pub fn surface_net(f: &dyn Fn(Vec3) -> f32, min: Vec3, max: Vec3, cell: f32) -> SurfaceNet {
-    let size = ((max - min) / cell).ceil();
-    let n = [
-        size.x as usize + 1,
-        size.y as usize + 1,
-        size.z as usize + 1,
-    ];
+    surface_net_on(f, &Grid::uniform(min, max, cell))
+}
+
+/// The surface `f = 0` sampled at the points of `grid` (which must hold
+/// all of it). `f` is negative inside.
+pub fn surface_net_on(f: &dyn Fn(Vec3) -> f32, grid: &Grid) -> SurfaceNet {
+    let [xs, ys, zs] = &grid.axes;
+    let n = [xs.len(), ys.len(), zs.len()];
     let sample = |i: usize, j: usize, k: usize| (k * n[1] + j) * n[0] + i;
-    let at = |i: usize, j: usize, k: usize| min + Vec3::new(i as f32, j as f32, k as f32) * cell;
+    let at = |i: usize, j: usize, k: usize| Vec3::new(xs[i], ys[j], zs[k]);
     let mut values = vec![0.0f32; n[0] * n[1] * n[2]];
     for k in 0..n[2] {
         for j in 0..n[1] {
@@ -115,6 +148,7 @@ pub fn surface_net(f: &dyn Fn(Vec3) -> f32, min: Vec3, max: Vec3, cell: f32) -> 
             }
         }
     }
+    let cell = grid.widest_cell();
     for p in &mut positions {
         *p = projected(f, *p, cell);
     }

@@ -160,9 +160,9 @@ pub fn lod_small_camera_step_changes_little() -> Result<(), Failed> {
     Ok(())
 }
 
-/// 3 or 40 characters: one dispatch, one head draw per pass and at most one hair
-/// draw per level in each pass (counted as recorded); the crowd shows up in
-/// the image.
+/// 3 or 40 characters: one dispatch, one head draw per pass and level of
+/// detail and at most one hair draw per level in each pass (counted as
+/// recorded); the crowd shows up in the image.
 pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
     let mut preset = builtin_preset("wavy").unwrap();
     preset.strands.count = 150;
@@ -179,11 +179,14 @@ pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
         println!("{count} characters: {stats:?}");
         // Under the studio rig five passes draw hair (light depth and deep
         // opacity for the key and for the rim, then the camera), three the
-        // heads (the key's and the rim's head shadow, the camera); one
-        // dispatch generates everything.
+        // heads (the key's and the rim's head shadow, the camera), once for
+        // each of the busts' levels of detail in the frame; one dispatch
+        // generates everything.
         let levels = level_count(preset.strands.segments);
+        let bust_levels = hairmesh::head::BUST_LEVEL_CELLS.len() as u32;
         if stats.dispatches != 1
-            || stats.head_draws != 3
+            || stats.head_draws % 3 != 0
+            || stats.head_draws > 3 * bust_levels
             || stats.hair_draws != 5 * stats.hair_draws_per_pass
             || stats.hair_draws_per_pass > levels
             || stats.hair_draws_per_pass == 0
@@ -198,6 +201,45 @@ pub fn crowd_renders_in_fixed_dispatches_and_draws() -> Result<(), Failed> {
         if busy * 50 < image.as_raw().len() / 4 {
             return Err(format!("the crowd of {count} covers only {busy} pixels").into());
         }
+    }
+    Ok(())
+}
+
+/// Ten characters: the far busts are drawn at coarser levels of detail
+/// (more head draws than one level's three), and the picture is within
+/// 2/255 on average of every bust drawn at its finest; a single character
+/// close up is drawn at its finest.
+pub fn crowd_busts_are_drawn_coarser_and_look_the_same() -> Result<(), Failed> {
+    let mut preset = builtin_preset("wavy").unwrap();
+    preset.strands.count = 150;
+    let mut crowd = setup(Scene::crowd(10, &preset)?, StrandMode::OnTheFly)?;
+    let camera = hairmesh::gpu::frame::scene_camera(&crowd.frame.scene, 20.0, 12.0, 1.0);
+    let lod = Some(LodSettings::default());
+    let by_size = crowd.render(192, camera, still(lod))?;
+    let by_size_draws = crowd.frame.stats.head_draws;
+    crowd.renderer.set_bust_cell_pixels(0.0);
+    let finest = crowd.render(192, camera, still(lod))?;
+    let finest_draws = crowd.frame.stats.head_draws;
+    let difference = mean_difference(&by_size, &finest);
+    println!("head draws {by_size_draws} by size, {finest_draws} finest; mean difference {difference:.5}");
+    if by_size_draws <= 3 || finest_draws != 3 {
+        return Err(format!(
+            "head draws {by_size_draws} by size, {finest_draws} finest: the crowd's busts are not drawn coarser"
+        )
+        .into());
+    }
+    if difference > 2.0 / 255.0 {
+        return Err(format!("the coarser busts change the picture by {difference:.5}").into());
+    }
+    let mut single = setup(Scene::single(&preset)?, StrandMode::OnTheFly)?;
+    let close = OrbitCamera::focused(single.frame.scene.bounds(), 25.0, 10.0, 1.0);
+    single.render(256, close, still(lod))?;
+    if single.frame.stats.head_draws != 3 {
+        return Err(format!(
+            "a close bust took {} head draws, not its finest level's 3",
+            single.frame.stats.head_draws
+        )
+        .into());
     }
     Ok(())
 }

@@ -351,6 +351,7 @@ impl FallbackRenderer {
         let uniforms = frame_uniforms(settings, true);
         ctx.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
+        let heads = self.head.plan(&ctx.queue, &uniforms);
         let colour = |view, load| wgpu::RenderPassColorAttachment {
             view,
             depth_slice: None,
@@ -380,7 +381,7 @@ impl FallbackRenderer {
             });
             pass.set_bind_group(slots::FRAME_GROUP, &self.frame_group, &[]);
             self.head.draw_backdrop(&mut pass);
-            self.head.draw(&mut pass, Phase::Opaque);
+            self.head.draw(&mut pass, Phase::Opaque, &heads);
         }
         {
             let clear = wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT);

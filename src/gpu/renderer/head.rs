@@ -1,19 +1,35 @@
 //! The opaque scene (`shaders/head.wgsl`): the backdrop, and the heads, one
-//! instanced draw for every character, in the light's depth and in the
-//! camera's opaque pass. The head is [`crate::head::head_mesh`]; each
-//! instance carries its transform, its hair's colour and which of up to
-//! four scalp channels (one per hair mesh) tints the skin under its roots.
-//! The WebGL2 fallback draws the same heads, lit without shadow maps.
+//! instanced draw per level of detail, in the light's depth and in the
+//! camera's opaque pass. The head is [`crate::head::bust_mesh`] at its
+//! levels; each instance carries its transform, its hair's colour and
+//! which of up to four scalp channels (one per hair mesh) tints the skin
+//! under its roots. The WebGL2 fallback draws the same heads, lit without
+//! shadow maps.
+//!
+//! Levels: every frame [`HeadDraw::plan`] gives each head the level its
+//! size on screen asks for ([`bust_level_for`]: sub-pixel triangles cost a
+//! software rasteriser as much as large ones and show nothing), and writes
+//! the instances grouped by level, so that a frame has at most one head
+//! draw per level and pass, whatever the number of characters. A head
+//! casts its shadow at the level it is drawn at (a coarser one in the
+//! light's map than in the camera's view would shadow its own convex
+//! parts), so the light's maps are redrawn whenever a head's level
+//! changes ([`HeadDraw::shadows_are_stale`]).
 
 use super::pipeline::{self, build_pipeline, pipeline_layout, target, Phase, PipelineSpec};
 use crate::gpu::bindings::render as slots;
 use crate::gpu::GpuContext;
 use crate::hairmesh::HairMesh;
-use crate::head::{head_mesh, tie_mesh, TriangleMesh, NECK_PIVOT};
-use crate::layout::{HeadInstance, HeadVertex};
+use crate::head::{
+    bust_level_for, bust_mesh, tie_mesh, TriangleMesh, BUST_CELL_PIXELS, BUST_LEVEL_CELLS,
+    NECK_PIVOT,
+};
+use crate::layout::{FrameUniforms, HeadInstance, HeadVertex};
 use crate::preset::Shading;
 use glam::{Affine3A, Mat4, Vec2, Vec3, Vec4};
+use std::ops::Range;
 use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::Mutex;
 use wgpu::util::DeviceExt;
 
 impl HeadInstance {
@@ -41,16 +57,37 @@ impl HeadInstance {
     }
 }
 
+/// How many levels of detail the bust has.
+const LEVELS: usize = BUST_LEVEL_CELLS.len();
+
 /// The backdrop's and the heads' pipelines and geometry.
 pub(super) struct HeadDraw {
     pipelines: HeadPipelines,
+    /// Every level's vertices, then the ties'.
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
-    index_count: u32,
+    /// Each level's triangles in `indices` (the ties' after its own).
+    level_indices: [Range<u32>; LEVELS],
+    /// The heads as set, one per character.
+    heads: Vec<HeadInstance>,
+    /// The heads grouped by level, as the last [`HeadDraw::plan`] wrote them.
     instances: wgpu::Buffer,
-    instance_count: u32,
+    /// The most pixels a bust's finest cells may span ([`bust_level_for`]).
+    cell_pixels: f32,
+    /// The level of each head when the light's maps were last drawn.
+    shadowed_levels: Mutex<Vec<u8>>,
     /// Head draw calls recorded since the last [`HeadDraw::take_draws`].
     draws: AtomicU32,
+}
+
+/// Which level each head of a frame is drawn at ([`HeadDraw::plan`]), and
+/// where each level's group of instances lies in the instance buffer.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct HeadLevels {
+    /// Per head, in the order they were set.
+    levels: Vec<u8>,
+    /// Per level, its instances: the first and how many.
+    groups: [(u32, u32); LEVELS],
 }
 
 /// The pipelines of `shaders/head.wgsl`.
@@ -75,30 +112,18 @@ impl HeadDraw {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Self {
-        let mesh = head_mesh();
+        let geometry = BustGeometry::new(&[], &[]);
+        let (vertices, indices) = geometry.buffers(device);
+        let head = HeadInstance::at_rest(Affine3A::IDENTITY, &Shading::default(), 0);
         HeadDraw {
             pipelines: HeadPipelines::new(device, frame, shadows, color_format, sample_count),
-            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("head vertices"),
-                contents: bytemuck::cast_slice(&head_vertices(&mesh, &[])),
-                usage: wgpu::BufferUsages::VERTEX,
-            }),
-            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("head indices"),
-                contents: bytemuck::cast_slice(&mesh.indices),
-                usage: wgpu::BufferUsages::INDEX,
-            }),
-            index_count: mesh.indices.len() as u32,
-            instances: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("head instances"),
-                contents: bytemuck::bytes_of(&HeadInstance::at_rest(
-                    Affine3A::IDENTITY,
-                    &Shading::default(),
-                    0,
-                )),
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            }),
-            instance_count: 1,
+            vertices,
+            indices,
+            level_indices: geometry.level_indices,
+            heads: vec![head],
+            instances: instance_buffer(device, 1),
+            cell_pixels: BUST_CELL_PIXELS,
+            shadowed_levels: Mutex::new(Vec::new()),
             draws: AtomicU32::new(0),
         }
     }
@@ -120,61 +145,57 @@ impl HeadDraw {
     /// Tints the scalp near `roots` (one set per channel) and draws the
     /// ties of `meshes` (channel k: `meshes[k]`).
     pub fn set_scalp_roots(&mut self, ctx: &GpuContext, roots: &[Vec<Vec3>], meshes: &[&HairMesh]) {
-        let head = head_mesh();
-        let mut vertices = head_vertices_over_roots(&head, roots);
-        let mut indices = head.indices;
-        for (channel, mesh) in meshes.iter().take(4).enumerate() {
-            for tie in &mesh.ties {
-                let ring = tie_mesh(tie.centre, tie.axis, tie.radius);
-                let base = vertices.len() as u32;
-                indices.extend(ring.indices.iter().map(|i| base + i));
-                let mut scalp = [0.0; 4];
-                scalp[channel] = 1.0;
-                vertices.extend(ring.positions.iter().zip(&ring.normals).map(|(p, n)| {
-                    HeadVertex {
-                        position: p.to_array(),
-                        normal: n.to_array(),
-                        scalp,
-                        tie: 1.0,
-                        head_share: 1.0,
-                    }
-                }));
-            }
-        }
-        let buffer = |label, contents: &[u8], usage| {
-            ctx.device
-                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(label),
-                    contents,
-                    usage,
-                })
-        };
-        self.vertices = buffer(
-            "head vertices",
-            bytemuck::cast_slice(&vertices),
-            wgpu::BufferUsages::VERTEX,
-        );
-        self.indices = buffer(
-            "head indices",
-            bytemuck::cast_slice(&indices),
-            wgpu::BufferUsages::INDEX,
-        );
-        self.index_count = indices.len() as u32;
+        let geometry = BustGeometry::new(roots, meshes);
+        (self.vertices, self.indices) = geometry.buffers(&ctx.device);
+        self.level_indices = geometry.level_indices;
     }
 
     /// The heads to draw (one per character).
     pub fn set_heads(&mut self, ctx: &GpuContext, heads: &[HeadInstance]) {
-        let bytes: &[u8] = bytemuck::cast_slice(heads);
-        if bytes.len() as u64 > self.instances.size() {
-            self.instances = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("head instances"),
-                size: bytes.len() as u64,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
+        if std::mem::size_of_val(heads) as u64 > self.instances.size() {
+            self.instances = instance_buffer(&ctx.device, heads.len());
         }
-        ctx.queue.write_buffer(&self.instances, 0, bytes);
-        self.instance_count = heads.len() as u32;
+        self.heads = heads.to_vec();
+    }
+
+    /// Draws busts at the coarsest level whose finest cells span at most
+    /// `cell_pixels` on screen (0: every bust at its finest).
+    pub fn set_cell_pixels(&mut self, cell_pixels: f32) {
+        self.cell_pixels = cell_pixels.max(0.0);
+    }
+
+    /// Gives each head the level of detail its size on screen asks for
+    /// (at `uniforms`' camera) and writes the instances grouped by level,
+    /// for this frame's [`HeadDraw::draw`]s.
+    pub fn plan(&self, queue: &wgpu::Queue, uniforms: &FrameUniforms) -> HeadLevels {
+        let levels: Vec<u8> = (self.heads.iter())
+            .map(|head| bust_level_for(pixels_per_cm(head, uniforms), self.cell_pixels) as u8)
+            .collect();
+        let mut order: Vec<usize> = (0..self.heads.len()).collect();
+        order.sort_by_key(|&i| levels[i]);
+        let grouped: Vec<HeadInstance> = order.iter().map(|&i| self.heads[i]).collect();
+        if !grouped.is_empty() {
+            queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&grouped));
+        }
+        let mut groups = [(0, 0); LEVELS];
+        let mut first = 0;
+        for (level, group) in groups.iter_mut().enumerate() {
+            let count = levels.iter().filter(|&&l| l as usize == level).count() as u32;
+            *group = (first, count);
+            first += count;
+        }
+        HeadLevels { levels, groups }
+    }
+
+    /// Whether the light's maps were drawn with the heads at other levels
+    /// than `levels` (or never): a frame that keeps its shadows must
+    /// redraw them then.
+    pub fn shadows_are_stale(&self, levels: &HeadLevels) -> bool {
+        *self
+            .shadowed_levels
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            != levels.levels
     }
 
     /// The backdrop, a full-screen triangle (first in the opaque pass).
@@ -183,19 +204,34 @@ impl HeadDraw {
         pass.draw(0..3, 0..1);
     }
 
-    /// Every head, one instanced draw with `phase`'s pipeline.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, phase: Phase) {
+    /// Every head, one instanced draw per level with `phase`'s pipeline,
+    /// at the levels of this frame's [`HeadDraw::plan`].
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, phase: Phase, levels: &HeadLevels) {
         let pipeline = match phase {
             Phase::LightDepth => &self.pipelines.light_depth,
             Phase::Opaque => &self.pipelines.shaded,
             Phase::DeepOpacity | Phase::Hair => return,
         };
+        if phase == Phase::LightDepth {
+            *self
+                .shadowed_levels
+                .lock()
+                .unwrap_or_else(|e| e.into_inner()) = levels.levels.clone();
+        }
         pass.set_pipeline(pipeline);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
-        pass.set_vertex_buffer(1, self.instances.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.index_count, 0, 0..self.instance_count);
-        self.draws.fetch_add(1, Ordering::Relaxed);
+        let stride = std::mem::size_of::<HeadInstance>() as u64;
+        for (level, &(first, count)) in levels.groups.iter().enumerate() {
+            if count == 0 {
+                continue;
+            }
+            // An offset into the instance buffer rather than a first
+            // instance: WebGL2 has no base instance.
+            pass.set_vertex_buffer(1, self.instances.slice(first as u64 * stride..));
+            pass.draw_indexed(self.level_indices[level].clone(), 0, 0..count);
+            self.draws.fetch_add(1, Ordering::Relaxed);
+        }
     }
 
     /// Draw calls recorded since the last call.
@@ -253,7 +289,7 @@ impl HeadPipelines {
             vertex,
             fragment,
             buffers: &buffers,
-            primitive: Default::default(),
+            primitive: closed_surfaces(),
             targets,
             depth: Some(pipeline::depth_state(true)),
             samples,
@@ -285,6 +321,7 @@ impl HeadPipelines {
                 device,
                 PipelineSpec {
                     buffers: &[],
+                    primitive: Default::default(),
                     // At the far plane: never tested, never written.
                     depth: Some(pipeline::depth_state(false)),
                     ..head(
@@ -301,11 +338,112 @@ impl HeadPipelines {
     }
 }
 
-/// The head's vertices, with the scalp weights of up to four hair meshes
-/// (none: all skin).
-pub fn head_vertices(head: &TriangleMesh, hair: &[&HairMesh]) -> Vec<HeadVertex> {
-    let roots: Vec<Vec<Vec3>> = hair.iter().take(4).map(|mesh| root_samples(mesh)).collect();
-    head_vertices_over_roots(head, &roots)
+/// The bust at every level, its scalp tinted under `roots` (one set per
+/// channel), and the ties of `meshes` (channel k: `meshes[k]`): one vertex
+/// and one index list for all of them.
+struct BustGeometry {
+    vertices: Vec<HeadVertex>,
+    indices: Vec<u32>,
+    level_indices: [Range<u32>; LEVELS],
+}
+
+impl BustGeometry {
+    fn new(roots: &[Vec<Vec3>], meshes: &[&HairMesh]) -> Self {
+        let mut vertices = Vec::new();
+        let mut level_triangles = Vec::new();
+        for level in 0..LEVELS {
+            let bust = bust_mesh(level);
+            let base = vertices.len() as u32;
+            vertices.extend(head_vertices_over_roots(bust, roots));
+            level_triangles.push(bust.indices.iter().map(|i| base + i).collect::<Vec<u32>>());
+        }
+        // The ties, shared by every level.
+        let mut ties = Vec::new();
+        for (channel, mesh) in meshes.iter().take(4).enumerate() {
+            for tie in &mesh.ties {
+                let ring = tie_mesh(tie.centre, tie.axis, tie.radius);
+                let base = vertices.len() as u32;
+                ties.extend(ring.indices.iter().map(|i| base + i));
+                let mut scalp = [0.0; 4];
+                scalp[channel] = 1.0;
+                vertices.extend(ring.positions.iter().zip(&ring.normals).map(|(p, n)| {
+                    HeadVertex {
+                        position: p.to_array(),
+                        normal: n.to_array(),
+                        scalp,
+                        tie: 1.0,
+                        head_share: 1.0,
+                    }
+                }));
+            }
+        }
+        let mut indices = Vec::new();
+        let level_indices = std::array::from_fn(|level| {
+            let start = indices.len() as u32;
+            indices.extend_from_slice(&level_triangles[level]);
+            indices.extend_from_slice(&ties);
+            start..indices.len() as u32
+        });
+        BustGeometry {
+            vertices,
+            indices,
+            level_indices,
+        }
+    }
+
+    /// Its vertex and index buffers.
+    fn buffers(&self, device: &wgpu::Device) -> (wgpu::Buffer, wgpu::Buffer) {
+        let buffer = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        (
+            buffer(
+                "head vertices",
+                bytemuck::cast_slice(&self.vertices),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            buffer(
+                "head indices",
+                bytemuck::cast_slice(&self.indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+        )
+    }
+}
+
+/// The bust and the ties are closed and face out, so what faces away is
+/// always hidden behind what faces the eye (or the light): culled before
+/// it is rasterized, the image is the same and a software rasteriser
+/// draws half the triangles.
+fn closed_surfaces() -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState {
+        cull_mode: Some(wgpu::Face::Back),
+        ..Default::default()
+    }
+}
+
+/// An instance buffer for `heads` heads.
+fn instance_buffer(device: &wgpu::Device, heads: usize) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("head instances"),
+        size: (heads.max(1) * std::mem::size_of::<HeadInstance>()) as u64,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+/// How many pixels a centimetre at `head`'s head spans on screen at
+/// `uniforms`' camera (a perspective one: `pixel_size` is a pixel's size
+/// at unit distance).
+fn pixels_per_cm(head: &HeadInstance, uniforms: &FrameUniforms) -> f32 {
+    let scale = head.model.x_axis.truncate().length();
+    let centre = head.model.transform_point3(Vec3::ZERO);
+    let distance = centre.distance(uniforms.eye).max(1e-3);
+    scale / (uniforms.pixel_size * distance).max(1e-9)
 }
 
 /// The head's vertices, scalp (channel k) wherever it lies within a couple

@@ -69,7 +69,6 @@ mod strands;
 mod uniforms;
 
 pub use self::composite::FrameTargets;
-pub use self::head::head_vertices;
 pub use self::objects::Renderer;
 pub use self::pipeline::COLOR_FORMAT;
 pub use self::readback::read_texture;

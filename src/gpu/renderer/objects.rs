@@ -98,6 +98,13 @@ impl Renderer {
         self.head.set_heads(ctx, heads);
     }
 
+    /// Draws the busts at the coarsest level of detail whose finest cells
+    /// span at most `cell_pixels` on screen (default
+    /// [`crate::head::BUST_CELL_PIXELS`]; 0 draws every bust at its finest).
+    pub fn set_bust_cell_pixels(&mut self, cell_pixels: f32) {
+        self.head.set_cell_pixels(cell_pixels);
+    }
+
     /// Binds a frame's strands (vertices, records, characters) for drawing;
     /// rebuild it when the strands' buffers change.
     pub fn strands_bind_group(&self, ctx: &GpuContext, strands: &GpuStrands) -> wgpu::BindGroup {

@@ -13,6 +13,7 @@
 //! ```
 
 use super::composite::FrameTargets;
+use super::head::HeadLevels;
 use super::objects::Renderer;
 use super::pipeline::Phase;
 use super::readback::read_texture;
@@ -24,7 +25,8 @@ use crate::layout::FrameUniforms;
 use crate::lighting::LightingRig;
 
 impl Renderer {
-    /// Records the light passes (when `update_shadows`) and the camera
+    /// Records the light passes (when `update_shadows`, or when a head's
+    /// level of detail changed since they were last drawn) and the camera
     /// passes into `encoder`, drawing into `targets`. With `timestamps`,
     /// writes query 2 at the start of the first pass and 3 at the end of the last.
     #[allow(clippy::too_many_arguments)]
@@ -41,12 +43,21 @@ impl Renderer {
         ctx.queue
             .write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(uniforms));
         self.hair.write_draw_uniforms(&ctx.queue, hair.strands);
-        // The shadow maps depend on the strands and the light only, not on
-        // the camera: a viewer that only orbits keeps them.
+        let heads = self.head.plan(&ctx.queue, uniforms);
+        // The shadow maps depend on the strands, the light and the heads'
+        // levels of detail only, not on the camera: a viewer that only
+        // orbits keeps them.
+        let update_shadows = update_shadows || self.head.shadows_are_stale(&heads);
         if update_shadows {
             let shadows = &self.shadows;
             let key = &shadows.targets[KEY_LIGHT];
-            encode_light_passes(self, encoder, hair, &self.frame_group, key, timestamps);
+            let light = LightPass {
+                hair,
+                heads: &heads,
+                frame_group: &self.frame_group,
+                targets: key,
+            };
+            encode_light_passes(self, encoder, light, timestamps);
             if uniforms.lighting == LightingRig::Studio.code() {
                 let rim = FrameUniforms {
                     light_view_proj: uniforms.rim_view_proj,
@@ -58,11 +69,17 @@ impl Renderer {
                 ctx.queue
                     .write_buffer(&self.rim_frame_buffer, 0, bytemuck::bytes_of(&rim));
                 let targets = &shadows.targets[RIM_LIGHT];
-                encode_light_passes(self, encoder, hair, &self.rim_frame_group, targets, None);
+                let light = LightPass {
+                    hair,
+                    heads: &heads,
+                    frame_group: &self.rim_frame_group,
+                    targets,
+                };
+                encode_light_passes(self, encoder, light, None);
             }
         }
         let start = (!update_shadows).then_some(timestamps).flatten();
-        encode_camera_passes(self, encoder, hair, targets, start, timestamps);
+        encode_camera_passes(self, encoder, hair, &heads, targets, start, timestamps);
     }
 
     /// Renders one frame of already generated strands into an RGBA8 image
@@ -144,17 +161,30 @@ fn timestamp(
     })
 }
 
-/// A light's three passes into its layer of the maps, `frame_group` the
-/// frame's uniforms with that light's view. With `timestamps`, query 2 at
-/// their start.
+/// What one light's passes draw, and where.
+struct LightPass<'a> {
+    hair: DrawnStrands<'a>,
+    heads: &'a HeadLevels,
+    /// The frame's uniforms with that light's view.
+    frame_group: &'a wgpu::BindGroup,
+    /// Its layer of the maps.
+    targets: &'a LightTargets,
+}
+
+/// A light's three passes into its layer of the maps. With `timestamps`,
+/// query 2 at their start.
 fn encode_light_passes(
     renderer: &Renderer,
     encoder: &mut wgpu::CommandEncoder,
-    hair: DrawnStrands<'_>,
-    frame_group: &wgpu::BindGroup,
-    light: &LightTargets,
+    light_pass: LightPass<'_>,
     timestamps: Option<&wgpu::QuerySet>,
 ) {
+    let LightPass {
+        hair,
+        heads,
+        frame_group,
+        targets: light,
+    } = light_pass;
     let clear = wgpu::LoadOp::Clear(1.0);
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -168,7 +198,7 @@ fn encode_light_passes(
             ..Default::default()
         });
         pass.set_bind_group(slots::FRAME_GROUP, frame_group, &[]);
-        renderer.head.draw(&mut pass, Phase::LightDepth);
+        renderer.head.draw(&mut pass, Phase::LightDepth, heads);
     }
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -207,6 +237,7 @@ fn encode_camera_passes(
     renderer: &Renderer,
     encoder: &mut wgpu::CommandEncoder,
     hair: DrawnStrands<'_>,
+    heads: &HeadLevels,
     targets: &FrameTargets,
     start: Option<&wgpu::QuerySet>,
     end: Option<&wgpu::QuerySet>,
@@ -236,7 +267,7 @@ fn encode_camera_passes(
         pass.set_bind_group(slots::FRAME_GROUP, &renderer.frame_group, &[]);
         renderer.head.draw_backdrop(&mut pass);
         pass.set_bind_group(slots::SHADOWS_GROUP, &renderer.shadows.shadow_group, &[]);
-        renderer.head.draw(&mut pass, Phase::Opaque);
+        renderer.head.draw(&mut pass, Phase::Opaque, heads);
     }
     {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
