@@ -356,9 +356,11 @@ try {
     check(first.characters === 12, `the crowd has 12 characters (${first.characters})`);
     // Under the studio rig five passes draw hair (light depth and deep
     // opacity for the key and for the rim, then the camera), three the
-    // heads (the key's and the rim's head shadow, the camera).
+    // heads (the key's and the rim's head shadow, the camera), once for
+    // each of the busts' four levels of detail in the frame.
     check(first.dispatches === 1 && first.draws_per_pass >= 1 && first.draws_per_pass <= 8
-      && first.hair_draws === 5 * first.draws_per_pass && first.head_draws === 3,
+      && first.hair_draws === 5 * first.draws_per_pass
+      && first.head_draws % 3 === 0 && first.head_draws >= 3 && first.head_draws <= 3 * 4,
       `the crowd is one dispatch, ${first.hair_draws} hair draws and ${first.head_draws} head draws`);
     check(later.simulation?.motion === "walk" && simTime(later) > t0,
       `play simulates the walk (t = ${t0.toFixed(3)} s, then ${simTime(later).toFixed(3)} s; ${later.simulation?.ms?.toFixed(1)} ms a frame)`);
