@@ -514,6 +514,10 @@ fn main() {
         scene::crowd_busts_are_drawn_coarser_and_look_the_same,
     ));
     trials.push(timed_test(
+        "crowd::kept_shadows_follow_the_busts_levels",
+        scene::kept_shadows_follow_the_busts_levels,
+    ));
+    trials.push(timed_test(
         "crowd::render_cli",
         scene::render_cli_draws_a_crowd,
     ));
