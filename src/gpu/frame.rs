@@ -350,6 +350,22 @@ impl SceneFrame {
         settings: &RenderSettings,
         options: &FrameOptions,
     ) -> Result<Vec<u8>, GpuError> {
+        self.render_keeping_shadows(ctx, generator, renderer, settings, options, false)
+    }
+
+    /// [`SceneFrame::render_to_image`], keeping the light's maps of the
+    /// frame before when `keep_shadows` (as a viewer does while only the
+    /// camera moves; the renderer redraws them still where they no longer
+    /// hold, see [`Renderer::encode`]).
+    pub fn render_keeping_shadows(
+        &mut self,
+        ctx: &GpuContext,
+        generator: &GpuGenerator,
+        renderer: &mut Renderer,
+        settings: &RenderSettings,
+        options: &FrameOptions,
+        keep_shadows: bool,
+    ) -> Result<Vec<u8>, GpuError> {
         self.prepare(ctx, generator, renderer, settings, options)?;
         let targets = FrameTargets::new(ctx, renderer, settings.width, settings.height);
         let uniforms = renderer.frame_uniforms(settings, false);
@@ -361,7 +377,7 @@ impl SceneFrame {
             &mut encoder,
             &uniforms,
             &targets,
-            true,
+            !keep_shadows,
             None,
         );
         renderer.read_image(ctx, encoder, &targets)

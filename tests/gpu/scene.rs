@@ -249,8 +249,6 @@ pub fn crowd_busts_are_drawn_coarser_and_look_the_same() -> Result<(), Failed> {
 /// from far away (the bust drawn at its coarsest, then at its finest), the
 /// frame that was told to keep them is the frame that redraws them.
 pub fn kept_shadows_follow_the_busts_levels() -> Result<(), Failed> {
-    use hairmesh::gpu::renderer::FrameTargets;
-    let ctx = gpu();
     let mut preset = builtin_preset("wavy").unwrap();
     preset.strands.count = 300;
     let mut single = setup(Scene::single(&preset)?, StrandMode::OnTheFly)?;
@@ -258,35 +256,28 @@ pub fn kept_shadows_follow_the_busts_levels() -> Result<(), Failed> {
     // Hair LOD off: the strands, and with them the hair's own maps, are
     // the same at both distances; only the bust's level changes.
     let options = still(None);
-    let mut frame = |camera: OrbitCamera, update_shadows: bool| -> Result<Vec<u8>, Failed> {
-        let size = 160;
-        let settings = RenderSettings::new(size, size, camera, bounds);
+    let mut frame = |camera: OrbitCamera, keep_shadows: bool| -> Result<Vec<u8>, Failed> {
+        let settings = RenderSettings::new(160, 160, camera, bounds);
         let Setup {
             generator,
             renderer,
             frame,
         } = &mut single;
-        frame.prepare(ctx, generator, renderer, &settings, &options)?;
-        let targets = FrameTargets::new(ctx, renderer, size, size);
-        let uniforms = renderer.frame_uniforms(&settings, false);
-        let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        frame.encode(
-            ctx,
+        let image = frame.render_keeping_shadows(
+            gpu(),
             generator,
             renderer,
-            &mut encoder,
-            &uniforms,
-            &targets,
-            update_shadows,
-            None,
-        );
-        Ok(renderer.read_image(ctx, encoder, &targets)?)
+            &settings,
+            &options,
+            keep_shadows,
+        )?;
+        Ok(image)
     };
     let far = OrbitCamera::focused(bounds, 25.0, 10.0, 0.12);
     let near = OrbitCamera::focused(bounds, 25.0, 10.0, 1.0);
-    frame(far, true)?;
-    let kept = frame(near, false)?;
-    let redrawn = frame(near, true)?;
+    frame(far, false)?;
+    let kept = frame(near, true)?;
+    let redrawn = frame(near, false)?;
     let differing = kept.iter().zip(&redrawn).filter(|(a, b)| a != b).count();
     println!("{differing} bytes differ between the kept and the redrawn shadows");
     if differing > 0 {
