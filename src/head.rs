@@ -637,9 +637,8 @@ fn graded_axis(
         snap(detail.1.min(hi), f32::ceil),
     );
     let cells = ((b - a) / fine).round().max(1.0) as usize;
-    let step = fine;
     let beyond = |from: f32, end: f32, direction: f32| {
-        let (mut at, mut spacing, mut planes) = (from, step, Vec::new());
+        let (mut at, mut spacing, mut planes) = (from, fine, Vec::new());
         while (end - at) * direction > 0.0 {
             spacing = (spacing * GRADING).min(coarse);
             at += spacing * direction;
@@ -649,7 +648,7 @@ fn graded_axis(
     };
     let mut planes = beyond(a, lo, -1.0);
     planes.reverse();
-    planes.extend((0..=cells).map(|i| a + i as f32 * step));
+    planes.extend((0..=cells).map(|i| a + i as f32 * fine));
     planes.extend(beyond(b, hi, 1.0));
     planes
 }
@@ -960,14 +959,7 @@ mod tests {
                 mesh.positions.len(),
                 started.elapsed()
             );
-            // Closed; at the coarser levels, where an ear is thinner than
-            // a cell, two sheets of the net may share an edge (four
-            // triangles at it), which draws as well and is no hole.
-            let allowed = if level == 0 { 0 } else { 8 };
-            assert!(
-                open <= allowed,
-                "level {level}'s mesh has {open} open edges"
-            );
+            assert_eq!(open, 0, "level {level}'s mesh has open edges");
             // Facing out, and a bust's volume (an adult's head is about 4
             // litres; with the neck, shoulders, arms and chest to the cut).
             assert!((10_000.0..20_000.0).contains(&volume), "{volume} cm³");
