@@ -613,6 +613,26 @@ pub fn bust_level_for(pixels_per_cm: f32, cell_pixels: f32) -> usize {
         .unwrap_or(0)
 }
 
+/// How much smaller than a coarser level's limit a bust must be before it
+/// is drawn at that level, having been drawn finer: a zoom that holds a
+/// bust at a limit would otherwise flip its level, and redraw the light's
+/// maps, frame after frame. Only coarsening waits: a bust grows into a
+/// finer level at the limit, so no cell ever spans more than the limit.
+const BUST_LEVEL_HYSTERESIS: f32 = 0.1;
+
+/// [`bust_level_for`] for a bust drawn at `previous` last frame (`None`:
+/// not drawn): coarser than `previous` only once it is
+/// [`BUST_LEVEL_HYSTERESIS`] past the coarser level's limit.
+pub fn bust_level_after(previous: Option<usize>, pixels_per_cm: f32, cell_pixels: f32) -> usize {
+    let target = bust_level_for(pixels_per_cm, cell_pixels);
+    match previous {
+        Some(previous) if target > previous => {
+            bust_level_for(pixels_per_cm * (1.0 + BUST_LEVEL_HYSTERESIS), cell_pixels).max(previous)
+        }
+        _ => target,
+    }
+}
+
 /// Where the bust's grids put a plane on every axis (cm): the finest
 /// planes lie on this lattice, the planes of a 0.6 cm uniform grid that
 /// was looked at. The mouth's crease is narrower than a cell, and every
@@ -1003,6 +1023,29 @@ mod tests {
         assert_eq!(level(0.01), 3);
         // None spans no pixels: every bust at its finest.
         assert_eq!(bust_level_for(0.01, 0.0), 0);
+    }
+
+    /// A bust held at a level's limit keeps its level; it coarsens once
+    /// it is a tenth past the limit and refines at the limit itself.
+    #[test]
+    fn a_bust_at_a_limit_keeps_its_level() {
+        let limit = BUST_CELL_PIXELS / 1.2; // level 2's face cells at the limit
+        let after =
+            |previous, pixels_per_cm| bust_level_after(previous, pixels_per_cm, BUST_CELL_PIXELS);
+        assert_eq!(bust_level_for(limit * 1.01, BUST_CELL_PIXELS), 1);
+        assert_eq!(bust_level_for(limit * 0.99, BUST_CELL_PIXELS), 2);
+        // Drawn at level 1, it stays there just under the limit...
+        assert_eq!(after(Some(1), limit * 0.99), 1);
+        assert_eq!(after(Some(1), limit * 0.95), 1);
+        // ...and coarsens well under it.
+        assert_eq!(after(Some(1), limit * 0.85), 2);
+        // Drawn at level 2, it refines as soon as it passes the limit.
+        assert_eq!(after(Some(2), limit * 1.01), 1);
+        assert_eq!(after(Some(2), limit * 0.99), 2);
+        // A bust not drawn before gets the level its size asks for, and
+        // one that shrinks far skips levels.
+        assert_eq!(after(None, limit * 0.99), 2);
+        assert_eq!(after(Some(0), 0.01), 3);
     }
 
     /// The graded grid covers its range, is as fine as asked in the

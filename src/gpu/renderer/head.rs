@@ -7,10 +7,12 @@
 //! shadow maps.
 //!
 //! Levels: every frame [`HeadDraw::plan`] gives each head the level its
-//! size on screen asks for ([`bust_level_for`]: sub-pixel triangles cost a
+//! size on screen asks for ([`crate::head::bust_level_for`]: sub-pixel triangles cost a
 //! software rasteriser as much as large ones and show nothing), and writes
 //! the instances grouped by level, so that a frame has at most one head
-//! draw per level and pass, whatever the number of characters. A head
+//! draw per level and pass, whatever the number of characters; a head
+//! coarsens only a tenth past a level's limit ([`bust_level_after`]), so a
+//! camera held at a limit does not flip it frame after frame. A head
 //! casts its shadow at the level it is drawn at (a coarser one in the
 //! light's map than in the camera's view would shadow its own convex
 //! parts), so the light's maps are redrawn whenever a head's level
@@ -21,7 +23,7 @@ use crate::gpu::bindings::render as slots;
 use crate::gpu::GpuContext;
 use crate::hairmesh::HairMesh;
 use crate::head::{
-    bust_level_for, bust_mesh, tie_mesh, TriangleMesh, BUST_CELL_PIXELS, BUST_LEVEL_CELLS,
+    bust_level_after, bust_mesh, tie_mesh, TriangleMesh, BUST_CELL_PIXELS, BUST_LEVEL_CELLS,
     NECK_PIVOT,
 };
 use crate::layout::{FrameUniforms, HeadInstance, HeadVertex};
@@ -72,10 +74,13 @@ pub(super) struct HeadDraw {
     heads: Vec<HeadInstance>,
     /// The heads grouped by level, as the last [`HeadDraw::plan`] wrote them.
     instances: wgpu::Buffer,
-    /// The most pixels a bust's finest cells may span ([`bust_level_for`]).
+    /// The most pixels a bust's finest cells may span ([`crate::head::bust_level_for`]).
     cell_pixels: f32,
     /// The level of each head when the light's maps were last drawn.
     shadowed_levels: Mutex<Vec<u8>>,
+    /// The level of each head at the last [`HeadDraw::plan`], which the
+    /// next one keeps near a level's limit ([`bust_level_after`]).
+    planned_levels: Mutex<Vec<u8>>,
     /// Head draw calls recorded since the last [`HeadDraw::take_draws`].
     draws: AtomicU32,
 }
@@ -124,6 +129,7 @@ impl HeadDraw {
             instances: instance_buffer(device, 1),
             cell_pixels: BUST_CELL_PIXELS,
             shadowed_levels: Mutex::new(Vec::new()),
+            planned_levels: Mutex::new(Vec::new()),
             draws: AtomicU32::new(0),
         }
     }
@@ -168,9 +174,18 @@ impl HeadDraw {
     /// (at `uniforms`' camera) and writes the instances grouped by level,
     /// for this frame's [`HeadDraw::draw`]s.
     pub fn plan(&self, queue: &wgpu::Queue, uniforms: &FrameUniforms) -> HeadLevels {
-        let levels: Vec<u8> = (self.heads.iter())
-            .map(|head| bust_level_for(pixels_per_cm(head, uniforms), self.cell_pixels) as u8)
+        let mut planned = self
+            .planned_levels
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        let previous = |i: usize| (planned.len() == self.heads.len()).then(|| planned[i] as usize);
+        let levels: Vec<u8> = (self.heads.iter().enumerate())
+            .map(|(i, head)| {
+                bust_level_after(previous(i), pixels_per_cm(head, uniforms), self.cell_pixels) as u8
+            })
             .collect();
+        planned.clone_from(&levels);
+        drop(planned);
         let mut order: Vec<usize> = (0..self.heads.len()).collect();
         order.sort_by_key(|&i| levels[i]);
         let grouped: Vec<HeadInstance> = order.iter().map(|&i| self.heads[i]).collect();
