@@ -158,7 +158,7 @@ fn ribbon_vertex(vertex_index: u32, record: StrandRecord, v: StrandVertex, view_
 // rim alone against Cycles' (straight, studio, three-quarter), with one
 // lookup: 0.49 of its light at 0.1 cm, 0.81 at two texels; the afro 0.74
 // and 0.79 (the old, unmapped rim: 0.86 and 2.7). With `rim_visibility`'s
-// least of four lookups: 1.08 and 0.94.
+// least of four lookups (before it took half their mean): 1.08 and 0.94.
 const RIM_BIAS_TEXELS: f32 = 2.0;
 // How far past the first hair (in the key light's depth units) a fragment
 // must lie to be shadowed.

@@ -202,34 +202,42 @@ fn hair_optical_depth(p: vec3<f32>, bias: f32, light: u32) -> f32 {
 // the hair's depth, filtered wider than the key's, and the head from four
 // taps a texel apart (about 2 mm; the key's PCSS blocker search is most of
 // its cost).
+//
+// The hair's depth is taken at four points around `p`, the corners of a
+// square four texels across, since the map's detail is finer than a pixel:
+// one bilinear lookup made the afro shimmer 1.46x as much as its
+// supersampled picture as the camera orbits (`hairmesh aa`; the limit is
+// 1.4x), corners two texels across 1.51x once the coils' halos let the
+// backdrop through as they should (the fold correction in `ribbon_edge`),
+// four across 1.36x. Of the four depths, neither the least nor the mean is
+// right alone: the least finds the gaps between locks and lets the rim
+// through hair Cycles' rays do not cross (studio `clumped` 1.25x, straight
+// 1.16x of Cycles, the rim 40-50% of their light; at the default view a
+// mottled glow over the back of the head); the mean, where the rim grazes
+// the hair, sees the nearer hair of the texels around a point on the
+// surface and darkens the crown (straight 0.86x, wavy 0.80x). Half of
+// each: studio luminance within 15% of Cycles on 6 looks of 9 (4 with the
+// least), mean |ln ratio| 0.172 to 0.142, the afro's shimmer unchanged.
+const RIM_DEPTH_MEAN_SHARE: f32 = 0.5;
 fn rim_visibility(world: vec3<f32>, bias: f32) -> vec2<f32> {
     let p = light_space(world, RIM_LIGHT);
     if (outside_light(p)) {
         return vec2<f32>(0.0, 1.0);
     }
-    // Both from four points around `p`, the corners of a square: the head
-    // a texel across, the hair four. The hair's is the least of its depths
-    // there: the map's detail is finer than a pixel, and one bilinear
-    // lookup made the afro shimmer 1.46x as much as its supersampled
-    // picture as the camera orbits (`hairmesh aa`; the limit is 1.4x):
-    // 1.39x with corners two texels across. Their mean did as well, but
-    // where the rim grazes the hair every texel around a point sees nearer
-    // hair, and the mean darkened the crown (straight's studio 0.99x to
-    // 0.86x of Cycles); the least does not. Four texels across since the
-    // coils' halos let the backdrop through as they should (the fold
-    // correction in `ribbon_edge`): with it, two across shimmered 1.51x,
-    // four 1.47x (1.36x with the light's ribbons as wide as their stride).
     let head_centre = p.xy * vec2<f32>(textureDimensions(head_depth));
     let hair_texel = 1.0 / vec2<f32>(textureDimensions(hair_depth));
     var visible = 0.0;
-    var hair = 1e9;
+    var least = 1e9;
+    var sum = 0.0;
     for (var i = 0; i < 4; i++) {
         let corner = vec2<f32>(f32(i & 1), f32(i >> 1u)) - 0.5;
         visible += select(0.0, 0.25, p.z - bias <= head_depth_at(head_centre + corner, RIM_LIGHT));
         let hair_at = vec3<f32>(p.xy + corner * 4.0 * hair_texel, p.z);
-        hair = min(hair, hair_optical_depth(hair_at, bias, RIM_LIGHT));
+        let depth = hair_optical_depth(hair_at, bias, RIM_LIGHT);
+        least = min(least, depth);
+        sum += depth;
     }
-    return vec2<f32>(hair, visible);
+    return vec2<f32>(mix(least, 0.25 * sum, RIM_DEPTH_MEAN_SHARE), visible);
 }
 
 // Opacity written by one fragment at light depth `z` into the eight
