@@ -12,10 +12,12 @@
 //!   TRT  reflected once inside              coloured, shifted toward the tip by 3 alpha
 //! ```
 //!
-//! The closed forms are Karis's real-time fit ("Physically Based Hair
-//! Shading in Unreal", SIGGRAPH 2016 course): `M_p` a normalised Gaussian
-//! in `sin θi + sin θo - α_p` of width `β_p` (from the roughness: TT half
-//! of R, TRT twice); `N_R = cos(φ/2) / 4`, `N_TT = exp(-3.65 cos φ - 3.98)`,
+//! The longitudinal lobes `M_p` are d'Eon et al. 2011's ("An Energy-
+//! Conserving Hair Reflectance Model", as pbrt-v3 and Cycles' Chiang model
+//! evaluate them, [`longitudinal`]) about the tilted mirror direction, of
+//! variance `β_p²` (β from the roughness: TT half of R, TRT twice); the
+//! other closed forms are Karis's real-time fit ("Physically Based Hair
+//! Shading in Unreal", SIGGRAPH 2016 course): `N_R = cos(φ/2) / 4`, `N_TT = exp(-3.65 cos φ - 3.98)`,
 //! `N_TRT = exp(17 cos φ - 16.78)`; Schlick's Fresnel with η = 1.55 and
 //! the modified index `η' = 1.19 / cos θd + 0.36 cos θd`. The lobe shifts
 //! follow Marschner (α_R = -2α, α_TT = α, α_TRT = 3α with α the cuticle
@@ -150,9 +152,46 @@ pub fn colour_from_sigma_a(sigma_a: Vec3) -> Vec3 {
     Vec3::new(channel(sigma_a.x), channel(sigma_a.y), channel(sigma_a.z))
 }
 
-/// Normalised Gaussian of width `beta` (Karis's `Hair_g`).
-pub fn gaussian(beta: f32, x: f32) -> f32 {
-    (-0.5 * x * x / (beta * beta)).exp() / ((2.0 * std::f32::consts::PI).sqrt() * beta)
+/// `e^-x I0(x)`, I0 the modified Bessel function of the first kind,
+/// scaled so that the narrow lobes' arguments, hundreds, stay finite:
+/// below 6 a rational fit (within 0.08%), above it the asymptotic series'
+/// first three terms (within 0.05%); no exponential, since the fragment
+/// shader takes three of these a light.
+pub fn scaled_bessel_i0(x: f32) -> f32 {
+    if x < 6.0 {
+        (1.0 + x * (0.193_623 + x * 0.151_538))
+            / (1.0 + x * (1.183_448 + x * (0.637_127 + x * 0.068_066)))
+    } else {
+        let r = 1.0 / x;
+        (1.0 + r * (0.125 + r * 0.070_312_5)) / (2.0 * std::f32::consts::PI * x).sqrt()
+    }
+}
+
+/// The longitudinal lobe of d'Eon et al. 2011 (as pbrt-v3 and Cycles'
+/// Chiang model have it): light at longitudinal angle θi seen at θo
+/// (already turned by the cuticle's tilt), given by their cosines and
+/// sines, of variance `v`, peaking where θi = -θo and normalised over the
+/// sphere (`∫ M cos θi dθi = 1`):
+/// `M = e^(-sin θi sin θo / v) I0(cos θi cos θo / v) / (2 v sinh(1/v))`,
+/// written with the scaled Bessel function so that its exponent,
+/// `(cos(θi + θo) - 1) / v`, is never positive. Karis's Gaussian in sin θ
+/// is the same near the normal plane but 1/cos θ wider in angle where the
+/// fibre runs toward the light or the viewer: a fibre lit from behind and
+/// seen from the front nearly along its length (a ponytail's crown, every
+/// curl's turn) sent its TT light to the camera 10-100 times as strongly as
+/// Cycles does (tilted 10-45 degrees from the light; with this lobe within
+/// 1.5-2.4x, the rest the azimuthal fits).
+pub fn longitudinal(cos_i: f32, sin_i: f32, cos_o: f32, sin_o: f32, v: f32) -> f32 {
+    let cos_product = cos_i * cos_o.abs();
+    let a = cos_product / v;
+    let exponent = (cos_product - sin_i * sin_o - 1.0) / v;
+    // 2 sinh(1/v) e^(-1/v) = 1 - e^(-2/v): 1 within 2e-9 for v up to 0.1.
+    let norm = if v > 0.1 {
+        v * (1.0 - (-2.0 / v).exp())
+    } else {
+        v
+    };
+    exponent.exp() * scaled_bessel_i0(a) / norm
 }
 
 /// Schlick's Fresnel reflectance of keratin at `cos_theta`.
@@ -201,18 +240,40 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let cos_theta_t = (1.0 - sin_theta_t * sin_theta_t).max(0.0).sqrt();
     let alpha = fibre.cuticle_tilt;
     let beta_r = (fibre.roughness * fibre.roughness).max(1e-3);
-    let sum = sin_i + sin_o;
+    // The longitudinal lobes' variance: the renderer's width squared, as
+    // Cycles' v = (0.726 β + 0.812 β² + 3.7 β²⁰)² for its Roughness β
+    // (tests/cycles_reference.py picks β so that the two widths agree).
+    let v_r = beta_r * beta_r;
+    let cos_i = (1.0 - sin_i * sin_i).max(0.0).sqrt();
+    let cos_o = (1.0 - sin_o * sin_o).max(0.0).sqrt();
+    // θo turned by the tilt's multiples, by the angle sum: the tilt is a
+    // few degrees, so its sine and cosine by their series, its double and
+    // triple by the multiple-angle formulas (as the shader has them).
+    let alpha2 = alpha * alpha;
+    let sin_a = alpha * (1.0 - alpha2 / 6.0);
+    let cos_a = 1.0 - alpha2 * (0.5 - alpha2 / 24.0);
+    let sin_2a = 2.0 * sin_a * cos_a;
+    let cos_2a = cos_a * cos_a - sin_a * sin_a;
+    let sin_3a = sin_a * (3.0 - 4.0 * sin_a * sin_a);
+    let cos_3a = cos_a * (4.0 * cos_a * cos_a - 3.0);
+    // The lobe of variance `v` seen at θo turned by the angle whose sine
+    // and cosine are `sin_k`, `cos_k`.
+    let m = |sin_k: f32, cos_k: f32, v: f32| {
+        let cos_t = cos_o * cos_k - sin_o * sin_k;
+        let sin_t = sin_o * cos_k + cos_o * sin_k;
+        longitudinal(cos_i, sin_i, cos_t, sin_t, v)
+    };
 
     // R: Fresnel at the half angle between the two directions, averaged
     // across the fibre.
-    let m_r = gaussian(beta_r, sum + 2.0 * alpha);
+    let m_r = m(sin_2a, cos_2a, v_r);
     let n_r = 0.25 * cos_half_phi;
     let a_r = fresnel_across_fibre((0.5 + 0.5 * to_light.dot(to_viewer)).clamp(0.0, 1.0).sqrt());
     let r = Vec3::splat(m_r * n_r * a_r);
 
     // TT: Karis's fit of the exit offset h for the azimuth, two
     // transmissions, Beer's law along the chord 2 cos γt (radius 1).
-    let m_tt = gaussian(0.5 * beta_r, sum - alpha);
+    let m_tt = m(-sin_a, cos_a, 0.25 * v_r);
     let a = 1.0 / eta_prime;
     let h = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     let f_tt = fresnel(cos_theta_d * (1.0 - h * h).clamp(0.0, 1.0).sqrt());
@@ -224,7 +285,7 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let tt = t_tt * (m_tt * n_tt * entering * (1.0 - f_tt));
 
     // TRT: evaluated at h = √3/2, twice the path.
-    let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);
+    let m_trt = m(-sin_3a, cos_3a, 4.0 * v_r);
     let f_trt = fresnel(cos_theta_d * 0.5);
     let t_trt = exp3(-fibre.sigma_a * (3.2 / cos_theta_t));
     let n_trt = (17.0 * cos_phi - 16.78).exp();
@@ -285,21 +346,22 @@ pub fn multiple_scattering_lobe(tangent: Vec3, to_light: Vec3, to_viewer: Vec3) 
 /// incoming direction, for a fibre of `roughness` along `tangent` seen from
 /// `to_viewer`. 0.123 across the view; it rises as the view runs along the
 /// fibre, where the mirror cone meets the cuticle ever more obliquely and
-/// Fresnel grows (0.30 at 85° for roughness 0.35, tilt 2°), less for a
-/// rough fibre, whose lobe the sphere's edge cuts off (and a lobe of
-/// roughness 1 loses a third across the view too). A fit of the numerical
-/// integral, `0.124 - 0.05 ρ⁴ + max(0.3 - 0.4 ρ, 0.02) (t·v)⁴`, within 6%
-/// across the view and 35% at every angle for roughness 0.15 to 1 and
-/// tilt 0 to 5° (`tests/shading.rs`): a narrow lobe's grazing reflection
-/// follows the tilt too, which a fit in angle and roughness alone cannot.
+/// Fresnel grows (0.66 at 85° for roughness 0.35, tilt 0; 0.55 at tilt 5°:
+/// d'Eon's longitudinal lobe keeps its whole energy there, where Karis's
+/// Gaussian lost half of it past the pole), less for a rough fibre. A fit
+/// of the numerical integral, `0.124 - 0.015 ρ² + max(0.56 - 0.42 ρ, 0.02)
+/// (t·v)¹⁰`, within 6% across the view and 28% at every angle for
+/// roughness 0.15 to 1 and tilt 0 to 5° (`tests/shading.rs`): a narrow
+/// lobe's grazing reflection follows the tilt too, which a fit in angle
+/// and roughness alone cannot.
 /// The renderer's environment term takes a share of it
 /// (`ENVIRONMENT_SPECULAR` in shaders/shading/rig.wgsl) through the sky
 /// the head and the hair leave open.
 pub fn environment_reflection(roughness: f32, tangent: Vec3, to_viewer: Vec3) -> f32 {
     let along = tangent.dot(to_viewer);
-    let across = 0.124 - 0.05 * roughness.powi(4);
-    let grazing = (0.3 - 0.4 * roughness).max(0.02);
-    across + grazing * along.powi(4)
+    let across = 0.124 - 0.015 * roughness * roughness;
+    let grazing = (0.56 - 0.42 * roughness).max(0.02);
+    across + grazing * along.powi(10)
 }
 
 fn exp3(v: Vec3) -> Vec3 {

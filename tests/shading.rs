@@ -88,15 +88,19 @@ fn no_lobe_returns_more_energy_than_it_receives() {
             "{name} returns {value} of the energy it receives"
         );
     }
-    // Together, the three lobes return up to 5.1% more than they receive
-    // (measured: 1.051), because each takes its Fresnel factor at its own
-    // angle where Marschner's share one exit offset h: R the average across
-    // the fibre's width (Chiang's, what Cycles renders), TT what R leaves
-    // times Karis's exit Fresnel, TRT Karis's at h = √3/2. (Karis's own
-    // three reached 1.018.) Bounded here so that a change that makes it
-    // worse fails.
+    // Together, the three lobes return up to 10.6% more than they receive
+    // (measured: 1.106, light at 70° along the fibre, roughness 0.15: R
+    // 0.33, TT 0.64, TRT 0.14), because each takes its Fresnel factor at
+    // its own angle where Marschner's share one exit offset h: R the
+    // average across the fibre's width (Chiang's, what Cycles renders), TT
+    // what R leaves times Karis's exit Fresnel, TRT Karis's at h = √3/2.
+    // Near the normal plane the excess is 2-6%; toward the pole it grew
+    // from 5.1% when d'Eon's longitudinal lobe replaced Karis's Gaussian,
+    // which lost part of each lobe past the pole. (Karis's own three
+    // reached 1.018.) Bounded here so that a change that makes it worse
+    // fails.
     assert!(
-        worst[4] <= 1.055,
+        worst[4] <= 1.11,
         "R+TT+TRT returns {} of the energy it receives",
         worst[4]
     );
@@ -329,8 +333,8 @@ fn the_shaders_carry_the_same_fitted_constants() {
     assert_eq!(value("TIP_ABSORPTION"), TIP_ABSORPTION);
     assert!(fibre.contains("return 0.0845 + 0.747 * pow(clamp(1.0 - cos_theta, 0.0, 1.0), 3.08);"));
     // environment_reflection's fit.
-    assert!(fibre.contains("let across = 0.124 - 0.05 * r2 * r2;"));
-    assert!(fibre.contains("let grazing = max(0.3 - 0.4 * roughness, 0.02);"));
+    assert!(fibre.contains("let across = 0.124 - 0.015 * roughness * roughness;"));
+    assert!(fibre.contains("let grazing = max(0.56 - 0.42 * roughness, 0.02);"));
 }
 
 /// The shaders' copies of the lighting contract's numbers are
@@ -364,7 +368,7 @@ fn the_shaders_carry_the_lighting_contracts_numbers() {
 
 /// The environment's sheen (`environment_reflection`) is the R lobe
 /// integrated over every incoming direction: within 6% across the view and
-/// 35% at every angle, roughness 0.15 to 1, cuticle tilt 0 to 5°.
+/// 30% at every angle, roughness 0.15 to 1, cuticle tilt 0 to 5°.
 #[test]
 fn the_environment_sheen_is_the_r_lobe_over_the_sphere() {
     use hairmesh::shading::environment_reflection;
@@ -382,7 +386,7 @@ fn the_environment_sheen_is_the_r_lobe_over_the_sphere() {
                     integrate(|to_light| fibre_lobes(&fibre, TANGENT, to_light, to_viewer).r).x;
                 let fit = environment_reflection(roughness, TANGENT, to_viewer);
                 let ratio = fit / integral;
-                let bound = if degrees == 0.0 { 1.06 } else { 1.35 };
+                let bound = if degrees == 0.0 { 1.06 } else { 1.30 };
                 assert!(
                     ratio < bound && ratio > 1.0 / bound,
                     "roughness {roughness}, tilt {tilt}°, view {degrees}° from across: \
@@ -397,5 +401,90 @@ fn the_environment_sheen_is_the_r_lobe_over_the_sphere() {
     println!(
         "worst fit/integral {:.3} (roughness {}, tilt {}°, {}°)",
         worst.0, worst.1, worst.2, worst.3
+    );
+}
+
+/// I0(x) by its series in f64, summed until the terms fall away (pbrt-v3
+/// sums ten, enough below 12; x of hundreds needs a few times x), for
+/// checking the scaled f32 one.
+fn bessel_i0_series(x: f64) -> f64 {
+    let (mut sum, mut term) = (0.0, 1.0);
+    for k in 1..=2000 {
+        sum += term;
+        term *= (x / 2.0) * (x / 2.0) / (k * k) as f64;
+    }
+    sum
+}
+
+/// d'Eon's longitudinal lobe (`longitudinal`) is the one pbrt-v3 and
+/// Cycles evaluate (their closed form, in f64, within 0.2% where both are
+/// finite), integrates to one over the incoming angle (`∫ M cos θi dθi`)
+/// at every outgoing angle and width the renderer uses, and, unlike a
+/// Gaussian in sin θ, keeps its angular width toward the poles.
+#[test]
+fn the_longitudinal_lobe_is_d_eons() {
+    use hairmesh::shading::longitudinal;
+    for v in [0.0004f32, 0.004, 0.015, 0.06, 0.3] {
+        for theta_o_degrees in [0.0f32, 30.0, 60.0, 80.0, 88.0] {
+            let theta_o = theta_o_degrees.to_radians();
+            let (sin_o, cos_o) = theta_o.sin_cos();
+            let lobe = |theta_i: f32| {
+                let (sin_i, cos_i) = theta_i.sin_cos();
+                longitudinal(cos_i, sin_i, cos_o, sin_o, v)
+            };
+            let n = 20_000;
+            let step = PI / n as f32;
+            let integral: f32 = (0..n)
+                .map(|i| {
+                    let theta_i = -PI / 2.0 + (i as f32 + 0.5) * step;
+                    lobe(theta_i) * theta_i.cos() * step
+                })
+                .sum();
+            assert!(
+                (integral - 1.0).abs() < 0.01,
+                "v {v}, θo {theta_o_degrees}°: ∫ M cos θi = {integral}"
+            );
+            // Against pbrt's closed form where its terms stay finite in f64.
+            for theta_i_degrees in [-85.0f64, -60.0, -30.0, -10.0, 0.0, 20.0] {
+                let (ti, to, vv) = (theta_i_degrees.to_radians(), theta_o as f64, v as f64);
+                let a = ti.cos() * to.cos() / vv;
+                if a > 600.0 || 1.0 / vv > 600.0 {
+                    continue;
+                }
+                let exact = (-ti.sin() * to.sin() / vv).exp() * bessel_i0_series(a)
+                    / (2.0 * vv * (1.0 / vv).sinh());
+                let ours = lobe(ti as f32) as f64;
+                if exact > 1e-6 {
+                    assert!(
+                        (ours / exact - 1.0).abs() < 2e-3,
+                        "v {v}, θo {theta_o_degrees}°, θi {theta_i_degrees}°: {ours} against {exact}"
+                    );
+                }
+            }
+        }
+    }
+    // Its half-width in angle at θo = 80° is about as at 0° (measured: 0.87x,
+    // toward the normal plane), where a Gaussian in sin θ of the same width
+    // is 1/cos 80° = 5.8x as wide there.
+    let half_width = |theta_o: f32| {
+        let (sin_o, cos_o) = theta_o.sin_cos();
+        let peak = longitudinal(cos_o, -sin_o, cos_o, sin_o, 0.004);
+        let mut off = 0.0f32;
+        while longitudinal(
+            (off - theta_o).cos(),
+            (off - theta_o).sin(),
+            cos_o,
+            sin_o,
+            0.004,
+        ) > 0.5 * peak
+        {
+            off += 1e-4;
+        }
+        off
+    };
+    let (across, grazing) = (half_width(0.0), half_width(80f32.to_radians()));
+    assert!(
+        (grazing / across - 1.0).abs() < 0.2,
+        "half width {across} across, {grazing} at 80°"
     );
 }

@@ -2,13 +2,19 @@
 // names, constants and order of operations; the derivation and the papers
 // are in that module's docs, and tests/shading.rs checks its energy bounds.
 //
-//   R    Marschner 2003 / Karis 2016: M = g(β, sin θi + sin θo + 2α),
+//   M    d'Eon et al. 2011 (pbrt-v3, Cycles' Chiang model): the
+//        longitudinal lobe of variance v = β² (β/2 for TT, 2β for TRT)
+//        about the tilted mirror direction, exact where the fibre runs
+//        toward the light or the viewer; Karis's Gaussian in sin θ widened
+//        there by 1/cos θ and sent TT toward the camera 10-100x as strongly
+//        as Cycles does (src/shading.rs, `longitudinal`)
+//   R    Marschner 2003 / Karis 2016: M about θi = -(θo + 2α),
 //        N = cos(φ/2) / 4, A = F(η, cos(½ angle(ωi, ωo))) averaged across
 //        the fibre (Chiang 2016 integrates over the offset h)
-//   TT   Karis 2016: M = g(β/2, … - α), N = exp(-3.65 cos φ - 3.98),
+//   TT   Karis 2016: M about θo - α, N = exp(-3.65 cos φ - 3.98),
 //        A = (1 - F)² exp(-σa 2 cos γt / cos θt)   (Beer along the refracted
 //        ray, sin θt = sin θd / η: pbrt-v4 / Chiang 2016; Karis has cos θd)
-//   TRT  Karis 2016: M = g(2β, … - 3α), N = exp(17 cos φ - 16.78),
+//   TRT  Karis 2016: M about θo - 3α, N = exp(17 cos φ - 16.78),
 //        A = (1 - F)² F exp(-σa 3.2 / cos θt), F at h = √3/2
 //   multiple scattering: forward-scattered light goes on through the deep
 //        opacity map's optical depth (after dual scattering, Zinke 2008),
@@ -33,8 +39,30 @@ struct Lobes {
     trt: vec3<f32>,
 }
 
-fn gaussian(beta: f32, x: f32) -> f32 {
-    return exp(-0.5 * x * x / (beta * beta)) / (2.5066283 * beta);
+// e^-x I0(x), I0 the modified Bessel function of the first kind, within
+// 0.08% (src/shading.rs): scaled, it stays finite for the narrow lobes'
+// arguments of hundreds.
+fn scaled_bessel_i0(x: f32) -> f32 {
+    if (x < 6.0) {
+        return (1.0 + x * (0.193623 + x * 0.151538)) / (1.0 + x * (1.183448 + x * (0.637127 + x * 0.068066)));
+    }
+    let r = 1.0 / x;
+    return (1.0 + r * (0.125 + r * 0.0703125)) * inverseSqrt(6.2831853 * x);
+}
+
+// d'Eon's longitudinal lobe of variance `v` for light at longitudinal angle
+// θi seen at θo (already turned by the cuticle's tilt), by their cosines
+// and sines, peaking where θi = -θo (src/shading.rs, `longitudinal`).
+fn longitudinal(cos_i: f32, sin_i: f32, cos_o: f32, sin_o: f32, v: f32) -> f32 {
+    let cos_product = cos_i * abs(cos_o);
+    let a = cos_product / v;
+    let exponent = (cos_product - sin_i * sin_o - 1.0) / v;
+    // 2 sinh(1/v) e^(-1/v) = 1 - e^(-2/v): 1 within 2e-9 for v up to 0.1.
+    var norm = v;
+    if (v > 0.1) {
+        norm = v * (1.0 - exp(-2.0 / v));
+    }
+    return exp(exponent) * scaled_bessel_i0(a) / norm;
 }
 
 fn fresnel(cos_theta: f32) -> f32 {
@@ -77,15 +105,27 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
     let cos_theta_t = sqrt(max(1.0 - sin_theta_t * sin_theta_t, 0.0));
     let alpha = fibre.cuticle_tilt;
     let beta_r = max(fibre.roughness * fibre.roughness, 1e-3);
-    let sum = sin_i + sin_o;
+    let v_r = beta_r * beta_r;
+    let cos_i = sqrt(max(1.0 - sin_i * sin_i, 0.0));
+    let cos_o = sqrt(max(1.0 - sin_o * sin_o, 0.0));
+    // θo turned by the tilt's multiples, by the angle sum: the tilt is a
+    // few degrees, so its sine and cosine by their series, its double and
+    // triple by the multiple-angle formulas (src/shading.rs the same).
+    let alpha2 = alpha * alpha;
+    let sin_a = alpha * (1.0 - alpha2 / 6.0);
+    let cos_a = 1.0 - alpha2 * (0.5 - alpha2 / 24.0);
+    let sin_2a = 2.0 * sin_a * cos_a;
+    let cos_2a = cos_a * cos_a - sin_a * sin_a;
+    let sin_3a = sin_a * (3.0 - 4.0 * sin_a * sin_a);
+    let cos_3a = cos_a * (4.0 * cos_a * cos_a - 3.0);
 
     var out: Lobes;
-    let m_r = gaussian(beta_r, sum + 2.0 * alpha);
+    let m_r = longitudinal(cos_i, sin_i, cos_o * cos_2a - sin_o * sin_2a, sin_o * cos_2a + cos_o * sin_2a, v_r);
     let n_r = 0.25 * cos_half_phi;
     let a_r = fresnel_across_fibre(sqrt(clamp(0.5 + 0.5 * dot(to_light, to_viewer), 0.0, 1.0)));
     out.r = vec3<f32>(m_r * n_r * a_r);
 
-    let m_tt = gaussian(0.5 * beta_r, sum - alpha);
+    let m_tt = longitudinal(cos_i, sin_i, cos_o * cos_a + sin_o * sin_a, sin_o * cos_a - cos_o * sin_a, 0.25 * v_r);
     let a = 1.0 / eta_prime;
     let h = cos_half_phi * (1.0 + a * (0.6 - 0.8 * cos_phi));
     let f_tt = fresnel(cos_theta_d * sqrt(clamp(1.0 - h * h, 0.0, 1.0)));
@@ -96,7 +136,7 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
     let entering = 1.0 - fresnel_across_fibre(cos_theta_d);
     out.tt = t_tt * (m_tt * n_tt * entering * (1.0 - f_tt));
 
-    let m_trt = gaussian(2.0 * beta_r, sum - 3.0 * alpha);
+    let m_trt = longitudinal(cos_i, sin_i, cos_o * cos_3a + sin_o * sin_3a, sin_o * cos_3a - cos_o * sin_3a, 4.0 * v_r);
     let f_trt = fresnel(cos_theta_d * 0.5);
     let t_trt = exp(-fibre.sigma_a * (3.2 / cos_theta_t));
     let n_trt = exp(17.0 * cos_phi - 16.78);
@@ -125,10 +165,11 @@ fn multiple_scattering_lobe(tangent: vec3<f32>, to_light: vec3<f32>, to_viewer: 
 // `environment_reflection`, says how it was fitted).
 fn environment_reflection(roughness: f32, tangent: vec3<f32>, to_viewer: vec3<f32>) -> f32 {
     let along = dot(tangent, to_viewer);
-    let r2 = roughness * roughness;
-    let across = 0.124 - 0.05 * r2 * r2;
-    let grazing = max(0.3 - 0.4 * roughness, 0.02);
-    return across + grazing * (along * along) * (along * along);
+    let across = 0.124 - 0.015 * roughness * roughness;
+    let grazing = max(0.56 - 0.42 * roughness, 0.02);
+    let along2 = along * along;
+    let along4 = along2 * along2;
+    return across + grazing * along4 * along4 * along2;
 }
 
 // A cylinder's normal across a ribbon (`across` in [-1, 1] from one edge to
