@@ -214,8 +214,10 @@ struct HairFragment {
 }
 
 // Lobe width added per radian of tangent change across a pixel, and the
-// roughest it may make a fibre.
-const SPECULAR_AA: f32 = 0.25;
+// roughest it may make a fibre. 0.3 since R took the half angle's Fresnel
+// (web/docs/renderer.html): at 0.25 afro's shimmer was 1.407x, over the
+// 1.4x bound; 1.39x at 0.3.
+const SPECULAR_AA: f32 = 0.3;
 const SPECULAR_AA_MAX_ROUGHNESS: f32 = 0.55;
 
 @fragment

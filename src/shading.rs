@@ -18,7 +18,7 @@
 //! variance `β_p²` (β from the roughness: TT half of R, TRT twice); the
 //! other closed forms are Karis's real-time fit ("Physically Based Hair
 //! Shading in Unreal", SIGGRAPH 2016 course): `N_R = cos(φ/2) / 4`, `N_TT = exp(-3.65 cos φ - 3.98)`,
-//! `N_TRT = exp(17 cos φ - 16.78)`; Schlick's Fresnel with η = 1.55 and
+//! `N_TRT = exp(17 cos φ - 16.78)`; the exact dielectric Fresnel with η = 1.55 and
 //! the modified index `η' = 1.19 / cos θd + 0.36 cos θd`. The lobe shifts
 //! follow Marschner (α_R = -2α, α_TT = α, α_TRT = 3α with α the cuticle
 //! tilt). Absorption is Beer's law along the refracted path with the
@@ -194,18 +194,31 @@ pub fn longitudinal(cos_i: f32, sin_i: f32, cos_o: f32, sin_o: f32, v: f32) -> f
     exponent.exp() * scaled_bessel_i0(a) / norm
 }
 
-/// Schlick's Fresnel reflectance of keratin at `cos_theta`.
+/// The unpolarised Fresnel reflectance of keratin (a dielectric of index
+/// [`ETA`]) for light meeting it at `cos_theta`, exactly, as Chiang et al.
+/// 2016 and Cycles have it: Schlick's approximation is 10-23% low between
+/// 40° and 65° for this index, where the highlights of a three-quarter
+/// view sit.
 pub fn fresnel(cos_theta: f32) -> f32 {
-    let f0 = ((1.0 - ETA) / (1.0 + ETA)).powi(2);
-    f0 + (1.0 - f0) * (1.0 - cos_theta).clamp(0.0, 1.0).powi(5)
+    let cos_i = cos_theta.clamp(0.0, 1.0);
+    let sin_t2 = (1.0 - cos_i * cos_i) / (ETA * ETA);
+    let cos_t = (1.0 - sin_t2).max(0.0).sqrt();
+    let s = (cos_i - ETA * cos_t) / (cos_i + ETA * cos_t);
+    let p = (ETA * cos_i - cos_t) / (ETA * cos_i + cos_t);
+    0.5 * (s * s + p * p)
 }
 
 /// Fresnel reflectance of keratin averaged across the fibre's width: the
 /// cuticle meets light at `cos_theta` on the fibre's axis and ever more
 /// obliquely toward its edges (offset h: `cos_theta · √(1 - h²)`), where
-/// it reflects more. Chiang et al. 2016 (and Cycles) integrate the R lobe
-/// over h; Karis takes the centre alone, which is 1.6-2.4x less. A fit of
-/// the exact dielectric average over h (η = 1.55), within 14%.
+/// it reflects more. What of a light crossing the fibre the cuticle
+/// reflects, all directions together, so what does not enter it (the TT
+/// lobe's entry). Not the R lobe's attenuation toward one viewer: there
+/// the mirror geometry picks the one offset whose normal is the half
+/// vector, so R takes the Fresnel of the half angle, and the averaging
+/// over h is the azimuthal lobe's `cos(φ/2) / 4` (R with this average
+/// was 1.7-2x Chiang's all along the specular cone). A fit of the exact
+/// dielectric average over h (η = 1.55), within 14%.
 pub fn fresnel_across_fibre(cos_theta: f32) -> f32 {
     0.0845 + 0.747 * (1.0 - cos_theta).clamp(0.0, 1.0).powf(3.08)
 }
@@ -225,8 +238,14 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let cos_theta_d = (0.5 * (sin_o.asin() - sin_i.asin()).abs()).cos();
     let light_perp = to_light - axis * sin_i;
     let viewer_perp = to_viewer - axis * sin_o;
+    // The guard only keeps a light or viewer on the axis itself finite: a
+    // guard of 1e-4, as this had, pulled cos φ halfway to 0 where both lie
+    // within 6° of the axis, and a grazing view's R took back-scattered
+    // light for forward-scattered.
     let cos_phi = light_perp.dot(viewer_perp)
-        / (light_perp.length_squared() * viewer_perp.length_squared() + 1e-4).sqrt();
+        / (light_perp.length_squared() * viewer_perp.length_squared())
+            .max(1e-20)
+            .sqrt();
     let cos_half_phi = (0.5 + 0.5 * cos_phi).clamp(0.0, 1.0).sqrt();
     let eta_prime = 1.19 / cos_theta_d + 0.36 * cos_theta_d;
     // The refracted ray's longitudinal angle inside the fibre, θt (Snell's
@@ -264,11 +283,13 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
         longitudinal(cos_i, sin_i, cos_t, sin_t, v)
     };
 
-    // R: Fresnel at the half angle between the two directions, averaged
-    // across the fibre.
+    // R: Fresnel at the half angle between the two directions, the angle
+    // at which the one point of the cuticle that mirrors the light toward
+    // the viewer meets it (within 10% of Chiang's R averaged over the
+    // fibre's width, all along the specular cone: tests/shading.rs).
     let m_r = m(sin_2a, cos_2a, v_r);
     let n_r = 0.25 * cos_half_phi;
-    let a_r = fresnel_across_fibre((0.5 + 0.5 * to_light.dot(to_viewer)).clamp(0.0, 1.0).sqrt());
+    let a_r = fresnel((0.5 + 0.5 * to_light.dot(to_viewer)).clamp(0.0, 1.0).sqrt());
     let r = Vec3::splat(m_r * n_r * a_r);
 
     // TT: Karis's fit of the exit offset h for the azimuth, two
@@ -343,24 +364,34 @@ pub fn multiple_scattering_lobe(tangent: Vec3, to_light: Vec3, to_viewer: Vec3) 
 
 /// The R lobe's reflection of a uniform sky of radiance 1 (the cuticle's
 /// white sheen in the environment): `fibre_lobes`' R integrated over every
-/// incoming direction, for a fibre of `roughness` along `tangent` seen from
-/// `to_viewer`. 0.123 across the view; it rises as the view runs along the
-/// fibre, where the mirror cone meets the cuticle ever more obliquely and
-/// Fresnel grows (0.66 at 85° for roughness 0.35, tilt 0; 0.55 at tilt 5°:
-/// d'Eon's longitudinal lobe keeps its whole energy there, where Karis's
-/// Gaussian lost half of it past the pole), less for a rough fibre. A fit
-/// of the numerical integral, `0.124 - 0.015 ρ² + max(0.56 - 0.42 ρ, 0.02)
-/// (t·v)¹⁰`, within 6% across the view and 28% at every angle for
-/// roughness 0.15 to 1 and tilt 0 to 5° (`tests/shading.rs`): a narrow
-/// lobe's grazing reflection follows the tilt too, which a fit in angle
-/// and roughness alone cannot.
+/// incoming direction, for a fibre of `roughness` and `cuticle_tilt` along
+/// `tangent` seen from `to_viewer`. 0.073 across the view (the Fresnel
+/// of the fibre's width, [`fresnel_across_fibre`]: for a narrow lobe each
+/// point of the width mirrors one direction of the sky); it rises as the
+/// mirror cone, θo turned by twice the tilt, runs toward the fibre's axis,
+/// where it meets the cuticle ever more obliquely and Fresnel grows (0.57
+/// at 85° for roughness 0.35: d'Eon's longitudinal lobe keeps its whole
+/// energy there), less for a rough fibre. A fit of the numerical
+/// integral, `0.073 - 0.005 ρ² + max(0.56 - 0.5 ρ, 0.02) sin¹⁰|θo + 2α|`,
+/// within 6% across the view and 30% at 45°, 75° and 85° either way
+/// along the fibre for roughness 0.15 to 1 and tilt 0 and 5°
+/// (`tests/shading.rs`); at 60° it is up to 1.6x the integral.
 /// The renderer's environment term takes a share of it
 /// (`ENVIRONMENT_SPECULAR` in shaders/shading/rig.wgsl) through the sky
 /// the head and the hair leave open.
-pub fn environment_reflection(roughness: f32, tangent: Vec3, to_viewer: Vec3) -> f32 {
-    let along = tangent.dot(to_viewer);
-    let across = 0.124 - 0.015 * roughness * roughness;
-    let grazing = (0.56 - 0.42 * roughness).max(0.02);
+pub fn environment_reflection(
+    roughness: f32,
+    cuticle_tilt: f32,
+    tangent: Vec3,
+    to_viewer: Vec3,
+) -> f32 {
+    // θo about Karis's axis (toward the root), as `fibre_lobes` has it.
+    let sin_o = (-tangent.dot(to_viewer)).clamp(-1.0, 1.0);
+    let cos_o = (1.0 - sin_o * sin_o).sqrt();
+    let (sin_2a, cos_2a) = (2.0 * cuticle_tilt).sin_cos();
+    let along = (sin_o * cos_2a + cos_o * sin_2a).abs();
+    let across = 0.073 - 0.005 * roughness * roughness;
+    let grazing = (0.56 - 0.5 * roughness).max(0.02);
     across + grazing * along.powi(10)
 }
 

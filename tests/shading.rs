@@ -88,19 +88,16 @@ fn no_lobe_returns_more_energy_than_it_receives() {
             "{name} returns {value} of the energy it receives"
         );
     }
-    // Together, the three lobes return up to 10.6% more than they receive
-    // (measured: 1.106, light at 70° along the fibre, roughness 0.15: R
-    // 0.33, TT 0.64, TRT 0.14), because each takes its Fresnel factor at
-    // its own angle where Marschner's share one exit offset h: R the
-    // average across the fibre's width (Chiang's, what Cycles renders), TT
-    // what R leaves times Karis's exit Fresnel, TRT Karis's at h = √3/2.
-    // Near the normal plane the excess is 2-6%; toward the pole it grew
-    // from 5.1% when d'Eon's longitudinal lobe replaced Karis's Gaussian,
-    // which lost part of each lobe past the pole. (Karis's own three
-    // reached 1.018.) Bounded here so that a change that makes it worse
-    // fails.
+    // Together, the three lobes return up to 1.9% more than they receive
+    // (measured: 1.019), because each takes its Fresnel factor at its own
+    // angle where Marschner's share one exit offset h: R the half angle's
+    // (the offset that mirrors the light to the viewer), TT what the
+    // average across the fibre leaves times Karis's exit Fresnel, TRT
+    // Karis's at h = √3/2. With R's Fresnel averaged across the fibre
+    // once more, as it was, they reached 1.106 toward the pole. Bounded
+    // here so that a change that makes it worse fails.
     assert!(
-        worst[4] <= 1.11,
+        worst[4] <= 1.03,
         "R+TT+TRT returns {} of the energy it receives",
         worst[4]
     );
@@ -282,7 +279,7 @@ fn dielectric_fresnel(cos_i: f64, eta: f64) -> f64 {
 }
 
 #[test]
-fn r_takes_the_fresnel_of_the_whole_fibre_width() {
+fn the_fresnel_across_the_fibre_is_the_average_over_its_width() {
     for step in 1..=20 {
         let cos_theta = step as f64 / 20.0;
         let samples = 20_000;
@@ -301,6 +298,69 @@ fn r_takes_the_fresnel_of_the_whole_fibre_width() {
             (fitted - average).abs() <= 0.14 * average,
             "cos θ {cos_theta}: fit {fitted:.4}, average over the width {average:.4}"
         );
+    }
+}
+
+/// Chiang et al. 2016's R lobe (pbrt-v3's `HairBSDF`, p = 0, no cuticle
+/// tilt) as a pixel covering the fibre sees it, averaged over the offsets
+/// h in (-1, 1): d'Eon's M of variance `v`, the exact Fresnel at
+/// cos θo cos γo, and the trimmed logistic of Cycles' default radial
+/// roughness (βn = 0.3) about Φ = -2γo; `phi` is the azimuth between the
+/// light and the viewer.
+fn chiang_r(theta_i: f64, theta_o: f64, phi: f64, v: f64) -> f64 {
+    use std::f64::consts::PI;
+    let m = (-theta_i.sin() * theta_o.sin() / v).exp()
+        * bessel_i0_series(theta_i.cos() * theta_o.cos() / v)
+        / (2.0 * v * (1.0 / v).sinh());
+    let beta_n = 0.3f64;
+    let s = (PI / 8.0).sqrt() * (0.265 * beta_n + 1.194 * beta_n.powi(2) + 5.372 * beta_n.powi(22));
+    let logistic = |x: f64| {
+        let e = (-x.abs() / s).exp();
+        e / (s * (1.0 + e) * (1.0 + e))
+    };
+    let cdf = |x: f64| 1.0 / (1.0 + (-x / s).exp());
+    let samples = 20_000;
+    let sum: f64 = (0..samples)
+        .map(|k| {
+            let h = -1.0 + 2.0 * (k as f64 + 0.5) / samples as f64;
+            let gamma_o = h.asin();
+            let attenuation =
+                dielectric_fresnel(theta_o.cos() * gamma_o.cos(), hairmesh::shading::ETA as f64);
+            let offset = (phi + 2.0 * gamma_o + PI).rem_euclid(2.0 * PI) - PI;
+            attenuation * logistic(offset) / (cdf(PI) - cdf(-PI))
+        })
+        .sum();
+    m * sum / samples as f64
+}
+
+/// The R lobe is Chiang's (what Cycles renders), all along the specular
+/// cone, within 10%: the mirror geometry picks the one offset across the
+/// fibre whose normal is the half vector, so R takes the Fresnel of the
+/// half angle and the azimuthal `cos(φ/2) / 4` does the averaging over
+/// the width. (With the Fresnel averaged across the width on top, as it
+/// was, R was 1.7-2x Chiang's: dark hair's highlights white and too
+/// bright beside Cycles'.)
+#[test]
+fn the_r_lobe_is_chiangs_averaged_over_the_fibre() {
+    let roughness = 0.4f32;
+    let fibre = Fibre {
+        sigma_a: Vec3::ZERO,
+        roughness,
+        cuticle_tilt: 0.0,
+    };
+    let v = (roughness as f64).powi(4);
+    for theta_degrees in [0.0f32, 20.0, 40.0, 60.0] {
+        for phi_degrees in [0.0f32, 45.0, 90.0, 120.0, 150.0] {
+            let (theta, phi) = (theta_degrees.to_radians(), phi_degrees.to_radians());
+            let to_light = direction(theta, phi);
+            let to_viewer = direction(-theta, 0.0);
+            let ours = fibre_lobes(&fibre, TANGENT, to_light, to_viewer).r.x as f64;
+            let reference = chiang_r(theta as f64, -theta as f64, phi as f64, v);
+            assert!(
+                (ours / reference - 1.0).abs() < 0.10,
+                "θ ±{theta_degrees}°, φ {phi_degrees}°: R {ours:.5}, Chiang's {reference:.5}"
+            );
+        }
     }
 }
 
@@ -333,8 +393,8 @@ fn the_shaders_carry_the_same_fitted_constants() {
     assert_eq!(value("TIP_ABSORPTION"), TIP_ABSORPTION);
     assert!(fibre.contains("return 0.0845 + 0.747 * pow(clamp(1.0 - cos_theta, 0.0, 1.0), 3.08);"));
     // environment_reflection's fit.
-    assert!(fibre.contains("let across = 0.124 - 0.015 * roughness * roughness;"));
-    assert!(fibre.contains("let grazing = max(0.56 - 0.42 * roughness, 0.02);"));
+    assert!(fibre.contains("let across = 0.073 - 0.005 * roughness * roughness;"));
+    assert!(fibre.contains("let grazing = max(0.56 - 0.5 * roughness, 0.02);"));
 }
 
 /// The shaders' copies of the lighting contract's numbers are
@@ -368,7 +428,8 @@ fn the_shaders_carry_the_lighting_contracts_numbers() {
 
 /// The environment's sheen (`environment_reflection`) is the R lobe
 /// integrated over every incoming direction: within 6% across the view and
-/// 30% at every angle, roughness 0.15 to 1, cuticle tilt 0 to 5°.
+/// 30% at 45°, 75° and 85° toward the tip and toward the root, roughness
+/// 0.15 to 1, cuticle tilt 0 and 5°.
 #[test]
 fn the_environment_sheen_is_the_r_lobe_over_the_sphere() {
     use hairmesh::shading::environment_reflection;
@@ -380,11 +441,11 @@ fn the_environment_sheen_is_the_r_lobe_over_the_sphere() {
                 roughness,
                 cuticle_tilt: tilt.to_radians(),
             };
-            for degrees in [0.0f32, 45.0, 75.0, 85.0] {
+            for degrees in [0.0f32, 45.0, 75.0, 85.0, -45.0, -75.0, -85.0] {
                 let to_viewer = direction(degrees.to_radians(), 0.0);
                 let integral =
                     integrate(|to_light| fibre_lobes(&fibre, TANGENT, to_light, to_viewer).r).x;
-                let fit = environment_reflection(roughness, TANGENT, to_viewer);
+                let fit = environment_reflection(roughness, tilt.to_radians(), TANGENT, to_viewer);
                 let ratio = fit / integral;
                 let bound = if degrees == 0.0 { 1.06 } else { 1.30 };
                 assert!(

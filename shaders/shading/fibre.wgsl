@@ -9,8 +9,9 @@
 //        there by 1/cos θ and sent TT toward the camera 10-100x as strongly
 //        as Cycles does (src/shading.rs, `longitudinal`)
 //   R    Marschner 2003 / Karis 2016: M about θi = -(θo + 2α),
-//        N = cos(φ/2) / 4, A = F(η, cos(½ angle(ωi, ωo))) averaged across
-//        the fibre (Chiang 2016 integrates over the offset h)
+//        N = cos(φ/2) / 4, A = F(η, cos(½ angle(ωi, ωo))): the Fresnel of
+//        the one offset that mirrors ωi to ωo (within 10% of Chiang 2016's
+//        R averaged over the offset h); F is the exact dielectric one
 //   TT   Karis 2016: M about θo - α, N = exp(-3.65 cos φ - 3.98),
 //        A = (1 - F)² exp(-σa 2 cos γt / cos θt)   (Beer along the refracted
 //        ray, sin θt = sin θd / η: pbrt-v4 / Chiang 2016; Karis has cos θd)
@@ -65,10 +66,15 @@ fn longitudinal(cos_i: f32, sin_i: f32, cos_o: f32, sin_o: f32, v: f32) -> f32 {
     return exp(exponent) * scaled_bessel_i0(a) / norm;
 }
 
+// The unpolarised Fresnel reflectance of keratin, exactly (Schlick's is
+// 10-23% low between 40° and 65° for this index).
 fn fresnel(cos_theta: f32) -> f32 {
-    let f0 = ((1.0 - ETA) / (1.0 + ETA)) * ((1.0 - ETA) / (1.0 + ETA));
-    let m = clamp(1.0 - cos_theta, 0.0, 1.0);
-    return f0 + (1.0 - f0) * (m * m * m * m * m);
+    let cos_i = clamp(cos_theta, 0.0, 1.0);
+    let sin_t2 = (1.0 - cos_i * cos_i) / (ETA * ETA);
+    let cos_t = sqrt(max(1.0 - sin_t2, 0.0));
+    let s = (cos_i - ETA * cos_t) / (cos_i + ETA * cos_t);
+    let p = (ETA * cos_i - cos_t) / (ETA * cos_i + cos_t);
+    return 0.5 * (s * s + p * p);
 }
 
 // The albedo of a head of hair of absorption sigma_a as Cycles renders it
@@ -96,7 +102,7 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
     let light_perp = to_light - axis * sin_i;
     let viewer_perp = to_viewer - axis * sin_o;
     let cos_phi = dot(light_perp, viewer_perp)
-        / sqrt(dot(light_perp, light_perp) * dot(viewer_perp, viewer_perp) + 1e-4);
+        / sqrt(max(dot(light_perp, light_perp) * dot(viewer_perp, viewer_perp), 1e-20));
     let cos_half_phi = sqrt(clamp(0.5 + 0.5 * cos_phi, 0.0, 1.0));
     let eta_prime = 1.19 / cos_theta_d + 0.36 * cos_theta_d;
     // The refracted ray's longitudinal angle inside the fibre (Snell's law
@@ -122,7 +128,7 @@ fn fibre_lobes(fibre: Fibre, tangent: vec3<f32>, to_light: vec3<f32>, to_viewer:
     var out: Lobes;
     let m_r = longitudinal(cos_i, sin_i, cos_o * cos_2a - sin_o * sin_2a, sin_o * cos_2a + cos_o * sin_2a, v_r);
     let n_r = 0.25 * cos_half_phi;
-    let a_r = fresnel_across_fibre(sqrt(clamp(0.5 + 0.5 * dot(to_light, to_viewer), 0.0, 1.0)));
+    let a_r = fresnel(sqrt(clamp(0.5 + 0.5 * dot(to_light, to_viewer), 0.0, 1.0)));
     out.r = vec3<f32>(m_r * n_r * a_r);
 
     let m_tt = longitudinal(cos_i, sin_i, cos_o * cos_a + sin_o * sin_a, sin_o * cos_a - cos_o * sin_a, 0.25 * v_r);
@@ -163,10 +169,12 @@ fn multiple_scattering_lobe(tangent: vec3<f32>, to_light: vec3<f32>, to_viewer: 
 // The R lobe under a uniform sky of radiance 1: `fibre_lobes`' R
 // integrated over every incoming direction (src/shading.rs,
 // `environment_reflection`, says how it was fitted).
-fn environment_reflection(roughness: f32, tangent: vec3<f32>, to_viewer: vec3<f32>) -> f32 {
-    let along = dot(tangent, to_viewer);
-    let across = 0.124 - 0.015 * roughness * roughness;
-    let grazing = max(0.56 - 0.42 * roughness, 0.02);
+fn environment_reflection(roughness: f32, cuticle_tilt: f32, tangent: vec3<f32>, to_viewer: vec3<f32>) -> f32 {
+    let sin_o = clamp(-dot(tangent, to_viewer), -1.0, 1.0);
+    let cos_o = sqrt(1.0 - sin_o * sin_o);
+    let along = abs(sin_o * cos(2.0 * cuticle_tilt) + cos_o * sin(2.0 * cuticle_tilt));
+    let across = 0.073 - 0.005 * roughness * roughness;
+    let grazing = max(0.56 - 0.5 * roughness, 0.02);
     let along2 = along * along;
     let along4 = along2 * along2;
     return across + grazing * along4 * along4 * along2;

@@ -17,7 +17,7 @@ const STUDIO_RIM_RADIANCE: f32 = 0.5;
 // 2.4x that where the view runs along the fibre).
 const SKY_VISIBLE_OPEN: f32 = 0.6;
 const SKY_VISIBLE_DEPTH: f32 = 0.4;
-const ENVIRONMENT_SPECULAR: f32 = 0.23;
+const ENVIRONMENT_SPECULAR: f32 = 0.39;
 // The light the skin sends back into the hair: the part of a fibre's
 // sphere the head and the torso take from the sky is skin, lit by about
 // half the sky (the rest of its own view is the hair and the bust).
@@ -96,6 +96,6 @@ fn rig_on_fibre(fibre: Fibre, t: vec3<f32>, v: vec3<f32>, n: vec3<f32>, sun: vec
     let bust_seen = min((1.0 - head_share) + (1.0 - torso_share), 1.0);
     let sky = environment_radiance(n);
     let skin_back = frame.skin_color * sky * SKIN_SKY_SHARE * bust_seen * hair_open;
-    let sheen = ENVIRONMENT_SPECULAR * specular * environment_reflection(fibre.roughness, t, v);
+    let sheen = ENVIRONMENT_SPECULAR * specular * environment_reflection(fibre.roughness, fibre.cuticle_tilt, t, v);
     return colour + sky * (albedo + vec3<f32>(sheen)) * sky_visible + albedo * skin_back;
 }
