@@ -240,8 +240,8 @@ pub fn fibre_lobes(fibre: &Fibre, tangent: Vec3, to_light: Vec3, to_viewer: Vec3
     let viewer_perp = to_viewer - axis * sin_o;
     // The guard only keeps a light or viewer on the axis itself finite: a
     // guard of 1e-4, as this had, pulled cos φ halfway to 0 where both lie
-    // within 6° of the axis, and a grazing view's R took back-scattered
-    // light for forward-scattered.
+    // within 6° of the axis, so that a grazing view's R weighed light from
+    // in front and from behind nearly alike.
     let cos_phi = light_perp.dot(viewer_perp)
         / (light_perp.length_squared() * viewer_perp.length_squared())
             .max(1e-20)
