@@ -309,9 +309,7 @@ fn the_fresnel_across_the_fibre_is_the_average_over_its_width() {
 /// light and the viewer.
 fn chiang_r(theta_i: f64, theta_o: f64, phi: f64, v: f64) -> f64 {
     use std::f64::consts::PI;
-    let m = (-theta_i.sin() * theta_o.sin() / v).exp()
-        * bessel_i0_series(theta_i.cos() * theta_o.cos() / v)
-        / (2.0 * v * (1.0 / v).sinh());
+    let m = d_eon_closed_form(theta_i, theta_o, v);
     let beta_n = 0.3f64;
     let s = (PI / 8.0).sqrt() * (0.265 * beta_n + 1.194 * beta_n.powi(2) + 5.372 * beta_n.powi(22));
     let logistic = |x: f64| {
@@ -477,6 +475,14 @@ fn bessel_i0_series(x: f64) -> f64 {
     sum
 }
 
+/// d'Eon et al.'s longitudinal lobe of variance `v` by pbrt-v3's closed
+/// form in f64, `e^(-sin θi sin θo / v) I0(cos θi cos θo / v) / (2 v
+/// sinh(1/v))`: finite while its arguments stay under a few hundred.
+fn d_eon_closed_form(theta_i: f64, theta_o: f64, v: f64) -> f64 {
+    (-theta_i.sin() * theta_o.sin() / v).exp() * bessel_i0_series(theta_i.cos() * theta_o.cos() / v)
+        / (2.0 * v * (1.0 / v).sinh())
+}
+
 /// d'Eon's longitudinal lobe (`longitudinal`) is the one pbrt-v3 and
 /// Cycles evaluate (their closed form, in f64, within 0.2% where both are
 /// finite), integrates to one over the incoming angle (`∫ M cos θi dθi`)
@@ -512,8 +518,7 @@ fn the_longitudinal_lobe_is_d_eons() {
                 if a > 600.0 || 1.0 / vv > 600.0 {
                     continue;
                 }
-                let exact = (-ti.sin() * to.sin() / vv).exp() * bessel_i0_series(a)
-                    / (2.0 * vv * (1.0 / vv).sinh());
+                let exact = d_eon_closed_form(ti, to, vv);
                 let ours = lobe(ti as f32) as f64;
                 if exact > 1e-6 {
                     assert!(
